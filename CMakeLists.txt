@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.16)
+project(AngioFusion VERSION 0.1.0 LANGUAGES C CXX)
+
+# AngioFusion: a ParaView 5.11 plugin that renders tomographic volumes in the perspective geometry of
+# X-ray angiograms. See README.md for the layout rule and the two commands that build and test it.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif ()
+
+# The plugin must be a shared library: pvpython cannot load a static archive.
+set(BUILD_SHARED_LIBS ON CACHE BOOL "Build shared libraries (required by ParaView plugins)" FORCE)
+option(BUILD_TESTING "Build the AngioFusion tests" ON)
+
+include(GNUInstallDirs)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+
+find_package(ParaView 5.11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.9 REQUIRED)
+# ITK's components are named one by one: its HDF5 and MINC IO modules link serial HDF5, which must not
+# meet ParaView's MPI HDF5 in one process.
+find_package(ITK 5.2 REQUIRED COMPONENTS
+  ITKCommon ITKImageGrid ITKImageFunction ITKSmoothing ITKIOImageBase ITKIOGDCM ITKIONIFTI)
+message(STATUS "AngioFusion: ParaView ${ParaView_VERSION}, ITK ${ITK_VERSION}, Eigen ${Eigen3_VERSION}")
+
+if (BUILD_TESTING)
+  include(CTest)
+  find_package(GTest REQUIRED)
+endif ()
+
+# VTK-free cores (namespace af). They come first so the plugin's modules and the tests can link them.
+add_subdirectory(Filters/Common/Core)
+add_subdirectory(Filters/Phantom/Core)
+
+paraview_plugin_scan(
+  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+  PROVIDES_PLUGINS plugins
+  REQUIRES_MODULES required_modules
+  ENABLE_BY_DEFAULT ON)
+foreach (module IN LISTS required_modules)
+  if (NOT TARGET "${module}")
+    message(FATAL_ERROR "AngioFusion needs the ParaView module ${module}, which this ParaView lacks.")
+  endif ()
+endforeach ()
+
+paraview_plugin_build(
+  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+  PLUGINS ${plugins})
+
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

@@ -1,0 +1,11 @@
+# The AngioFusion plugin: one shared library holding every module and every proxy definition.
+set(module_files
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Common/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Phantom/vtk.module")
+
+paraview_add_plugin(AngioFusion
+  VERSION "${PROJECT_VERSION}"
+  MODULES AngioFusion::Common AngioFusion::Phantom
+  MODULE_FILES ${module_files}
+  SERVER_MANAGER_XML
+    Sources.xml)
