@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build git pkg-config
   # ParaView 5.11 with its bundled VTK, and what find_package(ParaView) needs on Debian
   paraview paraview-dev python3-paraview
-  qtbase5-dev qttools5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libxml2-dev libglew-dev
+  qtbase5-dev libqt5opengl5-dev qttools5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libxml2-dev libglew-dev
   libgl2ps-dev libhdf5-openmpi-dev libnetcdf-dev libgdal-dev libavcodec-dev libavformat-dev
   libswscale-dev libtheora-dev libtiff-dev libpng-dev libjpeg-dev liblz4-dev liblzma-dev
   libexpat1-dev libfreetype-dev libdouble-conversion-dev libutfcpp-dev libboost-dev

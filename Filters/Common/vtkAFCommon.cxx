@@ -1,0 +1,105 @@
+#include "vtkAFCommon.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkSMPTools.h>
+#include <vtkStringArray.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <mutex>
+
+namespace afvtk
+{
+void UseThreadedBackend()
+{
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
+    {
+      vtkSMPTools::SetBackend("STDThread");
+    }
+  });
+}
+
+namespace
+{
+// Runs when the library is loaded (by the plugin, pvpython or a test), before any filter runs.
+struct SelectBackendOnLoad
+{
+  SelectBackendOnLoad() { UseThreadedBackend(); }
+} selectBackendOnLoad;
+} // namespace
+
+bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double progressStart,
+  double progressEnd, const std::function<void(vtkIdType, vtkIdType)>& work)
+{
+  // Enough chunks for smooth progress, each large enough to keep every thread busy.
+  const vtkIdType threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
+  const vtkIdType chunk = std::max<vtkIdType>(threads, count / 20);
+  for (vtkIdType begin = 0; begin < count; begin += chunk)
+  {
+    const vtkIdType end = std::min(count, begin + chunk);
+    vtkSMPTools::For(begin, end, 1, [&](vtkIdType b, vtkIdType e) { work(b, e); });
+    if (algorithm)
+    {
+      algorithm->UpdateProgress(
+        progressStart + (progressEnd - progressStart) * static_cast<double>(end) / count);
+      if (algorithm->GetAbortExecute())
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+void AddValues(vtkFieldData* fd, const char* name, const double* values, int count)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfComponents(count);
+  array->SetNumberOfTuples(1);
+  for (int i = 0; i < count; ++i)
+  {
+    array->SetComponent(0, i, values[i]);
+  }
+  fd->AddArray(array);
+}
+
+void AddMatrix(vtkFieldData* fd, const char* name, const af::Mat4& m)
+{
+  double values[16];
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      values[4 * r + c] = m(r, c);
+    }
+  }
+  AddValues(fd, name, values, 16);
+}
+
+void AddMatrix(vtkFieldData* fd, const char* name, const af::Mat34& m)
+{
+  double values[12];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      values[4 * r + c] = m(r, c);
+    }
+  }
+  AddValues(fd, name, values, 12);
+}
+
+void AddString(vtkFieldData* fd, const char* name, const std::string& value)
+{
+  vtkNew<vtkStringArray> array;
+  array->SetName(name);
+  array->InsertNextValue(value);
+  fd->AddArray(array);
+}
+} // namespace afvtk

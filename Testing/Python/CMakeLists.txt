@@ -1,0 +1,31 @@
+# pvpython / pvbatch tests. Each script gets the plugin's path; rendering tests run under Xvfb
+# (Debian's ParaView renders through GLX only).
+find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+find_program(PVBATCH_EXECUTABLE pvbatch REQUIRED)
+find_program(XVFB_RUN_EXECUTABLE xvfb-run REQUIRED)
+set(plugin_file "$<TARGET_FILE:AngioFusion>")
+
+function (angiofusion_python_test name script)
+  cmake_parse_arguments(arg "RENDERING" "TIMEOUT" "" ${ARGN})
+  set(command "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}" --plugin "${plugin_file}")
+  if (arg_RENDERING)
+    set(command "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24" ${command}
+      --output "${CMAKE_CURRENT_BINARY_DIR}/${name}")
+  endif ()
+  add_test(NAME "${name}" COMMAND ${command})
+  if (NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 300)
+  endif ()
+  set_tests_properties("${name}" PROPERTIES TIMEOUT "${arg_TIMEOUT}" LABELS "pvpython")
+endfunction ()
+
+angiofusion_python_test(Python.PluginLoads test_plugin_load.py)
+angiofusion_python_test(Python.PhantomGeometry test_phantom_geometry.py)
+angiofusion_python_test(Python.PhantomBadInput test_phantom_bad_input.py)
+angiofusion_python_test(Python.PhantomRendering test_phantom_rendering.py RENDERING)
+
+# Loading through PV_PLUGIN_PATH, as a user who sets it once would.
+add_test(NAME Python.PluginLoadsFromSearchPath
+  COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_plugin_search_path.py")
+set_tests_properties(Python.PluginLoadsFromSearchPath PROPERTIES
+  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:AngioFusion>" TIMEOUT 120 LABELS "pvpython")

@@ -1,0 +1,45 @@
+"""The plugin loads in pvpython, its proxies sit in the Stereotaxy category with documented
+properties, and the Python trace records them."""
+from af_test_support import Checks, load_plugin, parse_args
+
+from paraview import servermanager, smtrace
+from paraview.simple import *
+
+args = parse_args()
+load_plugin(args.plugin, globals())
+checks = Checks()
+
+checks.expect("StereotacticPhantom" in globals(), "paraview.simple gained StereotacticPhantom")
+
+prototype = servermanager.ProxyManager().GetPrototypeProxy("sources", "StereotacticPhantom")
+checks.expect(prototype is not None, "the sources group holds StereotacticPhantom")
+hints = prototype.GetHints()
+menu = hints.FindNestedElementByName("ShowInMenu") if hints else None
+checks.expect(menu is not None and menu.GetAttribute("category") == "Stereotaxy",
+              "the phantom is listed under the Stereotaxy menu category")
+checks.expect(prototype.GetXMLLabel() == "Stereotactic Phantom", "its label is 'Stereotactic Phantom'")
+checks.expect(prototype.GetNumberOfOutputPorts() == 6, "it has six output ports: volume, four angiograms, truth")
+checks.expect([prototype.GetOutputPortName(i) for i in range(6)] == ["Volume", "PA_Left", "PA_Right", "LAT_Left", "LAT_Right", "Truth"], "its ports are named")
+
+# Every property a user sees is documented in the GUI.
+iterator = prototype.NewPropertyIterator()
+iterator.Begin()
+undocumented = []
+while not iterator.IsAtEnd():
+    prop = iterator.GetProperty()
+    if prop.GetPanelVisibility() != "never" and not prop.GetInformationOnly():
+        doc = prop.GetDocumentation()
+        if doc is None or not doc.GetDescription().strip():
+            undocumented.append(iterator.GetKey())
+    iterator.Next()
+checks.expect(not undocumented, "undocumented properties: %s" % undocumented)
+
+# The trace records the source and a changed property, so a GUI session can be replayed.
+smtrace.start_trace()
+phantom = StereotacticPhantom(registrationName="Phantom", GantryTilt=12.5, Modality="MR")
+trace = smtrace.stop_trace()
+checks.expect("StereotacticPhantom(" in trace, "the trace creates the phantom")
+checks.expect("GantryTilt = 12.5" in trace, "the trace records GantryTilt")
+checks.expect("Modality = 'MR'" in trace, "the trace records the modality by name")
+
+checks.finish()
