@@ -1,0 +1,189 @@
+"""AngioFusion demo (pvbatch, under Xvfb): build the stereotactic phantom, render it, write the
+simulated angiograms, and report what was made and how long it took.
+
+    xvfb-run -a pvbatch scripts/demo.py --plugin build/lib/.../AngioFusion.so --output out/demo
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import time
+
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkIOImage import vtkPNGWriter
+
+from paraview import servermanager
+from paraview.simple import *
+
+VIEWS = ["PA_Left", "PA_Right", "LAT_Left", "LAT_Right"]
+
+
+def write_png(path, pixels):
+    """Write an (rows, columns[, 3]) uint8 array with row 0 at the top of the picture."""
+    rows, cols = pixels.shape[:2]
+    channels = 1 if pixels.ndim == 2 else pixels.shape[2]
+    image = vtkImageData()
+    image.SetDimensions(cols, rows, 1)
+    # VTK's image rows run upwards, a picture's downwards.
+    flat = np.ascontiguousarray(pixels[::-1]).reshape(rows * cols, channels)
+    image.GetPointData().SetScalars(numpy_to_vtk(flat, deep=True))
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(image)
+    writer.Write()
+
+
+def angiogram_array(image, name):
+    w, h, _ = image.GetDimensions()
+    return vtk_to_numpy(image.GetPointData().GetArray(name)).reshape(h, w)
+
+
+def matrix(field_data, name, rows, cols):
+    array = field_data.GetArray(name)
+    return np.array([array.GetComponent(0, c) for c in range(rows * cols)]).reshape(rows, cols)
+
+
+def pellet_centroid_errors(image, pellets):
+    """Distance (px) between each visible pellet's centroid in 'Markers' and P applied to it."""
+    markers = angiogram_array(image, "Markers").astype(np.float64)
+    h, w = markers.shape
+    P = matrix(image.GetFieldData(), "ProjectionMatrix", 3, 4)
+    errors = {}
+    for label, X in pellets.items():
+        x = P @ np.append(X, 1.0)
+        u, v = x[0] / x[2], x[1] / x[2]
+        r = 12
+        if not (r <= u <= w - 1 - r and r <= v <= h - 1 - r):
+            continue
+        u0, v0 = int(round(u)), int(round(v))
+        window = markers[v0 - r:v0 + r + 1, u0 - r:u0 + r + 1]
+        vv, uu = np.mgrid[v0 - r:v0 + r + 1, u0 - r:u0 + r + 1]
+        s = window.sum()
+        errors[label] = math.hypot((window * uu).sum() / s - u, (window * vv).sum() / s - v)
+    return errors
+
+
+def render_volume(source, path, size):
+    view = CreateRenderView()
+    view.ViewSize = size
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [0.0, 0.0, 0.0]
+    display = Show(OutputPort(source, 0), view)
+    display.SetRepresentationType("Volume")
+    ColorBy(display, ("POINTS", "Intensity"))
+    lut = GetColorTransferFunction("Intensity")
+    lut.RGBPoints = [-1000, 0, 0, 0, 0, 0.85, 0.55, 0.45, 300, 1.0, 0.3, 0.25, 1000, 1, 0.95, 0.85,
+                     2200, 1, 1, 1]
+    pwf = GetOpacityTransferFunction("Intensity")
+    pwf.Points = [-1000, 0, 0.5, 0, -300, 0, 0.5, 0, 100, 0.02, 0.5, 0, 250, 0.6, 0.5, 0,
+                  700, 0.05, 0.5, 0, 1200, 0.5, 0.5, 0, 2200, 0.9, 0.5, 0]
+    # An oblique view from the front, the patient's left, and above.
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraPosition = [420.0, -700.0, 260.0]
+    view.CameraViewUp = [0.0, 0.0, 1.0]
+    view.CameraViewAngle = 24.0
+    start = time.perf_counter()
+    Render(view)
+    first = time.perf_counter() - start
+    start = time.perf_counter()
+    frames = 5
+    for _ in range(frames):
+        view.CameraPosition = view.CameraPosition  # a re-render of the same frame
+        Render(view)
+    per_frame = (time.perf_counter() - start) / frames
+    SaveScreenshot(path, view, ImageResolution=size)
+    Delete(view)
+    return first, per_frame
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--plugin", required=True)
+    parser.add_argument("--output", required=True)
+    args = parser.parse_args()
+    os.makedirs(args.output, exist_ok=True)
+    LoadPlugin(args.plugin, remote=False, ns=globals())
+
+    report = {"machine": {"cpus": os.cpu_count(), "platform": platform.platform()}, "images": []}
+    for modality in ("CT", "MR"):
+        phantom = StereotacticPhantom(Modality=modality, GantryTilt=0.0)
+        start = time.perf_counter()
+        phantom.UpdatePipeline()
+        seconds = time.perf_counter() - start
+        volume = servermanager.Fetch(phantom, idx=0)
+        truth = servermanager.Fetch(phantom, idx=5)
+        entry = {
+            "modality": modality,
+            "generation_seconds": round(seconds, 3),
+            "volume": {"dimensions": volume.GetDimensions(), "spacing_mm": volume.GetSpacing(),
+                       "origin_mm": volume.GetOrigin(),
+                       "intensity_range": volume.GetPointData().GetArray("Intensity").GetRange()},
+            "frame_from_scanner": matrix(volume.GetFieldData(), "FrameFromScanner", 4, 4).tolist(),
+            "views": {},
+        }
+        pellets = {}
+        for row in range(truth.GetNumberOfRows()):
+            if truth.GetColumnByName("Kind").GetValue(row) == "Pellet":
+                pellets[truth.GetColumnByName("Label").GetValue(row)] = np.array(
+                    [truth.GetColumnByName(n).GetValue(row) for n in ("FrameX", "FrameY", "FrameZ")])
+        entry["rods"] = sum(1 for row in range(truth.GetNumberOfRows())
+                            if truth.GetColumnByName("Kind").GetValue(row) == "Rod")
+
+        volume_png = os.path.join(args.output, "phantom_%s_volume.png" % modality.lower())
+        first, per_frame = render_volume(phantom, volume_png, [512, 512])
+        entry["volume_rendering"] = {"file": os.path.basename(volume_png), "size": [512, 512],
+                                     "method": "ParaView Volume representation (default mapper)",
+                                     "first_frame_seconds": round(first, 3),
+                                     "seconds_per_frame": round(per_frame, 3)}
+        report["images"].append(os.path.basename(volume_png))
+
+        if modality == "CT":
+            for port, name in enumerate(VIEWS, start=1):
+                image = servermanager.Fetch(phantom, idx=port)
+                P = matrix(image.GetFieldData(), "ProjectionMatrix", 3, 4)
+                errors = pellet_centroid_errors(image, pellets)
+                view_entry = {"projection_matrix": P.tolist(), "visible_pellets": len(errors),
+                              "max_pellet_centroid_error_px": round(max(errors.values()), 4)}
+                # Radiograph display: attenuation white; the subtracted DSA with dark vessels.
+                unsub = angiogram_array(image, "Unsubtracted")
+                sub = angiogram_array(image, "Subtracted")
+                unsub8 = np.clip(255.0 * unsub / max(unsub.max(), 1e-9), 0, 255).astype(np.uint8)
+                sub8 = np.clip(255.0 - 255.0 * sub / max(sub.max(), 1e-9), 0, 255).astype(np.uint8)
+                for kind, pixels in (("unsubtracted", unsub8), ("subtracted", sub8)):
+                    path = os.path.join(args.output, "angiogram_%s_%s.png" % (name, kind))
+                    write_png(path, pixels)
+                    view_entry[kind] = os.path.basename(path)
+                    report["images"].append(os.path.basename(path))
+                entry["views"][name] = view_entry
+            # Stereo pairs side by side (left eye left), for crossed or parallel viewing.
+            for direction in ("PA", "LAT"):
+                left = angiogram_array(servermanager.Fetch(phantom, idx=1 + VIEWS.index(direction + "_Left")), "Subtracted")
+                right = angiogram_array(servermanager.Fetch(phantom, idx=1 + VIEWS.index(direction + "_Right")), "Subtracted")
+                top = max(left.max(), right.max(), 1e-9)
+                pair = np.hstack([left, np.full((left.shape[0], 16), 0.0), right])
+                pixels = np.clip(255.0 - 255.0 * pair / top, 0, 255).astype(np.uint8)
+                path = os.path.join(args.output, "stereo_%s_subtracted.png" % direction)
+                write_png(path, pixels)
+                report["images"].append(os.path.basename(path))
+        report[modality] = entry
+        Delete(phantom)
+
+    with open(os.path.join(args.output, "report.json"), "w") as f:
+        json.dump(report, f, indent=2)
+    print("AngioFusion demo: wrote %d images and report.json to %s" % (len(report["images"]), args.output))
+    for modality in ("CT", "MR"):
+        e = report[modality]
+        print("  %s phantom %s voxels in %.2f s; ParaView volume rendering %.0f ms/frame" % (
+            modality, "x".join(map(str, e["volume"]["dimensions"])), e["generation_seconds"],
+            1000 * e["volume_rendering"]["seconds_per_frame"]))
+    for name, v in report["CT"]["views"].items():
+        print("  %s: %d pellets, worst centroid error %.4f px" % (name, v["visible_pellets"],
+                                                                   v["max_pellet_centroid_error_px"]))
+
+
+if __name__ == "__main__":
+    main()
