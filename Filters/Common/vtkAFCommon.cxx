@@ -16,12 +16,14 @@ namespace afvtk
 void UseThreadedBackend()
 {
   static std::once_flag once;
-  std::call_once(once, [] {
-    if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
-    {
-      vtkSMPTools::SetBackend("STDThread");
-    }
-  });
+  std::call_once(once,
+                 []
+                 {
+                   if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
+                   {
+                     vtkSMPTools::SetBackend("STDThread");
+                   }
+                 });
 }
 
 namespace
@@ -34,7 +36,8 @@ struct SelectBackendOnLoad
 } // namespace
 
 bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double progressStart,
-  double progressEnd, const std::function<void(vtkIdType, vtkIdType)>& work)
+                             double progressEnd,
+                             const std::function<void(vtkIdType, vtkIdType)>& work)
 {
   // Enough chunks for smooth progress, each large enough to keep every thread busy.
   const vtkIdType threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
@@ -45,8 +48,8 @@ bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double pr
     vtkSMPTools::For(begin, end, 1, [&](vtkIdType b, vtkIdType e) { work(b, e); });
     if (algorithm)
     {
-      algorithm->UpdateProgress(
-        progressStart + (progressEnd - progressStart) * static_cast<double>(end) / count);
+      algorithm->UpdateProgress(progressStart +
+                                (progressEnd - progressStart) * static_cast<double>(end) / count);
       if (algorithm->GetAbortExecute())
       {
         return false;

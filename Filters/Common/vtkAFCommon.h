@@ -26,13 +26,15 @@ ANGIOFUSIONCOMMON_EXPORT void UseThreadedBackend();
 
 /// Run work(begin, end) over [0, count) with vtkSMPTools in chunks, reporting progress from
 /// progressStart to progressEnd between chunks. Returns false if the user aborted.
-ANGIOFUSIONCOMMON_EXPORT bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count,
-  double progressStart, double progressEnd, const std::function<void(vtkIdType, vtkIdType)>& work);
+ANGIOFUSIONCOMMON_EXPORT bool ParallelForWithProgress(
+  vtkAlgorithm* algorithm, vtkIdType count, double progressStart, double progressEnd,
+  const std::function<void(vtkIdType, vtkIdType)>& work);
 
 /// Field-data entries: a tuple of doubles, a 4x4 or 3x4 matrix (row-major), a string.
-ANGIOFUSIONCOMMON_EXPORT void AddValues(
-  vtkFieldData* fd, const char* name, const double* values, int count);
+ANGIOFUSIONCOMMON_EXPORT void AddValues(vtkFieldData* fd, const char* name, const double* values,
+                                        int count);
 ANGIOFUSIONCOMMON_EXPORT void AddMatrix(vtkFieldData* fd, const char* name, const af::Mat4& m);
 ANGIOFUSIONCOMMON_EXPORT void AddMatrix(vtkFieldData* fd, const char* name, const af::Mat34& m);
-ANGIOFUSIONCOMMON_EXPORT void AddString(vtkFieldData* fd, const char* name, const std::string& value);
+ANGIOFUSIONCOMMON_EXPORT void AddString(vtkFieldData* fd, const char* name,
+                                        const std::string& value);
 } // namespace afvtk

@@ -58,7 +58,7 @@ struct VolumeSampler
   void operator()(vtkIdType begin, vtkIdType end) const
   {
     af::SampleVolumeSlices(Scene, Geometry, Params, static_cast<int>(begin), static_cast<int>(end),
-      Intensity, Labels);
+                           Intensity, Labels);
   }
 };
 
@@ -78,7 +78,7 @@ struct AngiogramRenderer
       const int view = static_cast<int>(n / height);
       const int row = static_cast<int>(n % height);
       af::RenderAngiogramRows(Scene, Views[view], Params, view, row, row + 1, Unsubtracted[view],
-        Subtracted[view], Markers[view]);
+                              Subtracted[view], Markers[view]);
     }
   }
 };
@@ -95,7 +95,7 @@ Array* AddPointArray(vtkImageData* image, const char* name, vtkIdType count)
 
 // The truth every output carries: the frame's pose, the cameras, the pellets and the rods.
 void AddTruth(vtkFieldData* fd, const af::PhantomScene& scene, const af::VolumeGeometry& geometry,
-  const std::vector<af::AngiogramView>& views, const std::string& modality)
+              const std::vector<af::AngiogramView>& views, const std::string& modality)
 {
   afvtk::AddMatrix(fd, "FrameFromScanner", geometry.FrameFromScanner);
   afvtk::AddMatrix(fd, "ScannerFromFrame", geometry.ScannerFromFrame);
@@ -145,7 +145,7 @@ void AddTruth(vtkFieldData* fd, const af::PhantomScene& scene, const af::VolumeG
   for (const auto& rod : scene.GetRods())
   {
     const double segment[6] = { rod.Shape.Start.x(), rod.Shape.Start.y(), rod.Shape.Start.z(),
-      rod.Shape.End.x(), rod.Shape.End.y(), rod.Shape.End.z() };
+                                rod.Shape.End.x(),   rod.Shape.End.y(),   rod.Shape.End.z() };
     rodNames->InsertNextValue(rod.Name);
     rodSegments->InsertNextTuple(segment);
   }
@@ -153,7 +153,8 @@ void AddTruth(vtkFieldData* fd, const af::PhantomScene& scene, const af::VolumeG
   fd->AddArray(rodSegments);
 }
 
-void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view, const af::PhantomScene& scene)
+void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view,
+                      const af::PhantomScene& scene)
 {
   afvtk::AddMatrix(fd, "ProjectionMatrix", view.P);
   afvtk::AddString(fd, "ViewName", view.Name);
@@ -180,21 +181,23 @@ void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view, const af:
     const af::Vec2 x = af::Project(view.P, pellet.Position);
     projections->InsertNextTuple(x.data());
     visible->InsertNextValue(x.x() >= -0.5 && x.y() >= -0.5 && x.x() <= view.Width - 0.5 &&
-      x.y() <= view.Height - 0.5);
+                             x.y() <= view.Height - 0.5);
   }
   fd->AddArray(projections);
   fd->AddArray(visible);
 }
 
 void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::VolumeGeometry& g,
-  const std::vector<af::AngiogramView>& views)
+                    const std::vector<af::AngiogramView>& views)
 {
   vtkNew<vtkStringArray> label, kind, plate;
   label->SetName("Label");
   kind->SetName("Kind");
   plate->SetName("Plate");
-  const char* const coordinateNames[12] = { "FrameX", "FrameY", "FrameZ", "FrameEndX", "FrameEndY",
-    "FrameEndZ", "ScannerX", "ScannerY", "ScannerZ", "ScannerEndX", "ScannerEndY", "ScannerEndZ" };
+  const char* const coordinateNames[12] = {
+    "FrameX",   "FrameY",   "FrameZ",   "FrameEndX",   "FrameEndY",   "FrameEndZ",
+    "ScannerX", "ScannerY", "ScannerZ", "ScannerEndX", "ScannerEndY", "ScannerEndZ"
+  };
   std::vector<vtkSmartPointer<vtkDoubleArray>> columns;
   for (const char* name : coordinateNames)
   {
@@ -212,7 +215,8 @@ void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::Vo
   }
 
   const auto addRow = [&](const std::string& l, const char* k, const std::string& p,
-                        const af::Vec3& a, const af::Vec3& b, bool isPellet) {
+                          const af::Vec3& a, const af::Vec3& b, bool isPellet)
+  {
     label->InsertNextValue(l);
     kind->InsertNextValue(k);
     plate->InsertNextValue(p);
@@ -281,8 +285,9 @@ int vtkAFStereotacticPhantom::FillOutputPortInformation(int port, vtkInformation
   return 1;
 }
 
-vtkTypeBool vtkAFStereotacticPhantom::ProcessRequest(
-  vtkInformation* request, vtkInformationVector** inputs, vtkInformationVector* outputs)
+vtkTypeBool vtkAFStereotacticPhantom::ProcessRequest(vtkInformation* request,
+                                                     vtkInformationVector** inputs,
+                                                     vtkInformationVector* outputs)
 {
   if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
   {
@@ -321,7 +326,7 @@ bool vtkAFStereotacticPhantom::ReadParameters(Parameters& params, bool report)
   if (this->SliceOrientation < AXIAL || this->SliceOrientation > SAGITTAL)
   {
     ReportError("SliceOrientation must be 0 (axial), 1 (coronal) or 2 (sagittal), got "
-      << this->SliceOrientation);
+                << this->SliceOrientation);
     return false;
   }
   af::AcquisitionParams& a = params.Acquisition;
@@ -367,8 +372,8 @@ bool vtkAFStereotacticPhantom::ReadParameters(Parameters& params, bool report)
 
 #undef ReportError
 
-int vtkAFStereotacticPhantom::RequestInformation(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputs)
+int vtkAFStereotacticPhantom::RequestInformation(vtkInformation*, vtkInformationVector**,
+                                                 vtkInformationVector* outputs)
 {
   const int empty[6] = { 0, -1, 0, -1, 0, -1 };
   Parameters params;
@@ -377,8 +382,8 @@ int vtkAFStereotacticPhantom::RequestInformation(
     // RequestData reports what is wrong; announce empty images until then.
     for (int port = VolumePort; port < TruthPort; ++port)
     {
-      outputs->GetInformationObject(port)->Set(
-        vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+      outputs->GetInformationObject(port)->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(),
+                                               empty, 6);
     }
     return 1;
   }
@@ -411,7 +416,7 @@ int vtkAFStereotacticPhantom::RequestInformation(
   {
     vtkInformation* imageInfo = outputs->GetInformationObject(port);
     imageInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(),
-      this->GenerateAngiograms ? imageExtent : empty, 6);
+                   this->GenerateAngiograms ? imageExtent : empty, 6);
     imageInfo->Set(vtkDataObject::SPACING(), unitSpacing, 3);
     imageInfo->Set(vtkDataObject::ORIGIN(), zeroOrigin, 3);
     vtkDataObject::SetPointDataActiveScalarInfo(imageInfo, VTK_FLOAT, 1);
@@ -419,8 +424,8 @@ int vtkAFStereotacticPhantom::RequestInformation(
   return 1;
 }
 
-int vtkAFStereotacticPhantom::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputs)
+int vtkAFStereotacticPhantom::RequestData(vtkInformation*, vtkInformationVector**,
+                                          vtkInformationVector* outputs)
 {
   Parameters params;
   if (!this->ReadParameters(params, /*report=*/true))
@@ -456,20 +461,20 @@ int vtkAFStereotacticPhantom::RequestData(
 
   // Sample the volume.
   volume->SetExtent(0, geometry.Dimensions[0] - 1, 0, geometry.Dimensions[1] - 1, 0,
-    geometry.Dimensions[2] - 1);
+                    geometry.Dimensions[2] - 1);
   volume->SetSpacing(geometry.Spacing.data());
   volume->SetOrigin(geometry.Origin.data());
-  volume->SetDirectionMatrix(geometry.Direction(0, 0), geometry.Direction(0, 1),
-    geometry.Direction(0, 2), geometry.Direction(1, 0), geometry.Direction(1, 1),
-    geometry.Direction(1, 2), geometry.Direction(2, 0), geometry.Direction(2, 1),
-    geometry.Direction(2, 2));
+  volume->SetDirectionMatrix(
+    geometry.Direction(0, 0), geometry.Direction(0, 1), geometry.Direction(0, 2),
+    geometry.Direction(1, 0), geometry.Direction(1, 1), geometry.Direction(1, 2),
+    geometry.Direction(2, 0), geometry.Direction(2, 1), geometry.Direction(2, 2));
   const vtkIdType voxels = volume->GetNumberOfPoints();
   vtkFloatArray* intensity = AddPointArray<vtkFloatArray>(volume, "Intensity", voxels);
   vtkUnsignedCharArray* labels = AddPointArray<vtkUnsignedCharArray>(volume, "TissueLabel", voxels);
   volume->GetPointData()->SetActiveScalars("Intensity");
   const double volumeShare = this->GenerateAngiograms ? 0.4 : 1.0;
   const VolumeSampler sampler{ scene, geometry, params.Acquisition, intensity->GetPointer(0),
-    labels->GetPointer(0) };
+                               labels->GetPointer(0) };
   if (!afvtk::ParallelForWithProgress(this, geometry.Dimensions[2], 0.0, volumeShare, sampler))
   {
     volume->Initialize();
@@ -499,13 +504,14 @@ int vtkAFStereotacticPhantom::RequestData(
         AddPointArray<vtkFloatArray>(image, "Unsubtracted", pixels)->GetPointer(0));
       renderer.Subtracted.push_back(
         AddPointArray<vtkFloatArray>(image, "Subtracted", pixels)->GetPointer(0));
-      renderer.Markers.push_back(AddPointArray<vtkFloatArray>(image, "Markers", pixels)->GetPointer(0));
+      renderer.Markers.push_back(
+        AddPointArray<vtkFloatArray>(image, "Markers", pixels)->GetPointer(0));
       image->GetPointData()->SetActiveScalars("Unsubtracted");
       AddTruth(image->GetFieldData(), scene, geometry, views, modality);
       AddViewFieldData(image->GetFieldData(), views[v], scene);
     }
-    if (!afvtk::ParallelForWithProgress(
-          this, static_cast<vtkIdType>(views.size()) * height, volumeShare, 1.0, renderer))
+    if (!afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(views.size()) * height,
+                                        volumeShare, 1.0, renderer))
     {
       for (vtkImageData* image : angiograms)
       {
@@ -525,14 +531,15 @@ void vtkAFStereotacticPhantom::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Modality: " << (this->Modality == CT ? "CT" : "MR") << "\n";
   os << indent << "SliceOrientation: " << this->SliceOrientation << "\n";
-  os << indent << "SliceDimensions: " << this->SliceDimensions[0] << " " << this->SliceDimensions[1] << "\n";
+  os << indent << "SliceDimensions: " << this->SliceDimensions[0] << " " << this->SliceDimensions[1]
+     << "\n";
   os << indent << "PixelSpacing: " << this->PixelSpacing[0] << " " << this->PixelSpacing[1] << "\n";
   os << indent << "NumberOfSlices: " << this->NumberOfSlices << "\n";
   os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
   os << indent << "SliceThickness: " << this->SliceThickness << "\n";
   os << indent << "GantryTilt: " << this->GantryTilt << "\n";
-  os << indent << "FrameRotation: " << this->FrameRotation[0] << " " << this->FrameRotation[1] << " "
-     << this->FrameRotation[2] << "\n";
+  os << indent << "FrameRotation: " << this->FrameRotation[0] << " " << this->FrameRotation[1]
+     << " " << this->FrameRotation[2] << "\n";
   os << indent << "FrameTranslation: " << this->FrameTranslation[0] << " "
      << this->FrameTranslation[1] << " " << this->FrameTranslation[2] << "\n";
   os << indent << "PartialVolumeSamples: " << this->PartialVolumeSamples << "\n";

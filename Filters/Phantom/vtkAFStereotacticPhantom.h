@@ -3,8 +3,8 @@
  * @brief Analytic stereotactic phantom: a CT or MR volume, simulated stereo angiograms, and truth.
  *
  * A head of nested ellipsoids (scalp, skull, brain, ventricles, a lesion) with a vessel tree, fixed
- * in a stereotactic frame with N-localizer rods (three plates for CT, five for MR) and DSA plates of
- * steel pellets (frame model "AngioFusionPhantom", Filters/Common/FrameModels). Everything is
+ * in a stereotactic frame with N-localizer rods (three plates for CT, five for MR) and DSA plates
+ * of steel pellets (frame model "AngioFusionPhantom", Filters/Common/FrameModels). Everything is
  * computed analytically, so the phantom is independent of the filters it tests.
  *
  * Outputs:
@@ -113,7 +113,8 @@ public:
   ///@}
 
   ///@{
-  /// Samples per pixel axis for partial-volume averaging near surfaces (1 = point sampling). Default 2.
+  /// Samples per pixel axis for partial-volume averaging near surfaces (1 = point sampling).
+  /// Default 2.
   vtkSetMacro(PartialVolumeSamples, int);
   vtkGetMacro(PartialVolumeSamples, int);
   ///@}
@@ -181,8 +182,8 @@ protected:
   vtkAFStereotacticPhantom();
   ~vtkAFStereotacticPhantom() override;
 
-  vtkTypeBool ProcessRequest(
-    vtkInformation* request, vtkInformationVector** inputs, vtkInformationVector* outputs) override;
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);

@@ -33,9 +33,9 @@ struct ErrorCatcher
   explicit ErrorCatcher(vtkObject* watched)
   {
     this->Callback->SetClientData(this);
-    this->Callback->SetCallback([](vtkObject*, unsigned long, void* self, void* message) {
-      static_cast<ErrorCatcher*>(self)->Messages += static_cast<const char*>(message);
-    });
+    this->Callback->SetCallback(
+      [](vtkObject*, unsigned long, void* self, void* message)
+      { static_cast<ErrorCatcher*>(self)->Messages += static_cast<const char*>(message); });
     watched->AddObserver(vtkCommand::ErrorEvent, this->Callback);
   }
 };
@@ -152,13 +152,17 @@ TEST(StereotacticPhantom, NonsensicalPropertiesFailWithAMessageAndNoOutput)
     { "PixelSpacing", [](vtkAFStereotacticPhantom* p) { p->SetPixelSpacing(1.0, -2.0); } },
     { "SliceSpacing", [](vtkAFStereotacticPhantom* p) { p->SetSliceSpacing(-1.0); } },
     { "SliceThickness",
-      [](vtkAFStereotacticPhantom* p) { p->SetSliceThickness(std::numeric_limits<double>::quiet_NaN()); } },
+      [](vtkAFStereotacticPhantom* p)
+      { p->SetSliceThickness(std::numeric_limits<double>::quiet_NaN()); } },
     { "GantryTilt", [](vtkAFStereotacticPhantom* p) { p->SetGantryTilt(50.0); } },
     { "GantryTilt", [](vtkAFStereotacticPhantom* p) { p->SetGantryTilt(-46.0); } },
     { "SliceDimensions", [](vtkAFStereotacticPhantom* p) { p->SetSliceDimensions(0, 256); } },
-    { "AngiogramDimensions", [](vtkAFStereotacticPhantom* p) { p->SetAngiogramDimensions(512, 0); } },
-    { "DetectorPixelSpacing", [](vtkAFStereotacticPhantom* p) { p->SetDetectorPixelSpacing(0.0); } },
-    { "SourceToIsocenter", [](vtkAFStereotacticPhantom* p) { p->SetSourceToIsocenterDistance(50.0); } },
+    { "AngiogramDimensions",
+      [](vtkAFStereotacticPhantom* p) { p->SetAngiogramDimensions(512, 0); } },
+    { "DetectorPixelSpacing",
+      [](vtkAFStereotacticPhantom* p) { p->SetDetectorPixelSpacing(0.0); } },
+    { "SourceToIsocenter",
+      [](vtkAFStereotacticPhantom* p) { p->SetSourceToIsocenterDistance(50.0); } },
     { "Modality", [](vtkAFStereotacticPhantom* p) { p->SetModality(7); } },
   };
   for (const Case& c : cases)
@@ -186,7 +190,8 @@ TEST(StereotacticPhantom, AFailedRunRecoversWhenThePropertyIsFixed)
   }
   phantom->SetGantryTilt(10.0);
   phantom->Update();
-  EXPECT_EQ(vtkImageData::SafeDownCast(phantom->GetOutputDataObject(0))->GetNumberOfPoints(), 96 * 96 * 20);
+  EXPECT_EQ(vtkImageData::SafeDownCast(phantom->GetOutputDataObject(0))->GetNumberOfPoints(),
+            96 * 96 * 20);
 }
 
 TEST(StereotacticPhantom, AnInvalidChangeLeavesNoStaleOutput)

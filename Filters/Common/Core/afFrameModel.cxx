@@ -15,7 +15,8 @@ namespace
 {
 using Json = nlohmann::json;
 
-// Geometric tolerance of a model's construction (mm): the diagonal must meet the parallel rods to this.
+// Geometric tolerance of a model's construction (mm): the diagonal must meet the parallel rods to
+// this.
 constexpr double ModelToleranceMm = 1e-3;
 
 Vec3 ReadPoint(const Json& value, const std::string& what)
@@ -68,15 +69,17 @@ void CheckLocalizerShape(const FrameLocalizer& loc)
   const Vec3 d2 = (second.End - second.Start).normalized();
   if (d1.cross(d2).norm() > 1e-6 || d1.dot(d2) < 0)
   {
-    throw std::runtime_error(what + ": the first and second rods must be parallel and point the same way");
+    throw std::runtime_error(what +
+                             ": the first and second rods must be parallel and point the same way");
   }
   if ((diagonal.Start - first.Start).norm() > ModelToleranceMm ||
-    (diagonal.End - second.End).norm() > ModelToleranceMm)
+      (diagonal.End - second.End).norm() > ModelToleranceMm)
   {
     throw std::runtime_error(
       what + ": the diagonal must run from the first rod's start to the second rod's end");
   }
-  // Two parallel rods and a diagonal joining them always lie in one plane; the rods must not coincide.
+  // Two parallel rods and a diagonal joining them always lie in one plane; the rods must not
+  // coincide.
   if (d1.cross(second.Start - first.Start).norm() < 1.0)
   {
     throw std::runtime_error(what + ": the parallel rods coincide");
@@ -147,7 +150,8 @@ void ParseOrThrow(const std::string& text, FrameModel& model)
     const std::string what = "localizer '" + loc.Name + "'";
     loc.Plate = ReadString(item, "plate", what);
     loc.RodDiameter = ReadPositive(item, "rod_diameter_mm", what);
-    if (!item.contains("modalities") || !item["modalities"].is_array() || item["modalities"].empty())
+    if (!item.contains("modalities") || !item["modalities"].is_array() ||
+        item["modalities"].empty())
     {
       throw std::runtime_error(what + " needs 'modalities', a list of \"CT\" and/or \"MR\"");
     }

@@ -6,7 +6,8 @@
  * Documentation/FrameModels.md). Each N-localizer is three coplanar rods: two parallel rods and a
  * diagonal that runs from the start of the first rod to the end of the second. Pellets are steel
  * spheres on the DSA plates, labelled uniquely, each tagged with the view (PA or LAT) it serves.
- * Models shipped with the plugin are compiled in and found by name; a user's model is read from a file.
+ * Models shipped with the plugin are compiled in and found by name; a user's model is read from a
+ * file.
  */
 #pragma once
 
@@ -41,7 +42,7 @@ struct FramePellet
 {
   std::string Label;
   std::string Plate;
-  std::string View; ///< "PA" or "LAT"
+  std::string View;             ///< "PA" or "LAT"
   Vec3 Position = Vec3::Zero(); ///< frame mm
   double Diameter = 0.0;        ///< mm
 };

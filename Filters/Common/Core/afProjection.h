@@ -3,11 +3,11 @@
  * @brief 3x4 perspective projection matrices in the AngioFusion convention.
  *
  * A projection matrix P maps homogeneous frame (or world) millimetres to homogeneous pixels:
- * x = P [X Y Z 1]^T, (u, v) = (x0 / x2, x1 / x2), u = column and v = row of the stored image, (0, 0)
- * the centre of the first stored pixel. Normalised, the first three entries of its last row have unit
- * length and det(P[:, 0:3]) > 0; then x2 is the depth in mm in front of the source.
- * P = K [R | t] with K = [[fu, s, u0], [0, fv, v0], [0, 0, 1]], fu, fv > 0 (focal distance in
- * pixels), R a proper rotation, source position C = -R^T t, piercing point (u0, v0).
+ * x = P [X Y Z 1]^T, (u, v) = (x0 / x2, x1 / x2), u = column and v = row of the stored image, (0,
+ * 0) the centre of the first stored pixel. Normalised, the first three entries of its last row have
+ * unit length and det(P[:, 0:3]) > 0; then x2 is the depth in mm in front of the source. P = K [R |
+ * t] with K = [[fu, s, u0], [0, fv, v0], [0, 0, 1]], fu, fv > 0 (focal distance in pixels), R a
+ * proper rotation, source position C = -R^T t, piercing point (u0, v0).
  */
 #pragma once
 
@@ -20,13 +20,13 @@ using Mat34 = Eigen::Matrix<double, 3, 4>;
 /// The parameters of P = K [R | t].
 struct CameraDecomposition
 {
-  Mat3 K = Mat3::Identity(); ///< upper triangular, K(2, 2) = 1
-  Mat3 R = Mat3::Identity(); ///< rows: image u axis, image v axis, viewing direction (frame axes)
-  Vec3 T = Vec3::Zero();     ///< translation, mm
+  Mat3 K = Mat3::Identity();  ///< upper triangular, K(2, 2) = 1
+  Mat3 R = Mat3::Identity();  ///< rows: image u axis, image v axis, viewing direction (frame axes)
+  Vec3 T = Vec3::Zero();      ///< translation, mm
   Vec3 Source = Vec3::Zero(); ///< X-ray source (centre of projection), frame mm
-  double Fu = 0, Fv = 0;     ///< focal distance in pixels along u and v
-  double Skew = 0;           ///< K(0, 1), pixels
-  double U0 = 0, V0 = 0;     ///< piercing point (principal point), pixels
+  double Fu = 0, Fv = 0;      ///< focal distance in pixels along u and v
+  double Skew = 0;            ///< K(0, 1), pixels
+  double U0 = 0, V0 = 0;      ///< piercing point (principal point), pixels
 };
 
 /// P = K [R | t].

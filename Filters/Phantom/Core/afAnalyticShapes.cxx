@@ -56,7 +56,8 @@ bool Ellipsoid::Intersect(const Vec3& origin, const Vec3& direction, Interval& h
 {
   const Vec3 q0 = (this->Axes.transpose() * (origin - this->Centre)).cwiseQuotient(this->SemiAxes);
   const Vec3 qd = (this->Axes.transpose() * direction).cwiseQuotient(this->SemiAxes);
-  return SolveQuadratic(qd.squaredNorm(), q0.dot(qd), q0.squaredNorm() - 1.0, hit.T0, hit.T1) == 2 &&
+  return SolveQuadratic(qd.squaredNorm(), q0.dot(qd), q0.squaredNorm() - 1.0, hit.T0, hit.T1) ==
+    2 &&
     hit.T1 > hit.T0;
 }
 
@@ -69,7 +70,7 @@ bool Sphere::Intersect(const Vec3& origin, const Vec3& direction, Interval& hit)
 {
   const Vec3 w = origin - this->Centre;
   return SolveQuadratic(direction.squaredNorm(), w.dot(direction),
-           w.squaredNorm() - this->Radius * this->Radius, hit.T0, hit.T1) == 2 &&
+                        w.squaredNorm() - this->Radius * this->Radius, hit.T0, hit.T1) == 2 &&
     hit.T1 > hit.T0;
 }
 
@@ -191,7 +192,7 @@ bool Frustum::Intersect(const Vec3& origin, const Vec3& direction, Interval& hit
 double UnionLength(std::vector<Interval>& intervals, double tMin, double tMax)
 {
   std::sort(intervals.begin(), intervals.end(),
-    [](const Interval& x, const Interval& y) { return x.T0 < y.T0; });
+            [](const Interval& x, const Interval& y) { return x.T0 < y.T0; });
   double total = 0.0;
   double start = 0.0, end = 0.0;
   bool open = false;

@@ -18,7 +18,8 @@ inline std::uint64_t MixBits(std::uint64_t x)
   return x ^ (x >> 31);
 }
 
-/// A standard normal deviate for sample `index` of stream `seed` (Box-Muller on two hashed uniforms).
+/// A standard normal deviate for sample `index` of stream `seed` (Box-Muller on two hashed
+/// uniforms).
 inline double CounterGaussian(std::uint64_t seed, std::uint64_t index)
 {
   const std::uint64_t h1 = MixBits(MixBits(seed) ^ (2 * index));

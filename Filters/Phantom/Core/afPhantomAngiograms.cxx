@@ -19,10 +19,11 @@ std::string ValidateAngiography(const AngiographyParams& p, const PhantomScene& 
   }
   for (const auto& region : scene.GetRegions())
   {
-    reach = std::max(reach, (region.Shape.Centre - p.Isocenter).norm() + region.Shape.SemiAxes.maxCoeff());
+    reach = std::max(reach,
+                     (region.Shape.Centre - p.Isocenter).norm() + region.Shape.SemiAxes.maxCoeff());
   }
   if (p.ImageDimensions[0] < 1 || p.ImageDimensions[1] < 1 || p.ImageDimensions[0] > 4096 ||
-    p.ImageDimensions[1] > 4096)
+      p.ImageDimensions[1] > 4096)
   {
     msg << "AngiogramDimensions must be 1..4096 pixels each, got " << p.ImageDimensions[0] << " x "
         << p.ImageDimensions[1];
@@ -107,8 +108,8 @@ std::vector<AngiogramView> MakeStereoViews(const AngiographyParams& p)
 }
 
 void RenderAngiogramRows(const PhantomScene& scene, const AngiogramView& view,
-  const AngiographyParams& p, int viewIndex, int rowBegin, int rowEnd, float* unsubtracted,
-  float* subtracted, float* markers)
+                         const AngiographyParams& p, int viewIndex, int rowBegin, int rowEnd,
+                         float* unsubtracted, float* subtracted, float* markers)
 {
   const int n = p.DetectorSubsamples;
   const double fu = view.K(0, 0), fv = view.K(1, 1), u0 = view.K(0, 2), v0 = view.K(1, 2);
@@ -139,7 +140,8 @@ void RenderAngiogramRows(const PhantomScene& scene, const AngiogramView& view,
           sum.Markers += li.Markers;
         }
       }
-      const std::size_t index = static_cast<std::size_t>(u) + static_cast<std::size_t>(view.Width) * v;
+      const std::size_t index =
+        static_cast<std::size_t>(u) + static_cast<std::size_t>(view.Width) * v;
       double unsub = (sum.Anatomy + sum.Markers) * weight;
       double sub = sum.Contrast * weight;
       if (p.NoiseStandardDeviation > 0)

@@ -35,7 +35,7 @@ constexpr VesselNode LeftTree[] = {
 };
 
 void AddTree(const VesselNode* nodes, int count, double mirrorX, const Vec3& shift, int skipNode,
-  std::vector<Frustum>& segments, std::vector<Sphere>& joints)
+             std::vector<Frustum>& segments, std::vector<Sphere>& joints)
 {
   std::vector<int> children(count, 0);
   for (int i = 0; i < count; ++i)
@@ -45,9 +45,8 @@ void AddTree(const VesselNode* nodes, int count, double mirrorX, const Vec3& shi
       ++children[nodes[i].Parent];
     }
   }
-  const auto position = [&](int i) -> Vec3 {
-    return Vec3(mirrorX * nodes[i].X, nodes[i].Y, nodes[i].Z) + shift;
-  };
+  const auto position = [&](int i) -> Vec3
+  { return Vec3(mirrorX * nodes[i].X, nodes[i].Y, nodes[i].Z) + shift; };
   for (int i = 0; i < count; ++i)
   {
     if (i == skipNode || nodes[i].Parent < 0)
@@ -79,7 +78,8 @@ Ellipsoid MakeEllipsoid(const Vec3& centre, const Vec3& semiAxes, const Mat3& ax
 }
 
 // Quick rejection of a ray that misses a ball around a primitive (unit direction).
-inline bool RayMissesBall(const Vec3& origin, const Vec3& direction, const Vec3& centre, double radius)
+inline bool RayMissesBall(const Vec3& origin, const Vec3& direction, const Vec3& centre,
+                          double radius)
 {
   const Vec3 w = centre - origin;
   return w.cross(direction).squaredNorm() > radius * radius;
@@ -88,8 +88,8 @@ inline bool RayMissesBall(const Vec3& origin, const Vec3& direction, const Vec3&
 
 const char* TissueName(Tissue t)
 {
-  static const char* const names[TissueCount] = { "Air", "Scalp", "Skull", "Brain", "Ventricle",
-    "Lesion", "Vessel", "Rod", "Pellet" };
+  static const char* const names[TissueCount] = { "Air",    "Scalp",  "Skull", "Brain", "Ventricle",
+                                                  "Lesion", "Vessel", "Rod",   "Pellet" };
   return t < TissueCount ? names[t] : "Unknown";
 }
 
@@ -106,8 +106,8 @@ double TissueValue(Tissue t, Modality modality)
 double TissueAttenuation(Tissue t)
 {
   // Linear attenuation (1/mm) near 60 keV; vessels hold blood plus ContrastAttenuation().
-  static const double mu[TissueCount] = { 0.0, 0.0200, 0.0450, 0.0196, 0.0190, 0.0198, 0.0805,
-    0.0, 0.80 };
+  static const double mu[TissueCount] = { 0.0,    0.0200, 0.0450, 0.0196, 0.0190,
+                                          0.0198, 0.0805, 0.0,    0.80 };
   return t < TissueCount ? mu[t] : 0.0;
 }
 
@@ -119,24 +119,26 @@ double ContrastAttenuation()
 PhantomScene::PhantomScene(const FrameModel& frame, Modality modality)
   : Frame(frame)
 {
-  // Head: scalp, skull and brain share a centre and a slight forward pitch of the head in the frame.
+  // Head: scalp, skull and brain share a centre and a slight forward pitch of the head in the
+  // frame.
   const Mat3 headAxes = RotationAboutAxis(Vec3::UnitX(), -5.0);
   const Vec3 headCentre(0.0, 4.0, 6.0);
   this->Regions.push_back({ MakeEllipsoid(headCentre, Vec3(74, 94, 84), headAxes), Scalp, Air });
   this->Regions.push_back({ MakeEllipsoid(headCentre, Vec3(70, 90, 80), headAxes), Skull, Scalp });
   this->Regions.push_back({ MakeEllipsoid(headCentre, Vec3(64, 84, 74), headAxes), Brain, Skull });
-  this->Regions.push_back({ MakeEllipsoid(Vec3(12, 2, 12), Vec3(6, 22, 10),
-                              RotationAboutAxis(Vec3::UnitZ(), -8.0)),
-    Ventricle, Brain });
-  this->Regions.push_back({ MakeEllipsoid(Vec3(-12, 2, 12), Vec3(6, 22, 10),
-                              RotationAboutAxis(Vec3::UnitZ(), 8.0)),
-    Ventricle, Brain });
+  this->Regions.push_back(
+    { MakeEllipsoid(Vec3(12, 2, 12), Vec3(6, 22, 10), RotationAboutAxis(Vec3::UnitZ(), -8.0)),
+      Ventricle, Brain });
+  this->Regions.push_back(
+    { MakeEllipsoid(Vec3(-12, 2, 12), Vec3(6, 22, 10), RotationAboutAxis(Vec3::UnitZ(), 8.0)),
+      Ventricle, Brain });
   this->Regions.push_back(
     { MakeEllipsoid(Vec3(32, -30, 28), Vec3(8, 8, 8), Mat3::Identity()), Lesion, Brain });
 
   const int nodeCount = static_cast<int>(sizeof(LeftTree) / sizeof(LeftTree[0]));
   AddTree(LeftTree, nodeCount, 1.0, Vec3::Zero(), -1, this->VesselSegments, this->VesselJoints);
-  AddTree(LeftTree, nodeCount, -1.0, Vec3(0.0, 3.0, -2.0), 7, this->VesselSegments, this->VesselJoints);
+  AddTree(LeftTree, nodeCount, -1.0, Vec3(0.0, 3.0, -2.0), 7, this->VesselSegments,
+          this->VesselJoints);
 
   const std::string modalityName = modality == Modality::CT ? "CT" : "MR";
   for (const FrameLocalizer& loc : frame.Localizers)
@@ -228,8 +230,8 @@ bool PhantomScene::NearSurface(const Vec3& p, double radius) const
   return false;
 }
 
-LineIntegrals PhantomScene::Integrate(
-  const Vec3& origin, const Vec3& direction, double tMin, double tMax) const
+LineIntegrals PhantomScene::Integrate(const Vec3& origin, const Vec3& direction, double tMin,
+                                      double tMax) const
 {
   LineIntegrals result;
   Interval hit;
@@ -248,7 +250,7 @@ LineIntegrals PhantomScene::Integrate(
   {
     const double halfLength = 0.5 * (f.End - f.Start).norm();
     if (!RayMissesBall(origin, direction, 0.5 * (f.Start + f.End), halfLength + f.MaxRadius()) &&
-      f.Intersect(origin, direction, hit))
+        f.Intersect(origin, direction, hit))
     {
       vesselHits.push_back(hit);
     }
@@ -270,7 +272,8 @@ LineIntegrals PhantomScene::Integrate(
 
   for (const Sphere& s : this->Pellets)
   {
-    if (!RayMissesBall(origin, direction, s.Centre, s.Radius) && s.Intersect(origin, direction, hit))
+    if (!RayMissesBall(origin, direction, s.Centre, s.Radius) &&
+        s.Intersect(origin, direction, hit))
     {
       result.Markers += TissueAttenuation(Pellet) * ClippedLength(hit, tMin, tMax);
     }

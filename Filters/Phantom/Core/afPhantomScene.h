@@ -1,12 +1,13 @@
 /**
  * @file afPhantomScene.h
- * @brief The analytic stereotactic phantom in frame millimetres: head, vessels, frame rods, pellets.
+ * @brief The analytic stereotactic phantom in frame millimetres: head, vessels, frame rods,
+ * pellets.
  *
- * The head is a set of nested ellipsoids (scalp, skull, brain, two ventricles, a lesion); the vessel
- * tree is a union of truncated cones joined by spheres; the frame's N-localizer rods and DSA pellets
- * come from a frame model. A point is classified by priority (rod > vessel > lesion > ventricle >
- * brain > skull > scalp > air); a ray gets exact line integrals: nested regions by differences of
- * attenuation, the vessel tree by the length of the union of its intervals.
+ * The head is a set of nested ellipsoids (scalp, skull, brain, two ventricles, a lesion); the
+ * vessel tree is a union of truncated cones joined by spheres; the frame's N-localizer rods and DSA
+ * pellets come from a frame model. A point is classified by priority (rod > vessel > lesion >
+ * ventricle > brain > skull > scalp > air); a ray gets exact line integrals: nested regions by
+ * differences of attenuation, the vessel tree by the length of the union of its intervals.
  */
 #pragma once
 
@@ -73,7 +74,8 @@ public:
   bool NearSurface(const Vec3& framePoint, double radius) const;
 
   /// Line integrals of attenuation along origin + t direction (unit), t in [tMin, tMax] (mm).
-  LineIntegrals Integrate(const Vec3& origin, const Vec3& direction, double tMin, double tMax) const;
+  LineIntegrals Integrate(const Vec3& origin, const Vec3& direction, double tMin,
+                          double tMax) const;
 
   struct Region
   {

@@ -25,7 +25,7 @@ std::string ValidateAcquisition(const AcquisitionParams& p)
 {
   std::ostringstream msg;
   if (p.SliceDimensions[0] < 1 || p.SliceDimensions[1] < 1 || p.SliceDimensions[0] > 4096 ||
-    p.SliceDimensions[1] > 4096)
+      p.SliceDimensions[1] > 4096)
   {
     msg << "SliceDimensions must be 1..4096 pixels each, got " << p.SliceDimensions[0] << " x "
         << p.SliceDimensions[1];
@@ -35,12 +35,12 @@ std::string ValidateAcquisition(const AcquisitionParams& p)
     msg << "NumberOfSlices must be 1..4096, got " << p.NumberOfSlices;
   }
   else if (static_cast<double>(p.SliceDimensions[0]) * p.SliceDimensions[1] * p.NumberOfSlices >
-    268435456.0)
+           268435456.0)
   {
     msg << "the volume would hold more than 2^28 voxels; reduce SliceDimensions or NumberOfSlices";
   }
   else if (!PositiveFinite(p.PixelSpacing[0]) || !PositiveFinite(p.PixelSpacing[1]) ||
-    p.PixelSpacing[0] > 100 || p.PixelSpacing[1] > 100)
+           p.PixelSpacing[0] > 100 || p.PixelSpacing[1] > 100)
   {
     msg << "PixelSpacing must be positive and at most 100 mm, got " << p.PixelSpacing[0] << ", "
         << p.PixelSpacing[1];
@@ -82,7 +82,8 @@ VolumeGeometry MakeVolumeGeometry(const AcquisitionParams& p)
   g.Dimensions = { p.SliceDimensions[0], p.SliceDimensions[1], p.NumberOfSlices };
   g.Spacing = Vec3(p.PixelSpacing[0], p.PixelSpacing[1], p.SliceSpacing);
 
-  // In-plane axes (row and column directions of DICOM's ImageOrientationPatient) and the table axis.
+  // In-plane axes (row and column directions of DICOM's ImageOrientationPatient) and the table
+  // axis.
   Vec3 iAxis, jAxis, tableAxis;
   switch (p.Orientation)
   {
@@ -101,7 +102,8 @@ VolumeGeometry MakeVolumeGeometry(const AcquisitionParams& p)
       break;
   }
   tableAxis = iAxis.cross(jAxis);
-  // A positive tilt turns the slice plane about +i (right-hand rule); the stack still follows the table.
+  // A positive tilt turns the slice plane about +i (right-hand rule); the stack still follows the
+  // table.
   jAxis = RotationAboutAxis(iAxis, p.GantryTilt) * jAxis;
   g.SliceNormal = iAxis.cross(jAxis).normalized();
   g.Direction.col(0) = iAxis;
@@ -109,7 +111,8 @@ VolumeGeometry MakeVolumeGeometry(const AcquisitionParams& p)
   g.Direction.col(2) = tableAxis;
 
   const Vec3 halfExtent(0.5 * (g.Dimensions[0] - 1) * g.Spacing[0],
-    0.5 * (g.Dimensions[1] - 1) * g.Spacing[1], 0.5 * (g.Dimensions[2] - 1) * g.Spacing[2]);
+                        0.5 * (g.Dimensions[1] - 1) * g.Spacing[1],
+                        0.5 * (g.Dimensions[2] - 1) * g.Spacing[2]);
   g.Origin = -(g.Direction * halfExtent);
 
   g.ScannerFromFrame = MakeRigid(RotationFromAnglesXYZ(p.FrameRotation), p.FrameTranslation);
@@ -118,7 +121,8 @@ VolumeGeometry MakeVolumeGeometry(const AcquisitionParams& p)
 }
 
 void SampleVolumeSlices(const PhantomScene& scene, const VolumeGeometry& g,
-  const AcquisitionParams& p, int kBegin, int kEnd, float* intensity, std::uint8_t* labels)
+                        const AcquisitionParams& p, int kBegin, int kEnd, float* intensity,
+                        std::uint8_t* labels)
 {
   const int nx = g.Dimensions[0];
   const int ny = g.Dimensions[1];
@@ -129,12 +133,14 @@ void SampleVolumeSlices(const PhantomScene& scene, const VolumeGeometry& g,
   // about the same density along all three axes.
   const int s = p.PartialVolumeSamples;
   const double minPixel = std::min(g.Spacing[0], g.Spacing[1]);
-  const int m = s == 1 ? 1 : std::clamp(static_cast<int>(std::ceil(p.SliceThickness * s / minPixel)), 1, 32);
+  const int m =
+    s == 1 ? 1 : std::clamp(static_cast<int>(std::ceil(p.SliceThickness * s / minPixel)), 1, 32);
   const Vec3 du = g.Direction.col(0) * g.Spacing[0];
   const Vec3 dv = g.Direction.col(1) * g.Spacing[1];
   const Vec3 dn = g.SliceNormal * p.SliceThickness;
-  const double radius = 0.5 * std::sqrt(g.Spacing[0] * g.Spacing[0] + g.Spacing[1] * g.Spacing[1] +
-                                p.SliceThickness * p.SliceThickness);
+  const double radius = 0.5 *
+    std::sqrt(g.Spacing[0] * g.Spacing[0] + g.Spacing[1] * g.Spacing[1] +
+              p.SliceThickness * p.SliceThickness);
   const double sampleWeight = 1.0 / (s * s * m);
 
   for (int k = kBegin; k < kEnd; ++k)
@@ -144,7 +150,8 @@ void SampleVolumeSlices(const PhantomScene& scene, const VolumeGeometry& g,
       for (int i = 0; i < nx; ++i)
       {
         const std::size_t index = static_cast<std::size_t>(i) +
-          static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * k);
+          static_cast<std::size_t>(nx) *
+            (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * k);
         const Vec3 centre = frameFromScannerR * g.ScannerFromIndex(i, j, k) + frameFromScannerT;
         const Tissue label = scene.Classify(centre);
         double value = TissueValue(label, p.Imaging);

@@ -72,31 +72,47 @@ TEST(FrameModel, MalformedDocumentsAreRejectedWithWhatToFix)
   EXPECT_NE(ErrorAfter([](auto& d) { d["format"] = "other"; }).find("format"), std::string::npos);
   EXPECT_NE(ErrorAfter([](auto& d) { d["units"] = "cm"; }).find("units"), std::string::npos);
   EXPECT_NE(ErrorAfter([](auto& d) { d["localizers"][0]["rods"]["diagonal"][1][2] = 0.0; })
-              .find("diagonal"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](auto& d) { d["localizers"][1]["rods"]["second"][1][0] = 90.0; })
-              .find("parallel"), std::string::npos);
+              .find("diagonal"),
+            std::string::npos);
+  EXPECT_NE(
+    ErrorAfter([](auto& d) { d["localizers"][1]["rods"]["second"][1][0] = 90.0; }).find("parallel"),
+    std::string::npos);
   EXPECT_NE(ErrorAfter([](auto& d) { d["localizers"][0]["rod_diameter_mm"] = -3.0; })
-              .find("rod_diameter_mm"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](auto& d) { d["localizers"][0]["modalities"] = { "PET" }; })
-              .find("modality"), std::string::npos);
+              .find("rod_diameter_mm"),
+            std::string::npos);
+  EXPECT_NE(
+    ErrorAfter([](auto& d) { d["localizers"][0]["modalities"] = { "PET" }; }).find("modality"),
+    std::string::npos);
   EXPECT_NE(ErrorAfter([](auto& d) { d["pellets"][1]["label"] = d["pellets"][0]["label"]; })
-              .find("used twice"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](auto& d) { d["pellets"][0]["position"] = { 1, 2 }; })
-              .find("position"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](auto& d) { d["pellets"][0]["view"] = "AP"; }).find("view"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](auto& d) {
-    d["localizers"] = nlohmann::json::array();
-    d["pellets"] = nlohmann::json::array();
-  }).find("neither"), std::string::npos);
+              .find("used twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorAfter(
+              [](auto& d) {
+                d["pellets"][0]["position"] = { 1, 2 };
+              })
+              .find("position"),
+            std::string::npos);
+  EXPECT_NE(ErrorAfter([](auto& d) { d["pellets"][0]["view"] = "AP"; }).find("view"),
+            std::string::npos);
+  EXPECT_NE(ErrorAfter(
+              [](auto& d)
+              {
+                d["localizers"] = nlohmann::json::array();
+                d["pellets"] = nlohmann::json::array();
+              })
+              .find("neither"),
+            std::string::npos);
 }
 
 TEST(FrameModel, CoincidentParallelRodsAreRejected)
 {
-  const std::string error = ErrorAfter([](auto& d) {
-    auto& rods = d["localizers"][0]["rods"];
-    rods["second"] = rods["first"];
-    rods["diagonal"][1] = rods["first"][1];
-  });
+  const std::string error = ErrorAfter(
+    [](auto& d)
+    {
+      auto& rods = d["localizers"][0]["rods"];
+      rods["second"] = rods["first"];
+      rods["diagonal"][1] = rods["first"][1];
+    });
   EXPECT_NE(error.find("coincide"), std::string::npos) << error;
 }
 } // namespace af

@@ -6,10 +6,10 @@
 
 namespace af::testing
 {
-/// Integrate g(t) over [t0, t1] for a g that is constant between isolated jumps: march in steps of h
-/// and place every jump by bisection to 1e-12 mm. Features thinner than h may be missed.
-inline double IntegratePiecewiseConstant(
-  const std::function<double(double)>& g, double t0, double t1, double h)
+/// Integrate g(t) over [t0, t1] for a g that is constant between isolated jumps: march in steps of
+/// h and place every jump by bisection to 1e-12 mm. Features thinner than h may be missed.
+inline double IntegratePiecewiseConstant(const std::function<double(double)>& g, double t0,
+                                         double t1, double h)
 {
   double total = 0.0;
   double a = t0;

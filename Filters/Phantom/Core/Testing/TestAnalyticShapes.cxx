@@ -129,7 +129,8 @@ TEST(AnalyticShapes, UnionLengthCountsOverlapsOnce)
     }
     const std::vector<Interval> copy = intervals;
     const double numeric = testing::IntegratePiecewiseConstant(
-      [&](double t) {
+      [&](double t)
+      {
         for (const Interval& i : copy)
         {
           if (t >= i.T0 && t <= i.T1)

@@ -21,14 +21,16 @@ struct Images
   std::vector<float> Unsubtracted, Subtracted, Markers;
 };
 
-Images Render(const PhantomScene& scene, const AngiogramView& view, const AngiographyParams& p, int chunks)
+Images Render(const PhantomScene& scene, const AngiogramView& view, const AngiographyParams& p,
+              int chunks)
 {
   const std::size_t n = static_cast<std::size_t>(view.Width) * view.Height;
   Images images{ std::vector<float>(n), std::vector<float>(n), std::vector<float>(n) };
   for (int c = 0; c < chunks; ++c)
   {
     RenderAngiogramRows(scene, view, p, 0, c * view.Height / chunks, (c + 1) * view.Height / chunks,
-      images.Unsubtracted.data(), images.Subtracted.data(), images.Markers.data());
+                        images.Unsubtracted.data(), images.Subtracted.data(),
+                        images.Markers.data());
   }
   return images;
 }
@@ -167,17 +169,28 @@ TEST(PhantomAngiograms, RenderingDoesNotDependOnRowSplitsAndNoiseIsSeeded)
 TEST(PhantomAngiograms, RejectsGeometryThatPutsTheSourceOrDetectorInsideTheHead)
 {
   const PhantomScene scene(PhantomFrame(), Modality::CT);
-  const auto message = [&](auto change) {
+  const auto message = [&](auto change)
+  {
     AngiographyParams p;
     change(p);
     return ValidateAngiography(p, scene);
   };
   EXPECT_EQ(message([](AngiographyParams&) {}), "");
-  EXPECT_NE(message([](AngiographyParams& p) { p.ImageDimensions[0] = 0; }).find("AngiogramDimensions"), std::string::npos);
-  EXPECT_NE(message([](AngiographyParams& p) { p.PixelSpacing = 0; }).find("DetectorPixelSpacing"), std::string::npos);
-  EXPECT_NE(message([](AngiographyParams& p) { p.SourceToIsocenter = 100; }).find("SourceToIsocenter"), std::string::npos);
-  EXPECT_NE(message([](AngiographyParams& p) { p.SourceToDetector = 800; }).find("SourceToDetector"), std::string::npos);
-  EXPECT_NE(message([](AngiographyParams& p) { p.StereoAngle = -1; }).find("StereoAngle"), std::string::npos);
-  EXPECT_NE(message([](AngiographyParams& p) { p.DetectorSubsamples = 9; }).find("DetectorSubsamples"), std::string::npos);
+  EXPECT_NE(
+    message([](AngiographyParams& p) { p.ImageDimensions[0] = 0; }).find("AngiogramDimensions"),
+    std::string::npos);
+  EXPECT_NE(message([](AngiographyParams& p) { p.PixelSpacing = 0; }).find("DetectorPixelSpacing"),
+            std::string::npos);
+  EXPECT_NE(
+    message([](AngiographyParams& p) { p.SourceToIsocenter = 100; }).find("SourceToIsocenter"),
+    std::string::npos);
+  EXPECT_NE(
+    message([](AngiographyParams& p) { p.SourceToDetector = 800; }).find("SourceToDetector"),
+    std::string::npos);
+  EXPECT_NE(message([](AngiographyParams& p) { p.StereoAngle = -1; }).find("StereoAngle"),
+            std::string::npos);
+  EXPECT_NE(
+    message([](AngiographyParams& p) { p.DetectorSubsamples = 9; }).find("DetectorSubsamples"),
+    std::string::npos);
 }
 } // namespace af

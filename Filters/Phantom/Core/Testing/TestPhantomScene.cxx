@@ -130,14 +130,15 @@ TEST(PhantomScene, LineIntegralsMatchNumericIntegrationOfTheClassification)
     const double tMax = 800.0;
     const LineIntegrals exact = scene.Integrate(o, d, 0.0, tMax);
 
-    const auto mu = [&](double t) {
+    const auto mu = [&](double t)
+    {
       const Tissue tissue = scene.Classify(o + t * d, false);
       return TissueAttenuation(tissue);
     };
-    const auto contrast = [&](double t) {
-      return scene.Classify(o + t * d, false) == Vessel ? ContrastAttenuation() : 0.0;
-    };
-    const auto pellet = [&](double t) {
+    const auto contrast = [&](double t)
+    { return scene.Classify(o + t * d, false) == Vessel ? ContrastAttenuation() : 0.0; };
+    const auto pellet = [&](double t)
+    {
       for (const Sphere& s : scene.GetPellets())
       {
         if (s.Contains(o + t * d))
@@ -149,7 +150,8 @@ TEST(PhantomScene, LineIntegralsMatchNumericIntegrationOfTheClassification)
     };
     const double h = 0.02;
     EXPECT_NEAR(exact.Anatomy, testing::IntegratePiecewiseConstant(mu, 0, tMax, h), 1e-6) << n;
-    EXPECT_NEAR(exact.Contrast, testing::IntegratePiecewiseConstant(contrast, 0, tMax, h), 1e-6) << n;
+    EXPECT_NEAR(exact.Contrast, testing::IntegratePiecewiseConstant(contrast, 0, tMax, h), 1e-6)
+      << n;
     EXPECT_NEAR(exact.Markers, testing::IntegratePiecewiseConstant(pellet, 0, tMax, h), 1e-6) << n;
   }
 }

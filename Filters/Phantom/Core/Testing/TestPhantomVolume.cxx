@@ -38,13 +38,14 @@ struct Volume
 Volume Sample(const PhantomScene& scene, const AcquisitionParams& p, int chunks)
 {
   const VolumeGeometry g = MakeVolumeGeometry(p);
-  const std::size_t n = static_cast<std::size_t>(g.Dimensions[0]) * g.Dimensions[1] * g.Dimensions[2];
+  const std::size_t n =
+    static_cast<std::size_t>(g.Dimensions[0]) * g.Dimensions[1] * g.Dimensions[2];
   Volume v{ std::vector<float>(n), std::vector<std::uint8_t>(n) };
   const int nz = g.Dimensions[2];
   for (int c = 0; c < chunks; ++c)
   {
     SampleVolumeSlices(scene, g, p, c * nz / chunks, (c + 1) * nz / chunks, v.Intensity.data(),
-      v.Labels.data());
+                       v.Labels.data());
   }
   return v;
 }
@@ -55,8 +56,9 @@ TEST(PhantomVolume, UntiltedAxialGridIsCentredAndOrthonormal)
   AcquisitionParams p;
   const VolumeGeometry g = MakeVolumeGeometry(p);
   EXPECT_TRUE(g.Direction.isApprox(Mat3::Identity()));
-  const Vec3 centre = g.ScannerFromIndex(0.5 * (p.SliceDimensions[0] - 1),
-    0.5 * (p.SliceDimensions[1] - 1), 0.5 * (p.NumberOfSlices - 1));
+  const Vec3 centre =
+    g.ScannerFromIndex(0.5 * (p.SliceDimensions[0] - 1), 0.5 * (p.SliceDimensions[1] - 1),
+                       0.5 * (p.NumberOfSlices - 1));
   EXPECT_LT(centre.norm(), 1e-12);
   EXPECT_NEAR(g.SliceNormal.dot(g.SliceStep()), p.SliceSpacing, 1e-12);
 }
@@ -89,27 +91,44 @@ TEST(PhantomVolume, CoronalAndSagittalSlicesAreRightHanded)
 TEST(PhantomVolume, RejectsNonsensicalAcquisitionsWithAMessage)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const auto message = [](auto change) {
+  const auto message = [](auto change)
+  {
     AcquisitionParams p;
     change(p);
     return ValidateAcquisition(p);
   };
   EXPECT_EQ(message([](AcquisitionParams&) {}), "");
-  EXPECT_NE(message([](AcquisitionParams& p) { p.PixelSpacing[0] = 0; }).find("PixelSpacing"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.PixelSpacing[1] = -1; }).find("PixelSpacing"), std::string::npos);
-  EXPECT_NE(message([&](AcquisitionParams& p) { p.PixelSpacing[1] = nan; }).find("PixelSpacing"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.SliceSpacing = 0; }).find("SliceSpacing"), std::string::npos);
-  EXPECT_NE(message([&](AcquisitionParams& p) { p.SliceThickness = nan; }).find("SliceThickness"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.GantryTilt = 46; }).find("GantryTilt"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.GantryTilt = -50; }).find("GantryTilt"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) {
-    p.GantryTilt = 10;
-    p.Orientation = SliceOrientation::Sagittal;
-  }).find("axial"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.SliceDimensions[0] = 0; }).find("SliceDimensions"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.NumberOfSlices = 0; }).find("NumberOfSlices"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.PartialVolumeSamples = 0; }).find("PartialVolumeSamples"), std::string::npos);
-  EXPECT_NE(message([](AcquisitionParams& p) { p.NoiseStandardDeviation = -1; }).find("Noise"), std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.PixelSpacing[0] = 0; }).find("PixelSpacing"),
+            std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.PixelSpacing[1] = -1; }).find("PixelSpacing"),
+            std::string::npos);
+  EXPECT_NE(message([&](AcquisitionParams& p) { p.PixelSpacing[1] = nan; }).find("PixelSpacing"),
+            std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.SliceSpacing = 0; }).find("SliceSpacing"),
+            std::string::npos);
+  EXPECT_NE(message([&](AcquisitionParams& p) { p.SliceThickness = nan; }).find("SliceThickness"),
+            std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.GantryTilt = 46; }).find("GantryTilt"),
+            std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.GantryTilt = -50; }).find("GantryTilt"),
+            std::string::npos);
+  EXPECT_NE(message(
+              [](AcquisitionParams& p)
+              {
+                p.GantryTilt = 10;
+                p.Orientation = SliceOrientation::Sagittal;
+              })
+              .find("axial"),
+            std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.SliceDimensions[0] = 0; }).find("SliceDimensions"),
+            std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.NumberOfSlices = 0; }).find("NumberOfSlices"),
+            std::string::npos);
+  EXPECT_NE(
+    message([](AcquisitionParams& p) { p.PartialVolumeSamples = 0; }).find("PartialVolumeSamples"),
+    std::string::npos);
+  EXPECT_NE(message([](AcquisitionParams& p) { p.NoiseStandardDeviation = -1; }).find("Noise"),
+            std::string::npos);
 }
 
 TEST(PhantomVolume, VoxelsAwayFromSurfacesHoldTheTissueValueExactly)
@@ -128,7 +147,8 @@ TEST(PhantomVolume, VoxelsAwayFromSurfacesHoldTheTissueValueExactly)
     if (!scene.NearSurface(centre, 0.5 * Vec3(4, 4, 8).norm()))
     {
       ++homogeneous;
-      ASSERT_EQ(v.Intensity[n], static_cast<float>(TissueValue(static_cast<Tissue>(v.Labels[n]), Modality::CT)));
+      ASSERT_EQ(v.Intensity[n],
+                static_cast<float>(TissueValue(static_cast<Tissue>(v.Labels[n]), Modality::CT)));
     }
     else
     {
