@@ -15,6 +15,8 @@ from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkIOImage import vtkPNGWriter
 
+from af_measure import field_matrix, image_array, pellet_centroid_errors, pellets_from_truth
+
 from paraview import servermanager
 from paraview.simple import *
 
@@ -34,36 +36,6 @@ def write_png(path, pixels):
     writer.SetFileName(path)
     writer.SetInputData(image)
     writer.Write()
-
-
-def angiogram_array(image, name):
-    w, h, _ = image.GetDimensions()
-    return vtk_to_numpy(image.GetPointData().GetArray(name)).reshape(h, w)
-
-
-def matrix(field_data, name, rows, cols):
-    array = field_data.GetArray(name)
-    return np.array([array.GetComponent(0, c) for c in range(rows * cols)]).reshape(rows, cols)
-
-
-def pellet_centroid_errors(image, pellets):
-    """Distance (px) between each visible pellet's centroid in 'Markers' and P applied to it."""
-    markers = angiogram_array(image, "Markers").astype(np.float64)
-    h, w = markers.shape
-    P = matrix(image.GetFieldData(), "ProjectionMatrix", 3, 4)
-    errors = {}
-    for label, X in pellets.items():
-        x = P @ np.append(X, 1.0)
-        u, v = x[0] / x[2], x[1] / x[2]
-        r = 12
-        if not (r <= u <= w - 1 - r and r <= v <= h - 1 - r):
-            continue
-        u0, v0 = int(round(u)), int(round(v))
-        window = markers[v0 - r:v0 + r + 1, u0 - r:u0 + r + 1]
-        vv, uu = np.mgrid[v0 - r:v0 + r + 1, u0 - r:u0 + r + 1]
-        s = window.sum()
-        errors[label] = math.hypot((window * uu).sum() / s - u, (window * vv).sum() / s - v)
-    return errors
 
 
 def render_volume(source, path, size):
@@ -122,14 +94,10 @@ def main():
             "volume": {"dimensions": volume.GetDimensions(), "spacing_mm": volume.GetSpacing(),
                        "origin_mm": volume.GetOrigin(),
                        "intensity_range": volume.GetPointData().GetArray("Intensity").GetRange()},
-            "frame_from_scanner": matrix(volume.GetFieldData(), "FrameFromScanner", 4, 4).tolist(),
+            "frame_from_scanner": field_matrix(volume.GetFieldData(), "FrameFromScanner", 4, 4).tolist(),
             "views": {},
         }
-        pellets = {}
-        for row in range(truth.GetNumberOfRows()):
-            if truth.GetColumnByName("Kind").GetValue(row) == "Pellet":
-                pellets[truth.GetColumnByName("Label").GetValue(row)] = np.array(
-                    [truth.GetColumnByName(n).GetValue(row) for n in ("FrameX", "FrameY", "FrameZ")])
+        pellets = pellets_from_truth(truth)
         entry["rods"] = sum(1 for row in range(truth.GetNumberOfRows())
                             if truth.GetColumnByName("Kind").GetValue(row) == "Rod")
 
@@ -144,13 +112,13 @@ def main():
         if modality == "CT":
             for port, name in enumerate(VIEWS, start=1):
                 image = servermanager.Fetch(phantom, idx=port)
-                P = matrix(image.GetFieldData(), "ProjectionMatrix", 3, 4)
+                P = field_matrix(image.GetFieldData(), "ProjectionMatrix", 3, 4)
                 errors = pellet_centroid_errors(image, pellets)
                 view_entry = {"projection_matrix": P.tolist(), "visible_pellets": len(errors),
                               "max_pellet_centroid_error_px": round(max(errors.values()), 4)}
                 # Radiograph display: attenuation white; the subtracted DSA with dark vessels.
-                unsub = angiogram_array(image, "Unsubtracted")
-                sub = angiogram_array(image, "Subtracted")
+                unsub = image_array(image, "Unsubtracted")
+                sub = image_array(image, "Subtracted")
                 unsub8 = np.clip(255.0 * unsub / max(unsub.max(), 1e-9), 0, 255).astype(np.uint8)
                 sub8 = np.clip(255.0 - 255.0 * sub / max(sub.max(), 1e-9), 0, 255).astype(np.uint8)
                 for kind, pixels in (("unsubtracted", unsub8), ("subtracted", sub8)):
@@ -161,8 +129,8 @@ def main():
                 entry["views"][name] = view_entry
             # Stereo pairs side by side (left eye left), for crossed or parallel viewing.
             for direction in ("PA", "LAT"):
-                left = angiogram_array(servermanager.Fetch(phantom, idx=1 + VIEWS.index(direction + "_Left")), "Subtracted")
-                right = angiogram_array(servermanager.Fetch(phantom, idx=1 + VIEWS.index(direction + "_Right")), "Subtracted")
+                left = image_array(servermanager.Fetch(phantom, idx=1 + VIEWS.index(direction + "_Left")), "Subtracted")
+                right = image_array(servermanager.Fetch(phantom, idx=1 + VIEWS.index(direction + "_Right")), "Subtracted")
                 top = max(left.max(), right.max(), 1e-9)
                 pair = np.hstack([left, np.full((left.shape[0], 16), 0.0), right])
                 pixels = np.clip(255.0 - 255.0 * pair / top, 0, 255).astype(np.uint8)

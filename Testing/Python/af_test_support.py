@@ -1,7 +1,12 @@
 """Shared helpers for AngioFusion's pvpython tests: arguments, plugin loading, checks, error capture."""
 import argparse
+import os
 import sys
 
+# The measurements shared with the demo and the benchmarks live in scripts/.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+
+from af_measure import field_matrix as matrix  # noqa: E402  (re-exported for the tests)
 from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 
 
@@ -55,10 +60,3 @@ def captured_messages(action):
         vtkOutputWindow.SetInstance(original)
         original.UnRegister(None)
     return window.GetOutput()
-
-
-def matrix(field_data, name, rows, cols, tuple_index=0):
-    import numpy as np
-    array = field_data.GetArray(name)
-    values = [array.GetComponent(tuple_index, c) for c in range(rows * cols)]
-    return np.array(values).reshape(rows, cols)

@@ -6,6 +6,7 @@ import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_test_support import Checks, load_plugin, matrix, parse_args
+from af_measure import image_array, pellet_centroid_errors, pellets_from_truth
 
 from paraview import servermanager
 from paraview.simple import *
@@ -93,11 +94,7 @@ phantom = StereotacticPhantom(GenerateAngiograms=1, SliceDimensions=[32, 32], Nu
 views = ["PA_Left", "PA_Right", "LAT_Left", "LAT_Right"]
 images = [servermanager.Fetch(phantom, idx=port) for port in range(1, 5)]
 truth = servermanager.Fetch(phantom, idx=5)
-pellets = {}
-for row in range(truth.GetNumberOfRows()):
-    if truth.GetColumnByName("Kind").GetValue(row) == "Pellet":
-        pellets[truth.GetColumnByName("Label").GetValue(row)] = np.array(
-            [truth.GetColumnByName(n).GetValue(row) for n in ("FrameX", "FrameY", "FrameZ")])
+pellets = pellets_from_truth(truth)
 checks.expect(len(pellets) == 16, "sixteen pellets")
 
 sid, sod, pixel, stereo = 1000.0, 750.0, 0.4, 7.0
@@ -125,20 +122,9 @@ for name, image in zip(views, images):
     expected_P = K @ np.hstack([R, (-R @ source)[:, None]])
     checks.expect(np.abs(P - expected_P).max() < 1e-9 * np.abs(expected_P).max(), "%s: P is the documented camera" % name)
 
-    markers = vtk_to_numpy(image.GetPointData().GetArray("Markers")).reshape(height, width)
-    visible = 0
-    for label, X in pellets.items():
-        x = P @ np.append(X, 1.0)
-        u, v = x[0] / x[2], x[1] / x[2]
-        r = 12
-        if not (r <= u <= width - 1 - r and r <= v <= height - 1 - r):
-            continue
-        visible += 1
-        u0, v0 = int(round(u)), int(round(v))
-        window = markers[v0 - r:v0 + r + 1, u0 - r:u0 + r + 1].astype(np.float64)
-        vv, uu = np.mgrid[v0 - r:v0 + r + 1, u0 - r:u0 + r + 1]
-        total = window.sum()
-        error = math.hypot((window * uu).sum() / total - u, (window * vv).sum() / total - v)
+    errors = pellet_centroid_errors(image, pellets)
+    visible = len(errors)
+    for label, error in sorted(errors.items()):
         worst_centroid = max(worst_centroid, error)
         checks.expect(error < 0.05, "%s %s: centroid %.4f px from P X" % (name, label, error))
     checks.expect(visible == 8, "%s: the eight pellets of its view are in the image (%d)" % (name, visible))

@@ -1,21 +1,17 @@
 #include "afPhantomAngiograms.h"
 
+#include "PhantomTestSupport.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 namespace af
 {
+using testing::PhantomFrame;
+
 namespace
 {
-FrameModel PhantomFrame()
-{
-  FrameModel model;
-  std::string error;
-  EXPECT_TRUE(GetEmbeddedFrameModel("AngioFusionPhantom", model, error)) << error;
-  return model;
-}
-
 struct Images
 {
   std::vector<float> Unsubtracted, Subtracted, Markers;

@@ -2,22 +2,18 @@
 
 #include "NumericLineIntegral.h"
 
+#include "PhantomTestSupport.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 namespace af
 {
+using testing::PhantomFrame;
+
 namespace
 {
-FrameModel PhantomFrame()
-{
-  FrameModel model;
-  std::string error;
-  EXPECT_TRUE(GetEmbeddedFrameModel("AngioFusionPhantom", model, error)) << error;
-  return model;
-}
-
 Vec3 RandomUnit(std::mt19937& rng)
 {
   std::normal_distribution<double> n;

@@ -1,5 +1,7 @@
 #include "afPhantomVolume.h"
 
+#include "PhantomTestSupport.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,16 +10,10 @@
 
 namespace af
 {
+using testing::PhantomFrame;
+
 namespace
 {
-FrameModel PhantomFrame()
-{
-  FrameModel model;
-  std::string error;
-  EXPECT_TRUE(GetEmbeddedFrameModel("AngioFusionPhantom", model, error)) << error;
-  return model;
-}
-
 AcquisitionParams SmallAcquisition()
 {
   AcquisitionParams p;
