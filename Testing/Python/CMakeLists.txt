@@ -17,6 +17,10 @@ function (angiofusion_python_test name script)
     set(arg_TIMEOUT 300)
   endif ()
   set_tests_properties("${name}" PROPERTIES TIMEOUT "${arg_TIMEOUT}" LABELS "pvpython")
+  if (arg_RENDERING)
+    # xvfb-run -a picks a free display number racily: run one Xvfb test at a time.
+    set_tests_properties("${name}" PROPERTIES RESOURCE_LOCK xvfb)
+  endif ()
 endfunction ()
 
 angiofusion_python_test(Python.PluginLoads test_plugin_load.py)
@@ -30,3 +34,12 @@ add_test(NAME Python.PluginLoadsFromSearchPath
   COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_plugin_search_path.py")
 set_tests_properties(Python.PluginLoadsFromSearchPath PROPERTIES
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:AngioFusion>" TIMEOUT 120 LABELS "pvpython")
+
+# The ParaView GUI loads the plugin by name from its search path (as Tools > Manage Plugins does)
+# and shows the phantom; --dr keeps the user's settings (and their plugin list) out of it.
+find_program(PARAVIEW_GUI_EXECUTABLE paraview REQUIRED)
+add_test(NAME GUI.PluginLoadsInParaView
+  COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24" "${PARAVIEW_GUI_EXECUTABLE}" --dr
+    "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
+    "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_plugin_load.py")
+set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT 180 LABELS "gui" RESOURCE_LOCK xvfb)
