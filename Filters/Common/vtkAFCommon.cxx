@@ -39,9 +39,11 @@ bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double pr
                              double progressEnd,
                              const std::function<void(vtkIdType, vtkIdType)>& work)
 {
-  // Enough chunks for smooth progress, each large enough to keep every thread busy.
+  // About 20 chunks for smooth progress; each a multiple of the thread count with at least four
+  // items per thread, so that uneven items still balance across the threads within a chunk.
   const vtkIdType threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
-  const vtkIdType chunk = std::max<vtkIdType>(threads, count / 20);
+  const vtkIdType perThread = std::max<vtkIdType>(4, (count + 20 * threads - 1) / (20 * threads));
+  const vtkIdType chunk = perThread * threads;
   for (vtkIdType begin = 0; begin < count; begin += chunk)
   {
     const vtkIdType end = std::min(count, begin + chunk);
