@@ -38,6 +38,7 @@ endif ()
 # VTK-free cores (namespace af). They come first so the plugin's modules and the tests can link them.
 add_subdirectory(Filters/Common/Core)
 add_subdirectory(Filters/Phantom/Core)
+add_subdirectory(Readers/MedicalVolume/Core)
 
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"

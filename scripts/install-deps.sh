@@ -16,7 +16,7 @@ packages=(
   # ITK 5.2 (with GDCM) for the medical readers
   libinsighttoolkit5-dev
   # tests
-  libgtest-dev nlohmann-json3-dev python3-numpy
+  libgtest-dev nlohmann-json3-dev python3-numpy python3-nibabel python3-pydicom
   # headless rendering
   xvfb xauth libgl1-mesa-dri
 )

@@ -1,0 +1,428 @@
+#include "afNifti.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <sstream>
+
+namespace af
+{
+namespace
+{
+struct GzCloser
+{
+  void operator()(gzFile_s* f) const
+  {
+    if (f)
+    {
+      gzclose(f);
+    }
+  }
+};
+using GzFile = std::unique_ptr<gzFile_s, GzCloser>;
+
+// Read exactly `bytes` from the (possibly compressed) file; returns how many were read.
+std::int64_t ReadFully(gzFile file, void* buffer, std::int64_t bytes)
+{
+  auto* out = static_cast<unsigned char*>(buffer);
+  std::int64_t done = 0;
+  while (done < bytes)
+  {
+    const unsigned int chunk = static_cast<unsigned int>(std::min<std::int64_t>(bytes - done, 1 << 30));
+    const int got = gzread(file, out + done, chunk);
+    if (got <= 0)
+    {
+      break;
+    }
+    done += got;
+  }
+  return done;
+}
+
+template <class T>
+T Get(const unsigned char* bytes, std::size_t offset, bool swap)
+{
+  unsigned char raw[sizeof(T)];
+  std::memcpy(raw, bytes + offset, sizeof(T));
+  if (swap)
+  {
+    std::reverse(raw, raw + sizeof(T));
+  }
+  T value;
+  std::memcpy(&value, raw, sizeof(T));
+  return value;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out)
+{
+  out.Version = 1;
+  for (int i = 0; i < 8; ++i)
+  {
+    out.Dim[i] = Get<std::int16_t>(h, 40 + 2 * i, swap);
+    out.PixDim[i] = Get<float>(h, 76 + 4 * i, swap);
+  }
+  out.DataType = Get<std::int16_t>(h, 70, swap);
+  out.BitPix = Get<std::int16_t>(h, 72, swap);
+  out.VoxOffset = static_cast<std::int64_t>(Get<float>(h, 108, swap));
+  out.SclSlope = Get<float>(h, 112, swap);
+  out.SclInter = Get<float>(h, 116, swap);
+  out.XYZTUnits = h[123];
+  out.Description.assign(reinterpret_cast<const char*>(h + 148), strnlen(reinterpret_cast<const char*>(h + 148), 80));
+  out.QFormCode = Get<std::int16_t>(h, 252, swap);
+  out.SFormCode = Get<std::int16_t>(h, 254, swap);
+  out.QuaternB = Get<float>(h, 256, swap);
+  out.QuaternC = Get<float>(h, 260, swap);
+  out.QuaternD = Get<float>(h, 264, swap);
+  out.QOffset = Vec3(Get<float>(h, 268, swap), Get<float>(h, 272, swap), Get<float>(h, 276, swap));
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      out.SRow[r][c] = Get<float>(h, 280 + 16 * r + 4 * c, swap);
+    }
+  }
+  out.SingleFile = std::memcmp(h + 344, "n+1", 4) == 0;
+}
+
+void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out)
+{
+  out.Version = 2;
+  out.DataType = Get<std::int16_t>(h, 12, swap);
+  out.BitPix = Get<std::int16_t>(h, 14, swap);
+  for (int i = 0; i < 8; ++i)
+  {
+    out.Dim[i] = Get<std::int64_t>(h, 16 + 8 * i, swap);
+    out.PixDim[i] = Get<double>(h, 104 + 8 * i, swap);
+  }
+  out.VoxOffset = Get<std::int64_t>(h, 168, swap);
+  out.SclSlope = Get<double>(h, 176, swap);
+  out.SclInter = Get<double>(h, 184, swap);
+  out.Description.assign(reinterpret_cast<const char*>(h + 240), strnlen(reinterpret_cast<const char*>(h + 240), 80));
+  out.QFormCode = Get<std::int32_t>(h, 344, swap);
+  out.SFormCode = Get<std::int32_t>(h, 348, swap);
+  out.QuaternB = Get<double>(h, 352, swap);
+  out.QuaternC = Get<double>(h, 360, swap);
+  out.QuaternD = Get<double>(h, 368, swap);
+  out.QOffset = Vec3(Get<double>(h, 376, swap), Get<double>(h, 384, swap), Get<double>(h, 392, swap));
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      out.SRow[r][c] = Get<double>(h, 400 + 32 * r + 8 * c, swap);
+    }
+  }
+  out.XYZTUnits = Get<std::int32_t>(h, 500, swap);
+  out.SingleFile = std::memcmp(h + 4, "n+2", 4) == 0;
+}
+
+// Spatial units to millimetres (NIFTI_UNITS_METER 1, MM 2, MICRON 3; unknown 0 means mm).
+double MillimetresPerUnit(int xyztUnits)
+{
+  switch (xyztUnits & 7)
+  {
+    case 1:
+      return 1000.0;
+    case 3:
+      return 0.001;
+    default:
+      return 1.0;
+  }
+}
+} // namespace
+
+int NiftiBytesPerVoxel(int dataType)
+{
+  switch (dataType)
+  {
+    case 2:   // uint8
+    case 256: // int8
+      return 1;
+    case 4:   // int16
+    case 512: // uint16
+      return 2;
+    case 8:   // int32
+    case 768: // uint32
+    case 16:  // float32
+      return 4;
+    case 64:   // float64
+    case 1024: // int64
+    case 1280: // uint64
+      return 8;
+    default:
+      return 0;
+  }
+}
+
+std::string NiftiDataFile(const std::string& path, const NiftiHeader& header)
+{
+  if (header.SingleFile)
+  {
+    return path;
+  }
+  if (EndsWith(path, ".hdr.gz"))
+  {
+    return path.substr(0, path.size() - 7) + ".img.gz";
+  }
+  if (EndsWith(path, ".hdr"))
+  {
+    return path.substr(0, path.size() - 4) + ".img";
+  }
+  return path;
+}
+
+bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& error, double maxBytes)
+{
+  GzFile file(gzopen(path.c_str(), "rb"));
+  if (!file)
+  {
+    error = "cannot open '" + path + "'";
+    return false;
+  }
+  unsigned char h[540] = {};
+  const std::int64_t got = ReadFully(file.get(), h, 348);
+  if (got < 348)
+  {
+    error = "'" + path + "' is too short for a NIfTI header (" + std::to_string(got) + " of 348 bytes)";
+    return false;
+  }
+  NiftiHeader out;
+  const std::int32_t size = Get<std::int32_t>(h, 0, false);
+  const std::int32_t swapped = Get<std::int32_t>(h, 0, true);
+  const bool swap = size != 348 && size != 540;
+  const std::int32_t sizeofHdr = swap ? swapped : size;
+  out.SwapBytes = swap;
+  if (sizeofHdr == 348 && (std::memcmp(h + 344, "n+1", 4) == 0 || std::memcmp(h + 344, "ni1", 4) == 0))
+  {
+    ParseVersion1(h, swap, out);
+  }
+  else if (sizeofHdr == 540 && (std::memcmp(h + 4, "n+2", 4) == 0 || std::memcmp(h + 4, "ni2", 4) == 0))
+  {
+    if (ReadFully(file.get(), h + 348, 540 - 348) < 540 - 348)
+    {
+      error = "'" + path + "' is too short for a NIfTI-2 header";
+      return false;
+    }
+    ParseVersion2(h, swap, out);
+  }
+  else
+  {
+    error = "'" + path + "' is not a NIfTI-1 or NIfTI-2 file (no NIfTI magic in its header)";
+    return false;
+  }
+
+  std::ostringstream msg;
+  const std::int64_t rank = out.Dim[0];
+  if (rank < 1 || rank > 7)
+  {
+    msg << "dim[0] must be 1..7, got " << rank;
+  }
+  for (int i = 1; msg.str().empty() && i <= rank; ++i)
+  {
+    if (out.Dim[i] < 1)
+    {
+      msg << "dim[" << i << "] must be positive, got " << out.Dim[i];
+    }
+  }
+  for (int i = rank + 1; i < 8; ++i)
+  {
+    out.Dim[i] = 1; // unused dimensions count once
+  }
+  for (int i = 5; msg.str().empty() && i <= rank; ++i)
+  {
+    if (out.Dim[i] > 1)
+    {
+      msg << "dimension " << i << " has " << out.Dim[i]
+          << " entries; only 3D volumes and 4D time series are supported";
+    }
+  }
+  const int bytes = NiftiBytesPerVoxel(out.DataType);
+  if (msg.str().empty() && bytes == 0)
+  {
+    msg << "data type " << out.DataType << " is not supported (use integer or real scalars)";
+  }
+  if (msg.str().empty())
+  {
+    // In double, so a header asking for terabytes cannot overflow the test.
+    const double total = static_cast<double>(out.Dim[1]) * out.Dim[2] * out.Dim[3] * out.Dim[4] * bytes;
+    if (total > maxBytes)
+    {
+      msg << "its dimensions " << out.Dim[1] << " x " << out.Dim[2] << " x " << out.Dim[3] << " x "
+          << out.Dim[4] << " would need " << total / (1024.0 * 1024 * 1024)
+          << " GiB; the header is corrupt or the image too large";
+    }
+  }
+  if (msg.str().empty() && out.SingleFile && out.VoxOffset < (out.Version == 1 ? 348 : 540))
+  {
+    msg << "vox_offset " << out.VoxOffset << " points into the header";
+  }
+  if (!msg.str().empty())
+  {
+    error = "'" + path + "': " + msg.str();
+    return false;
+  }
+  header = out;
+  return true;
+}
+
+bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& error)
+{
+  g.Dimensions = { static_cast<int>(h.Dim[1]), static_cast<int>(h.Dim[2]), static_cast<int>(h.Dim[3]) };
+  g.TimePoints = static_cast<int>(h.Dim[4]);
+  g.TimeStep = std::isfinite(h.PixDim[4]) && h.PixDim[4] > 0 ? h.PixDim[4] : 1.0;
+  const double unit = MillimetresPerUnit(h.XYZTUnits);
+
+  // ijk -> RAS+ mm as a 3x4 affine.
+  Eigen::Matrix<double, 3, 4> affine;
+  if (h.SFormCode > 0)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        affine(r, c) = h.SRow[r][c] * unit;
+      }
+    }
+    g.Source = "sform";
+  }
+  else
+  {
+    for (int i = 1; i <= 3; ++i)
+    {
+      if (!std::isfinite(h.PixDim[i]) || h.PixDim[i] <= 0)
+      {
+        error = "pixdim[" + std::to_string(i) + "] (the voxel size) is " + std::to_string(h.PixDim[i]) +
+          "; it must be positive and finite";
+        return false;
+      }
+    }
+    const Vec3 zooms(h.PixDim[1] * unit, h.PixDim[2] * unit, h.PixDim[3] * unit);
+    if (h.QFormCode > 0)
+    {
+      const double b = h.QuaternB, c = h.QuaternC, d = h.QuaternD;
+      const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
+      Mat3 R;
+      R << a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
+        2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
+        2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b;
+      const double qfac = h.PixDim[0] < 0 ? -1.0 : 1.0;
+      affine.leftCols<3>() = R * Vec3(zooms[0], zooms[1], qfac * zooms[2]).asDiagonal();
+      affine.col(3) = h.QOffset * unit;
+      g.Source = "qform";
+    }
+    else
+    {
+      // Analyze convention (as nibabel): x flipped, the volume centred on the origin.
+      const Vec3 diag(-zooms[0], zooms[1], zooms[2]);
+      affine.leftCols<3>() = diag.asDiagonal();
+      for (int i = 0; i < 3; ++i)
+      {
+        affine(i, 3) = -diag[i] * (g.Dimensions[i] - 1) / 2.0;
+      }
+      g.Source = "pixdim";
+    }
+  }
+  if (!affine.allFinite())
+  {
+    error = "the " + g.Source + " holds non-finite values";
+    return false;
+  }
+
+  // RAS+ to LPS: negate x and y.
+  const Vec3 flip(-1.0, -1.0, 1.0);
+  const Mat3 linear = flip.asDiagonal() * affine.leftCols<3>();
+  for (int i = 0; i < 3; ++i)
+  {
+    g.Spacing[i] = linear.col(i).norm();
+    if (!(g.Spacing[i] > 0))
+    {
+      error = "the " + g.Source + " gives axis " + std::to_string(i) + " zero length (degenerate voxel size)";
+      return false;
+    }
+    g.Direction.col(i) = linear.col(i) / g.Spacing[i];
+  }
+  if (std::abs(g.Direction.determinant()) < 1e-6)
+  {
+    error = "the " + g.Source + " axes are (nearly) coplanar";
+    return false;
+  }
+  g.Origin = flip.asDiagonal() * affine.col(3);
+  return true;
+}
+
+bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
+  std::vector<float>& voxels, std::string& error)
+{
+  const std::int64_t count = h.Dim[1] * h.Dim[2] * h.Dim[3];
+  const int bytes = NiftiBytesPerVoxel(h.DataType);
+  if (volume < 0 || volume >= h.Dim[4])
+  {
+    error = "time point " + std::to_string(volume) + " is outside 0.." + std::to_string(h.Dim[4] - 1);
+    return false;
+  }
+  const std::string dataPath = NiftiDataFile(path, h);
+  GzFile file(gzopen(dataPath.c_str(), "rb"));
+  if (!file)
+  {
+    error = "cannot open the image data file '" + dataPath + "'";
+    return false;
+  }
+  const std::int64_t offset = (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
+    static_cast<std::int64_t>(volume) * count * bytes;
+  if (gzseek(file.get(), static_cast<z_off_t>(offset), SEEK_SET) != static_cast<z_off_t>(offset))
+  {
+    error = "'" + dataPath + "' is truncated: it ends before the voxel data at byte " + std::to_string(offset);
+    return false;
+  }
+  std::vector<unsigned char> raw(static_cast<std::size_t>(count * bytes));
+  const std::int64_t got = ReadFully(file.get(), raw.data(), count * bytes);
+  if (got < count * bytes)
+  {
+    error = "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
+      std::to_string(count * bytes) + " bytes of voxel data, the file holds " + std::to_string(got);
+    return false;
+  }
+  voxels.resize(static_cast<std::size_t>(count));
+  const bool swap = h.SwapBytes;
+  const auto convert = [&](auto tag) {
+    using T = decltype(tag);
+    for (std::int64_t n = 0; n < count; ++n)
+    {
+      voxels[n] = static_cast<float>(Get<T>(raw.data(), static_cast<std::size_t>(n * sizeof(T)), swap));
+    }
+  };
+  switch (h.DataType)
+  {
+    case 2: convert(std::uint8_t{}); break;
+    case 256: convert(std::int8_t{}); break;
+    case 4: convert(std::int16_t{}); break;
+    case 512: convert(std::uint16_t{}); break;
+    case 8: convert(std::int32_t{}); break;
+    case 768: convert(std::uint32_t{}); break;
+    case 16: convert(float{}); break;
+    case 64: convert(double{}); break;
+    case 1024: convert(std::int64_t{}); break;
+    case 1280: convert(std::uint64_t{}); break;
+    default:
+      error = "data type " + std::to_string(h.DataType) + " is not supported";
+      return false;
+  }
+  if (std::isfinite(h.SclSlope) && h.SclSlope != 0.0 && std::isfinite(h.SclInter) &&
+    !(h.SclSlope == 1.0 && h.SclInter == 0.0))
+  {
+    const float slope = static_cast<float>(h.SclSlope), inter = static_cast<float>(h.SclInter);
+    for (float& v : voxels)
+    {
+      v = v * slope + inter;
+    }
+  }
+  return true;
+}
+} // namespace af
