@@ -1,11 +1,13 @@
 # The AngioFusion plugin: one shared library holding every module and every proxy definition.
 set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Common/vtk.module"
-  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Phantom/vtk.module")
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Phantom/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
 paraview_add_plugin(AngioFusion
   VERSION "${PROJECT_VERSION}"
-  MODULES AngioFusion::Common AngioFusion::Phantom
+  MODULES AngioFusion::Common AngioFusion::Phantom AngioFusion::MedicalVolume
   MODULE_FILES ${module_files}
   SERVER_MANAGER_XML
+    Readers.xml
     Sources.xml)

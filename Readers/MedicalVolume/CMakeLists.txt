@@ -1,0 +1,8 @@
+# AngioFusion::MedicalVolume: the "Medical Volume Reader" (NIfTI through the core in Core/, DICOM
+# series through ITK and GDCM).
+vtk_module_add_module(AngioFusion::MedicalVolume
+  CLASSES vtkAFMedicalVolumeReader
+  PRIVATE_HEADERS afDicomFiles.h afDicomSeries.h
+  SOURCES afDicomFiles.cxx afDicomSeries.cxx)
+vtk_module_link(AngioFusion::MedicalVolume PRIVATE afMedicalVolume ${ITK_LIBRARIES})
+vtk_module_include(AngioFusion::MedicalVolume PRIVATE ${ITK_INCLUDE_DIRS})

@@ -1,0 +1,242 @@
+#include "afDicomFiles.h"
+
+#include <itkGDCMImageIO.h>
+#include <itkGDCMSeriesFileNames.h>
+#include <itkImage.h>
+#include <itkImageFileReader.h>
+#include <itkMetaDataObject.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace af
+{
+namespace
+{
+std::string Tag(const itk::MetaDataDictionary& dictionary, const char* key)
+{
+  std::string value;
+  itk::ExposeMetaData<std::string>(dictionary, key, value);
+  // DICOM pads strings with spaces.
+  while (!value.empty() && (value.back() == ' ' || value.back() == '\0'))
+  {
+    value.pop_back();
+  }
+  return value;
+}
+
+double TagNumber(const itk::MetaDataDictionary& dictionary, const char* key, double fallback)
+{
+  std::istringstream in(Tag(dictionary, key));
+  double value = fallback;
+  in >> value;
+  return in.fail() ? fallback : value;
+}
+
+// Bytes of native (unencapsulated) pixel data present in the file after the last Pixel Data
+// element header, or -1 when there is none or it is encapsulated (compressed).
+double UncompressedPixelBytes(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* tag : { "\xe0\x7f\x10\x00", "\x7f\xe0\x00\x10" })
+  {
+    const std::size_t at = bytes.rfind(std::string(tag, 4));
+    if (at == std::string::npos || at + 8 > bytes.size())
+    {
+      continue;
+    }
+    const std::string vr = bytes.substr(at + 4, 2);
+    const bool explicitVR = vr == "OB" || vr == "OW";
+    const std::size_t lengthAt = at + (explicitVR ? 8 : 4);
+    if (lengthAt + 4 > bytes.size())
+    {
+      return 0.0;
+    }
+    const auto* l = reinterpret_cast<const unsigned char*>(bytes.data() + lengthAt);
+    const bool little = tag[0] == '\xe0';
+    const std::uint32_t declared = little ? (l[0] | l[1] << 8 | l[2] << 16 | static_cast<std::uint32_t>(l[3]) << 24)
+                                          : (l[3] | l[2] << 8 | l[1] << 16 | static_cast<std::uint32_t>(l[0]) << 24);
+    if (declared == 0xffffffffu)
+    {
+      return -1.0; // encapsulated
+    }
+    return static_cast<double>(bytes.size() - (lengthAt + 4));
+  }
+  return -1.0;
+}
+
+bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::string& error)
+{
+  io = itk::GDCMImageIO::New();
+  if (!io->CanReadFile(file.c_str()))
+  {
+    error = "'" + file + "' is not a DICOM image GDCM can read (plans, structure sets and reports hold no pixels)";
+    return false;
+  }
+  io->SetFileName(file);
+  try
+  {
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = "'" + file + "' is not a DICOM image (" + std::string(e.GetDescription()) + ")";
+    return false;
+  }
+  if (io->GetNumberOfComponents() != 1)
+  {
+    error = "'" + file + "' holds " + std::to_string(io->GetNumberOfComponents()) +
+      "-component (colour) pixels; a CT or MR series has one";
+    return false;
+  }
+  // Uncompressed pixel data must be complete; GDCM would otherwise decode a short file silently.
+  const double available = UncompressedPixelBytes(file);
+  if (available >= 0)
+  {
+    double pixels = 1.0;
+    for (unsigned int i = 0; i < io->GetNumberOfDimensions(); ++i)
+    {
+      pixels *= io->GetDimensions(i);
+    }
+    const double needed = pixels * TagNumber(io->GetMetaDataDictionary(), "0028|0100", 16.0) / 8.0;
+    if (available + 1 < needed)
+    {
+      std::ostringstream msg;
+      msg << "'" << file << "' is truncated: its " << pixels << " pixels need " << needed
+          << " bytes of pixel data, it holds " << available;
+      error = msg.str();
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+bool LooksLikeDicom(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  char magic[132] = {};
+  return in.read(magic, 132) && std::memcmp(magic + 128, "DICM", 4) == 0;
+}
+
+bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series, std::string& error)
+{
+  series.clear();
+  try
+  {
+    auto names = itk::GDCMSeriesFileNames::New();
+    names->SetUseSeriesDetails(true);
+    names->SetGlobalWarningDisplay(false);
+    names->SetDirectory(folder);
+    for (const std::string& uid : names->GetSeriesUIDs())
+    {
+      DicomSeriesInfo info;
+      info.Uid = uid;
+      info.Files = names->GetFileNames(uid);
+      itk::GDCMImageIO::Pointer io;
+      std::string reason;
+      if (info.Files.empty() || !OpenHeader(info.Files.front(), io, reason))
+      {
+        continue; // not an image series (structured reports, plans, ...)
+      }
+      const auto& d = io->GetMetaDataDictionary();
+      std::ostringstream text;
+      text << Tag(d, "0008|0060") << " '" << Tag(d, "0008|103e") << "', " << info.Files.size()
+           << (info.Files.size() == 1 ? " file, " : " files, ") << io->GetDimensions(0) << " x "
+           << io->GetDimensions(1);
+      info.Description = text.str();
+      series.push_back(info);
+    }
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = "cannot scan '" + folder + "' for DICOM series: " + e.GetDescription();
+    return false;
+  }
+  if (series.empty())
+  {
+    error = "'" + folder + "' holds no DICOM image series";
+    return false;
+  }
+  return true;
+}
+
+bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& h, std::string& error)
+{
+  itk::GDCMImageIO::Pointer io;
+  if (!OpenHeader(file, io, error))
+  {
+    return false;
+  }
+  const auto& d = io->GetMetaDataDictionary();
+  h = DicomFileHeader();
+  h.File = file;
+  h.HasPositionAndOrientation = !Tag(d, "0020|0032").empty() && !Tag(d, "0020|0037").empty();
+  const unsigned int axes = std::min(3u, io->GetNumberOfDimensions());
+  for (unsigned int i = 0; i < axes; ++i)
+  {
+    h.Origin[i] = io->GetOrigin(i);
+    h.Spacing[i] = io->GetSpacing(i);
+    h.Dimensions[i] = static_cast<int>(io->GetDimensions(i));
+    const std::vector<double> axis = io->GetDirection(i);
+    for (unsigned int r = 0; r < 3 && r < axis.size(); ++r)
+    {
+      h.Direction[r][i] = axis[r];
+    }
+  }
+  h.SliceThickness = TagNumber(d, "0018|0050", 0.0);
+  h.Modality = Tag(d, "0008|0060");
+  h.SeriesDescription = Tag(d, "0008|103e");
+  h.SeriesInstanceUid = Tag(d, "0020|000e");
+  h.RescaleSlope = TagNumber(d, "0028|1053", 1.0);
+  h.RescaleIntercept = TagNumber(d, "0028|1052", 0.0);
+  return true;
+}
+
+bool ReadDicomPixels(const std::vector<std::string>& files, std::size_t pixelsPerFrame,
+  std::vector<float>& voxels, std::string& error, const std::function<bool(double)>& progress)
+{
+  using Image = itk::Image<float, 3>;
+  std::size_t offset = 0;
+  for (const std::string& file : files)
+  {
+    auto reader = itk::ImageFileReader<Image>::New();
+    reader->SetImageIO(itk::GDCMImageIO::New());
+    reader->SetFileName(file);
+    try
+    {
+      reader->Update();
+    }
+    catch (const itk::ExceptionObject& e)
+    {
+      error = "cannot decode the pixels of '" + file + "': " + e.GetDescription();
+      return false;
+    }
+    const Image* image = reader->GetOutput();
+    const std::size_t count = image->GetLargestPossibleRegion().GetNumberOfPixels();
+    if (offset + count > voxels.size() || count % pixelsPerFrame != 0)
+    {
+      error = "'" + file + "' holds " + std::to_string(count) + " pixels, not whole frames of " +
+        std::to_string(pixelsPerFrame);
+      return false;
+    }
+    std::copy(image->GetBufferPointer(), image->GetBufferPointer() + count, voxels.begin() + offset);
+    offset += count;
+    if (progress && !progress(static_cast<double>(offset) / voxels.size()))
+    {
+      error = "reading was aborted";
+      return false;
+    }
+  }
+  if (offset != voxels.size())
+  {
+    error = "the series' files hold fewer pixels than its grid needs";
+    return false;
+  }
+  return true;
+}
+} // namespace af

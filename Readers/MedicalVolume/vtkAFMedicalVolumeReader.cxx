@@ -1,0 +1,393 @@
+#include "vtkAFMedicalVolumeReader.h"
+
+#include "afDicomSeries.h"
+#include "afNifti.h"
+#include "vtkAFCommon.h"
+
+#include <vtkDataObject.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <vtksys/SystemTools.hxx>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+vtkStandardNewMacro(vtkAFMedicalVolumeReader);
+
+struct vtkAFMedicalVolumeReader::Internals
+{
+  enum class Kind
+  {
+    None,
+    Nifti,
+    Dicom
+  };
+  Kind Format = Kind::None;
+  af::NiftiHeader NiftiHeader;
+  af::NiftiGeometry NiftiGeometry;
+  af::DicomVolume Dicom;
+
+  // The grid both formats end with.
+  std::array<int, 3> Dimensions{ 0, 0, 0 };
+  af::Vec3 Origin = af::Vec3::Zero(), Spacing = af::Vec3::Ones();
+  af::Mat3 Direction = af::Mat3::Identity();
+  af::Vec3 Normal = af::Vec3::UnitZ(), Step = af::Vec3::UnitZ();
+  std::string Source;
+};
+
+namespace
+{
+const char* const AutomaticSeries = "Automatic";
+
+bool IsNiftiName(const std::string& name)
+{
+  const std::string lower = vtksys::SystemTools::LowerCase(name);
+  for (const char* suffix : { ".nii", ".nii.gz", ".hdr", ".hdr.gz" })
+  {
+    const std::size_t n = std::strlen(suffix);
+    if (lower.size() >= n && lower.compare(lower.size() - n, n, suffix) == 0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+} // namespace
+
+vtkAFMedicalVolumeReader::vtkAFMedicalVolumeReader()
+  : Internal(new Internals)
+{
+  afvtk::UseThreadedBackend();
+  this->SetNumberOfInputPorts(0);
+}
+
+vtkAFMedicalVolumeReader::~vtkAFMedicalVolumeReader() = default;
+
+void vtkAFMedicalVolumeReader::SetFileName(const char* name)
+{
+  const std::string value = name ? name : "";
+  if (value != this->FileName)
+  {
+    this->FileName = value;
+    this->Modified();
+  }
+}
+
+void vtkAFMedicalVolumeReader::SetSeriesUID(const char* uid)
+{
+  std::string value = uid ? uid : "";
+  if (value == AutomaticSeries)
+  {
+    value.clear();
+  }
+  if (value != this->SeriesUID)
+  {
+    this->SeriesUID = value;
+    this->Modified();
+  }
+}
+
+const char* vtkAFMedicalVolumeReader::GetSeriesUID(int i) const
+{
+  return i >= 0 && i < this->GetNumberOfSeries() ? this->SeriesUIDs[i].c_str() : nullptr;
+}
+
+const char* vtkAFMedicalVolumeReader::GetSeriesDescription(int i) const
+{
+  return i >= 0 && i < this->GetNumberOfSeries() ? this->SeriesDescriptions[i].c_str() : nullptr;
+}
+
+vtkStringArray* vtkAFMedicalVolumeReader::GetSeriesUIDList()
+{
+  // "Automatic" first, so that ParaView's list domain defaults to it rather than to a series.
+  this->SeriesUIDArray->Initialize();
+  this->SeriesUIDArray->InsertNextValue(AutomaticSeries);
+  for (const std::string& uid : this->SeriesUIDs)
+  {
+    this->SeriesUIDArray->InsertNextValue(uid);
+  }
+  return this->SeriesUIDArray;
+}
+
+vtkStringArray* vtkAFMedicalVolumeReader::GetSeriesDescriptionList()
+{
+  this->SeriesDescriptionArray->Initialize();
+  this->SeriesDescriptionArray->InsertNextValue("the series of the chosen file, else the first");
+  for (const std::string& text : this->SeriesDescriptions)
+  {
+    this->SeriesDescriptionArray->InsertNextValue(text);
+  }
+  return this->SeriesDescriptionArray;
+}
+
+int vtkAFMedicalVolumeReader::CanReadFile(const char* name)
+{
+  if (!name)
+  {
+    return 0;
+  }
+  if (vtksys::SystemTools::FileIsDirectory(name))
+  {
+    return 1;
+  }
+  af::NiftiHeader header;
+  std::string error;
+  return af::ReadNiftiHeader(name, header, error) || af::LooksLikeDicom(name) ? 1 : 0;
+}
+
+int vtkAFMedicalVolumeReader::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputs)
+{
+  Internals& in = *this->Internal;
+  in = Internals();
+  this->SeriesUIDs.clear();
+  this->SeriesDescriptions.clear();
+  vtkInformation* info = outputs->GetInformationObject(0);
+  info->Remove(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
+  info->Remove(vtkStreamingDemandDrivenPipeline::TIME_RANGE());
+  const auto fail = [&](const std::string& message) {
+    vtkErrorMacro("Medical Volume Reader: " << message);
+    // Leave no stale volume of an earlier, valid file behind.
+    if (vtkDataObject* output = vtkDataObject::GetData(outputs, 0))
+    {
+      output->Initialize();
+    }
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+    info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    return 0;
+  };
+  if (this->FileName.empty())
+  {
+    return fail("no FileName; choose a NIfTI file, a DICOM file or a folder of DICOM files");
+  }
+  if (!vtksys::SystemTools::FileExists(this->FileName))
+  {
+    return fail("'" + this->FileName + "' does not exist");
+  }
+
+  std::string error;
+  const bool isFolder = vtksys::SystemTools::FileIsDirectory(this->FileName);
+  if (!isFolder && IsNiftiName(this->FileName))
+  {
+    in.Format = Internals::Kind::Nifti;
+    if (!af::ReadNiftiHeader(this->FileName, in.NiftiHeader, error) ||
+      !af::ComputeNiftiGeometry(in.NiftiHeader, in.NiftiGeometry, error))
+    {
+      return fail(error);
+    }
+    const af::NiftiGeometry& g = in.NiftiGeometry;
+    in.Dimensions = g.Dimensions;
+    in.Origin = g.Origin;
+    in.Spacing = g.Spacing;
+    in.Direction = g.Direction;
+    in.Normal = g.Direction.col(0).cross(g.Direction.col(1)).normalized();
+    in.Step = g.Direction.col(2) * g.Spacing[2];
+    in.Source = g.Source;
+    if (g.TimePoints > 1)
+    {
+      std::vector<double> times(g.TimePoints);
+      for (int t = 0; t < g.TimePoints; ++t)
+      {
+        times[t] = t * g.TimeStep;
+      }
+      info->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), g.TimePoints);
+      const double range[2] = { times.front(), times.back() };
+      info->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+    }
+  }
+  else
+  {
+    // A DICOM file selects its folder's series; a folder lists its series.
+    in.Format = Internals::Kind::Dicom;
+    const std::string folder =
+      isFolder ? this->FileName : vtksys::SystemTools::GetFilenamePath(this->FileName);
+    std::vector<af::DicomSeriesInfo> series;
+    if (!af::ListDicomSeries(folder.empty() ? "." : folder, series, error))
+    {
+      // A named file says best what is wrong with it.
+      af::DicomFileHeader header;
+      if (!isFolder)
+      {
+        af::ReadDicomFileHeader(this->FileName, header, error);
+      }
+      return fail(error);
+    }
+    const af::DicomSeriesInfo* chosen = nullptr;
+    for (const af::DicomSeriesInfo& s : series)
+    {
+      this->SeriesUIDs.push_back(s.Uid);
+      this->SeriesDescriptions.push_back(s.Description);
+      if (!this->SeriesUID.empty() && s.Uid == this->SeriesUID)
+      {
+        chosen = &s;
+      }
+    }
+    if (!this->SeriesUID.empty() && !chosen)
+    {
+      return fail("no series '" + this->SeriesUID + "' in '" + folder + "'; it holds " +
+        std::to_string(series.size()) + " series (see the SeriesUID list)");
+    }
+    if (!chosen && !isFolder)
+    {
+      const std::string wanted = vtksys::SystemTools::CollapseFullPath(this->FileName);
+      for (const af::DicomSeriesInfo& s : series)
+      {
+        for (const std::string& f : s.Files)
+        {
+          if (vtksys::SystemTools::CollapseFullPath(f) == wanted)
+          {
+            chosen = &s;
+          }
+        }
+      }
+      if (!chosen)
+      {
+        af::DicomFileHeader header;
+        return fail(af::ReadDicomFileHeader(this->FileName, header, error)
+            ? "'" + this->FileName + "' is not part of any DICOM image series in its folder"
+            : error);
+      }
+    }
+    if (!chosen)
+    {
+      chosen = &series.front();
+      if (series.size() > 1)
+      {
+        vtkWarningMacro("'" << folder << "' holds " << series.size() << " series; reading '"
+                            << chosen->Description << "'. Set SeriesUID to choose another.");
+      }
+    }
+    if (!af::ReadDicomGeometry(chosen->Files, in.Dicom, error))
+    {
+      return fail(error);
+    }
+    for (const std::string& w : in.Dicom.Geometry.Warnings)
+    {
+      vtkWarningMacro("Medical Volume Reader: " << w);
+    }
+    const af::StackGeometry& g = in.Dicom.Geometry;
+    in.Dimensions = g.Dimensions;
+    in.Origin = g.Origin;
+    in.Spacing = g.Spacing;
+    in.Direction = g.Direction;
+    in.Normal = g.Normal;
+    in.Step = g.Step;
+    in.Source = "DICOM";
+  }
+
+  this->GantryTilt =
+    af::Degrees(std::atan2(in.Step.cross(in.Normal).norm(), std::abs(in.Step.dot(in.Normal))));
+  std::copy(in.Step.data(), in.Step.data() + 3, this->SliceStep);
+  const int extent[6] = { 0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1 };
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  info->Set(vtkDataObject::SPACING(), in.Spacing.data(), 3);
+  info->Set(vtkDataObject::ORIGIN(), in.Origin.data(), 3);
+  double direction[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[3 * r + c] = in.Direction(r, c);
+    }
+  }
+  info->Set(vtkDataObject::DIRECTION(), direction, 9);
+  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+  return 1;
+}
+
+int vtkAFMedicalVolumeReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputs)
+{
+  Internals& in = *this->Internal;
+  vtkImageData* output = vtkImageData::GetData(outputs, 0);
+  vtkInformation* info = outputs->GetInformationObject(0);
+  if (!output || in.Format == Internals::Kind::None)
+  {
+    vtkErrorMacro("Medical Volume Reader: nothing to read; set a valid FileName");
+    return 0;
+  }
+
+  std::vector<float> voxels;
+  std::string error;
+  if (in.Format == Internals::Kind::Nifti)
+  {
+    int timeIndex = 0;
+    if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()) &&
+      in.NiftiGeometry.TimePoints > 1)
+    {
+      const double t = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+      timeIndex = std::clamp(static_cast<int>(std::lround(t / in.NiftiGeometry.TimeStep)), 0,
+        in.NiftiGeometry.TimePoints - 1);
+      output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), timeIndex * in.NiftiGeometry.TimeStep);
+    }
+    if (!af::ReadNiftiVolume(this->FileName, in.NiftiHeader, timeIndex, voxels, error))
+    {
+      vtkErrorMacro("Medical Volume Reader: " << error);
+      output->Initialize();
+      return 0;
+    }
+  }
+  else
+  {
+    const auto progress = [this](double fraction) {
+      this->UpdateProgress(fraction);
+      return !this->GetAbortExecute();
+    };
+    if (!af::ReadDicomVoxels(in.Dicom, error, progress))
+    {
+      if (!this->GetAbortExecute())
+      {
+        vtkErrorMacro("Medical Volume Reader: " << error);
+      }
+      output->Initialize();
+      return this->GetAbortExecute() ? 1 : 0;
+    }
+    voxels.swap(in.Dicom.Voxels);
+  }
+
+  output->SetExtent(0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1);
+  output->SetOrigin(in.Origin.data());
+  output->SetSpacing(in.Spacing.data());
+  output->SetDirectionMatrix(in.Direction(0, 0), in.Direction(0, 1), in.Direction(0, 2),
+    in.Direction(1, 0), in.Direction(1, 1), in.Direction(1, 2), in.Direction(2, 0),
+    in.Direction(2, 1), in.Direction(2, 2));
+  vtkNew<vtkFloatArray> scalars;
+  scalars->SetName("Intensity");
+  const vtkIdType count = static_cast<vtkIdType>(voxels.size());
+  scalars->SetNumberOfTuples(count);
+  std::copy(voxels.begin(), voxels.end(), scalars->GetPointer(0));
+  output->GetPointData()->SetScalars(scalars);
+
+  vtkFieldData* fd = output->GetFieldData();
+  afvtk::AddString(fd, "GeometrySource", in.Source);
+  afvtk::AddValues(fd, "GantryTilt", &this->GantryTilt, 1);
+  afvtk::AddValues(fd, "SliceStep", in.Step.data(), 3);
+  afvtk::AddValues(fd, "SliceNormal", in.Normal.data(), 3);
+  if (in.Format == Internals::Kind::Dicom)
+  {
+    afvtk::AddString(fd, "Modality", in.Dicom.Modality);
+    afvtk::AddString(fd, "SeriesDescription", in.Dicom.SeriesDescription);
+    afvtk::AddString(fd, "SeriesInstanceUID", in.Dicom.SeriesInstanceUid);
+    afvtk::AddValues(fd, "RescaleSlope", &in.Dicom.RescaleSlope, 1);
+    afvtk::AddValues(fd, "RescaleIntercept", &in.Dicom.RescaleIntercept, 1);
+  }
+  return 1;
+}
+
+void vtkAFMedicalVolumeReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << this->FileName << "\n";
+  os << indent << "SeriesUID: " << this->SeriesUID << "\n";
+  os << indent << "GantryTilt: " << this->GantryTilt << "\n";
+  os << indent << "SliceStep: " << this->SliceStep[0] << " " << this->SliceStep[1] << " "
+     << this->SliceStep[2] << "\n";
+}
