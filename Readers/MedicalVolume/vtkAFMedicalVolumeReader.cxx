@@ -41,6 +41,7 @@ struct vtkAFMedicalVolumeReader::Internals
   af::Mat3 Direction = af::Mat3::Identity();
   af::Vec3 Normal = af::Vec3::UnitZ(), Step = af::Vec3::UnitZ();
   std::string Source;
+  std::string Error; ///< why RequestInformation failed, repeated by RequestData
 };
 
 namespace
@@ -155,6 +156,8 @@ int vtkAFMedicalVolumeReader::RequestInformation(
   info->Remove(vtkStreamingDemandDrivenPipeline::TIME_RANGE());
   const auto fail = [&](const std::string& message) {
     vtkErrorMacro("Medical Volume Reader: " << message);
+    in.Format = Internals::Kind::None;
+    in.Error = message;
     // Leave no stale volume of an earlier, valid file behind.
     if (vtkDataObject* output = vtkDataObject::GetData(outputs, 0))
     {
@@ -311,7 +314,12 @@ int vtkAFMedicalVolumeReader::RequestData(
   vtkInformation* info = outputs->GetInformationObject(0);
   if (!output || in.Format == Internals::Kind::None)
   {
-    vtkErrorMacro("Medical Volume Reader: nothing to read; set a valid FileName");
+    vtkErrorMacro("Medical Volume Reader: "
+      << (in.Error.empty() ? std::string("nothing to read; set a valid FileName") : in.Error));
+    if (output)
+    {
+      output->Initialize();
+    }
     return 0;
   }
 

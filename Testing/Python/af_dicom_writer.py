@@ -1,0 +1,64 @@
+"""Write synthetic DICOM CT series with pydicom, independently of the reader under test."""
+import datetime
+import os
+
+import numpy as np
+import pydicom
+from pydicom.dataset import FileDataset, FileMetaDataset
+from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+
+CT_IMAGE_STORAGE = "1.2.840.10008.5.1.4.1.1.2"
+
+
+def write_series(folder, volume_hu, row_direction, column_direction, positions, pixel_spacing,
+                 slice_thickness=1.0, series_uid=None, description="synthetic", rescale=(1.0, -1024.0),
+                 prefix="slice"):
+    """Write one CT slice file per entry of `positions` (LPS mm of each slice's first pixel).
+
+    volume_hu: array (slices, rows, columns) in HU; stored as uint16 with the given rescale
+    (slope, intercept). pixel_spacing: (row spacing, column spacing) as DICOM orders them.
+    """
+    os.makedirs(folder, exist_ok=True)
+    series_uid = series_uid or generate_uid()
+    study_uid = generate_uid()
+    frame_uid = generate_uid()
+    slope, intercept = rescale
+    stored = np.clip(np.round((volume_hu - intercept) / slope), 0, 65535).astype(np.uint16)
+    paths = []
+    for k, position in enumerate(positions):
+        meta = FileMetaDataset()
+        meta.MediaStorageSOPClassUID = CT_IMAGE_STORAGE
+        meta.MediaStorageSOPInstanceUID = generate_uid()
+        meta.TransferSyntaxUID = ExplicitVRLittleEndian
+        path = os.path.join(folder, "%s_%03d.dcm" % (prefix, k))
+        ds = FileDataset(path, {}, file_meta=meta, preamble=b"\0" * 128)
+        ds.SOPClassUID = CT_IMAGE_STORAGE
+        ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
+        ds.StudyInstanceUID = study_uid
+        ds.SeriesInstanceUID = series_uid
+        ds.FrameOfReferenceUID = frame_uid
+        ds.Modality = "CT"
+        ds.SeriesDescription = description
+        ds.PatientName = "Phantom^AngioFusion"
+        ds.PatientID = "AF0001"
+        ds.StudyDate = datetime.date.today().strftime("%Y%m%d")
+        ds.InstanceNumber = k + 1
+        ds.ImagePositionPatient = [float(x) for x in position]
+        ds.ImageOrientationPatient = [float(x) for x in list(row_direction) + list(column_direction)]
+        ds.PixelSpacing = [float(pixel_spacing[0]), float(pixel_spacing[1])]
+        ds.SliceThickness = float(slice_thickness)
+        ds.Rows, ds.Columns = stored.shape[1], stored.shape[2]
+        ds.SamplesPerPixel = 1
+        ds.PhotometricInterpretation = "MONOCHROME2"
+        ds.BitsAllocated = 16
+        ds.BitsStored = 16
+        ds.HighBit = 15
+        ds.PixelRepresentation = 0
+        ds.RescaleSlope = float(slope)
+        ds.RescaleIntercept = float(intercept)
+        ds.PixelData = stored[k].tobytes()
+        ds.is_little_endian = True
+        ds.is_implicit_VR = False
+        ds.save_as(path, write_like_original=False)
+        paths.append(path)
+    return paths

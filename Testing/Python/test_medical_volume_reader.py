@@ -1,0 +1,183 @@
+"""The Medical Volume Reader gives the geometry and voxel values that nibabel and pydicom report
+for their own test files, keeps the shear of gantry-tilted series written here with pydicom, and
+refuses bad input with a message naming what is wrong."""
+import math
+import os
+import shutil
+import struct
+import tempfile
+
+import nibabel
+import numpy as np
+import pydicom
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_dicom_writer import write_series
+
+from paraview import servermanager
+from paraview.simple import *
+
+args = parse_args()
+load_plugin(args.plugin, globals())
+checks = Checks()
+work = tempfile.mkdtemp(prefix="af_reader_")
+LPS = np.diag([-1.0, -1.0, 1.0])
+NIBABEL = os.path.join(os.path.dirname(nibabel.__file__), "tests", "data")
+PYDICOM = os.path.join(os.path.dirname(pydicom.__file__), "data", "test_files")
+
+
+def read(path, **properties):
+    made = []
+
+    def create_and_update():
+        made.append(MedicalVolumeReader(FileName=path, **properties))
+        made[0].UpdatePipeline()
+    messages = captured_messages(create_and_update)
+    image = servermanager.Fetch(made[0])
+    return made[0], image, messages
+
+
+def geometry(image):
+    d = np.array([[image.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
+    return np.array(image.GetOrigin()), np.array(image.GetSpacing()), d
+
+
+def values(image):
+    w, h, s = image.GetDimensions()
+    return vtk_to_numpy(image.GetPointData().GetArray("Intensity")).reshape(s, h, w)
+
+
+# NIfTI against nibabel: the affine (ijk -> LPS) and the scaled voxels of the first volume.
+for name in ("anatomical.nii", "functional.nii", "example4d.nii.gz", "example_nifti2.nii.gz",
+             "standard.nii.gz", "reoriented_anat_moved.nii"):
+    path = os.path.join(NIBABEL, name)
+    reader, image, messages = read(path)
+    reference = nibabel.load(path)
+    affine = LPS @ reference.affine[:3]
+    origin, spacing, direction = geometry(image)
+    checks.expect(image.GetDimensions() == tuple(reference.shape[:3]), "%s: dimensions" % name)
+    checks.expect(np.abs(origin - affine[:, 3]).max() < 1e-4, "%s: origin %s vs nibabel %s" % (name, origin, affine[:, 3]))
+    checks.expect(np.abs(direction * spacing - affine[:, :3]).max() < 1e-4, "%s: direction x spacing" % name)
+    data = np.asanyarray(reference.dataobj, dtype=np.float64)
+    first = data if data.ndim == 3 else data[..., 0]
+    ours = values(image).transpose(2, 1, 0)
+    checks.expect(np.abs(ours - first).max() <= 1e-5 * max(1.0, np.abs(first).max()), "%s: voxel values" % name)
+    times = reader.TimestepValues
+    expected_times = reference.shape[3] if len(reference.shape) > 3 else 0
+    checks.expect(len(times) == expected_times if expected_times else not times,
+                  "%s: %d time steps for a %dD file" % (name, len(times), len(reference.shape)))
+    Delete(reader)
+
+# DICOM against pydicom, one file per folder.
+for name in ("CT_small.dcm", "MR_small.dcm", "MR_small_bigendian.dcm", "MR_small_implicit.dcm", "MR_small_RLE.dcm"):
+    folder = os.path.join(work, name[:-4])
+    os.makedirs(folder)
+    shutil.copy(os.path.join(PYDICOM, name), folder)
+    reader, image, messages = read(os.path.join(folder, name))
+    ds = pydicom.dcmread(os.path.join(folder, name))
+    origin, spacing, direction = geometry(image)
+    checks.expect(np.abs(origin - np.array(ds.ImagePositionPatient, float)).max() < 1e-4, "%s: origin is IPP" % name)
+    iop = np.array(ds.ImageOrientationPatient, float)
+    checks.expect(np.abs(direction[:, 0] - iop[:3]).max() < 1e-5 and np.abs(direction[:, 1] - iop[3:]).max() < 1e-5,
+                  "%s: direction is IOP" % name)
+    checks.expect(abs(spacing[0] - float(ds.PixelSpacing[1])) < 1e-6 and abs(spacing[1] - float(ds.PixelSpacing[0])) < 1e-6,
+                  "%s: spacing is PixelSpacing (column, row)" % name)
+    expected = ds.pixel_array.astype(np.float64) * float(getattr(ds, "RescaleSlope", 1)) + float(getattr(ds, "RescaleIntercept", 0))
+    checks.expect(np.abs(values(image)[0] - expected).max() < 1e-3, "%s: rescaled values match pydicom" % name)
+    modality = image.GetFieldData().GetAbstractArray("Modality").GetValue(0)
+    checks.expect(modality == ds.Modality, "%s: modality %s" % (name, modality))
+    Delete(reader)
+
+# A gantry-tilted series written here: the reader keeps the shear and reports the tilt.
+rng = np.random.default_rng(3)
+volume = rng.integers(-1000, 2000, size=(12, 20, 24)).astype(np.float64)
+for tilt in (-25.0, -10.0, 0.0, 10.0, 25.0):
+    t = math.radians(tilt)
+    row = np.array([1.0, 0.0, 0.0])
+    column = np.array([0.0, math.cos(t), math.sin(t)])
+    start = np.array([-100.0, -80.0, 1000.0])  # far from the origin on purpose
+    positions = [start + np.array([0.0, 0.0, 2.5 * k]) for k in range(volume.shape[0])]
+    folder = os.path.join(work, "tilt_%+03d" % int(tilt))
+    files = write_series(folder, volume, row, column, positions, (0.9, 0.8))
+    # Open a middle file: the reader reads the whole series it belongs to.
+    reader, image, messages = read(files[5])
+    origin, spacing, direction = geometry(image)
+    checks.expect(np.abs(origin - start).max() < 1e-4, "tilt %g: origin is the lowest slice's position" % tilt)
+    checks.expect(np.abs(spacing - [0.8, 0.9, 2.5]).max() < 1e-6, "tilt %g: spacing %s" % (tilt, spacing))
+    checks.expect(np.abs(direction[:, 1] - column).max() < 1e-6 and np.abs(direction[:, 2] - [0, 0, 1]).max() < 1e-9,
+                  "tilt %g: the grid is sheared, k along the table" % tilt)
+    checks.near(reader.GetPropertyValue("GantryTiltInfo"), abs(tilt), 1e-4, "tilt %g: reported tilt" % tilt)
+    checks.near(image.GetFieldData().GetArray("GantryTilt").GetValue(0), abs(tilt), 1e-4, "tilt %g: tilt field" % tilt)
+    checks.expect(np.abs(np.array(reader.GetPropertyValue("SliceStepInfo")) - [0, 0, 2.5]).max() < 1e-6,
+                  "tilt %g: slice step" % tilt)
+    checks.expect(np.array_equal(values(image), volume), "tilt %g: voxels in slice order" % tilt)
+    Delete(reader)
+
+# A folder with two series: a warning, the list of series, and the choice of one.
+mixed = os.path.join(work, "two_series")
+write_series(mixed, volume[:4], [1, 0, 0], [0, 1, 0], [[0, 0, 3.0 * k] for k in range(4)], (1, 1), description="first",
+             prefix="first")
+write_series(mixed, volume[:6, :10, :10] + 7, [1, 0, 0], [0, 1, 0], [[0, 0, 2.0 * k] for k in range(6)], (1, 1),
+             description="second", prefix="second")
+reader, image, messages = read(mixed)
+checks.expect("2 series" in messages, "a folder of two series warns; got %r" % messages[:200])
+uids = reader.GetPropertyValue("SeriesUIDList")
+checks.expect(len(uids) == 3 and uids[0] == "Automatic", "the series are listed after 'Automatic': %s" % uids)
+second = [u for u, d in zip(uids[1:], reader.GetPropertyValue("SeriesDescriptions")[1:]) if "second" in d]
+reader.SeriesUID = second[0]
+reader.UpdatePipeline()
+checks.expect(servermanager.Fetch(reader).GetDimensions() == (10, 10, 6), "SeriesUID chooses the second series")
+Delete(reader)
+
+# Bad input: each fails with a message naming the problem, and the output is empty.
+bad = os.path.join(work, "bad")
+os.makedirs(bad)
+gap = os.path.join(bad, "gap")
+files = write_series(gap, volume[:6], [1, 0, 0], [0, 1, 0], [[0, 0, 2.0 * k] for k in range(6)], (1, 1))
+os.remove(files[3])
+nifti = os.path.join(NIBABEL, "anatomical.nii")
+with open(nifti, "rb") as f:
+    anatomical = f.read()
+truncated = os.path.join(bad, "truncated.nii")
+with open(truncated, "wb") as f:
+    f.write(anatomical[:len(anatomical) // 2])
+order = "<" if struct.unpack("<i", anatomical[:4])[0] == 348 else ">"  # the file's byte order
+huge = os.path.join(bad, "huge.nii")
+header = bytearray(anatomical[:352])
+struct.pack_into(order + "8h", header, 40, 3, 30000, 30000, 30000, 1, 1, 1, 1)
+with open(huge, "wb") as f:
+    f.write(bytes(header))
+nan_spacing = os.path.join(bad, "nan_spacing.nii")
+header = bytearray(anatomical)
+struct.pack_into(order + "h", header, 252, 0)  # qform_code
+struct.pack_into(order + "h", header, 254, 0)  # sform_code
+struct.pack_into(order + "f", header, 80, float("nan"))
+with open(nan_spacing, "wb") as f:
+    f.write(bytes(header))
+plan = os.path.join(bad, "plan")
+os.makedirs(plan)
+shutil.copy(os.path.join(PYDICOM, "rtplan.dcm"), plan)
+truncated_dicom = os.path.join(bad, "truncated_dicom")
+os.makedirs(truncated_dicom)
+shutil.copy(os.path.join(PYDICOM, "MR_truncated.dcm"), truncated_dicom)
+cases = [
+    (files[0], "missing between"),
+    (truncated, "truncated"),
+    (huge, "GiB"),
+    (nan_spacing, "pixdim[1]"),
+    (os.path.join(plan, "rtplan.dcm"), "not a DICOM image"),
+    (os.path.join(truncated_dicom, "MR_truncated.dcm"), "truncated"),
+    (os.path.join(bad, "no_such_file.nii"), "does not exist"),
+    (bad + "/empty_folder", "does not exist"),
+]
+os.makedirs(os.path.join(bad, "empty"))
+cases.append((os.path.join(bad, "empty"), "no DICOM image series"))
+for path, expected in cases:
+    reader, image, messages = read(path)
+    checks.expect(expected in messages, "%s: the error says %r; got %r" % (os.path.basename(path), expected, messages[:300]))
+    checks.expect(image.GetNumberOfPoints() == 0, "%s: no output" % os.path.basename(path))
+    Delete(reader)
+
+shutil.rmtree(work, ignore_errors=True)
+checks.finish()
