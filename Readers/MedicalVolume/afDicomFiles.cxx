@@ -58,8 +58,9 @@ double UncompressedPixelBytes(const std::string& file)
     }
     const auto* l = reinterpret_cast<const unsigned char*>(bytes.data() + lengthAt);
     const bool little = tag[0] == '\xe0';
-    const std::uint32_t declared = little ? (l[0] | l[1] << 8 | l[2] << 16 | static_cast<std::uint32_t>(l[3]) << 24)
-                                          : (l[3] | l[2] << 8 | l[1] << 16 | static_cast<std::uint32_t>(l[0]) << 24);
+    const std::uint32_t declared = little
+      ? (l[0] | l[1] << 8 | l[2] << 16 | static_cast<std::uint32_t>(l[3]) << 24)
+      : (l[3] | l[2] << 8 | l[1] << 16 | static_cast<std::uint32_t>(l[0]) << 24);
     if (declared == 0xffffffffu)
     {
       return -1.0; // encapsulated
@@ -74,7 +75,8 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
   io = itk::GDCMImageIO::New();
   if (!io->CanReadFile(file.c_str()))
   {
-    error = "'" + file + "' is not a DICOM image GDCM can read (plans, structure sets and reports hold no pixels)";
+    error = "'" + file +
+      "' is not a DICOM image GDCM can read (plans, structure sets and reports hold no pixels)";
     return false;
   }
   io->SetFileName(file);
@@ -123,7 +125,8 @@ bool LooksLikeDicom(const std::string& path)
   return in.read(magic, 132) && std::memcmp(magic + 128, "DICM", 4) == 0;
 }
 
-bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series, std::string& error)
+bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
+                     std::string& error)
 {
   series.clear();
   try
@@ -198,7 +201,8 @@ bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& h, std::strin
 }
 
 bool ReadDicomPixels(const std::vector<std::string>& files, std::size_t pixelsPerFrame,
-  std::vector<float>& voxels, std::string& error, const std::function<bool(double)>& progress)
+                     std::vector<float>& voxels, std::string& error,
+                     const std::function<bool(double)>& progress)
 {
   using Image = itk::Image<float, 3>;
   std::size_t offset = 0;
@@ -224,7 +228,8 @@ bool ReadDicomPixels(const std::vector<std::string>& files, std::size_t pixelsPe
         std::to_string(pixelsPerFrame);
       return false;
     }
-    std::copy(image->GetBufferPointer(), image->GetBufferPointer() + count, voxels.begin() + offset);
+    std::copy(image->GetBufferPointer(), image->GetBufferPointer() + count,
+              voxels.begin() + offset);
     offset += count;
     if (progress && !progress(static_cast<double>(offset) / voxels.size()))
     {

@@ -25,17 +25,18 @@ struct DicomFileHeader
 {
   std::string File;
   bool HasPositionAndOrientation = false;
-  double Origin[3] = { 0, 0, 0 };        ///< first pixel (ImagePositionPatient)
-  double Direction[3][3] = {};           ///< columns as ITK gives them: row, column, frame axis
-  double Spacing[3] = { 1, 1, 1 };       ///< columns, rows, frames
-  int Dimensions[3] = { 0, 0, 1 };       ///< columns, rows, frames
+  double Origin[3] = { 0, 0, 0 };  ///< first pixel (ImagePositionPatient)
+  double Direction[3][3] = {};     ///< columns as ITK gives them: row, column, frame axis
+  double Spacing[3] = { 1, 1, 1 }; ///< columns, rows, frames
+  int Dimensions[3] = { 0, 0, 1 }; ///< columns, rows, frames
   double SliceThickness = 0.0;
   std::string Modality, SeriesDescription, SeriesInstanceUid;
   double RescaleSlope = 1.0, RescaleIntercept = 0.0;
 };
 
 /// The image series in a folder (none, with a message, is a failure).
-bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series, std::string& error);
+bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
+                     std::string& error);
 
 /// One file's header; fails when it is not a single-component DICOM image.
 bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& header, std::string& error);
@@ -43,7 +44,8 @@ bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& header, std::
 /// Decode the files in order into `voxels` (already sized), rescaled to float. `progress` (if set)
 /// gets the fraction done after each file and returns false to stop.
 bool ReadDicomPixels(const std::vector<std::string>& files, std::size_t pixelsPerFrame,
-  std::vector<float>& voxels, std::string& error, const std::function<bool(double)>& progress);
+                     std::vector<float>& voxels, std::string& error,
+                     const std::function<bool(double)>& progress);
 
 /// True when the file starts like a DICOM Part 10 file ("DICM" at byte 128).
 bool LooksLikeDicom(const std::string& path);

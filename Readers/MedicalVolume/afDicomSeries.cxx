@@ -4,7 +4,8 @@
 
 namespace af
 {
-bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volume, std::string& error)
+bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volume,
+                       std::string& error)
 {
   std::vector<SliceHeader> slices;
   DicomFileHeader h;
@@ -78,7 +79,8 @@ bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volum
   return ComputeStackGeometry(slices, volume.Geometry, error);
 }
 
-bool ReadDicomVoxels(DicomVolume& volume, std::string& error, const std::function<bool(double)>& progress)
+bool ReadDicomVoxels(DicomVolume& volume, std::string& error,
+                     const std::function<bool(double)>& progress)
 {
   const StackGeometry& g = volume.Geometry;
   const std::size_t frame = static_cast<std::size_t>(g.Dimensions[0]) * g.Dimensions[1];

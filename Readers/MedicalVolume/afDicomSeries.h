@@ -20,9 +20,10 @@ struct DicomVolume
 };
 
 /// Read the headers of a series' files and compute its grid (no pixel data yet).
-bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volume, std::string& error);
+bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volume,
+                       std::string& error);
 
 /// Decode the pixels of a series whose geometry ReadDicomGeometry computed.
 bool ReadDicomVoxels(DicomVolume& volume, std::string& error,
-  const std::function<bool(double)>& progress = {});
+                     const std::function<bool(double)>& progress = {});
 } // namespace af

@@ -144,8 +144,8 @@ int vtkAFMedicalVolumeReader::CanReadFile(const char* name)
   return af::ReadNiftiHeader(name, header, error) || af::LooksLikeDicom(name) ? 1 : 0;
 }
 
-int vtkAFMedicalVolumeReader::RequestInformation(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputs)
+int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformationVector**,
+                                                 vtkInformationVector* outputs)
 {
   Internals& in = *this->Internal;
   in = Internals();
@@ -154,7 +154,8 @@ int vtkAFMedicalVolumeReader::RequestInformation(
   vtkInformation* info = outputs->GetInformationObject(0);
   info->Remove(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
   info->Remove(vtkStreamingDemandDrivenPipeline::TIME_RANGE());
-  const auto fail = [&](const std::string& message) {
+  const auto fail = [&](const std::string& message)
+  {
     vtkErrorMacro("Medical Volume Reader: " << message);
     in.Format = Internals::Kind::None;
     in.Error = message;
@@ -182,7 +183,7 @@ int vtkAFMedicalVolumeReader::RequestInformation(
   {
     in.Format = Internals::Kind::Nifti;
     if (!af::ReadNiftiHeader(this->FileName, in.NiftiHeader, error) ||
-      !af::ComputeNiftiGeometry(in.NiftiHeader, in.NiftiGeometry, error))
+        !af::ComputeNiftiGeometry(in.NiftiHeader, in.NiftiGeometry, error))
     {
       return fail(error);
     }
@@ -236,7 +237,7 @@ int vtkAFMedicalVolumeReader::RequestInformation(
     if (!this->SeriesUID.empty() && !chosen)
     {
       return fail("no series '" + this->SeriesUID + "' in '" + folder + "'; it holds " +
-        std::to_string(series.size()) + " series (see the SeriesUID list)");
+                  std::to_string(series.size()) + " series (see the SeriesUID list)");
     }
     if (!chosen && !isFolder)
     {
@@ -254,9 +255,9 @@ int vtkAFMedicalVolumeReader::RequestInformation(
       if (!chosen)
       {
         af::DicomFileHeader header;
-        return fail(af::ReadDicomFileHeader(this->FileName, header, error)
-            ? "'" + this->FileName + "' is not part of any DICOM image series in its folder"
-            : error);
+        return fail(af::ReadDicomFileHeader(this->FileName, header, error) ? "'" + this->FileName +
+                        "' is not part of any DICOM image series in its folder"
+                                                                           : error);
       }
     }
     if (!chosen)
@@ -289,7 +290,9 @@ int vtkAFMedicalVolumeReader::RequestInformation(
   this->GantryTilt =
     af::Degrees(std::atan2(in.Step.cross(in.Normal).norm(), std::abs(in.Step.dot(in.Normal))));
   std::copy(in.Step.data(), in.Step.data() + 3, this->SliceStep);
-  const int extent[6] = { 0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1 };
+  const int extent[6] = {
+    0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1
+  };
   info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   info->Set(vtkDataObject::SPACING(), in.Spacing.data(), 3);
   info->Set(vtkDataObject::ORIGIN(), in.Origin.data(), 3);
@@ -306,8 +309,8 @@ int vtkAFMedicalVolumeReader::RequestInformation(
   return 1;
 }
 
-int vtkAFMedicalVolumeReader::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputs)
+int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector**,
+                                          vtkInformationVector* outputs)
 {
   Internals& in = *this->Internal;
   vtkImageData* output = vtkImageData::GetData(outputs, 0);
@@ -315,7 +318,8 @@ int vtkAFMedicalVolumeReader::RequestData(
   if (!output || in.Format == Internals::Kind::None)
   {
     vtkErrorMacro("Medical Volume Reader: "
-      << (in.Error.empty() ? std::string("nothing to read; set a valid FileName") : in.Error));
+                  << (in.Error.empty() ? std::string("nothing to read; set a valid FileName")
+                                       : in.Error));
     if (output)
     {
       output->Initialize();
@@ -329,12 +333,13 @@ int vtkAFMedicalVolumeReader::RequestData(
   {
     int timeIndex = 0;
     if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()) &&
-      in.NiftiGeometry.TimePoints > 1)
+        in.NiftiGeometry.TimePoints > 1)
     {
       const double t = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
       timeIndex = std::clamp(static_cast<int>(std::lround(t / in.NiftiGeometry.TimeStep)), 0,
-        in.NiftiGeometry.TimePoints - 1);
-      output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), timeIndex * in.NiftiGeometry.TimeStep);
+                             in.NiftiGeometry.TimePoints - 1);
+      output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(),
+                                    timeIndex * in.NiftiGeometry.TimeStep);
     }
     if (!af::ReadNiftiVolume(this->FileName, in.NiftiHeader, timeIndex, voxels, error))
     {
@@ -345,7 +350,8 @@ int vtkAFMedicalVolumeReader::RequestData(
   }
   else
   {
-    const auto progress = [this](double fraction) {
+    const auto progress = [this](double fraction)
+    {
       this->UpdateProgress(fraction);
       return !this->GetAbortExecute();
     };
@@ -365,8 +371,8 @@ int vtkAFMedicalVolumeReader::RequestData(
   output->SetOrigin(in.Origin.data());
   output->SetSpacing(in.Spacing.data());
   output->SetDirectionMatrix(in.Direction(0, 0), in.Direction(0, 1), in.Direction(0, 2),
-    in.Direction(1, 0), in.Direction(1, 1), in.Direction(1, 2), in.Direction(2, 0),
-    in.Direction(2, 1), in.Direction(2, 2));
+                             in.Direction(1, 0), in.Direction(1, 1), in.Direction(1, 2),
+                             in.Direction(2, 0), in.Direction(2, 1), in.Direction(2, 2));
   vtkNew<vtkFloatArray> scalars;
   scalars->SetName("Intensity");
   const vtkIdType count = static_cast<vtkIdType>(voxels.size());

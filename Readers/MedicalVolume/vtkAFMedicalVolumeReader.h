@@ -2,9 +2,9 @@
  * @class vtkAFMedicalVolumeReader
  * @brief Reads a CT or MR volume with its true geometry: a DICOM series or a NIfTI-1/2 file.
  *
- * FileName is a NIfTI file (`.nii`, `.nii.gz`, `.hdr`), a DICOM file (its folder's series that holds
- * it is read), or a folder of DICOM files (the series named by SeriesUID, else the first one).
- * DICOM slices are sorted along their normal; geometry comes from ImagePositionPatient,
+ * FileName is a NIfTI file (`.nii`, `.nii.gz`, `.hdr`), a DICOM file (its folder's series that
+ * holds it is read), or a folder of DICOM files (the series named by SeriesUID, else the first
+ * one). DICOM slices are sorted along their normal; geometry comes from ImagePositionPatient,
  * ImageOrientationPatient and PixelSpacing (LPS mm); rescale slope and intercept are applied (HU
  * for CT). A gantry-tilted series keeps its sheared grid: the direction matrix's third column is
  * the step between slices, not the slice normal. NIfTI geometry comes from the sform, else the

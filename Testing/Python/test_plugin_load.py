@@ -21,17 +21,23 @@ checks.expect(prototype.GetXMLLabel() == "Stereotactic Phantom", "its label is '
 checks.expect(prototype.GetNumberOfOutputPorts() == 6, "it has six output ports: volume, four angiograms, truth")
 checks.expect([prototype.GetOutputPortName(i) for i in range(6)] == ["Volume", "PA_Left", "PA_Right", "LAT_Left", "LAT_Right", "Truth"], "its ports are named")
 
+reader = servermanager.ProxyManager().GetPrototypeProxy("sources", "MedicalVolumeReader")
+checks.expect(reader is not None, "the sources group holds MedicalVolumeReader")
+factory = reader.GetHints().FindNestedElementByName("ReaderFactory") if reader else None
+extensions = factory.GetAttribute("extensions").split() if factory else []
+checks.expect({"nii", "nii.gz", "dcm"} <= set(extensions), "File > Open offers the reader for .nii, .nii.gz, .dcm")
+
 # Every property a user sees is documented in the GUI.
-iterator = prototype.NewPropertyIterator()
-iterator.Begin()
 undocumented = []
-while not iterator.IsAtEnd():
-    prop = iterator.GetProperty()
-    if prop.GetPanelVisibility() != "never" and not prop.GetInformationOnly():
+for proxy in (prototype, reader):
+    iterator = proxy.NewPropertyIterator()
+    iterator.Begin()
+    while not iterator.IsAtEnd():
+        prop = iterator.GetProperty()
         doc = prop.GetDocumentation()
-        if doc is None or not doc.GetDescription().strip():
+        if prop.GetPanelVisibility() != "never" and (doc is None or not doc.GetDescription().strip()):
             undocumented.append(iterator.GetKey())
-    iterator.Next()
+        iterator.Next()
 checks.expect(not undocumented, "undocumented properties: %s" % undocumented)
 
 # The trace records the source and a changed property, so a GUI session can be replayed.

@@ -31,7 +31,8 @@ std::int64_t ReadFully(gzFile file, void* buffer, std::int64_t bytes)
   std::int64_t done = 0;
   while (done < bytes)
   {
-    const unsigned int chunk = static_cast<unsigned int>(std::min<std::int64_t>(bytes - done, 1 << 30));
+    const unsigned int chunk =
+      static_cast<unsigned int>(std::min<std::int64_t>(bytes - done, 1 << 30));
     const int got = gzread(file, out + done, chunk);
     if (got <= 0)
     {
@@ -58,7 +59,8 @@ T Get(const unsigned char* bytes, std::size_t offset, bool swap)
 
 bool EndsWith(const std::string& s, const std::string& suffix)
 {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+    s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out)
@@ -75,7 +77,8 @@ void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out)
   out.SclSlope = Get<float>(h, 112, swap);
   out.SclInter = Get<float>(h, 116, swap);
   out.XYZTUnits = h[123];
-  out.Description.assign(reinterpret_cast<const char*>(h + 148), strnlen(reinterpret_cast<const char*>(h + 148), 80));
+  out.Description.assign(reinterpret_cast<const char*>(h + 148),
+                         strnlen(reinterpret_cast<const char*>(h + 148), 80));
   out.QFormCode = Get<std::int16_t>(h, 252, swap);
   out.SFormCode = Get<std::int16_t>(h, 254, swap);
   out.QuaternB = Get<float>(h, 256, swap);
@@ -105,13 +108,15 @@ void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out)
   out.VoxOffset = Get<std::int64_t>(h, 168, swap);
   out.SclSlope = Get<double>(h, 176, swap);
   out.SclInter = Get<double>(h, 184, swap);
-  out.Description.assign(reinterpret_cast<const char*>(h + 240), strnlen(reinterpret_cast<const char*>(h + 240), 80));
+  out.Description.assign(reinterpret_cast<const char*>(h + 240),
+                         strnlen(reinterpret_cast<const char*>(h + 240), 80));
   out.QFormCode = Get<std::int32_t>(h, 344, swap);
   out.SFormCode = Get<std::int32_t>(h, 348, swap);
   out.QuaternB = Get<double>(h, 352, swap);
   out.QuaternC = Get<double>(h, 360, swap);
   out.QuaternD = Get<double>(h, 368, swap);
-  out.QOffset = Vec3(Get<double>(h, 376, swap), Get<double>(h, 384, swap), Get<double>(h, 392, swap));
+  out.QOffset =
+    Vec3(Get<double>(h, 376, swap), Get<double>(h, 384, swap), Get<double>(h, 392, swap));
   for (int r = 0; r < 3; ++r)
   {
     for (int c = 0; c < 4; ++c)
@@ -178,7 +183,8 @@ std::string NiftiDataFile(const std::string& path, const NiftiHeader& header)
   return path;
 }
 
-bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& error, double maxBytes)
+bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& error,
+                     double maxBytes)
 {
   GzFile file(gzopen(path.c_str(), "rb"));
   if (!file)
@@ -190,7 +196,8 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
   const std::int64_t got = ReadFully(file.get(), h, 348);
   if (got < 348)
   {
-    error = "'" + path + "' is too short for a NIfTI header (" + std::to_string(got) + " of 348 bytes)";
+    error =
+      "'" + path + "' is too short for a NIfTI header (" + std::to_string(got) + " of 348 bytes)";
     return false;
   }
   NiftiHeader out;
@@ -199,11 +206,13 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
   const bool swap = size != 348 && size != 540;
   const std::int32_t sizeofHdr = swap ? swapped : size;
   out.SwapBytes = swap;
-  if (sizeofHdr == 348 && (std::memcmp(h + 344, "n+1", 4) == 0 || std::memcmp(h + 344, "ni1", 4) == 0))
+  if (sizeofHdr == 348 &&
+      (std::memcmp(h + 344, "n+1", 4) == 0 || std::memcmp(h + 344, "ni1", 4) == 0))
   {
     ParseVersion1(h, swap, out);
   }
-  else if (sizeofHdr == 540 && (std::memcmp(h + 4, "n+2", 4) == 0 || std::memcmp(h + 4, "ni2", 4) == 0))
+  else if (sizeofHdr == 540 &&
+           (std::memcmp(h + 4, "n+2", 4) == 0 || std::memcmp(h + 4, "ni2", 4) == 0))
   {
     if (ReadFully(file.get(), h + 348, 540 - 348) < 540 - 348)
     {
@@ -251,7 +260,8 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
   if (msg.str().empty())
   {
     // In double, so a header asking for terabytes cannot overflow the test.
-    const double total = static_cast<double>(out.Dim[1]) * out.Dim[2] * out.Dim[3] * out.Dim[4] * bytes;
+    const double total =
+      static_cast<double>(out.Dim[1]) * out.Dim[2] * out.Dim[3] * out.Dim[4] * bytes;
     if (total > maxBytes)
     {
       msg << "its dimensions " << out.Dim[1] << " x " << out.Dim[2] << " x " << out.Dim[3] << " x "
@@ -274,7 +284,8 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
 
 bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& error)
 {
-  g.Dimensions = { static_cast<int>(h.Dim[1]), static_cast<int>(h.Dim[2]), static_cast<int>(h.Dim[3]) };
+  g.Dimensions = { static_cast<int>(h.Dim[1]), static_cast<int>(h.Dim[2]),
+                   static_cast<int>(h.Dim[3]) };
   g.TimePoints = static_cast<int>(h.Dim[4]);
   g.TimeStep = std::isfinite(h.PixDim[4]) && h.PixDim[4] > 0 ? h.PixDim[4] : 1.0;
   const double unit = MillimetresPerUnit(h.XYZTUnits);
@@ -298,8 +309,8 @@ bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& e
     {
       if (!std::isfinite(h.PixDim[i]) || h.PixDim[i] <= 0)
       {
-        error = "pixdim[" + std::to_string(i) + "] (the voxel size) is " + std::to_string(h.PixDim[i]) +
-          "; it must be positive and finite";
+        error = "pixdim[" + std::to_string(i) + "] (the voxel size) is " +
+          std::to_string(h.PixDim[i]) + "; it must be positive and finite";
         return false;
       }
     }
@@ -343,7 +354,8 @@ bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& e
     g.Spacing[i] = linear.col(i).norm();
     if (!(g.Spacing[i] > 0))
     {
-      error = "the " + g.Source + " gives axis " + std::to_string(i) + " zero length (degenerate voxel size)";
+      error = "the " + g.Source + " gives axis " + std::to_string(i) +
+        " zero length (degenerate voxel size)";
       return false;
     }
     g.Direction.col(i) = linear.col(i) / g.Spacing[i];
@@ -358,13 +370,14 @@ bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& e
 }
 
 bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
-  std::vector<float>& voxels, std::string& error)
+                     std::vector<float>& voxels, std::string& error)
 {
   const std::int64_t count = h.Dim[1] * h.Dim[2] * h.Dim[3];
   const int bytes = NiftiBytesPerVoxel(h.DataType);
   if (volume < 0 || volume >= h.Dim[4])
   {
-    error = "time point " + std::to_string(volume) + " is outside 0.." + std::to_string(h.Dim[4] - 1);
+    error =
+      "time point " + std::to_string(volume) + " is outside 0.." + std::to_string(h.Dim[4] - 1);
     return false;
   }
   const std::string dataPath = NiftiDataFile(path, h);
@@ -374,11 +387,13 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
     error = "cannot open the image data file '" + dataPath + "'";
     return false;
   }
-  const std::int64_t offset = (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
+  const std::int64_t offset =
+    (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
     static_cast<std::int64_t>(volume) * count * bytes;
   if (gzseek(file.get(), static_cast<z_off_t>(offset), SEEK_SET) != static_cast<z_off_t>(offset))
   {
-    error = "'" + dataPath + "' is truncated: it ends before the voxel data at byte " + std::to_string(offset);
+    error = "'" + dataPath + "' is truncated: it ends before the voxel data at byte " +
+      std::to_string(offset);
     return false;
   }
   std::vector<unsigned char> raw(static_cast<std::size_t>(count * bytes));
@@ -391,31 +406,53 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
   }
   voxels.resize(static_cast<std::size_t>(count));
   const bool swap = h.SwapBytes;
-  const auto convert = [&](auto tag) {
+  const auto convert = [&](auto tag)
+  {
     using T = decltype(tag);
     for (std::int64_t n = 0; n < count; ++n)
     {
-      voxels[n] = static_cast<float>(Get<T>(raw.data(), static_cast<std::size_t>(n * sizeof(T)), swap));
+      voxels[n] =
+        static_cast<float>(Get<T>(raw.data(), static_cast<std::size_t>(n * sizeof(T)), swap));
     }
   };
   switch (h.DataType)
   {
-    case 2: convert(std::uint8_t{}); break;
-    case 256: convert(std::int8_t{}); break;
-    case 4: convert(std::int16_t{}); break;
-    case 512: convert(std::uint16_t{}); break;
-    case 8: convert(std::int32_t{}); break;
-    case 768: convert(std::uint32_t{}); break;
-    case 16: convert(float{}); break;
-    case 64: convert(double{}); break;
-    case 1024: convert(std::int64_t{}); break;
-    case 1280: convert(std::uint64_t{}); break;
+    case 2:
+      convert(std::uint8_t{});
+      break;
+    case 256:
+      convert(std::int8_t{});
+      break;
+    case 4:
+      convert(std::int16_t{});
+      break;
+    case 512:
+      convert(std::uint16_t{});
+      break;
+    case 8:
+      convert(std::int32_t{});
+      break;
+    case 768:
+      convert(std::uint32_t{});
+      break;
+    case 16:
+      convert(float{});
+      break;
+    case 64:
+      convert(double{});
+      break;
+    case 1024:
+      convert(std::int64_t{});
+      break;
+    case 1280:
+      convert(std::uint64_t{});
+      break;
     default:
       error = "data type " + std::to_string(h.DataType) + " is not supported";
       return false;
   }
   if (std::isfinite(h.SclSlope) && h.SclSlope != 0.0 && std::isfinite(h.SclInter) &&
-    !(h.SclSlope == 1.0 && h.SclInter == 0.0))
+      !(h.SclSlope == 1.0 && h.SclInter == 0.0))
   {
     const float slope = static_cast<float>(h.SclSlope), inter = static_cast<float>(h.SclInter);
     for (float& v : voxels)

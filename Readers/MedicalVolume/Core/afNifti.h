@@ -21,9 +21,9 @@ namespace af
 {
 struct NiftiHeader
 {
-  int Version = 0;          ///< 1 or 2
-  bool SwapBytes = false;   ///< the file's byte order differs from this machine's
-  bool SingleFile = true;   ///< magic "n+1"/"n+2" (data in the same file) or "ni1"/"ni2"
+  int Version = 0;        ///< 1 or 2
+  bool SwapBytes = false; ///< the file's byte order differs from this machine's
+  bool SingleFile = true; ///< magic "n+1"/"n+2" (data in the same file) or "ni1"/"ni2"
   std::array<std::int64_t, 8> Dim{};
   std::array<double, 8> PixDim{};
   int DataType = 0;
@@ -42,26 +42,26 @@ struct NiftiHeader
 struct NiftiGeometry
 {
   std::array<int, 3> Dimensions{ 1, 1, 1 };
-  int TimePoints = 1;          ///< dim[4] (1 for a 3D image)
-  double TimeStep = 1.0;       ///< pixdim[4] in seconds when known, else 1
-  Vec3 Spacing = Vec3::Ones(); ///< mm
-  Vec3 Origin = Vec3::Zero();  ///< mm, LPS
+  int TimePoints = 1;                ///< dim[4] (1 for a 3D image)
+  double TimeStep = 1.0;             ///< pixdim[4] in seconds when known, else 1
+  Vec3 Spacing = Vec3::Ones();       ///< mm
+  Vec3 Origin = Vec3::Zero();        ///< mm, LPS
   Mat3 Direction = Mat3::Identity(); ///< unit columns, LPS; not necessarily orthogonal (sform)
-  std::string Source;          ///< "sform", "qform" or "pixdim"
+  std::string Source;                ///< "sform", "qform" or "pixdim"
 };
 
 /// Read and check a header. Fails (with a message saying what is wrong) on a file that is not
 /// NIfTI, a truncated header, non-positive or non-finite dimensions or spacing, an unsupported
 /// data type, or dimensions that would need more than maxBytes.
 bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& error,
-  double maxBytes = 32.0 * 1024 * 1024 * 1024);
+                     double maxBytes = 32.0 * 1024 * 1024 * 1024);
 
 /// The geometry the header describes, or false with a message (non-finite or degenerate affine).
 bool ComputeNiftiGeometry(const NiftiHeader& header, NiftiGeometry& geometry, std::string& error);
 
 /// Read time point `volume` (0-based) as float, scaled, in file order (i fastest).
 bool ReadNiftiVolume(const std::string& path, const NiftiHeader& header, int volume,
-  std::vector<float>& voxels, std::string& error);
+                     std::vector<float>& voxels, std::string& error);
 
 /// The image file that holds the voxels (the .img of a .hdr/.img pair, else the path itself).
 std::string NiftiDataFile(const std::string& path, const NiftiHeader& header);

@@ -26,14 +26,14 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
   }
   const SliceHeader& first = slices.front();
   if (!first.Position.allFinite() || !first.RowDirection.allFinite() ||
-    !first.ColumnDirection.allFinite() || first.RowDirection.norm() < 0.5 ||
-    first.ColumnDirection.norm() < 0.5)
+      !first.ColumnDirection.allFinite() || first.RowDirection.norm() < 0.5 ||
+      first.ColumnDirection.norm() < 0.5)
   {
     error = Describe(first) + " has no valid ImagePositionPatient / ImageOrientationPatient";
     return false;
   }
-  if (!(first.ColumnSpacing > 0) || !(first.RowSpacing > 0) || !std::isfinite(first.ColumnSpacing) ||
-    !std::isfinite(first.RowSpacing))
+  if (!(first.ColumnSpacing > 0) || !(first.RowSpacing > 0) ||
+      !std::isfinite(first.ColumnSpacing) || !std::isfinite(first.RowSpacing))
   {
     error = Describe(first) + " has a zero, negative or missing PixelSpacing";
     return false;
@@ -44,7 +44,7 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
   for (const SliceHeader& s : slices)
   {
     if (!s.Position.allFinite() || (s.RowDirection.normalized() - row).norm() > 1e-4 ||
-      (s.ColumnDirection.normalized() - column).norm() > 1e-4)
+        (s.ColumnDirection.normalized() - column).norm() > 1e-4)
     {
       error = Describe(s) + " is oriented differently from " + Describe(first) +
         ": the folder mixes series; choose one series";
@@ -58,16 +58,16 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
       return false;
     }
     if (std::abs(s.ColumnSpacing - first.ColumnSpacing) > 1e-4 * first.ColumnSpacing ||
-      std::abs(s.RowSpacing - first.RowSpacing) > 1e-4 * first.RowSpacing)
+        std::abs(s.RowSpacing - first.RowSpacing) > 1e-4 * first.RowSpacing)
     {
       error = Describe(s) + " has a different PixelSpacing from " + Describe(first);
       return false;
     }
   }
 
-  std::stable_sort(slices.begin(), slices.end(), [&](const SliceHeader& a, const SliceHeader& b) {
-    return normal.dot(a.Position) < normal.dot(b.Position);
-  });
+  std::stable_sort(slices.begin(), slices.end(),
+                   [&](const SliceHeader& a, const SliceHeader& b)
+                   { return normal.dot(a.Position) < normal.dot(b.Position); });
   const int n = static_cast<int>(slices.size());
   g = StackGeometry();
   g.Normal = normal;

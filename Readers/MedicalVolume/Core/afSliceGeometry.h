@@ -20,18 +20,18 @@ namespace af
 struct SliceHeader
 {
   std::string File;
-  Vec3 Position = Vec3::Zero();   ///< ImagePositionPatient, LPS mm (centre of the first pixel)
-  Vec3 RowDirection = Vec3::UnitX();    ///< first three ImageOrientationPatient values
+  Vec3 Position = Vec3::Zero();      ///< ImagePositionPatient, LPS mm (centre of the first pixel)
+  Vec3 RowDirection = Vec3::UnitX(); ///< first three ImageOrientationPatient values
   Vec3 ColumnDirection = Vec3::UnitY(); ///< last three ImageOrientationPatient values
-  double ColumnSpacing = 1.0; ///< mm between columns (PixelSpacing[1])
-  double RowSpacing = 1.0;    ///< mm between rows (PixelSpacing[0])
+  double ColumnSpacing = 1.0;           ///< mm between columns (PixelSpacing[1])
+  double RowSpacing = 1.0;              ///< mm between rows (PixelSpacing[0])
   int Columns = 0, Rows = 0;
   double SliceThickness = 0.0; ///< mm, 0 when absent
 };
 
 struct StackGeometry
 {
-  std::vector<std::string> Files;  ///< in grid order (increasing position along the normal)
+  std::vector<std::string> Files; ///< in grid order (increasing position along the normal)
   std::array<int, 3> Dimensions{ 0, 0, 0 };
   Vec3 Origin = Vec3::Zero();        ///< the first slice's position
   Vec3 Spacing = Vec3::Ones();       ///< columns, rows, |step|
@@ -46,5 +46,6 @@ struct StackGeometry
 /// the slices at fault when they differ in orientation, size or pixel spacing, when two share a
 /// position, or when slices are missing (a step more than 1.5 times the median step); warns when
 /// steps vary by more than 1% of the median.
-bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& geometry, std::string& error);
+bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& geometry,
+                          std::string& error);
 } // namespace af

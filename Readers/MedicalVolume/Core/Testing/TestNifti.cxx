@@ -38,7 +38,7 @@ struct Nifti1Writer
     Put<std::int32_t>(0, 348);
     Put<std::int16_t>(40, nt > 1 ? 4 : 3);
     const std::int16_t dims[4] = { static_cast<std::int16_t>(nx), static_cast<std::int16_t>(ny),
-      static_cast<std::int16_t>(nz), static_cast<std::int16_t>(nt) };
+                                   static_cast<std::int16_t>(nz), static_cast<std::int16_t>(nt) };
     for (int i = 0; i < 4; ++i)
     {
       Put<std::int16_t>(42 + 2 * i, dims[i]);
@@ -68,7 +68,8 @@ struct Nifti1Writer
     }
   }
 
-  std::string Write(const std::string& name, bool compress = false, std::size_t truncateData = 0) const
+  std::string Write(const std::string& name, bool compress = false,
+                    std::size_t truncateData = 0) const
   {
     const std::string path = ::testing::TempDir() + name;
     std::vector<unsigned char> bytes(Header, Header + 352);
@@ -81,7 +82,8 @@ struct Nifti1Writer
     }
     else
     {
-      std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+      std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     }
     return path;
   }
@@ -97,7 +99,8 @@ std::vector<std::int16_t> Ramp(int count)
   return v;
 }
 
-bool Read(const std::string& path, NiftiHeader& h, NiftiGeometry& g, std::vector<float>& voxels, std::string& error)
+bool Read(const std::string& path, NiftiHeader& h, NiftiGeometry& g, std::vector<float>& voxels,
+          std::string& error)
 {
   return ReadNiftiHeader(path, h, error) && ComputeNiftiGeometry(h, g, error) &&
     ReadNiftiVolume(path, h, 0, voxels, error);
@@ -198,7 +201,7 @@ TEST(Nifti, BigEndianCompressedAndScaledFilesRead)
     big.Put<float>(76 + 4 * i, 1.0f);
   }
   big.Put<float>(108, 352.0f);
-  big.Put<float>(112, 2.0f);   // scl_slope
+  big.Put<float>(112, 2.0f);     // scl_slope
   big.Put<float>(116, -1024.0f); // scl_inter
   std::memcpy(big.Header + 344, "n+1", 4);
   big.SetVoxels(Ramp(27));
@@ -238,7 +241,8 @@ TEST(Nifti, BadFilesFailWithWhatIsWrong)
   NiftiGeometry g;
   std::vector<float> v;
   std::string error;
-  const auto fails = [&](const std::string& path, const std::string& expected) {
+  const auto fails = [&](const std::string& path, const std::string& expected)
+  {
     error.clear();
     const bool ok = Read(path, h, g, v, error);
     EXPECT_FALSE(ok) << path;

@@ -9,8 +9,10 @@ namespace af
 {
 namespace
 {
-// An axial stack of n slices, tilted by `tilt` degrees about the row axis, stepping along the table.
-std::vector<SliceHeader> Stack(int n, double tilt, double step, const Vec3& start = Vec3(-120, -130, 40))
+// An axial stack of n slices, tilted by `tilt` degrees about the row axis, stepping along the
+// table.
+std::vector<SliceHeader> Stack(int n, double tilt, double step,
+                               const Vec3& start = Vec3(-120, -130, 40))
 {
   std::vector<SliceHeader> slices;
   const Vec3 row = Vec3::UnitX();
