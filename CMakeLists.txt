@@ -39,6 +39,7 @@ endif ()
 add_subdirectory(Filters/Common/Core)
 add_subdirectory(Filters/Phantom/Core)
 add_subdirectory(Readers/MedicalVolume/Core)
+add_subdirectory(Filters/Resample/Core)
 
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"

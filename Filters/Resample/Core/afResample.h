@@ -1,0 +1,66 @@
+/**
+ * @file afResample.h
+ * @brief Separable resampling of volumes: interpolation kernels, per-axis weights, B-spline
+ * prefilter.
+ *
+ * Both AngioFusion resampling filters move samples along grid axes only (gantry-tilt correction
+ * shifts each slice in its own plane; isotropic resampling changes the spacing of an axis), so
+ * every resampling is a sequence of 1D resamplings along axes. The weights of one axis are computed
+ * once and applied to every line, and the result equals the tensor-product (bilinear, tricubic,
+ * ...) interpolation.
+ *
+ * Kernels: nearest, linear, cubic B-spline (approximating; made interpolating by the recursive
+ * prefilter, so it reproduces the samples exactly), Catmull-Rom (interpolating cubic, a = -0.5) and
+ * a Lanczos windowed sinc (a = 3). When an axis is downsampled by s > 1 every kernel but nearest is
+ * stretched by s (and scaled by 1/s), a low-pass that keeps the result free of aliasing.
+ */
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace af
+{
+enum class Kernel
+{
+  Nearest = 0,
+  Linear = 1,
+  CubicBSpline = 2,
+  CatmullRom = 3,
+  LanczosSinc = 4
+};
+
+const char* KernelName(Kernel kernel);
+
+/// The weights that resample one axis: output sample j = sum_t Weights[j][t] * input[First[j] + t],
+/// with indices outside 0..n-1 mirrored about the end samples.
+struct AxisWeights
+{
+  std::vector<int> First;
+  std::vector<int> Taps;
+  std::vector<float> Weights; ///< Taps per output sample, contiguous
+  int TapsPerSample = 0;
+  bool Identity = false; ///< every output sample is exactly one input sample
+};
+
+/// Weights for output samples at continuous input indices u_j = start + j * step, j = 0..count-1.
+/// `step` > 1 downsamples: with `antialias` the kernel is stretched by `step` (unless it is
+/// Nearest).
+AxisWeights MakeAxisWeights(Kernel kernel, double start, double step, int count,
+                            bool antialias = true);
+
+/// Resample a volume (x fastest) along one axis (0, 1, 2) with the given weights; `output` must
+/// hold the volume with that axis resized to the weights' count. Lines [lineBegin, lineEnd) of the
+/// other two axes (numbered with the lower axis fastest) are done: callers split them over threads.
+void ResampleAxis(const float* input, const int dims[3], int axis, const AxisWeights& weights,
+                  float* output, std::size_t lineBegin, std::size_t lineEnd);
+
+/// Number of lines along `axis` (the product of the other two dimensions).
+std::size_t LineCount(const int dims[3], int axis);
+
+/// Turn samples into cubic B-spline coefficients along one axis, in place (mirror boundaries), so
+/// that B-spline interpolation reproduces the samples. Lines as in ResampleAxis.
+void BSplinePrefilterAxis(float* volume, const int dims[3], int axis, std::size_t lineBegin,
+                          std::size_t lineEnd);
+} // namespace af

@@ -1,0 +1,182 @@
+#include "afVolumeResampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace af
+{
+bool PlanTiltCorrection(const GridGeometry& in, bool userTilt, double tiltDegrees, int axis,
+                        TiltExtent extent, TiltCorrectionPlan& plan, std::string& error)
+{
+  const Vec3 r = in.Direction.col(0).normalized();
+  const Vec3 c = in.Direction.col(1).normalized();
+  if (std::abs(r.dot(c)) > 1e-6)
+  {
+    error = "the input's row and column directions are not orthogonal; only the slice stacking may "
+            "be sheared";
+    return false;
+  }
+  const Vec3 n = r.cross(c);
+  Vec3 s = in.Direction.col(2).normalized() * in.Spacing[2];
+  if (userTilt)
+  {
+    if (!std::isfinite(tiltDegrees) || std::abs(tiltDegrees) >= 80.0)
+    {
+      error = "TiltAngle must be finite and within -80..80 degrees";
+      return false;
+    }
+    if (axis != 0 && axis != 1)
+    {
+      error = "TiltAxis must be 0 (about the row axis) or 1 (about the column axis)";
+      return false;
+    }
+    // About the row axis the step leans towards the columns' direction, and vice versa.
+    const Vec3 lean = axis == 0 ? c : r;
+    s =
+      in.Spacing[2] * (std::cos(Radians(tiltDegrees)) * n + std::sin(Radians(tiltDegrees)) * lean);
+  }
+  const double h = s.dot(n);
+  if (!(h > 1e-6 * s.norm()))
+  {
+    error = "the slice step does not leave the slice plane (or runs against the normal); the "
+            "volume cannot be a stack of slices";
+    return false;
+  }
+  plan = TiltCorrectionPlan();
+  plan.Step = s;
+  plan.TiltDegrees = Degrees(std::atan2(s.cross(n).norm(), h));
+  plan.ShiftI = s.dot(r) / in.Spacing[0];
+  plan.ShiftJ = s.dot(c) / in.Spacing[1];
+  const int nk = in.Dimensions[2];
+  // The in-plane index range of the data, over all slices, for the output's extent.
+  const double lastI = plan.ShiftI * (nk - 1), lastJ = plan.ShiftJ * (nk - 1);
+  int dims[2] = { in.Dimensions[0], in.Dimensions[1] };
+  double first[2] = { 0.0, 0.0 };
+  const double shift[2] = { lastI, lastJ };
+  for (int a = 0; a < 2; ++a)
+  {
+    const double lo = std::min(0.0, shift[a]), hi = std::max(0.0, shift[a]);
+    if (extent == TiltExtent::PadToData)
+    {
+      first[a] = std::floor(lo + 1e-9);
+      dims[a] = in.Dimensions[a] + static_cast<int>(std::ceil(hi - 1e-9) - first[a]);
+    }
+    else if (extent == TiltExtent::CropToData)
+    {
+      first[a] = std::ceil(hi - 1e-9);
+      dims[a] = in.Dimensions[a] - static_cast<int>(first[a] - std::floor(lo + 1e-9));
+      if (dims[a] < 1)
+      {
+        error = "the slices of this tilt do not overlap in the plane; use KeepGrid or PadToData";
+        return false;
+      }
+    }
+  }
+  plan.OffsetI = first[0];
+  plan.OffsetJ = first[1];
+  plan.Identity = std::abs(plan.ShiftI) < 1e-12 && std::abs(plan.ShiftJ) < 1e-12 && first[0] == 0 &&
+    first[1] == 0 && (in.Direction.col(2) - n).norm() < 1e-12;
+  plan.Output.Dimensions = { dims[0], dims[1], nk };
+  plan.Output.Spacing = Vec3(in.Spacing[0], in.Spacing[1], h);
+  plan.Output.Direction.col(0) = r;
+  plan.Output.Direction.col(1) = c;
+  plan.Output.Direction.col(2) = n;
+  plan.Output.Origin = in.Origin + first[0] * in.Spacing[0] * r + first[1] * in.Spacing[1] * c;
+  return true;
+}
+
+void CorrectTiltSlices(const float* input, const GridGeometry& in, const TiltCorrectionPlan& plan,
+                       Kernel kernel, float fill, int kBegin, int kEnd, float* output)
+{
+  const int nx = in.Dimensions[0], ny = in.Dimensions[1];
+  const int ox = plan.Output.Dimensions[0], oy = plan.Output.Dimensions[1];
+  const std::size_t inSlice = static_cast<std::size_t>(nx) * ny;
+  const std::size_t outSlice = static_cast<std::size_t>(ox) * oy;
+  std::vector<float> work(inSlice), rows(static_cast<std::size_t>(ox) * ny);
+  for (int k = kBegin; k < kEnd; ++k)
+  {
+    const float* slice = input + inSlice * k;
+    float* out = output + outSlice * k;
+    if (plan.Identity)
+    {
+      std::copy(slice, slice + inSlice, out);
+      continue;
+    }
+    // Input index of output (0, 0) in this slice.
+    const double startI = plan.OffsetI - k * plan.ShiftI;
+    const double startJ = plan.OffsetJ - k * plan.ShiftJ;
+    std::copy(slice, slice + inSlice, work.begin());
+    int dims[3] = { nx, ny, 1 };
+    if (kernel == Kernel::CubicBSpline)
+    {
+      BSplinePrefilterAxis(work.data(), dims, 0, 0, LineCount(dims, 0));
+      BSplinePrefilterAxis(work.data(), dims, 1, 0, LineCount(dims, 1));
+    }
+    // Shift along i, then along j: the tensor-product interpolation of the in-plane shift.
+    const AxisWeights wi = MakeAxisWeights(kernel, startI, 1.0, ox);
+    ResampleAxis(work.data(), dims, 0, wi, rows.data(), 0, LineCount(dims, 0));
+    int rowDims[3] = { ox, ny, 1 };
+    const AxisWeights wj = MakeAxisWeights(kernel, startJ, 1.0, oy);
+    ResampleAxis(rows.data(), rowDims, 1, wj, out, 0, LineCount(rowDims, 1));
+    // Samples that come from outside the slice (cell convention: beyond half a pixel) are fill.
+    for (int j = 0; j < oy; ++j)
+    {
+      const double v = startJ + j;
+      const bool rowInside = v >= -0.5 && v <= ny - 0.5;
+      for (int i = 0; i < ox; ++i)
+      {
+        const double u = startI + i;
+        if (!rowInside || u < -0.5 || u > nx - 0.5)
+        {
+          out[i + static_cast<std::size_t>(ox) * j] = fill;
+        }
+      }
+    }
+  }
+}
+
+bool PlanIsotropicResample(const GridGeometry& in, double voxelSize, IsotropicPlan& plan,
+                           std::string& error)
+{
+  if (!((in.Direction.transpose() * in.Direction - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-6))
+  {
+    error = "the input grid is sheared (its direction matrix is not orthonormal, as after a gantry "
+            "tilt); apply Gantry Tilt Correction first";
+    return false;
+  }
+  const double h = voxelSize == 0.0 ? in.Spacing.minCoeff() : voxelSize;
+  if (!std::isfinite(h) || h <= 0)
+  {
+    std::ostringstream msg;
+    msg << "VoxelSize must be positive (or 0 for the smallest input spacing), got " << voxelSize;
+    error = msg.str();
+    return false;
+  }
+  plan = IsotropicPlan();
+  double total = 1.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double length = in.Dimensions[a] * in.Spacing[a];
+    const int n = std::max(1, static_cast<int>(std::lround(length / h)));
+    plan.Output.Dimensions[a] = n;
+    plan.Step[a] = h / in.Spacing[a];
+    plan.Start[a] = 0.5 * (in.Dimensions[a] - 1) - 0.5 * (n - 1) * plan.Step[a];
+    total *= n;
+  }
+  if (total > 2147483647.0)
+  {
+    error = "VoxelSize " + std::to_string(h) +
+      " mm would give more than 2^31 voxels; choose a larger size";
+    return false;
+  }
+  plan.Output.Spacing = Vec3::Constant(h);
+  plan.Output.Direction = in.Direction;
+  plan.Output.Origin = in.Origin +
+    in.Direction *
+      Vec3(plan.Start[0] * in.Spacing[0], plan.Start[1] * in.Spacing[1],
+           plan.Start[2] * in.Spacing[2]);
+  return true;
+}
+} // namespace af

@@ -1,0 +1,77 @@
+/**
+ * @file afVolumeResampling.h
+ * @brief Plans and runs gantry-tilt correction and isotropic resampling on a volume grid (LPS mm).
+ *
+ * Gantry-tilt correction (thesis 4.3.1, "correction of skew"): with row and column directions r
+ * and c (unit, orthogonal), normal n = r x c and slice step s, a point of slice k at in-plane index
+ * (i, j) lies at origin + i dr r + j dc c + k s. On the rectilinear grid with axes (r, c, n) and
+ * slice spacing h = s . n, the same slice holds the point at index (i - k (s . r) / dr,
+ * j - k (s . c) / dc): each slice is shifted in its own plane, and only in-plane interpolation is
+ * needed. A zero tilt is a copy.
+ *
+ * Isotropic resampling (cell convention: voxel i covers [i - 1/2, i + 1/2] spacings): each axis of
+ * n samples of spacing d, length n d, gets n' = max(1, round(n d / h)) cubic voxels of size h
+ * centred on the same centre, so the physical extent is kept to within h / 2 at each end (exactly
+ * when n d is a multiple of h).
+ */
+#pragma once
+
+#include "afResample.h"
+#include "afRigidTransform.h"
+
+#include <array>
+#include <string>
+
+namespace af
+{
+struct GridGeometry
+{
+  std::array<int, 3> Dimensions{ 0, 0, 0 };
+  Vec3 Origin = Vec3::Zero();
+  Vec3 Spacing = Vec3::Ones();
+  Mat3 Direction = Mat3::Identity(); ///< unit columns
+};
+
+enum class TiltExtent
+{
+  KeepGrid = 0,   ///< the input's in-plane grid; uncovered samples get the fill value
+  CropToData = 1, ///< only the region every slice covers
+  PadToData = 2   ///< the region any slice covers; nothing is lost
+};
+
+struct TiltCorrectionPlan
+{
+  GridGeometry Output;
+  double TiltDegrees = 0.0;
+  Vec3 Step = Vec3::Zero();        ///< the slice step used, mm
+  double OffsetI = 0, OffsetJ = 0; ///< input index of output (0, 0) in slice 0
+  double ShiftI = 0, ShiftJ = 0;   ///< change of that input index per slice
+  bool Identity = false;           ///< nothing to shift: the output is the input
+};
+
+/// The step comes from the input grid (its third direction column times its third spacing), or,
+/// with userTilt, from tiltDegrees about the row (axis 0) or column (axis 1) axis with the input's
+/// third spacing as the table step. Fails when rows and columns are not orthogonal or the step
+/// lies in the slice plane.
+bool PlanTiltCorrection(const GridGeometry& input, bool userTilt, double tiltDegrees, int axis,
+                        TiltExtent extent, TiltCorrectionPlan& plan, std::string& error);
+
+/// Shift slices [kBegin, kEnd) of `input` into `output` (both x fastest). Samples whose input
+/// position falls outside the input slice get `fill`.
+void CorrectTiltSlices(const float* input, const GridGeometry& inputGrid,
+                       const TiltCorrectionPlan& plan, Kernel kernel, float fill, int kBegin,
+                       int kEnd, float* output);
+
+struct IsotropicPlan
+{
+  GridGeometry Output;
+  std::array<double, 3> Start{ 0, 0, 0 }; ///< input index of output sample 0, per axis
+  std::array<double, 3> Step{ 1, 1, 1 };  ///< input index step per output sample, per axis
+};
+
+/// voxelSize 0 means the smallest input spacing. Fails on a sheared or non-orthonormal direction
+/// ("correct the gantry tilt first"), a non-positive or non-finite size, or an output over 2^31
+/// voxels.
+bool PlanIsotropicResample(const GridGeometry& input, double voxelSize, IsotropicPlan& plan,
+                           std::string& error);
+} // namespace af

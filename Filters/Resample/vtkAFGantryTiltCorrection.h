@@ -1,0 +1,101 @@
+/**
+ * @class vtkAFGantryTiltCorrection
+ * @brief Puts a gantry-tilted (sheared) CT/MR stack on a rectilinear grid with its true geometry.
+ *
+ * Input: vtkImageData whose slice step is not along the slice normal, as the Medical Volume Reader
+ * gives for a tilted DICOM series (the step is the direction matrix's third column times the third
+ * spacing), or an orthogonal volume with a known tilt (TiltSource = User: TiltAngle about the row
+ * or column axis, the third spacing being the table step). Output: the same slices on the grid
+ * with axes (rows, columns, normal) and slice spacing step . normal; each slice is shifted in its
+ * own plane (thesis 4.3.1), so only in-plane interpolation is needed, and a zero tilt is an exact
+ * copy. Field data: "CorrectedGantryTilt" (degrees) and "CorrectedSliceStep" (mm).
+ *
+ * @sa vtkAFIsotropicResample, afVolumeResampling.h
+ */
+#ifndef vtkAFGantryTiltCorrection_h
+#define vtkAFGantryTiltCorrection_h
+
+#include "AngioFusionResampleModule.h"
+
+#include <vtkImageAlgorithm.h>
+
+class ANGIOFUSIONRESAMPLE_EXPORT vtkAFGantryTiltCorrection : public vtkImageAlgorithm
+{
+public:
+  static vtkAFGantryTiltCorrection* New();
+  vtkTypeMacro(vtkAFGantryTiltCorrection, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum InterpolationType
+  {
+    NEAREST = 0,
+    LINEAR = 1,
+    CUBIC_BSPLINE = 2,
+    CATMULL_ROM = 3,
+    WINDOWED_SINC = 4
+  };
+  enum ExtentType
+  {
+    KEEP_GRID = 0,
+    CROP_TO_DATA = 1,
+    PAD_TO_DATA = 2
+  };
+
+  ///@{
+  /// In-plane interpolation: nearest, linear, cubic B-spline (default), Catmull-Rom, windowed sinc.
+  vtkSetMacro(Interpolation, int);
+  vtkGetMacro(Interpolation, int);
+  ///@}
+
+  ///@{
+  /// Output extent: keep the input's in-plane grid (default), crop to what every slice covers, or
+  /// pad to hold every slice.
+  vtkSetMacro(OutputExtent, int);
+  vtkGetMacro(OutputExtent, int);
+  ///@}
+
+  ///@{
+  /// Take the tilt from the input's geometry (false, default) or from TiltAngle and TiltAxis.
+  vtkSetMacro(UserTilt, bool);
+  vtkGetMacro(UserTilt, bool);
+  ///@}
+
+  ///@{
+  /// User tilt in degrees (default 0) about the row axis (TiltAxis 0, default) or the column axis
+  /// (1).
+  vtkSetMacro(TiltAngle, double);
+  vtkGetMacro(TiltAngle, double);
+  vtkSetMacro(TiltAxis, int);
+  vtkGetMacro(TiltAxis, int);
+  ///@}
+
+  ///@{
+  /// Value of samples no slice covers. Default: the input's minimum (FillWithMinimum on).
+  vtkSetMacro(FillWithMinimum, bool);
+  vtkGetMacro(FillWithMinimum, bool);
+  vtkSetMacro(FillValue, double);
+  vtkGetMacro(FillValue, double);
+  ///@}
+
+protected:
+  vtkAFGantryTiltCorrection();
+  ~vtkAFGantryTiltCorrection() override = default;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Interpolation = CUBIC_BSPLINE;
+  int OutputExtent = KEEP_GRID;
+  bool UserTilt = false;
+  double TiltAngle = 0.0;
+  int TiltAxis = 0;
+  bool FillWithMinimum = true;
+  double FillValue = 0.0;
+
+private:
+  vtkAFGantryTiltCorrection(const vtkAFGantryTiltCorrection&) = delete;
+  void operator=(const vtkAFGantryTiltCorrection&) = delete;
+};
+
+#endif

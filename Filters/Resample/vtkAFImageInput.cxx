@@ -1,0 +1,162 @@
+#include "vtkAFImageInput.h"
+
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkMatrix3x3.h>
+#include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace afvtk
+{
+std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& in)
+{
+  if (!image)
+  {
+    return "the input is not image data; connect a volume (vtkImageData)";
+  }
+  image->GetDimensions(in.Dimensions);
+  if (in.Dimensions[0] < 1 || in.Dimensions[1] < 1 || in.Dimensions[2] < 1 ||
+      image->GetNumberOfPoints() == 0)
+  {
+    return "the input volume is empty";
+  }
+  vtkDataArray* scalars = chosen ? chosen : image->GetPointData()->GetScalars();
+  if (!scalars)
+  {
+    return "the input has no point scalars; choose the array to resample";
+  }
+  if (scalars->GetNumberOfTuples() != image->GetNumberOfPoints())
+  {
+    return "the chosen array is not a point array of the input volume";
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    return "the input scalars have " + std::to_string(scalars->GetNumberOfComponents()) +
+      " components; resampling needs one";
+  }
+  const double* spacing = image->GetSpacing();
+  for (int i = 0; i < 3; ++i)
+  {
+    if (!std::isfinite(spacing[i]) || spacing[i] <= 0)
+    {
+      std::ostringstream msg;
+      msg << "the input's spacing along axis " << i << " is " << spacing[i]
+          << "; it must be positive and finite";
+      return msg.str();
+    }
+  }
+  in.Origin = af::Vec3(image->GetOrigin());
+  in.Spacing = af::Vec3(spacing);
+  const vtkMatrix3x3* d = image->GetDirectionMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      in.Direction(r, c) = d->GetElement(r, c);
+    }
+  }
+  if (!in.Origin.allFinite() || !in.Direction.allFinite() ||
+      std::abs(in.Direction.determinant()) < 1e-6)
+  {
+    return "the input's origin or direction matrix is not finite or not invertible";
+  }
+  const vtkIdType count = scalars->GetNumberOfTuples();
+  in.Voxels.resize(static_cast<std::size_t>(count));
+  in.Minimum = std::numeric_limits<double>::infinity();
+  for (vtkIdType n = 0; n < count; ++n)
+  {
+    const double v = scalars->GetComponent(n, 0);
+    in.Voxels[n] = static_cast<float>(v);
+    if (v < in.Minimum)
+    {
+      in.Minimum = v;
+    }
+  }
+  in.ArrayName = scalars->GetName() ? scalars->GetName() : "Intensity";
+  return "";
+}
+
+bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid)
+{
+  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return false;
+  }
+  int extent[6];
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.Dimensions[a] = extent[2 * a + 1] - extent[2 * a] + 1;
+  }
+  double spacing[3] = { 1, 1, 1 }, origin[3] = { 0, 0, 0 };
+  if (info->Has(vtkDataObject::SPACING()))
+  {
+    info->Get(vtkDataObject::SPACING(), spacing);
+  }
+  if (info->Has(vtkDataObject::ORIGIN()))
+  {
+    info->Get(vtkDataObject::ORIGIN(), origin);
+  }
+  grid.Spacing = af::Vec3(spacing);
+  grid.Origin = af::Vec3(origin);
+  grid.Direction = af::Mat3::Identity();
+  if (info->Has(vtkDataObject::DIRECTION()))
+  {
+    double d[9];
+    info->Get(vtkDataObject::DIRECTION(), d);
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        grid.Direction(r, c) = d[3 * r + c];
+      }
+    }
+  }
+  return grid.Dimensions[0] > 0 && grid.Dimensions[1] > 0 && grid.Dimensions[2] > 0;
+}
+
+void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid)
+{
+  const int extent[6] = { 0, grid.Dimensions[0] - 1, 0, grid.Dimensions[1] - 1,
+                          0, grid.Dimensions[2] - 1 };
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  info->Set(vtkDataObject::SPACING(), grid.Spacing.data(), 3);
+  info->Set(vtkDataObject::ORIGIN(), grid.Origin.data(), 3);
+  double d[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      d[3 * r + c] = grid.Direction(r, c);
+    }
+  }
+  info->Set(vtkDataObject::DIRECTION(), d, 9);
+  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+}
+
+af::GridGeometry GridOf(const VolumeInput& input)
+{
+  af::GridGeometry grid;
+  grid.Dimensions = { input.Dimensions[0], input.Dimensions[1], input.Dimensions[2] };
+  grid.Origin = input.Origin;
+  grid.Spacing = input.Spacing;
+  grid.Direction = input.Direction;
+  return grid;
+}
+
+void SetImageGeometry(vtkImageData* image, const int dims[3], const af::Vec3& origin,
+                      const af::Vec3& spacing, const af::Mat3& direction)
+{
+  image->SetExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1);
+  image->SetOrigin(origin.data());
+  image->SetSpacing(spacing.data());
+  image->SetDirectionMatrix(direction(0, 0), direction(0, 1), direction(0, 2), direction(1, 0),
+                            direction(1, 1), direction(1, 2), direction(2, 0), direction(2, 1),
+                            direction(2, 2));
+}
+} // namespace afvtk

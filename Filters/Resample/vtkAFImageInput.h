@@ -1,0 +1,46 @@
+/**
+ * @file vtkAFImageInput.h
+ * @brief Reading and checking a volume input once, for AngioFusion's image filters.
+ */
+#pragma once
+
+#include "afVolumeResampling.h"
+
+#include <string>
+#include <vector>
+
+class vtkDataArray;
+class vtkImageData;
+class vtkInformation;
+
+namespace afvtk
+{
+/// A scalar volume as the cores want it: float samples (x fastest) and its geometry.
+struct VolumeInput
+{
+  int Dimensions[3] = { 0, 0, 0 };
+  af::Vec3 Origin = af::Vec3::Zero();
+  af::Vec3 Spacing = af::Vec3::Ones();
+  af::Mat3 Direction = af::Mat3::Identity();
+  std::vector<float> Voxels;
+  std::string ArrayName;
+  double Minimum = 0.0;
+};
+
+/// Check a volume input and copy the chosen array (the active scalars when null) to float;
+/// returns "" or what to fix.
+std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& input);
+
+/// The grid an input's pipeline information announces (false when it announces none).
+bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid);
+
+/// Announce a grid on an output's pipeline information.
+void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid);
+
+/// The grid of a volume read by ReadVolumeInput.
+af::GridGeometry GridOf(const VolumeInput& input);
+
+/// Geometry of an output image (origin, spacing, direction, extent).
+void SetImageGeometry(vtkImageData* image, const int dims[3], const af::Vec3& origin,
+                      const af::Vec3& spacing, const af::Mat3& direction);
+} // namespace afvtk

@@ -1,0 +1,64 @@
+/**
+ * @class vtkAFIsotropicResample
+ * @brief Resamples a volume to cubic voxels over the same physical extent.
+ *
+ * Input: vtkImageData with an orthonormal direction matrix (correct a gantry tilt first). Output:
+ * cubic voxels of VoxelSize mm (0, the default, means the smallest input spacing), centred on the
+ * input's centre; with the cell convention (a voxel covers half a spacing on each side of its
+ * centre) each axis of length n d gets round(n d / VoxelSize) voxels. Interpolation: nearest,
+ * linear, cubic B-spline (default; made interpolating by its recursive prefilter), Catmull-Rom
+ * (interpolating cubic), Lanczos windowed sinc (a = 3). With AntiAlias (default on) an axis that is
+ * downsampled is filtered by the kernel stretched to the output spacing.
+ *
+ * @sa vtkAFGantryTiltCorrection, afVolumeResampling.h
+ */
+#ifndef vtkAFIsotropicResample_h
+#define vtkAFIsotropicResample_h
+
+#include "AngioFusionResampleModule.h"
+
+#include <vtkImageAlgorithm.h>
+
+class ANGIOFUSIONRESAMPLE_EXPORT vtkAFIsotropicResample : public vtkImageAlgorithm
+{
+public:
+  static vtkAFIsotropicResample* New();
+  vtkTypeMacro(vtkAFIsotropicResample, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Edge of the cubic output voxels in mm; 0 (default) takes the smallest input spacing.
+  vtkSetMacro(VoxelSize, double);
+  vtkGetMacro(VoxelSize, double);
+  ///@}
+
+  ///@{
+  /// Interpolation (vtkAFGantryTiltCorrection::InterpolationType values); default cubic B-spline.
+  vtkSetMacro(Interpolation, int);
+  vtkGetMacro(Interpolation, int);
+  ///@}
+
+  ///@{
+  /// Low-pass an axis that is downsampled (default on).
+  vtkSetMacro(AntiAlias, bool);
+  vtkGetMacro(AntiAlias, bool);
+  ///@}
+
+protected:
+  vtkAFIsotropicResample();
+  ~vtkAFIsotropicResample() override = default;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double VoxelSize = 0.0;
+  int Interpolation = 2;
+  bool AntiAlias = true;
+
+private:
+  vtkAFIsotropicResample(const vtkAFIsotropicResample&) = delete;
+  void operator=(const vtkAFIsotropicResample&) = delete;
+};
+
+#endif
