@@ -116,10 +116,9 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
   scalars->SetName(in.ArrayName.c_str());
   scalars->SetNumberOfTuples(output->GetNumberOfPoints());
   const float fill = static_cast<float>(this->FillWithMinimum ? in.Minimum : this->FillValue);
-  const SliceShifter shifter{
-    in.Voxels.data(),      grid, plan, static_cast<af::Kernel>(this->Interpolation), fill,
-    scalars->GetPointer(0)
-  };
+  const SliceShifter shifter{ in.Data, grid,
+                              plan,    static_cast<af::Kernel>(this->Interpolation),
+                              fill,    scalars->GetPointer(0) };
   if (!afvtk::ParallelForWithProgress(this, grid.Dimensions[2], 0.0, 1.0, shifter))
   {
     output->Initialize();

@@ -7,6 +7,9 @@
 #include <vtkPointData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <vtkTemplateAliasMacro.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -66,17 +69,31 @@ std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInp
     return "the input's origin or direction matrix is not finite or not invertible";
   }
   const vtkIdType count = scalars->GetNumberOfTuples();
-  in.Voxels.resize(static_cast<std::size_t>(count));
-  in.Minimum = std::numeric_limits<double>::infinity();
-  for (vtkIdType n = 0; n < count; ++n)
+  in.Voxels.clear();
+  if (scalars->GetDataType() == VTK_FLOAT)
   {
-    const double v = scalars->GetComponent(n, 0);
-    in.Voxels[n] = static_cast<float>(v);
-    if (v < in.Minimum)
-    {
-      in.Minimum = v;
-    }
+    // Float input is read in place: copying a large volume costs more than resampling it.
+    in.Data = static_cast<const float*>(scalars->GetVoidPointer(0));
   }
+  else
+  {
+    in.Voxels.resize(static_cast<std::size_t>(count));
+    switch (scalars->GetDataType())
+    {
+      vtkTemplateMacro({
+        const auto* source = static_cast<const VTK_TT*>(scalars->GetVoidPointer(0));
+        std::transform(source, source + count, in.Voxels.begin(),
+                       [](VTK_TT v) { return static_cast<float>(v); });
+      });
+      default:
+        for (vtkIdType n = 0; n < count; ++n)
+        {
+          in.Voxels[n] = static_cast<float>(scalars->GetComponent(n, 0));
+        }
+    }
+    in.Data = in.Voxels.data();
+  }
+  in.Minimum = count > 0 ? *std::min_element(in.Data, in.Data + count) : 0.0;
   in.ArrayName = scalars->GetName() ? scalars->GetName() : "Intensity";
   return "";
 }

@@ -22,7 +22,8 @@ struct VolumeInput
   af::Vec3 Origin = af::Vec3::Zero();
   af::Vec3 Spacing = af::Vec3::Ones();
   af::Mat3 Direction = af::Mat3::Identity();
-  std::vector<float> Voxels;
+  std::vector<float> Voxels;   ///< the samples as float, unless the input already was float
+  const float* Data = nullptr; ///< the samples: Voxels' or the input float array's own buffer
   std::string ArrayName;
   double Minimum = 0.0;
 };

@@ -12,6 +12,7 @@
 #include <vtkPointData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <memory>
 #include <utility>
 
 vtkStandardNewMacro(vtkAFIsotropicResample);
@@ -108,19 +109,53 @@ int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** 
     return 0;
   }
 
-  // One 1D pass per axis; the B-spline's prefilter runs along axes that are not downsampled.
+  // One 1D pass per axis that moves samples; the B-spline's prefilter runs along axes that are
+  // not downsampled. Buffers: the input (read in place), one working volume per pass, and the
+  // output array, which the last pass writes directly.
   const af::Kernel kernel = static_cast<af::Kernel>(this->Interpolation);
-  std::vector<float> current = std::move(in.Voxels), next;
-  int dims[3] = { in.Dimensions[0], in.Dimensions[1], in.Dimensions[2] };
+  std::vector<int> axes;
   for (int axis = 0; axis < 3; ++axis)
   {
-    const double progressStart = axis / 3.0, progressEnd = (axis + 1) / 3.0;
+    if (!(plan.Step[axis] == 1.0 && plan.Start[axis] == 0.0 &&
+          plan.Output.Dimensions[axis] == in.Dimensions[axis]))
+    {
+      axes.push_back(axis);
+    }
+  }
+  afvtk::SetImageGeometry(output, plan.Output.Dimensions.data(), plan.Output.Origin,
+                          plan.Output.Spacing, plan.Output.Direction);
+  vtkNew<vtkFloatArray> scalars;
+  scalars->SetName(in.ArrayName.c_str());
+  scalars->SetNumberOfTuples(output->GetNumberOfPoints());
+  float* result = scalars->GetPointer(0);
+  int dims[3] = { in.Dimensions[0], in.Dimensions[1], in.Dimensions[2] };
+  if (axes.empty())
+  {
+    std::copy(in.Data, in.Data + scalars->GetNumberOfTuples(), result);
+  }
+  const float* source = in.Data;
+  std::unique_ptr<float[]> work, next;
+  for (std::size_t m = 0; m < axes.size(); ++m)
+  {
+    const int axis = axes[m];
+    const double progressStart = static_cast<double>(m) / axes.size();
+    const double progressEnd = static_cast<double>(m + 1) / axes.size();
+    const std::size_t size = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
     if (kernel == af::Kernel::CubicBSpline && plan.Step[axis] <= 1.0)
     {
-      const Prefilter prefilter{ current.data(), dims, axis };
-      if (!afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(af::LineCount(dims, axis)),
-                                          progressStart, progressStart, prefilter))
+      if (source != work.get())
       {
+        // The prefilter works in place: never on the input.
+        std::unique_ptr<float[]> copy(new float[size]);
+        std::copy(source, source + size, copy.get());
+        work = std::move(copy);
+        source = work.get();
+      }
+      const Prefilter prefilter{ work.get(), dims, axis };
+      const auto items = static_cast<vtkIdType>(af::PrefilterWorkItems(dims, axis));
+      if (!afvtk::ParallelForWithProgress(this, items, progressStart, progressStart, prefilter))
+      {
+        output->Initialize();
         return 1;
       }
     }
@@ -128,23 +163,26 @@ int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** 
       kernel, plan.Start[axis], plan.Step[axis], plan.Output.Dimensions[axis], this->AntiAlias);
     int outDims[3] = { dims[0], dims[1], dims[2] };
     outDims[axis] = plan.Output.Dimensions[axis];
-    next.assign(static_cast<std::size_t>(outDims[0]) * outDims[1] * outDims[2], 0.0f);
-    const AxisPass pass{ current.data(), dims, axis, weights, next.data() };
-    if (!afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(af::LineCount(dims, axis)),
-                                        progressStart, progressEnd, pass))
+    const bool last = m + 1 == axes.size();
+    if (!last)
     {
+      next.reset(new float[static_cast<std::size_t>(outDims[0]) * outDims[1] * outDims[2]]);
+    }
+    float* destination = last ? result : next.get();
+    const AxisPass pass{ source, dims, axis, weights, destination };
+    const auto items = static_cast<vtkIdType>(af::WorkItems(dims, axis, weights));
+    if (!afvtk::ParallelForWithProgress(this, items, progressStart, progressEnd, pass))
+    {
+      output->Initialize();
       return 1;
     }
-    current.swap(next);
+    if (!last)
+    {
+      work = std::move(next);
+      source = work.get();
+    }
     std::copy(outDims, outDims + 3, dims);
   }
-
-  afvtk::SetImageGeometry(output, plan.Output.Dimensions.data(), plan.Output.Origin,
-                          plan.Output.Spacing, plan.Output.Direction);
-  vtkNew<vtkFloatArray> scalars;
-  scalars->SetName(in.ArrayName.c_str());
-  scalars->SetNumberOfTuples(static_cast<vtkIdType>(current.size()));
-  std::copy(current.begin(), current.end(), scalars->GetPointer(0));
   output->GetPointData()->SetScalars(scalars);
   output->GetFieldData()->PassData(input->GetFieldData());
   return 1;

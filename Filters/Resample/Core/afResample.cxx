@@ -155,117 +155,215 @@ std::size_t LineCount(const int dims[3], int axis)
   return n;
 }
 
-namespace
+std::size_t WorkItems(const int dims[3], int axis, const AxisWeights& weights)
 {
-// Offsets of line `line` and the stride along `axis` in a volume of `dims`.
-void LineLayout(const int dims[3], int axis, std::size_t line, std::size_t& base,
-                std::size_t& stride)
-{
-  const std::size_t nx = dims[0], ny = dims[1];
   switch (axis)
   {
     case 0:
-      base = line * nx; // line = y + ny * z
-      stride = 1;
-      break;
+      return static_cast<std::size_t>(dims[1]) * dims[2];
     case 1:
-    {
-      const std::size_t x = line % nx, z = line / nx;
-      base = x + nx * ny * z;
-      stride = nx;
-      break;
-    }
+      return static_cast<std::size_t>(dims[2]);
     default:
-      base = line; // line = x + nx * y
-      stride = nx * ny;
-      break;
+      return weights.First.size();
+  }
+}
+
+std::size_t PrefilterWorkItems(const int dims[3], int axis)
+{
+  return axis == 2 ? static_cast<std::size_t>(dims[1]) : (axis == 1 ? dims[2] : LineCount(dims, 0));
+}
+
+namespace
+{
+// out[0..n) = sum_t w[t] * in_t[0..n), the rows or slices `sources` of the taps.
+void CombineRows(const float* const* sources, const float* weights, int taps, std::size_t n,
+                 float* out)
+{
+  for (std::size_t x = 0; x < n; ++x)
+  {
+    out[x] = 0.0f;
+  }
+  for (int t = 0; t < taps; ++t)
+  {
+    const float w = weights[t];
+    if (w == 0.0f)
+    {
+      continue;
+    }
+    const float* in = sources[t];
+    for (std::size_t x = 0; x < n; ++x)
+    {
+      out[x] += w * in[x];
+    }
   }
 }
 } // namespace
 
 void ResampleAxis(const float* input, const int dims[3], int axis, const AxisWeights& w,
-                  float* output, std::size_t lineBegin, std::size_t lineEnd)
+                  float* output, std::size_t begin, std::size_t end)
 {
-  int outDims[3] = { dims[0], dims[1], dims[2] };
-  outDims[axis] = static_cast<int>(w.First.size());
-  const int n = dims[axis];
-  const int count = outDims[axis];
+  const int count = static_cast<int>(w.First.size());
   const int taps = w.TapsPerSample;
-  std::vector<float> line(n);
-  for (std::size_t l = lineBegin; l < lineEnd; ++l)
+  const std::size_t nx = dims[0], ny = dims[1];
+  std::vector<const float*> sources(taps);
+  if (axis == 0)
   {
-    std::size_t inBase, inStride, outBase, outStride;
-    LineLayout(dims, axis, l, inBase, inStride);
-    LineLayout(outDims, axis, l, outBase, outStride);
-    for (int i = 0; i < n; ++i)
+    // Each line is contiguous: gather its taps directly.
+    const int n = dims[0];
+    for (std::size_t l = begin; l < end; ++l)
     {
-      line[i] = input[inBase + i * inStride];
+      const float* line = input + l * nx;
+      float* out = output + l * static_cast<std::size_t>(count);
+      for (int j = 0; j < count; ++j)
+      {
+        const float* weights = &w.Weights[static_cast<std::size_t>(j) * taps];
+        const int first = w.First[j];
+        double sum = 0.0;
+        if (first >= 0 && first + taps <= n)
+        {
+          for (int t = 0; t < taps; ++t)
+          {
+            sum += weights[t] * line[first + t];
+          }
+        }
+        else
+        {
+          for (int t = 0; t < taps; ++t)
+          {
+            sum += weights[t] * line[Mirror(first + t, n)];
+          }
+        }
+        out[j] = static_cast<float>(sum);
+      }
     }
-    for (int j = 0; j < count; ++j)
+  }
+  else if (axis == 1)
+  {
+    // Within each z-slice, output row j combines whole input rows.
+    for (std::size_t z = begin; z < end; ++z)
     {
-      const float* weights = &w.Weights[static_cast<std::size_t>(j) * taps];
-      const int first = w.First[j];
-      double sum = 0.0;
-      if (first >= 0 && first + taps <= n)
+      const float* slice = input + z * nx * ny;
+      float* out = output + z * nx * static_cast<std::size_t>(count);
+      for (int j = 0; j < count; ++j)
       {
         for (int t = 0; t < taps; ++t)
         {
-          sum += weights[t] * line[first + t];
+          sources[t] = slice + static_cast<std::size_t>(Mirror(w.First[j] + t, dims[1])) * nx;
         }
+        CombineRows(sources.data(), &w.Weights[static_cast<std::size_t>(j) * taps], taps, nx,
+                    out + j * nx);
       }
-      else
+    }
+  }
+  else
+  {
+    // Output slice k combines whole input slices.
+    const std::size_t slice = nx * ny;
+    for (std::size_t k = begin; k < end; ++k)
+    {
+      for (int t = 0; t < taps; ++t)
       {
-        for (int t = 0; t < taps; ++t)
-        {
-          sum += weights[t] * line[Mirror(first + t, n)];
-        }
+        sources[t] = input + static_cast<std::size_t>(Mirror(w.First[k] + t, dims[2])) * slice;
       }
-      output[outBase + j * outStride] = static_cast<float>(sum);
+      CombineRows(sources.data(), &w.Weights[k * taps], taps, slice, output + k * slice);
     }
   }
 }
 
-void BSplinePrefilterAxis(float* volume, const int dims[3], int axis, std::size_t lineBegin,
-                          std::size_t lineEnd)
+namespace
+{
+constexpr double BSplinePole = -0.26794919243112270; // sqrt(3) - 2
+
+// The recursive B-spline prefilter on `width` interleaved signals of length n: element i of signal
+// s is data[i * stride + s]. Mirror boundaries; the causal start sums the pole's powers.
+void PrefilterInterleaved(float* data, int n, std::size_t stride, std::size_t width,
+                          std::vector<double>& c)
+{
+  const double z = BSplinePole;
+  const double gain = (1.0 - z) * (1.0 - 1.0 / z);
+  const int horizon =
+    std::min(n, static_cast<int>(std::ceil(std::log(1e-10) / std::log(std::abs(z)))));
+  c.resize(static_cast<std::size_t>(n) * width);
+  for (int i = 0; i < n; ++i)
+  {
+    const float* row = data + i * stride;
+    double* ci = &c[static_cast<std::size_t>(i) * width];
+    for (std::size_t s = 0; s < width; ++s)
+    {
+      ci[s] = row[s] * gain;
+    }
+  }
+  std::vector<double> sum(c.begin(), c.begin() + static_cast<long>(width));
+  double zk = z;
+  for (int k = 1; k < horizon; ++k)
+  {
+    const double* ck = &c[static_cast<std::size_t>(k) * width];
+    for (std::size_t s = 0; s < width; ++s)
+    {
+      sum[s] += zk * ck[s];
+    }
+    zk *= z;
+  }
+  std::copy(sum.begin(), sum.end(), c.begin());
+  for (int i = 1; i < n; ++i)
+  {
+    double* ci = &c[static_cast<std::size_t>(i) * width];
+    const double* cp = ci - width;
+    for (std::size_t s = 0; s < width; ++s)
+    {
+      ci[s] += z * cp[s];
+    }
+  }
+  double* last = &c[static_cast<std::size_t>(n - 1) * width];
+  const double* before = last - width;
+  for (std::size_t s = 0; s < width; ++s)
+  {
+    last[s] = (z / (z * z - 1.0)) * (z * before[s] + last[s]);
+  }
+  for (int i = n - 2; i >= 0; --i)
+  {
+    double* ci = &c[static_cast<std::size_t>(i) * width];
+    const double* cn = ci + width;
+    for (std::size_t s = 0; s < width; ++s)
+    {
+      ci[s] = z * (cn[s] - ci[s]);
+    }
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    float* row = data + i * stride;
+    const double* ci = &c[static_cast<std::size_t>(i) * width];
+    for (std::size_t s = 0; s < width; ++s)
+    {
+      row[s] = static_cast<float>(ci[s]);
+    }
+  }
+}
+} // namespace
+
+void BSplinePrefilterAxis(float* volume, const int dims[3], int axis, std::size_t begin,
+                          std::size_t end)
 {
   const int n = dims[axis];
   if (n < 2)
   {
     return;
   }
-  const double z = std::sqrt(3.0) - 2.0;
-  const double gain = (1.0 - z) * (1.0 - 1.0 / z);
-  // Terms of the causal initialisation (mirror boundary) until z^k is negligible.
-  const int horizon =
-    std::min(n, static_cast<int>(std::ceil(std::log(1e-10) / std::log(std::abs(z)))));
-  std::vector<double> c(n);
-  for (std::size_t l = lineBegin; l < lineEnd; ++l)
+  const std::size_t nx = dims[0], ny = dims[1];
+  std::vector<double> work;
+  for (std::size_t item = begin; item < end; ++item)
   {
-    std::size_t base, stride;
-    LineLayout(dims, axis, l, base, stride);
-    for (int i = 0; i < n; ++i)
+    switch (axis)
     {
-      c[i] = volume[base + i * stride] * gain;
-    }
-    double zk = z, sum = c[0];
-    for (int k = 1; k < horizon; ++k)
-    {
-      sum += zk * c[k];
-      zk *= z;
-    }
-    c[0] = sum;
-    for (int i = 1; i < n; ++i)
-    {
-      c[i] += z * c[i - 1];
-    }
-    c[n - 1] = (z / (z * z - 1.0)) * (z * c[n - 2] + c[n - 1]);
-    for (int i = n - 2; i >= 0; --i)
-    {
-      c[i] = z * (c[i + 1] - c[i]);
-    }
-    for (int i = 0; i < n; ++i)
-    {
-      volume[base + i * stride] = static_cast<float>(c[i]);
+      case 0: // one line, its samples one apart
+        PrefilterInterleaved(volume + item * nx, n, 1, 1, work);
+        break;
+      case 1: // one z-slice: its rows are nx interleaved signals along y
+        PrefilterInterleaved(volume + item * nx * ny, n, nx, nx, work);
+        break;
+      default: // row y of the xy plane: nx interleaved signals along z
+        PrefilterInterleaved(volume + item * nx, n, nx * ny, nx, work);
+        break;
     }
   }
 }

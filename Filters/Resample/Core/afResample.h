@@ -51,16 +51,26 @@ AxisWeights MakeAxisWeights(Kernel kernel, double start, double step, int count,
                             bool antialias = true);
 
 /// Resample a volume (x fastest) along one axis (0, 1, 2) with the given weights; `output` must
-/// hold the volume with that axis resized to the weights' count. Lines [lineBegin, lineEnd) of the
-/// other two axes (numbered with the lower axis fastest) are done: callers split them over threads.
+/// hold the volume with that axis resized to the weights' count. Work items [begin, end) are done
+/// (see WorkItems); callers split them over threads. Memory is walked contiguously on every axis:
+/// along y and z whole rows and slices are combined, never strided lines.
 void ResampleAxis(const float* input, const int dims[3], int axis, const AxisWeights& weights,
-                  float* output, std::size_t lineBegin, std::size_t lineEnd);
+                  float* output, std::size_t begin, std::size_t end);
+
+/// Number of independent work items of ResampleAxis: lines for x, z-slices for y, output slices for
+/// z.
+std::size_t WorkItems(const int dims[3], int axis, const AxisWeights& weights);
+
+/// Turn samples into cubic B-spline coefficients along one axis, in place (mirror boundaries), so
+/// that B-spline interpolation reproduces the samples. Work items [begin, end) of
+/// PrefilterWorkItems are done.
+void BSplinePrefilterAxis(float* volume, const int dims[3], int axis, std::size_t begin,
+                          std::size_t end);
+
+/// Number of independent work items of BSplinePrefilterAxis: lines for x, z-slices for y, rows of
+/// the xy plane for z.
+std::size_t PrefilterWorkItems(const int dims[3], int axis);
 
 /// Number of lines along `axis` (the product of the other two dimensions).
 std::size_t LineCount(const int dims[3], int axis);
-
-/// Turn samples into cubic B-spline coefficients along one axis, in place (mirror boundaries), so
-/// that B-spline interpolation reproduces the samples. Lines as in ResampleAxis.
-void BSplinePrefilterAxis(float* volume, const int dims[3], int axis, std::size_t lineBegin,
-                          std::size_t lineEnd);
 } // namespace af

@@ -111,15 +111,15 @@ void CorrectTiltSlices(const float* input, const GridGeometry& in, const TiltCor
     int dims[3] = { nx, ny, 1 };
     if (kernel == Kernel::CubicBSpline)
     {
-      BSplinePrefilterAxis(work.data(), dims, 0, 0, LineCount(dims, 0));
-      BSplinePrefilterAxis(work.data(), dims, 1, 0, LineCount(dims, 1));
+      BSplinePrefilterAxis(work.data(), dims, 0, 0, PrefilterWorkItems(dims, 0));
+      BSplinePrefilterAxis(work.data(), dims, 1, 0, PrefilterWorkItems(dims, 1));
     }
     // Shift along i, then along j: the tensor-product interpolation of the in-plane shift.
     const AxisWeights wi = MakeAxisWeights(kernel, startI, 1.0, ox);
-    ResampleAxis(work.data(), dims, 0, wi, rows.data(), 0, LineCount(dims, 0));
+    ResampleAxis(work.data(), dims, 0, wi, rows.data(), 0, WorkItems(dims, 0, wi));
     int rowDims[3] = { ox, ny, 1 };
     const AxisWeights wj = MakeAxisWeights(kernel, startJ, 1.0, oy);
-    ResampleAxis(rows.data(), rowDims, 1, wj, out, 0, LineCount(rowDims, 1));
+    ResampleAxis(rows.data(), rowDims, 1, wj, out, 0, WorkItems(rowDims, 1, wj));
     // Samples that come from outside the slice (cell convention: beyond half a pixel) are fill.
     for (int j = 0; j < oy; ++j)
     {

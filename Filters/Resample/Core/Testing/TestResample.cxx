@@ -113,6 +113,41 @@ TEST(Resample, DownsamplingSuppressesFrequenciesAboveTheNewNyquist)
   }
 }
 
+TEST(Resample, PrefilterAlongEveryAxisMatchesTheOneDimensionalFilter)
+{
+  // Prefiltering a volume along y or z must equal prefiltering each line on its own.
+  const int dims[3] = { 4, 9, 11 };
+  std::vector<float> v(4 * 9 * 11);
+  for (std::size_t n = 0; n < v.size(); ++n)
+  {
+    v[n] = static_cast<float>(std::sin(0.7 * n) + 0.1 * n);
+  }
+  for (int axis = 1; axis < 3; ++axis)
+  {
+    std::vector<float> volume = v;
+    BSplinePrefilterAxis(volume.data(), dims, axis, 0, PrefilterWorkItems(dims, axis));
+    for (int x = 0; x < 4; ++x)
+    {
+      for (int other = 0; other < (axis == 1 ? 11 : 9); ++other)
+      {
+        std::vector<float> line(dims[axis]);
+        for (int i = 0; i < dims[axis]; ++i)
+        {
+          const int y = axis == 1 ? i : other, z = axis == 1 ? other : i;
+          line[i] = v[x + 4 * (y + 9 * z)];
+        }
+        const int lineDims[3] = { dims[axis], 1, 1 };
+        BSplinePrefilterAxis(line.data(), lineDims, 0, 0, 1);
+        for (int i = 0; i < dims[axis]; ++i)
+        {
+          const int y = axis == 1 ? i : other, z = axis == 1 ? other : i;
+          ASSERT_NEAR(volume[x + 4 * (y + 9 * z)], line[i], 1e-5) << axis;
+        }
+      }
+    }
+  }
+}
+
 TEST(Resample, AxesOfAVolumeResampleIndependently)
 {
   // A 3D volume x + 10 y + 100 z is linear, so linear interpolation is exact along every axis.
@@ -128,7 +163,7 @@ TEST(Resample, AxesOfAVolumeResampleIndependently)
     int out[3] = { dims[0], dims[1], dims[2] };
     out[axis] = 2 * dims[axis] - 2;
     std::vector<float> r(static_cast<std::size_t>(out[0]) * out[1] * out[2]);
-    ResampleAxis(v.data(), dims, axis, w, r.data(), 0, LineCount(dims, axis));
+    ResampleAxis(v.data(), dims, axis, w, r.data(), 0, WorkItems(dims, axis, w));
     const double scale[3] = { 1, 10, 100 };
     for (int z = 0; z < out[2]; ++z)
       for (int y = 0; y < out[1]; ++y)

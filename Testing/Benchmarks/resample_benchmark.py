@@ -1,0 +1,206 @@
+"""Speed and accuracy of Isotropic Resample and Gantry Tilt Correction on the real head CT, beside
+VTK's vtkImageReslice (as bundled with ParaView) on the same grids in the same run (pvpython).
+
+    pvpython Testing/Benchmarks/resample_benchmark.py --plugin build/lib/.../AngioFusion.so
+
+Time: the InVesalius head CT (256 x 256 x 108, 0.957 x 0.957 x 1.5 mm), best of --repeats runs.
+Error: a band-limited analytic field sampled on exactly the same grid (the CT has no ground truth),
+max and RMS |resampled - analytic| away from the borders, the field's amplitude being 1.
+"""
+import argparse
+import math
+import os
+import plistlib
+import sys
+import tarfile
+import tempfile
+import time
+
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonMath import vtkMatrix4x4
+from vtkmodules.vtkImagingCore import vtkImageReslice
+
+from paraview import servermanager
+from paraview.simple import *
+
+KERNELS = ["Nearest", "Linear", "Cubic B-Spline", "Catmull-Rom", "Windowed Sinc"]
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def head_ct():
+    path = os.path.join(ROOT, "data/invesalius/usr/share/doc/invesalius-examples/examples/Cranium.inv3")
+    if not os.path.exists(path):
+        sys.exit("run scripts/fetch-sample-data.sh first (%s is missing)" % path)
+    work = tempfile.mkdtemp(prefix="af_bench_")
+    with tarfile.open(path) as tar:
+        tar.extractall(work)
+    folder = os.path.join(work, os.listdir(work)[0])
+    with open(os.path.join(folder, "main.plist"), "rb") as f:
+        project = plistlib.load(f)
+    hu = np.fromfile(os.path.join(folder, "matrix.dat"), dtype="<i2").reshape(project["matrix"]["shape"])
+    return hu.astype(np.float32), [float(s) for s in project["spacing"]]
+
+
+def image(values, spacing, direction=np.eye(3), origin=(0.0, 0.0, 0.0)):
+    img = vtkImageData()
+    img.SetDimensions(values.shape[2], values.shape[1], values.shape[0])
+    img.SetSpacing(*spacing)
+    img.SetOrigin(*origin)
+    img.SetDirectionMatrix(*np.asarray(direction).ravel())
+    array = numpy_to_vtk(values.ravel(), deep=True)
+    array.SetName("Intensity")
+    img.GetPointData().SetScalars(array)
+    return img
+
+
+def points_of(img):
+    w, h, s = img.GetDimensions()
+    d = np.array([[img.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
+    k, j, i = np.mgrid[0:s, 0:h, 0:w]
+    return np.array(img.GetOrigin()) + (np.stack([i, j, k], axis=-1) * np.array(img.GetSpacing())) @ d.T
+
+
+def field(p):
+    # 0.06, 0.05, 0.08 cycles/mm: below 0.13 cycles per 1.5 mm sample.
+    return np.cos(2 * math.pi * 0.06 * p[..., 0] + 0.3) * np.cos(2 * math.pi * 0.05 * p[..., 1]) \
+        * np.cos(2 * math.pi * 0.08 * p[..., 2] + 1.1)
+
+
+def error(img, margin):
+    w, h, s = img.GetDimensions()
+    values = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(s, h, w)
+    e = np.abs(values - field(points_of(img)))[margin:-margin, margin:-margin, margin:-margin]
+    return e.max(), math.sqrt((e ** 2).mean())
+
+
+def best(action, repeats):
+    t = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = action()
+        t = min(t, time.perf_counter() - start)
+    return t, result
+
+
+def run_filter(proxy_factory, source_image, repeats, **props):
+    producer = TrivialProducer()
+    producer.GetClientSideObject().SetOutput(source_image)
+    f = proxy_factory(Input=producer, **props)
+
+    algorithm = f.GetClientSideObject()
+
+    def once():
+        algorithm.Modified()
+        algorithm.Update()
+        return algorithm.GetOutputDataObject(0)
+    seconds, out = best(once, repeats)
+    copy = vtkImageData()
+    copy.DeepCopy(out)
+    Delete(f)
+    Delete(producer)
+    return seconds, copy
+
+
+def reslice(source_image, reference, mode, repeats, axes=None):
+    r = vtkImageReslice()
+    r.SetInputData(source_image)
+    r.SetOutputSpacing(reference.GetSpacing())
+    r.SetOutputOrigin(reference.GetOrigin())
+    r.SetOutputExtent(reference.GetExtent())
+    if axes is not None:
+        r.SetResliceAxes(axes)
+    r.SetInterpolationMode(mode)
+    r.SetBackgroundLevel(-1024)
+
+    def once():
+        r.Modified()
+        r.Update()
+        return r.GetOutput()
+    seconds, out = best(once, repeats)
+    copy = vtkImageData()
+    copy.DeepCopy(out)
+    return seconds, copy
+
+
+def table(title, rows):
+    print("\n" + title)
+    print("%-34s %10s %12s %12s" % ("method", "time (ms)", "max error", "rms error"))
+    for name, seconds, (mx, rms) in rows:
+        print("%-34s %10.0f %12.5f %12.5f" % (name, 1000 * seconds, mx, rms))
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--plugin", required=True)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--render", action="store_true", help="ignored (no rendering here)")
+    args = parser.parse_args()
+    LoadPlugin(args.plugin, remote=False, ns=globals())
+    print("threads: %d (%s backend)" % (vtkSMPTools.GetEstimatedNumberOfThreads(), vtkSMPTools.GetBackend()))
+    hu, spacing = head_ct()
+    shape = hu.shape
+
+    # Isotropic resampling to 0.957 mm cubic voxels.
+    ct = image(hu, spacing)
+    analytic = image(field(points_of(image(np.zeros(shape, np.float32), spacing))).astype(np.float32), spacing)
+    rows = []
+    for kernel in KERNELS:
+        seconds, _ = run_filter(IsotropicResample, ct, args.repeats, Interpolation=kernel)
+        _, out = run_filter(IsotropicResample, analytic, 1, Interpolation=kernel)
+        rows.append(("AngioFusion " + kernel, seconds, error(out, 6)))
+    reference = out
+    for mode, name in ((1, "vtkImageReslice linear"), (2, "vtkImageReslice cubic")):
+        seconds, _ = reslice(ct, reference, mode, args.repeats)
+        _, out = reslice(analytic, reference, mode, 1)
+        rows.append((name, seconds, error(out, 6)))
+    w, h, s = reference.GetDimensions()
+    table("Isotropic resampling of the head CT to 0.957 mm cubic voxels (%d x %d x %d -> %d x %d x %d)"
+          % (shape[2], shape[1], shape[0], w, h, s), rows)
+
+    # Gantry-tilt correction of the same CT taken as tilted by 20 degrees about its rows.
+    tilt = math.radians(20.0)
+    # Rows tilted, the step along the table: columns i, (0, cos, sin), (0, 0, 1).
+    direction = np.array([[1, 0, 0], [0, math.cos(tilt), 0], [0, math.sin(tilt), 1]])
+    ct_tilted = image(hu, spacing, direction)
+    analytic_tilted = image(field(points_of(image(np.zeros(shape, np.float32), spacing, direction))).astype(np.float32),
+                            spacing, direction)
+    rows = []
+    for kernel in KERNELS:
+        seconds, _ = run_filter(GantryTiltCorrection, ct_tilted, args.repeats, Interpolation=kernel,
+                                OutputExtent="Crop To Data")
+        _, out = run_filter(GantryTiltCorrection, analytic_tilted, 1, Interpolation=kernel,
+                            OutputExtent="Crop To Data")
+        rows.append(("AngioFusion " + kernel, seconds, error(out, 8)))
+    reference = out
+    # vtkImageReslice (VTK 9.1) ignores the input's direction: it works in "data" coordinates
+    # y = origin + index * spacing, where world = origin + D (y - origin). The output grid
+    # world = O' + R (index' h) is reached by the reslice axes [D^-1 R | origin + D^-1 (O' - origin)]
+    # with the output origin at 0.
+    ref_d = np.array([[reference.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
+    inverse = np.linalg.inv(direction)
+    axes = vtkMatrix4x4()
+    rotation = inverse @ ref_d
+    translation = inverse @ np.array(reference.GetOrigin())  # input origin is 0 here
+    for r_ in range(3):
+        for c in range(3):
+            axes.SetElement(r_, c, rotation[r_, c])
+        axes.SetElement(r_, 3, translation[r_])
+    ref_local = vtkImageData()
+    ref_local.CopyStructure(reference)
+    ref_local.SetOrigin(0.0, 0.0, 0.0)
+    plain = image(hu, spacing)
+    plain_analytic = image(vtk_to_numpy(analytic_tilted.GetPointData().GetScalars()).reshape(shape), spacing)
+    for mode, name in ((1, "vtkImageReslice linear"), (2, "vtkImageReslice cubic")):
+        seconds, _ = reslice(plain, ref_local, mode, args.repeats, axes)
+        _, out = reslice(plain_analytic, ref_local, mode, 1, axes)
+        out.SetOrigin(reference.GetOrigin())
+        out.SetDirectionMatrix(*ref_d.ravel())
+        rows.append((name, seconds, error(out, 8)))
+    table("Gantry-tilt correction of the head CT taken as tilted 20 degrees (Crop To Data)", rows)
+
+
+if __name__ == "__main__":
+    main()
