@@ -27,9 +27,17 @@ factory = reader.GetHints().FindNestedElementByName("ReaderFactory") if reader e
 extensions = factory.GetAttribute("extensions").split() if factory else []
 checks.expect({"nii", "nii.gz", "dcm"} <= set(extensions), "File > Open offers the reader for .nii, .nii.gz, .dcm")
 
+filters = []
+for name in ("GantryTiltCorrection", "IsotropicResample"):
+    proxy = servermanager.ProxyManager().GetPrototypeProxy("filters", name)
+    checks.expect(proxy is not None, "the filters group holds %s" % name)
+    hint = proxy.GetHints().FindNestedElementByName("ShowInMenu") if proxy else None
+    checks.expect(hint is not None and hint.GetAttribute("category") == "Stereotaxy", "%s is in Stereotaxy" % name)
+    filters += [proxy] if proxy else []
+
 # Every property a user sees is documented in the GUI.
 undocumented = []
-for proxy in (prototype, reader):
+for proxy in [prototype, reader] + filters:
     iterator = proxy.NewPropertyIterator()
     iterator.Begin()
     while not iterator.IsAtEnd():
