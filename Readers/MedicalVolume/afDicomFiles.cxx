@@ -1,7 +1,8 @@
 #include "afDicomFiles.h"
 
+#include "afDicomScan.h"
+
 #include <itkGDCMImageIO.h>
-#include <itkGDCMSeriesFileNames.h>
 #include <itkImage.h>
 #include <itkImageFileReader.h>
 #include <itkMetaDataObject.h>
@@ -128,37 +129,12 @@ bool LooksLikeDicom(const std::string& path)
 bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
                      std::string& error)
 {
+  // The folder is listed by AngioFusion's own header scan, which skips what it cannot read; GDCM
+  // only ever sees the files of the series that is read.
   series.clear();
-  try
+  for (const DicomSeriesSummary& s : ScanDicomFolder(folder))
   {
-    auto names = itk::GDCMSeriesFileNames::New();
-    names->SetUseSeriesDetails(true);
-    names->SetGlobalWarningDisplay(false);
-    names->SetDirectory(folder);
-    for (const std::string& uid : names->GetSeriesUIDs())
-    {
-      DicomSeriesInfo info;
-      info.Uid = uid;
-      info.Files = names->GetFileNames(uid);
-      itk::GDCMImageIO::Pointer io;
-      std::string reason;
-      if (info.Files.empty() || !OpenHeader(info.Files.front(), io, reason))
-      {
-        continue; // not an image series (structured reports, plans, ...)
-      }
-      const auto& d = io->GetMetaDataDictionary();
-      std::ostringstream text;
-      text << Tag(d, "0008|0060") << " '" << Tag(d, "0008|103e") << "', " << info.Files.size()
-           << (info.Files.size() == 1 ? " file, " : " files, ") << io->GetDimensions(0) << " x "
-           << io->GetDimensions(1);
-      info.Description = text.str();
-      series.push_back(info);
-    }
-  }
-  catch (const itk::ExceptionObject& e)
-  {
-    error = "cannot scan '" + folder + "' for DICOM series: " + e.GetDescription();
-    return false;
+    series.push_back(DicomSeriesInfo{ s.Uid, s.Description, s.Files });
   }
   if (series.empty())
   {

@@ -130,6 +130,27 @@ reader.UpdatePipeline()
 checks.expect(servermanager.Fetch(reader).GetDimensions() == (10, 10, 6), "SeriesUID chooses the second series")
 Delete(reader)
 
+# A folder holding every pydicom test file (compressed, colour, multi-frame, plans, segmentations,
+# deliberately broken files): listing it and reading each series never crashes; each series
+# either loads or stops with a message.
+everything = os.path.join(work, "everything")
+os.makedirs(everything)
+for name in os.listdir(PYDICOM):
+    if name.endswith(".dcm"):
+        shutil.copy(os.path.join(PYDICOM, name), everything)
+reader, image, messages = read(everything)
+uids = reader.GetPropertyValue("SeriesUIDList")[1:]
+checks.expect(len(uids) >= 10, "the scan lists the folder's %d image series" % len(uids))
+loaded = 0
+for uid in uids:
+    reader.SeriesUID = uid
+    text = captured_messages(lambda: reader.UpdatePipeline())
+    ok = reader.GetDataInformation().GetNumberOfPoints() > 0
+    loaded += ok
+    checks.expect(ok or "Medical Volume Reader:" in text, "series %s loads or says why (%r)" % (uid, text[:150]))
+checks.expect(loaded >= 3, "the CT and MR series among them load (%d)" % loaded)
+Delete(reader)
+
 # Bad input: each fails with a message naming the problem, and the output is empty.
 bad = os.path.join(work, "bad")
 os.makedirs(bad)

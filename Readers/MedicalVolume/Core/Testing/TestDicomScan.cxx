@@ -1,0 +1,178 @@
+#include "afDicomScan.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace af
+{
+namespace
+{
+// A Part 10 file assembled byte by byte: explicit VR little endian.
+struct DicomBytes
+{
+  std::vector<unsigned char> Bytes = std::vector<unsigned char>(128, 0);
+
+  DicomBytes()
+  {
+    for (char c : std::string("DICM"))
+    {
+      Bytes.push_back(static_cast<unsigned char>(c));
+    }
+  }
+  void U16(std::uint16_t v)
+  {
+    Bytes.push_back(v & 0xFF);
+    Bytes.push_back(v >> 8);
+  }
+  void U32(std::uint32_t v)
+  {
+    for (int i = 0; i < 4; ++i)
+    {
+      Bytes.push_back((v >> (8 * i)) & 0xFF);
+    }
+  }
+  void Short(std::uint16_t group, std::uint16_t element, const char* vr, const std::string& value)
+  {
+    U16(group);
+    U16(element);
+    Bytes.push_back(vr[0]);
+    Bytes.push_back(vr[1]);
+    std::string v = value;
+    if (v.size() % 2)
+    {
+      v += ' ';
+    }
+    U16(static_cast<std::uint16_t>(v.size()));
+    Bytes.insert(Bytes.end(), v.begin(), v.end());
+  }
+  void UShort(std::uint16_t group, std::uint16_t element, std::uint16_t value)
+  {
+    U16(group);
+    U16(element);
+    Bytes.push_back('U');
+    Bytes.push_back('S');
+    U16(2);
+    U16(value);
+  }
+  void UndefinedSequence(std::uint16_t group, std::uint16_t element, int items)
+  {
+    U16(group);
+    U16(element);
+    Bytes.push_back('S');
+    Bytes.push_back('Q');
+    U16(0);
+    U32(0xFFFFFFFFu);
+    for (int i = 0; i < items; ++i)
+    {
+      U16(0xFFFE);
+      U16(0xE000);
+      U32(0xFFFFFFFFu);
+      Short(0x0008, 0x1150, "UI", "1.2.3");
+      // A nested sequence inside the item, also of undefined length.
+      U16(0x0008);
+      U16(0x1155);
+      Bytes.push_back('S');
+      Bytes.push_back('Q');
+      U16(0);
+      U32(0xFFFFFFFFu);
+      U16(0xFFFE);
+      U16(0xE0DD);
+      U32(0);
+      U16(0xFFFE);
+      U16(0xE00D);
+      U32(0);
+    }
+    U16(0xFFFE);
+    U16(0xE0DD);
+    U32(0);
+  }
+  std::string Write(const std::string& name, std::size_t cut = 0) const
+  {
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(Bytes.data()),
+             static_cast<std::streamsize>(Bytes.size() - cut));
+    return path;
+  }
+};
+
+DicomBytes Image()
+{
+  DicomBytes d;
+  d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  d.Short(0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.2");
+  d.Short(0x0008, 0x0060, "CS", "CT");
+  d.UndefinedSequence(0x0008, 0x1140, 2); // referenced images, nested
+  d.Short(0x0008, 0x103E, "LO", "head");
+  d.Short(0x0020, 0x000E, "UI", "1.2.3.4.5");
+  d.Short(0x0020, 0x0032, "DS", "-120.5\\-99\\12.25");
+  d.Short(0x0020, 0x0037, "DS", "1\\0\\0\\0\\0.9063\\0.4226");
+  d.UShort(0x0028, 0x0010, 2);
+  d.UShort(0x0028, 0x0011, 3);
+  d.U16(0x7FE0);
+  d.U16(0x0010);
+  d.Bytes.push_back('O');
+  d.Bytes.push_back('W');
+  d.U16(0);
+  d.U32(12);
+  for (int i = 0; i < 12; ++i)
+  {
+    d.Bytes.push_back(0);
+  }
+  return d;
+}
+} // namespace
+
+TEST(DicomScan, ReadsThePlacingAttributesPastNestedSequences)
+{
+  DicomScanEntry e;
+  std::string error;
+  ASSERT_TRUE(ScanDicomFile(Image().Write("scan_ok.dcm"), e, error)) << error;
+  EXPECT_TRUE(e.HasPixelData);
+  EXPECT_EQ(e.Modality, "CT");
+  EXPECT_EQ(e.SeriesDescription, "head");
+  EXPECT_EQ(e.SeriesInstanceUid, "1.2.3.4.5");
+  EXPECT_EQ(e.Rows, 2);
+  EXPECT_EQ(e.Columns, 3);
+  ASSERT_TRUE(e.HasPosition);
+  EXPECT_DOUBLE_EQ(e.Position[2], 12.25);
+  EXPECT_DOUBLE_EQ(e.Orientation[5], 0.4226);
+}
+
+TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
+{
+  const DicomBytes image = Image();
+  DicomScanEntry e;
+  std::string error;
+  // Cut at every length: each is refused or read, never a crash or a read past the end.
+  for (std::size_t cut = 1; cut < image.Bytes.size() - 132; cut += 3)
+  {
+    ScanDicomFile(image.Write("scan_cut.dcm", cut), e, error);
+  }
+  const std::string text = ::testing::TempDir() + "scan_text.dcm";
+  std::ofstream(text) << std::string(300, 'x');
+  EXPECT_FALSE(ScanDicomFile(text, e, error));
+  EXPECT_NE(error.find("not a DICOM Part 10"), std::string::npos);
+  EXPECT_FALSE(ScanDicomFile(::testing::TempDir() + "no_such.dcm", e, error));
+}
+
+TEST(DicomScan, FolderGroupsImagesBySeries)
+{
+  const std::string folder = ::testing::TempDir() + "scan_folder";
+  std::string mkdir = "mkdir -p '" + folder + "'";
+  ASSERT_EQ(std::system(mkdir.c_str()), 0);
+  DicomBytes a = Image();
+  a.Write("scan_folder/a.dcm");
+  a.Write("scan_folder/b.dcm");
+  std::ofstream(folder + "/notes.txt") << "not DICOM";
+  const std::vector<DicomSeriesSummary> series = ScanDicomFolder(folder);
+  ASSERT_EQ(series.size(), 1u);
+  EXPECT_EQ(series[0].Uid, "1.2.3.4.5");
+  EXPECT_EQ(series[0].Files.size(), 2u);
+  EXPECT_NE(series[0].Description.find("2 files"), std::string::npos);
+}
+} // namespace af

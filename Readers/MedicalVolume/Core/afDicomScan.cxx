@@ -1,0 +1,373 @@
+#include "afDicomScan.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <dirent.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/stat.h>
+
+namespace af
+{
+namespace
+{
+class Reader
+{
+public:
+  explicit Reader(std::vector<unsigned char> bytes)
+    : Bytes(std::move(bytes))
+  {
+  }
+  std::size_t Size() const { return Bytes.size(); }
+  bool Has(std::size_t pos, std::size_t n) const
+  {
+    return pos <= Bytes.size() && n <= Bytes.size() - pos;
+  }
+  std::uint16_t U16(std::size_t pos, bool big) const
+  {
+    return big ? static_cast<std::uint16_t>(Bytes[pos] << 8 | Bytes[pos + 1])
+               : static_cast<std::uint16_t>(Bytes[pos] | Bytes[pos + 1] << 8);
+  }
+  std::uint32_t U32(std::size_t pos, bool big) const
+  {
+    return big ? (std::uint32_t(Bytes[pos]) << 24 | std::uint32_t(Bytes[pos + 1]) << 16 |
+                  std::uint32_t(Bytes[pos + 2]) << 8 | Bytes[pos + 3])
+               : (Bytes[pos] | std::uint32_t(Bytes[pos + 1]) << 8 |
+                  std::uint32_t(Bytes[pos + 2]) << 16 | std::uint32_t(Bytes[pos + 3]) << 24);
+  }
+  std::string Text(std::size_t pos, std::size_t n) const
+  {
+    std::string s(reinterpret_cast<const char*>(Bytes.data() + pos), n);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\0'))
+    {
+      s.pop_back();
+    }
+    std::size_t start = 0;
+    while (start < s.size() && s[start] == ' ')
+    {
+      ++start;
+    }
+    return s.substr(start);
+  }
+
+private:
+  std::vector<unsigned char> Bytes;
+};
+
+bool LongLengthVR(const char* vr)
+{
+  static const char* const vrs[] = { "OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                     "SV", "UC", "UN", "UR", "UT", "UV" };
+  for (const char* v : vrs)
+  {
+    if (vr[0] == v[0] && vr[1] == v[1])
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<double> Numbers(const std::string& text)
+{
+  std::vector<double> values;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, '\\'))
+  {
+    std::istringstream number(item);
+    double v = 0;
+    if (number >> v)
+    {
+      values.push_back(v);
+    }
+  }
+  return values;
+}
+
+struct Parser
+{
+  const Reader& R;
+  bool Explicit = true;
+  bool Big = false;
+  DicomScanEntry& Entry;
+  int Elements = 0;
+
+  // Parse elements from pos until end (or a sequence/item delimiter when end is npos); returns the
+  // position after them, or npos on malformed data. Only depth 0 records attributes.
+  std::size_t ParseElements(std::size_t pos, std::size_t end, int depth, bool& stop)
+  {
+    while (pos < end && !stop)
+    {
+      if (++Elements > 200000 || depth > 16 || !R.Has(pos, 8))
+      {
+        return end == std::string::npos ? std::string::npos : pos;
+      }
+      const std::uint16_t group = R.U16(pos, Big), element = R.U16(pos + 2, Big);
+      const std::uint32_t tag = std::uint32_t(group) << 16 | element;
+      if (group == 0xFFFE)
+      {
+        const std::uint32_t length = R.U32(pos + 4, Big);
+        pos += 8;
+        if (element == 0xE00D || element == 0xE0DD)
+        {
+          return pos; // item or sequence delimiter
+        }
+        if (element == 0xE000)
+        {
+          if (length == 0xFFFFFFFFu)
+          {
+            pos = ParseElements(pos, std::string::npos, depth + 1, stop);
+          }
+          else if (R.Has(pos, length))
+          {
+            pos = ParseElements(pos, pos + length, depth + 1, stop);
+          }
+          else
+          {
+            return std::string::npos;
+          }
+          if (pos == std::string::npos)
+          {
+            return pos;
+          }
+          continue;
+        }
+        return std::string::npos;
+      }
+      std::size_t header = 8;
+      std::uint32_t length = 0;
+      char vr[3] = { 0, 0, 0 };
+      if (Explicit)
+      {
+        vr[0] = static_cast<char>(R.U16(pos + 4, false) & 0xFF);
+        vr[1] = static_cast<char>(R.U16(pos + 4, false) >> 8);
+        if (LongLengthVR(vr))
+        {
+          if (!R.Has(pos, 12))
+          {
+            return std::string::npos;
+          }
+          length = R.U32(pos + 8, Big);
+          header = 12;
+        }
+        else
+        {
+          length = R.U16(pos + 6, Big);
+        }
+      }
+      else
+      {
+        length = R.U32(pos + 4, Big);
+      }
+      pos += header;
+      if (depth == 0 && tag == 0x7FE00010u)
+      {
+        Entry.HasPixelData = true;
+        stop = true;
+        return pos;
+      }
+      if (length == 0xFFFFFFFFu)
+      {
+        // A sequence (or encapsulated data) of undefined length: its items end with a delimiter.
+        pos = ParseElements(pos, std::string::npos, depth + 1, stop);
+        if (pos == std::string::npos)
+        {
+          return pos;
+        }
+        continue;
+      }
+      if (!R.Has(pos, length))
+      {
+        return std::string::npos;
+      }
+      if (depth == 0)
+      {
+        Record(tag, pos, length);
+      }
+      pos += length;
+    }
+    return pos;
+  }
+
+  void Record(std::uint32_t tag, std::size_t pos, std::uint32_t length)
+  {
+    switch (tag)
+    {
+      case 0x00080016u:
+        Entry.SopClassUid = R.Text(pos, length);
+        break;
+      case 0x00080060u:
+        Entry.Modality = R.Text(pos, length);
+        break;
+      case 0x0008103Eu:
+        Entry.SeriesDescription = R.Text(pos, length);
+        break;
+      case 0x0020000Eu:
+        Entry.SeriesInstanceUid = R.Text(pos, length);
+        break;
+      case 0x00200013u:
+        Entry.InstanceNumber = static_cast<int>(
+          Numbers(R.Text(pos, length)).empty() ? 0 : Numbers(R.Text(pos, length))[0]);
+        break;
+      case 0x00200032u:
+      {
+        const std::vector<double> v = Numbers(R.Text(pos, length));
+        if (v.size() == 3)
+        {
+          std::copy(v.begin(), v.end(), Entry.Position.begin());
+          Entry.HasPosition = true;
+        }
+        break;
+      }
+      case 0x00200037u:
+      {
+        const std::vector<double> v = Numbers(R.Text(pos, length));
+        if (v.size() == 6)
+        {
+          std::copy(v.begin(), v.end(), Entry.Orientation.begin());
+        }
+        break;
+      }
+      case 0x00280008u:
+      {
+        const std::vector<double> v = Numbers(R.Text(pos, length));
+        Entry.Frames = v.empty() ? 1 : static_cast<int>(v[0]);
+        break;
+      }
+      case 0x00280010u:
+        Entry.Rows = length >= 2 ? R.U16(pos, Big) : 0;
+        break;
+      case 0x00280011u:
+        Entry.Columns = length >= 2 ? R.U16(pos, Big) : 0;
+        break;
+      default:
+        break;
+    }
+  }
+};
+} // namespace
+
+bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error)
+{
+  entry = DicomScanEntry();
+  entry.File = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+  {
+    error = "cannot open '" + path + "'";
+    return false;
+  }
+  // Headers are small; 4 MiB is more than any real one needs before the pixel data.
+  std::vector<unsigned char> bytes(4 << 20);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  const Reader r(std::move(bytes));
+  if (!r.Has(0, 132) || r.Text(128, 4) != "DICM")
+  {
+    error = "'" + path + "' is not a DICOM Part 10 file (no DICM preamble)";
+    return false;
+  }
+  // The meta group is always explicit VR little endian.
+  std::size_t pos = 132;
+  std::string syntax;
+  while (r.Has(pos, 8) && r.U16(pos, false) == 0x0002)
+  {
+    const std::uint16_t element = r.U16(pos + 2, false);
+    const char vr[3] = { static_cast<char>(r.U16(pos + 4, false) & 0xFF),
+                         static_cast<char>(r.U16(pos + 4, false) >> 8), 0 };
+    std::size_t header = 8;
+    std::uint32_t length = r.U16(pos + 6, false);
+    if (LongLengthVR(vr))
+    {
+      if (!r.Has(pos, 12))
+      {
+        break;
+      }
+      length = r.U32(pos + 8, false);
+      header = 12;
+    }
+    if (!r.Has(pos + header, length))
+    {
+      error = "'" + path + "' has a truncated meta header";
+      return false;
+    }
+    if (element == 0x0010)
+    {
+      syntax = r.Text(pos + header, length);
+    }
+    pos += header + length;
+  }
+  if (syntax == "1.2.840.10008.1.2.1.99")
+  {
+    error = "'" + path + "' is deflated, which the folder scan does not read";
+    return false;
+  }
+  Parser parser{ r, syntax != "1.2.840.10008.1.2", syntax == "1.2.840.10008.1.2.2", entry };
+  bool stop = false;
+  if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
+  {
+    error = "'" + path + "' has a malformed or truncated data set";
+    return false;
+  }
+  return true;
+}
+
+std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder)
+{
+  std::vector<std::string> names;
+  if (DIR* dir = opendir(folder.c_str()))
+  {
+    while (dirent* e = readdir(dir))
+    {
+      const std::string name = e->d_name;
+      if (name == "." || name == "..")
+      {
+        continue;
+      }
+      const std::string path = folder + "/" + name;
+      struct stat info;
+      if (stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode))
+      {
+        names.push_back(path);
+      }
+    }
+    closedir(dir);
+  }
+  std::sort(names.begin(), names.end());
+  std::vector<DicomSeriesSummary> series;
+  std::map<std::string, std::size_t> index;
+  for (const std::string& path : names)
+  {
+    DicomScanEntry entry;
+    std::string error;
+    if (!ScanDicomFile(path, entry, error) || !entry.HasPixelData || entry.Rows < 1 ||
+        entry.Columns < 1)
+    {
+      continue;
+    }
+    auto found = index.find(entry.SeriesInstanceUid);
+    if (found == index.end())
+    {
+      found = index.emplace(entry.SeriesInstanceUid, series.size()).first;
+      DicomSeriesSummary s;
+      s.Uid = entry.SeriesInstanceUid.empty() ? "(no SeriesInstanceUID)" : entry.SeriesInstanceUid;
+      std::ostringstream text;
+      text << entry.Modality << " '" << entry.SeriesDescription << "', " << entry.Columns << " x "
+           << entry.Rows;
+      s.Description = text.str();
+      series.push_back(s);
+    }
+    series[found->second].Files.push_back(path);
+  }
+  for (DicomSeriesSummary& s : series)
+  {
+    std::ostringstream text;
+    text << s.Description << ", " << s.Files.size() << (s.Files.size() == 1 ? " file" : " files");
+    s.Description = text.str();
+  }
+  return series;
+}
+} // namespace af

@@ -1,0 +1,43 @@
+/**
+ * @file afDicomScan.h
+ * @brief A small, defensive DICOM header scanner for listing a folder's series.
+ *
+ * Listing a folder must survive whatever else lies in it, so the scan does not hand every file to
+ * a full DICOM toolkit: it reads a Part 10 file's meta group and data set up to the pixel data
+ * (explicit or implicit VR, little or big endian, nested sequences of defined or undefined length),
+ * with every length checked against the file, and keeps the few attributes that place an image.
+ * Files it cannot read (no "DICM" preamble, deflated, truncated headers) are skipped, not fatal.
+ */
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace af
+{
+struct DicomScanEntry
+{
+  std::string File;
+  std::string SeriesInstanceUid, Modality, SeriesDescription, SopClassUid;
+  int Rows = 0, Columns = 0, Frames = 1, InstanceNumber = 0;
+  bool HasPixelData = false;
+  bool HasPosition = false;
+  std::array<double, 3> Position{ 0, 0, 0 };
+  std::array<double, 6> Orientation{ 0, 0, 0, 0, 0, 0 };
+};
+
+/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file.
+bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error);
+
+struct DicomSeriesSummary
+{
+  std::string Uid;
+  std::string Description;
+  std::vector<std::string> Files; ///< image files of the series (with pixel data)
+};
+
+/// Scan a folder (not its subfolders): image files grouped by SeriesInstanceUID, in the order of
+/// their first file's name. Non-image objects and unreadable files are left out.
+std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder);
+} // namespace af
