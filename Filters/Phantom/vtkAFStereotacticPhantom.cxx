@@ -151,6 +151,30 @@ void AddTruth(vtkFieldData* fd, const af::PhantomScene& scene, const af::VolumeG
   }
   fd->AddArray(rodNames);
   fd->AddArray(rodSegments);
+
+  // The head's nested ellipsoids (frame mm): centre, semi-axes, and axes (columns, row-major 3x3).
+  vtkNew<vtkStringArray> regionNames;
+  regionNames->SetName("RegionNames");
+  vtkNew<vtkDoubleArray> regionShapes;
+  regionShapes->SetName("RegionEllipsoids");
+  regionShapes->SetNumberOfComponents(15);
+  for (const auto& region : scene.GetRegions())
+  {
+    double shape[15];
+    for (int i = 0; i < 3; ++i)
+    {
+      shape[i] = region.Shape.Centre[i];
+      shape[3 + i] = region.Shape.SemiAxes[i];
+      for (int c = 0; c < 3; ++c)
+      {
+        shape[6 + 3 * i + c] = region.Shape.Axes(i, c);
+      }
+    }
+    regionNames->InsertNextValue(af::TissueName(region.Inside));
+    regionShapes->InsertNextTuple(shape);
+  }
+  fd->AddArray(regionNames);
+  fd->AddArray(regionShapes);
 }
 
 void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view,

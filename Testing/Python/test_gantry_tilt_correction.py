@@ -63,6 +63,45 @@ def rod_errors(image, segments, covered):
     return np.array(errors)
 
 
+def skull_errors(image, frame_from_scanner, ellipsoid):
+    """Distance (voxels) along rows between the skull's outer surface in the image (the 620 HU
+    midpoint between scalp and bone) and the truth's ellipsoid, where rows cross it steeply."""
+    origin, spacing, d, voxels = grid(image)
+    centre, semi, axes = ellipsoid[:3], ellipsoid[3:6], ellipsoid[6:].reshape(3, 3)
+    R, T = frame_from_scanner[:3, :3], frame_from_scanner[:3, 3]
+    errors = []
+    for k in range(8, voxels.shape[0] - 8, 4):
+        for j in range(20, voxels.shape[1] - 20, 6):
+            start = origin + d @ np.array([0.0, j * spacing[1], k * spacing[2]])
+            # Row in the ellipsoid's unit-sphere coordinates: q(s) = q0 + s qd, s in mm along r.
+            q0 = (axes.T @ (R @ start + T - centre)) / semi
+            qd = (axes.T @ (R @ d[:, 0])) / semi
+            a, b, c = qd @ qd, q0 @ qd, q0 @ q0 - 1.0
+            disc = b * b - a * c
+            if disc <= 0:
+                continue
+            for s in ((-b - math.sqrt(disc)) / a, (-b + math.sqrt(disc)) / a):
+                q = q0 + s * qd
+                normal = axes @ (q / semi)  # gradient direction in frame axes
+                if abs(np.dot(normal / np.linalg.norm(normal), R @ d[:, 0])) < 0.7:
+                    continue  # the row grazes the surface
+                i = s / spacing[0]
+                i0 = int(math.floor(i))
+                if not 4 <= i0 < voxels.shape[2] - 5:
+                    continue
+                profile = voxels[k, j, i0 - 3:i0 + 5].astype(np.float64)
+                found = None
+                for m in range(len(profile) - 1):
+                    lo, hi = profile[m], profile[m + 1]
+                    if (lo - 620.0) * (hi - 620.0) <= 0 and lo != hi and max(lo, hi) > 900 and min(lo, hi) < 400:
+                        x = i0 - 3 + m + (620.0 - lo) / (hi - lo)
+                        if found is None or abs(x - i) < abs(found - i):
+                            found = x
+                if found is not None:
+                    errors.append(abs(found - i))
+    return np.array(errors)
+
+
 for tilt in (-25.0, -10.0, 0.0, 10.0, 25.0):
     phantom = StereotacticPhantom(GenerateAngiograms=0, GantryTilt=tilt, NumberOfSlices=40,
                                   SliceSpacing=2.0, SliceThickness=2.0)
@@ -74,6 +113,11 @@ for tilt in (-25.0, -10.0, 0.0, 10.0, 25.0):
             get = lambda names: np.array([truth.GetColumnByName(nm).GetValue(row) for nm in names])
             segments.append((get(("ScannerX", "ScannerY", "ScannerZ")), get(("ScannerEndX", "ScannerEndY", "ScannerEndZ"))))
     origin, spacing, d, hu = grid(volume)
+    frame_from_scanner = np.array([volume.GetFieldData().GetArray("FrameFromScanner").GetComponent(0, n) for n in range(16)]).reshape(4, 4)
+    regions = volume.GetFieldData().GetAbstractArray("RegionNames")
+    shapes = volume.GetFieldData().GetArray("RegionEllipsoids")
+    skull = [np.array([shapes.GetComponent(r_, n) for n in range(15)]) for r_ in range(regions.GetNumberOfValues())
+             if regions.GetValue(r_) == "Skull"][0]
     inverse = np.linalg.inv(d @ np.diag(spacing))
 
     def covered(x, origin=origin, inverse=inverse, shape=hu.shape):
@@ -100,6 +144,12 @@ for tilt in (-25.0, -10.0, 0.0, 10.0, 25.0):
     worst = errors.max() if errors.size else np.inf
     print("tilt %+5.1f: %d rod crossings, worst %.3f voxel, mean %.3f" % (tilt, errors.size, worst, errors.mean()))
     checks.expect(worst <= 0.25, "tilt %g: rods within 0.25 voxel after correction (worst %.3f)" % (tilt, worst))
+    boundary = skull_errors(out, frame_from_scanner, skull)
+    print("tilt %+5.1f: %d skull boundary crossings, worst %.3f voxel, mean %.3f"
+          % (tilt, boundary.size, boundary.max() if boundary.size else np.inf, boundary.mean() if boundary.size else np.inf))
+    checks.expect(boundary.size > 100, "tilt %g: skull boundary measured" % tilt)
+    checks.expect(boundary.size and boundary.max() <= 0.25,
+                  "tilt %g: the skull's outer surface within 0.25 voxel (worst %.3f)" % (tilt, boundary.max() if boundary.size else np.inf))
     if tilt != 0:
         # The same stack taken as if untilted puts the rods far off: the correction matters.
         naive = out.NewInstance()
