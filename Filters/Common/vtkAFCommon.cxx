@@ -1,10 +1,14 @@
 #include "vtkAFCommon.h"
 
 #include <vtkAlgorithm.h>
+#include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
 #include <vtkNew.h>
 #include <vtkSMPTools.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
 
 #include <algorithm>
@@ -59,6 +63,32 @@ bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double pr
     }
   }
   return true;
+}
+
+void AnnounceVolume(vtkInformation* info, const int dims[3], const af::Vec3& origin,
+                    const af::Vec3& spacing, const af::Mat3& direction)
+{
+  const int extent[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  info->Set(vtkDataObject::SPACING(), spacing.data(), 3);
+  info->Set(vtkDataObject::ORIGIN(), origin.data(), 3);
+  double d[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      d[3 * r + c] = direction(r, c);
+    }
+  }
+  info->Set(vtkDataObject::DIRECTION(), d, 9);
+  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+}
+
+void RequestWholeInput(vtkInformationVector** inputs)
+{
+  vtkInformation* in = inputs[0]->GetInformationObject(0);
+  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+          in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
 }
 
 void AddValues(vtkFieldData* fd, const char* name, const double* values, int count)

@@ -18,6 +18,8 @@
 
 class vtkAlgorithm;
 class vtkFieldData;
+class vtkInformation;
+class vtkInformationVector;
 
 namespace afvtk
 {
@@ -29,6 +31,16 @@ ANGIOFUSIONCOMMON_EXPORT void UseThreadedBackend();
 ANGIOFUSIONCOMMON_EXPORT bool ParallelForWithProgress(
   vtkAlgorithm* algorithm, vtkIdType count, double progressStart, double progressEnd,
   const std::function<void(vtkIdType, vtkIdType)>& work);
+
+/// Announce a float volume on an output's pipeline information: whole extent, origin, spacing
+/// and direction (unit columns).
+ANGIOFUSIONCOMMON_EXPORT void AnnounceVolume(vtkInformation* info, const int dims[3],
+                                             const af::Vec3& origin, const af::Vec3& spacing,
+                                             const af::Mat3& direction);
+
+/// Ask for the whole extent of input port 0 (for filters whose every output voxel may need any
+/// input voxel).
+ANGIOFUSIONCOMMON_EXPORT void RequestWholeInput(vtkInformationVector** inputs);
 
 /// Field-data entries: a tuple of doubles, a 4x4 or 3x4 matrix (row-major), a string.
 ANGIOFUSIONCOMMON_EXPORT void AddValues(vtkFieldData* fd, const char* name, const double* values,

@@ -415,20 +415,7 @@ int vtkAFStereotacticPhantom::RequestInformation(vtkInformation*, vtkInformation
   // The volume: scanner mm, possibly sheared by a gantry tilt.
   vtkInformation* info = outputs->GetInformationObject(VolumePort);
   const af::VolumeGeometry g = af::MakeVolumeGeometry(params.Acquisition);
-  const int extent[6] = { 0, g.Dimensions[0] - 1, 0, g.Dimensions[1] - 1, 0, g.Dimensions[2] - 1 };
-  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
-  info->Set(vtkDataObject::SPACING(), g.Spacing.data(), 3);
-  info->Set(vtkDataObject::ORIGIN(), g.Origin.data(), 3);
-  double direction[9];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      direction[3 * r + c] = g.Direction(r, c);
-    }
-  }
-  info->Set(vtkDataObject::DIRECTION(), direction, 9);
-  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+  afvtk::AnnounceVolume(info, g.Dimensions.data(), g.Origin, g.Spacing, g.Direction);
 
   // The angiograms: point (u, v) is pixel (column, row).
   const int width = params.Angiography.ImageDimensions[0];

@@ -61,10 +61,8 @@ int vtkAFGantryTiltCorrection::RequestInformation(vtkInformation*, vtkInformatio
 int vtkAFGantryTiltCorrection::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
                                                    vtkInformationVector*)
 {
-  // Every output slice needs its whole input slice.
-  vtkInformation* in = inputs[0]->GetInformationObject(0);
-  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
-          in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  // Every output voxel may need any input voxel.
+  afvtk::RequestWholeInput(inputs);
   return 1;
 }
 

@@ -1,5 +1,7 @@
 #include "vtkAFImageInput.h"
 
+#include "vtkAFCommon.h"
+
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -139,21 +141,7 @@ bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid)
 
 void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid)
 {
-  const int extent[6] = { 0, grid.Dimensions[0] - 1, 0, grid.Dimensions[1] - 1,
-                          0, grid.Dimensions[2] - 1 };
-  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
-  info->Set(vtkDataObject::SPACING(), grid.Spacing.data(), 3);
-  info->Set(vtkDataObject::ORIGIN(), grid.Origin.data(), 3);
-  double d[9];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      d[3 * r + c] = grid.Direction(r, c);
-    }
-  }
-  info->Set(vtkDataObject::DIRECTION(), d, 9);
-  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+  afvtk::AnnounceVolume(info, grid.Dimensions.data(), grid.Origin, grid.Spacing, grid.Direction);
 }
 
 af::GridGeometry GridOf(const VolumeInput& input)

@@ -74,9 +74,8 @@ int vtkAFIsotropicResample::RequestInformation(vtkInformation*, vtkInformationVe
 int vtkAFIsotropicResample::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
                                                 vtkInformationVector*)
 {
-  vtkInformation* in = inputs[0]->GetInformationObject(0);
-  in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
-          in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  // Every output voxel may need any input voxel.
+  afvtk::RequestWholeInput(inputs);
   return 1;
 }
 

@@ -290,22 +290,7 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
   this->GantryTilt =
     af::Degrees(std::atan2(in.Step.cross(in.Normal).norm(), std::abs(in.Step.dot(in.Normal))));
   std::copy(in.Step.data(), in.Step.data() + 3, this->SliceStep);
-  const int extent[6] = {
-    0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1
-  };
-  info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
-  info->Set(vtkDataObject::SPACING(), in.Spacing.data(), 3);
-  info->Set(vtkDataObject::ORIGIN(), in.Origin.data(), 3);
-  double direction[9];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      direction[3 * r + c] = in.Direction(r, c);
-    }
-  }
-  info->Set(vtkDataObject::DIRECTION(), direction, 9);
-  vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+  afvtk::AnnounceVolume(info, in.Dimensions.data(), in.Origin, in.Spacing, in.Direction);
   return 1;
 }
 
