@@ -83,13 +83,18 @@ for aa in (1, 0):
 checks.expect(amplitudes[1] < 0.15 and amplitudes[1] < amplitudes[0] / 2,
               "anti-aliasing cuts the alias (%.3f, %.3f without)" % (amplitudes[1], amplitudes[0]))
 
-# Bad input.
+# Bad input, for both resampling filters where it applies.
 sheared = make_image(dims, origin, spacing, np.array([[1, 0, 0], [0, 1, 0.3], [0, 0, 0.954]]), field(points))
-for src, props, expected in ((sheared, {}, "Gantry Tilt Correction first"),
-                             (source, {"VoxelSize": -1.0}, "VoxelSize"),
-                             (source, {"VoxelSize": 0.001}, "2^31")):
+nan_spacing = make_image(dims, origin, (0.9, float("nan"), 3.0), D, field(points))
+zero_spacing = make_image(dims, origin, (0.9, 0.9, 0.0), D, field(points))
+for make, src, props, expected in ((IsotropicResample, sheared, {}, "Gantry Tilt Correction first"),
+                                   (IsotropicResample, source, {"VoxelSize": -1.0}, "VoxelSize"),
+                                   (IsotropicResample, source, {"VoxelSize": 0.001}, "2^31"),
+                                   (IsotropicResample, nan_spacing, {}, "spacing along axis 1"),
+                                   (GantryTiltCorrection, nan_spacing, {}, "spacing along axis 1"),
+                                   (GantryTiltCorrection, zero_spacing, {}, "spacing along axis 2")):
     def run():
-        f = IsotropicResample(Input=src, **props)
+        f = make(Input=src, **props)
         f.UpdatePipeline()
     text = captured_messages(run)
     checks.expect(expected in text, "%s: the error names %r; got %r" % (props or "sheared", expected, text[:200]))
