@@ -72,6 +72,46 @@ def render_volume(source, path, size):
     return first, per_frame
 
 
+def tilt_correction_demo(output, report):
+    """A CT of the phantom with a 20 degree gantry tilt, corrected and resampled to 1 mm voxels;
+    writes the mid-sagittal plane as stored (sheared) beside the corrected one."""
+    tilted = StereotacticPhantom(GantryTilt=20.0, GenerateAngiograms=0, NumberOfSlices=60)
+    corrected = GantryTiltCorrection(Input=OutputPort(tilted, 0), OutputExtent="Pad To Data")
+    cubic = IsotropicResample(Input=corrected, VoxelSize=1.0)
+    timings = {}
+    for name, proxy in (("phantom", tilted), ("tilt_correction", corrected), ("isotropic_resample", cubic)):
+        start = time.perf_counter()
+        proxy.UpdatePipeline()
+        timings[name + "_seconds"] = round(time.perf_counter() - start, 3)
+    before = servermanager.Fetch(tilted, idx=0)
+    after = servermanager.Fetch(corrected)
+    resampled = servermanager.Fetch(cubic)
+
+    def sagittal(image):
+        w, h, s = image.GetDimensions()
+        v = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(s, h, w)[:, :, w // 2]
+        return np.clip((v + 200.0) / 1400.0 * 255.0, 0, 255).astype(np.uint8)[::-1]  # superior up
+
+    a, b = sagittal(before), sagittal(after)
+    rows = max(a.shape[0], b.shape[0])
+    pad = lambda x: np.vstack([x, np.zeros((rows - x.shape[0], x.shape[1]), np.uint8)])
+    path = os.path.join(output, "tilt_correction_sagittal.png")
+    # Slices are 2 mm apart: repeat rows so the picture has the volume's proportions.
+    write_png(path, np.repeat(np.hstack([pad(a), np.zeros((rows, 8), np.uint8), pad(b)]), 2, axis=0))
+    report["images"].append(os.path.basename(path))
+    field = after.GetFieldData()
+    return {
+        "file": os.path.basename(path),
+        "gantry_tilt_degrees": 20.0,
+        "corrected_tilt_degrees": round(field.GetArray("CorrectedGantryTilt").GetValue(0), 6),
+        "corrected_dimensions": after.GetDimensions(),
+        "corrected_spacing_mm": after.GetSpacing(),
+        "isotropic_dimensions": resampled.GetDimensions(),
+        "isotropic_spacing_mm": resampled.GetSpacing(),
+        **timings,
+    }
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--plugin", required=True)
@@ -140,6 +180,8 @@ def main():
         report[modality] = entry
         Delete(phantom)
 
+    report["tilt_correction"] = tilt_correction_demo(args.output, report)
+
     with open(os.path.join(args.output, "report.json"), "w") as f:
         json.dump(report, f, indent=2)
     print("AngioFusion demo: wrote %d images and report.json to %s" % (len(report["images"]), args.output))
@@ -151,6 +193,9 @@ def main():
     for name, v in report["CT"]["views"].items():
         print("  %s: %d pellets, worst centroid error %.4f px" % (name, v["visible_pellets"],
                                                                    v["max_pellet_centroid_error_px"]))
+    tc = report["tilt_correction"]
+    print("  20 degree tilt corrected in %.3f s (tilt found %.3f), resampled to 1 mm in %.3f s" % (
+        tc["tilt_correction_seconds"], tc["corrected_tilt_degrees"], tc["isotropic_resample_seconds"]))
 
 
 if __name__ == "__main__":
