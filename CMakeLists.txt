@@ -40,6 +40,7 @@ add_subdirectory(Filters/Common/Core)
 add_subdirectory(Filters/Phantom/Core)
 add_subdirectory(Readers/MedicalVolume/Core)
 add_subdirectory(Filters/Resample/Core)
+add_subdirectory(Filters/Registration/Core)
 
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
