@@ -2,13 +2,14 @@
 set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Common/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Phantom/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Registration/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Resample/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
 paraview_add_plugin(AngioFusion
   VERSION "${PROJECT_VERSION}"
   MODULES AngioFusion::Common AngioFusion::Phantom AngioFusion::MedicalVolume
-    AngioFusion::Resample
+    AngioFusion::Registration AngioFusion::Resample
   MODULE_FILES ${module_files}
   SERVER_MANAGER_XML
     Filters.xml

@@ -162,5 +162,68 @@
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
+
+    <SourceProxy name="LandmarkRegistration" class="vtkAFLandmarkRegistration"
+                 label="Landmark Registration">
+      <Documentation
+        short_help="Registers two labelled point sets: rigid, similarity or affine, with FRE and predicted TRE."
+        long_help="Closed-form point-pair (Procrustes) registration with fiducial and target registration errors.">
+        Pairs the moving points (Input) with the fixed points by their "Label" point array and fits
+        fixed = T(moving) in closed form: rigid or similarity by the SVD of the cross-covariance (a
+        reflection is resolved to the nearest proper rotation), affine by least squares. Output 0 is
+        a table with one row per pair and its residual (mm), with field data FixedFromMoving (4x4,
+        row-major), FRE (RMS residual), FLE (estimated as FRE sqrt(N / (N - 2))) and Scale. Output 1
+        holds the optional targets mapped into the fixed space with PredictedTRE, the expected target
+        registration error (Fitzpatrick, West and Maurer) of the rigid fit. Collinear points, fewer
+        than 3 pairs (4 for affine), coplanar points for affine, or duplicated labels are refused.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Documentation>The moving points (the input), with a "Label" string point array.</Documentation>
+      </InputProperty>
+      <InputProperty name="Fixed" label="Fixed" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Documentation>The fixed points, labelled like the moving ones.</Documentation>
+      </InputProperty>
+      <InputProperty name="Targets" label="Targets" command="SetInputConnection" port_index="2">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Hints>
+          <Optional />
+        </Hints>
+        <Documentation>Optional target points in the moving space, for the predicted target error.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="Model" label="Model" command="SetModel" number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Rigid" />
+          <Entry value="1" text="Similarity" />
+          <Entry value="2" text="Affine" />
+        </EnumerationDomain>
+        <Documentation>Rigid (rotation and translation), similarity (plus isotropic scale) or affine.</Documentation>
+      </IntVectorProperty>
+      <OutputPort name="Registration" index="0" />
+      <OutputPort name="Targets" index="1" />
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -32,7 +32,7 @@ Vec3 Spread(const std::vector<Vec3>& points, const Vec3& centre)
 } // namespace
 
 bool RegisterLandmarks(const std::vector<Vec3>& moving, const std::vector<Vec3>& fixed,
-  TransformModel model, LandmarkRegistration& result, std::string& error)
+                       TransformModel model, LandmarkRegistration& result, std::string& error)
 {
   const std::size_t n = moving.size();
   const std::size_t needed = model == TransformModel::Affine ? 4 : 3;
@@ -45,7 +45,8 @@ bool RegisterLandmarks(const std::vector<Vec3>& moving, const std::vector<Vec3>&
   if (n < needed)
   {
     error = std::to_string(n) + " point pairs are too few: a " +
-      (model == TransformModel::Affine ? std::string("affine") : std::string("rigid or similarity")) +
+      (model == TransformModel::Affine ? std::string("affine")
+                                       : std::string("rigid or similarity")) +
       " transform needs at least " + std::to_string(needed);
     return false;
   }
@@ -60,9 +61,11 @@ bool RegisterLandmarks(const std::vector<Vec3>& moving, const std::vector<Vec3>&
   const Vec3 cm = Centroid(moving), cf = Centroid(fixed);
   const Vec3 spread = Spread(moving, cm);
   const double size = spread[0];
-  if (!(size > 0) || spread[1] < 1e-9 * size * std::sqrt(static_cast<double>(n)) || spread[1] < 1e-12)
+  if (!(size > 0) || spread[1] < 1e-9 * size * std::sqrt(static_cast<double>(n)) ||
+      spread[1] < 1e-12)
   {
-    error = "the moving points are collinear (or coincide): a line does not fix a rotation about itself";
+    error =
+      "the moving points are collinear (or coincide): a line does not fix a rotation about itself";
     return false;
   }
   result = LandmarkRegistration();

@@ -40,7 +40,8 @@ TEST(LandmarkRegistration, RecoversNoiseFreeTransformsExactlyFarFromTheOrigin)
     const std::vector<Vec3> moving = RandomPoints(rng, 6, 80.0, Vec3(1e4, -2e4, 5e3));
     const Mat3 R = RotationFromAnglesXYZ(Vec3(trial * 7.0, -trial * 3.0, 170.0 - trial));
     Mat4 truth = MakeRigid(R, Vec3(-3e4, 1e3, 42.0));
-    for (TransformModel model : { TransformModel::Rigid, TransformModel::Similarity, TransformModel::Affine })
+    for (TransformModel model :
+         { TransformModel::Rigid, TransformModel::Similarity, TransformModel::Affine })
     {
       Mat4 m = truth;
       if (model == TransformModel::Similarity)
@@ -49,12 +50,14 @@ TEST(LandmarkRegistration, RecoversNoiseFreeTransformsExactlyFarFromTheOrigin)
       }
       if (model == TransformModel::Affine)
       {
-        m.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>() * (Mat3() << 1.1, 0.05, 0, 0, 0.95, 0.02, 0.01, 0, 1.03).finished();
+        m.topLeftCorner<3, 3>() = m.topLeftCorner<3, 3>() *
+          (Mat3() << 1.1, 0.05, 0, 0, 0.95, 0.02, 0.01, 0, 1.03).finished();
       }
       LandmarkRegistration result;
       std::string error;
       ASSERT_TRUE(RegisterLandmarks(moving, Apply(m, moving), model, result, error)) << error;
-      EXPECT_LT((result.FixedFromMoving - m).cwiseAbs().maxCoeff(), 1e-6) << static_cast<int>(model);
+      EXPECT_LT((result.FixedFromMoving - m).cwiseAbs().maxCoeff(), 1e-6)
+        << static_cast<int>(model);
       EXPECT_LT(result.FreRms, 1e-6);
     }
   }
@@ -87,11 +90,13 @@ TEST(LandmarkRegistration, FreAndTreStatisticsMatchTheirPredictions)
     fleEstimate2 += r.FleRms * r.FleRms;
     for (std::size_t k = 0; k < targets.size(); ++k)
     {
-      tre2[k] += (TransformPoint(r.FixedFromMoving, targets[k]) - TransformPoint(truth, targets[k])).squaredNorm();
+      tre2[k] += (TransformPoint(r.FixedFromMoving, targets[k]) - TransformPoint(truth, targets[k]))
+                   .squaredNorm();
     }
   }
   const double n = static_cast<double>(fiducials.size());
-  EXPECT_NEAR(std::sqrt(fre2 / trials), fle * std::sqrt(1.0 - 2.0 / n), 0.1 * fle * std::sqrt(1.0 - 2.0 / n));
+  EXPECT_NEAR(std::sqrt(fre2 / trials), fle * std::sqrt(1.0 - 2.0 / n),
+              0.1 * fle * std::sqrt(1.0 - 2.0 / n));
   EXPECT_NEAR(std::sqrt(fleEstimate2 / trials), fle, 0.1 * fle);
   for (std::size_t k = 0; k < targets.size(); ++k)
   {
@@ -110,7 +115,8 @@ TEST(LandmarkRegistration, AMirroredSetGivesAProperRotation)
   mirror(0, 0) = -1.0;
   LandmarkRegistration r;
   std::string error;
-  ASSERT_TRUE(RegisterLandmarks(moving, Apply(mirror, moving), TransformModel::Rigid, r, error)) << error;
+  ASSERT_TRUE(RegisterLandmarks(moving, Apply(mirror, moving), TransformModel::Rigid, r, error))
+    << error;
   const Mat3 rotation = r.FixedFromMoving.topLeftCorner<3, 3>();
   EXPECT_NEAR(rotation.determinant(), 1.0, 1e-9);
   EXPECT_TRUE(r.Reflected);
@@ -125,7 +131,8 @@ TEST(LandmarkRegistration, CollinearFailsCoplanarWorksExceptForAffine)
   EXPECT_FALSE(RegisterLandmarks(line, line, TransformModel::Rigid, r, error));
   EXPECT_NE(error.find("collinear"), std::string::npos);
 
-  const std::vector<Vec3> plane = { Vec3(0, 0, 0), Vec3(40, 0, 0), Vec3(0, 30, 0), Vec3(25, 25, 0) };
+  const std::vector<Vec3> plane = { Vec3(0, 0, 0), Vec3(40, 0, 0), Vec3(0, 30, 0),
+                                    Vec3(25, 25, 0) };
   const Mat4 m = MakeRigid(RotationFromAnglesXYZ(Vec3(30, -40, 50)), Vec3(1, 2, 3));
   ASSERT_TRUE(RegisterLandmarks(plane, Apply(m, plane), TransformModel::Rigid, r, error)) << error;
   EXPECT_TRUE(r.Coplanar);
@@ -141,7 +148,7 @@ TEST(LandmarkRegistration, TooFewMismatchedOrNonFinitePointsAreRefused)
   LandmarkRegistration r;
   std::string error;
   EXPECT_FALSE(RegisterLandmarks({ Vec3(0, 0, 0), Vec3(1, 0, 0) }, { Vec3(0, 0, 0), Vec3(1, 0, 0) },
-    TransformModel::Rigid, r, error));
+                                 TransformModel::Rigid, r, error));
   EXPECT_NE(error.find("too few"), std::string::npos);
   EXPECT_FALSE(RegisterLandmarks(three, three, TransformModel::Affine, r, error));
   EXPECT_NE(error.find("at least 4"), std::string::npos);
