@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 
 namespace af
@@ -35,40 +34,6 @@ double TagNumber(const itk::MetaDataDictionary& dictionary, const char* key, dou
   double value = fallback;
   in >> value;
   return in.fail() ? fallback : value;
-}
-
-// Bytes of native (unencapsulated) pixel data present in the file after the last Pixel Data
-// element header, or -1 when there is none or it is encapsulated (compressed).
-double UncompressedPixelBytes(const std::string& file)
-{
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* tag : { "\xe0\x7f\x10\x00", "\x7f\xe0\x00\x10" })
-  {
-    const std::size_t at = bytes.rfind(std::string(tag, 4));
-    if (at == std::string::npos || at + 8 > bytes.size())
-    {
-      continue;
-    }
-    const std::string vr = bytes.substr(at + 4, 2);
-    const bool explicitVR = vr == "OB" || vr == "OW";
-    const std::size_t lengthAt = at + (explicitVR ? 8 : 4);
-    if (lengthAt + 4 > bytes.size())
-    {
-      return 0.0;
-    }
-    const auto* l = reinterpret_cast<const unsigned char*>(bytes.data() + lengthAt);
-    const bool little = tag[0] == '\xe0';
-    const std::uint32_t declared = little
-      ? (l[0] | l[1] << 8 | l[2] << 16 | static_cast<std::uint32_t>(l[3]) << 24)
-      : (l[3] | l[2] << 8 | l[1] << 16 | static_cast<std::uint32_t>(l[0]) << 24);
-    if (declared == 0xffffffffu)
-    {
-      return -1.0; // encapsulated
-    }
-    return static_cast<double>(bytes.size() - (lengthAt + 4));
-  }
-  return -1.0;
 }
 
 bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::string& error)
@@ -97,9 +62,12 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
     return false;
   }
   // Uncompressed pixel data must be complete; GDCM would otherwise decode a short file silently.
-  const double available = UncompressedPixelBytes(file);
-  if (available >= 0)
+  // The header scan knows where the pixel data starts.
+  DicomScanEntry scan;
+  std::string scanError;
+  if (ScanDicomFile(file, scan, scanError) && scan.HasPixelData && !scan.PixelDataEncapsulated)
   {
+    const double available = static_cast<double>(scan.FileSize - scan.PixelDataOffset);
     double pixels = 1.0;
     for (unsigned int i = 0; i < io->GetNumberOfDimensions(); ++i)
     {

@@ -166,6 +166,8 @@ struct Parser
       if (depth == 0 && tag == 0x7FE00010u)
       {
         Entry.HasPixelData = true;
+        Entry.PixelDataEncapsulated = length == 0xFFFFFFFFu;
+        Entry.PixelDataOffset = pos;
         stop = true;
         return pos;
       }
@@ -209,9 +211,11 @@ struct Parser
         Entry.SeriesInstanceUid = R.Text(pos, length);
         break;
       case 0x00200013u:
-        Entry.InstanceNumber = static_cast<int>(
-          Numbers(R.Text(pos, length)).empty() ? 0 : Numbers(R.Text(pos, length))[0]);
+      {
+        const std::vector<double> v = Numbers(R.Text(pos, length));
+        Entry.InstanceNumber = v.empty() ? 0 : static_cast<int>(v[0]);
         break;
+      }
       case 0x00200032u:
       {
         const std::vector<double> v = Numbers(R.Text(pos, length));
@@ -254,12 +258,14 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
 {
   entry = DicomScanEntry();
   entry.File = path;
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in)
   {
     error = "cannot open '" + path + "'";
     return false;
   }
+  entry.FileSize = static_cast<unsigned long long>(in.tellg());
+  in.seekg(0);
   // Headers are small; 4 MiB is more than any real one needs before the pixel data.
   std::vector<unsigned char> bytes(4 << 20);
   in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

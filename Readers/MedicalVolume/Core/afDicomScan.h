@@ -22,6 +22,9 @@ struct DicomScanEntry
   std::string SeriesInstanceUid, Modality, SeriesDescription, SopClassUid;
   int Rows = 0, Columns = 0, Frames = 1, InstanceNumber = 0;
   bool HasPixelData = false;
+  bool PixelDataEncapsulated = false;     ///< compressed: undefined length, in fragments
+  unsigned long long PixelDataOffset = 0; ///< byte where the pixel data value starts
+  unsigned long long FileSize = 0;        ///< bytes
   bool HasPosition = false;
   std::array<double, 3> Position{ 0, 0, 0 };
   std::array<double, 6> Orientation{ 0, 0, 0, 0, 0, 0 };

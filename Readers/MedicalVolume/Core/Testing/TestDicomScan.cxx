@@ -141,6 +141,9 @@ TEST(DicomScan, ReadsThePlacingAttributesPastNestedSequences)
   ASSERT_TRUE(e.HasPosition);
   EXPECT_DOUBLE_EQ(e.Position[2], 12.25);
   EXPECT_DOUBLE_EQ(e.Orientation[5], 0.4226);
+  // The 12 bytes of native pixel data end the file.
+  EXPECT_FALSE(e.PixelDataEncapsulated);
+  EXPECT_EQ(e.FileSize - e.PixelDataOffset, 12u);
 }
 
 TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
