@@ -1,5 +1,6 @@
 """Measurements on AngioFusion outputs shared by the demo, the pvpython tests and the benchmarks."""
 import math
+import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -45,3 +46,13 @@ def pellet_centroid_errors(image, pellets, radius=12):
         total = window.sum()
         errors[label] = math.hypot((window * uu).sum() / total - u, (window * vv).sum() / total - v)
     return errors
+
+
+def best_of(action, repeats=1):
+    """(shortest wall time in seconds over `repeats` calls of action(), the last call's result)."""
+    shortest, result = math.inf, None
+    for _ in range(max(1, repeats)):
+        start = time.perf_counter()
+        result = action()
+        shortest = min(shortest, time.perf_counter() - start)
+    return shortest, result

@@ -21,7 +21,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
-from af_measure import pellet_centroid_errors, pellets_from_truth
+from af_measure import best_of, pellet_centroid_errors, pellets_from_truth
 
 from paraview import servermanager
 from paraview.simple import *
@@ -31,15 +31,6 @@ def rerun(phantom):
     """Re-execute the source: a new seed changes nothing while the noise is off."""
     phantom.Seed = phantom.Seed + 1
     phantom.UpdatePipeline()
-
-
-def timed(action, repeats=1):
-    best = math.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        action()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def array(data, name):
@@ -67,7 +58,7 @@ def main():
     rows = []
     for n in (1, 2, 3, 4):
         phantom.DetectorSubsamples = n
-        seconds = timed(lambda: rerun(phantom), args.repeats)
+        seconds, _ = best_of(lambda: rerun(phantom), args.repeats)
         images = [servermanager.Fetch(phantom, idx=p) for p in range(1, 5)]
         worst = max(max(pellet_centroid_errors(im, pellets).values()) for im in images)
         error = np.mean([np.abs(array(im, "Unsubtracted") - ref).mean() for im, ref in zip(images, reference)])
@@ -86,7 +77,7 @@ def main():
     rows = []
     for s in (1, 2, 3, 4):
         phantom.PartialVolumeSamples = s
-        seconds = timed(lambda: rerun(phantom), args.repeats)
+        seconds, _ = best_of(lambda: rerun(phantom), args.repeats)
         values = array(servermanager.Fetch(phantom, idx=0), "Intensity")
         rows.append((s, seconds, np.abs(values - reference).mean(), np.abs(values - reference).max()))
     default = [r for r in rows if r[0] == 2][0][1]
@@ -101,7 +92,7 @@ def main():
     single = None
     for threads in (1, vtkSMPTools.GetEstimatedNumberOfThreads()):
         vtkSMPTools.Initialize(threads)
-        seconds = timed(lambda: rerun(phantom), args.repeats)
+        seconds, _ = best_of(lambda: rerun(phantom), args.repeats)
         single = single or seconds
         print("%-10d %10.3f %10.2f" % (threads, seconds, single / seconds))
     vtkSMPTools.Initialize(0)

@@ -23,6 +23,9 @@ from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkCommonMath import vtkMatrix4x4
 from vtkmodules.vtkImagingCore import vtkImageReslice
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from af_measure import best_of  # noqa: E402
+
 from paraview import servermanager
 from paraview.simple import *
 
@@ -76,15 +79,6 @@ def error(img, margin):
     return e.max(), math.sqrt((e ** 2).mean())
 
 
-def best(action, repeats):
-    t = math.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = action()
-        t = min(t, time.perf_counter() - start)
-    return t, result
-
-
 def run_filter(proxy_factory, source_image, repeats, **props):
     producer = TrivialProducer()
     producer.GetClientSideObject().SetOutput(source_image)
@@ -96,7 +90,7 @@ def run_filter(proxy_factory, source_image, repeats, **props):
         algorithm.Modified()
         algorithm.Update()
         return algorithm.GetOutputDataObject(0)
-    seconds, out = best(once, repeats)
+    seconds, out = best_of(once, repeats)
     copy = vtkImageData()
     copy.DeepCopy(out)
     Delete(f)
@@ -119,7 +113,7 @@ def reslice(source_image, reference, mode, repeats, axes=None):
         r.Modified()
         r.Update()
         return r.GetOutput()
-    seconds, out = best(once, repeats)
+    seconds, out = best_of(once, repeats)
     copy = vtkImageData()
     copy.DeepCopy(out)
     return seconds, copy
