@@ -719,7 +719,8 @@
         Each input is the 2D points (u, v, 0) in pixels of one angiogram, with a "Label" string
         point array that matches them across views and the view's camera as field data
         ProjectionMatrix (12 values, 3x4 row-major, frame mm to pixels), as the Stereotactic
-        Phantom's angiograms carry it. Every label seen in two or more views becomes one 3D point
+        Phantom's angiograms carry it, or from the Cameras input (one Angiogram Camera per view, in
+        the same order). Every label seen in two or more views becomes one 3D point
         (frame mm) minimising the sum of squared reprojection errors (a normalised linear DLT
         refined by Levenberg-Marquardt), with ReprojectionRMS and per-view Residuals (px, NaN where
         a view lacks the label), Covariance (9 values, mm^2) = Pixel Noise^2 (J^T J)^-1,
@@ -732,7 +733,7 @@
         ProjectionMatrix, a missing Label array, a non-finite pixel, a duplicated label or no label
         shared by two views is an error with empty outputs.
       </Documentation>
-      <InputProperty name="Input" command="AddInputConnection" clean_command="RemoveAllInputs"
+      <InputProperty name="Input" command="AddInputConnection" clean_command="RemoveAllViews"
                      multiple_input="1">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />
@@ -744,6 +745,23 @@
         <Documentation>
           Two or more views: per view the labelled pixels (u, v, 0) with field data
           ProjectionMatrix (and optionally ViewName).
+        </Documentation>
+      </InputProperty>
+      <InputProperty name="Cameras" label="Cameras" command="AddInputConnection"
+                     clean_command="RemoveAllCameras" port_index="1" multiple_input="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataObject" />
+        </DataTypeDomain>
+        <Hints>
+          <Optional />
+        </Hints>
+        <Documentation>
+          Optional: one camera per view, in the order of the views (each view's Angiogram Camera),
+          replacing the points' own ProjectionMatrix.
         </Documentation>
       </InputProperty>
       <DoubleVectorProperty name="PixelNoise" label="Pixel Noise" command="SetPixelNoise"

@@ -12,6 +12,7 @@
 #include <vtkSMPTools.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
+#include <vtkTable.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -152,6 +153,36 @@ std::vector<double> FieldValues(vtkDataObject* data, const char* name)
     }
   }
   return values;
+}
+
+std::string ReadProjectionMatrix(vtkDataObject* data, af::Mat34& P)
+{
+  vtkDataArray* matrix = nullptr;
+  if (auto* table = vtkTable::SafeDownCast(data))
+  {
+    matrix = vtkArrayDownCast<vtkDataArray>(table->GetColumnByName("ProjectionMatrix"));
+  }
+  if (!matrix && data)
+  {
+    matrix = data->GetFieldData()->GetArray("ProjectionMatrix");
+  }
+  const int components = matrix ? matrix->GetNumberOfComponents() : 0;
+  if (!matrix || (components != 12 && components * matrix->GetNumberOfTuples() != 12))
+  {
+    return "has no \"ProjectionMatrix\" of 12 values (3x4, row-major): connect an Angiogram "
+           "Camera output or data whose field data carries the camera";
+  }
+  for (int i = 0; i < 12; ++i)
+  {
+    P(i / 4, i % 4) = matrix->GetComponent(i / components, i % components);
+  }
+  af::Mat34 check = P; // checked only: a mirrored image's P keeps its sign
+  if (!af::NormalizeProjection(check))
+  {
+    return "has a ProjectionMatrix that is not finite or whose left 3x3 block is singular: "
+           "calibrate that view again";
+  }
+  return "";
 }
 
 std::string ReadLabelledPoints(vtkPointSet* set, const std::string& which,

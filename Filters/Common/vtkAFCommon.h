@@ -58,6 +58,13 @@ ANGIOFUSIONCOMMON_EXPORT void AddString(vtkFieldData* fd, const char* name,
 /// The first tuple of a numeric field-data array of `data` (empty when it has none).
 ANGIOFUSIONCOMMON_EXPORT std::vector<double> FieldValues(vtkDataObject* data, const char* name);
 
+/// A camera's 3x4 projection matrix (frame mm to pixels), as stored (a mirrored image's keeps its
+/// sign), checked to be finite and of full rank: the first
+/// row of a vtkTable's column "ProjectionMatrix" (Angiogram Camera's "Camera" output) or the field
+/// data "ProjectionMatrix" of any data object (its "Geometry" output, the phantom's angiograms, a
+/// reader's sidecar), 12 values row-major. "" on success, else what is wrong.
+ANGIOFUSIONCOMMON_EXPORT std::string ReadProjectionMatrix(vtkDataObject* data, af::Mat34& P);
+
 /// Points of a point set by their "Label" string array; "" or what to fix (no points, no labels,
 /// a label used twice). `which` names the set in the message ("moving", "3D marker", ...).
 ANGIOFUSIONCOMMON_EXPORT std::string ReadLabelledPoints(vtkPointSet* set, const std::string& which,

@@ -1,6 +1,7 @@
 #include "vtkAFAngiogramFiducialDetection.h"
 
 #include "afFiducialDetection.h"
+#include "vtkAFAngiogramPixels.h"
 #include "vtkAFCommon.h"
 
 #include <vtkCellArray.h>
@@ -32,21 +33,6 @@ std::string StringField(vtkDataObject* data, const char* name)
   auto* a =
     data ? vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name)) : nullptr;
   return a && a->GetNumberOfValues() > 0 ? a->GetValue(0) : std::string();
-}
-
-/// The first tuple of a numeric field-data array (empty when absent).
-std::vector<double> NumericField(vtkDataObject* data, const char* name)
-{
-  std::vector<double> values;
-  vtkDataArray* a = data ? data->GetFieldData()->GetArray(name) : nullptr;
-  if (a && a->GetNumberOfTuples() > 0)
-  {
-    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
-    {
-      values.push_back(a->GetComponent(0, c));
-    }
-  }
-  return values;
 }
 
 std::string Joined(const std::vector<std::string>& words, const char* separator)
@@ -122,49 +108,14 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
 
   // Read the angiogram.
   vtkImageData* image = vtkImageData::GetData(inputs[0]);
-  if (!image || image->GetNumberOfPoints() == 0)
+  std::vector<float> pixels;
+  int dims[2] = { 0, 0 };
+  const std::string problem = afvtk::ReadAngiogramPixels(
+    image, this->GetInputArrayToProcess(0, inputs), "Unsubtracted", pixels, dims[0], dims[1]);
+  if (!problem.empty())
   {
-    vtkErrorMacro("Angiogram Fiducial Detection: the input has no image; connect an angiogram "
-                  "(vtkImageData, 2D).");
+    vtkErrorMacro("Angiogram Fiducial Detection: " << problem << ".");
     return 0;
-  }
-  int dims[3];
-  image->GetDimensions(dims);
-  if (dims[2] != 1 || dims[0] < 2 || dims[1] < 2)
-  {
-    vtkErrorMacro("Angiogram Fiducial Detection: the input is "
-                  << dims[0] << " x " << dims[1] << " x " << dims[2]
-                  << " samples; connect a 2D angiogram (one slice).");
-    return 0;
-  }
-  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputs);
-  if (!scalars)
-  {
-    scalars = image->GetPointData()->GetArray("Unsubtracted");
-  }
-  if (!scalars)
-  {
-    scalars = image->GetPointData()->GetScalars();
-  }
-  if (!scalars)
-  {
-    vtkErrorMacro("Angiogram Fiducial Detection: the image has no point array to search; choose "
-                  "the angiogram's intensity array.");
-    return 0;
-  }
-  if (scalars->GetNumberOfComponents() != 1 ||
-      scalars->GetNumberOfTuples() != image->GetNumberOfPoints())
-  {
-    vtkErrorMacro("Angiogram Fiducial Detection: array \""
-                  << (scalars->GetName() ? scalars->GetName() : "") << "\" has "
-                  << scalars->GetNumberOfComponents()
-                  << " components; choose a one-component point array of the image.");
-    return 0;
-  }
-  std::vector<float> pixels(static_cast<std::size_t>(dims[0]) * dims[1]);
-  for (vtkIdType i = 0; i < static_cast<vtkIdType>(pixels.size()); ++i)
-  {
-    pixels[i] = static_cast<float>(scalars->GetComponent(i, 0));
   }
 
   // The frame model and the view's pellets.
@@ -249,7 +200,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
     scaleSource = "PixelSpacing";
     for (const char* name : { "ImagerPixelSpacing", "PixelSpacing" })
     {
-      const std::vector<double> s = NumericField(image, name);
+      const std::vector<double> s = afvtk::FieldValues(image, name);
       if (!(spacing > 0) && !s.empty() && s[0] > 0)
       {
         spacing = s.size() > 1 && s[1] > 0 ? 0.5 * (s[0] + s[1]) : s[0];
@@ -305,7 +256,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
   }
   else if (this->OrientationPrior == INPUT_PROJECTION_MATRIX)
   {
-    const std::vector<double> values = NumericField(image, "ProjectionMatrix");
+    const std::vector<double> values = afvtk::FieldValues(image, "ProjectionMatrix");
     af::Mat34 nominal;
     for (int i = 0; i < 12 && values.size() == 12; ++i)
     {

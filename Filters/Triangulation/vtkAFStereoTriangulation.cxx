@@ -39,7 +39,7 @@ struct ViewInput
 };
 
 // "" on success, else what is wrong with view `index` and what to do.
-std::string ReadView(vtkPointSet* set, int index, ViewInput& view)
+std::string ReadView(vtkPointSet* set, vtkDataObject* camera, int index, ViewInput& view)
 {
   std::ostringstream where;
   where << "view " << index;
@@ -60,25 +60,11 @@ std::string ReadView(vtkPointSet* set, int index, ViewInput& view)
     view.Name = "View" + std::to_string(index);
   }
 
-  // The camera: 12 values, row-major, in field data.
-  vtkDataArray* matrix = set->GetFieldData()->GetArray("ProjectionMatrix");
-  if (!matrix || matrix->GetNumberOfTuples() * matrix->GetNumberOfComponents() != 12)
+  // The camera: from the matching Cameras input, else the points' own field data.
+  const std::string cameraProblem = afvtk::ReadProjectionMatrix(camera ? camera : set, view.P);
+  if (!cameraProblem.empty())
   {
-    return where.str() +
-      " has no \"ProjectionMatrix\" field data of 12 values (3x4, row-major); attach the "
-      "angiogram's camera to its points";
-  }
-  for (int i = 0; i < 12; ++i)
-  {
-    const int components = matrix->GetNumberOfComponents();
-    view.P(i / 4, i % 4) = matrix->GetComponent(i / components, i % components);
-  }
-  af::Mat34 normalised = view.P;
-  if (!af::NormalizeProjection(normalised))
-  {
-    return where.str() +
-      " has a ProjectionMatrix that is not finite or whose left 3x3 block is singular; "
-      "calibrate that view again";
+    return where.str() + (camera ? ": its camera " : " ") + cameraProblem;
   }
 
   // The labelled pixels.
@@ -139,13 +125,13 @@ vtkSmartPointer<vtkDoubleArray> NewArray(const char* name, int components)
 vtkAFStereoTriangulation::vtkAFStereoTriangulation()
 {
   afvtk::UseThreadedBackend();
-  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(2);
 }
 
-int vtkAFStereoTriangulation::FillInputPortInformation(int, vtkInformation* info)
+int vtkAFStereoTriangulation::FillInputPortInformation(int port, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkPointSet" : "vtkDataObject");
   info->Set(vtkAlgorithm::INPUT_IS_REPEATABLE(), 1);
   // Optional for the executive only, so that zero views reach RequestData and get a message that
   // says what to connect.
@@ -200,13 +186,22 @@ int vtkAFStereoTriangulation::RequestData(vtkInformation*, vtkInformationVector*
                      "labelled points of two or more angiograms (a stereo pair) to the input.");
     return 0;
   }
+  const int cameraCount = inputs[1]->GetNumberOfInformationObjects();
+  if (cameraCount != 0 && cameraCount != viewCount)
+  {
+    vtkErrorMacro("Stereo Triangulation: " << cameraCount << " camera(s) for " << viewCount
+                                           << " views; connect one Angiogram Camera per view, in "
+                                              "the order of the views, or none.");
+    return 0;
+  }
   std::vector<ViewInput> views(viewCount);
   std::vector<std::string> depthIgnored;
   vtkIdType pointCount = 0;
   for (int v = 0; v < viewCount; ++v)
   {
     vtkPointSet* set = vtkPointSet::GetData(inputs[0], v);
-    const std::string error = ReadView(set, v, views[v]);
+    vtkDataObject* camera = cameraCount ? vtkDataObject::GetData(inputs[1], v) : nullptr;
+    const std::string error = ReadView(set, camera, v, views[v]);
     if (!error.empty())
     {
       vtkErrorMacro("Stereo Triangulation: " << error << ".");

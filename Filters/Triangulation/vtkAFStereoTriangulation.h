@@ -6,7 +6,10 @@
  * Input: port 0, repeatable, one vtkPointSet per view (two or more): points (u, v, 0) in pixels
  * with a point array "Label" (strings) that matches them across views, and field data
  * "ProjectionMatrix" (12 values, 3x4 row-major, frame mm to pixels), as the Stereotactic
- * Phantom's angiograms carry it. An optional field string "ViewName" names the view.
+ * Phantom's angiograms carry it. An optional field string "ViewName" names the view. Port 1
+ * ("Cameras", optional, repeatable): one camera per view, in the order of the views (Angiogram
+ * Camera's "Camera" table or any data with field data "ProjectionMatrix"); when connected, the
+ * cameras replace the points' own ProjectionMatrix.
  *
  * Outputs: port 0 a vtkPolyData, one vertex per label seen in two or more views, at the point
  * minimising the sum of squared reprojection errors, with point arrays "Label",
@@ -35,6 +38,12 @@ public:
   static vtkAFStereoTriangulation* New();
   vtkTypeMacro(vtkAFStereoTriangulation, vtkAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Empty one input port, for ParaView's clean commands (RemoveAllInputs would empty both).
+  void RemoveAllViews() { this->RemoveAllInputConnections(0); }
+  void RemoveAllCameras() { this->RemoveAllInputConnections(1); }
+  ///@}
 
   ///@{
   /// Standard deviation of the pixel positions per image axis, px (default 0.3): scales the

@@ -2,6 +2,7 @@
 # the frame model, verification by the DLT).
 add_library(afFiducialDetection STATIC
   afBlobDetection.cxx
+  afImageFilters.cxx
   afFiducialDetection.cxx
   afOrientationPrior.cxx
   afPelletHypotheses.cxx
