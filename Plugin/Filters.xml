@@ -897,6 +897,15 @@
         <DoubleRangeDomain name="range" min="0" />
         <Documentation>Detector pixel spacing in mm for the focal distance in mm; 0 takes it from the angiogram.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ImageSize" label="Image Size" command="SetImageSize"
+                         number_of_elements="2" default_values="0 0">
+        <IntRangeDomain name="range" min="0 0" />
+        <Documentation>
+          Width and height of the angiogram in pixels, for the view camera (view angle and window
+          centre), the frustum and the image centre; 0 0 takes the size of the angiogram on the
+          Angiogram input. Set it when no angiogram is connected.
+        </Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="CameraInfo" label="Camera" command="GetCameraInfo"
                             information_only="1" number_of_elements="1" default_values="">
         <SimpleStringInformationHelper />

@@ -60,7 +60,8 @@ void vtkAFAngiogramCamera::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "FocalLength: " << this->FocalLength << " px\n"
      << indent << "UsePiercingPoint: " << this->UsePiercingPoint << "\n"
      << indent << "PiercingPoint: " << this->PiercingPoint[0] << ", " << this->PiercingPoint[1] << "\n"
-     << indent << "PixelSpacing: " << this->PixelSpacing << " mm\n";
+     << indent << "PixelSpacing: " << this->PixelSpacing << " mm\n"
+     << indent << "ImageSize: " << this->ImageSize[0] << " " << this->ImageSize[1] << "\n";
 }
 
 int vtkAFAngiogramCamera::FillInputPortInformation(int port, vtkInformation* info)
@@ -153,6 +154,25 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   {
     angiogram->GetDimensions(dims);
   }
+  if (this->ImageSize[0] != 0 || this->ImageSize[1] != 0)
+  {
+    if (this->ImageSize[0] < 1 || this->ImageSize[1] < 1)
+    {
+      vtkErrorMacro("Angiogram Camera: ImageSize must be 0 0 (the angiogram's) or a positive width "
+                    "and height in pixels (got "
+                    << this->ImageSize[0] << " x " << this->ImageSize[1] << ").");
+      return 0;
+    }
+    if (angiogram && (dims[0] != this->ImageSize[0] || dims[1] != this->ImageSize[1]))
+    {
+      vtkWarningMacro("Angiogram Camera: ImageSize " << this->ImageSize[0] << " x "
+                                                     << this->ImageSize[1] << " overrides the "
+                                                     << dims[0] << " x " << dims[1]
+                                                     << " angiogram.");
+    }
+    dims[0] = this->ImageSize[0];
+    dims[1] = this->ImageSize[1];
+  }
   std::vector<double> spacing = afvtk::FieldValues(angiogram, "ImagerPixelSpacing");
   if (spacing.empty())
   {
@@ -216,6 +236,12 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
     depth += af::ProjectiveDepth(fit.P, p) / static_cast<double>(X.size());
   }
   const af::Vec3 focal = cam.Source + depth * axis;
+  if (dims[0] == 0)
+  {
+    vtkWarningMacro("Angiogram Camera: the image size is unknown (no angiogram on port 2, ImageSize "
+                    "0 0); the view camera and frustum take 2 u0 + 1 by 2 v0 + 1 pixels. Set "
+                    "ImageSize or connect the angiogram.");
+  }
   const int width = dims[0] > 0 ? dims[0] : static_cast<int>(std::ceil(2 * std::abs(cam.U0) + 1));
   const int height = dims[1] > 0 ? dims[1] : static_cast<int>(std::ceil(2 * cam.V0 + 1));
   const double viewAngle = af::Degrees(2.0 * std::atan(0.5 * height / std::abs(cam.Fv)));
@@ -351,7 +377,7 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   {
     afvtk::AddString(fd, s.first, s.second);
   }
-  if (angiogram)
+  if (dims[0] > 0)
   {
     afvtk::AddValues(fd, "ImageSize", std::vector<double>{ double(width), double(height) }.data(), 2);
   }

@@ -94,6 +94,14 @@ public:
   vtkGetMacro(PixelSpacing, double);
   ///@}
 
+  ///@{
+  /// Image width and height in pixels, for the view camera (view angle, window centre), the
+  /// frustum and the image centre as a known piercing point; 0 0 (default) takes the angiogram's
+  /// size from port 2. Needed when no angiogram is connected.
+  vtkSetVector2Macro(ImageSize, int);
+  vtkGetVector2Macro(ImageSize, int);
+  ///@}
+
   /// The last fit in words (for the GUI's information panel).
   vtkGetCharFromStdStringMacro(CameraInfo);
 
@@ -118,6 +126,7 @@ protected:
   bool UsePiercingPoint = false;
   double PiercingPoint[2] = { 0.0, 0.0 };
   double PixelSpacing = 0.0;
+  int ImageSize[2] = { 0, 0 };
   std::string CameraInfo;
 
 private:

@@ -109,6 +109,22 @@ checks.expect(below[1] / below[2] > h[1] / h[2], "view up points to smaller v (r
 checks.near(column(table, "ViewAngle")[0], np.degrees(2 * np.arctan(256 / column(table, "FocalLengthPixels")[1])), 1e-6,
             "view angle from the image height and focal length")
 
+# Without the angiogram, ImageSize gives the view camera the same view angle and window centre;
+# with neither, a warning says the size is guessed.
+sized = AngiogramCamera(Input=labelled_point_source(frame), Markers=labelled_point_source(noisy), PixelNoise=0.3,
+                        CameraModel="Known Intrinsics", FocalLength=column(table, "FocalLengthPixels")[0],
+                        ImageSize=[512, 512])
+sized_table = servermanager.Fetch(sized)
+for name in ("ViewAngle", "WindowCenter", "PiercingPoint"):
+    checks.expect(np.allclose(column(sized_table, name), column(table, name), atol=1e-9),
+                  "ImageSize reproduces the angiogram's %s: %s vs %s" % (name, column(sized_table, name), column(table, name)))
+size = servermanager.Fetch(sized, idx=1).GetFieldData().GetArray("ImageSize")
+checks.expect(size is not None and [size.GetComponent(0, c) for c in range(2)] == [512, 512],
+              "the image size travels with the camera's geometry")
+text = captured_messages(lambda: AngiogramCamera(Input=labelled_point_source(frame), Markers=labelled_point_source(noisy),
+                                                 PixelNoise=0.3).UpdatePipeline())
+checks.expect("image size is unknown" in text, "no angiogram, no ImageSize: a warning says so (%r)" % text[:200])
+
 # A mislabelled pellet: two labels swapped. Robust finds both.
 swapped = dict(noisy)
 keys = sorted(swapped)
@@ -142,4 +158,6 @@ nan[keys[0]] = [float("nan"), 3.0, 0.0]
 fails_with(AngiogramCamera(Input=labelled_point_source(frame), Markers=labelled_point_source(nan)), ["non-finite"], "NaN coordinates")
 fails_with(AngiogramCamera(Input=labelled_point_source(frame), Markers=labelled_point_source(noisy), CameraModel="Known Intrinsics"),
            ["focal length"], "known intrinsics without metadata")
+fails_with(AngiogramCamera(Input=labelled_point_source(frame), Markers=labelled_point_source(noisy), ImageSize=[-5, 512]),
+           ["ImageSize"], "a negative image size")
 checks.finish()
