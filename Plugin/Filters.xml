@@ -695,6 +695,17 @@
           field data "ProjectionMatrix" (a nominal projection), or none (the smallest residual).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="MirroredImage" label="Mirrored Image" command="SetMirroredImage"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          The image is stored mirrored left-right (seen from the detector side): the view
+          convention is mirrored too, so a symmetric frame is labelled the right way round.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="OrientationPrior" value="0" />
+        </Hints>
+      </IntVectorProperty>
       <StringVectorProperty name="DetectionInfo" label="Detection" command="GetDetectionInfo"
                             information_only="1" number_of_elements="1" default_values="">
         <SimpleStringInformationHelper />

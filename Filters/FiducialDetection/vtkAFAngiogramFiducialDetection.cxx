@@ -68,7 +68,8 @@ void vtkAFAngiogramFiducialDetection::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MinimumContrastToNoise: " << this->MinimumContrastToNoise << "\n"
      << indent << "MatchTolerance: " << this->MatchTolerance << " px\n"
      << indent << "MaximumCandidates: " << this->MaximumCandidates << "\n"
-     << indent << "OrientationPrior: " << this->OrientationPrior << "\n";
+     << indent << "OrientationPrior: " << this->OrientationPrior << "\n"
+     << indent << "MirroredImage: " << this->MirroredImage << "\n";
 }
 
 int vtkAFAngiogramFiducialDetection::FillInputPortInformation(int, vtkInformation* info)
@@ -241,10 +242,14 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
     if (af::NominalFrameFromPatient(model, frameFromPatient))
     {
       params.Matching.Prior = af::ViewConventionPrior(view, frameFromPatient);
+      if (this->MirroredImage)
+      {
+        params.Matching.Prior.ImageRight = -params.Matching.Prior.ImageRight;
+      }
     }
     if (params.Matching.Prior.Valid)
     {
-      priorName = "view convention";
+      priorName = this->MirroredImage ? "view convention, mirrored" : "view convention";
     }
     else
     {

@@ -31,8 +31,8 @@
  *
  * @warning A frame whose pellets are symmetric (the phantom's two aligned squares) fits several
  * labellings equally well; the orientation prior chooses (see SetOrientationPrior). A mirrored
- * image of such a frame is then labelled as its mirror image unless the prior is an input
- * projection matrix that is mirrored too. The matching needs one plate with all 4 basis pellets
+ * image of such a frame is then labelled as its mirror image unless MirroredImage says so or the
+ * prior is an input projection matrix that is mirrored too. The matching needs one plate with all 4 basis pellets
  * visible, and at least 6 pellets found.
  * @sa afBlobDetection.h, afPelletMatching.h, afFiducialDetection.h
  */
@@ -141,6 +141,15 @@ public:
   vtkGetMacro(OrientationPrior, int);
   ///@}
 
+  ///@{
+  /// The image is stored mirrored left-right (u grows towards the patient's left in a PA view, as
+  /// seen from the detector side): the view convention is mirrored too. Default off. Only the
+  /// View Convention prior uses it; a nominal projection matrix carries its own mirroring.
+  vtkSetMacro(MirroredImage, bool);
+  vtkGetMacro(MirroredImage, bool);
+  vtkBooleanMacro(MirroredImage, bool);
+  ///@}
+
   /// A summary of the last detection (for the GUI's information panel).
   vtkGetCharFromStdStringMacro(DetectionInfo);
 
@@ -162,6 +171,7 @@ protected:
   double MatchTolerance = 2.0;
   int MaximumCandidates = 16;
   int OrientationPrior = VIEW_CONVENTION;
+  bool MirroredImage = false;
   std::string DetectionInfo;
 
 private:

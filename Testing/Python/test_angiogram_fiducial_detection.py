@@ -227,6 +227,11 @@ field(replace=Pm)
     checks.expect(equal is not None and equal.GetValue(0) > 1,
                   "%s mirrored, view convention: the symmetric labellings are counted" % view_name)
     Delete(detector)
+    # Told that the image is mirrored, the view convention labels it the right way round.
+    detector = AngiogramFiducialDetection(Input=mirror, MirroredImage=1)
+    check_detection("%s mirrored, mirrored view convention" % view_name, detector, mirrored_expected,
+                    mirrored=True)
+    Delete(detector)
     Delete(mirror)
 
 
