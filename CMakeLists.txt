@@ -46,6 +46,7 @@ add_subdirectory(Filters/Localization/Core)
 add_subdirectory(Filters/Triangulation/Core)
 add_subdirectory(Filters/Camera/Core)
 add_subdirectory(Filters/FiducialDetection/Core)
+add_subdirectory(Filters/Rendering/Core)
 
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"

@@ -6,6 +6,7 @@ set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Localization/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Phantom/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Registration/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Rendering/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Resample/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Triangulation/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/Angiogram/vtk.module"
@@ -17,7 +18,7 @@ paraview_add_plugin(AngioFusion
     AngioFusion::Registration AngioFusion::Resample AngioFusion::Localization
     AngioFusion::FiducialDetection
     AngioFusion::Triangulation AngioFusion::Camera
-    AngioFusion::Angiogram
+    AngioFusion::Angiogram AngioFusion::Rendering
   MODULE_FILES ${module_files}
   SERVER_MANAGER_XML
     Filters.xml

@@ -929,5 +929,107 @@
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
+      <SourceProxy name="PerspectivePyramid" class="vtkAFPerspectivePyramid" label="Perspective Pyramid">
+      <Documentation
+        short_help="Warps a volume into the perspective viewing pyramid of an angiogram's camera."
+        long_help="Resamples a volume so that compositing along the pyramid's third axis reproduces the angiogram's perspective projection exactly.">
+        Sample (i, j, k) of the output lies on the ray of detector pixel (u, v) = (i, j), at the
+        depth of slice k in front of the X-ray source (k = 0 the farthest). Each slice is the
+        volume resampled once, from its own voxels, on the pixel grid scaled to that depth: the
+        thesis's differential scaling of view-aligned slices, for any camera (skew, aspect, mirrored
+        images). Only the pixels the volume covers and its depth range are kept. Where a pixel or
+        the slice step is coarser than a voxel, the volume is low-passed first. The camera (its
+        normalised ProjectionMatrix, ImageSize, PyramidDepths) travels in the output's field data,
+        so the rendering filters need no other input.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1" />
+        <Documentation>
+          The volume in the camera's coordinates (frame mm: the Frame Localization output), with
+          one-component point scalars.
+        </Documentation>
+      </InputProperty>
+      <InputProperty name="Camera" label="Camera" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataObject" />
+        </DataTypeDomain>
+        <Documentation>
+          The view's camera: Angiogram Camera's Camera table (or Geometry output), or an angiogram
+          whose field data carries ProjectionMatrix.
+        </Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The volume's array to warp.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="ImageSize" label="Image Size" command="SetImageSize"
+                         number_of_elements="2" default_values="0 0">
+        <IntRangeDomain name="range" min="0 0" />
+        <Documentation>Detector width and height in pixels; 0 0 takes them from the camera.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Interpolation" label="Interpolation" command="SetInterpolation"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Nearest" />
+          <Entry value="1" text="Linear" />
+          <Entry value="2" text="Cubic B-Spline" />
+          <Entry value="3" text="Catmull-Rom" />
+        </EnumerationDomain>
+        <Documentation>
+          The kernel of the one resampling: trilinear, or tricubic (cubic B-spline through its
+          prefilter, which interpolates the samples; Catmull-Rom).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SliceSpacing" label="Slice Spacing" command="SetSliceSpacing"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Depth step between slices along the principal ray, mm; 0 takes the volume's smallest voxel spacing.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DepthRange" label="Depth Range" command="SetDepthRange"
+                            number_of_elements="2" default_values="0 0" panel_visibility="advanced">
+        <Documentation>Near and far depth in mm in front of the source; 0 0 covers the volume.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Antialiasing" label="Antialiasing" command="SetAntialiasing"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Low-pass the volume where a pixel's footprint or the slice step is coarser than a voxel.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="FillWithMinimum" label="Fill With Minimum" command="SetFillWithMinimum"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Samples outside the volume take its minimum (air); off: Outside Value.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="OutsideValue" label="Outside Value" command="SetOutsideValue"
+                            number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>Value of samples outside the volume when Fill With Minimum is off.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="FillWithMinimum" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaximumSlices" label="Maximum Slices" command="SetMaximumSlices"
+                         number_of_elements="1" default_values="4096" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2" />
+        <Documentation>A pyramid needing more slices is refused (memory guard).</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -284,6 +284,10 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
     matrix[i] = fit.P(i / 4, i % 4);
   }
   columns.insert(columns.begin(), { "ProjectionMatrix", matrix });
+  if (dims[0] > 0)
+  {
+    columns.push_back({ "ImageSize", { double(width), double(height) } });
+  }
   std::string warnings;
   for (const std::string& w : fit.Warnings)
   {
@@ -376,10 +380,6 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   for (const auto& s : strings)
   {
     afvtk::AddString(fd, s.first, s.second);
-  }
-  if (dims[0] > 0)
-  {
-    afvtk::AddValues(fd, "ImageSize", std::vector<double>{ double(width), double(height) }.data(), 2);
   }
 
   // Port 2: every marker's residual.

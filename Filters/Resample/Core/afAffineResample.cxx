@@ -318,7 +318,17 @@ void ResampleAffine(const float* input, const GridGeometry& inputGrid,
                     const GridGeometry& outputGrid, const Mat4& inputFromOutput, Kernel kernel,
                     float fill, std::size_t begin, std::size_t end, float* output)
 {
-  const Mat4 indexMap = InputIndexFromOutputIndex(inputGrid, outputGrid, inputFromOutput);
+  ResampleIndexMap(input, inputGrid, outputGrid.Dimensions,
+                   InputIndexFromOutputIndex(inputGrid, outputGrid, inputFromOutput), kernel, fill,
+                   begin, end, output);
+}
+
+void ResampleIndexMap(const float* input, const GridGeometry& inputGrid,
+                      const std::array<int, 3>& outputDimensions, const Mat4& indexMap,
+                      Kernel kernel, float fill, std::size_t begin, std::size_t end, float* output)
+{
+  GridGeometry outputGrid;
+  outputGrid.Dimensions = outputDimensions;
   end = std::min(end, VoxelCount(outputGrid));
   switch (kernel)
   {

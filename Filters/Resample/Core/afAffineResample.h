@@ -59,6 +59,13 @@ void ResampleAffine(const float* input, const GridGeometry& inputGrid,
                     const GridGeometry& outputGrid, const Mat4& inputFromOutput, Kernel kernel,
                     float fill, std::size_t begin, std::size_t end, float* output);
 
+/// The same with the map from output index to continuous input index given directly (any affine
+/// map, e.g. one slice of a perspective pyramid): output voxel (i, j, k) takes the input at
+/// u = indexMap (i, j, k, 1). Only the output's dimensions matter. Same kernels and fill rule.
+void ResampleIndexMap(const float* input, const GridGeometry& inputGrid,
+                      const std::array<int, 3>& outputDimensions, const Mat4& indexMap,
+                      Kernel kernel, float fill, std::size_t begin, std::size_t end, float* output);
+
 /// Number of voxels of a grid.
 std::size_t VoxelCount(const GridGeometry& grid);
 } // namespace af

@@ -1,0 +1,340 @@
+// The perspective viewing pyramid: samples on the pixel rays at their depths (exact for linear
+// data with linear and cubic B-spline kernels, 1e4 mm from the origin), the thesis's per-slice
+// scaling as the special case of a volume turned to the view, mirrored cameras, planning of the
+// depth range and pixel rectangle, antialiasing, and the errors of bad geometry.
+#include "afPerspectivePyramid.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace
+{
+/// A C-arm camera: source `distance` mm from `target` along `towardsSource`, detector 1000 mm from
+/// the source, 0.4 mm pixels, piercing point (u0, v0), image rows along `down`.
+af::Mat34 Camera(const af::Vec3& target, const af::Vec3& towardsSource, const af::Vec3& down,
+                 double distance = 750.0, double u0 = 255.5, double v0 = 255.5)
+{
+  const af::Vec3 forward = -towardsSource.normalized();
+  const af::Vec3 v = (down - down.dot(forward) * forward).normalized();
+  const af::Vec3 u = v.cross(forward);
+  af::Mat3 R;
+  R.row(0) = u.transpose();
+  R.row(1) = v.transpose();
+  R.row(2) = forward.transpose();
+  af::Mat3 K;
+  K << 2500.0, 0.0, u0, 0.0, 2500.0, v0, 0.0, 0.0, 1.0;
+  const af::Vec3 C = target + distance * towardsSource.normalized();
+  return af::ComposeProjection(K, R, -R * C);
+}
+
+af::GridGeometry Grid(const af::Vec3& origin, const af::Vec3& spacing, int n,
+                      const af::Mat3& direction = af::Mat3::Identity())
+{
+  af::GridGeometry g;
+  g.Dimensions = { n, n, n };
+  g.Origin = origin;
+  g.Spacing = spacing;
+  g.Direction = direction;
+  return g;
+}
+
+af::Vec3 PointOf(const af::GridGeometry& g, const af::Vec3& index)
+{
+  return g.Origin + g.Direction * g.Spacing.cwiseProduct(index);
+}
+
+/// f(X) = a . (X - centre), sampled on the grid.
+std::vector<float> LinearVolume(const af::GridGeometry& g, const af::Vec3& a, const af::Vec3& centre)
+{
+  std::vector<float> v(af::VoxelCount(g));
+  std::size_t n = 0;
+  for (int k = 0; k < g.Dimensions[2]; ++k)
+    for (int j = 0; j < g.Dimensions[1]; ++j)
+      for (int i = 0; i < g.Dimensions[0]; ++i)
+        v[n++] = static_cast<float>(a.dot(PointOf(g, af::Vec3(i, j, k)) - centre));
+  return v;
+}
+
+void Serial(std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
+{
+  work(0, count);
+}
+
+std::vector<float> Build(const std::vector<float>& voxels, const af::GridGeometry& g,
+                         const af::PyramidGeometry& pyramid, const af::PyramidParams& params)
+{
+  const std::vector<float> samples = af::PreparePyramidInput(voxels.data(), g, pyramid, params, Serial);
+  std::vector<float> out(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * pyramid.Slices);
+  af::ResamplePyramidSlices(samples.data(), g, pyramid, params, 0, pyramid.Slices, out.data());
+  return out;
+}
+
+af::PyramidParams Params(af::Kernel kernel = af::Kernel::Linear)
+{
+  af::PyramidParams p;
+  p.ImageSize[0] = p.ImageSize[1] = 512;
+  p.Interpolation = kernel;
+  p.Fill = -1000.0f;
+  return p;
+}
+} // namespace
+
+TEST(PerspectivePyramid, SamplesLieOnThePixelRaysAtTheirDepths)
+{
+  const af::Vec3 offset(1e4, -2e4, 5e3);
+  const af::GridGeometry g = Grid(offset + af::Vec3(-40, -40, -40), af::Vec3(2, 2, 2), 41,
+                                  af::RotationFromAnglesXYZ(af::Vec3(10, -20, 30)));
+  const af::Mat34 P = Camera(offset, af::Vec3(0.3, 1, 0.2), af::Vec3(0, 0, -1));
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(g, P, Params(), pyramid), "");
+  for (int k : { 0, pyramid.Slices / 2, pyramid.Slices - 1 })
+  {
+    for (const auto& ij : { std::pair<double, double>(pyramid.I0, pyramid.J0),
+                            std::pair<double, double>(0.5 * (pyramid.I0 + pyramid.I1), pyramid.J1) })
+    {
+      const af::Vec3 h = pyramid.P * pyramid.Point(ij.first, ij.second, k).homogeneous();
+      EXPECT_NEAR(h(2), pyramid.Depth(k), 1e-7);
+      EXPECT_NEAR(h(0) / h(2), ij.first, 1e-8);
+      EXPECT_NEAR(h(1) / h(2), ij.second, 1e-8);
+    }
+  }
+  EXPECT_GT(pyramid.FarDepth, pyramid.NearDepth);
+  EXPECT_NEAR(pyramid.DepthStep(), 2.0, 0.05);
+}
+
+TEST(PerspectivePyramid, LinearDataIsReproducedByLinearAndCubicKernels)
+{
+  const af::Vec3 offset(1e4, -2e4, 5e3);
+  const af::GridGeometry g = Grid(offset + af::Vec3(-40, -40, -40), af::Vec3(2, 2, 2), 41,
+                                  af::RotationFromAnglesXYZ(af::Vec3(10, -20, 30)));
+  const af::Vec3 a(0.3, -0.7, 1.1);
+  const std::vector<float> voxels = LinearVolume(g, a, offset);
+  const af::Mat34 P = Camera(offset, af::Vec3(0.3, 1, 0.2), af::Vec3(0, 0, -1));
+  const af::Mat3 indexFromPhysical = g.Spacing.cwiseInverse().asDiagonal() * g.Direction.inverse();
+  for (af::Kernel kernel : { af::Kernel::Linear, af::Kernel::CubicBSpline })
+  {
+    af::PyramidParams params = Params(kernel);
+    af::PyramidGeometry pyramid;
+    ASSERT_EQ(af::PlanPyramid(g, P, params, pyramid), "");
+    EXPECT_EQ(pyramid.AntialiasingSigma, 0.0); // 2 mm voxels, 0.3-0.4 mm pixel footprints
+    const std::vector<float> out = Build(voxels, g, pyramid, params);
+    double worst = 0.0;
+    int checked = 0;
+    std::size_t n = 0;
+    for (int k = 0; k < pyramid.Slices; ++k)
+      for (int j = pyramid.J0; j <= pyramid.J1; ++j)
+        for (int i = pyramid.I0; i <= pyramid.I1; ++i, ++n)
+        {
+          const af::Vec3 X = pyramid.Point(i, j, k);
+          const af::Vec3 index = indexFromPhysical * (X - g.Origin);
+          // Away from the mirrored borders, where linear data stays linear (the B-spline
+          // prefilter's mirrored start-up decays as 0.27^distance).
+          const double margin = kernel == af::Kernel::Linear ? 1.0 : 9.0;
+          if ((index.array() < margin).any() || (index.array() > 40.0 - margin).any() ||
+              (i + j + k) % 7)
+          {
+            continue;
+          }
+          worst = std::max(worst, std::abs(out[n] - a.dot(X - offset)));
+          ++checked;
+        }
+    EXPECT_GT(checked, 1000);
+    EXPECT_LT(worst, 2e-4) << af::KernelName(kernel); // float samples of values up to ~60
+  }
+}
+
+TEST(PerspectivePyramid, TheThesisPerSliceScalingIsTheSpecialCaseOfAVolumeTurnedToTheView)
+{
+  // Camera axes are the volume's: slices parallel to the detector, as after the thesis's steps
+  // 1-5 (the volume re-oriented and re-positioned). Steps I-XII give the scaling of each slice
+  // about the piercing-point column; the pyramid's slice map must be that scaling.
+  const af::Vec3 target(3, -4, 10);
+  const af::Mat34 P = Camera(target, af::Vec3(0, 1, 0), af::Vec3(0, 0, -1), 700.0, 240.25, 270.5);
+  af::CameraDecomposition camera;
+  ASSERT_TRUE(af::DecomposeProjection(P, camera));
+  const af::Mat3 R = camera.R, K = camera.K;
+  const af::Vec3 source = camera.Source;
+  const af::Vec3 spacing(0.8, 0.8, 1.5);
+  af::GridGeometry g = Grid(target - R.transpose() * af::Vec3(40, 40, 40), spacing, 100,
+                            R.transpose());
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(g, P, Params(), pyramid), "");
+  const auto screen = [&](const af::Vec3& X)
+  { const af::Vec3 h = pyramid.P * X.homogeneous(); return af::Vec2(h(0) / h(2), h(1) / h(2)); };
+  for (int k : { 0, 17, pyramid.Slices - 1 })
+  {
+    const double z = pyramid.Depth(k);
+    // I: J on the viewing ray at this slice's depth; I and K at the slice's edge on J's row and
+    // column (II, V, VIII: voxel to frame), projected by M (III, VI, IX).
+    const af::Vec3 J = source + z * R.row(2).transpose();
+    const af::Vec3 I = J + 40.0 * R.row(0).transpose();
+    const af::Vec3 Kp = J + 40.0 * R.row(1).transpose();
+    const double Cx = std::abs(screen(I)(0) - screen(J)(0)) / (I - J).norm(); // X
+    const double Cy = std::abs(screen(Kp)(1) - screen(J)(1)) / (Kp - J).norm(); // XI
+    const af::Mat4 map = af::SliceIndexMap(g, pyramid, k);
+    // One pixel step moves 1 / C mm along the volume's own axis, nothing along the others.
+    EXPECT_NEAR(map(0, 0), 1.0 / (Cx * spacing(0)), 1e-12);
+    EXPECT_NEAR(map(1, 1), 1.0 / (Cy * spacing(1)), 1e-12);
+    EXPECT_NEAR(map(1, 0), 0.0, 1e-12);
+    EXPECT_NEAR(map(2, 0), 0.0, 1e-12);
+    EXPECT_NEAR(map(0, 1), 0.0, 1e-12);
+    EXPECT_NEAR(map(2, 1), 0.0, 1e-12);
+    // Centred on the piercing-point column: pixel (u0, v0) samples J.
+    const af::Vec3 atPiercing =
+      map.block<3, 3>(0, 0) * af::Vec3(K(0, 2) - pyramid.I0, K(1, 2) - pyramid.J0, 0.0) +
+      map.block<3, 1>(0, 3);
+    const af::Vec3 indexOfJ = g.Spacing.cwiseInverse().asDiagonal() * g.Direction.inverse() * (J - g.Origin);
+    EXPECT_LT((atPiercing - indexOfJ).norm(), 1e-9);
+  }
+}
+
+TEST(PerspectivePyramid, AMirroredCameraMirrorsThePyramid)
+{
+  const af::GridGeometry g = Grid(af::Vec3(-31, -29, -30), af::Vec3(1.5, 1.5, 1.5), 41);
+  std::vector<float> voxels(af::VoxelCount(g));
+  for (std::size_t n = 0; n < voxels.size(); ++n)
+  {
+    voxels[n] = static_cast<float>((n * 2654435761u) % 1000);
+  }
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(-1, 0.2, 0), af::Vec3(0, 0, -1));
+  af::Mat3 F;
+  F << -1, 0, 511, 0, 1, 0, 0, 0, 1;
+  const af::Mat34 mirrored = F * P;
+  af::PyramidGeometry a, b;
+  ASSERT_EQ(af::PlanPyramid(g, P, Params(), a), "");
+  ASSERT_EQ(af::PlanPyramid(g, mirrored, Params(), b), "");
+  EXPECT_LT(b.P.leftCols<3>().determinant(), 0.0);
+  ASSERT_EQ(a.Slices, b.Slices);
+  ASSERT_EQ(a.I0, 511 - b.I1);
+  ASSERT_EQ(a.J0, b.J0);
+  const std::vector<float> pa = Build(voxels, g, a, Params()), pb = Build(voxels, g, b, Params());
+  double worst = 0.0;
+  for (int k = 0; k < a.Slices; k += 5)
+    for (int j = 0; j < a.Height(); ++j)
+      for (int i = 0; i < a.Width(); ++i)
+      {
+        const std::size_t na = (static_cast<std::size_t>(k) * a.Height() + j) * a.Width() + i;
+        const std::size_t nb = (static_cast<std::size_t>(k) * b.Height() + j) * b.Width() +
+          (b.Width() - 1 - i);
+        worst = std::max(worst, static_cast<double>(std::abs(pa[na] - pb[nb])));
+      }
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(PerspectivePyramid, AntialiasingLowPassesWhenThePixelsAreCoarserThanTheVoxels)
+{
+  // 0.1 mm voxels, pixels of about 0.3 mm at the volume's depth: a low-pass is needed.
+  const af::GridGeometry g = Grid(af::Vec3(-3, -3, -3), af::Vec3(0.1, 0.1, 0.1), 61);
+  std::vector<float> constant(af::VoxelCount(g), 7.0f);
+  // Rays off the voxel grid's symmetry, so the checkerboard below aliases without a low-pass.
+  const af::Mat34 P = Camera(af::Vec3(0.0123, 0.031, -0.017), af::Vec3(0.1, 1, 0.05),
+                             af::Vec3(0, 0, -1), 750.0, 250.37, 261.13);
+  af::PyramidParams params = Params();
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, pyramid), "");
+  const double footprint = pyramid.FarDepth / 2500.0;
+  EXPECT_NEAR(pyramid.AntialiasingSigma, 0.5 * std::sqrt(footprint * footprint - 0.01), 1e-9);
+  // A constant stays constant (normalised weights); a checkerboard is flattened.
+  const std::vector<float> flat = Build(constant, g, pyramid, params);
+  for (std::size_t n = 0; n < flat.size(); n += 97)
+  {
+    if (flat[n] != params.Fill)
+    {
+      EXPECT_NEAR(flat[n], 7.0f, 1e-4);
+    }
+  }
+  std::vector<float> checker(af::VoxelCount(g));
+  for (std::size_t n = 0; n < checker.size(); ++n)
+  {
+    const int i = n % 61, j = n / 61 % 61, k = static_cast<int>(n / 3721);
+    checker[n] = ((i + j + k) % 2) ? 1.0f : -1.0f;
+  }
+  params.Fill = 0.0f;
+  const std::vector<float> smooth = Build(checker, g, pyramid, params);
+  params.Antialiasing = false;
+  af::PyramidGeometry raw;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, raw), "");
+  EXPECT_EQ(raw.AntialiasingSigma, 0.0);
+  const std::vector<float> aliased = Build(checker, g, raw, params);
+  double a = 0.0, s = 0.0;
+  for (std::size_t n = 0; n < smooth.size(); ++n)
+  {
+    a = std::max(a, static_cast<double>(std::abs(aliased[n])));
+    s = std::max(s, static_cast<double>(std::abs(smooth[n])));
+  }
+  EXPECT_GT(a, 0.3);
+  EXPECT_LT(s, 0.05);
+}
+
+TEST(PerspectivePyramid, PlanningCoversTheVolumeInsideTheImageOnly)
+{
+  const af::GridGeometry g = Grid(af::Vec3(-50, -50, -50), af::Vec3(1, 1, 1), 101);
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1));
+  af::PyramidGeometry pyramid;
+  af::PyramidParams params = Params();
+  ASSERT_EQ(af::PlanPyramid(g, P, params, pyramid), "");
+  // Corners at depth 750 -+ 50.5 mm, slice step at most 1 mm.
+  EXPECT_NEAR(pyramid.NearDepth, 699.5, 1e-9);
+  EXPECT_NEAR(pyramid.FarDepth, 800.5, 1e-9);
+  EXPECT_EQ(pyramid.Slices, 102);
+  // The near face spans +-50.5 mm * 2500 / 699.5 = +-180.5 px about the centre.
+  EXPECT_EQ(pyramid.I0, static_cast<int>(std::floor(255.5 - 50.5 * 2500 / 699.5)));
+  EXPECT_EQ(pyramid.I1, static_cast<int>(std::ceil(255.5 + 50.5 * 2500 / 699.5)));
+  // Closer: the volume overflows the image, and the pyramid stops at its edges.
+  const af::Mat34 close = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1), 300.0);
+  ASSERT_EQ(af::PlanPyramid(g, close, params, pyramid), "");
+  EXPECT_EQ(pyramid.I0, 0);
+  EXPECT_EQ(pyramid.I1, 511);
+  // Given depths and slice spacing.
+  params.DepthRange[0] = 720.0;
+  params.DepthRange[1] = 780.0;
+  params.SliceSpacing = 0.5;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, pyramid), "");
+  EXPECT_EQ(pyramid.Slices, 121);
+  EXPECT_NEAR(pyramid.DepthStep(), 0.5, 1e-12);
+}
+
+TEST(PerspectivePyramid, BadGeometryIsAnError)
+{
+  const af::GridGeometry g = Grid(af::Vec3(-50, -50, -50), af::Vec3(1, 1, 1), 101);
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1));
+  af::PyramidGeometry pyramid;
+  af::PyramidParams params = Params();
+  const auto fails = [&](const af::GridGeometry& grid, const af::Mat34& camera,
+                         const af::PyramidParams& p, const std::string& words)
+  {
+    const std::string error = af::PlanPyramid(grid, camera, p, pyramid);
+    EXPECT_NE(error.find(words), std::string::npos) << "expected '" << words << "', got '" << error << "'";
+  };
+  // The source inside the volume.
+  fails(g, Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1), 20.0), params,
+        "behind the X-ray source");
+  // A volume beside the image.
+  af::GridGeometry far = g;
+  far.Origin = af::Vec3(2000, 0, 0);
+  fails(far, P, params, "does not project into the 512 x 512 image");
+  af::Mat34 singular = P;
+  singular.leftCols<3>().setZero();
+  fails(g, singular, params, "singular");
+  af::Mat34 nan = P;
+  nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  fails(g, nan, params, "not finite");
+  af::GridGeometry nanSpacing = g;
+  nanSpacing.Spacing(1) = std::numeric_limits<double>::quiet_NaN();
+  fails(nanSpacing, P, params, "spacing");
+  af::PyramidParams p = params;
+  p.ImageSize[0] = 0;
+  fails(g, P, p, "image size");
+  p = params;
+  p.SliceSpacing = 1e-4;
+  fails(g, P, p, "raise SliceSpacing");
+  p = params;
+  p.DepthRange[0] = 800.0;
+  p.DepthRange[1] = 700.0;
+  fails(g, P, p, "DepthRange");
+  p = params;
+  p.Interpolation = af::Kernel::LanczosSinc;
+  fails(g, P, p, "interpolation");
+}

@@ -1,0 +1,258 @@
+#include "afPerspectivePyramid.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace af
+{
+namespace
+{
+/// Index-from-physical linear part of a grid: diag(1 / spacing) D^-1.
+Mat3 IndexFromPhysical(const GridGeometry& grid)
+{
+  return grid.Spacing.cwiseInverse().asDiagonal() * grid.Direction.inverse();
+}
+
+/// Gaussian smoothing weights for one axis of n samples (mirrored ends), sigma in samples.
+AxisWeights GaussianAxisWeights(double sigma, int n)
+{
+  AxisWeights w;
+  const int half = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  w.TapsPerSample = 2 * half + 1;
+  w.First.resize(n);
+  w.Weights.assign(static_cast<std::size_t>(n) * w.TapsPerSample, 0.0f);
+  std::vector<double> g(w.TapsPerSample);
+  double sum = 0.0;
+  for (int t = -half; t <= half; ++t)
+  {
+    g[t + half] = std::exp(-0.5 * t * t / (sigma * sigma));
+    sum += g[t + half];
+  }
+  for (int j = 0; j < n; ++j)
+  {
+    w.First[j] = j - half;
+    for (int t = 0; t < w.TapsPerSample; ++t)
+    {
+      w.Weights[static_cast<std::size_t>(j) * w.TapsPerSample + t] = static_cast<float>(g[t] / sum);
+    }
+  }
+  return w;
+}
+} // namespace
+
+double PyramidGeometry::Depth(int k) const
+{
+  return this->Slices > 1 ? this->FarDepth - k * this->DepthStep() : this->FarDepth;
+}
+
+double PyramidGeometry::DepthStep() const
+{
+  return this->Slices > 1 ? (this->FarDepth - this->NearDepth) / (this->Slices - 1) : 0.0;
+}
+
+Vec3 PyramidGeometry::Point(double i, double j, int k) const
+{
+  const Mat3 M = this->P.leftCols<3>();
+  return M.inverse() * (this->Depth(k) * Vec3(i, j, 1.0) - this->P.col(3));
+}
+
+bool NormalisePyramidCamera(const Mat34& P, const Vec3& inFront, Mat34& normalised)
+{
+  const Mat3 M = P.leftCols<3>();
+  const double rowNorm = M.row(2).norm();
+  if (!P.allFinite() || !(rowNorm > 0) ||
+      !(std::abs(M.determinant()) > 1e-12 * std::pow(M.norm(), 3)))
+  {
+    return false;
+  }
+  normalised = P / rowNorm;
+  if (normalised.row(2).dot(inFront.homogeneous()) < 0)
+  {
+    normalised = -normalised;
+  }
+  return true;
+}
+
+std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const PyramidParams& params,
+                        PyramidGeometry& pyramid)
+{
+  pyramid = PyramidGeometry();
+  std::ostringstream msg;
+  const std::string gridProblem = CheckGrid(volume, "the volume");
+  if (!gridProblem.empty())
+  {
+    return gridProblem;
+  }
+  const int W = params.ImageSize[0], H = params.ImageSize[1];
+  if (W < 1 || H < 1)
+  {
+    msg << "the image size must be positive (got " << W << " x " << H
+        << "); connect the angiogram or give ImageSize";
+    return msg.str();
+  }
+  if (!(params.SliceSpacing >= 0) || !std::isfinite(params.SliceSpacing))
+  {
+    return "SliceSpacing must be 0 (the volume's smallest spacing) or a positive number of mm";
+  }
+  const bool givenDepths = params.DepthRange[0] != 0 || params.DepthRange[1] != 0;
+  if (givenDepths && !(params.DepthRange[0] > 0 && params.DepthRange[1] > params.DepthRange[0] &&
+                       std::isfinite(params.DepthRange[1])))
+  {
+    return "DepthRange must be 0 0 (the volume's own) or 0 < near < far mm";
+  }
+  if (params.Interpolation != Kernel::Nearest && params.Interpolation != Kernel::Linear &&
+      params.Interpolation != Kernel::CubicBSpline && params.Interpolation != Kernel::CatmullRom)
+  {
+    return "the interpolation must be Nearest, Linear, Cubic B-spline or Catmull-Rom";
+  }
+
+  // The volume's corners (cell convention: half a voxel beyond the outermost centres).
+  std::vector<Vec3> corners;
+  for (int c = 0; c < 8; ++c)
+  {
+    Vec3 index;
+    for (int a = 0; a < 3; ++a)
+    {
+      index(a) = (c >> a & 1) ? volume.Dimensions[a] - 0.5 : -0.5;
+    }
+    corners.push_back(volume.Origin + volume.Direction * volume.Spacing.cwiseProduct(index));
+  }
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& x : corners)
+  {
+    centre += x / 8.0;
+  }
+  if (!NormalisePyramidCamera(P, centre, pyramid.P))
+  {
+    return "the projection matrix is not finite or its left 3x3 block is singular; recover the "
+           "camera again";
+  }
+  double nearest = std::numeric_limits<double>::infinity(), farthest = -nearest;
+  double umin = nearest, umax = -nearest, vmin = nearest, vmax = -nearest;
+  for (const Vec3& x : corners)
+  {
+    const Vec3 h = pyramid.P * x.homogeneous();
+    nearest = std::min(nearest, h(2));
+    farthest = std::max(farthest, h(2));
+    if (h(2) > 0)
+    {
+      umin = std::min(umin, h(0) / h(2));
+      umax = std::max(umax, h(0) / h(2));
+      vmin = std::min(vmin, h(1) / h(2));
+      vmax = std::max(vmax, h(1) / h(2));
+    }
+  }
+  if (!(nearest > 0))
+  {
+    msg << "the volume reaches behind the X-ray source (its nearest corner is at depth " << nearest
+        << " mm): the source lies inside or beside the volume; check the camera and the volume's "
+           "coordinates";
+    return msg.str();
+  }
+  pyramid.NearDepth = givenDepths ? params.DepthRange[0] : nearest;
+  pyramid.FarDepth = givenDepths ? params.DepthRange[1] : farthest;
+  pyramid.I0 = std::max(0, static_cast<int>(std::floor(umin)));
+  pyramid.I1 = std::min(W - 1, static_cast<int>(std::ceil(umax)));
+  pyramid.J0 = std::max(0, static_cast<int>(std::floor(vmin)));
+  pyramid.J1 = std::min(H - 1, static_cast<int>(std::ceil(vmax)));
+  if (pyramid.I0 > pyramid.I1 || pyramid.J0 > pyramid.J1)
+  {
+    msg << "the volume does not project into the " << W << " x " << H
+        << " image (it projects onto u " << umin << ".." << umax << ", v " << vmin << ".." << vmax
+        << "); check that the camera and the volume share frame coordinates";
+    return msg.str();
+  }
+
+  const double voxel = volume.Spacing.minCoeff();
+  const double step = params.SliceSpacing > 0 ? params.SliceSpacing : voxel;
+  const double slices = std::ceil((pyramid.FarDepth - pyramid.NearDepth) / step - 1e-9) + 1.0;
+  const double samples = slices * pyramid.Width() * pyramid.Height();
+  if (slices > params.MaximumSlices || samples > 2147483647.0)
+  {
+    msg << "the pyramid would need " << slices << " slices of " << pyramid.Width() << " x "
+        << pyramid.Height() << " pixels; raise SliceSpacing (now " << step << " mm)";
+    return msg.str();
+  }
+  pyramid.Slices = std::max(2, static_cast<int>(slices));
+
+  if (params.Antialiasing)
+  {
+    // A pixel's footprint at the far end (the largest) and the slice step, against the voxel.
+    const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
+    const double lateral = pyramid.FarDepth * std::max(Minv.col(0).norm(), Minv.col(1).norm());
+    const double footprint = std::max(lateral, pyramid.DepthStep());
+    pyramid.AntialiasingSigma =
+      footprint > voxel ? 0.5 * std::sqrt(footprint * footprint - voxel * voxel) : 0.0;
+  }
+  return "";
+}
+
+Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, int k)
+{
+  const Mat3 A = IndexFromPhysical(volume);
+  const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
+  const Vec3 source = -Minv * pyramid.P.col(3);
+  const double z = pyramid.Depth(k);
+  const Mat3 B = z * (A * Minv);
+  Mat4 map = Mat4::Zero();
+  map.block<3, 1>(0, 0) = B.col(0);
+  map.block<3, 1>(0, 1) = B.col(1);
+  // The source's index first (one subtraction of large coordinates), then the ray to (I0, J0).
+  map.block<3, 1>(0, 3) = A * (source - volume.Origin) + B * Vec3(pyramid.I0, pyramid.J0, 1.0);
+  map(3, 3) = 1.0;
+  return map;
+}
+
+void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
+                           const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
+                           int kEnd, float* output)
+{
+  const std::array<int, 3> sliceDims{ pyramid.Width(), pyramid.Height(), 1 };
+  const std::size_t sliceSize = static_cast<std::size_t>(sliceDims[0]) * sliceDims[1];
+  for (int k = kBegin; k < kEnd; ++k)
+  {
+    ResampleIndexMap(samples, volume, sliceDims, SliceIndexMap(volume, pyramid, k),
+                     params.Interpolation, params.Fill, 0, sliceSize, output + k * sliceSize);
+  }
+}
+
+std::vector<float> PreparePyramidInput(
+  const float* voxels, const GridGeometry& volume, const PyramidGeometry& pyramid,
+  const PyramidParams& params,
+  const std::function<void(std::size_t, const std::function<void(std::size_t, std::size_t)>&)>&
+    parallel)
+{
+  const int dims[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
+  std::vector<float> samples(voxels, voxels + VoxelCount(volume));
+  if (pyramid.AntialiasingSigma > 0)
+  {
+    std::vector<float> smoothed(samples.size());
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const double sigma = pyramid.AntialiasingSigma / volume.Spacing(axis);
+      if (dims[axis] < 2 || sigma < 0.1)
+      {
+        continue;
+      }
+      const AxisWeights weights = GaussianAxisWeights(sigma, dims[axis]);
+      parallel(WorkItems(dims, axis, weights),
+               [&](std::size_t begin, std::size_t end)
+               { ResampleAxis(samples.data(), dims, axis, weights, smoothed.data(), begin, end); });
+      samples.swap(smoothed);
+    }
+  }
+  if (params.Interpolation == Kernel::CubicBSpline)
+  {
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      parallel(PrefilterWorkItems(dims, axis), [&](std::size_t begin, std::size_t end)
+               { BSplinePrefilterAxis(samples.data(), dims, axis, begin, end); });
+    }
+  }
+  return samples;
+}
+} // namespace af

@@ -1,0 +1,92 @@
+/**
+ * @file afPerspectivePyramid.h
+ * @brief The truncated perspective viewing pyramid of an angiogram's projection: a volume
+ * resampled so that compositing along one grid axis equals the angiogram's perspective view.
+ *
+ * Pyramid sample (i, j, k) lies on the ray of pixel (u, v) = (i, j) at depth z_k in front of the
+ * X-ray source (MISSION.md's normalised P: x = P [X; 1] = z [u, v, 1]), with k = 0 the farthest
+ * slice and k = N - 1 the nearest, the depths evenly spaced:
+ *
+ *   X(i, j, k) = M^-1 (z_k [i, j, 1]^T - p),   P = [M | p],   z_k = zFar - k (zFar - zNear) / (N - 1).
+ *
+ * For a fixed k this is affine in (i, j): each slice is the volume resampled on the detector's
+ * pixel grid scaled to its depth (scale z_k / f), one resampling from the source voxels. The
+ * thesis (4.3.3, steps I-XII) scales the slices of a volume already turned to the view by
+ * C_x = |I_screen - J_screen| / |I_frame - J_frame| about the piercing-point column: that is this
+ * map when the volume's axes are the camera's (tested). Skew, unequal pixel aspect and mirrored
+ * images are handled by M^-1 without a decomposition.
+ *
+ * The depth range and the pixel rectangle are the volume's own (its corners, cell convention, in
+ * front of the source and inside the image): only what the image needs is modelled. Where a
+ * pixel's footprint at the far depth (z / f mm) or the slice spacing exceeds the voxel size, the
+ * volume is low-passed first (antialiasing, a Gaussian of sigma sqrt(F^2 - h^2) / 2 mm).
+ */
+#pragma once
+
+#include "afAffineResample.h"
+#include "afProjection.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace af
+{
+struct PyramidParams
+{
+  int ImageSize[2] = { 0, 0 };    ///< detector width, height in pixels
+  double SliceSpacing = 0.0;      ///< mm along the principal ray; 0: the volume's smallest spacing
+  int MaximumSlices = 4096;       ///< more is an error (memory)
+  double DepthRange[2] = { 0, 0 }; ///< near, far depth in mm; 0 0: the volume's own
+  Kernel Interpolation = Kernel::Linear;
+  bool Antialiasing = true;
+  float Fill = 0.0f; ///< value of samples outside the volume
+};
+
+/// Where a pyramid lies: pixels [I0, I1] x [J0, J1] of the detector, N slices from far to near.
+struct PyramidGeometry
+{
+  Mat34 P = Mat34::Zero(); ///< normalised: unit last-row direction, the volume in front (z > 0)
+  int I0 = 0, I1 = -1, J0 = 0, J1 = -1;
+  int Slices = 0;
+  double FarDepth = 0.0, NearDepth = 0.0; ///< mm in front of the source
+  double AntialiasingSigma = 0.0;         ///< mm; 0 when no low-pass was needed
+  int Width() const { return I1 - I0 + 1; }
+  int Height() const { return J1 - J0 + 1; }
+  /// Depth of slice k, mm.
+  double Depth(int k) const;
+  /// Depth step between slices (positive), mm.
+  double DepthStep() const;
+  /// The frame (world) point of pyramid sample (i, j) on slice k, i and j detector pixels.
+  Vec3 Point(double i, double j, int k) const;
+};
+
+/// Normalise P for a pyramid: last row's first three entries of unit length, signed so that
+/// `inFront` has positive depth (a mirrored image keeps det < 0). False when P is singular.
+bool NormalisePyramidCamera(const Mat34& P, const Vec3& inFront, Mat34& normalised);
+
+/// Plan the pyramid of `volume` under P. "" or what to fix: a singular or non-finite P, a volume
+/// reaching behind the source, a volume outside the image, too many slices, bad parameters.
+std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const PyramidParams& params,
+                        PyramidGeometry& pyramid);
+
+/// The affine map from (i - I0, j - J0, 0, 1) of slice k to the continuous index of `volume`.
+Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, int k);
+
+/// Fill the pyramid's samples (x = i fastest, then j, then k). `samples` holds the volume prepared
+/// by PreparePyramidInput (low-passed and/or B-spline coefficients as the kernel needs). Slices
+/// [kBegin, kEnd) are done; each depends only on its own index, so any split over threads gives
+/// the same result.
+void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
+                           const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
+                           int kEnd, float* output);
+
+/// Copy of the volume the resampling reads: low-passed by the pyramid's AntialiasingSigma, then
+/// turned into cubic B-spline coefficients for that kernel. `parallel(count, work)` runs
+/// work(begin, end) over [0, count) (threads and progress are the caller's).
+std::vector<float> PreparePyramidInput(
+  const float* voxels, const GridGeometry& volume, const PyramidGeometry& pyramid,
+  const PyramidParams& params,
+  const std::function<void(std::size_t, const std::function<void(std::size_t, std::size_t)>&)>&
+    parallel);
+} // namespace af

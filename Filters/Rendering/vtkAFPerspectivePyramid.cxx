@@ -1,0 +1,259 @@
+#include "vtkAFPerspectivePyramid.h"
+
+#include "afPerspectivePyramid.h"
+#include "vtkAFCommon.h"
+#include "vtkAFImageInput.h"
+#include "vtkAFRenderingCamera.h"
+
+#include <vtkAlgorithmOutput.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStringArray.h>
+
+#include <sstream>
+
+vtkStandardNewMacro(vtkAFPerspectivePyramid);
+
+namespace
+{
+constexpr double PrepareShare = 0.2; // of the progress bar, for the low-pass and the prefilter
+
+/// The camera's P and image size (ImageSize when set, else the camera's); "" or what to fix.
+std::string ReadCamera(vtkDataObject* camera, const int imageSize[2], af::Mat34& P, int size[2])
+{
+  size[0] = size[1] = 0;
+  const std::string problem = afvtk::ReadRenderingCamera(camera, P, size);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  if (imageSize[0] != 0 || imageSize[1] != 0)
+  {
+    size[0] = imageSize[0];
+    size[1] = imageSize[1];
+  }
+  if (size[0] < 1 || size[1] < 1)
+  {
+    return "the image size is unknown: set ImageSize (width and height in pixels) or connect a "
+           "camera that carries it (Angiogram Camera with its angiogram, or the angiogram)";
+  }
+  return "";
+}
+} // namespace
+
+vtkAFPerspectivePyramid::vtkAFPerspectivePyramid()
+{
+  afvtk::UseThreadedBackend();
+  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(1);
+}
+
+void vtkAFPerspectivePyramid::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ImageSize: " << this->ImageSize[0] << " " << this->ImageSize[1] << "\n"
+     << indent << "SliceSpacing: " << this->SliceSpacing << " mm\n"
+     << indent << "DepthRange: " << this->DepthRange[0] << " " << this->DepthRange[1] << " mm\n"
+     << indent << "Interpolation: " << this->Interpolation << "\n"
+     << indent << "Antialiasing: " << this->Antialiasing << "\n"
+     << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n"
+     << indent << "OutsideValue: " << this->OutsideValue << "\n"
+     << indent << "MaximumSlices: " << this->MaximumSlices << "\n";
+}
+
+int vtkAFPerspectivePyramid::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkImageData" : "vtkDataObject");
+  if (port == 1)
+  {
+    // Optional for the executive only, so that a missing camera reaches RequestData and gets a
+    // message that says what to connect.
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return 1;
+}
+
+int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
+                                                vtkInformationVector* outputs)
+{
+  // The extent depends on the camera's data: bring it up to date now (it is small). A plan that
+  // fails here is reported by RequestData.
+  vtkInformation* out = outputs->GetInformationObject(0);
+  out->Set(vtkDataObject::ORIGIN(), 0.0, 0.0, 0.0);
+  out->Set(vtkDataObject::SPACING(), 1.0, 1.0, 1.0);
+  af::GridGeometry grid;
+  vtkInformation* volumeInfo = inputs[0]->GetInformationObject(0);
+  if (!afvtk::GridFromInformation(volumeInfo, grid) || !this->GetInputAlgorithm(1, 0))
+  {
+    return 1;
+  }
+  int extent[6];
+  volumeInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  grid.Origin += grid.Direction * grid.Spacing.cwiseProduct(af::Vec3(extent[0], extent[2], extent[4]));
+  vtkAlgorithm* producer = this->GetInputAlgorithm(1, 0);
+  const int port = this->GetInputConnection(1, 0)->GetIndex();
+  producer->Update(port);
+  af::Mat34 P;
+  af::PyramidParams params;
+  if (!ReadCamera(producer->GetOutputDataObject(port), this->ImageSize, P, params.ImageSize).empty())
+  {
+    return 1;
+  }
+  params.SliceSpacing = this->SliceSpacing;
+  params.DepthRange[0] = this->DepthRange[0];
+  params.DepthRange[1] = this->DepthRange[1];
+  params.Interpolation = static_cast<af::Kernel>(this->Interpolation);
+  params.MaximumSlices = this->MaximumSlices;
+  af::PyramidGeometry pyramid;
+  if (!af::PlanPyramid(grid, P, params, pyramid).empty())
+  {
+    return 1;
+  }
+  const int whole[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
+  out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
+  vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT, 1);
+  return 1;
+}
+
+int vtkAFPerspectivePyramid::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
+                                                 vtkInformationVector*)
+{
+  // Any output sample may need any voxel; the camera (an angiogram, maybe) is read whole.
+  afvtk::RequestWholeInput(inputs);
+  for (int c = 0; c < inputs[1]->GetNumberOfInformationObjects(); ++c)
+  {
+    vtkInformation* camera = inputs[1]->GetInformationObject(c);
+    if (camera->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      camera->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+                  camera->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+    }
+  }
+  return 1;
+}
+
+int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector** inputs,
+                                         vtkInformationVector* outputs)
+{
+  vtkImageData* output = vtkImageData::GetData(outputs, 0);
+  output->Initialize();
+
+  vtkImageData* input = vtkImageData::GetData(inputs[0]);
+  if (!input || input->GetNumberOfPoints() == 0)
+  {
+    vtkErrorMacro("Perspective Pyramid: the Input holds no volume; connect a CT or MR volume "
+                  "(vtkImageData with point scalars) in the camera's coordinates.");
+    return 0;
+  }
+  afvtk::VolumeInput volume;
+  std::string problem =
+    afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), volume);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Perspective Pyramid: " << problem << ".");
+    return 0;
+  }
+  const af::GridGeometry grid = afvtk::GridOf(volume);
+  vtkDataObject* camera =
+    inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;
+  af::Mat34 P;
+  af::PyramidParams params;
+  problem = ReadCamera(camera, this->ImageSize, P, params.ImageSize);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Perspective Pyramid: " << problem << ".");
+    return 0;
+  }
+  params.SliceSpacing = this->SliceSpacing;
+  params.DepthRange[0] = this->DepthRange[0];
+  params.DepthRange[1] = this->DepthRange[1];
+  params.Interpolation = static_cast<af::Kernel>(this->Interpolation);
+  params.Antialiasing = this->Antialiasing;
+  params.MaximumSlices = this->MaximumSlices;
+  params.Fill = static_cast<float>(this->FillWithMinimum ? volume.Minimum : this->OutsideValue);
+  af::PyramidGeometry pyramid;
+  problem = af::PlanPyramid(grid, P, params, pyramid);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Perspective Pyramid: " << problem << ".");
+    return 0;
+  }
+
+  // The samples the kernel reads (low-passed, B-spline coefficients), then one slice per task.
+  double progress = 0.0;
+  bool aborted = false;
+  int step = 0;
+  const auto parallel =
+    [&](std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
+  {
+    const double next = PrepareShare * std::min(1.0, ++step / 6.0);
+    aborted = aborted ||
+      !afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(count), progress, next,
+                                      [&](vtkIdType b, vtkIdType e) { work(b, e); });
+    progress = next;
+  };
+  const std::vector<float> samples =
+    af::PreparePyramidInput(volume.Data, grid, pyramid, params, parallel);
+  if (aborted)
+  {
+    return 1;
+  }
+  int extent[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
+  output->SetExtent(extent);
+  output->SetOrigin(0.0, 0.0, 0.0);
+  output->SetSpacing(1.0, 1.0, 1.0);
+  vtkNew<vtkFloatArray> scalars;
+  scalars->SetName(volume.ArrayName.c_str());
+  scalars->SetNumberOfTuples(static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() *
+                             pyramid.Slices);
+  float* result = scalars->GetPointer(0);
+  if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,
+                                      [&](vtkIdType begin, vtkIdType end)
+                                      {
+                                        af::ResamplePyramidSlices(samples.data(), grid, pyramid,
+                                                                  params, static_cast<int>(begin),
+                                                                  static_cast<int>(end), result);
+                                      }))
+  {
+    output->Initialize();
+    return 1;
+  }
+  output->GetPointData()->SetScalars(scalars);
+
+  vtkFieldData* fd = output->GetFieldData();
+  afvtk::AddMatrix(fd, "ProjectionMatrix", pyramid.P);
+  const double size[2] = { double(params.ImageSize[0]), double(params.ImageSize[1]) };
+  afvtk::AddValues(fd, "ImageSize", size, 2);
+  std::vector<double> depths(pyramid.Slices);
+  for (int k = 0; k < pyramid.Slices; ++k)
+  {
+    depths[k] = pyramid.Depth(k);
+  }
+  vtkNew<vtkDoubleArray> depthArray;
+  depthArray->SetName("PyramidDepths");
+  depthArray->SetNumberOfTuples(pyramid.Slices);
+  std::copy(depths.begin(), depths.end(), depthArray->GetPointer(0));
+  fd->AddArray(depthArray);
+  const double spacing = pyramid.DepthStep(), sigma = pyramid.AntialiasingSigma;
+  afvtk::AddValues(fd, "PyramidSliceSpacing", &spacing, 1);
+  afvtk::AddValues(fd, "AntialiasingSigma", &sigma, 1);
+  afvtk::AddString(fd, "PyramidInterpolation", af::KernelName(params.Interpolation));
+  const af::Vec3 source = -pyramid.P.leftCols<3>().inverse() * pyramid.P.col(3);
+  afvtk::AddValues(fd, "SourcePosition", source.data(), 3);
+  if (auto* name = vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray("ViewName")))
+  {
+    if (name->GetNumberOfValues() > 0)
+    {
+      afvtk::AddString(fd, "ViewName", name->GetValue(0));
+    }
+  }
+  return 1;
+}

@@ -1,0 +1,123 @@
+/**
+ * @class vtkAFPerspectivePyramid
+ * @brief Warps a volume into the truncated perspective viewing pyramid of an angiogram's camera,
+ * so that compositing along the pyramid's third axis equals the angiogram's perspective view.
+ *
+ * Inputs: port 0 the volume (vtkImageData with one-component point scalars, frame or physical mm:
+ * origin, spacing and direction are respected; the camera must map the same coordinates); port 1
+ * ("Camera") the view's camera: Angiogram Camera's "Camera" table or "Geometry" output, or an
+ * angiogram whose field data carries "ProjectionMatrix" (the Stereotactic Phantom's). The image
+ * size comes from ImageSize, else the camera (the angiogram's dimensions, or its "ImageSize").
+ *
+ * Output: a vtkImageData in pyramid space. Point (i, j, k) is detector pixel (u, v) = (i, j) at
+ * slice k, k = 0 the farthest from the source; origin (0, 0, 0), spacing (1, 1, 1), the extent only
+ * the pixels the volume covers (i0..i1, j0..j1) and the slices its depth range needs. Each slice is
+ * the volume resampled once, from the source voxels, on the pixel grid scaled to its depth
+ * (afPerspectivePyramid.h). Point scalars are float, named like the input array. Field data:
+ * "ProjectionMatrix" (normalised: depth = x2 > 0 for the volume), "ImageSize", "PyramidDepths" (mm,
+ * one per slice, far to near), "PyramidSliceSpacing" (mm), "AntialiasingSigma" (mm),
+ * "PyramidInterpolation", "SourcePosition" and the camera's "ViewName" when it has one.
+ *
+ * @warning No camera, a camera without a projection matrix, an unknown image size, a volume
+ * reaching behind the source or projecting outside the image, a non-finite or non-positive
+ * spacing, or a pyramid too large for memory is an error with an empty output.
+ * @sa afPerspectivePyramid.h, vtkAFAngiogramCamera
+ */
+#ifndef vtkAFPerspectivePyramid_h
+#define vtkAFPerspectivePyramid_h
+
+#include "AngioFusionRenderingModule.h"
+
+#include <vtkImageAlgorithm.h>
+
+#include <string>
+
+class ANGIOFUSIONRENDERING_EXPORT vtkAFPerspectivePyramid : public vtkImageAlgorithm
+{
+public:
+  static vtkAFPerspectivePyramid* New();
+  vtkTypeMacro(vtkAFPerspectivePyramid, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum InterpolationType
+  {
+    NEAREST = 0,
+    LINEAR = 1,
+    CUBIC_BSPLINE = 2,
+    CATMULL_ROM = 3
+  };
+
+  /// The camera (port 1).
+  void SetCameraConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+  ///@{
+  /// Detector width and height in pixels; 0 0 (default) takes them from the camera.
+  vtkSetVector2Macro(ImageSize, int);
+  vtkGetVector2Macro(ImageSize, int);
+  ///@}
+
+  ///@{
+  /// Slice spacing along the principal ray, mm; 0 (default) the volume's smallest voxel spacing.
+  vtkSetMacro(SliceSpacing, double);
+  vtkGetMacro(SliceSpacing, double);
+  ///@}
+
+  ///@{
+  /// Near and far depth in mm in front of the source; 0 0 (default) the volume's own range.
+  vtkSetVector2Macro(DepthRange, double);
+  vtkGetVector2Macro(DepthRange, double);
+  ///@}
+
+  ///@{
+  /// Interpolation kernel: nearest, linear (default), cubic B-spline (tricubic, interpolating
+  /// through its prefilter) or Catmull-Rom.
+  vtkSetClampMacro(Interpolation, int, NEAREST, CATMULL_ROM);
+  vtkGetMacro(Interpolation, int);
+  ///@}
+
+  ///@{
+  /// Low-pass the volume where a pixel's footprint or the slice step is coarser than a voxel
+  /// (default on).
+  vtkSetMacro(Antialiasing, bool);
+  vtkGetMacro(Antialiasing, bool);
+  vtkBooleanMacro(Antialiasing, bool);
+  ///@}
+
+  ///@{
+  /// Value of samples outside the volume: the volume's minimum (default) or OutsideValue.
+  vtkSetMacro(FillWithMinimum, bool);
+  vtkGetMacro(FillWithMinimum, bool);
+  vtkSetMacro(OutsideValue, double);
+  vtkGetMacro(OutsideValue, double);
+  ///@}
+
+  ///@{
+  /// Most slices allowed (default 4096): a guard against a pyramid that cannot fit in memory.
+  vtkSetMacro(MaximumSlices, int);
+  vtkGetMacro(MaximumSlices, int);
+  ///@}
+
+protected:
+  vtkAFPerspectivePyramid();
+  ~vtkAFPerspectivePyramid() override = default;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int ImageSize[2] = { 0, 0 };
+  double SliceSpacing = 0.0;
+  double DepthRange[2] = { 0.0, 0.0 };
+  int Interpolation = LINEAR;
+  bool Antialiasing = true;
+  bool FillWithMinimum = true;
+  double OutsideValue = 0.0;
+  int MaximumSlices = 4096;
+
+private:
+  vtkAFPerspectivePyramid(const vtkAFPerspectivePyramid&) = delete;
+  void operator=(const vtkAFPerspectivePyramid&) = delete;
+};
+
+#endif
