@@ -11,6 +11,13 @@ namespace af
 {
 namespace
 {
+/// Across the rays the low-pass brings a sample's blur to this many pixel footprints (sigma),
+constexpr double AntialiasingWidth = 0.7;
+/// counting the interpolation's own blur (the linear kernel's sigma, voxel / sqrt(6)): chosen so
+/// that a single voxel's additive projection stays within 0.05 px of P X when the pixels are
+/// coarser than the voxels (tested).
+constexpr double TentSigma = 0.408248290463863;
+
 /// Index-from-physical linear part of a grid: diag(1 / spacing) D^-1.
 Mat3 IndexFromPhysical(const GridGeometry& grid)
 {
@@ -181,12 +188,15 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
 
   if (params.Antialiasing)
   {
-    // A pixel's footprint at the far end (the largest) and the slice step, against the voxel.
+    // Across the rays: a pixel's footprint at the far end (the largest); along them: the slice
+    // step, which only aliases when it is longer than a voxel.
     const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
     const double lateral = pyramid.FarDepth * std::max(Minv.col(0).norm(), Minv.col(1).norm());
-    const double footprint = std::max(lateral, pyramid.DepthStep());
+    const double across = AntialiasingWidth * lateral, kernel = TentSigma * voxel;
+    const double step = pyramid.DepthStep();
+    const double along = step > voxel ? 0.5 * std::sqrt(step * step - voxel * voxel) : 0.0;
     pyramid.AntialiasingSigma =
-      footprint > voxel ? 0.5 * std::sqrt(footprint * footprint - voxel * voxel) : 0.0;
+      std::max(along, across > kernel ? std::sqrt(across * across - kernel * kernel) : 0.0);
   }
   return "";
 }

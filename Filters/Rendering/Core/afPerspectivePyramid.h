@@ -18,8 +18,10 @@
  *
  * The depth range and the pixel rectangle are the volume's own (its corners, cell convention, in
  * front of the source and inside the image): only what the image needs is modelled. Where a
- * pixel's footprint at the far depth (z / f mm) or the slice spacing exceeds the voxel size, the
- * volume is low-passed first (antialiasing, a Gaussian of sigma sqrt(F^2 - h^2) / 2 mm).
+ * pixel's footprint F at the far depth (z / f mm) grows past 0.58 voxels h, the volume is
+ * low-passed first (antialiasing: a Gaussian of sigma sqrt((0.7 F)^2 - h^2 / 6), so that a
+ * sample's blur is 0.7 footprints); a slice step dz longer than a voxel adds
+ * sigma = sqrt(dz^2 - h^2) / 2 along the rays.
  */
 #pragma once
 

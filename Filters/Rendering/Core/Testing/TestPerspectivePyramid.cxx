@@ -2,6 +2,7 @@
 // data with linear and cubic B-spline kernels, 1e4 mm from the origin), the thesis's per-slice
 // scaling as the special case of a volume turned to the view, mirrored cameras, planning of the
 // depth range and pixel rectangle, antialiasing, and the errors of bad geometry.
+#include "PyramidScenes.h"
 #include "afPerspectivePyramid.h"
 
 #include <gtest/gtest.h>
@@ -9,77 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace
-{
-/// A C-arm camera: source `distance` mm from `target` along `towardsSource`, detector 1000 mm from
-/// the source, 0.4 mm pixels, piercing point (u0, v0), image rows along `down`.
-af::Mat34 Camera(const af::Vec3& target, const af::Vec3& towardsSource, const af::Vec3& down,
-                 double distance = 750.0, double u0 = 255.5, double v0 = 255.5)
-{
-  const af::Vec3 forward = -towardsSource.normalized();
-  const af::Vec3 v = (down - down.dot(forward) * forward).normalized();
-  const af::Vec3 u = v.cross(forward);
-  af::Mat3 R;
-  R.row(0) = u.transpose();
-  R.row(1) = v.transpose();
-  R.row(2) = forward.transpose();
-  af::Mat3 K;
-  K << 2500.0, 0.0, u0, 0.0, 2500.0, v0, 0.0, 0.0, 1.0;
-  const af::Vec3 C = target + distance * towardsSource.normalized();
-  return af::ComposeProjection(K, R, -R * C);
-}
-
-af::GridGeometry Grid(const af::Vec3& origin, const af::Vec3& spacing, int n,
-                      const af::Mat3& direction = af::Mat3::Identity())
-{
-  af::GridGeometry g;
-  g.Dimensions = { n, n, n };
-  g.Origin = origin;
-  g.Spacing = spacing;
-  g.Direction = direction;
-  return g;
-}
-
-af::Vec3 PointOf(const af::GridGeometry& g, const af::Vec3& index)
-{
-  return g.Origin + g.Direction * g.Spacing.cwiseProduct(index);
-}
-
-/// f(X) = a . (X - centre), sampled on the grid.
-std::vector<float> LinearVolume(const af::GridGeometry& g, const af::Vec3& a, const af::Vec3& centre)
-{
-  std::vector<float> v(af::VoxelCount(g));
-  std::size_t n = 0;
-  for (int k = 0; k < g.Dimensions[2]; ++k)
-    for (int j = 0; j < g.Dimensions[1]; ++j)
-      for (int i = 0; i < g.Dimensions[0]; ++i)
-        v[n++] = static_cast<float>(a.dot(PointOf(g, af::Vec3(i, j, k)) - centre));
-  return v;
-}
-
-void Serial(std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
-{
-  work(0, count);
-}
-
-std::vector<float> Build(const std::vector<float>& voxels, const af::GridGeometry& g,
-                         const af::PyramidGeometry& pyramid, const af::PyramidParams& params)
-{
-  const std::vector<float> samples = af::PreparePyramidInput(voxels.data(), g, pyramid, params, Serial);
-  std::vector<float> out(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * pyramid.Slices);
-  af::ResamplePyramidSlices(samples.data(), g, pyramid, params, 0, pyramid.Slices, out.data());
-  return out;
-}
-
-af::PyramidParams Params(af::Kernel kernel = af::Kernel::Linear)
-{
-  af::PyramidParams p;
-  p.ImageSize[0] = p.ImageSize[1] = 512;
-  p.Interpolation = kernel;
-  p.Fill = -1000.0f;
-  return p;
-}
-} // namespace
+using namespace aftest;
 
 TEST(PerspectivePyramid, SamplesLieOnThePixelRaysAtTheirDepths)
 {
@@ -235,7 +166,7 @@ TEST(PerspectivePyramid, AntialiasingLowPassesWhenThePixelsAreCoarserThanTheVoxe
   af::PyramidGeometry pyramid;
   ASSERT_EQ(af::PlanPyramid(g, P, params, pyramid), "");
   const double footprint = pyramid.FarDepth / 2500.0;
-  EXPECT_NEAR(pyramid.AntialiasingSigma, 0.5 * std::sqrt(footprint * footprint - 0.01), 1e-9);
+  EXPECT_NEAR(pyramid.AntialiasingSigma, std::sqrt(0.49 * footprint * footprint - 0.01 / 6.0), 1e-9);
   // A constant stays constant (normalised weights); a checkerboard is flattened.
   const std::vector<float> flat = Build(constant, g, pyramid, params);
   for (std::size_t n = 0; n < flat.size(); n += 97)

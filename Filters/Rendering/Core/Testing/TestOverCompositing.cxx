@@ -1,0 +1,379 @@
+// Over compositing of a perspective pyramid: the over operator against a double-precision
+// back-to-front reference, the additive projection of a single voxel landing where P puts it,
+// opacity independent of the slice spacing, gradients in frame mm, shading, mattes, thread
+// independence and bad parameters.
+#include "PyramidScenes.h"
+#include "afOverCompositing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace aftest;
+
+namespace
+{
+/// A table with random colours and opacities over [lo, hi].
+af::TransferTable RandomTable(int entries, double lo, double hi, unsigned seed, double maxOpacity)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  af::TransferTable t;
+  t.Minimum = lo;
+  t.Maximum = hi;
+  for (int e = 0; e < entries; ++e)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      t.Colour.push_back(u(rng));
+    }
+    t.Opacity.push_back(static_cast<float>(maxOpacity) * u(rng));
+  }
+  return t;
+}
+
+std::vector<float> Render(const std::vector<float>& samples, const af::PyramidGeometry& pyramid,
+                          const af::CompositeParams& p, int splits = 1)
+{
+  std::string error = af::CheckComposite(p);
+  EXPECT_EQ(error, "");
+  std::vector<float> image(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() *
+                           af::CompositeComponents(p.Mode));
+  const double g = p.GradientScale > 0 ? p.GradientScale : 0.5 * af::LargestGradient(samples.data(), pyramid);
+  const int h = pyramid.Height();
+  for (int s = 0; s < splits; ++s)
+  {
+    af::CompositeRows(samples.data(), pyramid, p, g, s * h / splits, (s + 1) * h / splits, image.data());
+  }
+  return image;
+}
+
+struct Scene
+{
+  af::GridGeometry Grid;
+  af::Mat34 P;
+  af::PyramidGeometry Pyramid;
+  std::vector<float> Samples;
+};
+
+Scene Pyramid(const std::vector<float>& voxels, const af::GridGeometry& g, const af::Mat34& P,
+              af::PyramidParams params = Params())
+{
+  Scene s;
+  s.Grid = g;
+  s.P = P;
+  EXPECT_EQ(af::PlanPyramid(g, P, params, s.Pyramid), "");
+  s.Samples = Build(voxels, g, s.Pyramid, params);
+  return s;
+}
+} // namespace
+
+TEST(OverCompositing, MatchesADoublePrecisionBackToFrontReference)
+{
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);
+  const af::GridGeometry g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
+  std::vector<float> voxels(af::VoxelCount(g));
+  for (float& v : voxels)
+  {
+    v = u(rng);
+  }
+  // A tiny image: 24 x 24 pixels looking at the cube.
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0.2, 1, 0.3), af::Vec3(0, 0, -1), 700.0, 11.5, 12.5);
+  af::PyramidParams params = Params();
+  params.ImageSize[0] = params.ImageSize[1] = 24;
+  Scene s = Pyramid(voxels, g, P, params);
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::ColourOpacity;
+  p.Table = RandomTable(64, -20.0, 120.0, 5, 0.3);
+  p.Table.UnitDistance = 0.7;
+  p.TerminationTransmittance = 0.0; // the reference does not stop early
+  const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
+
+  // Reference: back to front (far slice first), double precision.
+  const af::PyramidGeometry& q = s.Pyramid;
+  const af::Mat3 Minv = q.P.leftCols<3>().inverse();
+  double worst = 0.0;
+  for (int jj = 0; jj < q.Height(); ++jj)
+  {
+    for (int ii = 0; ii < q.Width(); ++ii)
+    {
+      const double ds = q.DepthStep() * (Minv * af::Vec3(q.I0 + ii, q.J0 + jj, 1.0)).norm();
+      double C[3] = { 0, 0, 0 }, A = 0;
+      for (int k = 0; k < q.Slices; ++k)
+      {
+        const double value = s.Samples[(static_cast<std::size_t>(k) * q.Height() + jj) * q.Width() + ii];
+        const double t = std::clamp((value - p.Table.Minimum) / (p.Table.Maximum - p.Table.Minimum) * 63.0, 0.0, 63.0);
+        const int e = std::min(static_cast<int>(t), 62);
+        const double f = t - e;
+        const double alpha = (1 - f) * p.Table.Opacity[e] + f * p.Table.Opacity[e + 1];
+        const double a = 1.0 - std::pow(1.0 - alpha, ds / p.Table.UnitDistance);
+        for (int c = 0; c < 3; ++c)
+        {
+          const double colour = (1 - f) * p.Table.Colour[3 * e + c] + f * p.Table.Colour[3 * e + 3 + c];
+          C[c] = colour * a + (1.0 - a) * C[c];
+        }
+        A = a + (1.0 - a) * A;
+      }
+      const float* px = &image[(static_cast<std::size_t>(jj) * q.Width() + ii) * 4];
+      for (int c = 0; c < 3; ++c)
+      {
+        worst = std::max(worst, std::abs(px[c] - C[c]));
+      }
+      worst = std::max(worst, std::abs(px[3] - A));
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(OverCompositing, AdditiveProjectionOfOneVoxelLandsWherePPutsItsCentre)
+{
+  // One voxel of 1 in an empty volume, 1 mm and 0.5 mm voxels, under ordinary (750 mm), strong
+  // (600 mm) and weak (3000 mm, pixels coarser than the voxels: the low-pass acts) perspective,
+  // viewed straight and obliquely. The centroid of the additive image is P X of the voxel centre:
+  // within 0.05 px with the tricubic kernel everywhere, and with the linear kernel for voxels of
+  // 1 mm (the linear kernel's tent aliases more: about 0.12 px for 0.5 mm voxels at 750 mm).
+  for (const double voxel : { 1.0, 0.5 })
+  {
+    const af::GridGeometry g = Grid(voxel * af::Vec3(-10.3, -9.7, -10.1), af::Vec3::Constant(voxel), 21);
+    std::vector<float> voxels(af::VoxelCount(g), 0.0f);
+    const af::Vec3 index(11, 8, 13);
+    voxels[13 * 441 + 8 * 21 + 11] = 1.0f;
+    const af::Vec3 centre = PointOf(g, index);
+    for (const af::Kernel kernel : { af::Kernel::CubicBSpline, af::Kernel::Linear })
+    {
+      if (kernel == af::Kernel::Linear && voxel < 1.0)
+      {
+        continue;
+      }
+      for (const auto& [towards, distance] :
+           { std::pair<af::Vec3, double>(af::Vec3(0, 1, 0), 750.0), { af::Vec3(0.3, 1, 0.2), 600.0 },
+             { af::Vec3(0, 1, 0), 3000.0 }, { af::Vec3(-1, 0.4, 0.5), 3000.0 } })
+      {
+        const af::Mat34 P = Camera(af::Vec3::Zero(), towards, af::Vec3(0, 0, -1), distance);
+        af::PyramidParams params = Params(kernel);
+        params.Fill = 0.0f;
+        params.SliceSpacing = 0.25 * voxel;
+        Scene s = Pyramid(voxels, g, P, params);
+        af::CompositeParams p;
+        p.Mode = af::CompositeMode::Additive;
+        const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
+        double sw = 0.0, su = 0.0, sv = 0.0;
+        for (int jj = 0; jj < s.Pyramid.Height(); ++jj)
+        {
+          for (int ii = 0; ii < s.Pyramid.Width(); ++ii)
+          {
+            const double w = image[static_cast<std::size_t>(jj) * s.Pyramid.Width() + ii];
+            sw += w;
+            su += w * (s.Pyramid.I0 + ii);
+            sv += w * (s.Pyramid.J0 + jj);
+          }
+        }
+        const af::Vec2 projected = af::Project(s.Pyramid.P, centre);
+        EXPECT_LT(std::hypot(su / sw - projected(0), sv / sw - projected(1)), 0.05)
+          << af::KernelName(kernel) << ", voxel " << voxel << " mm, source " << distance
+          << " mm: centroid (" << su / sw << ", " << sv / sw << ") vs P X (" << projected(0)
+          << ", " << projected(1) << ")";
+      }
+    }
+  }
+}
+
+TEST(OverCompositing, OpacityDoesNotDependOnTheSliceSpacing)
+{
+  // A homogeneous cube: the opacity through it is 1 - (1 - a)^(L / d0) for any slice spacing.
+  const af::GridGeometry g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
+  std::vector<float> voxels(af::VoxelCount(g), 50.0f);
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1));
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::OpacityOnly;
+  p.Table.Minimum = 0;
+  p.Table.Maximum = 100;
+  p.Table.Colour.assign(6, 1.0f);
+  p.Table.Opacity = { 0.05f, 0.05f };
+  std::vector<float> centre;
+  for (double step : { 0.25, 0.5, 1.0 })
+  {
+    af::PyramidParams params = Params();
+    params.Fill = -1.0f; // outside: below the table, which clamps to 0.05: use a zero start
+    params.SliceSpacing = step;
+    // Depths inside the cube only, so every sample is 50.
+    params.DepthRange[0] = 745.0;
+    params.DepthRange[1] = 755.0;
+    Scene s = Pyramid(voxels, g, P, params);
+    const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
+    const int ii = 256 - s.Pyramid.I0, jj = 256 - s.Pyramid.J0;
+    centre.push_back(image[(static_cast<std::size_t>(jj) * s.Pyramid.Width() + ii) * 4 + 3]);
+    // n samples of ds each: 1 - 0.95^(n ds).
+    const double ds = s.Pyramid.DepthStep() *
+      (s.Pyramid.P.leftCols<3>().inverse() * af::Vec3(256, 256, 1)).norm();
+    EXPECT_NEAR(centre.back(), 1.0 - std::pow(0.95, s.Pyramid.Slices * ds), 1e-6);
+  }
+  // 41, 21, 11 samples stand for 10.25, 10.5 and 11 mm: the same per mm.
+}
+
+TEST(OverCompositing, GradientsAreInFrameMillimetres)
+{
+  // A linear volume f = a . X: every interior gradient is a, whatever the pyramid's warp.
+  const af::GridGeometry g = Grid(af::Vec3(-20, -20, -20), af::Vec3(1, 1, 1), 41,
+                                  af::RotationFromAnglesXYZ(af::Vec3(20, 10, -30)));
+  const af::Vec3 a(3.0, -4.0, 12.0); // |a| = 13
+  const std::vector<float> voxels = LinearVolume(g, a, af::Vec3::Zero());
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0.4, 1, -0.3), af::Vec3(0, 0, -1), 600.0);
+  af::PyramidParams params = Params();
+  params.DepthRange[0] = 590.0;
+  params.DepthRange[1] = 610.0;
+  Scene s = Pyramid(voxels, g, P, params);
+  const af::PyramidGeometry& q = s.Pyramid;
+  const af::Mat3 indexFromPhysical = g.Direction.transpose(); // unit spacing, rotation
+  double worst = 0.0;
+  int checked = 0;
+  for (int k = 1; k + 1 < q.Slices; k += 3)
+    for (int jj = 1; jj + 1 < q.Height(); jj += 7)
+      for (int ii = 1; ii + 1 < q.Width(); ii += 7)
+      {
+        // Only where the sample and its neighbours lie well inside the volume.
+        const af::Vec3 index = indexFromPhysical * (q.Point(q.I0 + ii, q.J0 + jj, k) - g.Origin);
+        if ((index.array() < 2.0).any() || (index.array() > 38.0).any())
+        {
+          continue;
+        }
+        worst = std::max(worst, (af::PyramidGradient(s.Samples.data(), q, ii, jj, k) - a).norm());
+        ++checked;
+      }
+  EXPECT_GT(checked, 500);
+  EXPECT_LT(worst, 1e-3 * a.norm()); // float samples, central differences of a linear function
+}
+
+TEST(OverCompositing, ShadingWithTheLightAtTheViewerBrightensFacingSurfaces)
+{
+  // A ball (f = 100 inside, smooth edge): its centre faces the viewer, its rim does not.
+  const af::GridGeometry g = Grid(af::Vec3(-20, -20, -20), af::Vec3(1, 1, 1), 41);
+  std::vector<float> voxels(af::VoxelCount(g));
+  for (std::size_t n = 0; n < voxels.size(); ++n)
+  {
+    const af::Vec3 X = PointOf(g, af::Vec3(n % 41, n / 41 % 41, n / 1681));
+    voxels[n] = static_cast<float>(100.0 / (1.0 + std::exp((X.norm() - 15.0) / 1.5)));
+  }
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1));
+  Scene s = Pyramid(voxels, g, P);
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::Shaded;
+  p.Table.Minimum = 0;
+  p.Table.Maximum = 100;
+  p.Table.Colour.assign(6, 1.0f);
+  p.Table.Opacity = { 0.0f, 1.0f }; // opaque surface
+  const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
+  const auto pixel = [&](double u, double v)
+  {
+    const int ii = static_cast<int>(u) - s.Pyramid.I0, jj = static_cast<int>(v) - s.Pyramid.J0;
+    return image[(static_cast<std::size_t>(jj) * s.Pyramid.Width() + ii) * 4];
+  };
+  // 15 mm at 735 mm depth is about 51 px: the centre, and a point at 85 % of the radius.
+  const float centre = pixel(256, 256), rim = pixel(256 + 0.85 * 51, 256);
+  EXPECT_GT(centre, 0.95f);
+  EXPECT_LT(rim, 0.85f * centre);
+  // The same in the Gradient mode: the ball's inside is flat, so only its boundary shows.
+  p.Mode = af::CompositeMode::Gradient;
+  p.Table.Opacity = { 0.0f, 0.2f };
+  const std::vector<float> edges = Render(s.Samples, s.Pyramid, p);
+  const auto alpha = [&](double u)
+  {
+    const int ii = static_cast<int>(u) - s.Pyramid.I0, jj = 256 - s.Pyramid.J0;
+    return edges[(static_cast<std::size_t>(jj) * s.Pyramid.Width() + ii) * 4 + 3];
+  };
+  EXPECT_GT(alpha(256 + 0.95 * 51), alpha(256));
+}
+
+TEST(OverCompositing, MattesCutAndFeather)
+{
+  const af::GridGeometry g = Grid(af::Vec3(-20, -20, -20), af::Vec3(1, 1, 1), 41);
+  std::vector<float> voxels(af::VoxelCount(g), 50.0f);
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1));
+  Scene s = Pyramid(voxels, g, P);
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::OpacityOnly;
+  p.Table.Minimum = 0;
+  p.Table.Maximum = 100;
+  p.Table.Colour.assign(6, 1.0f);
+  p.Table.Opacity = { 0.1f, 0.1f };
+  // "in" a plane x <= 0: the image's u runs along -x here (source at +y, rows down -z), so the
+  // pixels right of the centre keep their opacity and those left of it lose it.
+  af::Matte plane;
+  plane.Kind = af::Matte::Plane;
+  plane.Normal = af::Vec3(1, 0, 0);
+  p.Mattes = { plane };
+  std::vector<float> image = Render(s.Samples, s.Pyramid, p);
+  const auto A = [&](const std::vector<float>& im, double u)
+  {
+    const int ii = static_cast<int>(u) - s.Pyramid.I0, jj = 256 - s.Pyramid.J0;
+    return im[(static_cast<std::size_t>(jj) * s.Pyramid.Width() + ii) * 4 + 3];
+  };
+  EXPECT_GT(A(image, 300), 0.9f);
+  EXPECT_EQ(A(image, 210), 0.0f);
+  // "out" the same plane: the other side; a feathered sphere matte halves at its radius.
+  p.Mattes[0].Inside = false;
+  image = Render(s.Samples, s.Pyramid, p);
+  EXPECT_EQ(A(image, 300), 0.0f);
+  EXPECT_GT(A(image, 210), 0.9f);
+  af::Matte sphere;
+  sphere.Kind = af::Matte::Sphere;
+  sphere.Radius = 10.0;
+  sphere.Feather = 2.0;
+  p.Mattes = { sphere };
+  image = Render(s.Samples, s.Pyramid, p);
+  EXPECT_GT(A(image, 256), 0.8f);
+  EXPECT_LT(A(image, 256 + 12.0 * 2500.0 / 740.0), 0.05f);
+}
+
+TEST(OverCompositing, ThreadSplitsGiveTheSameImage)
+{
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);
+  const af::GridGeometry g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
+  std::vector<float> voxels(af::VoxelCount(g));
+  for (float& v : voxels)
+  {
+    v = u(rng);
+  }
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0.2, 1, 0.3), af::Vec3(0, 0, -1));
+  Scene s = Pyramid(voxels, g, P);
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::Shaded;
+  p.Table = RandomTable(32, 0.0, 100.0, 4, 0.5);
+  const std::vector<float> one = Render(s.Samples, s.Pyramid, p, 1);
+  const std::vector<float> three = Render(s.Samples, s.Pyramid, p, 3);
+  EXPECT_EQ(one, three);
+}
+
+TEST(OverCompositing, BadParametersAreRefused)
+{
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::ColourOpacity;
+  EXPECT_NE(af::CheckComposite(p), ""); // no table
+  p.Table.Colour.assign(6, 1.0f);
+  p.Table.Opacity = { 0.1f, 0.2f };
+  EXPECT_EQ(af::CheckComposite(p), "");
+  p.Table.Maximum = p.Table.Minimum;
+  EXPECT_NE(af::CheckComposite(p).find("range"), std::string::npos);
+  p.Table.Maximum = 1.0;
+  p.Table.Opacity[1] = 1.5f;
+  EXPECT_NE(af::CheckComposite(p).find("between 0 and 1"), std::string::npos);
+  p.Table.Opacity[1] = 0.2f;
+  p.Table.UnitDistance = 0.0;
+  EXPECT_NE(af::CheckComposite(p).find("unit distance"), std::string::npos);
+  p.Table.UnitDistance = 1.0;
+  p.Mode = af::CompositeMode::Shaded;
+  p.Lights.clear();
+  EXPECT_NE(af::CheckComposite(p).find("light"), std::string::npos);
+  p.Lights = { af::CompositeLight() };
+  af::Matte bad;
+  bad.Kind = af::Matte::Sphere;
+  bad.Radius = -1.0;
+  p.Mattes = { bad };
+  EXPECT_NE(af::CheckComposite(p).find("matte"), std::string::npos);
+  p.Mattes.clear();
+  p.Mode = static_cast<af::CompositeMode>(9);
+  EXPECT_NE(af::CheckComposite(p).find("mode"), std::string::npos);
+}

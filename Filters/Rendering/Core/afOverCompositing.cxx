@@ -1,0 +1,365 @@
+#include "afOverCompositing.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace af
+{
+namespace
+{
+/// The pixel-independent parts of the geometry: M^-1, M^T, the source, the depths.
+struct RayGeometry
+{
+  Mat3 Minv, Mt;
+  Vec3 Source;
+  double DepthStep;
+  std::vector<double> Depths;
+
+  explicit RayGeometry(const PyramidGeometry& pyramid)
+  {
+    const Mat3 M = pyramid.P.leftCols<3>();
+    this->Minv = M.inverse();
+    this->Mt = M.transpose();
+    this->Source = -this->Minv * pyramid.P.col(3);
+    this->DepthStep = pyramid.DepthStep();
+    this->Depths.resize(pyramid.Slices);
+    for (int k = 0; k < pyramid.Slices; ++k)
+    {
+      this->Depths[k] = pyramid.Depth(k);
+    }
+  }
+};
+
+/// Standard normal CDF.
+double Phi(double x)
+{
+  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+}
+
+/// The opacity factor of one matte at X (depth ramps are handled apart).
+double MatteFactor(const Matte& m, const Vec3& X)
+{
+  // Signed distance, negative inside.
+  double d = 0.0;
+  switch (m.Kind)
+  {
+    case Matte::Plane:
+      d = m.Normal.dot(X - m.Centre);
+      break;
+    case Matte::Sphere:
+      d = (X - m.Centre).norm() - m.Radius;
+      break;
+    case Matte::Box:
+    {
+      const Vec3 q = (X - m.Centre).cwiseAbs() - m.HalfSize;
+      d = q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+      break;
+    }
+    case Matte::DepthRamp:
+      return 1.0;
+  }
+  const double inside = m.Feather > 0 ? Phi(-d / (m.Feather / 2.3548200450309493)) : (d <= 0 ? 1.0 : 0.0);
+  return m.Inside ? inside : 1.0 - inside;
+}
+
+/// Sample of the pyramid with the index clamped to its extent.
+inline float At(const float* samples, int w, int h, int n, int i, int j, int k)
+{
+  i = std::clamp(i, 0, w - 1);
+  j = std::clamp(j, 0, h - 1);
+  k = std::clamp(k, 0, n - 1);
+  return samples[(static_cast<std::size_t>(k) * h + j) * w + i];
+}
+
+/// Gradient in frame mm at pyramid index (ii, jj, k) (ii, jj from the pyramid's corner).
+Vec3 Gradient(const float* samples, const PyramidGeometry& pyramid, const RayGeometry& ray, int ii,
+              int jj, int k)
+{
+  const int w = pyramid.Width(), h = pyramid.Height(), n = pyramid.Slices;
+  const double gi = 0.5 * (At(samples, w, h, n, ii + 1, jj, k) - At(samples, w, h, n, ii - 1, jj, k));
+  const double gj = 0.5 * (At(samples, w, h, n, ii, jj + 1, k) - At(samples, w, h, n, ii, jj - 1, k));
+  const double gk = 0.5 * (At(samples, w, h, n, ii, jj, k + 1) - At(samples, w, h, n, ii, jj, k - 1));
+  const double z = ray.Depths[k];
+  const double u = pyramid.I0 + ii, v = pyramid.J0 + jj;
+  const Vec3 local(gi / z, gj / z, -(u * gi + v * gj) / z - gk / ray.DepthStep);
+  return ray.Mt * local;
+}
+} // namespace
+
+const char* CompositeModeName(CompositeMode mode)
+{
+  switch (mode)
+  {
+    case CompositeMode::Additive:
+      return "Additive";
+    case CompositeMode::OpacityOnly:
+      return "Opacity Only";
+    case CompositeMode::ColourOpacity:
+      return "Colour Opacity";
+    case CompositeMode::Gradient:
+      return "Gradient";
+    case CompositeMode::Shaded:
+      return "Shaded";
+  }
+  return "Unknown";
+}
+
+int CompositeComponents(CompositeMode mode)
+{
+  return mode == CompositeMode::Additive ? 1 : 4;
+}
+
+std::string CheckComposite(const CompositeParams& p)
+{
+  const int mode = static_cast<int>(p.Mode);
+  if (mode < 0 || mode > 4)
+  {
+    return "the mode must be Additive, Opacity Only, Colour Opacity, Gradient or Shaded";
+  }
+  if (!std::isfinite(p.AdditiveOffset))
+  {
+    return "AdditiveOffset must be finite";
+  }
+  if (p.Mode == CompositeMode::Additive)
+  {
+    return "";
+  }
+  const TransferTable& t = p.Table;
+  if (t.Entries() < 2 || t.Colour.size() != 3 * t.Opacity.size())
+  {
+    return "the transfer function table needs two or more entries of colour and opacity";
+  }
+  if (!std::isfinite(t.Minimum) || !std::isfinite(t.Maximum) || !(t.Maximum > t.Minimum))
+  {
+    return "the transfer function's scalar range must be finite and not empty";
+  }
+  if (!(t.UnitDistance > 0) || !std::isfinite(t.UnitDistance))
+  {
+    return "the opacity unit distance must be a positive number of mm";
+  }
+  for (float a : t.Opacity)
+  {
+    if (!(a >= 0.0f && a <= 1.0f))
+    {
+      return "opacities must lie between 0 and 1";
+    }
+  }
+  if (!(p.GradientScale >= 0) || !std::isfinite(p.GradientScale) || !(p.Ambient >= 0) ||
+      !(p.Diffuse >= 0) || !(p.Specular >= 0) || !(p.SpecularPower >= 0) ||
+      !std::isfinite(p.Ambient + p.Diffuse + p.Specular + p.SpecularPower))
+  {
+    return "GradientScale, Ambient, Diffuse, Specular and SpecularPower must be finite and not "
+           "negative";
+  }
+  if (p.Mode == CompositeMode::Shaded && p.Lights.empty())
+  {
+    return "Shaded needs at least one light";
+  }
+  for (const CompositeLight& l : p.Lights)
+  {
+    if ((!l.AtViewer && !(l.Direction.norm() > 0)) || !l.Direction.allFinite() ||
+        !std::isfinite(l.Intensity))
+    {
+      return "a light needs a finite, non-zero direction and a finite intensity";
+    }
+  }
+  for (const Matte& m : p.Mattes)
+  {
+    if (!m.Centre.allFinite() || !m.HalfSize.allFinite() || !m.Normal.allFinite() ||
+        !(m.Feather >= 0) || !std::isfinite(m.Radius + m.Feather + m.Strength) ||
+        (m.Kind == Matte::Plane && !(m.Normal.norm() > 0)) ||
+        (m.Kind == Matte::Sphere && !(m.Radius > 0)) ||
+        (m.Kind == Matte::Box && !(m.HalfSize.minCoeff() > 0)))
+    {
+      return "a matte has a non-finite or empty shape (plane normal, sphere radius, box size) or "
+             "a negative feather";
+    }
+  }
+  return "";
+}
+
+Vec3 PyramidGradient(const float* samples, const PyramidGeometry& pyramid, int ii, int jj, int k)
+{
+  return Gradient(samples, pyramid, RayGeometry(pyramid), ii, jj, k);
+}
+
+double LargestGradient(const float* samples, const PyramidGeometry& pyramid)
+{
+  const RayGeometry ray(pyramid);
+  std::vector<double> magnitudes;
+  for (int k = 1; k + 1 < pyramid.Slices; k += 3)
+  {
+    for (int jj = 1; jj + 1 < pyramid.Height(); jj += 4)
+    {
+      for (int ii = 1; ii + 1 < pyramid.Width(); ii += 4)
+      {
+        magnitudes.push_back(Gradient(samples, pyramid, ray, ii, jj, k).norm());
+      }
+    }
+  }
+  if (magnitudes.empty())
+  {
+    return 0.0;
+  }
+  // The 99.5th percentile: robust to a few metal edges.
+  const auto at = magnitudes.begin() + static_cast<std::ptrdiff_t>(0.995 * (magnitudes.size() - 1));
+  std::nth_element(magnitudes.begin(), at, magnitudes.end());
+  return *at;
+}
+
+void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
+                   const CompositeParams& p, double gradientScale, int rowBegin, int rowEnd,
+                   float* image)
+{
+  const RayGeometry ray(pyramid);
+  const int w = pyramid.Width(), h = pyramid.Height(), n = pyramid.Slices;
+  const int components = CompositeComponents(p.Mode);
+  const TransferTable& table = p.Table;
+  const int entries = table.Entries();
+  const double scale =
+    p.Mode == CompositeMode::Additive ? 0.0 : (entries - 1) / (table.Maximum - table.Minimum);
+  const bool needGradient = p.Mode == CompositeMode::Gradient || p.Mode == CompositeMode::Shaded;
+  std::vector<const Matte*> opacityMattes, ramps;
+  for (const Matte& m : p.Mattes)
+  {
+    (m.Kind == Matte::DepthRamp ? ramps : opacityMattes).push_back(&m);
+  }
+
+  std::vector<Vec3> direction(w);          // ray per unit depth, frame mm
+  std::vector<double> segment(w), exponent(w);
+  std::vector<double> T(w), C(3 * w), A(w), sum(w);
+  for (int jj = rowBegin; jj < rowEnd; ++jj)
+  {
+    const double v = pyramid.J0 + jj;
+    for (int ii = 0; ii < w; ++ii)
+    {
+      direction[ii] = ray.Minv * Vec3(pyramid.I0 + ii, v, 1.0);
+      segment[ii] = ray.DepthStep * direction[ii].norm();
+      exponent[ii] = segment[ii] / table.UnitDistance;
+      T[ii] = 1.0;
+      A[ii] = sum[ii] = C[3 * ii] = C[3 * ii + 1] = C[3 * ii + 2] = 0.0;
+    }
+    int active = w;
+    // Front to back: k = n - 1 is the nearest slice.
+    for (int k = n - 1; k >= 0 && active > 0; --k)
+    {
+      const float* row = samples + (static_cast<std::size_t>(k) * h + jj) * w;
+      const double z = ray.Depths[k];
+      if (p.Mode == CompositeMode::Additive)
+      {
+        for (int ii = 0; ii < w; ++ii)
+        {
+          sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];
+        }
+        continue;
+      }
+      double rampFactor = 1.0;
+      for (const Matte* m : ramps)
+      {
+        const double depth = (z - pyramid.NearDepth) / std::max(1e-12, pyramid.FarDepth - pyramid.NearDepth);
+        rampFactor *= std::clamp(1.0 - m->Strength * depth, 0.0, 1.0);
+      }
+      for (int ii = 0; ii < w; ++ii)
+      {
+        if (T[ii] < p.TerminationTransmittance)
+        {
+          continue;
+        }
+        // Continuous classification.
+        const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
+        const int e = std::min(static_cast<int>(t), entries - 2);
+        const double f = t - e;
+        double alpha = (1.0 - f) * table.Opacity[e] + f * table.Opacity[e + 1];
+        if (!(alpha > 0.0))
+        {
+          continue;
+        }
+        if (!opacityMattes.empty())
+        {
+          const Vec3 X = ray.Source + z * direction[ii];
+          for (const Matte* m : opacityMattes)
+          {
+            alpha *= MatteFactor(*m, X);
+          }
+        }
+        double shade = rampFactor;
+        if (needGradient)
+        {
+          const Vec3 g = Gradient(samples, pyramid, ray, ii, jj, k);
+          const double magnitude = g.norm();
+          if (p.Mode == CompositeMode::Gradient)
+          {
+            alpha *= gradientScale > 0 ? std::min(1.0, magnitude / gradientScale) : 0.0;
+          }
+          else
+          {
+            double light = p.Ambient;
+            if (magnitude > 0)
+            {
+              const Vec3 normal = g / magnitude;
+              const Vec3 view = -direction[ii].normalized();
+              for (const CompositeLight& l : p.Lights)
+              {
+                const Vec3 L = l.AtViewer ? view : Vec3(l.Direction.normalized());
+                const double diffuse = std::abs(normal.dot(L));
+                const Vec3 half = (L + view).normalized();
+                const double specular =
+                  p.Specular > 0 ? std::pow(std::abs(normal.dot(half)), p.SpecularPower) : 0.0;
+                light += l.Intensity * (p.Diffuse * diffuse + p.Specular * specular);
+              }
+            }
+            else
+            {
+              light += p.Diffuse; // no surface: lit as if facing the light
+            }
+            shade *= light;
+          }
+        }
+        if (!(alpha > 0.0))
+        {
+          continue;
+        }
+        // Opacity for this segment's length.
+        const double a = alpha >= 1.0 ? 1.0 : -std::expm1(exponent[ii] * std::log1p(-alpha));
+        const double weight = T[ii] * a;
+        if (p.Mode == CompositeMode::OpacityOnly)
+        {
+          A[ii] += weight;
+        }
+        else
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            C[3 * ii + c] +=
+              weight * shade * ((1.0 - f) * table.Colour[3 * e + c] + f * table.Colour[3 * e + 3 + c]);
+          }
+          A[ii] += weight;
+        }
+        T[ii] *= 1.0 - a;
+        if (T[ii] < p.TerminationTransmittance)
+        {
+          --active;
+        }
+      }
+    }
+    float* out = image + static_cast<std::size_t>(jj) * w * components;
+    for (int ii = 0; ii < w; ++ii)
+    {
+      if (components == 1)
+      {
+        out[ii] = static_cast<float>(sum[ii]);
+        continue;
+      }
+      const bool grey = p.Mode == CompositeMode::OpacityOnly;
+      for (int c = 0; c < 3; ++c)
+      {
+        out[4 * ii + c] = static_cast<float>(grey ? A[ii] : C[3 * ii + c]);
+      }
+      out[4 * ii + 3] = static_cast<float>(A[ii]);
+    }
+  }
+}
+} // namespace af

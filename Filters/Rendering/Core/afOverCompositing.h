@@ -1,0 +1,124 @@
+/**
+ * @file afOverCompositing.h
+ * @brief Composites a perspective pyramid along its depth axis with the "over" operator: the
+ * angiogram-matched rendering of a volume.
+ *
+ * Each pixel's ray crosses the pyramid's slices at the depths z_k; the segment a slice stands for
+ * is ds = dz |M^-1 [u, v, 1]| mm (dz the depth step, |.| the ray's length per unit depth). With
+ * premultiplied colour, slices composited from back to front give
+ *
+ *   C <- c_k a_k + (1 - a_k) C,   A <- a_k + (1 - a_k) A,
+ *
+ * which is evaluated front to back (the same sum, C += T c_k a_k, T *= 1 - a_k), stopping when the
+ * transmittance T falls below TerminationTransmittance. The classification is continuous: a table
+ * of colour and opacity over the scalar range, linearly interpolated; the opacity a is given per
+ * UnitDistance mm and corrected for the segment: a_k = 1 - (1 - a)^(ds / UnitDistance).
+ *
+ * Modes:
+ * - Additive: the line integral of (scalar + AdditiveOffset) ds, one component (a radiograph);
+ * - OpacityOnly: the accumulated opacity A, as grey (R = G = B = A);
+ * - ColourOpacity: premultiplied RGBA;
+ * - Gradient: the opacity weighted by the surface strength min(1, |grad f| / GradientScale), the
+ *   "refractive index" rendering that shows boundaries;
+ * - Shaded: colour times ambient + diffuse |N.L| + specular |N.H|^n for each light (N the gradient
+ *   direction, two-sided), the light at the viewer by default.
+ *
+ * Gradients are estimated from the pyramid's samples of the original data (not the classified
+ * volume) by central differences in pyramid index space, turned into frame mm by the pyramid's
+ * Jacobian: grad_X f = M^T D^-T (df/di, df/dj, df/dk) with D = [[z, 0, -dz i], [0, z, -dz j],
+ * [0, 0, -dz]].
+ *
+ * Mattes multiply the opacity ("in": inside the shape; "out": outside it), feathered by a Gaussian
+ * edge of the given FWHM; a depth ramp multiplies the colour (depth cueing). Every pixel depends
+ * only on its own ray, so any split of the rows over threads gives the same image.
+ */
+#pragma once
+
+#include "afPerspectivePyramid.h"
+
+#include <string>
+#include <vector>
+
+namespace af
+{
+enum class CompositeMode
+{
+  Additive = 0,
+  OpacityOnly = 1,
+  ColourOpacity = 2,
+  Gradient = 3,
+  Shaded = 4
+};
+
+const char* CompositeModeName(CompositeMode mode);
+
+/// Colour and opacity over a scalar range, sampled at evenly spaced scalars (linear between).
+struct TransferTable
+{
+  double Minimum = 0.0, Maximum = 1.0;
+  std::vector<float> Colour;  ///< r, g, b per entry, 0..1
+  std::vector<float> Opacity; ///< per entry, 0..1, for a segment of UnitDistance mm
+  double UnitDistance = 1.0;  ///< mm
+  int Entries() const { return static_cast<int>(this->Opacity.size()); }
+};
+
+struct CompositeLight
+{
+  bool AtViewer = true;         ///< along each ray, towards the source
+  Vec3 Direction = Vec3::UnitZ(); ///< frame axes, towards the light (when not at the viewer)
+  double Intensity = 1.0;
+};
+
+struct Matte
+{
+  enum Shape
+  {
+    Plane = 0,  ///< inside: Normal . (X - Centre) <= 0
+    Sphere = 1, ///< inside: |X - Centre| <= Radius
+    Box = 2,    ///< inside: |X - Centre|_i <= HalfSize_i (frame axes)
+    DepthRamp = 3 ///< colour times 1 - Strength (z - near) / (far - near)
+  };
+  Shape Kind = Plane;
+  bool Inside = true; ///< "in" keeps the inside, "out" the outside
+  Vec3 Centre = Vec3::Zero();
+  Vec3 Normal = Vec3::UnitZ();
+  Vec3 HalfSize = Vec3::Ones();
+  double Radius = 1.0;
+  double Feather = 0.0;  ///< FWHM of the Gaussian edge, mm (0: sharp)
+  double Strength = 0.5; ///< depth ramp only
+};
+
+struct CompositeParams
+{
+  CompositeMode Mode = CompositeMode::ColourOpacity;
+  TransferTable Table;
+  double AdditiveOffset = 0.0;
+  double GradientScale = 0.0; ///< units per mm at full strength; 0: half the largest gradient
+  double Ambient = 0.25, Diffuse = 0.75, Specular = 0.0, SpecularPower = 20.0;
+  std::vector<CompositeLight> Lights = { CompositeLight() };
+  std::vector<Matte> Mattes;
+  double TerminationTransmittance = 1e-6;
+};
+
+/// "" when the parameters can be used, else what to fix (empty or unequal table arrays, a
+/// non-finite or empty range, opacities outside 0..1, no light for Shaded, a bad matte).
+std::string CheckComposite(const CompositeParams& params);
+
+/// Components per pixel of a mode: 1 for Additive, 4 (premultiplied RGBA) otherwise.
+int CompositeComponents(CompositeMode mode);
+
+/// The gradient of the pyramid's data in frame mm (units per mm) at pyramid index (ii, jj, k), ii
+/// and jj counted from the pyramid's corner (I0, J0); central differences, clamped at the ends.
+Vec3 PyramidGradient(const float* samples, const PyramidGeometry& pyramid, int ii, int jj, int k);
+
+/// The largest gradient magnitude (units per mm) over a sparse regular subsample of the pyramid:
+/// the automatic GradientScale is half of it.
+double LargestGradient(const float* samples, const PyramidGeometry& pyramid);
+
+/// Render pyramid rows [rowBegin, rowEnd) (rows of the pyramid, 0 = pyramid.J0) into `image`, which
+/// holds pyramid.Width() x pyramid.Height() pixels of CompositeComponents(mode) floats. Call
+/// CheckComposite first; with Mode Gradient and GradientScale 0 pass LargestGradient's value.
+void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
+                   const CompositeParams& params, double gradientScale, int rowBegin, int rowEnd,
+                   float* image);
+} // namespace af
