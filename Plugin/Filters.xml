@@ -1031,5 +1031,157 @@
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
+      <SourceProxy name="OverProjection" class="vtkAFOverProjection" label="Over Projection">
+      <Documentation
+        short_help="Composites a perspective pyramid into the angiogram's pixel grid with the over operator."
+        long_help="Renders a Perspective Pyramid output exactly in the angiogram's perspective: additive (a radiograph), opacity, colour-opacity, gradient or shaded compositing.">
+        The pyramid's slices are composited along the depth axis with premultiplied colour and the
+        "over" operator (evaluated front to back, with early ray termination), the opacity corrected
+        for each ray's segment length. Additive gives the line integral of the scalar (one
+        component, like a radiograph); Opacity Only the accumulated opacity; Colour Opacity the
+        classified colour; Gradient weights the opacity by the surface strength |grad f| (the
+        boundaries show); Shaded lights the colour (ambient, diffuse, specular; the light at the
+        viewer by default), the normals from gradients of the original data. Classification uses
+        ParaView's colour and opacity transfer functions. A plane or sphere matte keeps its inside
+        or outside, feathered; depth cueing darkens with depth. The output is a 2D float image in
+        angiogram pixels (RGBA premultiplied, or one component for Additive), the camera in its
+        field data. Changing anything here does not warp the volume again.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1" />
+        <Documentation>A Perspective Pyramid output.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The pyramid's array to classify.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Mode" label="Mode" command="SetMode" number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Additive" />
+          <Entry value="1" text="Opacity Only" />
+          <Entry value="2" text="Colour Opacity" />
+          <Entry value="3" text="Gradient" />
+          <Entry value="4" text="Shaded" />
+        </EnumerationDomain>
+        <Documentation>
+          Additive: the line integral of the scalar (plus Additive Offset), like a radiograph.
+          Opacity Only: the accumulated opacity as grey. Colour Opacity: premultiplied RGBA.
+          Gradient: opacity weighted by the gradient magnitude. Shaded: lit colour.
+        </Documentation>
+      </IntVectorProperty>
+      <ProxyProperty name="ColorTransferFunction" label="Color Transfer Function"
+                     command="SetColorTransferFunction">
+        <ProxyGroupDomain name="groups">
+          <Group name="lookup_tables" />
+        </ProxyGroupDomain>
+        <Documentation>ParaView's colour map (GetColorTransferFunction); none: a grey ramp over the data range.</Documentation>
+      </ProxyProperty>
+      <ProxyProperty name="OpacityTransferFunction" label="Opacity Transfer Function"
+                     command="SetOpacityTransferFunction">
+        <ProxyGroupDomain name="groups">
+          <Group name="piecewise_functions" />
+        </ProxyGroupDomain>
+        <Documentation>ParaView's opacity map (GetOpacityTransferFunction); none: a linear ramp over the range.</Documentation>
+      </ProxyProperty>
+      <DoubleVectorProperty name="ScalarOpacityUnitDistance" label="Scalar Opacity Unit Distance"
+                            command="SetScalarOpacityUnitDistance" number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0.001" />
+        <Documentation>The length in mm the opacity values refer to.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="TableSize" label="Table Size" command="SetTableSize"
+                         number_of_elements="1" default_values="1024" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2" max="65536" />
+        <Documentation>Entries of the classification table sampled from the transfer functions.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AdditiveOffset" label="Additive Offset" command="SetAdditiveOffset"
+                            number_of_elements="1" default_values="0">
+        <Documentation>Added to the scalar before integrating in the Additive mode (1000 for CT in HU: water-relative attenuation).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Mode" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="GradientScale" label="Gradient Scale" command="SetGradientScale"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Gradient mode: the gradient magnitude (units/mm) at full strength; 0 takes half the largest.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Mode" value="3" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Ambient" label="Ambient" command="SetAmbient" number_of_elements="1" default_values="0.25">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shaded mode: ambient light.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" label="Diffuse" command="SetDiffuse" number_of_elements="1" default_values="0.75">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shaded mode: diffuse reflection.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" label="Specular" command="SetSpecular" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shaded mode: specular reflection.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" label="Specular Power" command="SetSpecularPower"
+                            number_of_elements="1" default_values="20" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="128" />
+        <Documentation>Shaded mode: specular exponent.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="LightAtViewer" label="Light At Viewer" command="SetLightAtViewer"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Shaded mode: a light along every ray, at the X-ray source.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LightDirections" label="Light Directions" command="AddLightDirection"
+                            clean_command="RemoveAllLightDirections" repeat_command="1"
+                            number_of_elements_per_command="3" number_of_elements="0"
+                            panel_visibility="advanced">
+        <Documentation>Shaded mode: more directional lights, three values each (frame axes, towards the light).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MatteMode" label="Matte" command="SetMatteMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="In" />
+          <Entry value="2" text="Out" />
+        </EnumerationDomain>
+        <Documentation>Keep the inside (In) or the outside (Out) of the Matte Shape.</Documentation>
+      </IntVectorProperty>
+      <ProxyProperty name="MatteShape" label="Matte Shape" command="SetMatte">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="implicit_functions" name="Plane" />
+          <Proxy group="implicit_functions" name="Sphere" />
+        </ProxyListDomain>
+        <Documentation>The matte: a plane (its inside is the side away from the normal) or a sphere, in frame mm.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MatteMode" value="0" inverse="1" />
+        </Hints>
+      </ProxyProperty>
+      <DoubleVectorProperty name="MatteFeather" label="Matte Feather" command="SetMatteFeather"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Width (FWHM, mm) of the matte's Gaussian edge; 0 is sharp.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MatteMode" value="0" inverse="1" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DepthCueing" label="Depth Cueing" command="SetDepthCueing"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>The colour falls by this fraction from the near to the far end of the pyramid.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -1,15 +1,16 @@
 /**
  * @file vtkAFRenderingCamera.h
- * @brief The camera of an angiogram for the rendering filters: its projection matrix and the
- * detector's size in pixels (internal to the module).
+ * @brief The camera of an angiogram for the rendering filters (its projection matrix and the
+ * detector's size in pixels) and the geometry of a perspective pyramid (internal to the module).
  */
 #pragma once
 
-#include "afProjection.h"
+#include "afPerspectivePyramid.h"
 
 #include <string>
 
 class vtkDataObject;
+class vtkImageData;
 
 namespace afvtk
 {
@@ -18,4 +19,7 @@ namespace afvtk
 /// the field data (Angiogram Camera's outputs); `size` is left as it is when neither is present.
 /// "" or what to fix.
 std::string ReadRenderingCamera(vtkDataObject* camera, af::Mat34& P, int size[2]);
+/// The geometry of a Perspective Pyramid output (its extent and field data "ProjectionMatrix",
+/// "PyramidDepths", "ImageSize"). "" or what to fix.
+std::string ReadPyramidGeometry(vtkImageData* pyramid, af::PyramidGeometry& geometry, int size[2]);
 } // namespace afvtk

@@ -1,0 +1,346 @@
+#include "vtkAFOverProjection.h"
+
+#include "afOverCompositing.h"
+#include "vtkAFCommon.h"
+#include "vtkAFRenderingCamera.h"
+
+#include <vtkBox.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkImplicitFunction.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkLinearTransform.h>
+#include <vtkMatrix4x4.h>
+#include <vtkObjectFactory.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPlane.h>
+#include <vtkPointData.h>
+#include <vtkScalarsToColors.h>
+#include <vtkSphere.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <cmath>
+
+vtkStandardNewMacro(vtkAFOverProjection);
+vtkCxxSetObjectMacro(vtkAFOverProjection, ColorTransferFunction, vtkScalarsToColors);
+vtkCxxSetObjectMacro(vtkAFOverProjection, OpacityTransferFunction, vtkPiecewiseFunction);
+vtkCxxSetObjectMacro(vtkAFOverProjection, Matte, vtkImplicitFunction);
+
+namespace
+{
+/// The classification table from ParaView's functions, or the default ramps over `range`.
+std::string MakeTable(vtkScalarsToColors* colours, vtkPiecewiseFunction* opacity,
+                      const double range[2], int entries, double unitDistance,
+                      af::TransferTable& table)
+{
+  double lo = range[0], hi = range[1];
+  if (colours)
+  {
+    const double* r = colours->GetRange();
+    lo = r[0];
+    hi = r[1];
+  }
+  else if (opacity)
+  {
+    double r[2];
+    opacity->GetRange(r);
+    lo = r[0];
+    hi = r[1];
+  }
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo))
+  {
+    return "the transfer functions span an empty scalar range; rescale them to the data";
+  }
+  table.Minimum = lo;
+  table.Maximum = hi;
+  table.UnitDistance = unitDistance;
+  table.Colour.resize(3 * static_cast<std::size_t>(entries));
+  table.Opacity.resize(entries);
+  for (int e = 0; e < entries; ++e)
+  {
+    const double t = static_cast<double>(e) / (entries - 1);
+    const double s = lo + t * (hi - lo);
+    double rgb[3] = { t, t, t };
+    if (colours)
+    {
+      colours->GetColor(s, rgb);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      table.Colour[3 * e + c] = static_cast<float>(std::clamp(rgb[c], 0.0, 1.0));
+    }
+    table.Opacity[e] = static_cast<float>(std::clamp(opacity ? opacity->GetValue(s) : t, 0.0, 1.0));
+  }
+  return "";
+}
+
+/// A ParaView implicit function as a matte; "" or what to fix.
+std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather, af::Matte& matte)
+{
+  if (auto* transform = vtkLinearTransform::SafeDownCast(function->GetTransform()))
+  {
+    vtkMatrix4x4* m = transform->GetMatrix();
+    for (int r = 0; r < 4; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        if (std::abs(m->GetElement(r, c) - (r == c ? 1.0 : 0.0)) > 1e-12)
+        {
+          return "the matte's implicit function is transformed; give the shape in frame mm "
+                 "directly (a plane or a sphere)";
+        }
+      }
+    }
+  }
+  else if (function->GetTransform())
+  {
+    return "the matte's implicit function has a non-linear transform";
+  }
+  matte.Inside = inside;
+  matte.Feather = feather;
+  if (auto* plane = vtkPlane::SafeDownCast(function))
+  {
+    matte.Kind = af::Matte::Plane;
+    matte.Centre = af::Vec3(plane->GetOrigin());
+    matte.Normal = af::Vec3(plane->GetNormal()).normalized();
+    return "";
+  }
+  if (auto* sphere = vtkSphere::SafeDownCast(function))
+  {
+    matte.Kind = af::Matte::Sphere;
+    matte.Centre = af::Vec3(sphere->GetCenter());
+    matte.Radius = sphere->GetRadius();
+    return "";
+  }
+  if (auto* box = vtkBox::SafeDownCast(function))
+  {
+    double lo[3], hi[3];
+    box->GetXMin(lo);
+    box->GetXMax(hi);
+    matte.Kind = af::Matte::Box;
+    matte.Centre = 0.5 * (af::Vec3(lo) + af::Vec3(hi));
+    matte.HalfSize = 0.5 * (af::Vec3(hi) - af::Vec3(lo));
+    return "";
+  }
+  return std::string("the matte must be a plane, a sphere or a box (got ") +
+    function->GetClassName() + ")";
+}
+} // namespace
+
+vtkAFOverProjection::vtkAFOverProjection()
+{
+  afvtk::UseThreadedBackend();
+}
+
+vtkAFOverProjection::~vtkAFOverProjection()
+{
+  this->SetColorTransferFunction(nullptr);
+  this->SetOpacityTransferFunction(nullptr);
+  this->SetMatte(nullptr);
+}
+
+vtkMTimeType vtkAFOverProjection::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  for (vtkObject* o : { static_cast<vtkObject*>(this->ColorTransferFunction),
+                        static_cast<vtkObject*>(this->OpacityTransferFunction),
+                        static_cast<vtkObject*>(this->Matte) })
+  {
+    if (o)
+    {
+      t = std::max(t, o->GetMTime());
+    }
+  }
+  return t;
+}
+
+void vtkAFOverProjection::AddLightDirection(double x, double y, double z)
+{
+  this->LightDirections.insert(this->LightDirections.end(), { x, y, z });
+  this->Modified();
+}
+
+void vtkAFOverProjection::RemoveAllLightDirections()
+{
+  if (!this->LightDirections.empty())
+  {
+    this->LightDirections.clear();
+    this->Modified();
+  }
+}
+
+void vtkAFOverProjection::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Mode: " << af::CompositeModeName(static_cast<af::CompositeMode>(this->Mode))
+     << "\n"
+     << indent << "ColorTransferFunction: " << this->ColorTransferFunction << "\n"
+     << indent << "OpacityTransferFunction: " << this->OpacityTransferFunction << "\n"
+     << indent << "ScalarOpacityUnitDistance: " << this->ScalarOpacityUnitDistance << " mm\n"
+     << indent << "TableSize: " << this->TableSize << "\n"
+     << indent << "AdditiveOffset: " << this->AdditiveOffset << "\n"
+     << indent << "GradientScale: " << this->GradientScale << "\n"
+     << indent << "Ambient, Diffuse, Specular, SpecularPower: " << this->Ambient << " "
+     << this->Diffuse << " " << this->Specular << " " << this->SpecularPower << "\n"
+     << indent << "LightAtViewer: " << this->LightAtViewer << ", directional lights: "
+     << this->LightDirections.size() / 3 << "\n"
+     << indent << "Matte: " << this->Matte << " mode " << this->MatteMode
+     << ", feather " << this->MatteFeather << " mm\n"
+     << indent << "DepthCueing: " << this->DepthCueing << "\n";
+}
+
+int vtkAFOverProjection::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
+                                            vtkInformationVector* outputs)
+{
+  // The pyramid's pixel rectangle, one slice, in angiogram pixel coordinates.
+  vtkInformation* in = inputs[0]->GetInformationObject(0);
+  vtkInformation* out = outputs->GetInformationObject(0);
+  int extent[6];
+  in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  extent[4] = extent[5] = 0;
+  out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  out->Set(vtkDataObject::ORIGIN(), 0.0, 0.0, 0.0);
+  out->Set(vtkDataObject::SPACING(), 1.0, 1.0, 1.0);
+  vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT,
+                                              this->Mode == ADDITIVE ? 1 : 4);
+  return 1;
+}
+
+int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inputs,
+                                     vtkInformationVector* outputs)
+{
+  vtkImageData* output = vtkImageData::GetData(outputs, 0);
+  output->Initialize();
+  vtkImageData* input = vtkImageData::GetData(inputs[0]);
+  af::PyramidGeometry pyramid;
+  int size[2];
+  std::string problem = afvtk::ReadPyramidGeometry(input, pyramid, size);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Over Projection: " << problem << ".");
+    return 0;
+  }
+  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputs);
+  if (!scalars)
+  {
+    scalars = input->GetPointData()->GetScalars();
+  }
+  if (!scalars || scalars->GetNumberOfComponents() != 1 ||
+      scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    vtkErrorMacro("Over Projection: the pyramid needs one-component point scalars; choose the "
+                  "warped volume's array.");
+    return 0;
+  }
+  auto* floats = vtkFloatArray::SafeDownCast(scalars);
+  std::vector<float> copy;
+  const float* samples = floats ? floats->GetPointer(0) : nullptr;
+  if (!samples)
+  {
+    copy.resize(scalars->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
+    {
+      copy[i] = static_cast<float>(scalars->GetComponent(i, 0));
+    }
+    samples = copy.data();
+  }
+
+  // The compositing parameters.
+  af::CompositeParams params;
+  params.Mode = static_cast<af::CompositeMode>(this->Mode);
+  params.AdditiveOffset = this->AdditiveOffset;
+  params.GradientScale = this->GradientScale;
+  params.Ambient = this->Ambient;
+  params.Diffuse = this->Diffuse;
+  params.Specular = this->Specular;
+  params.SpecularPower = this->SpecularPower;
+  params.Lights.clear();
+  if (this->LightAtViewer)
+  {
+    params.Lights.emplace_back();
+  }
+  for (std::size_t l = 0; l + 2 < this->LightDirections.size(); l += 3)
+  {
+    af::CompositeLight light;
+    light.AtViewer = false;
+    light.Direction = af::Vec3(&this->LightDirections[l]);
+    params.Lights.push_back(light);
+  }
+  if (this->Mode != ADDITIVE)
+  {
+    double range[2];
+    scalars->GetRange(range, 0);
+    problem = MakeTable(this->ColorTransferFunction, this->OpacityTransferFunction, range,
+                        this->TableSize, this->ScalarOpacityUnitDistance, params.Table);
+    if (!problem.empty())
+    {
+      vtkErrorMacro("Over Projection: " << problem << ".");
+      return 0;
+    }
+  }
+  if (this->MatteMode != NO_MATTE)
+  {
+    if (!this->Matte)
+    {
+      vtkErrorMacro("Over Projection: MatteMode is In or Out but no matte shape is set; choose a "
+                    "plane or a sphere.");
+      return 0;
+    }
+    af::Matte matte;
+    problem = MakeMatte(this->Matte, this->MatteMode == MATTE_IN, this->MatteFeather, matte);
+    if (!problem.empty())
+    {
+      vtkErrorMacro("Over Projection: " << problem << ".");
+      return 0;
+    }
+    params.Mattes.push_back(matte);
+  }
+  if (this->DepthCueing > 0)
+  {
+    af::Matte ramp;
+    ramp.Kind = af::Matte::DepthRamp;
+    ramp.Strength = this->DepthCueing;
+    params.Mattes.push_back(ramp);
+  }
+  problem = af::CheckComposite(params);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Over Projection: " << problem << ".");
+    return 0;
+  }
+  const double gradientScale = this->Mode == GRADIENT && !(this->GradientScale > 0)
+    ? 0.5 * af::LargestGradient(samples, pyramid)
+    : this->GradientScale;
+
+  // Composite, rows in parallel.
+  const int components = af::CompositeComponents(params.Mode);
+  int extent[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, 0 };
+  output->SetExtent(extent);
+  output->SetOrigin(0.0, 0.0, 0.0);
+  output->SetSpacing(1.0, 1.0, 1.0);
+  vtkNew<vtkFloatArray> rendering;
+  rendering->SetName("Rendering");
+  rendering->SetNumberOfComponents(components);
+  rendering->SetNumberOfTuples(static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height());
+  float* image = rendering->GetPointer(0);
+  if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, 1.0,
+                                      [&](vtkIdType begin, vtkIdType end)
+                                      {
+                                        af::CompositeRows(samples, pyramid, params, gradientScale,
+                                                          static_cast<int>(begin),
+                                                          static_cast<int>(end), image);
+                                      }))
+  {
+    output->Initialize();
+    return 1;
+  }
+  output->GetPointData()->SetScalars(rendering);
+  vtkFieldData* fd = output->GetFieldData();
+  fd->PassData(input->GetFieldData());
+  afvtk::AddString(fd, "RenderingMode", af::CompositeModeName(params.Mode));
+  afvtk::AddValues(fd, "GradientScale", &gradientScale, 1);
+  return 1;
+}

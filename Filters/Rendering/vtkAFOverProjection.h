@@ -1,0 +1,173 @@
+/**
+ * @class vtkAFOverProjection
+ * @brief Renders a perspective pyramid into the angiogram's pixel grid with the "over" operator:
+ * the volume exactly as the angiogram sees it, as data (for saving, fusing, measuring, testing).
+ *
+ * Input: the output of Perspective Pyramid (vtkImageData in pyramid space with its camera in the
+ * field data: "ProjectionMatrix", "PyramidDepths", "ImageSize"). The array processed is the one
+ * chosen with SetInputArrayToProcess, else the active scalars.
+ *
+ * Output: a 2D vtkImageData over the pyramid's pixel rectangle (point (u, v, 0) is angiogram
+ * pixel (u, v): origin 0, spacing 1, the input's i and j extent), point array "Rendering": float
+ * premultiplied RGBA for the modes Opacity Only, Colour Opacity, Gradient and Shaded, one component
+ * for Additive (the line integral of the scalar plus AdditiveOffset, units times mm). Field data:
+ * the input's camera entries, "RenderingMode" and "GradientScale" (the one used).
+ *
+ * Classification uses ParaView's colour and opacity transfer functions (SetColorTransferFunction,
+ * SetOpacityTransferFunction), sampled into TableSize entries over the colour function's range;
+ * without them a grey ramp with a linear opacity ramp over the data range is used. The opacity is
+ * per ScalarOpacityUnitDistance mm, corrected for each ray's segment length. A matte (a plane,
+ * sphere or box implicit function, as ParaView's Clip uses) keeps the inside (MatteMode In) or the
+ * outside (Out), feathered by a Gaussian edge of MatteFeather mm FWHM; DepthCueing darkens with
+ * depth.
+ *
+ * Changing the mode, a transfer function, the matte or the lighting re-renders only this filter:
+ * the pyramid upstream is not warped again.
+ *
+ * @warning An input without its camera field data (not a Perspective Pyramid), a multi-component
+ * array, a transfer function with an empty range, a matte that is not a plane, sphere or box, or
+ * nonsense properties are errors with an empty output.
+ * @sa afOverCompositing.h, vtkAFPerspectivePyramid
+ */
+#ifndef vtkAFOverProjection_h
+#define vtkAFOverProjection_h
+
+#include "AngioFusionRenderingModule.h"
+
+#include <vtkImageAlgorithm.h>
+
+#include <vector>
+
+class vtkImplicitFunction;
+class vtkPiecewiseFunction;
+class vtkScalarsToColors;
+
+class ANGIOFUSIONRENDERING_EXPORT vtkAFOverProjection : public vtkImageAlgorithm
+{
+public:
+  static vtkAFOverProjection* New();
+  vtkTypeMacro(vtkAFOverProjection, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+  vtkMTimeType GetMTime() override;
+
+  enum ModeType
+  {
+    ADDITIVE = 0,
+    OPACITY_ONLY = 1,
+    COLOUR_OPACITY = 2,
+    GRADIENT = 3,
+    SHADED = 4
+  };
+
+  ///@{
+  /// Compositing mode (default Colour Opacity).
+  vtkSetClampMacro(Mode, int, ADDITIVE, SHADED);
+  vtkGetMacro(Mode, int);
+  ///@}
+
+  ///@{
+  /// ParaView's colour and opacity transfer functions; null for the default ramps.
+  void SetColorTransferFunction(vtkScalarsToColors* function);
+  vtkGetObjectMacro(ColorTransferFunction, vtkScalarsToColors);
+  void SetOpacityTransferFunction(vtkPiecewiseFunction* function);
+  vtkGetObjectMacro(OpacityTransferFunction, vtkPiecewiseFunction);
+  ///@}
+
+  ///@{
+  /// Length in mm the opacity function's values refer to (default 1).
+  vtkSetMacro(ScalarOpacityUnitDistance, double);
+  vtkGetMacro(ScalarOpacityUnitDistance, double);
+  ///@}
+
+  ///@{
+  /// Entries of the classification table (default 1024).
+  vtkSetClampMacro(TableSize, int, 2, 65536);
+  vtkGetMacro(TableSize, int);
+  ///@}
+
+  ///@{
+  /// Added to the scalar in the Additive mode (default 0; 1000 turns HU into water-relative
+  /// attenuation).
+  vtkSetMacro(AdditiveOffset, double);
+  vtkGetMacro(AdditiveOffset, double);
+  ///@}
+
+  ///@{
+  /// Gradient mode: the gradient magnitude (units per mm) at full surface strength; 0 (default)
+  /// takes half the largest gradient (99.5th percentile).
+  vtkSetMacro(GradientScale, double);
+  vtkGetMacro(GradientScale, double);
+  ///@}
+
+  ///@{
+  /// Shaded mode: ambient, diffuse, specular coefficients and specular power (defaults 0.25,
+  /// 0.75, 0, 20); a light at the viewer (default on) and any number of directional lights
+  /// (frame axes, towards the light).
+  vtkSetMacro(Ambient, double);
+  vtkGetMacro(Ambient, double);
+  vtkSetMacro(Diffuse, double);
+  vtkGetMacro(Diffuse, double);
+  vtkSetMacro(Specular, double);
+  vtkGetMacro(Specular, double);
+  vtkSetMacro(SpecularPower, double);
+  vtkGetMacro(SpecularPower, double);
+  vtkSetMacro(LightAtViewer, bool);
+  vtkGetMacro(LightAtViewer, bool);
+  void AddLightDirection(double x, double y, double z);
+  void RemoveAllLightDirections();
+  ///@}
+
+  enum MatteModeType
+  {
+    NO_MATTE = 0,
+    MATTE_IN = 1,
+    MATTE_OUT = 2
+  };
+
+  ///@{
+  /// A matte: a vtkPlane, vtkSphere or vtkBox (untransformed), used when MatteMode is In (keep its
+  /// inside) or Out (keep its outside; default None), with a Gaussian edge of MatteFeather mm FWHM
+  /// (default 0: sharp). The plane's inside is the side its normal points away from.
+  void SetMatte(vtkImplicitFunction* function);
+  vtkGetObjectMacro(Matte, vtkImplicitFunction);
+  vtkSetClampMacro(MatteMode, int, NO_MATTE, MATTE_OUT);
+  vtkGetMacro(MatteMode, int);
+  vtkSetMacro(MatteFeather, double);
+  vtkGetMacro(MatteFeather, double);
+  ///@}
+
+  ///@{
+  /// Depth cueing: the colour falls by this fraction from the pyramid's near to its far end
+  /// (default 0, none).
+  vtkSetClampMacro(DepthCueing, double, 0.0, 1.0);
+  vtkGetMacro(DepthCueing, double);
+  ///@}
+
+protected:
+  vtkAFOverProjection();
+  ~vtkAFOverProjection() override;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Mode = COLOUR_OPACITY;
+  vtkScalarsToColors* ColorTransferFunction = nullptr;
+  vtkPiecewiseFunction* OpacityTransferFunction = nullptr;
+  double ScalarOpacityUnitDistance = 1.0;
+  int TableSize = 1024;
+  double AdditiveOffset = 0.0;
+  double GradientScale = 0.0;
+  double Ambient = 0.25, Diffuse = 0.75, Specular = 0.0, SpecularPower = 20.0;
+  bool LightAtViewer = true;
+  std::vector<double> LightDirections;
+  vtkImplicitFunction* Matte = nullptr;
+  int MatteMode = NO_MATTE;
+  double MatteFeather = 0.0;
+  double DepthCueing = 0.0;
+
+private:
+  vtkAFOverProjection(const vtkAFOverProjection&) = delete;
+  void operator=(const vtkAFOverProjection&) = delete;
+};
+
+#endif
