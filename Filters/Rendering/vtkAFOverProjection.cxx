@@ -209,6 +209,15 @@ int vtkAFOverProjection::RequestInformation(vtkInformation*, vtkInformationVecto
   return 1;
 }
 
+int vtkAFOverProjection::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
+                                             vtkInformationVector*)
+{
+  // Every pixel needs its whole ray: all slices of the pyramid, always the same request, so the
+  // pyramid is not warped again when only the rendering changes.
+  afvtk::RequestWholeInput(inputs);
+  return 1;
+}
+
 int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                      vtkInformationVector* outputs)
 {

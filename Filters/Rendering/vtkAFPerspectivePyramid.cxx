@@ -13,6 +13,7 @@
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMatrix3x3.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
@@ -49,6 +50,16 @@ std::string ReadCamera(vtkDataObject* camera, const int imageSize[2], af::Mat34&
 }
 } // namespace
 
+void vtkAFPerspectivePyramid::FillParams(af::PyramidParams& params) const
+{
+  params.SliceSpacing = this->SliceSpacing;
+  params.DepthRange[0] = this->DepthRange[0];
+  params.DepthRange[1] = this->DepthRange[1];
+  params.Interpolation = static_cast<af::Kernel>(this->Interpolation);
+  params.Antialiasing = this->Antialiasing;
+  params.MaximumSlices = this->MaximumSlices;
+}
+
 vtkAFPerspectivePyramid::vtkAFPerspectivePyramid()
 {
   afvtk::UseThreadedBackend();
@@ -81,39 +92,39 @@ int vtkAFPerspectivePyramid::FillInputPortInformation(int port, vtkInformation* 
   return 1;
 }
 
-int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
+int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationVector**,
                                                 vtkInformationVector* outputs)
 {
-  // The extent depends on the camera's data: bring it up to date now (it is small). A plan that
-  // fails here is reported by RequestData.
+  // The extent depends on the camera's data and on the volume's true geometry (a localised
+  // volume learns its frame geometry only when it executes): bring both up to date now, so that
+  // the announced extent is the one RequestData makes. A plan that fails here is reported by
+  // RequestData.
   vtkInformation* out = outputs->GetInformationObject(0);
   out->Set(vtkDataObject::ORIGIN(), 0.0, 0.0, 0.0);
   out->Set(vtkDataObject::SPACING(), 1.0, 1.0, 1.0);
-  af::GridGeometry grid;
-  vtkInformation* volumeInfo = inputs[0]->GetInformationObject(0);
-  if (!afvtk::GridFromInformation(volumeInfo, grid) || !this->GetInputAlgorithm(1, 0))
+  vtkDataObject* data[2] = { nullptr, nullptr };
+  for (int port = 0; port < 2; ++port)
   {
-    return 1;
+    vtkAlgorithmOutput* connection =
+      this->GetNumberOfInputConnections(port) ? this->GetInputConnection(port, 0) : nullptr;
+    if (!connection)
+    {
+      return 1;
+    }
+    connection->GetProducer()->Update(connection->GetIndex());
+    data[port] = connection->GetProducer()->GetOutputDataObject(connection->GetIndex());
   }
-  int extent[6];
-  volumeInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
-  grid.Origin += grid.Direction * grid.Spacing.cwiseProduct(af::Vec3(extent[0], extent[2], extent[4]));
-  vtkAlgorithm* producer = this->GetInputAlgorithm(1, 0);
-  const int port = this->GetInputConnection(1, 0)->GetIndex();
-  producer->Update(port);
+  auto* volume = vtkImageData::SafeDownCast(data[0]);
   af::Mat34 P;
   af::PyramidParams params;
-  if (!ReadCamera(producer->GetOutputDataObject(port), this->ImageSize, P, params.ImageSize).empty())
+  if (!volume || volume->GetNumberOfPoints() == 0 ||
+      !ReadCamera(data[1], this->ImageSize, P, params.ImageSize).empty())
   {
     return 1;
   }
-  params.SliceSpacing = this->SliceSpacing;
-  params.DepthRange[0] = this->DepthRange[0];
-  params.DepthRange[1] = this->DepthRange[1];
-  params.Interpolation = static_cast<af::Kernel>(this->Interpolation);
-  params.MaximumSlices = this->MaximumSlices;
+  this->FillParams(params);
   af::PyramidGeometry pyramid;
-  if (!af::PlanPyramid(grid, P, params, pyramid).empty())
+  if (!af::PlanPyramid(afvtk::GridOfImage(volume), P, params, pyramid).empty())
   {
     return 1;
   }
@@ -161,7 +172,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
     vtkErrorMacro("Perspective Pyramid: " << problem << ".");
     return 0;
   }
-  const af::GridGeometry grid = afvtk::GridOf(volume);
+  const af::GridGeometry grid = afvtk::GridOfImage(input); // as RequestInformation planned it
   vtkDataObject* camera =
     inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;
   af::Mat34 P;
@@ -172,12 +183,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
     vtkErrorMacro("Perspective Pyramid: " << problem << ".");
     return 0;
   }
-  params.SliceSpacing = this->SliceSpacing;
-  params.DepthRange[0] = this->DepthRange[0];
-  params.DepthRange[1] = this->DepthRange[1];
-  params.Interpolation = static_cast<af::Kernel>(this->Interpolation);
-  params.Antialiasing = this->Antialiasing;
-  params.MaximumSlices = this->MaximumSlices;
+  this->FillParams(params);
   params.Fill = static_cast<float>(this->FillWithMinimum ? volume.Minimum : this->OutsideValue);
   af::PyramidGeometry pyramid;
   problem = af::PlanPyramid(grid, P, params, pyramid);

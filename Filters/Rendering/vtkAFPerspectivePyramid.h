@@ -32,6 +32,11 @@
 
 #include <string>
 
+namespace af
+{
+struct PyramidParams;
+}
+
 class ANGIOFUSIONRENDERING_EXPORT vtkAFPerspectivePyramid : public vtkImageAlgorithm
 {
 public:
@@ -116,6 +121,7 @@ protected:
   int MaximumSlices = 4096;
 
 private:
+  void FillParams(af::PyramidParams& params) const;
   vtkAFPerspectivePyramid(const vtkAFPerspectivePyramid&) = delete;
   void operator=(const vtkAFPerspectivePyramid&) = delete;
 };

@@ -170,4 +170,25 @@ void SetImageGeometry(vtkImageData* image, const int dims[3], const af::Vec3& or
                             direction(1, 1), direction(1, 2), direction(2, 0), direction(2, 1),
                             direction(2, 2));
 }
+af::GridGeometry GridOfImage(vtkImageData* image)
+{
+  af::GridGeometry grid;
+  int extent[6];
+  image->GetExtent(extent);
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.Dimensions[a] = std::max(0, extent[2 * a + 1] - extent[2 * a] + 1);
+  }
+  grid.Spacing = af::Vec3(image->GetSpacing());
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      grid.Direction(r, c) = image->GetDirectionMatrix()->GetElement(r, c);
+    }
+  }
+  grid.Origin = af::Vec3(image->GetOrigin()) +
+    grid.Direction * grid.Spacing.cwiseProduct(af::Vec3(extent[0], extent[2], extent[4]));
+  return grid;
+}
 } // namespace afvtk

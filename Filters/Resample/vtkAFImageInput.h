@@ -41,6 +41,10 @@ ANGIOFUSIONRESAMPLE_EXPORT bool GridFromInformation(vtkInformation* info, af::Gr
 /// Announce a grid on an output's pipeline information.
 ANGIOFUSIONRESAMPLE_EXPORT void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid);
 
+/// The grid of an image as it is: its first sample's position (an extent not starting at 0 moves
+/// it), spacing, direction and dimensions.
+ANGIOFUSIONRESAMPLE_EXPORT af::GridGeometry GridOfImage(vtkImageData* image);
+
 /// The grid of a volume read by ReadVolumeInput.
 ANGIOFUSIONRESAMPLE_EXPORT af::GridGeometry GridOf(const VolumeInput& input);
 

@@ -32,38 +32,9 @@ vtkInformation* OptionalInformation(vtkInformationVector* port)
                                                            : nullptr;
 }
 
-// A grid's origin is its first sample's position: an extent that does not start at 0 moves it.
-void ShiftToExtentStart(af::GridGeometry& grid, const int extent[6])
-{
-  grid.Origin +=
-    grid.Direction * grid.Spacing.cwiseProduct(af::Vec3(extent[0], extent[2], extent[4]));
-}
-
 bool AnnouncedGrid(vtkInformation* info, af::GridGeometry& grid)
 {
   return afvtk::GridFromInformation(info, grid);
-}
-
-af::GridGeometry GridOfImage(vtkImageData* image)
-{
-  af::GridGeometry grid;
-  int extent[6];
-  image->GetExtent(extent);
-  for (int a = 0; a < 3; ++a)
-  {
-    grid.Dimensions[a] = std::max(0, extent[2 * a + 1] - extent[2 * a] + 1);
-  }
-  grid.Origin = af::Vec3(image->GetOrigin());
-  grid.Spacing = af::Vec3(image->GetSpacing());
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      grid.Direction(r, c) = image->GetDirectionMatrix()->GetElement(r, c);
-    }
-  }
-  ShiftToExtentStart(grid, extent);
-  return grid;
 }
 
 // The 4x4 row-major matrix in a data object's field data; "" or what to fix.
@@ -189,7 +160,7 @@ std::string vtkAFTransformResample::ReadRequest(vtkInformationVector** inputs, R
   {
     return error;
   }
-  r.InGrid = GridOfImage(input);
+  r.InGrid = afvtk::GridOfImage(input);
 
   // The output grid: the Reference's, else the input's.
   r.OutGrid = r.InGrid;
@@ -201,7 +172,7 @@ std::string vtkAFTransformResample::ReadRequest(vtkInformationVector** inputs, R
       return "the Reference is not image data; connect the fixed volume (vtkImageData) whose grid "
              "the output takes, or disconnect it to keep the input's grid";
     }
-    r.OutGrid = GridOfImage(reference);
+    r.OutGrid = afvtk::GridOfImage(reference);
     const auto& d = r.OutGrid.Dimensions;
     if (d[0] < 1 || d[1] < 1 || d[2] < 1)
     {

@@ -1,0 +1,157 @@
+"""Over Projection on Perspective Pyramid outputs: a single voxel's additive image is centred on P X
+(within 0.05 px); the additive and colour-opacity images of the phantom CT equal an independent
+numpy composite of the pyramid with ParaView's transfer functions; a change of transfer function
+or mode re-renders without warping the volume again; 1 and 2 threads give the same image; bad
+input is refused with a message."""
+import builtins
+
+import numpy as np
+from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkFloatArray, vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkTable
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+
+from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_measure import field_matrix
+
+from paraview import servermanager
+from paraview.simple import *
+
+args = parse_args()
+load_plugin(args.plugin, globals())
+checks = Checks()
+
+
+def producer(data):
+    source = TrivialProducer()
+    source.GetClientSideObject().SetOutput(data)
+    return source
+
+
+def table_camera(P, size=(512, 512)):
+    table = vtkTable()
+    for name, values in (("ProjectionMatrix", np.asarray(P, dtype=float).ravel()), ("ImageSize", size)):
+        a = vtkDoubleArray()
+        a.SetName(name)
+        a.SetNumberOfComponents(len(values))
+        a.InsertNextTuple(list(values))
+        table.AddColumn(a)
+    return producer(table)
+
+
+def image_of(proxy):
+    data = servermanager.Fetch(proxy)
+    e = data.GetExtent()
+    a = vtk_to_numpy(data.GetPointData().GetArray("Rendering"))
+    return a.reshape(e[3] - e[2] + 1, e[1] - e[0] + 1, -1), e
+
+
+phantom = StereotacticPhantom(Modality="CT", NumberOfSlices=40, SliceSpacing=3.0, SliceThickness=3.0,
+                              DetectorSubsamples=1)
+P = field_matrix(servermanager.Fetch(phantom, idx=1).GetFieldData(), "ProjectionMatrix", 3, 4)
+
+# 1. One voxel of 1 near the frame centre: the additive image's centroid is P X of its centre.
+voxel = vtkImageData()
+voxel.SetDimensions(21, 21, 21)
+voxel.SetSpacing(1.0, 1.0, 1.0)
+voxel.SetOrigin(-10.3, -9.7, -10.1)
+values = np.zeros(21 ** 3, dtype=np.float32)
+values[13 * 441 + 8 * 21 + 11] = 1.0
+array = numpy_to_vtk(values, deep=1)
+array.SetName("Voxel")
+voxel.GetPointData().SetScalars(array)
+centre = np.array([-10.3 + 11, -9.7 + 8, -10.1 + 13])
+pyramid = PerspectivePyramid(Input=producer(voxel), Camera=table_camera(P), Interpolation="Cubic B-Spline",
+                             SliceSpacing=0.25, FillWithMinimum=1)
+image, e = image_of(OverProjection(Input=pyramid, Mode="Additive"))
+w = image[..., 0]
+vv, uu = np.mgrid[e[2]:e[3] + 1, e[0]:e[1] + 1]
+h = P @ np.r_[centre, 1.0]
+error = np.hypot((w * uu).sum() / w.sum() - h[0] / h[2], (w * vv).sum() / w.sum() - h[1] / h[2])
+print("single voxel: additive centroid %.4f px from P X" % error)
+checks.expect(error < 0.05, "a single voxel's additive image is centred on P X (%.4f px)" % error)
+
+# 2. The phantom CT against numpy: additive sums and colour-opacity over, pixel by pixel.
+localized = FrameLocalization(Input=phantom)
+pyramid = PerspectivePyramid(Input=localized, Camera=OutputPort(phantom, 1), SliceSpacing=2.0)
+pyr = servermanager.Fetch(pyramid)
+pe = pyr.GetExtent()
+samples = vtk_to_numpy(pyr.GetPointData().GetScalars()).reshape(pe[5] + 1, pe[3] - pe[2] + 1, pe[1] - pe[0] + 1)
+Pn = field_matrix(pyr.GetFieldData(), "ProjectionMatrix", 3, 4)
+depths = vtk_to_numpy(pyr.GetFieldData().GetArray("PyramidDepths"))
+step = depths[0] - depths[1]
+Minv = np.linalg.inv(Pn[:, :3])
+ctf = GetColorTransferFunction("ImageScalars")
+ctf.ApplyPreset("Black-Body Radiation", True)
+ctf.RescaleTransferFunction(-200.0, 2000.0)
+otf = GetOpacityTransferFunction("ImageScalars")
+otf.Points = [-200.0, 0.0, 0.5, 0.0, 300.0, 0.01, 0.5, 0.0, 2000.0, 0.2, 0.5, 0.0]
+additive = OverProjection(Input=pyramid, Mode="Additive", AdditiveOffset=1000.0)
+colour = OverProjection(Input=pyramid, Mode="Colour Opacity", ColorTransferFunction=ctf,
+                        OpacityTransferFunction=otf, TableSize=4096)
+add_image, _ = image_of(additive)
+col_image, _ = image_of(colour)
+c_obj, o_obj = ctf.GetClientSideObject(), otf.GetClientSideObject()
+rng = np.random.default_rng(2)
+worst_add, worst_col = 0.0, 0.0
+for trial in range(40):
+    jj, ii = rng.integers(0, samples.shape[1]), rng.integers(0, samples.shape[2])
+    ds = step * np.linalg.norm(Minv @ np.array([pe[0] + ii, pe[2] + jj, 1.0]))
+    ray = samples[:, jj, ii].astype(float)
+    expected = ((ray + 1000.0) * ds).sum()
+    worst_add = max(worst_add, abs(add_image[jj, ii, 0] - expected) / max(1.0, abs(expected)))
+    C, A = np.zeros(3), 0.0
+    for s in ray:  # back to front: k = 0 is the farthest
+        alpha = min(1.0, max(0.0, o_obj.GetValue(s)))
+        a = 1.0 - (1.0 - alpha) ** (ds / 1.0)
+        rgb = [0.0, 0.0, 0.0]
+        c_obj.GetColor(s, rgb)
+        C = np.array(rgb) * a + (1.0 - a) * C
+        A = a + (1.0 - a) * A
+    worst_col = max(worst_col, np.abs(col_image[jj, ii, :3] - C).max(), abs(col_image[jj, ii, 3] - A))
+print("phantom CT vs numpy: additive %.2e (relative), colour-opacity %.2e" % (worst_add, worst_col))
+checks.expect(worst_add < 1e-5, "the additive image is the line integral of the pyramid (%.2e)" % worst_add)
+# The filter interpolates a 4096-entry table; numpy evaluates the functions exactly.
+checks.expect(worst_col < 2e-3, "colour-opacity matches numpy's back-to-front over (%.2e)" % worst_col)
+
+# 3. A new transfer function or mode re-renders; the pyramid is not warped again.
+runs = {"pyramid": 0, "render": 0}
+pyramid.GetClientSideObject().AddObserver("StartEvent", lambda *a: runs.__setitem__("pyramid", runs["pyramid"] + 1))
+colour.GetClientSideObject().AddObserver("StartEvent", lambda *a: runs.__setitem__("render", runs["render"] + 1))
+otf.Points = [-200.0, 0.0, 0.5, 0.0, 300.0, 0.0, 0.5, 0.0, 2000.0, 0.5, 0.5, 0.0]
+colour.UpdatePipeline()
+colour.Mode = "Shaded"
+colour.UpdatePipeline()
+print("after a transfer-function and a mode change: pyramid ran %d times, the rendering %d"
+      % (runs["pyramid"], runs["render"]))
+checks.expect(runs["render"] == 2 and runs["pyramid"] == 0,
+              "a transfer function or mode change re-renders only (pyramid %d, render %d)" % (runs["pyramid"], runs["render"]))
+
+# 4. One and two threads: the same image.
+images = []
+for threads in (1, 2):
+    vtkSMPTools.Initialize(threads)
+    shaded = OverProjection(Input=pyramid, Mode="Shaded", ColorTransferFunction=ctf, OpacityTransferFunction=otf)
+    images.append(image_of(shaded)[0].copy())
+    Delete(shaded)
+vtkSMPTools.Initialize(2)
+checks.expect(np.array_equal(images[0], images[1]), "1 and 2 threads give the same shaded image")
+
+
+# 5. Bad input.
+def fails_with(what, words, **properties):
+    f = OverProjection(**properties)
+    text = captured_messages(lambda: f.UpdatePipeline())
+    checks.expect("ERROR" in text and builtins.all(w in text for w in words),
+                  "%s: expected an error naming %r, got %r" % (what, words, text[-300:]))
+    Delete(f)
+
+
+fails_with("a volume that is not a pyramid", ["Perspective Pyramid output"], Input=localized)
+vector = ProgrammableFilter(Input=pyramid, Script="""
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
+out = self.GetOutput(); out.ShallowCopy(self.GetInput())
+a = numpy_to_vtk(np.zeros((out.GetNumberOfPoints(), 3), dtype=np.float32), deep=1); a.SetName("V")
+out.GetPointData().SetScalars(a)""")
+fails_with("a three-component array", ["one-component"], Input=vector)
+checks.finish()
