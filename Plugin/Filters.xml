@@ -1183,5 +1183,92 @@
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
+      <SourceProxy name="AngiogramFusion" class="vtkAFAngiogramFusion" label="Angiogram Fusion">
+      <Documentation
+        short_help="Lays an angiogram and its matched rendering together, for one view or a stereo pair."
+        long_help="Fuses angiograms with their Over Projection renderings: blend, colour channels or coloured vessels, and stereo pairs side by side, cross-eyed or as a red-cyan anaglyph.">
+        Blend lays the premultiplied rendering over the angiogram's grey (windowed to its 1st..99th
+        percentile unless a window is given); Colour Channels puts the rendering's luminance in red
+        and the angiogram in green and blue; Vessels In Colour shows the rendering with the
+        subtracted vessels laid over it in a colour. With two views (left and right, in that order
+        on both inputs) the stereo mode puts them side by side, cross-eyed (right first) or in a
+        red-cyan anaglyph. The output is RGB: float "Fused" and unsigned char "FusedRGB" (shown in
+        true colour with Map Scalars off, and what image writers save).
+      </Documentation>
+      <InputProperty name="Input" command="AddInputConnection" clean_command="RemoveAllAngiograms"
+                     multiple_input="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <Documentation>The angiogram, or the left and right angiograms of a stereo pair.</Documentation>
+      </InputProperty>
+      <InputProperty name="Rendering" label="Rendering" command="AddInputConnection"
+                     clean_command="RemoveAllRenderings" port_index="1" multiple_input="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <Documentation>The Over Projection of each view, in the order of the angiograms.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="FusionMode" label="Fusion Mode" command="SetFusionMode"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Blend" />
+          <Entry value="1" text="Colour Channels" />
+          <Entry value="2" text="Vessels In Colour" />
+        </EnumerationDomain>
+        <Documentation>How the angiogram and the rendering of each view are put together.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="StereoMode" label="Stereo Mode" command="SetStereoMode"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="Side By Side" />
+          <Entry value="2" text="Cross-Eyed" />
+          <Entry value="3" text="Anaglyph" />
+        </EnumerationDomain>
+        <Documentation>With two views: left | right, right | left (cross-eyed viewing), or red (left) and cyan (right).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="RenderingWeight" label="Rendering Weight" command="SetRenderingWeight"
+                            number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Blend: how much of the rendering lies over the angiogram.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AngiogramWindow" label="Angiogram Window" command="SetAngiogramWindow"
+                            number_of_elements="2" default_values="0 0">
+        <Documentation>Level and width of the angiogram's grey; width 0 spans its 1st to 99th percentile.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="InvertAngiogram" label="Invert Angiogram" command="SetInvertAngiogram"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Show high values dark (a radiograph's look for line-integral images).</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="AngiogramArray" label="Angiogram Array" command="SetAngiogramArray"
+                            number_of_elements="1" default_values="Unsubtracted">
+        <Documentation>The angiogram's point array shown (else its active scalars).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="VesselArray" label="Vessel Array" command="SetVesselArray"
+                            number_of_elements="1" default_values="Subtracted">
+        <Documentation>Vessels In Colour: the angiogram's subtracted array.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="VesselColour" label="Vessel Colour" command="SetVesselColour"
+                            number_of_elements="3" default_values="1 0.15 0.1">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1" />
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="FusionMode" value="2" />
+        </Hints>
+        <Documentation>Vessels In Colour: the vessels' colour.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

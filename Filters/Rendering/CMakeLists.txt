@@ -1,8 +1,8 @@
 # AngioFusion::Rendering: "Perspective Pyramid" (the volume warped into an angiogram's viewing
-# pyramid) and "Over Projection" (the pyramid composited into the angiogram's pixels). Core in
-# Core/.
+# pyramid), "Over Projection" (the pyramid composited into the angiogram's pixels) and "Angiogram
+# Fusion" (angiogram and rendering together, stereo pairs). Core in Core/.
 vtk_module_add_module(AngioFusion::Rendering
-  CLASSES vtkAFPerspectivePyramid vtkAFOverProjection
+  CLASSES vtkAFPerspectivePyramid vtkAFOverProjection vtkAFAngiogramFusion
   SOURCES vtkAFRenderingCamera.cxx
   PRIVATE_HEADERS vtkAFRenderingCamera.h)
 vtk_module_link(AngioFusion::Rendering PRIVATE afRendering afResample afCommon)
