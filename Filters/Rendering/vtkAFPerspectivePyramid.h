@@ -29,6 +29,7 @@
 #include "AngioFusionRenderingModule.h"
 
 #include <vtkImageAlgorithm.h>
+#include <vtkSmartPointer.h>
 
 #include <string>
 
@@ -36,6 +37,8 @@ namespace af
 {
 struct PyramidParams;
 }
+
+class vtkFloatArray;
 
 class ANGIOFUSIONRENDERING_EXPORT vtkAFPerspectivePyramid : public vtkImageAlgorithm
 {
@@ -122,6 +125,7 @@ protected:
 
 private:
   void FillParams(af::PyramidParams& params) const;
+  vtkSmartPointer<vtkFloatArray> Buffer; // the samples, kept for the next execution
   vtkAFPerspectivePyramid(const vtkAFPerspectivePyramid&) = delete;
   void operator=(const vtkAFPerspectivePyramid&) = delete;
 };

@@ -33,6 +33,10 @@ struct RayGeometry
   }
 };
 
+/// Extinction of an opaque table entry (opacity 1): exp(-50) is below any transmittance that
+/// matters.
+constexpr double MaximumExtinction = 50.0;
+
 /// Standard normal CDF.
 double Phi(double x)
 {
@@ -222,6 +226,14 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
   const double scale =
     p.Mode == CompositeMode::Additive ? 0.0 : (entries - 1) / (table.Maximum - table.Minimum);
   const bool needGradient = p.Mode == CompositeMode::Gradient || p.Mode == CompositeMode::Shaded;
+  // Extinction per unit distance, -ln(1 - a), interpolated linearly between the entries: opacity
+  // of a segment is then 1 - exp(-tau ds / d0), one exponential per sample, and weights (mattes,
+  // surface strength) scale the amount of material, that is tau.
+  std::vector<double> extinction(entries);
+  for (int e = 0; e < entries; ++e)
+  {
+    extinction[e] = table.Opacity[e] >= 1.0f ? MaximumExtinction : -std::log1p(-static_cast<double>(table.Opacity[e]));
+  }
   std::vector<const Matte*> opacityMattes, ramps;
   for (const Matte& m : p.Mattes)
   {
@@ -272,8 +284,8 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
         const int e = std::min(static_cast<int>(t), entries - 2);
         const double f = t - e;
-        double alpha = (1.0 - f) * table.Opacity[e] + f * table.Opacity[e + 1];
-        if (!(alpha > 0.0))
+        double tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
+        if (!(tau > 0.0))
         {
           continue;
         }
@@ -282,7 +294,7 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
           const Vec3 X = ray.Source + z * direction[ii];
           for (const Matte* m : opacityMattes)
           {
-            alpha *= MatteFactor(*m, X);
+            tau *= MatteFactor(*m, X);
           }
         }
         double shade = rampFactor;
@@ -292,7 +304,7 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
           const double magnitude = g.norm();
           if (p.Mode == CompositeMode::Gradient)
           {
-            alpha *= gradientScale > 0 ? std::min(1.0, magnitude / gradientScale) : 0.0;
+            tau *= gradientScale > 0 ? std::min(1.0, magnitude / gradientScale) : 0.0;
           }
           else
           {
@@ -318,12 +330,12 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
             shade *= light;
           }
         }
-        if (!(alpha > 0.0))
+        if (!(tau > 0.0))
         {
           continue;
         }
         // Opacity for this segment's length.
-        const double a = alpha >= 1.0 ? 1.0 : -std::expm1(exponent[ii] * std::log1p(-alpha));
+        const double a = 1.0 - std::exp(-tau * exponent[ii]);
         const double weight = T[ii] * a;
         if (p.Mode == CompositeMode::OpacityOnly)
         {

@@ -11,15 +11,18 @@
  *
  * which is evaluated front to back (the same sum, C += T c_k a_k, T *= 1 - a_k), stopping when the
  * transmittance T falls below TerminationTransmittance. The classification is continuous: a table
- * of colour and opacity over the scalar range, linearly interpolated; the opacity a is given per
- * UnitDistance mm and corrected for the segment: a_k = 1 - (1 - a)^(ds / UnitDistance).
+ * of colour and opacity over the scalar range; the opacity a of an entry is given per UnitDistance
+ * mm and held as its extinction tau = -ln(1 - a), colour and extinction interpolated linearly
+ * between entries, and a segment's opacity is a_k = 1 - exp(-tau ds / UnitDistance) (exactly
+ * 1 - (1 - a)^(ds / UnitDistance) at the entries). Mattes and the surface strength scale tau: the
+ * amount of material, as the thesis's mattes scale the material fractions.
  *
  * Modes:
  * - Additive: the line integral of (scalar + AdditiveOffset) ds, one component (a radiograph);
  * - OpacityOnly: the accumulated opacity A, as grey (R = G = B = A);
  * - ColourOpacity: premultiplied RGBA;
- * - Gradient: the opacity weighted by the surface strength min(1, |grad f| / GradientScale), the
- *   "refractive index" rendering that shows boundaries;
+ * - Gradient: the extinction weighted by the surface strength min(1, |grad f| / GradientScale),
+ *   the "refractive index" rendering that shows boundaries;
  * - Shaded: colour times ambient + diffuse |N.L| + specular |N.H|^n for each light (N the gradient
  *   direction, two-sided), the light at the viewer by default.
  *
@@ -28,8 +31,8 @@
  * Jacobian: grad_X f = M^T D^-T (df/di, df/dj, df/dk) with D = [[z, 0, -dz i], [0, z, -dz j],
  * [0, 0, -dz]].
  *
- * Mattes multiply the opacity ("in": inside the shape; "out": outside it), feathered by a Gaussian
- * edge of the given FWHM; a depth ramp multiplies the colour (depth cueing). Every pixel depends
+ * Mattes multiply the extinction ("in": inside the shape; "out": outside it), feathered by a
+ * Gaussian edge of the given FWHM; a depth ramp multiplies the colour (depth cueing). Every pixel depends
  * only on its own ray, so any split of the rows over threads gives the same image.
  */
 #pragma once

@@ -107,8 +107,9 @@ TEST(OverCompositing, MatchesADoublePrecisionBackToFrontReference)
         const double t = std::clamp((value - p.Table.Minimum) / (p.Table.Maximum - p.Table.Minimum) * 63.0, 0.0, 63.0);
         const int e = std::min(static_cast<int>(t), 62);
         const double f = t - e;
-        const double alpha = (1 - f) * p.Table.Opacity[e] + f * p.Table.Opacity[e + 1];
-        const double a = 1.0 - std::pow(1.0 - alpha, ds / p.Table.UnitDistance);
+        // Extinction interpolated between the entries, as documented.
+        const double tau = -(1 - f) * std::log(1.0 - p.Table.Opacity[e]) - f * std::log(1.0 - p.Table.Opacity[e + 1]);
+        const double a = 1.0 - std::exp(-tau * ds / p.Table.UnitDistance);
         for (int c = 0; c < 3; ++c)
         {
           const double colour = (1 - f) * p.Table.Colour[3 * e + c] + f * p.Table.Colour[3 * e + 3 + c];
@@ -262,8 +263,8 @@ TEST(OverCompositing, ShadingWithTheLightAtTheViewerBrightensFacingSurfaces)
   p.Mode = af::CompositeMode::Shaded;
   p.Table.Minimum = 0;
   p.Table.Maximum = 100;
-  p.Table.Colour.assign(6, 1.0f);
-  p.Table.Opacity = { 0.0f, 1.0f }; // opaque surface
+  p.Table.Colour.assign(9, 1.0f);
+  p.Table.Opacity = { 0.0f, 0.0f, 1.0f }; // an opaque surface where the ball passes 50
   const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
   const auto pixel = [&](double u, double v)
   {
@@ -276,7 +277,7 @@ TEST(OverCompositing, ShadingWithTheLightAtTheViewerBrightensFacingSurfaces)
   EXPECT_LT(rim, 0.85f * centre);
   // The same in the Gradient mode: the ball's inside is flat, so only its boundary shows.
   p.Mode = af::CompositeMode::Gradient;
-  p.Table.Opacity = { 0.0f, 0.2f };
+  p.Table.Opacity = { 0.0f, 0.1f, 0.2f };
   const std::vector<float> edges = Render(s.Samples, s.Pyramid, p);
   const auto alpha = [&](double u)
   {
