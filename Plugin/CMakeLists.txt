@@ -10,6 +10,7 @@ set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Resample/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Triangulation/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/Angiogram/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Representations/OverComposite/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
 paraview_add_plugin(AngioFusion
@@ -18,9 +19,10 @@ paraview_add_plugin(AngioFusion
     AngioFusion::Registration AngioFusion::Resample AngioFusion::Localization
     AngioFusion::FiducialDetection
     AngioFusion::Triangulation AngioFusion::Camera
-    AngioFusion::Angiogram AngioFusion::Rendering
+    AngioFusion::Angiogram AngioFusion::Rendering AngioFusion::OverComposite
   MODULE_FILES ${module_files}
   SERVER_MANAGER_XML
     Filters.xml
     Readers.xml
+    Representations.xml
     Sources.xml)

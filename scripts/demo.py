@@ -1,5 +1,7 @@
 """AngioFusion demo (pvbatch, under Xvfb): build the stereotactic phantom, render it, write the
-simulated angiograms, and report what was made and how long it took.
+simulated angiograms, localise the frame, recover the angiograms' cameras, render the CT in their
+geometry (the thesis's figures) and fuse it with the angiograms in stereo; then the same renderings
+of the real head CT. Reports what was made, how long it took and how well it overlays.
 
     xvfb-run -a pvbatch scripts/demo.py --plugin build/lib/.../AngioFusion.so --output out/demo
 """
@@ -12,10 +14,12 @@ import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonCore import vtkDoubleArray
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkTable
 from vtkmodules.vtkIOImage import vtkPNGWriter
 
-from af_measure import field_matrix, image_array, image_geometry, pellet_centroid_errors, pellets_from_truth, pose_error
+from af_measure import (field_matrix, head_ct, image_array, image_geometry, pellet_centroid_errors,
+                        pellets_from_truth, pose_error)
 
 from paraview import servermanager
 from paraview.simple import *
@@ -154,6 +158,134 @@ def localization_demo(phantom, modality, output, report):
     return entry
 
 
+def rgb_png(path, rgb, report):
+    """Write a float RGB(A) image (rows = v, 0..1, premultiplied over black) as a PNG."""
+    write_png(path, np.clip(np.rint(255.0 * rgb[..., :3]), 0, 255).astype(np.uint8))
+    report["images"].append(os.path.basename(path))
+
+
+def rendering_of(proxy, size=512):
+    """The Over Projection's RGBA on the full size x size detector grid."""
+    image = servermanager.Fetch(proxy)
+    e = image.GetExtent()
+    rgba = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(e[3] - e[2] + 1, e[1] - e[0] + 1, -1)
+    full = np.zeros((size, size, rgba.shape[2]))
+    full[e[2]:e[3] + 1, e[0]:e[1] + 1] = rgba
+    return full
+
+
+def timed(proxy):
+    start = time.perf_counter()
+    proxy.UpdatePipeline()
+    return round(time.perf_counter() - start, 3)
+
+
+def functions(name, lo, hi, points, preset="Black-Body Radiation"):
+    colours = GetColorTransferFunction(name)
+    colours.ApplyPreset(preset, True)
+    colours.RescaleTransferFunction(lo, hi)
+    opacity = GetOpacityTransferFunction(name)
+    opacity.Points = points
+    return colours, opacity
+
+
+def angiogram_rendering_demo(output, report):
+    """The thesis's figures (4.10-4.15) on the phantom through its recovered cameras and on the
+    real head CT: heated-object and shaded renderings, vessels over a cortex matte, and the fused
+    angiogram/rendering stereo pair, with the times and the overlay errors."""
+    entry = {"views": {}}
+    phantom = StereotacticPhantom(Modality="CT", AngiogramNoise=0.02)
+    ct = FrameLocalization(Input=phantom)
+    heated = functions("Intensity", -200.0, 1600.0, [-200.0, 0.0, 0.5, 0.0, 20.0, 0.0, 0.5, 0.0, 60.0, 0.004,
+                                                     0.5, 0.0, 300.0, 0.01, 0.5, 0.0, 1600.0, 0.15, 0.5, 0.0])
+    angiograms, renderings = [], []
+    for port, name in ((1, "PA_Left"), (2, "PA_Right")):
+        angiogram = OutputPort(phantom, port)
+        pellets = AngiogramFiducialDetection(Input=angiogram)
+        camera = AngiogramCamera(Input=OutputPort(pellets, 2), Markers=OutputPort(pellets, 1), Angiogram=angiogram)
+        table = servermanager.Fetch(camera)
+        P_hat = np.array([table.GetColumnByName("ProjectionMatrix").GetComponent(0, c) for c in range(12)]).reshape(3, 4)
+        P_true = field_matrix(servermanager.Fetch(phantom, idx=port).GetFieldData(), "ProjectionMatrix", 3, 4)
+        truth = servermanager.Fetch(phantom, idx=5)
+        column = truth.GetColumnByName
+        points = [np.array([column(c).GetValue(r) for c in ("FrameX", "FrameY", "FrameZ")])
+                  for r in range(truth.GetNumberOfRows()) if column("Kind").GetValue(r) in ("Pellet", "VesselJoint")]
+        project = lambda M, X: (lambda h: h[:2] / h[2])(M @ np.r_[X, 1.0])
+        overlay = max(np.linalg.norm(project(P_hat, X) - project(P_true, X)) for X in points
+                      if 0 <= project(P_true, X)[0] < 512 and 0 <= project(P_true, X)[1] < 512)
+        pyramid = PerspectivePyramid(Input=ct, Camera=camera, SliceSpacing=1.0)
+        warp = timed(pyramid)
+        view = {"warp_seconds": warp, "max_overlay_error_px": round(float(overlay), 4),
+                "pyramid_samples": pyramid.GetDataInformation().GetNumberOfPoints()}
+        semi = OverProjection(Input=pyramid, Mode="Colour Opacity", ColorTransferFunction=heated[0],
+                              OpacityTransferFunction=heated[1])
+        view["heated_object_seconds"] = timed(semi)
+        rgb_png(os.path.join(output, "rendering_heated_%s.png" % name), rendering_of(semi), report)
+        shaded = OverProjection(Input=pyramid, Mode="Shaded", ColorTransferFunction=heated[0],
+                                OpacityTransferFunction=heated[1], ScalarOpacityUnitDistance=0.1)
+        view["shaded_seconds"] = timed(shaded)
+        rgb_png(os.path.join(output, "rendering_shaded_%s.png" % name), rendering_of(shaded), report)
+        entry["views"][name] = view
+        angiograms.append(angiogram)
+        renderings.append(semi)
+    # Vessels (260 HU) in white over the brain (35 HU) in the heated table, the scalp and skull cut
+    # away by a feathered sphere matte inside the skull (thesis Fig. 4.13).
+    brain = functions("Intensity", 0.0, 300.0, [0.0, 0.0, 0.5, 0.0, 25.0, 0.003, 0.5, 0.0, 45.0, 0.003, 0.5, 0.0,
+                                                150.0, 0.2, 0.5, 0.0, 300.0, 1.0, 0.5, 0.0])
+    brain[0].RGBPoints = [0.0, 0.0, 0.0, 0.0, 35.0, 0.8, 0.2, 0.0, 60.0, 1.0, 0.6, 0.0, 150.0, 1.0, 1.0, 1.0,
+                          300.0, 1.0, 1.0, 1.0]
+    cortex = OverProjection(Input=PerspectivePyramid(Input=ct, Camera=OutputPort(phantom, 1), SliceSpacing=1.0),
+                            Mode="Shaded", ColorTransferFunction=brain[0], OpacityTransferFunction=brain[1],
+                            MatteMode="In", MatteFeather=5.0)
+    cortex.MatteShape = "Sphere"
+    cortex.MatteShape.Center = [0.0, 0.0, 5.0]
+    cortex.MatteShape.Radius = 68.0
+    entry["vessels_over_cortex_seconds"] = timed(cortex)
+    rgb_png(os.path.join(output, "rendering_vessels_over_cortex_PA_Left.png"), rendering_of(cortex), report)
+    # The fused stereo pair: side by side for free viewing, and red-cyan.
+    for layout, file in (("Side By Side", "fused_stereo_side_by_side.png"), ("Anaglyph", "fused_stereo_anaglyph.png")):
+        fused = AngiogramFusion(Input=angiograms, Rendering=renderings, StereoMode=layout, RenderingWeight=0.8,
+                                InvertAngiogram=1)
+        entry.setdefault("fusion_seconds", {})[layout] = timed(fused)
+        image = servermanager.Fetch(fused)
+        w, h, _ = image.GetDimensions()
+        rgb_png(os.path.join(output, file), vtk_to_numpy(image.GetPointData().GetArray("Fused")).reshape(h, w, 3), report)
+
+    # The real head CT (InVesalius Cranium) from a PA camera like the phantom's.
+    hu, spacing = head_ct()
+    image = vtkImageData()
+    image.SetDimensions(hu.shape[2], hu.shape[1], hu.shape[0])
+    image.SetSpacing(*spacing)
+    image.SetOrigin(*[-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)])
+    array = numpy_to_vtk(hu.ravel(), deep=1)
+    array.SetName("HU")
+    image.GetPointData().SetScalars(array)
+    head = TrivialProducer()
+    head.GetClientSideObject().SetOutput(image)
+    K = np.array([[2500.0, 0, 255.5], [0, 2500.0, 255.5], [0, 0, 1]])
+    R = np.array([[-1.0, 0, 0], [0, 0, -1.0], [0, -1.0, 0]])  # source posterior, rows head to feet
+    P = K @ np.c_[R, -R @ np.array([0.0, 750.0, 0.0])]
+    camera = vtkTable()
+    for name, values in (("ProjectionMatrix", P.ravel()), ("ImageSize", (512, 512))):
+        a = vtkDoubleArray()
+        a.SetName(name)
+        a.SetNumberOfComponents(len(values))
+        a.InsertNextTuple(list(values))
+        camera.AddColumn(a)
+    camera_source = TrivialProducer()
+    camera_source.GetClientSideObject().SetOutput(camera)
+    pyramid = PerspectivePyramid(Input=head, Camera=camera_source, SliceSpacing=1.0)
+    entry["head_ct"] = {"warp_seconds": timed(pyramid)}
+    head_heated = functions("HU", -200.0, 1600.0, [-1024.0, 0.0, 0.5, 0.0, -200.0, 0.0, 0.5, 0.0, 100.0, 0.004, 0.5,
+                                                   0.0, 400.0, 0.02, 0.5, 0.0, 1600.0, 0.2, 0.5, 0.0])
+    for mode, file, unit in (("Colour Opacity", "head_ct_heated.png", 1.0), ("Shaded", "head_ct_shaded.png", 0.1)):
+        r = OverProjection(Input=pyramid, Mode=mode, ColorTransferFunction=head_heated[0],
+                           OpacityTransferFunction=head_heated[1], ScalarOpacityUnitDistance=unit)
+        entry["head_ct"][mode] = timed(r)
+        rgb_png(os.path.join(output, file), rendering_of(r), report)
+    return entry
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--plugin", required=True)
@@ -224,6 +356,7 @@ def main():
         Delete(phantom)
 
     report["tilt_correction"] = tilt_correction_demo(args.output, report)
+    report["angiogram_rendering"] = angiogram_rendering_demo(args.output, report)
 
     with open(os.path.join(args.output, "report.json"), "w") as f:
         json.dump(report, f, indent=2)
@@ -244,6 +377,13 @@ def main():
     tc = report["tilt_correction"]
     print("  20 degree tilt corrected in %.3f s (tilt found %.3f), resampled to 1 mm in %.3f s" % (
         tc["tilt_correction_seconds"], tc["corrected_tilt_degrees"], tc["isotropic_resample_seconds"]))
+    ar = report["angiogram_rendering"]
+    for name, v in ar["views"].items():
+        print("  %s through its recovered camera: warp %.2f s, heated %.2f s, shaded %.2f s; pellets and vessel "
+              "joints within %.3f px of the angiogram" % (name, v["warp_seconds"], v["heated_object_seconds"],
+                                                          v["shaded_seconds"], v["max_overlay_error_px"]))
+    print("  real head CT: warp %.2f s, heated %.2f s, shaded %.2f s" % (
+        ar["head_ct"]["warp_seconds"], ar["head_ct"]["Colour Opacity"], ar["head_ct"]["Shaded"]))
 
 
 if __name__ == "__main__":

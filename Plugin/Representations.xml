@@ -1,0 +1,48 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="AFOverCompositeRepresentation" class="vtkAFOverCompositeRepresentation"
+                         processes="client|renderserver|dataserver"
+                         base_proxygroup="representations" base_proxyname="UniformGridVolumeRepresentation">
+      <Documentation>
+        A Perspective Pyramid shown as its over-operator composite in the angiogram's pixel plane:
+        the volume in exactly the angiogram's perspective, registered with the angiogram shown as an
+        image in the same view. Uses the colour map, the opacity map, the unit distance and the
+        lighting of the Volume representation.
+      </Documentation>
+      <IntVectorProperty name="CompositeMode" label="Composite Mode" command="SetCompositeMode"
+                         number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Additive" />
+          <Entry value="1" text="Opacity Only" />
+          <Entry value="2" text="Colour Opacity" />
+          <Entry value="3" text="Gradient" />
+          <Entry value="4" text="Shaded" />
+        </EnumerationDomain>
+        <Documentation>How the pyramid's slices are composited (as Over Projection's Mode).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ImageOffset" label="Image Offset" command="SetImageOffset"
+                            number_of_elements="1" default_values="0.5" panel_visibility="advanced">
+        <Documentation>z of the drawn composite in pixel units: in front of an angiogram at z = 0.</Documentation>
+      </DoubleVectorProperty>
+    </RepresentationProxy>
+
+    <Extension name="UniformGridRepresentation">
+      <RepresentationType subproxy="OverCompositeRepresentation" text="Over Composite" />
+      <SubProxy>
+        <Proxy name="OverCompositeRepresentation" proxygroup="representations"
+               proxyname="AFOverCompositeRepresentation" />
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="Representation" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Over Composite">
+            <Property name="CompositeMode" />
+            <Property name="ImageOffset" />
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+  </ProxyGroup>
+</ServerManagerConfiguration>

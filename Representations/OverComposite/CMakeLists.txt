@@ -1,0 +1,4 @@
+# AngioFusion::OverComposite: the "Over Composite" representation of a perspective pyramid in the
+# render view (its compositing is Over Projection's, in Filters/Rendering).
+vtk_module_add_module(AngioFusion::OverComposite
+  CLASSES vtkAFOverCompositeRepresentation)

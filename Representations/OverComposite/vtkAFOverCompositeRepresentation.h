@@ -1,0 +1,92 @@
+/**
+ * @class vtkAFOverCompositeRepresentation
+ * @brief "Over Composite": a Perspective Pyramid shown in the render view as its over-operator
+ * composite, laid in the angiogram's pixel plane so that it registers with the angiogram.
+ *
+ * A volume representation (ParaView's UniformGridVolumeRepresentation properties: colour array,
+ * colour map, opacity map, unit distance, lighting) whose rendering is Over Projection's: the
+ * pyramid composited along its depth axis with premultiplied "over", in one of the modes
+ * Additive, Opacity Only, Colour Opacity, Gradient or Shaded. The image is drawn as a textured
+ * rectangle over the pyramid's pixels in the plane z = ImageOffset (pixel units; the angiogram, a
+ * 2D image of the same pixels, lies at z = 0), with straight alpha, so the angiogram shows
+ * through where the rendering is transparent.
+ *
+ * The composite is recomputed at render time when the data, the transfer functions, the lighting
+ * or the mode change; the pyramid upstream is never warped again for that.
+ *
+ * @warning Only Perspective Pyramid outputs can be shown this way (a volume without the pyramid's
+ * camera gets an error message and is not drawn); a free camera's perspective needs the pyramid of
+ * that camera. The compositing runs on the render process on the delivered pyramid.
+ * @sa vtkAFOverProjection, vtkAFPerspectivePyramid
+ */
+#ifndef vtkAFOverCompositeRepresentation_h
+#define vtkAFOverCompositeRepresentation_h
+
+#include "AngioFusionOverCompositeModule.h"
+
+#include <vtkImageVolumeRepresentation.h>
+#include <vtkNew.h>
+
+class vtkActor;
+class vtkAFOverProjection;
+class vtkImageData;
+class vtkPlaneSource;
+class vtkPolyDataMapper;
+class vtkTexture;
+
+class ANGIOFUSIONOVERCOMPOSITE_EXPORT vtkAFOverCompositeRepresentation
+  : public vtkImageVolumeRepresentation
+{
+public:
+  static vtkAFOverCompositeRepresentation* New();
+  vtkTypeMacro(vtkAFOverCompositeRepresentation, vtkImageVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  int ProcessViewRequest(vtkInformationRequestKey* request, vtkInformation* inInfo,
+                         vtkInformation* outInfo) override;
+  void SetVisibility(bool visible) override;
+
+  ///@{
+  /// Compositing mode, as Over Projection's (default 2, Colour Opacity).
+  void SetCompositeMode(int mode);
+  int GetCompositeMode() const { return this->CompositeMode; }
+  ///@}
+
+  ///@{
+  /// z of the drawn rendering in pixel units (default 0.5: just in front of an angiogram at z = 0
+  /// seen from +z).
+  void SetImageOffset(double z);
+  double GetImageOffset() const { return this->ImageOffset; }
+  ///@}
+
+  /// The composite last drawn (premultiplied RGBA over the pyramid's pixels), for tests.
+  vtkImageData* GetComposite();
+
+protected:
+  vtkAFOverCompositeRepresentation();
+  ~vtkAFOverCompositeRepresentation() override;
+
+  bool AddToView(vtkView* view) override;
+  bool RemoveFromView(vtkView* view) override;
+
+private:
+  vtkAFOverCompositeRepresentation(const vtkAFOverCompositeRepresentation&) = delete;
+  void operator=(const vtkAFOverCompositeRepresentation&) = delete;
+
+  /// Composite the delivered pyramid when it or a rendering parameter changed.
+  void UpdateComposite(vtkImageData* pyramid);
+
+  int CompositeMode = 2;
+  double ImageOffset = 0.5;
+  bool Visible = true;
+  vtkNew<vtkAFOverProjection> Compositor;
+  vtkNew<vtkImageData> Input;   // the delivered pyramid, shallow-copied
+  vtkNew<vtkImageData> Texels;  // straight-alpha RGBA bytes of the composite
+  vtkNew<vtkPlaneSource> Plane;
+  vtkNew<vtkPolyDataMapper> PlaneMapper;
+  vtkNew<vtkTexture> Texture;
+  vtkNew<vtkActor> ImageActor;
+  vtkMTimeType CompositeTime = 0;
+};
+
+#endif

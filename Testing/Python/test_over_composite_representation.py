@@ -1,0 +1,122 @@
+"""The "Over Composite" representation in a render view: a Perspective Pyramid shown this way is
+drawn in the angiogram's pixel plane as Over Projection's composite, with the view's colour and
+opacity maps. Rendered under Xvfb at one screen pixel per angiogram pixel: the screen shows the
+composite (straight alpha over the black background) to within byte quantisation and
+texture sampling; a change of opacity map or mode redraws without warping the volume again; a
+volume that is not a pyramid is refused with a message."""
+import builtins
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
+from af_test_support import Checks, captured_messages, load_plugin, parse_args
+
+from paraview import servermanager
+from paraview.simple import *
+
+args = parse_args()
+load_plugin(args.plugin, globals())
+checks = Checks()
+
+phantom = StereotacticPhantom(Modality="CT", NumberOfSlices=40, SliceSpacing=3.0, SliceThickness=3.0,
+                              DetectorSubsamples=1)
+ct = FrameLocalization(Input=phantom)
+pyramid = PerspectivePyramid(Input=ct, Camera=OutputPort(phantom, 1), SliceSpacing=2.0)
+pyramid.UpdatePipeline()
+extent = pyramid.GetDataInformation().GetExtent()
+
+view = CreateRenderView()
+view.ViewSize = [512, 512]
+view.OrientationAxesVisibility = 0
+view.UseColorPaletteForBackground = 0
+view.Background = [0.0, 0.0, 0.0]
+display = Show(pyramid, view)
+display.SetRepresentationType("Over Composite")
+ColorBy(display, ("POINTS", "Intensity"))
+colours = GetColorTransferFunction("Intensity")
+colours.ApplyPreset("Black-Body Radiation", True)
+colours.RescaleTransferFunction(-200.0, 2000.0)
+opacity = GetOpacityTransferFunction("Intensity")
+opacity.Points = [-200.0, 0.0, 0.5, 0.0, 300.0, 0.004, 0.5, 0.0, 2000.0, 0.2, 0.5, 0.0]
+display.CompositeMode = "Colour Opacity"
+display.ScalarOpacityUnitDistance = 1.0
+# The Volume representation's lighting is the shading's.
+display.Ambient, display.Diffuse, display.Specular = 0.3, 0.7, 0.0
+
+
+def look_at_pixels():
+    """ParaView's 2D camera over the angiogram's pixel plane, from +z with +v up: screen pixel
+    (x, y from the bottom) = angiogram pixel (u, v)."""
+    Render(view)
+    view.CameraParallelProjection = 1
+    view.CameraPosition = [255.5, 255.5, 1000.0]
+    view.CameraFocalPoint = [255.5, 255.5, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraParallelScale = 256.0
+    Render(view)
+
+
+def screen():
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(view.GetRenderWindow())
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    shot = grab.GetOutput()
+    w, h, _ = shot.GetDimensions()
+    # VTK's rows run upwards, as v does in this camera: row index = v.
+    return vtk_to_numpy(shot.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3] / 255.0
+
+
+def composite_of(mode):
+    reference = OverProjection(Input=pyramid, Mode=mode, ColorTransferFunction=colours,
+                               OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0,
+                               Ambient=0.3, Diffuse=0.7, Specular=0.0)
+    image = servermanager.Fetch(reference)
+    e = image.GetExtent()
+    rgba = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(e[3] - e[2] + 1, e[1] - e[0] + 1, 4)
+    full = np.zeros((512, 512, 3))
+    full[e[2]:e[3] + 1, e[0]:e[1] + 1] = rgba[..., :3]  # premultiplied over black
+    Delete(reference)
+    return full
+
+
+look_at_pixels()
+shown = screen()
+expected = composite_of("Colour Opacity")
+inner = (slice(extent[2] + 2, extent[3] - 1), slice(extent[0] + 2, extent[1] - 1))
+difference = np.abs(shown[inner] - expected[inner]).max(axis=2)
+print("Colour Opacity on screen vs Over Projection: median %.4f, 99th percentile %.4f, largest %.4f"
+      % (np.median(difference), np.percentile(difference, 99), difference.max()))
+checks.expect(np.percentile(difference, 99) < 3.0 / 255.0,
+              "the screen shows the composite in the angiogram's pixels (99th percentile %.4f)" % np.percentile(difference, 99))
+if args.output:
+    import os
+    os.makedirs(args.output, exist_ok=True)
+    SaveScreenshot(os.path.join(args.output, "over_composite.png"), view, ImageResolution=[512, 512])
+
+# A new opacity map and a new mode redraw; the pyramid is not warped again.
+runs = {"pyramid": 0}
+pyramid.GetClientSideObject().AddObserver("StartEvent", lambda *a: runs.__setitem__("pyramid", runs["pyramid"] + 1))
+opacity.Points = [-200.0, 0.0, 0.5, 0.0, 300.0, 0.0, 0.5, 0.0, 2000.0, 0.5, 0.5, 0.0]
+Render(view)
+after = screen()
+checks.expect(np.abs(after[inner] - shown[inner]).max() > 0.1, "the opacity map change shows on screen")
+display.CompositeMode = "Shaded"
+Render(view)
+shaded = screen()
+expected = composite_of("Shaded")
+difference = np.abs(shaded[inner] - expected[inner]).max(axis=2)
+print("Shaded on screen vs Over Projection: 95th percentile %.4f, 99th %.4f; pyramid executions %d"
+      % (np.percentile(difference, 95), np.percentile(difference, 99), runs["pyramid"]))
+# The shaded image has sharp one-pixel rings (the skin crossing the slices): a few pixels on
+# their edges differ by a texel in the rasteriser; 95 % of the pixels agree to a byte or so.
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0, "the shaded composite on screen (%.4f)" % np.percentile(difference, 95))
+checks.expect(runs["pyramid"] == 0, "no re-warp for a transfer function or mode change (%d)" % runs["pyramid"])
+
+# A plain volume is refused with a message and not drawn.
+Hide(pyramid, view)
+plain = Show(ct, view)
+text = captured_messages(lambda: (plain.SetRepresentationType("Over Composite"), Render(view)))
+checks.expect("Perspective Pyramid" in text, "a volume that is not a pyramid: the message says so (%r)" % text[-200:])
+checks.finish()
