@@ -236,16 +236,15 @@ def angiogram_rendering_demo(output, report):
                           300.0, 1.0, 1.0, 1.0]
     cortex = OverProjection(Input=PerspectivePyramid(Input=ct, Camera=OutputPort(phantom, 1), SliceSpacing=1.0),
                             Mode="Shaded", ColorTransferFunction=brain[0], OpacityTransferFunction=brain[1],
-                            MatteMode="In", MatteFeather=5.0)
+                            Matte="In", MatteFeather=5.0)
     cortex.MatteShape = "Sphere"
     cortex.MatteShape.Center = [0.0, 0.0, 5.0]
-    cortex.MatteShape.Radius = 68.0
+    cortex.MatteShape.Radius = 60.0
     entry["vessels_over_cortex_seconds"] = timed(cortex)
     rgb_png(os.path.join(output, "rendering_vessels_over_cortex_PA_Left.png"), rendering_of(cortex), report)
     # The fused stereo pair: side by side for free viewing, and red-cyan.
     for layout, file in (("Side By Side", "fused_stereo_side_by_side.png"), ("Anaglyph", "fused_stereo_anaglyph.png")):
-        fused = AngiogramFusion(Input=angiograms, Rendering=renderings, StereoMode=layout, RenderingWeight=0.8,
-                                InvertAngiogram=1)
+        fused = AngiogramFusion(Input=angiograms, Rendering=renderings, StereoMode=layout, RenderingWeight=0.6)
         entry.setdefault("fusion_seconds", {})[layout] = timed(fused)
         image = servermanager.Fetch(fused)
         w, h, _ = image.GetDimensions()
