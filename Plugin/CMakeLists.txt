@@ -24,5 +24,6 @@ paraview_add_plugin(AngioFusion
   SERVER_MANAGER_XML
     Filters.xml
     Readers.xml
+    Rendering.xml
     Representations.xml
     Sources.xml)

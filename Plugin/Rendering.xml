@@ -1,0 +1,345 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="PerspectivePyramid" class="vtkAFPerspectivePyramid" label="Perspective Pyramid">
+      <Documentation
+        short_help="Warps a volume into the perspective viewing pyramid of an angiogram's camera."
+        long_help="Resamples a volume so that compositing along the pyramid's third axis reproduces the angiogram's perspective projection exactly.">
+        Sample (i, j, k) of the output lies on the ray of detector pixel (u, v) = (i, j), at the
+        depth of slice k in front of the X-ray source (k = 0 the farthest). Each slice is the
+        volume resampled once, from its own voxels, on the pixel grid scaled to that depth: the
+        thesis's differential scaling of view-aligned slices, for any camera (skew, aspect, mirrored
+        images). Only the pixels the volume covers and its depth range are kept. Where a pixel or
+        the slice step is coarser than a voxel, the volume is low-passed first. The camera (its
+        normalised ProjectionMatrix, ImageSize, PyramidDepths) travels in the output's field data,
+        so the rendering filters need no other input.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1" />
+        <Documentation>
+          The volume in the camera's coordinates (frame mm: the Frame Localization output), with
+          one-component point scalars.
+        </Documentation>
+      </InputProperty>
+      <InputProperty name="Camera" label="Camera" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataObject" />
+        </DataTypeDomain>
+        <Documentation>
+          The view's camera: Angiogram Camera's Camera table (or Geometry output), or an angiogram
+          whose field data carries ProjectionMatrix.
+        </Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The volume's array to warp.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="ImageSize" label="Image Size" command="SetImageSize"
+                         number_of_elements="2" default_values="0 0">
+        <IntRangeDomain name="range" min="0 0" />
+        <Documentation>Detector width and height in pixels; 0 0 takes them from the camera.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Interpolation" label="Interpolation" command="SetInterpolation"
+                         number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Nearest" />
+          <Entry value="1" text="Linear" />
+          <Entry value="2" text="Cubic B-Spline" />
+          <Entry value="3" text="Catmull-Rom" />
+        </EnumerationDomain>
+        <Documentation>
+          The kernel of the one resampling: trilinear, or tricubic (cubic B-spline through its
+          prefilter, which interpolates the samples; Catmull-Rom).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SliceSpacing" label="Slice Spacing" command="SetSliceSpacing"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Depth step between slices along the principal ray, mm; 0 takes the volume's smallest voxel spacing.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DepthRange" label="Depth Range" command="SetDepthRange"
+                            number_of_elements="2" default_values="0 0" panel_visibility="advanced">
+        <Documentation>Near and far depth in mm in front of the source; 0 0 covers the volume.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Antialiasing" label="Antialiasing" command="SetAntialiasing"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Low-pass the volume where a pixel's footprint or the slice step is coarser than a voxel.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="FillWithMinimum" label="Fill With Minimum" command="SetFillWithMinimum"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Samples outside the volume take its minimum (air); off: Outside Value.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="OutsideValue" label="Outside Value" command="SetOutsideValue"
+                            number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>Value of samples outside the volume when Fill With Minimum is off.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="FillWithMinimum" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaximumSlices" label="Maximum Slices" command="SetMaximumSlices"
+                         number_of_elements="1" default_values="4096" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2" />
+        <Documentation>A pyramid needing more slices is refused (memory guard).</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
+    <SourceProxy name="OverProjection" class="vtkAFOverProjection" label="Over Projection">
+      <Documentation
+        short_help="Composites a perspective pyramid into the angiogram's pixel grid with the over operator."
+        long_help="Renders a Perspective Pyramid output exactly in the angiogram's perspective: additive (a radiograph), opacity, colour-opacity, gradient or shaded compositing.">
+        The pyramid's slices are composited along the depth axis with premultiplied colour and the
+        "over" operator (evaluated front to back, with early ray termination), the opacity corrected
+        for each ray's segment length. Additive gives the line integral of the scalar (one
+        component, like a radiograph); Opacity Only the accumulated opacity; Colour Opacity the
+        classified colour; Gradient weights the opacity by the surface strength |grad f| (the
+        boundaries show); Shaded lights the colour (ambient, diffuse, specular; the light at the
+        viewer by default), the normals from gradients of the original data. Classification uses
+        ParaView's colour and opacity transfer functions. A plane or sphere matte keeps its inside
+        or outside, feathered; depth cueing darkens with depth. The output is a 2D float image in
+        angiogram pixels (RGBA premultiplied, or one component for Additive), the camera in its
+        field data. Changing anything here does not warp the volume again.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1" />
+        <Documentation>A Perspective Pyramid output.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The pyramid's array to classify.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Mode" label="Mode" command="SetMode" number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Additive" />
+          <Entry value="1" text="Opacity Only" />
+          <Entry value="2" text="Colour Opacity" />
+          <Entry value="3" text="Gradient" />
+          <Entry value="4" text="Shaded" />
+        </EnumerationDomain>
+        <Documentation>
+          Additive: the line integral of the scalar (plus Additive Offset), like a radiograph.
+          Opacity Only: the accumulated opacity as grey. Colour Opacity: premultiplied RGBA.
+          Gradient: opacity weighted by the gradient magnitude. Shaded: lit colour.
+        </Documentation>
+      </IntVectorProperty>
+      <ProxyProperty name="ColorTransferFunction" label="Color Transfer Function"
+                     command="SetColorTransferFunction">
+        <ProxyGroupDomain name="groups">
+          <Group name="lookup_tables" />
+        </ProxyGroupDomain>
+        <Documentation>ParaView's colour map (GetColorTransferFunction); none: a grey ramp over the data range.</Documentation>
+      </ProxyProperty>
+      <ProxyProperty name="OpacityTransferFunction" label="Opacity Transfer Function"
+                     command="SetOpacityTransferFunction">
+        <ProxyGroupDomain name="groups">
+          <Group name="piecewise_functions" />
+        </ProxyGroupDomain>
+        <Documentation>ParaView's opacity map (GetOpacityTransferFunction); none: a linear ramp over the range.</Documentation>
+      </ProxyProperty>
+      <DoubleVectorProperty name="ScalarOpacityUnitDistance" label="Scalar Opacity Unit Distance"
+                            command="SetScalarOpacityUnitDistance" number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0.001" />
+        <Documentation>The length in mm the opacity values refer to.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="TableSize" label="Table Size" command="SetTableSize"
+                         number_of_elements="1" default_values="1024" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="2" max="65536" />
+        <Documentation>Entries of the classification table sampled from the transfer functions.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AdditiveOffset" label="Additive Offset" command="SetAdditiveOffset"
+                            number_of_elements="1" default_values="0">
+        <Documentation>Added to the scalar before integrating in the Additive mode (1000 for CT in HU: water-relative attenuation).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Mode" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="GradientScale" label="Gradient Scale" command="SetGradientScale"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Gradient mode: the gradient magnitude (units/mm) at full strength; 0 takes half the largest.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Mode" value="3" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Ambient" label="Ambient" command="SetAmbient" number_of_elements="1" default_values="0.25">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shaded mode: ambient light.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" label="Diffuse" command="SetDiffuse" number_of_elements="1" default_values="0.75">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shaded mode: diffuse reflection.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" label="Specular" command="SetSpecular" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shaded mode: specular reflection.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" label="Specular Power" command="SetSpecularPower"
+                            number_of_elements="1" default_values="20" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="128" />
+        <Documentation>Shaded mode: specular exponent.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="LightAtViewer" label="Light At Viewer" command="SetLightAtViewer"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Shaded mode: a light along every ray, at the X-ray source.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LightDirections" label="Light Directions" command="AddLightDirection"
+                            clean_command="RemoveAllLightDirections" repeat_command="1"
+                            number_of_elements_per_command="3" number_of_elements="0"
+                            panel_visibility="advanced">
+        <Documentation>Shaded mode: more directional lights, three values each (frame axes, towards the light).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MatteMode" label="Matte" command="SetMatteMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="In" />
+          <Entry value="2" text="Out" />
+        </EnumerationDomain>
+        <Documentation>Keep the inside (In) or the outside (Out) of the Matte Shape.</Documentation>
+      </IntVectorProperty>
+      <ProxyProperty name="MatteShape" label="Matte Shape" command="SetMatte">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="implicit_functions" name="Plane" />
+          <Proxy group="implicit_functions" name="Sphere" />
+        </ProxyListDomain>
+        <Documentation>The matte: a plane (its inside is the side away from the normal) or a sphere, in frame mm.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MatteMode" value="0" inverse="1" />
+        </Hints>
+      </ProxyProperty>
+      <DoubleVectorProperty name="MatteFeather" label="Matte Feather" command="SetMatteFeather"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Width (FWHM, mm) of the matte's Gaussian edge; 0 is sharp.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MatteMode" value="0" inverse="1" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DepthCueing" label="Depth Cueing" command="SetDepthCueing"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>The colour falls by this fraction from the near to the far end of the pyramid.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
+    <SourceProxy name="AngiogramFusion" class="vtkAFAngiogramFusion" label="Angiogram Fusion">
+      <Documentation
+        short_help="Lays an angiogram and its matched rendering together, for one view or a stereo pair."
+        long_help="Fuses angiograms with their Over Projection renderings: blend, colour channels or coloured vessels, and stereo pairs side by side, cross-eyed or as a red-cyan anaglyph.">
+        Blend lays the premultiplied rendering over the angiogram's grey (windowed to its 1st..99th
+        percentile unless a window is given); Colour Channels puts the rendering's luminance in red
+        and the angiogram in green and blue; Vessels In Colour shows the rendering with the
+        subtracted vessels laid over it in a colour. With two views (left and right, in that order
+        on both inputs) the stereo mode puts them side by side, cross-eyed (right first) or in a
+        red-cyan anaglyph. The output is RGB: float "Fused" and unsigned char "FusedRGB" (shown in
+        true colour with Map Scalars off, and what image writers save).
+      </Documentation>
+      <InputProperty name="Input" command="AddInputConnection" clean_command="RemoveAllAngiograms"
+                     multiple_input="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <Documentation>The angiogram, or the left and right angiograms of a stereo pair.</Documentation>
+      </InputProperty>
+      <InputProperty name="Rendering" label="Rendering" command="AddInputConnection"
+                     clean_command="RemoveAllRenderings" port_index="1" multiple_input="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <Documentation>The Over Projection of each view, in the order of the angiograms.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="FusionMode" label="Fusion Mode" command="SetFusionMode"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Blend" />
+          <Entry value="1" text="Colour Channels" />
+          <Entry value="2" text="Vessels In Colour" />
+        </EnumerationDomain>
+        <Documentation>How the angiogram and the rendering of each view are put together.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="StereoMode" label="Stereo Mode" command="SetStereoMode"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="Side By Side" />
+          <Entry value="2" text="Cross-Eyed" />
+          <Entry value="3" text="Anaglyph" />
+        </EnumerationDomain>
+        <Documentation>With two views: left | right, right | left (cross-eyed viewing), or red (left) and cyan (right).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="RenderingWeight" label="Rendering Weight" command="SetRenderingWeight"
+                            number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Blend: how much of the rendering lies over the angiogram.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AngiogramWindow" label="Angiogram Window" command="SetAngiogramWindow"
+                            number_of_elements="2" default_values="0 0">
+        <Documentation>Level and width of the angiogram's grey; width 0 spans its 1st to 99th percentile.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="InvertAngiogram" label="Invert Angiogram" command="SetInvertAngiogram"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Show high values dark (a radiograph's look for line-integral images).</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="AngiogramArray" label="Angiogram Array" command="SetAngiogramArray"
+                            number_of_elements="1" default_values="Unsubtracted">
+        <Documentation>The angiogram's point array shown (else its active scalars).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="VesselArray" label="Vessel Array" command="SetVesselArray"
+                            number_of_elements="1" default_values="Subtracted">
+        <Documentation>Vessels In Colour: the angiogram's subtracted array.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="VesselColour" label="Vessel Colour" command="SetVesselColour"
+                            number_of_elements="3" default_values="1 0.15 0.1">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1" />
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="FusionMode" value="2" />
+        </Hints>
+        <Documentation>Vessels In Colour: the vessels' colour.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Stereotaxy" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
