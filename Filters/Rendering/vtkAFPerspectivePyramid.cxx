@@ -206,8 +206,9 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
                                       [&](vtkIdType b, vtkIdType e) { work(b, e); });
     progress = next;
   };
-  const std::vector<float> samples =
+  const std::vector<float> prepared =
     af::PreparePyramidInput(volume.Data, grid, pyramid, params, parallel);
+  const float* samples = prepared.empty() ? volume.Data : prepared.data();
   if (aborted)
   {
     return 1;
@@ -231,7 +232,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,
                                       [&](vtkIdType begin, vtkIdType end)
                                       {
-                                        af::ResamplePyramidSlices(samples.data(), grid, pyramid,
+                                        af::ResamplePyramidSlices(samples, grid, pyramid,
                                                                   params, static_cast<int>(begin),
                                                                   static_cast<int>(end), result);
                                       }))

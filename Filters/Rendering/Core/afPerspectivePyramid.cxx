@@ -237,6 +237,10 @@ std::vector<float> PreparePyramidInput(
     parallel)
 {
   const int dims[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
+  if (!(pyramid.AntialiasingSigma > 0) && params.Interpolation != Kernel::CubicBSpline)
+  {
+    return {}; // the voxels themselves
+  }
   std::vector<float> samples(voxels, voxels + VoxelCount(volume));
   if (pyramid.AntialiasingSigma > 0)
   {

@@ -84,8 +84,9 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            int kEnd, float* output);
 
 /// Copy of the volume the resampling reads: low-passed by the pyramid's AntialiasingSigma, then
-/// turned into cubic B-spline coefficients for that kernel. `parallel(count, work)` runs
-/// work(begin, end) over [0, count) (threads and progress are the caller's).
+/// turned into cubic B-spline coefficients for that kernel; empty when neither is needed (read
+/// the voxels themselves). `parallel(count, work)` runs work(begin, end) over [0, count) (threads
+/// and progress are the caller's).
 std::vector<float> PreparePyramidInput(
   const float* voxels, const GridGeometry& volume, const PyramidGeometry& pyramid,
   const PyramidParams& params,

@@ -62,9 +62,10 @@ inline void Serial(std::size_t count, const std::function<void(std::size_t, std:
 inline std::vector<float> Build(const std::vector<float>& voxels, const af::GridGeometry& g,
                          const af::PyramidGeometry& pyramid, const af::PyramidParams& params)
 {
-  const std::vector<float> samples = af::PreparePyramidInput(voxels.data(), g, pyramid, params, Serial);
+  const std::vector<float> prepared = af::PreparePyramidInput(voxels.data(), g, pyramid, params, Serial);
+  const float* samples = prepared.empty() ? voxels.data() : prepared.data();
   std::vector<float> out(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * pyramid.Slices);
-  af::ResamplePyramidSlices(samples.data(), g, pyramid, params, 0, pyramid.Slices, out.data());
+  af::ResamplePyramidSlices(samples, g, pyramid, params, 0, pyramid.Slices, out.data());
   return out;
 }
 
