@@ -2,3 +2,4 @@
 # render view (its compositing is Over Projection's, in Filters/Rendering).
 vtk_module_add_module(AngioFusion::OverComposite
   CLASSES vtkAFOverCompositeRepresentation)
+vtk_module_link(AngioFusion::OverComposite PRIVATE afCommon)

@@ -1,10 +1,18 @@
 #include "vtkAFOverCompositeRepresentation.h"
 
 #include "vtkAFOverProjection.h"
+#include "vtkAFPerspectivePyramid.h"
+
+#include "afProjection.h"
 
 #include <vtkActor.h>
 #include <vtkAlgorithmOutput.h>
+#include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkMatrix4x4.h>
+#include <vtkTable.h>
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -113,52 +121,39 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
   {
     this->Actor->SetVisibility(0);
     vtkAlgorithmOutput* producer = vtkPVRenderView::GetPieceProducer(inInfo, this);
-    if (producer)
+    vtkPVRenderView* view = vtkPVRenderView::SafeDownCast(inInfo->Get(vtkPVView::VIEW()));
+    if (producer && view)
     {
       producer->GetProducer()->Update(producer->GetIndex());
-      this->UpdateComposite(
-        vtkImageData::SafeDownCast(producer->GetProducer()->GetOutputDataObject(producer->GetIndex())));
+      auto* data =
+        vtkImageData::SafeDownCast(producer->GetProducer()->GetOutputDataObject(producer->GetIndex()));
+      if (!data || data->GetNumberOfPoints() == 0)
+      {
+        this->ImageActor->SetVisibility(0);
+      }
+      else if (data->GetFieldData()->GetArray("PyramidDepths"))
+      {
+        this->UpdateComposite(data);
+      }
+      else
+      {
+        this->UpdateFreeCamera(data, view);
+      }
     }
   }
   return 1;
 }
 
-void vtkAFOverCompositeRepresentation::UpdateComposite(vtkImageData* pyramid)
+bool vtkAFOverCompositeRepresentation::UpdateTexels()
 {
-  if (!pyramid || pyramid->GetNumberOfPoints() == 0)
-  {
-    this->ImageActor->SetVisibility(0);
-    return;
-  }
-  // Recomposite only when the data, the transfer functions, the lighting or the mode changed.
-  const vtkMTimeType changed =
-    std::max({ pyramid->GetMTime(), this->Property->GetMTime(), this->GetMTime() });
-  if (changed <= this->CompositeTime)
-  {
-    return;
-  }
-  this->CompositeTime = changed;
-  this->Input->ShallowCopy(pyramid);
-  vtkAFOverProjection* c = this->Compositor;
-  c->SetInputData(this->Input);
-  c->SetMode(this->CompositeMode);
-  c->SetColorTransferFunction(this->Property->GetRGBTransferFunction(0));
-  c->SetOpacityTransferFunction(this->Property->GetScalarOpacity(0));
-  c->SetScalarOpacityUnitDistance(this->Property->GetScalarOpacityUnitDistance(0));
-  c->SetAmbient(this->Property->GetAmbient(0));
-  c->SetDiffuse(this->Property->GetDiffuse(0));
-  c->SetSpecular(this->Property->GetSpecular(0));
-  c->SetSpecularPower(this->Property->GetSpecularPower(0));
-  c->Update();
-  vtkImageData* composite = c->GetOutput();
+  vtkImageData* composite = this->Compositor->GetOutput();
   vtkDataArray* rendering = composite->GetPointData()->GetArray("Rendering");
   if (!rendering)
   {
-    // Over Projection said why (not a Perspective Pyramid output, a bad transfer function).
+    // Over Projection said why (a bad transfer function, ...).
     this->ImageActor->SetVisibility(0);
-    return;
+    return false;
   }
-
   // Straight alpha for the blend with what lies behind (the angiogram): colour = C / A.
   int extent[6];
   composite->GetExtent(extent);
@@ -205,10 +200,144 @@ void vtkAFOverCompositeRepresentation::UpdateComposite(vtkImageData* pyramid)
   this->Texels->SetDimensions(w, h, 1);
   this->Texels->GetPointData()->SetScalars(bytes);
   this->Texture->Modified();
+  return true;
+}
+
+bool vtkAFOverCompositeRepresentation::Composite(vtkImageData* pyramid)
+{
+  vtkAFOverProjection* c = this->Compositor;
+  c->SetInputData(pyramid);
+  c->SetMode(this->CompositeMode);
+  c->SetColorTransferFunction(this->Property->GetRGBTransferFunction(0));
+  c->SetOpacityTransferFunction(this->Property->GetScalarOpacity(0));
+  c->SetScalarOpacityUnitDistance(this->Property->GetScalarOpacityUnitDistance(0));
+  c->SetAmbient(this->Property->GetAmbient(0));
+  c->SetDiffuse(this->Property->GetDiffuse(0));
+  c->SetSpecular(this->Property->GetSpecular(0));
+  c->SetSpecularPower(this->Property->GetSpecularPower(0));
+  c->Update();
+  return this->UpdateTexels();
+}
+
+void vtkAFOverCompositeRepresentation::UpdateComposite(vtkImageData* pyramid)
+{
+  // Recomposite only when the data, the transfer functions, the lighting or the mode changed.
+  const vtkMTimeType changed =
+    std::max({ pyramid->GetMTime(), this->Property->GetMTime(), this->GetMTime() });
+  if (changed <= this->CompositeTime)
+  {
+    return;
+  }
+  this->CompositeTime = changed;
+  this->Input->ShallowCopy(pyramid);
+  if (!this->Composite(this->Input))
+  {
+    return;
+  }
+  int extent[6];
+  this->Compositor->GetOutput()->GetExtent(extent);
   // One texel per pixel: the rectangle spans the pixels' edges.
   const double z = this->ImageOffset;
   this->Plane->SetOrigin(extent[0] - 0.5, extent[2] - 0.5, z);
   this->Plane->SetPoint1(extent[1] + 0.5, extent[2] - 0.5, z);
   this->Plane->SetPoint2(extent[0] - 0.5, extent[3] + 0.5, z);
+  this->ImageActor->SetVisibility(this->Visible ? 1 : 0);
+}
+
+void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view)
+{
+  vtkCamera* camera = view->GetActiveCamera();
+  const int* size = view->GetRenderer()->GetSize();
+  if (camera->GetParallelProjection())
+  {
+    vtkErrorMacro("Over Composite: a volume that is not a Perspective Pyramid is composited in the "
+                  "view's own camera, which must be a perspective one; turn parallel projection "
+                  "off.");
+    this->ImageActor->SetVisibility(0);
+    return;
+  }
+  const int W = size[0], H = size[1];
+  if (W < 2 || H < 2)
+  {
+    return;
+  }
+  // The view camera as P = K [R | t] in AngioFusion's convention: u right, v down, depth ahead.
+  vtkMatrix4x4* eye = camera->GetViewTransformMatrix();
+  af::Mat3 R;
+  af::Vec3 t;
+  for (int r = 0; r < 3; ++r)
+  {
+    const double sign = r == 0 ? 1.0 : -1.0; // eye y up and z back become v down and depth ahead
+    for (int k = 0; k < 3; ++k)
+    {
+      R(r, k) = sign * eye->GetElement(r, k);
+    }
+    t(r) = sign * eye->GetElement(r, 3);
+  }
+  const double angle = camera->GetViewAngle() * 3.14159265358979323846 / 180.0;
+  const double f = camera->GetUseHorizontalViewAngle() ? 0.5 * W / std::tan(0.5 * angle)
+                                                        : 0.5 * H / std::tan(0.5 * angle);
+  const double* centre = camera->GetWindowCenter();
+  af::Mat3 K;
+  K << f, 0.0, 0.5 * (W - 1) - centre[0] * 0.5 * W, 0.0, f, 0.5 * (H - 1) + centre[1] * 0.5 * H,
+    0.0, 0.0, 1.0;
+  const af::Mat34 P = af::ComposeProjection(K, R, t);
+
+  double key[13];
+  std::copy(P.data(), P.data() + 12, key);
+  key[12] = static_cast<double>(volume->GetMTime());
+  const vtkMTimeType changed = std::max(this->Property->GetMTime(), this->GetMTime());
+  if (std::equal(key, key + 13, this->WarpedCamera) && changed <= this->CompositeTime)
+  {
+    return;
+  }
+  std::copy(key, key + 13, this->WarpedCamera);
+  this->CompositeTime = std::max(changed, volume->GetMTime());
+
+  // The camera as a table, the warp, the composite.
+  this->ViewCamera->Initialize();
+  vtkNew<vtkDoubleArray> matrix, imageSize;
+  matrix->SetName("ProjectionMatrix");
+  matrix->SetNumberOfComponents(12);
+  double row[12];
+  for (int i = 0; i < 12; ++i)
+  {
+    row[i] = P(i / 4, i % 4);
+  }
+  matrix->InsertNextTuple(row);
+  imageSize->SetName("ImageSize");
+  imageSize->SetNumberOfComponents(2);
+  imageSize->InsertNextTuple2(W, H);
+  this->ViewCamera->AddColumn(matrix);
+  this->ViewCamera->AddColumn(imageSize);
+  this->Input->ShallowCopy(volume);
+  this->Warp->SetInputData(0, this->Input);
+  this->Warp->SetInputData(1, this->ViewCamera);
+  this->Warp->Update();
+  vtkImageData* pyramid = this->Warp->GetOutput();
+  if (pyramid->GetNumberOfPoints() == 0 || !this->Composite(pyramid))
+  {
+    this->ImageActor->SetVisibility(0); // the warp said why (the volume behind the camera, ...)
+    return;
+  }
+  // The rectangle at the pyramid's near depth whose corners project onto the pixels' edges.
+  int extent[6];
+  this->Compositor->GetOutput()->GetExtent(extent);
+  vtkDataArray* depths = pyramid->GetFieldData()->GetArray("PyramidDepths");
+  const double z = depths->GetComponent(depths->GetNumberOfTuples() - 1, 0);
+  af::Mat34 normalised = P;
+  af::NormalizeProjection(normalised);
+  const af::Mat3 Minv = normalised.leftCols<3>().inverse();
+  const auto corner = [&](double u, double v)
+  {
+    const af::Vec3 X = Minv * (z * af::Vec3(u, v, 1.0) - normalised.col(3));
+    return X;
+  };
+  af::Vec3 o = corner(extent[0] - 0.5, extent[2] - 0.5);
+  af::Vec3 p1 = corner(extent[1] + 0.5, extent[2] - 0.5);
+  af::Vec3 p2 = corner(extent[0] - 0.5, extent[3] + 0.5);
+  this->Plane->SetOrigin(o.data());
+  this->Plane->SetPoint1(p1.data());
+  this->Plane->SetPoint2(p2.data());
   this->ImageActor->SetVisibility(this->Visible ? 1 : 0);
 }

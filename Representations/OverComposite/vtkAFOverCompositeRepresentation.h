@@ -14,9 +14,15 @@
  * The composite is recomputed at render time when the data, the transfer functions, the lighting
  * or the mode change; the pyramid upstream is never warped again for that.
  *
- * @warning Only Perspective Pyramid outputs can be shown this way (a volume without the pyramid's
- * camera gets an error message and is not drawn); a free camera's perspective needs the pyramid of
- * that camera. The compositing runs on the render process on the delivered pyramid.
+ * Any other volume (frame or physical mm) is composited in the view's own camera: at render time
+ * the camera and the viewport give a projection matrix (K from the view angle, the window centre
+ * and the viewport's size; R, t from the view transform), the volume is warped into that camera's
+ * pyramid (Perspective Pyramid, linear) and composited, and the image is drawn on a rectangle at
+ * the pyramid's near depth that projects exactly onto the viewport's pixels. The warp is redone
+ * only when the camera, the viewport or the data change.
+ *
+ * @warning The view must use a perspective camera for ordinary volumes (parallel projection gets a
+ * message). Compositing runs on the render process on the delivered data.
  * @sa vtkAFOverProjection, vtkAFPerspectivePyramid
  */
 #ifndef vtkAFOverCompositeRepresentation_h
@@ -29,6 +35,9 @@
 
 class vtkActor;
 class vtkAFOverProjection;
+class vtkAFPerspectivePyramid;
+class vtkPVRenderView;
+class vtkTable;
 class vtkImageData;
 class vtkPlaneSource;
 class vtkPolyDataMapper;
@@ -73,8 +82,16 @@ private:
   vtkAFOverCompositeRepresentation(const vtkAFOverCompositeRepresentation&) = delete;
   void operator=(const vtkAFOverCompositeRepresentation&) = delete;
 
-  /// Composite the delivered pyramid when it or a rendering parameter changed.
+  /// Composite the delivered pyramid when it or a rendering parameter changed; place the drawn
+  /// rectangle in the pixel plane.
   void UpdateComposite(vtkImageData* pyramid);
+  /// Warp an ordinary volume into the view camera's pyramid when the camera, the viewport or the
+  /// data changed, composite it and place the rectangle at its near depth.
+  void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view);
+  /// Composite a pyramid with this representation's maps, lighting and mode into the texels.
+  bool Composite(vtkImageData* pyramid);
+  /// The composite as straight-alpha texels; false when there is none.
+  bool UpdateTexels();
 
   int CompositeMode = 2;
   double ImageOffset = 0.5;
@@ -87,6 +104,9 @@ private:
   vtkNew<vtkTexture> Texture;
   vtkNew<vtkActor> ImageActor;
   vtkMTimeType CompositeTime = 0;
+  vtkNew<vtkAFPerspectivePyramid> Warp;
+  vtkNew<vtkTable> ViewCamera;
+  double WarpedCamera[13] = { 0 }; // P (12) and the volume's MTime the warp was made for
 };
 
 #endif

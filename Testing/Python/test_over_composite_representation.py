@@ -2,8 +2,9 @@
 drawn in the angiogram's pixel plane as Over Projection's composite, with the view's colour and
 opacity maps. Rendered under Xvfb at one screen pixel per angiogram pixel: the screen shows the
 composite (straight alpha over the black background) to within byte quantisation and
-texture sampling; a change of opacity map or mode redraws without warping the volume again; a
-volume that is not a pyramid is refused with a message."""
+texture sampling; a change of opacity map or mode redraws without warping the volume again. A
+plain volume is composited in the view's own perspective camera and lands on the screen pixels
+of that camera's pyramid; a parallel camera is refused with a message."""
 import builtins
 
 import numpy as np
@@ -114,9 +115,62 @@ print("Shaded on screen vs Over Projection: 95th percentile %.4f, 99th %.4f; pyr
 checks.expect(np.percentile(difference, 95) < 3.0 / 255.0, "the shaded composite on screen (%.4f)" % np.percentile(difference, 95))
 checks.expect(runs["pyramid"] == 0, "no re-warp for a transfer function or mode change (%d)" % runs["pyramid"])
 
-# A plain volume is refused with a message and not drawn.
+# A plain volume (the localised CT) is composited in the view's own perspective camera: the
+# screen equals Over Projection of the pyramid of that camera's P (K from the view angle, window
+# centre and viewport; R, t from the view transform).
 Hide(pyramid, view)
 plain = Show(ct, view)
-text = captured_messages(lambda: (plain.SetRepresentationType("Over Composite"), Render(view)))
-checks.expect("Perspective Pyramid" in text, "a volume that is not a pyramid: the message says so (%r)" % text[-200:])
+plain.SetRepresentationType("Over Composite")
+ColorBy(plain, ("POINTS", "Intensity"))
+plain.CompositeMode = "Colour Opacity"
+plain.ScalarOpacityUnitDistance = 1.0
+colours.RescaleTransferFunction(-200.0, 2000.0)
+opacity.Points = [-200.0, 0.0, 0.5, 0.0, 300.0, 0.004, 0.5, 0.0, 2000.0, 0.2, 0.5, 0.0]
+Render(view)
+view.CameraParallelProjection = 0
+view.CameraPosition = [180.0, 640.0, 150.0]
+view.CameraFocalPoint = [0.0, 0.0, 0.0]
+view.CameraViewUp = [0.0, 0.0, 1.0]
+view.CameraViewAngle = 24.0
+camera = view.GetActiveCamera()
+camera.SetWindowCenter(0.06, -0.04)
+Render(view)
+free = screen()  # rows = v from the bottom here; our v runs from the top
+free = free[::-1]
+eye = camera.GetViewTransformMatrix()
+S = np.diag([1.0, -1.0, -1.0])
+E = np.array([[eye.GetElement(r, c) for c in range(4)] for r in range(3)])
+f = 0.5 * 512 / np.tan(np.radians(0.5 * 24.0))
+K = np.array([[f, 0, 255.5 - 0.06 * 256], [0, f, 255.5 - 0.04 * 256], [0, 0, 1]])
+P = K @ S @ E
+from vtkmodules.vtkCommonCore import vtkDoubleArray
+from vtkmodules.vtkCommonDataModel import vtkTable
+table = vtkTable()
+for name, values in (("ProjectionMatrix", P.ravel()), ("ImageSize", (512, 512))):
+    arr = vtkDoubleArray()
+    arr.SetName(name)
+    arr.SetNumberOfComponents(len(values))
+    arr.InsertNextTuple(list(values))
+    table.AddColumn(arr)
+camera_source = TrivialProducer()
+camera_source.GetClientSideObject().SetOutput(table)
+free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source)
+reference = OverProjection(Input=free_pyramid, Mode="Colour Opacity", ColorTransferFunction=colours,
+                           OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0)
+image = servermanager.Fetch(reference)
+e = image.GetExtent()
+expected = np.zeros((512, 512, 3))
+expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
+    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
+inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+difference = np.abs(free[inside] - expected[inside]).max(axis=2)
+print("free camera on screen vs Over Projection of its pyramid: median %.4f, 95th percentile %.4f"
+      % (np.median(difference), np.percentile(difference, 95)))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
+              "a plain volume is composited in the view's camera (95th percentile %.4f)" % np.percentile(difference, 95))
+
+# Parallel projection cannot be a pyramid: a message, nothing drawn.
+view.CameraParallelProjection = 1
+text = captured_messages(lambda: Render(view))
+checks.expect("perspective" in text, "a parallel camera: the message says so (%r)" % text[-200:])
 checks.finish()
