@@ -93,6 +93,14 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="FillWithMinimum" value="0" />
         </Hints>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="Feather" label="Feather" command="SetFeather"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          FWHM (mm) of a Gaussian the volume is blurred with before the warp: warp a label mask with
+          a feather to use it as a soft-edged matte (Over Projection's Mask input).
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="MaximumSlices" label="Maximum Slices" command="SetMaximumSlices"
                          number_of_elements="1" default_values="4096" panel_visibility="advanced">
         <IntRangeDomain name="range" min="2" />
@@ -128,6 +136,22 @@
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1" />
         <Documentation>A Perspective Pyramid output.</Documentation>
+      </InputProperty>
+      <InputProperty name="Mask" label="Mask" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <Hints>
+          <Optional />
+        </Hints>
+        <Documentation>
+          Optional: a mask volume (0..1, e.g. a label mask) warped by the same camera with
+          Perspective Pyramid, its Feather giving the Gaussian edge; used with Mask Mode.
+        </Documentation>
       </InputProperty>
       <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
                             number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
@@ -245,6 +269,14 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MatteMode" value="0" inverse="1" />
         </Hints>
       </DoubleVectorProperty>
+      <IntVectorProperty name="MaskMode" label="Mask Mode" command="SetMaskMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="In" />
+          <Entry value="2" text="Out" />
+        </EnumerationDomain>
+        <Documentation>Keep where the Mask is 1 (In) or 0 (Out): the extinction is multiplied by the mask or its complement.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="DepthCueing" label="Depth Cueing" command="SetDepthCueing"
                             number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="1" />

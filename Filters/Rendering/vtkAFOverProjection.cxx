@@ -133,6 +133,17 @@ std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather
 vtkAFOverProjection::vtkAFOverProjection()
 {
   afvtk::UseThreadedBackend();
+  this->SetNumberOfInputPorts(2);
+}
+
+int vtkAFOverProjection::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return 1;
 }
 
 vtkAFOverProjection::~vtkAFOverProjection()
@@ -189,6 +200,7 @@ void vtkAFOverProjection::PrintSelf(ostream& os, vtkIndent indent)
      << this->LightDirections.size() / 3 << "\n"
      << indent << "Matte: " << this->Matte << " mode " << this->MatteMode
      << ", feather " << this->MatteFeather << " mm\n"
+     << indent << "MaskMode: " << this->MaskMode << "\n"
      << indent << "DepthCueing: " << this->DepthCueing << "\n";
 }
 
@@ -212,9 +224,17 @@ int vtkAFOverProjection::RequestInformation(vtkInformation*, vtkInformationVecto
 int vtkAFOverProjection::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
                                              vtkInformationVector*)
 {
-  // Every pixel needs its whole ray: all slices of the pyramid, always the same request, so the
-  // pyramid is not warped again when only the rendering changes.
+  // Every pixel needs its whole ray: all slices of the pyramid (and of the mask), always the same
+  // request, so the pyramid is not warped again when only the rendering changes.
   afvtk::RequestWholeInput(inputs);
+  if (vtkInformation* mask = inputs[1]->GetInformationObject(0))
+  {
+    if (mask->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      mask->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+                mask->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+    }
+  }
   return 1;
 }
 
@@ -306,6 +326,34 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
       return 0;
     }
     params.Mattes.push_back(matte);
+  }
+  std::vector<float> maskCopy;
+  if (this->MaskMode != NO_MATTE)
+  {
+    vtkImageData* mask =
+      inputs[1]->GetNumberOfInformationObjects() ? vtkImageData::GetData(inputs[1]) : nullptr;
+    int maskExtent[6], extent[6];
+    input->GetExtent(extent);
+    vtkDataArray* values = mask ? mask->GetPointData()->GetScalars() : nullptr;
+    if (mask)
+    {
+      mask->GetExtent(maskExtent);
+    }
+    if (!values || values->GetNumberOfComponents() != 1 ||
+        !std::equal(extent, extent + 6, maskExtent))
+    {
+      vtkErrorMacro("Over Projection: MaskMode is In or Out but the Mask input is not a "
+                    "one-component pyramid of the same extent; warp the mask volume with the same "
+                    "camera (Perspective Pyramid) and connect it.");
+      return 0;
+    }
+    maskCopy.resize(values->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+    {
+      maskCopy[i] = static_cast<float>(values->GetComponent(i, 0));
+    }
+    params.Mask = maskCopy.data();
+    params.MaskInside = this->MaskMode == MATTE_IN;
   }
   if (this->DepthCueing > 0)
   {

@@ -137,6 +137,15 @@ public:
   ///@}
 
   ///@{
+  /// A mask pyramid on port 1 (a label volume warped by the same camera, ideally with the
+  /// pyramid's Feather): MaskMode In keeps where it is 1, Out where it is 0, None (default) ignores
+  /// it.
+  void SetMaskConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+  vtkSetClampMacro(MaskMode, int, NO_MATTE, MATTE_OUT);
+  vtkGetMacro(MaskMode, int);
+  ///@}
+
+  ///@{
   /// Depth cueing: the colour falls by this fraction from the pyramid's near to its far end
   /// (default 0, none).
   vtkSetClampMacro(DepthCueing, double, 0.0, 1.0);
@@ -147,6 +156,7 @@ protected:
   vtkAFOverProjection();
   ~vtkAFOverProjection() override;
 
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -163,6 +173,7 @@ protected:
   std::vector<double> LightDirections;
   vtkImplicitFunction* Matte = nullptr;
   int MatteMode = NO_MATTE;
+  int MaskMode = NO_MATTE;
   double MatteFeather = 0.0;
   double DepthCueing = 0.0;
 

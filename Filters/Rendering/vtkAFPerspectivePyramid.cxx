@@ -58,6 +58,7 @@ void vtkAFPerspectivePyramid::FillParams(af::PyramidParams& params) const
   params.Interpolation = static_cast<af::Kernel>(this->Interpolation);
   params.Antialiasing = this->Antialiasing;
   params.MaximumSlices = this->MaximumSlices;
+  params.Feather = this->Feather;
 }
 
 vtkAFPerspectivePyramid::vtkAFPerspectivePyramid()
@@ -77,7 +78,8 @@ void vtkAFPerspectivePyramid::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Antialiasing: " << this->Antialiasing << "\n"
      << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n"
      << indent << "OutsideValue: " << this->OutsideValue << "\n"
-     << indent << "MaximumSlices: " << this->MaximumSlices << "\n";
+     << indent << "MaximumSlices: " << this->MaximumSlices << "\n"
+     << indent << "Feather: " << this->Feather << " mm\n";
 }
 
 int vtkAFPerspectivePyramid::FillInputPortInformation(int port, vtkInformation* info)

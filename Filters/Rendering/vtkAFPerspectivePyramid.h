@@ -100,6 +100,13 @@ public:
   ///@}
 
   ///@{
+  /// FWHM in mm of a Gaussian the volume is blurred with before the warp (default 0): a label mask
+  /// warped with a Feather is a matte with a soft edge for Over Projection's Mask input.
+  vtkSetMacro(Feather, double);
+  vtkGetMacro(Feather, double);
+  ///@}
+
+  ///@{
   /// Most slices allowed (default 4096): a guard against a pyramid that cannot fit in memory.
   vtkSetMacro(MaximumSlices, int);
   vtkGetMacro(MaximumSlices, int);
@@ -122,6 +129,7 @@ protected:
   bool FillWithMinimum = true;
   double OutsideValue = 0.0;
   int MaximumSlices = 4096;
+  double Feather = 0.0;
 
 private:
   void FillParams(af::PyramidParams& params) const;

@@ -137,7 +137,41 @@ vtkSMPTools.Initialize(2)
 checks.expect(np.array_equal(images[0], images[1]), "1 and 2 threads give the same shaded image")
 
 
-# 5. Bad input.
+# 5. A label mask warped with a Feather is a matte: a sphere mask (1 inside 60 mm of the head's
+# centre) warped by the same camera with a 5 mm FWHM feather keeps what a feathered sphere matte
+# of the same size keeps.
+mask_volume = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
+out = self.GetOutput(); out.ShallowCopy(self.GetInput())
+nx, ny, nz = out.GetDimensions()
+o, s = np.array(out.GetOrigin()), np.array(out.GetSpacing())
+D = np.array([[out.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
+kk, jj, ii = np.mgrid[0:nz, 0:ny, 0:nx]
+X = np.stack([ii * s[0], jj * s[1], kk * s[2]], -1) @ D.T + o
+inside = (np.linalg.norm(X - np.array([0.0, 0.0, 5.0]), axis=-1) <= 60.0).astype(np.float32)
+a = numpy_to_vtk(inside.ravel(), deep=1); a.SetName("Mask")
+out.GetPointData().SetScalars(a)""")
+mask_pyramid = PerspectivePyramid(Input=mask_volume, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, Feather=5.0,
+                                  FillWithMinimum=0)
+masked = OverProjection(Input=pyramid, Mask=mask_pyramid, MaskMode="In", Mode="Colour Opacity",
+                        ColorTransferFunction=ctf, OpacityTransferFunction=otf)
+matted = OverProjection(Input=pyramid, Matte="In", MatteFeather=5.0, Mode="Colour Opacity",
+                        ColorTransferFunction=ctf, OpacityTransferFunction=otf)
+matted.MatteShape = "Sphere"
+matted.MatteShape.Center = [0.0, 0.0, 5.0]
+matted.MatteShape.Radius = 60.0
+colour.Mode = "Colour Opacity"
+unmasked, _ = image_of(colour)
+a_mask, _ = image_of(masked)
+a_matte, _ = image_of(matted)
+gap = np.abs(a_mask - a_matte).max(axis=2)
+print("mask (feathered label volume) vs sphere matte: RMS %.4f, 99th percentile %.4f; unmasked differs by %.3f"
+      % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), np.abs(unmasked - a_matte).max()))
+checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - a_matte).max() > 0.2,
+              "a feathered label mask keeps what the feathered sphere matte keeps (RMS %.4f)" % np.sqrt((gap ** 2).mean()))
+
+# 6. Bad input.
 def fails_with(what, words, **properties):
     f = OverProjection(**properties)
     text = captured_messages(lambda: f.UpdatePipeline())
@@ -154,4 +188,6 @@ out = self.GetOutput(); out.ShallowCopy(self.GetInput())
 a = numpy_to_vtk(np.zeros((out.GetNumberOfPoints(), 3), dtype=np.float32), deep=1); a.SetName("V")
 out.GetPointData().SetScalars(a)""")
 fails_with("a three-component array", ["one-component"], Input=vector)
+fails_with("a mask of another extent", ["same extent"], Input=pyramid, MaskMode="In",
+           Mask=PerspectivePyramid(Input=mask_volume, Camera=OutputPort(phantom, 2), SliceSpacing=2.0))
 checks.finish()

@@ -289,6 +289,12 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         {
           continue;
         }
+        if (p.Mask)
+        {
+          const double m = std::clamp(
+            static_cast<double>(p.Mask[(static_cast<std::size_t>(k) * h + jj) * w + ii]), 0.0, 1.0);
+          tau *= p.MaskInside ? m : 1.0 - m;
+        }
         if (!opacityMattes.empty())
         {
           const Vec3 X = ray.Source + z * direction[ii];

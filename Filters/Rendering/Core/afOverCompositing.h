@@ -100,6 +100,10 @@ struct CompositeParams
   double Ambient = 0.25, Diffuse = 0.75, Specular = 0.0, SpecularPower = 20.0;
   std::vector<CompositeLight> Lights = { CompositeLight() };
   std::vector<Matte> Mattes;
+  /// A mask in the pyramid's own layout (a label volume warped by the same camera), 0..1 (values
+  /// beyond are clamped): the extinction is multiplied by it ("in") or by 1 - it ("out").
+  const float* Mask = nullptr;
+  bool MaskInside = true;
   double TerminationTransmittance = 1e-6;
 };
 

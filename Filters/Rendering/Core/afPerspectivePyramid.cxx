@@ -56,6 +56,12 @@ double PyramidGeometry::Depth(int k) const
   return this->Slices > 1 ? this->FarDepth - k * this->DepthStep() : this->FarDepth;
 }
 
+double PyramidGeometry::BlurSigma() const
+{
+  return std::sqrt(this->AntialiasingSigma * this->AntialiasingSigma +
+                   this->FeatherSigma * this->FeatherSigma);
+}
+
 double PyramidGeometry::DepthStep() const
 {
   return this->Slices > 1 ? (this->FarDepth - this->NearDepth) / (this->Slices - 1) : 0.0;
@@ -110,6 +116,10 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
                        std::isfinite(params.DepthRange[1])))
   {
     return "DepthRange must be 0 0 (the volume's own) or 0 < near < far mm";
+  }
+  if (!(params.Feather >= 0) || !std::isfinite(params.Feather))
+  {
+    return "Feather must be 0 or a positive FWHM in mm";
   }
   if (params.Interpolation != Kernel::Nearest && params.Interpolation != Kernel::Linear &&
       params.Interpolation != Kernel::CubicBSpline && params.Interpolation != Kernel::CatmullRom)
@@ -186,6 +196,7 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   }
   pyramid.Slices = std::max(2, static_cast<int>(slices));
 
+  pyramid.FeatherSigma = params.Feather / 2.3548200450309493;
   if (params.Antialiasing)
   {
     // Across the rays: a pixel's footprint at the far end (the largest); along them: the slice
@@ -237,17 +248,18 @@ std::vector<float> PreparePyramidInput(
     parallel)
 {
   const int dims[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
-  if (!(pyramid.AntialiasingSigma > 0) && params.Interpolation != Kernel::CubicBSpline)
+  const double blur = pyramid.BlurSigma();
+  if (!(blur > 0) && params.Interpolation != Kernel::CubicBSpline)
   {
     return {}; // the voxels themselves
   }
   std::vector<float> samples(voxels, voxels + VoxelCount(volume));
-  if (pyramid.AntialiasingSigma > 0)
+  if (blur > 0)
   {
     std::vector<float> smoothed(samples.size());
     for (int axis = 0; axis < 3; ++axis)
     {
-      const double sigma = pyramid.AntialiasingSigma / volume.Spacing(axis);
+      const double sigma = blur / volume.Spacing(axis);
       if (dims[axis] < 2 || sigma < 0.1)
       {
         continue;

@@ -21,7 +21,8 @@
  * pixel's footprint F at the far depth (z / f mm) grows past 0.58 voxels h, the volume is
  * low-passed first (antialiasing: a Gaussian of sigma sqrt((0.7 F)^2 - h^2 / 6), so that a
  * sample's blur is 0.7 footprints); a slice step dz longer than a voxel adds
- * sigma = sqrt(dz^2 - h^2) / 2 along the rays.
+ * sigma = sqrt(dz^2 - h^2) / 2 along the rays. A Feather (FWHM, mm) blurs the volume on purpose: a
+ * binary label mask warped this way becomes a matte with a Gaussian edge (thesis Fig. 4.13).
  */
 #pragma once
 
@@ -42,6 +43,7 @@ struct PyramidParams
   double DepthRange[2] = { 0, 0 }; ///< near, far depth in mm; 0 0: the volume's own
   Kernel Interpolation = Kernel::Linear;
   bool Antialiasing = true;
+  double Feather = 0.0; ///< FWHM (mm) of a Gaussian the volume is blurred with first (masks)
   float Fill = 0.0f; ///< value of samples outside the volume
 };
 
@@ -53,6 +55,9 @@ struct PyramidGeometry
   int Slices = 0;
   double FarDepth = 0.0, NearDepth = 0.0; ///< mm in front of the source
   double AntialiasingSigma = 0.0;         ///< mm; 0 when no low-pass was needed
+  double FeatherSigma = 0.0;              ///< mm: the Feather's sigma
+  /// The Gaussian the volume is blurred with before the warp, mm (antialiasing and feather).
+  double BlurSigma() const;
   int Width() const { return I1 - I0 + 1; }
   int Height() const { return J1 - J0 + 1; }
   /// Depth of slice k, mm.
@@ -83,7 +88,7 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
                            int kEnd, float* output);
 
-/// Copy of the volume the resampling reads: low-passed by the pyramid's AntialiasingSigma, then
+/// Copy of the volume the resampling reads: blurred by the pyramid's BlurSigma(), then
 /// turned into cubic B-spline coefficients for that kernel; empty when neither is needed (read
 /// the voxels themselves). `parallel(count, work)` runs work(begin, end) over [0, count) (threads
 /// and progress are the caller's).
