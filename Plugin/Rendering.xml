@@ -176,6 +176,30 @@
           Gradient: opacity weighted by the gradient magnitude. Shaded: lit colour.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Classification" label="Classification" command="SetClassification"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Transfer Functions" />
+          <Entry value="1" text="Materials" />
+        </EnumerationDomain>
+        <Documentation>
+          ParaView's colour and opacity maps, or material fractions: between two materials of
+          neighbouring values a sample is their mixture (partial volume), its colour the
+          opacity-weighted mixture of theirs.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Materials" label="Materials" command="AddMaterial"
+                            clean_command="RemoveAllMaterials" repeat_command="1"
+                            number_of_elements_per_command="5" number_of_elements="20"
+                            default_values="-1000 0 0 0 0 -100 1 0.9 0.5 0.005 40 0.8 0.2 0.1 0.01 1000 1 1 1 0.3">
+        <Documentation>
+          Materials: value, red, green, blue, opacity (per unit distance) each; the default is CT
+          air, fat, soft tissue and bone in HU.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Classification" value="1" />
+        </Hints>
+      </DoubleVectorProperty>
       <ProxyProperty name="ColorTransferFunction" label="Color Transfer Function"
                      command="SetColorTransferFunction">
         <ProxyGroupDomain name="groups">

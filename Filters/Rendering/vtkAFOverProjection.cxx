@@ -23,6 +23,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 #include <cmath>
+#include <limits>
 
 vtkStandardNewMacro(vtkAFOverProjection);
 vtkCxxSetObjectMacro(vtkAFOverProjection, ColorTransferFunction, vtkScalarsToColors);
@@ -134,6 +135,9 @@ vtkAFOverProjection::vtkAFOverProjection()
 {
   afvtk::UseThreadedBackend();
   this->SetNumberOfInputPorts(2);
+  // CT materials: air, fat, soft tissue, bone (HU; the thesis's heated-object colours).
+  this->Materials = { -1000, 0, 0, 0, 0, -100, 1, 0.9, 0.5, 0.005, 40, 0.8, 0.2, 0.1, 0.01,
+                      1000, 1, 1, 1, 0.3 };
 }
 
 int vtkAFOverProjection::FillInputPortInformation(int port, vtkInformation* info)
@@ -168,6 +172,22 @@ vtkMTimeType vtkAFOverProjection::GetMTime()
   return t;
 }
 
+void vtkAFOverProjection::AddMaterial(double value, double red, double green, double blue,
+                                      double opacity)
+{
+  this->Materials.insert(this->Materials.end(), { value, red, green, blue, opacity });
+  this->Modified();
+}
+
+void vtkAFOverProjection::RemoveAllMaterials()
+{
+  if (!this->Materials.empty())
+  {
+    this->Materials.clear();
+    this->Modified();
+  }
+}
+
 void vtkAFOverProjection::AddLightDirection(double x, double y, double z)
 {
   this->LightDirections.insert(this->LightDirections.end(), { x, y, z });
@@ -188,6 +208,8 @@ void vtkAFOverProjection::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Mode: " << af::CompositeModeName(static_cast<af::CompositeMode>(this->Mode))
      << "\n"
+     << indent << "Classification: " << (this->Classification == MATERIALS ? "materials" : "transfer functions")
+     << ", " << this->Materials.size() / 5 << " materials\n"
      << indent << "ColorTransferFunction: " << this->ColorTransferFunction << "\n"
      << indent << "OpacityTransferFunction: " << this->OpacityTransferFunction << "\n"
      << indent << "ScalarOpacityUnitDistance: " << this->ScalarOpacityUnitDistance << " mm\n"
@@ -298,7 +320,34 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     light.Direction = af::Vec3(&this->LightDirections[l]);
     params.Lights.push_back(light);
   }
-  if (this->Mode != ADDITIVE)
+  if (this->Mode != ADDITIVE && this->Classification == MATERIALS)
+  {
+    std::vector<af::Material> materials(this->Materials.size() / 5);
+    for (std::size_t m = 0; m < materials.size(); ++m)
+    {
+      const double* d = &this->Materials[5 * m];
+      materials[m].Value = d[0];
+      for (int k = 0; k < 3; ++k)
+      {
+        materials[m].Colour[k] = static_cast<float>(std::clamp(d[1 + k], 0.0, 1.0));
+      }
+      materials[m].Opacity = static_cast<float>(d[4]);
+    }
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const af::Material& m : materials)
+    {
+      lo = std::min(lo, m.Value);
+      hi = std::max(hi, m.Value);
+    }
+    std::string error;
+    if (!af::MaterialTable(materials, lo, hi, this->TableSize, params.Table, error))
+    {
+      vtkErrorMacro("Over Projection: " << error << ".");
+      return 0;
+    }
+    params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
+  }
+  else if (this->Mode != ADDITIVE)
   {
     double range[2];
     scalars->GetRange(range, 0);

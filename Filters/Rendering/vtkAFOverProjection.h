@@ -73,6 +73,23 @@ public:
   vtkGetObjectMacro(OpacityTransferFunction, vtkPiecewiseFunction);
   ///@}
 
+  enum ClassificationType
+  {
+    TRANSFER_FUNCTIONS = 0,
+    MATERIALS = 1
+  };
+
+  ///@{
+  /// How samples are classified: ParaView's transfer functions (default) or material fractions
+  /// (thesis 4.1.5): between two materials of neighbouring values a sample is their mixture; its
+  /// colour the opacity-weighted mixture of theirs. Materials: value, red, green, blue, opacity
+  /// each (default CT: air -1000, fat -100, soft tissue 40, bone 1000).
+  vtkSetClampMacro(Classification, int, TRANSFER_FUNCTIONS, MATERIALS);
+  vtkGetMacro(Classification, int);
+  void AddMaterial(double value, double red, double green, double blue, double opacity);
+  void RemoveAllMaterials();
+  ///@}
+
   ///@{
   /// Length in mm the opacity function's values refer to (default 1).
   vtkSetMacro(ScalarOpacityUnitDistance, double);
@@ -162,6 +179,8 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Mode = COLOUR_OPACITY;
+  int Classification = TRANSFER_FUNCTIONS;
+  std::vector<double> Materials; // value, r, g, b, opacity per material
   vtkScalarsToColors* ColorTransferFunction = nullptr;
   vtkPiecewiseFunction* OpacityTransferFunction = nullptr;
   double ScalarOpacityUnitDistance = 1.0;

@@ -171,7 +171,23 @@ print("mask (feathered label volume) vs sphere matte: RMS %.4f, 99th percentile 
 checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - a_matte).max() > 0.2,
               "a feathered label mask keeps what the feathered sphere matte keeps (RMS %.4f)" % np.sqrt((gap ** 2).mean()))
 
-# 6. Bad input.
+# 6. Material fractions: the opacity mixes linearly between neighbouring materials, so the
+# accumulated opacity equals that of an opacity map through the same points.
+materials = OverProjection(Input=pyramid, Mode="Opacity Only", Classification="Materials", TableSize=4096)
+points = [-1000.0, 0.0, -100.0, 0.005, 40.0, 0.01, 1000.0, 0.3]
+same = GetOpacityTransferFunction("MaterialCheck")
+same.Points = [x for v, a in zip(points[::2], points[1::2]) for x in (v, a, 0.5, 0.0)]
+grey = GetColorTransferFunction("MaterialCheck")
+grey.RescaleTransferFunction(-1000.0, 1000.0)
+through_map = OverProjection(Input=pyramid, Mode="Opacity Only", ColorTransferFunction=grey,
+                             OpacityTransferFunction=same, TableSize=4096)
+a_materials, _ = image_of(materials)
+a_map, _ = image_of(through_map)
+print("materials vs the same opacity map: largest opacity difference %.2e" % np.abs(a_materials[..., 3] - a_map[..., 3]).max())
+checks.expect(np.abs(a_materials[..., 3] - a_map[..., 3]).max() < 1e-3 and a_materials[..., 3].max() > 0.5,
+              "the material classification's opacity is the mixture of the materials'")
+
+# 7. Bad input.
 def fails_with(what, words, **properties):
     f = OverProjection(**properties)
     text = captured_messages(lambda: f.UpdatePipeline())
@@ -188,6 +204,8 @@ out = self.GetOutput(); out.ShallowCopy(self.GetInput())
 a = numpy_to_vtk(np.zeros((out.GetNumberOfPoints(), 3), dtype=np.float32), deep=1); a.SetName("V")
 out.GetPointData().SetScalars(a)""")
 fails_with("a three-component array", ["one-component"], Input=vector)
+fails_with("one material", ["two or more materials"], Input=pyramid, Classification="Materials",
+           Materials=[40.0, 1.0, 0.0, 0.0, 0.1])
 fails_with("a mask of another extent", ["same extent"], Input=pyramid, MaskMode="In",
            Mask=PerspectivePyramid(Input=mask_volume, Camera=OutputPort(phantom, 2), SliceSpacing=2.0))
 checks.finish()

@@ -190,6 +190,56 @@ Vec3 PyramidGradient(const float* samples, const PyramidGeometry& pyramid, int i
   return Gradient(samples, pyramid, RayGeometry(pyramid), ii, jj, k);
 }
 
+bool MaterialTable(std::vector<Material> materials, double minimum, double maximum, int entries,
+                   TransferTable& table, std::string& error)
+{
+  std::sort(materials.begin(), materials.end(),
+            [](const Material& a, const Material& b) { return a.Value < b.Value; });
+  if (materials.size() < 2 || entries < 2 || !(maximum > minimum) || !std::isfinite(minimum) ||
+      !std::isfinite(maximum))
+  {
+    error = "a material classification needs two or more materials and a scalar range";
+    return false;
+  }
+  for (std::size_t m = 0; m < materials.size(); ++m)
+  {
+    const Material& mat = materials[m];
+    if (!std::isfinite(mat.Value) || !(mat.Opacity >= 0.0f && mat.Opacity <= 1.0f) ||
+        (m > 0 && !(mat.Value > materials[m - 1].Value)))
+    {
+      error = "materials need finite, distinct values and opacities between 0 and 1";
+      return false;
+    }
+  }
+  table = TransferTable();
+  table.Minimum = minimum;
+  table.Maximum = maximum;
+  table.Colour.resize(3 * static_cast<std::size_t>(entries));
+  table.Opacity.resize(entries);
+  for (int e = 0; e < entries; ++e)
+  {
+    const double value = minimum + (maximum - minimum) * e / (entries - 1);
+    // The two materials around the value and the fraction of the upper one.
+    std::size_t upper = 1;
+    while (upper + 1 < materials.size() && value > materials[upper].Value)
+    {
+      ++upper;
+    }
+    const Material& a = materials[upper - 1];
+    const Material& b = materials[upper];
+    const double f = std::clamp((value - a.Value) / (b.Value - a.Value), 0.0, 1.0);
+    const double wa = (1.0 - f) * a.Opacity, wb = f * b.Opacity;
+    table.Opacity[e] = static_cast<float>(wa + wb);
+    for (int k = 0; k < 3; ++k)
+    {
+      table.Colour[3 * e + k] = static_cast<float>(
+        wa + wb > 0 ? (wa * a.Colour[k] + wb * b.Colour[k]) / (wa + wb)
+                    : (1.0 - f) * a.Colour[k] + f * b.Colour[k]);
+    }
+  }
+  return true;
+}
+
 double LargestGradient(const float* samples, const PyramidGeometry& pyramid)
 {
   const RayGeometry ray(pyramid);

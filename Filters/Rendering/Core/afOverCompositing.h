@@ -65,6 +65,23 @@ struct TransferTable
   int Entries() const { return static_cast<int>(this->Opacity.size()); }
 };
 
+/// A material of a material-fraction classification (thesis 4.1.5): its characteristic value
+/// (e.g. HU), colour and opacity (per unit distance).
+struct Material
+{
+  double Value = 0.0;
+  float Colour[3] = { 1.0f, 1.0f, 1.0f };
+  float Opacity = 0.0f;
+};
+
+/// The table of a material-fraction classification over [minimum, maximum]: between two
+/// materials of neighbouring values a sample is their mixture, the fractions linear in the value
+/// (partial volume), beyond the first and last it is all of that material. An entry's colour is
+/// the opacity-weighted mixture of the materials' colours, its opacity the mixture of theirs.
+/// Materials are sorted by value; fewer than two, or two of one value, is an error.
+bool MaterialTable(std::vector<Material> materials, double minimum, double maximum, int entries,
+                   TransferTable& table, std::string& error);
+
 struct CompositeLight
 {
   bool AtViewer = true;         ///< along each ray, towards the source

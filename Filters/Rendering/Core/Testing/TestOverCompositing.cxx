@@ -378,3 +378,33 @@ TEST(OverCompositing, BadParametersAreRefused)
   p.Mode = static_cast<af::CompositeMode>(9);
   EXPECT_NE(af::CheckComposite(p).find("mode"), std::string::npos);
 }
+
+TEST(OverCompositing, MaterialFractionsMixNeighbouringMaterials)
+{
+  // CT: air, fat, soft tissue, bone; a sample halfway between fat and soft tissue is half each.
+  std::vector<af::Material> materials(4);
+  const double values[4] = { -1000, -100, 40, 1000 };
+  const float opacities[4] = { 0.0f, 0.02f, 0.05f, 0.4f };
+  for (int m = 0; m < 4; ++m)
+  {
+    materials[m].Value = values[m];
+    materials[m].Opacity = opacities[m];
+    std::fill_n(materials[m].Colour, 3, 0.0f);
+    materials[m].Colour[m % 3] = 1.0f;
+  }
+  std::swap(materials[0], materials[2]); // any order
+  af::TransferTable table;
+  std::string error;
+  ASSERT_TRUE(af::MaterialTable(materials, -1100.0, 1100.0, 2201, table, error)) << error;
+  const auto entry = [&](double v) { return static_cast<int>(std::lround(v + 1100.0)); };
+  EXPECT_FLOAT_EQ(table.Opacity[entry(-1100)], 0.0f);                  // all air
+  EXPECT_NEAR(table.Opacity[entry(-30)], 0.5 * 0.02 + 0.5 * 0.05, 1e-6); // fat and soft tissue
+  EXPECT_NEAR(table.Opacity[entry(1100)], 0.4f, 1e-6);                 // all bone
+  // The colour is the opacity-weighted mixture: soft tissue (index 2, blue) outweighs fat.
+  const float* c = &table.Colour[3 * entry(-30)];
+  EXPECT_NEAR(c[2], 0.05 / 0.07, 1e-5);
+  EXPECT_NEAR(c[1], 0.02 / 0.07, 1e-5);
+  materials[1].Value = materials[0].Value;
+  EXPECT_FALSE(af::MaterialTable(materials, -1100.0, 1100.0, 100, table, error));
+  EXPECT_FALSE(af::MaterialTable({ materials[0] }, -1100.0, 1100.0, 100, table, error));
+}
