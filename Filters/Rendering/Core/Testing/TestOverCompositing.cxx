@@ -67,18 +67,36 @@ Scene Pyramid(const std::vector<float>& voxels, const af::GridGeometry& g, const
   s.Samples = Build(voxels, g, s.Pyramid, params);
   return s;
 }
-} // namespace
-
-TEST(OverCompositing, MatchesADoublePrecisionBackToFrontReference)
+/// A cube of 21^3 uniform random samples in 0..100, 1 mm voxels, centred on the origin.
+std::vector<float> RandomCube(unsigned seed, af::GridGeometry& g)
 {
-  std::mt19937 rng(3);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 100.0f);
-  const af::GridGeometry g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
+  g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
   std::vector<float> voxels(af::VoxelCount(g));
   for (float& v : voxels)
   {
     v = u(rng);
   }
+  return voxels;
+}
+
+/// White everywhere, the given opacities evenly over 0..100.
+af::TransferTable WhiteTable(const std::vector<float>& opacities)
+{
+  af::TransferTable t;
+  t.Minimum = 0;
+  t.Maximum = 100;
+  t.Colour.assign(3 * opacities.size(), 1.0f);
+  t.Opacity = opacities;
+  return t;
+}
+} // namespace
+
+TEST(OverCompositing, MatchesADoublePrecisionBackToFrontReference)
+{
+  af::GridGeometry g;
+  const std::vector<float> voxels = RandomCube(3, g);
   // A tiny image: 24 x 24 pixels looking at the cube.
   const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0.2, 1, 0.3), af::Vec3(0, 0, -1), 700.0, 11.5, 12.5);
   af::PyramidParams params = Params();
@@ -189,10 +207,7 @@ TEST(OverCompositing, OpacityDoesNotDependOnTheSliceSpacing)
   const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0, 1, 0), af::Vec3(0, 0, -1));
   af::CompositeParams p;
   p.Mode = af::CompositeMode::OpacityOnly;
-  p.Table.Minimum = 0;
-  p.Table.Maximum = 100;
-  p.Table.Colour.assign(6, 1.0f);
-  p.Table.Opacity = { 0.05f, 0.05f };
+  p.Table = WhiteTable({ 0.05f, 0.05f });
   std::vector<float> centre;
   for (double step : { 0.25, 0.5, 1.0 })
   {
@@ -261,10 +276,7 @@ TEST(OverCompositing, ShadingWithTheLightAtTheViewerBrightensFacingSurfaces)
   Scene s = Pyramid(voxels, g, P);
   af::CompositeParams p;
   p.Mode = af::CompositeMode::Shaded;
-  p.Table.Minimum = 0;
-  p.Table.Maximum = 100;
-  p.Table.Colour.assign(9, 1.0f);
-  p.Table.Opacity = { 0.0f, 0.0f, 1.0f }; // an opaque surface where the ball passes 50
+  p.Table = WhiteTable({ 0.0f, 0.0f, 1.0f }); // an opaque surface where the ball passes 50
   const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
   const auto pixel = [&](double u, double v)
   {
@@ -295,10 +307,7 @@ TEST(OverCompositing, MattesCutAndFeather)
   Scene s = Pyramid(voxels, g, P);
   af::CompositeParams p;
   p.Mode = af::CompositeMode::OpacityOnly;
-  p.Table.Minimum = 0;
-  p.Table.Maximum = 100;
-  p.Table.Colour.assign(6, 1.0f);
-  p.Table.Opacity = { 0.1f, 0.1f };
+  p.Table = WhiteTable({ 0.1f, 0.1f });
   // "in" a plane x <= 0: the image's u runs along -x here (source at +y, rows down -z), so the
   // pixels right of the centre keep their opacity and those left of it lose it.
   af::Matte plane;
@@ -330,14 +339,8 @@ TEST(OverCompositing, MattesCutAndFeather)
 
 TEST(OverCompositing, ThreadSplitsGiveTheSameImage)
 {
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<float> u(0.0f, 100.0f);
-  const af::GridGeometry g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
-  std::vector<float> voxels(af::VoxelCount(g));
-  for (float& v : voxels)
-  {
-    v = u(rng);
-  }
+  af::GridGeometry g;
+  const std::vector<float> voxels = RandomCube(9, g);
   const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0.2, 1, 0.3), af::Vec3(0, 0, -1));
   Scene s = Pyramid(voxels, g, P);
   af::CompositeParams p;
