@@ -122,26 +122,6 @@ vtkAFAngiogramReader::vtkAFAngiogramReader()
 
 vtkAFAngiogramReader::~vtkAFAngiogramReader() = default;
 
-void vtkAFAngiogramReader::SetFileName(const char* name)
-{
-  const std::string value = name ? name : "";
-  if (value != this->FileName)
-  {
-    this->FileName = value;
-    this->Modified();
-  }
-}
-
-void vtkAFAngiogramReader::SetSidecarFileName(const char* name)
-{
-  const std::string value = name ? name : "";
-  if (value != this->SidecarFileName)
-  {
-    this->SidecarFileName = value;
-    this->Modified();
-  }
-}
-
 int vtkAFAngiogramReader::CanReadFile(const char* name)
 {
   if (!name || !vtksys::SystemTools::FileExists(name, true))

@@ -47,14 +47,14 @@ public:
 
   ///@{
   /// The angiogram: a DICOM, PNG or TIFF file. Default none.
-  void SetFileName(const char* name);
+  vtkSetStdStringFromCharMacro(FileName);
   const char* GetFileName() const { return this->FileName.c_str(); }
   ///@}
 
   ///@{
   /// A JSON sidecar to use instead of the one found next to FileName. Default empty (look for
   /// "<FileName>.json", then FileName with ".json" for its extension).
-  void SetSidecarFileName(const char* name);
+  vtkSetStdStringFromCharMacro(SidecarFileName);
   const char* GetSidecarFileName() const { return this->SidecarFileName.c_str(); }
   ///@}
 

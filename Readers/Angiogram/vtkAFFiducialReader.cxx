@@ -22,16 +22,6 @@ vtkAFFiducialReader::vtkAFFiducialReader()
   this->SetNumberOfInputPorts(0);
 }
 
-void vtkAFFiducialReader::SetFileName(const char* name)
-{
-  const std::string value = name ? name : "";
-  if (value != this->FileName)
-  {
-    this->FileName = value;
-    this->Modified();
-  }
-}
-
 int vtkAFFiducialReader::CanReadFile(const char* name)
 {
   return name && vtksys::SystemTools::FileExists(name, true) &&

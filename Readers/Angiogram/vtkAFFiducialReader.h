@@ -35,7 +35,7 @@ public:
 
   ///@{
   /// A .csv, .fcsv or .mrk.json file. Default none.
-  void SetFileName(const char* name);
+  vtkSetStdStringFromCharMacro(FileName);
   const char* GetFileName() const { return this->FileName.c_str(); }
   ///@}
 

@@ -72,16 +72,6 @@ vtkAFMedicalVolumeReader::vtkAFMedicalVolumeReader()
 
 vtkAFMedicalVolumeReader::~vtkAFMedicalVolumeReader() = default;
 
-void vtkAFMedicalVolumeReader::SetFileName(const char* name)
-{
-  const std::string value = name ? name : "";
-  if (value != this->FileName)
-  {
-    this->FileName = value;
-    this->Modified();
-  }
-}
-
 void vtkAFMedicalVolumeReader::SetSeriesUID(const char* uid)
 {
   std::string value = uid ? uid : "";

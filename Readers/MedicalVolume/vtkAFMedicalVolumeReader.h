@@ -42,7 +42,7 @@ public:
 
   ///@{
   /// A NIfTI file, a DICOM file, or a folder of DICOM files. Default none.
-  void SetFileName(const char* name);
+  vtkSetStdStringFromCharMacro(FileName);
   const char* GetFileName() const { return this->FileName.c_str(); }
   ///@}
 
