@@ -229,6 +229,17 @@ FiducialSet Failure(FiducialSet set, const std::string& name, const FileError& e
   return set;
 }
 
+/// A parsed set as the readers return it: in its stored coordinates, a warning when it is empty.
+FiducialSet Finished(FiducialSet set, const std::string& name)
+{
+  set.Coordinates = set.Stored;
+  if (set.Points.empty())
+  {
+    set.Warnings.push_back("'" + name + "' holds no points");
+  }
+  return set;
+}
+
 /// The points of data lines laid out as `columns` (shared by CSV and .fcsv).
 void ReadRows(FiducialSet& set, const std::vector<std::string>& fields, const Columns& columns,
               int line, bool strictCount)
@@ -395,12 +406,7 @@ FiducialSet ParseFiducialCsv(const std::string& text, const std::string& name)
   {
     return Failure(set, name, e);
   }
-  set.Coordinates = set.Stored;
-  if (set.Points.empty())
-  {
-    set.Warnings.push_back("'" + name + "' holds no points");
-  }
-  return set;
+  return Finished(set, name);
 }
 
 FiducialSet ParseFiducialFcsv(const std::string& text, const std::string& name)
@@ -472,12 +478,7 @@ FiducialSet ParseFiducialFcsv(const std::string& text, const std::string& name)
   {
     return Failure(set, name, e);
   }
-  set.Coordinates = set.Stored;
-  if (set.Points.empty())
-  {
-    set.Warnings.push_back("'" + name + "' holds no points");
-  }
-  return set;
+  return Finished(set, name);
 }
 
 FiducialSet ParseFiducialMarkupsJson(const std::string& text, const std::string& name)
@@ -606,12 +607,7 @@ FiducialSet ParseFiducialMarkupsJson(const std::string& text, const std::string&
   {
     return Failure(set, name, FileError(0, e.what()));
   }
-  set.Coordinates = set.Stored;
-  if (set.Points.empty())
-  {
-    set.Warnings.push_back("'" + name + "' holds no points");
-  }
-  return set;
+  return Finished(set, name);
 }
 
 FiducialSet ReadFiducialFile(const std::string& path)
