@@ -22,6 +22,7 @@ paraview_add_plugin(AngioFusion
     AngioFusion::Angiogram AngioFusion::Rendering AngioFusion::OverComposite
   MODULE_FILES ${module_files}
   SERVER_MANAGER_XML
+    Angiograms.xml
     Filters.xml
     Readers.xml
     Rendering.xml
