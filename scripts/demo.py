@@ -3,7 +3,7 @@ simulated angiograms, localise the frame, recover the angiograms' cameras, rende
 geometry (the thesis's figures) and fuse it with the angiograms in stereo; then the same renderings
 of the real head CT. Reports what was made, how long it took and how well it overlays.
 
-    xvfb-run -a pvbatch scripts/demo.py --plugin build/lib/.../AngioFusion.so --output out/demo
+    scripts/with-xvfb pvbatch scripts/demo.py --plugin build/lib/.../AngioFusion.so --output out/demo
 """
 import argparse
 import json

@@ -4,7 +4,7 @@ head CT and the phantom CT, 512 x 512. Every image is compared with a reference:
 exact perspective ray marching at 8 samples per voxel of the same transfer function (numpy, this
 file). Prints time (best of N), the error against the reference, and the peak memory.
 
-Run: xvfb-run -a -s "-screen 0 1280x1024x24" pvpython Testing/Benchmarks/rendering_benchmark.py
+Run: scripts/with-xvfb pvpython Testing/Benchmarks/rendering_benchmark.py
      [--repeats N] [--reference-samples 8]      (or ./run bench)
 """
 import argparse

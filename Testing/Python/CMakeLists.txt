@@ -2,30 +2,22 @@
 # (Debian's ParaView renders through GLX only).
 find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
 find_program(PVBATCH_EXECUTABLE pvbatch REQUIRED)
-find_program(XVFB_RUN_EXECUTABLE xvfb-run REQUIRED)
+find_program(XVFB_EXECUTABLE Xvfb REQUIRED)
 set(plugin_file "$<TARGET_FILE:AngioFusion>")
-# Each Xvfb test starts its search for a free display at its own number, away from the :99 that
-# xvfb-run tries first, so it does not race another X server on the machine.
-set(angiofusion_display 140)
+# Each rendering test gets its own X server, which picks a display no other server holds.
+set(with_xvfb "${PROJECT_SOURCE_DIR}/scripts/with-xvfb")
 
 function (angiofusion_python_test name script)
   cmake_parse_arguments(arg "RENDERING" "TIMEOUT" "" ${ARGN})
   set(command "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}" --plugin "${plugin_file}")
   if (arg_RENDERING)
-    math(EXPR angiofusion_display "${angiofusion_display} + 3")
-    set(angiofusion_display "${angiofusion_display}" PARENT_SCOPE)
-    set(command "${XVFB_RUN_EXECUTABLE}" -a -n "${angiofusion_display}" -s "-screen 0 1280x1024x24"
-      ${command} --output "${CMAKE_CURRENT_BINARY_DIR}/${name}")
+    set(command "${with_xvfb}" ${command} --output "${CMAKE_CURRENT_BINARY_DIR}/${name}")
   endif ()
   add_test(NAME "${name}" COMMAND ${command})
   if (NOT arg_TIMEOUT)
     set(arg_TIMEOUT 300)
   endif ()
   set_tests_properties("${name}" PROPERTIES TIMEOUT "${arg_TIMEOUT}" LABELS "pvpython")
-  if (arg_RENDERING)
-    # xvfb-run -a picks a free display number racily: run one Xvfb test at a time.
-    set_tests_properties("${name}" PROPERTIES RESOURCE_LOCK xvfb)
-  endif ()
 endfunction ()
 
 angiofusion_python_test(Python.PluginLoads test_plugin_load.py)
@@ -63,7 +55,7 @@ set_tests_properties(Python.PluginLoadsFromSearchPath PROPERTIES
 # and shows the phantom; --dr keeps the user's settings (and their plugin list) out of it.
 find_program(PARAVIEW_GUI_EXECUTABLE paraview REQUIRED)
 add_test(NAME GUI.PluginLoadsInParaView
-  COMMAND "${XVFB_RUN_EXECUTABLE}" -a -n 170 -s "-screen 0 1280x1024x24" "${PARAVIEW_GUI_EXECUTABLE}" --dr
+  COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
     "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
     "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_plugin_load.py")
-set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT 180 LABELS "gui" RESOURCE_LOCK xvfb)
+set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT 180 LABELS "gui")
