@@ -81,6 +81,16 @@
         <BooleanDomain name="bool" />
         <Documentation>Low-pass the volume where a pixel's footprint or the slice step is coarser than a voxel.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PixelStep" label="Pixel Step" command="SetPixelStep"
+                         number_of_elements="1" default_values="1">
+        <IntRangeDomain name="range" min="0" max="64" />
+        <Documentation>
+          Detector pixels per pyramid column and row: 1 samples every pixel; s samples every s-th,
+          s^2 times fewer samples, and Over Projection interpolates the rendering back onto every
+          pixel (worth it where the pixels are much finer than the voxels); 0 picks the largest step
+          that needs no low-pass.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="FillWithMinimum" label="Fill With Minimum" command="SetFillWithMinimum"
                          number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool" />
@@ -306,6 +316,15 @@
         <DoubleRangeDomain name="range" min="0" max="1" />
         <Documentation>The colour falls by this fraction from the near to the far end of the pyramid.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Preintegrated" label="Preintegrated" command="SetPreintegrated"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Classify each segment between two slices as a whole, the scalar linear along it, instead
+          of each slice at its sample: for transfer functions with peaks or steps narrower than
+          the scalar's change from one slice to the next.
+        </Documentation>
+      </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Stereotaxy" />
       </Hints>

@@ -22,6 +22,7 @@
 #include <vtkSphere.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -223,17 +224,29 @@ void vtkAFOverProjection::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Matte: " << this->Matte << " mode " << this->MatteMode
      << ", feather " << this->MatteFeather << " mm\n"
      << indent << "MaskMode: " << this->MaskMode << "\n"
-     << indent << "DepthCueing: " << this->DepthCueing << "\n";
+     << indent << "DepthCueing: " << this->DepthCueing << "\n"
+     << indent << "Preintegrated: " << this->Preintegrated << "\n";
 }
 
 int vtkAFOverProjection::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
                                             vtkInformationVector* outputs)
 {
-  // The pyramid's pixel rectangle, one slice, in angiogram pixel coordinates.
+  // The pyramid's pixel rectangle, one slice, in angiogram pixel coordinates (a pyramid of
+  // PixelStep s has spacing s: its rendering is interpolated onto every detector pixel).
   vtkInformation* in = inputs[0]->GetInformationObject(0);
   vtkInformation* out = outputs->GetInformationObject(0);
   int extent[6];
   in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  double spacing[3] = { 1.0, 1.0, 1.0 };
+  if (in->Has(vtkDataObject::SPACING()))
+  {
+    in->Get(vtkDataObject::SPACING(), spacing);
+  }
+  const int step = std::max(1, static_cast<int>(std::lround(spacing[0])));
+  for (int a = 0; a < 4; ++a)
+  {
+    extent[a] *= step;
+  }
   extent[4] = extent[5] = 0;
   out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   out->Set(vtkDataObject::ORIGIN(), 0.0, 0.0, 0.0);
@@ -302,6 +315,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   // The compositing parameters.
   af::CompositeParams params;
   params.Mode = static_cast<af::CompositeMode>(this->Mode);
+  params.Preintegrated = this->Preintegrated;
   params.AdditiveOffset = this->AdditiveOffset;
   params.GradientScale = this->GradientScale;
   params.Ambient = this->Ambient;
@@ -421,24 +435,41 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     ? 0.5 * af::LargestGradient(samples, pyramid)
     : this->GradientScale;
 
-  // Composite, rows in parallel.
+  // Composite, rows in parallel; a coarser pyramid's rendering is then interpolated onto every
+  // detector pixel it spans.
   const int components = af::CompositeComponents(params.Mode);
-  int extent[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, 0 };
+  int detector[4];
+  af::DetectorExtent(pyramid, detector);
+  int extent[6] = { detector[0], detector[1], detector[2], detector[3], 0, 0 };
   output->SetExtent(extent);
   output->SetOrigin(0.0, 0.0, 0.0);
   output->SetSpacing(1.0, 1.0, 1.0);
   vtkNew<vtkFloatArray> rendering;
   rendering->SetName("Rendering");
   rendering->SetNumberOfComponents(components);
-  rendering->SetNumberOfTuples(static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height());
-  float* image = rendering->GetPointer(0);
-  if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, 1.0,
+  rendering->SetNumberOfTuples(static_cast<vtkIdType>(detector[1] - detector[0] + 1) *
+                               (detector[3] - detector[2] + 1));
+  const bool coarse = pyramid.PixelStep > 1;
+  std::vector<float> coarseImage(
+    coarse ? static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components : 0);
+  float* image = coarse ? coarseImage.data() : rendering->GetPointer(0);
+  const double compositeShare = coarse ? 0.9 : 1.0;
+  if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, compositeShare,
                                       [&](vtkIdType begin, vtkIdType end)
                                       {
                                         af::CompositeRows(samples, pyramid, params, gradientScale,
                                                           static_cast<int>(begin),
                                                           static_cast<int>(end), image);
-                                      }))
+                                      }) ||
+      (coarse &&
+       !afvtk::ParallelForWithProgress(this, detector[3] - detector[2] + 1, compositeShare, 1.0,
+                                       [&](vtkIdType begin, vtkIdType end)
+                                       {
+                                         af::UpsampleImage(image, pyramid, components, detector,
+                                                           static_cast<int>(begin),
+                                                           static_cast<int>(end),
+                                                           rendering->GetPointer(0));
+                                       })))
   {
     output->Initialize();
     return 1;
@@ -446,6 +477,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   output->GetPointData()->SetScalars(rendering);
   vtkFieldData* fd = output->GetFieldData();
   fd->PassData(input->GetFieldData());
+  fd->RemoveArray("PixelStep"); // the rendering has every detector pixel
   afvtk::AddString(fd, "RenderingMode", af::CompositeModeName(params.Mode));
   afvtk::AddValues(fd, "GradientScale", &gradientScale, 1);
   return 1;

@@ -8,7 +8,9 @@
  * chosen with SetInputArrayToProcess, else the active scalars.
  *
  * Output: a 2D vtkImageData over the pyramid's pixel rectangle (point (u, v, 0) is angiogram
- * pixel (u, v): origin 0, spacing 1, the input's i and j extent), point array "Rendering": float
+ * pixel (u, v): origin 0, spacing 1, the input's i and j extent; a pyramid of PixelStep s is
+ * rendered at its own pixels and interpolated bilinearly onto every detector pixel from s i0 to
+ * s i1, s j0 to s j1), point array "Rendering": float
  * premultiplied RGBA for the modes Opacity Only, Colour Opacity, Gradient and Shaded, one component
  * for Additive (the line integral of the scalar plus AdditiveOffset, units times mm). Field data:
  * the input's camera entries, "RenderingMode" and "GradientScale" (the one used).
@@ -19,7 +21,8 @@
  * per ScalarOpacityUnitDistance mm, corrected for each ray's segment length. A matte (a plane,
  * sphere or box implicit function, as ParaView's Clip uses) keeps the inside (MatteMode In) or the
  * outside (Out), feathered by a Gaussian edge of MatteFeather mm FWHM; DepthCueing darkens with
- * depth.
+ * depth. Preintegrated classifies the segments between slices (afOverCompositing.h): for transfer
+ * functions with narrow peaks or steps that coarse slices would step over.
  *
  * Changing the mode, a transfer function, the matte or the lighting re-renders only this filter:
  * the pyramid upstream is not warped again.
@@ -169,6 +172,16 @@ public:
   vtkGetMacro(DepthCueing, double);
   ///@}
 
+  ///@{
+  /// Pre-integrated classification of the segment between two slices, the scalar linear along it
+  /// (default off: each slice classified at its sample). Better for transfer functions narrower
+  /// than the change of the scalar from one slice to the next; for smooth ones sampling at the
+  /// slices is as close or closer.
+  vtkSetMacro(Preintegrated, bool);
+  vtkGetMacro(Preintegrated, bool);
+  vtkBooleanMacro(Preintegrated, bool);
+  ///@}
+
 protected:
   vtkAFOverProjection();
   ~vtkAFOverProjection() override;
@@ -195,6 +208,7 @@ protected:
   int MaskMode = NO_MATTE;
   double MatteFeather = 0.0;
   double DepthCueing = 0.0;
+  bool Preintegrated = false;
 
 private:
   vtkAFOverProjection(const vtkAFOverProjection&) = delete;

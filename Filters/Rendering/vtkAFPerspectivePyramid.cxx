@@ -59,6 +59,7 @@ void vtkAFPerspectivePyramid::FillParams(af::PyramidParams& params) const
   params.Antialiasing = this->Antialiasing;
   params.MaximumSlices = this->MaximumSlices;
   params.Feather = this->Feather;
+  params.PixelStep = this->PixelStep;
 }
 
 vtkAFPerspectivePyramid::vtkAFPerspectivePyramid()
@@ -79,6 +80,7 @@ void vtkAFPerspectivePyramid::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n"
      << indent << "OutsideValue: " << this->OutsideValue << "\n"
      << indent << "MaximumSlices: " << this->MaximumSlices << "\n"
+     << indent << "PixelStep: " << this->PixelStep << "\n"
      << indent << "Feather: " << this->Feather << " mm\n";
 }
 
@@ -132,6 +134,7 @@ int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationV
   }
   const int whole[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
   out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
+  out->Set(vtkDataObject::SPACING(), pyramid.PixelStep, pyramid.PixelStep, 1.0);
   vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT, 1);
   return 1;
 }
@@ -218,7 +221,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   int extent[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
   output->SetExtent(extent);
   output->SetOrigin(0.0, 0.0, 0.0);
-  output->SetSpacing(1.0, 1.0, 1.0);
+  output->SetSpacing(pyramid.PixelStep, pyramid.PixelStep, 1.0);
   // The previous pyramid's buffer when the size is the same (a new view of the same volume):
   // its pages are already mapped, which saves a fifth of the warp.
   const vtkIdType count = static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() * pyramid.Slices;
@@ -245,7 +248,12 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   output->GetPointData()->SetScalars(scalars);
 
   vtkFieldData* fd = output->GetFieldData();
-  afvtk::AddMatrix(fd, "ProjectionMatrix", pyramid.P);
+  // The detector's camera: the pyramid's own, its pixel grid refined back by the PixelStep.
+  af::Mat34 detector = pyramid.P;
+  detector.topRows<2>() *= pyramid.PixelStep;
+  afvtk::AddMatrix(fd, "ProjectionMatrix", detector);
+  const double pixelStep = pyramid.PixelStep;
+  afvtk::AddValues(fd, "PixelStep", &pixelStep, 1);
   const double size[2] = { double(params.ImageSize[0]), double(params.ImageSize[1]) };
   afvtk::AddValues(fd, "ImageSize", size, 2);
   std::vector<double> depths(pyramid.Slices);

@@ -9,14 +9,16 @@
  * angiogram whose field data carries "ProjectionMatrix" (the Stereotactic Phantom's). The image
  * size comes from ImageSize, else the camera (the angiogram's dimensions, or its "ImageSize").
  *
- * Output: a vtkImageData in pyramid space. Point (i, j, k) is detector pixel (u, v) = (i, j) at
- * slice k, k = 0 the farthest from the source; origin (0, 0, 0), spacing (1, 1, 1), the extent only
- * the pixels the volume covers (i0..i1, j0..j1) and the slices its depth range needs. Each slice is
+ * Output: a vtkImageData in pyramid space. Point (i, j, k) is detector pixel (u, v) = (s i, s j) at
+ * slice k, k = 0 the farthest from the source, s the PixelStep (1 by default); origin (0, 0, 0),
+ * spacing (s, s, 1), so that a point's x and y are its detector pixel; the extent only the pixels
+ * the volume covers (i0..i1, j0..j1) and the slices its depth range needs. Each slice is
  * the volume resampled once, from the source voxels, on the pixel grid scaled to its depth
  * (afPerspectivePyramid.h). Point scalars are float, named like the input array. Field data:
  * "ProjectionMatrix" (normalised: depth = x2 > 0 for the volume), "ImageSize", "PyramidDepths" (mm,
  * one per slice, far to near), "PyramidSliceSpacing" (mm), "AntialiasingSigma" (mm),
- * "PyramidInterpolation", "SourcePosition" and the camera's "ViewName" when it has one.
+ * "PyramidInterpolation", "PixelStep", "SourcePosition" and the camera's "ViewName" when it has one.
+ * "ProjectionMatrix" is the detector's camera whatever the PixelStep.
  *
  * @warning No camera, a camera without a projection matrix, an unknown image size, a volume
  * reaching behind the source or projecting outside the image, a non-finite or non-positive
@@ -108,6 +110,13 @@ public:
 
   ///@{
   /// Most slices allowed (default 4096): a guard against a pyramid that cannot fit in memory.
+  /// Detector pixels per pyramid column and row (default 1: every pixel; 0: the largest step that
+  /// needs no low-pass). A step s models s^2 times fewer samples; Over Projection interpolates its
+  /// rendering back onto the detector's pixels. Worth it where the detector's pixels are much finer
+  /// than the voxels.
+  vtkSetClampMacro(PixelStep, int, 0, 64);
+  vtkGetMacro(PixelStep, int);
+
   vtkSetMacro(MaximumSlices, int);
   vtkGetMacro(MaximumSlices, int);
   ///@}
@@ -129,6 +138,7 @@ protected:
   bool FillWithMinimum = true;
   double OutsideValue = 0.0;
   int MaximumSlices = 4096;
+  int PixelStep = 1;
   double Feather = 0.0;
 
 private:

@@ -7,6 +7,8 @@
 #include <vtkImageData.h>
 #include <vtkTable.h>
 
+#include <cmath>
+
 namespace afvtk
 {
 std::string ReadRenderingCamera(vtkDataObject* camera, af::Mat34& P, int size[2])
@@ -68,7 +70,17 @@ std::string ReadPyramidGeometry(vtkImageData* pyramid, af::PyramidGeometry& geom
     return "the input's PyramidDepths does not match its slices; connect the Perspective "
            "Pyramid output unchanged";
   }
+  // A coarser pyramid (PixelStep s) is the pyramid of the camera whose pixel u' is u / s.
+  vtkDataArray* step = pyramid->GetFieldData()->GetArray("PixelStep");
+  const double s = step && step->GetNumberOfTuples() > 0 ? step->GetComponent(0, 0) : 1.0;
+  if (!(s >= 1 && s <= 64 && s == std::floor(s)))
+  {
+    return "the input's PixelStep is not a whole number of pixels from 1 to 64; connect the "
+           "Perspective Pyramid output unchanged";
+  }
+  geometry.PixelStep = static_cast<int>(s);
   geometry.P = P;
+  geometry.P.topRows<2>() /= s;
   geometry.I0 = extent[0];
   geometry.I1 = extent[1];
   geometry.J0 = extent[2];
@@ -81,8 +93,8 @@ std::string ReadPyramidGeometry(vtkImageData* pyramid, af::PyramidGeometry& geom
     return "the input's PyramidDepths are not positive and decreasing; connect the Perspective "
            "Pyramid output unchanged";
   }
-  size[0] = extent[1] + 1;
-  size[1] = extent[3] + 1;
+  size[0] = geometry.PixelStep * extent[1] + 1;
+  size[1] = geometry.PixelStep * extent[3] + 1;
   vtkDataArray* imageSize = pyramid->GetFieldData()->GetArray("ImageSize");
   if (imageSize && imageSize->GetNumberOfComponents() * imageSize->GetNumberOfTuples() >= 2)
   {

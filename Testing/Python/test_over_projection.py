@@ -126,6 +126,49 @@ print("after a transfer-function and a mode change: pyramid ran %d times, the re
 checks.expect(runs["render"] == 2 and runs["pyramid"] == 0,
               "a transfer function or mode change re-renders only (pyramid %d, render %d)" % (runs["pyramid"], runs["render"]))
 
+# 3b. A pixel step: every second pixel's ray, the rendering interpolated back onto every pixel.
+coarse_pyramid = PerspectivePyramid(Input=localized, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, PixelStep=2)
+cp = servermanager.Fetch(coarse_pyramid)
+checks.expect(tuple(cp.GetSpacing()) == (2.0, 2.0, 1.0), "a pixel-step-2 pyramid has spacing 2 2 1 (%s)" % (cp.GetSpacing(),))
+checks.expect(cp.GetFieldData().GetArray("PixelStep").GetValue(0) == 2, "the pyramid records its PixelStep")
+P_fine = vtk_to_numpy(pyr.GetFieldData().GetArray("ProjectionMatrix")).reshape(3, 4)
+P_coarse = vtk_to_numpy(cp.GetFieldData().GetArray("ProjectionMatrix")).reshape(3, 4)
+checks.expect(np.allclose(P_fine, P_coarse), "its ProjectionMatrix stays the detector's camera")
+checks.expect(cp.GetNumberOfPoints() < 0.3 * pyr.GetNumberOfPoints(),
+              "a pixel step of 2 models about a quarter of the samples (%d vs %d)" % (cp.GetNumberOfPoints(), pyr.GetNumberOfPoints()))
+coarse_colour = OverProjection(Input=coarse_pyramid, Mode="Colour Opacity", ColorTransferFunction=ctf,
+                               OpacityTransferFunction=otf, TableSize=4096)
+fine_colour = OverProjection(Input=pyramid, Mode="Colour Opacity", ColorTransferFunction=ctf,
+                             OpacityTransferFunction=otf, TableSize=4096)
+fine_image, fe = image_of(fine_colour)
+coarse_image, ce = image_of(coarse_colour)
+checks.expect(ce[0] <= fe[0] and ce[1] >= fe[1] and ce[2] <= fe[2] and ce[3] >= fe[3] and ce[1] - fe[1] < 2,
+              "the stepped rendering covers the same detector pixels (%s vs %s)" % (ce, fe))
+
+
+def shifted_rms(du, dv):
+    """RMS of the stepped rendering, moved by (du, dv) pixels, against the every-pixel one."""
+    y0, x0 = fe[2] - ce[2] + dv + 2, fe[0] - ce[0] + du + 2
+    inner = fine_image[2:-2, 2:-2]
+    part = coarse_image[y0:y0 + inner.shape[0], x0:x0 + inner.shape[1]]
+    return np.sqrt((np.abs(part - inner).max(axis=2) ** 2).mean())
+
+
+step_rms = shifted_rms(0, 0)
+print("pixel step 2 vs every pixel: RMS %.4f, %d vs %d samples" % (step_rms, cp.GetNumberOfPoints(), pyr.GetNumberOfPoints()))
+checks.expect(step_rms < 0.03, "the pixel-step-2 rendering is the every-pixel one within RMS 0.03 (%.4f)" % step_rms)
+moved = [shifted_rms(du, dv) for du, dv in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+checks.expect(step_rms < 0.8 * min(moved), "registered to the pixel: RMS %.4f unmoved, %s a pixel off"
+              % (step_rms, ", ".join("%.4f" % m for m in moved)))
+fine_colour.Preintegrated = 1
+integrated_image, _ = image_of(fine_colour)
+pre_rms = np.sqrt((np.abs(integrated_image - fine_image).max(axis=2) ** 2).mean())
+print("pre-integrated vs sampled slices: RMS %.4f" % pre_rms)
+checks.expect(0 < pre_rms < 0.05, "Preintegrated changes the classification, slightly (%.4f)" % pre_rms)
+Delete(fine_colour)
+Delete(coarse_colour)
+Delete(coarse_pyramid)
+
 # 4. One and two threads: the same image.
 images = []
 for threads in (1, 2):

@@ -276,6 +276,7 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
   const double scale =
     p.Mode == CompositeMode::Additive ? 0.0 : (entries - 1) / (table.Maximum - table.Minimum);
   const bool needGradient = p.Mode == CompositeMode::Gradient || p.Mode == CompositeMode::Shaded;
+  const bool integrated = p.Preintegrated && p.Mode != CompositeMode::Additive;
   // Extinction per unit distance, -ln(1 - a), interpolated linearly between the entries: opacity
   // of a segment is then 1 - exp(-tau ds / d0), one exponential per sample, and weights (mattes,
   // surface strength) scale the amount of material, that is tau.
@@ -284,15 +285,63 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
   {
     extinction[e] = table.Opacity[e] >= 1.0f ? MaximumExtinction : -std::log1p(-static_cast<double>(table.Opacity[e]));
   }
+  // For pre-integration: I(e) = int_0^e tau and J_c(e) = int_0^e c tau over the table index (c tau
+  // taken as linear between entries, like tau).
+  std::vector<double> cumulative, cumulativeColour;
+  if (integrated)
+  {
+    cumulative.assign(entries, 0.0);
+    cumulativeColour.assign(3 * static_cast<std::size_t>(entries), 0.0);
+    for (int e = 1; e < entries; ++e)
+    {
+      cumulative[e] = cumulative[e - 1] + 0.5 * (extinction[e - 1] + extinction[e]);
+      for (int c = 0; c < 3; ++c)
+      {
+        cumulativeColour[3 * e + c] = cumulativeColour[3 * (e - 1) + c] +
+          0.5 * (extinction[e - 1] * table.Colour[3 * (e - 1) + c] + extinction[e] * table.Colour[3 * e + c]);
+      }
+    }
+  }
   std::vector<const Matte*> opacityMattes, ramps;
   for (const Matte& m : p.Mattes)
   {
     (m.Kind == Matte::DepthRamp ? ramps : opacityMattes).push_back(&m);
   }
+  const bool weighted = p.Mask || !opacityMattes.empty();
 
   std::vector<Vec3> direction(w);          // ray per unit depth, frame mm
   std::vector<double> segment(w), exponent(w);
   std::vector<double> T(w), C(3 * w), A(w), sum(w);
+  // Pre-integration: the front end of each pixel's segment (table index, I, J, matte weight).
+  std::vector<double> frontIndex, frontIntegral, frontColour, frontWeight;
+  if (integrated)
+  {
+    frontIndex.resize(w);
+    frontIntegral.resize(w);
+    frontColour.resize(3 * static_cast<std::size_t>(w));
+    frontWeight.resize(w);
+  }
+  // The mask and matte factor of pixel ii's sample on slice k.
+  const auto weightAt = [&](int ii, int jj, int k)
+  {
+    double weight = 1.0;
+    if (p.Mask)
+    {
+      const double m = std::clamp(
+        static_cast<double>(p.Mask[(static_cast<std::size_t>(k) * h + jj) * w + ii]), 0.0, 1.0);
+      weight *= p.MaskInside ? m : 1.0 - m;
+    }
+    if (!opacityMattes.empty())
+    {
+      const Vec3 X = ray.Source + ray.Depths[k] * direction[ii];
+      for (const Matte* m : opacityMattes)
+      {
+        weight *= MatteFactor(*m, X);
+      }
+    }
+    return weight;
+  };
+  constexpr double Unknown = -1.0; // a front weight not evaluated yet
   for (int jj = rowBegin; jj < rowEnd; ++jj)
   {
     const double v = pyramid.J0 + jj;
@@ -334,23 +383,79 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
         const int e = std::min(static_cast<int>(t), entries - 2);
         const double f = t - e;
-        double tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
-        if (!(tau > 0.0))
+        double tau, colour[3];
+        if (!integrated)
         {
-          continue;
-        }
-        if (p.Mask)
-        {
-          const double m = std::clamp(
-            static_cast<double>(p.Mask[(static_cast<std::size_t>(k) * h + jj) * w + ii]), 0.0, 1.0);
-          tau *= p.MaskInside ? m : 1.0 - m;
-        }
-        if (!opacityMattes.empty())
-        {
-          const Vec3 X = ray.Source + z * direction[ii];
-          for (const Matte* m : opacityMattes)
+          tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
+          if (!(tau > 0.0))
           {
-            tau *= MatteFactor(*m, X);
+            continue;
+          }
+          for (int c = 0; c < 3; ++c)
+          {
+            colour[c] = (1.0 - f) * table.Colour[3 * e + c] + f * table.Colour[3 * e + 3 + c];
+          }
+          if (weighted)
+          {
+            tau *= weightAt(ii, jj, k);
+          }
+        }
+        else
+        {
+          // The integrals at this (back) end of the segment; the nearest slice only opens one.
+          const double a = extinction[e], b = extinction[e + 1];
+          const double integral = cumulative[e] + f * (a + 0.5 * f * (b - a));
+          double integralColour[3];
+          for (int c = 0; c < 3; ++c)
+          {
+            const double ca = a * table.Colour[3 * e + c], cb = b * table.Colour[3 * e + 3 + c];
+            integralColour[c] = cumulativeColour[3 * e + c] + f * (ca + 0.5 * f * (cb - ca));
+          }
+          const bool first = k == n - 1;
+          const double dt = t - frontIndex[ii], dI = integral - frontIntegral[ii];
+          const double front = frontWeight[ii];
+          double mid[3] = { 0.0, 0.0, 0.0 };
+          if (first)
+          {
+            tau = 0.0;
+          }
+          else if (std::abs(dt) > 1e-3)
+          {
+            tau = dI / dt;
+            for (int c = 0; c < 3; ++c)
+            {
+              // dI and dJ share the sign of dt (tau, c tau >= 0).
+              mid[c] = dI != 0.0 ? std::clamp((integralColour[c] - frontColour[3 * ii + c]) / dI, 0.0, 1.0) : 0.0;
+            }
+          }
+          else
+          {
+            const double tm = 0.5 * (t + frontIndex[ii]);
+            const int em = std::min(static_cast<int>(tm), entries - 2);
+            const double fm = tm - em;
+            tau = (1.0 - fm) * extinction[em] + fm * extinction[em + 1];
+            for (int c = 0; c < 3; ++c)
+            {
+              mid[c] = (1.0 - fm) * table.Colour[3 * em + c] + fm * table.Colour[3 * em + 3 + c];
+            }
+          }
+          frontIndex[ii] = t;
+          frontIntegral[ii] = integral;
+          for (int c = 0; c < 3; ++c)
+          {
+            frontColour[3 * ii + c] = integralColour[c];
+            colour[c] = mid[c];
+          }
+          frontWeight[ii] = Unknown;
+          if (!(tau > 0.0))
+          {
+            continue;
+          }
+          if (weighted)
+          {
+            const double back = weightAt(ii, jj, k);
+            frontWeight[ii] = back;
+            tau *= 0.5 * (back + (front == Unknown ? weightAt(ii, jj, k + 1) : front));
           }
         }
         double shade = rampFactor;
@@ -393,19 +498,14 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         // Opacity for this segment's length.
         const double a = 1.0 - std::exp(-tau * exponent[ii]);
         const double weight = T[ii] * a;
-        if (p.Mode == CompositeMode::OpacityOnly)
-        {
-          A[ii] += weight;
-        }
-        else
+        if (p.Mode != CompositeMode::OpacityOnly)
         {
           for (int c = 0; c < 3; ++c)
           {
-            C[3 * ii + c] +=
-              weight * shade * ((1.0 - f) * table.Colour[3 * e + c] + f * table.Colour[3 * e + 3 + c]);
+            C[3 * ii + c] += weight * shade * colour[c];
           }
-          A[ii] += weight;
         }
+        A[ii] += weight;
         T[ii] *= 1.0 - a;
         if (T[ii] < p.TerminationTransmittance)
         {

@@ -31,6 +31,16 @@
  * Jacobian: grad_X f = M^T D^-T (df/di, df/dj, df/dk) with D = [[z, 0, -dz i], [0, z, -dz j],
  * [0, 0, -dz]].
  *
+ * Pre-integrated classification (Preintegrated): the scalar is taken as linear between two
+ * neighbouring slices and the segment between them classified as a whole, so that a transfer
+ * function's narrow peaks are not missed between slices. With I(t) = int_0^t tau and
+ * J_c(t) = int_0^t c tau (t the table index, tau linear between entries), a segment from scalar
+ * t_f (front) to t_b (back) gets the mean extinction (I(t_b) - I(t_f)) / (t_b - t_f) and the mean
+ * colour (J_c(t_b) - J_c(t_f)) / (I(t_b) - I(t_f)) (Engel, Kraus and Ertl 2001, without the
+ * attenuation inside one segment); close values fall back to the segment's mid value. Mattes and
+ * the mask weigh a segment by the mean of their factors at its two ends; the surface strength and
+ * the shading are those of its back sample.
+ *
  * Mattes multiply the extinction ("in": inside the shape; "out": outside it), feathered by a
  * Gaussian edge of the given FWHM; a depth ramp multiplies the colour (depth cueing). Every pixel depends
  * only on its own ray, so any split of the rows over threads gives the same image.
@@ -122,6 +132,7 @@ struct CompositeParams
   const float* Mask = nullptr;
   bool MaskInside = true;
   double TerminationTransmittance = 1e-6;
+  bool Preintegrated = false; ///< classify the segments between slices, not the slices
 };
 
 /// "" when the parameters can be used, else what to fix (empty or unequal table arrays, a

@@ -126,6 +126,10 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   {
     return "the interpolation must be Nearest, Linear, Cubic B-spline or Catmull-Rom";
   }
+  if (params.PixelStep < 0 || params.PixelStep > 64)
+  {
+    return "PixelStep must be 0 (automatic) or 1 to 64 detector pixels";
+  }
 
   // The volume's corners (cell convention: half a voxel beyond the outermost centres).
   std::vector<Vec3> corners;
@@ -185,6 +189,27 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   }
 
   const double voxel = volume.Spacing.minCoeff();
+  int pixelStep = params.PixelStep;
+  if (pixelStep == 0)
+  {
+    // The largest step whose footprint at the far depth needs no low-pass.
+    const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
+    const double footprint = pyramid.FarDepth * std::max(Minv.col(0).norm(), Minv.col(1).norm());
+    pixelStep = std::clamp(
+      static_cast<int>(TentSigma * voxel / (AntialiasingWidth * footprint) + 1e-9), 1, 64);
+  }
+  if (pixelStep > 1)
+  {
+    // The camera of every pixelStep-th pixel: u' = u / s.
+    const double s = pixelStep;
+    pyramid.P.topRows<2>() /= s;
+    pyramid.I0 = static_cast<int>(std::floor(pyramid.I0 / s));
+    pyramid.J0 = static_cast<int>(std::floor(pyramid.J0 / s));
+    pyramid.I1 = static_cast<int>(std::ceil(pyramid.I1 / s));
+    pyramid.J1 = static_cast<int>(std::ceil(pyramid.J1 / s));
+  }
+  pyramid.PixelStep = pixelStep;
+
   const double step = params.SliceSpacing > 0 ? params.SliceSpacing : voxel;
   const double slices = std::ceil((pyramid.FarDepth - pyramid.NearDepth) / step - 1e-9) + 1.0;
   const double samples = slices * pyramid.Width() * pyramid.Height();
@@ -210,6 +235,53 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
       std::max(along, across > kernel ? std::sqrt(across * across - kernel * kernel) : 0.0);
   }
   return "";
+}
+
+void DetectorExtent(const PyramidGeometry& pyramid, int extent[4])
+{
+  const int s = pyramid.PixelStep;
+  extent[0] = s * pyramid.I0;
+  extent[1] = s * pyramid.I1;
+  extent[2] = s * pyramid.J0;
+  extent[3] = s * pyramid.J1;
+}
+
+void UpsampleImage(const float* coarse, const PyramidGeometry& pyramid, int components,
+                   const int extent[4], int rowBegin, int rowEnd, float* fine)
+{
+  const int s = pyramid.PixelStep, w = pyramid.Width(), h = pyramid.Height();
+  const int fineWidth = extent[1] - extent[0] + 1;
+  // Per column: the left coarse column and its weight (the same for every row).
+  std::vector<int> left(fineWidth);
+  std::vector<float> weight(fineWidth);
+  for (int c = 0; c < fineWidth; ++c)
+  {
+    const int offset = extent[0] + c - s * pyramid.I0;
+    left[c] = std::min(offset / s, w - 2 >= 0 ? w - 2 : 0);
+    weight[c] = w > 1 ? static_cast<float>(offset - s * left[c]) / s : 0.0f;
+  }
+  for (int r = rowBegin; r < rowEnd; ++r)
+  {
+    const int offset = extent[2] + r - s * pyramid.J0;
+    const int top = std::min(offset / s, h - 2 >= 0 ? h - 2 : 0);
+    const float t = h > 1 ? static_cast<float>(offset - s * top) / s : 0.0f;
+    const float* row0 = coarse + static_cast<std::size_t>(top) * w * components;
+    const float* row1 = h > 1 ? row0 + static_cast<std::size_t>(w) * components : row0;
+    float* out = fine + static_cast<std::size_t>(r) * fineWidth * components;
+    for (int c = 0; c < fineWidth; ++c)
+    {
+      const float f = weight[c];
+      const float* a = row0 + static_cast<std::size_t>(left[c]) * components;
+      const float* b = row1 + static_cast<std::size_t>(left[c]) * components;
+      const int next = w > 1 ? components : 0;
+      for (int q = 0; q < components; ++q)
+      {
+        const float upper = a[q] + f * (a[q + next] - a[q]);
+        const float lower = b[q] + f * (b[q + next] - b[q]);
+        out[static_cast<std::size_t>(c) * components + q] = upper + t * (lower - upper);
+      }
+    }
+  }
 }
 
 Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, int k)

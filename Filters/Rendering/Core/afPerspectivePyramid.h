@@ -23,6 +23,13 @@
  * sample's blur is 0.7 footprints); a slice step dz longer than a voxel adds
  * sigma = sqrt(dz^2 - h^2) / 2 along the rays. A Feather (FWHM, mm) blurs the volume on purpose: a
  * binary label mask warped this way becomes a matte with a Gaussian edge (thesis Fig. 4.13).
+ *
+ * A PixelStep s > 1 samples every s-th pixel of each row and column: the pyramid is that of the
+ * camera diag(1/s, 1/s, 1) P, whose pixel u' is the detector's u = s u'. Where the detector's
+ * pixels are much finer than the voxels (a 512-pixel angiogram of a head CT at 1 mm: about 3 pixels
+ * to a voxel), this models what the voxels support with s^2 times fewer samples; the rendering is
+ * then interpolated back onto the detector's pixels (UpsampleImage). PixelStep 0 picks the
+ * largest s whose footprint at the far depth needs no low-pass (0.58 of the smallest voxel).
  */
 #pragma once
 
@@ -45,12 +52,15 @@ struct PyramidParams
   bool Antialiasing = true;
   double Feather = 0.0; ///< FWHM (mm) of a Gaussian the volume is blurred with first (masks)
   float Fill = 0.0f; ///< value of samples outside the volume
+  int PixelStep = 1; ///< detector pixels per pyramid column and row; 0: automatic
 };
 
-/// Where a pyramid lies: pixels [I0, I1] x [J0, J1] of the detector, N slices from far to near.
+/// Where a pyramid lies: pixels [I0, I1] x [J0, J1] of its camera P, N slices from far to near.
+/// With PixelStep s, P's pixel (i, j) is the detector's (s i, s j).
 struct PyramidGeometry
 {
   Mat34 P = Mat34::Zero(); ///< normalised: unit last-row direction, the volume in front (z > 0)
+  int PixelStep = 1;
   int I0 = 0, I1 = -1, J0 = 0, J1 = -1;
   int Slices = 0;
   double FarDepth = 0.0, NearDepth = 0.0; ///< mm in front of the source
@@ -87,6 +97,18 @@ Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, i
 void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
                            int kEnd, float* output);
+
+/// The detector pixels a pyramid's pixels span, [u0, u1] x [v0, v1]: its own rectangle for
+/// PixelStep 1, else (s I0 .. s I1) x (s J0 .. s J1), which may reach up to s - 1 pixels beyond
+/// the image.
+void DetectorExtent(const PyramidGeometry& pyramid, int extent[4]);
+
+/// Interpolate an image of `components` floats per pixel sampled on the pyramid's pixels (every
+/// PixelStep-th detector pixel) onto the detector pixels of `extent` (DetectorExtent), bilinearly
+/// (premultiplied colour and opacity interpolate as they composite). Rows [rowBegin, rowEnd) of
+/// the detector extent are written, so threads may share the work.
+void UpsampleImage(const float* coarse, const PyramidGeometry& pyramid, int components,
+                   const int extent[4], int rowBegin, int rowEnd, float* fine);
 
 /// Copy of the volume the resampling reads: blurred by the pyramid's BlurSigma(), then
 /// turned into cubic B-spline coefficients for that kernel; empty when neither is needed (read

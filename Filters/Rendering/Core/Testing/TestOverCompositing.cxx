@@ -1,12 +1,14 @@
 // Over compositing of a perspective pyramid: the over operator against a double-precision
 // back-to-front reference, the additive projection of a single voxel landing where P puts it,
 // opacity independent of the slice spacing, gradients in frame mm, shading, mattes, thread
-// independence and bad parameters.
+// independence, pre-integrated classification (exact on a constant ray, catching a narrow peak)
+// and bad parameters.
 #include "PyramidScenes.h"
 #include "afOverCompositing.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -346,9 +348,13 @@ TEST(OverCompositing, ThreadSplitsGiveTheSameImage)
   af::CompositeParams p;
   p.Mode = af::CompositeMode::Shaded;
   p.Table = RandomTable(32, 0.0, 100.0, 4, 0.5);
-  const std::vector<float> one = Render(s.Samples, s.Pyramid, p, 1);
-  const std::vector<float> three = Render(s.Samples, s.Pyramid, p, 3);
-  EXPECT_EQ(one, three);
+  for (bool preintegrated : { false, true })
+  {
+    p.Preintegrated = preintegrated;
+    const std::vector<float> one = Render(s.Samples, s.Pyramid, p, 1);
+    const std::vector<float> three = Render(s.Samples, s.Pyramid, p, 3);
+    EXPECT_EQ(one, three);
+  }
 }
 
 TEST(OverCompositing, BadParametersAreRefused)
@@ -410,4 +416,70 @@ TEST(OverCompositing, MaterialFractionsMixNeighbouringMaterials)
   materials[1].Value = materials[0].Value;
   EXPECT_FALSE(af::MaterialTable(materials, -1100.0, 1100.0, 100, table, error));
   EXPECT_FALSE(af::MaterialTable({ materials[0] }, -1100.0, 1100.0, 100, table, error));
+}
+
+namespace
+{
+/// One pixel's ray along +z (P = [I | 0]), `n` slices from depth 100 to 160 mm, the scalar a
+/// smooth function of depth: 0.5 + 0.45 sin(0.35 z).
+struct Ray
+{
+  af::PyramidGeometry Pyramid;
+  std::vector<float> Samples;
+  explicit Ray(int n)
+  {
+    this->Pyramid.P << 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0;
+    this->Pyramid.I0 = this->Pyramid.I1 = this->Pyramid.J0 = this->Pyramid.J1 = 0;
+    this->Pyramid.Slices = n;
+    this->Pyramid.NearDepth = 100.0;
+    this->Pyramid.FarDepth = 160.0;
+    for (int k = 0; k < n; ++k)
+    {
+      this->Samples.push_back(static_cast<float>(0.5 + 0.45 * std::sin(0.35 * this->Pyramid.Depth(k))));
+    }
+  }
+};
+} // namespace
+
+TEST(OverCompositing, PreintegrationOfAConstantRayIsItsExactOpacity)
+{
+  Ray ray(41);
+  std::fill(ray.Samples.begin(), ray.Samples.end(), 0.3f);
+  af::CompositeParams p;
+  p.Table = WhiteTable({ 0.05f, 0.05f });
+  p.Table.Maximum = 1.0;
+  p.Preintegrated = true;
+  const std::vector<float> image = Render(ray.Samples, ray.Pyramid, p);
+  // 40 segments of 1.5 mm between the 41 slices.
+  const double expected = 1.0 - std::pow(1.0 - 0.05, 40 * 1.5);
+  EXPECT_NEAR(image[3], expected, 1e-6);
+  EXPECT_NEAR(image[0], expected, 1e-6);
+}
+
+TEST(OverCompositing, PreintegrationCatchesANarrowPeakThatSlicesStepOver)
+{
+  // Opacity only in a narrow band of the scalar (a Gaussian of 0.03 about 0.7), colour a ramp:
+  // the scalar crosses the band in well under a slice.
+  af::CompositeParams p;
+  const int entries = 1024;
+  p.Table.Minimum = 0.0;
+  p.Table.Maximum = 1.0;
+  for (int e = 0; e < entries; ++e)
+  {
+    const double x = e / (entries - 1.0);
+    p.Table.Opacity.push_back(static_cast<float>(0.3 * std::exp(-std::pow((x - 0.7) / 0.03, 2))));
+    p.Table.Colour.insert(p.Table.Colour.end(), { static_cast<float>(x), static_cast<float>(1 - x), 0.5f });
+  }
+  // The truth: 20000 slices, each classified at its sample.
+  const Ray fine(20000);
+  const std::vector<float> truth = Render(fine.Samples, fine.Pyramid, p);
+  const Ray coarse(61); // 1 mm slices
+  const std::vector<float> sampled = Render(coarse.Samples, coarse.Pyramid, p);
+  p.Preintegrated = true;
+  const std::vector<float> integrated = Render(coarse.Samples, coarse.Pyramid, p);
+  for (int c = 0; c < 4; ++c)
+  {
+    EXPECT_NEAR(integrated[c], truth[c], 2e-3) << "component " << c;
+  }
+  EXPECT_GT(std::abs(sampled[3] - truth[3]), 0.05); // what the slices alone make of it
 }

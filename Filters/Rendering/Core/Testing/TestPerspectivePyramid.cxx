@@ -1,12 +1,14 @@
 // The perspective viewing pyramid: samples on the pixel rays at their depths (exact for linear
 // data with linear and cubic B-spline kernels, 1e4 mm from the origin), the thesis's per-slice
 // scaling as the special case of a volume turned to the view, mirrored cameras, planning of the
-// depth range and pixel rectangle, antialiasing, and the errors of bad geometry.
+// depth range and pixel rectangle, antialiasing, pixel steps and their upsampling, and the errors
+// of bad geometry.
 #include "PyramidScenes.h"
 #include "afPerspectivePyramid.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -268,4 +270,99 @@ TEST(PerspectivePyramid, BadGeometryIsAnError)
   p = params;
   p.Interpolation = af::Kernel::LanczosSinc;
   fails(g, P, p, "interpolation");
+}
+
+TEST(PerspectivePyramid, APixelStepSamplesEveryStepthPixelRay)
+{
+  // A 40 mm volume of 2 mm voxels under 0.4 mm pixels (0.3 mm at the volume): about 6 pixels a
+  // voxel, the case a pixel step is for.
+  const af::Vec3 offset(1e4, -2e4, 5e3);
+  const af::GridGeometry g = Grid(offset + af::Vec3(-20, -20, -20), af::Vec3(2, 2, 2), 21);
+  const af::Mat34 P = Camera(offset, af::Vec3(0.3, 1, 0.2), af::Vec3(0, 0, -1));
+  af::PyramidParams params = Params();
+  af::PyramidGeometry fine, coarse;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, fine), "");
+  params.PixelStep = 3;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, coarse), "");
+  EXPECT_EQ(coarse.PixelStep, 3);
+  EXPECT_EQ(coarse.Slices, fine.Slices);
+  // Coarse pixel (i, j) is detector pixel (3 i, 3 j), on every slice.
+  for (int k : { 0, coarse.Slices - 1 })
+  {
+    for (int i : { coarse.I0, coarse.I1 })
+    {
+      const af::Vec3 X = coarse.Point(i, coarse.J1, k);
+      const af::Vec3 h = fine.P * X.homogeneous();
+      EXPECT_NEAR(h(0) / h(2), 3.0 * i, 1e-8);
+      EXPECT_NEAR(h(1) / h(2), 3.0 * coarse.J1, 1e-8);
+      EXPECT_NEAR(h(2), fine.Depth(k), 1e-7);
+    }
+  }
+  // The detector pixels it spans cover the fine pyramid's, by less than a step.
+  int extent[4];
+  af::DetectorExtent(coarse, extent);
+  EXPECT_LE(extent[0], fine.I0);
+  EXPECT_GT(extent[0], fine.I0 - 3);
+  EXPECT_GE(extent[1], fine.I1);
+  EXPECT_LT(extent[1], fine.I1 + 3);
+  EXPECT_LE(extent[2], fine.J0);
+  EXPECT_GE(extent[3], fine.J1);
+
+  // Automatic: the largest step with no low-pass (one more would need one).
+  params.PixelStep = 0;
+  af::PyramidGeometry automatic, beyond;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, automatic), "");
+  EXPECT_GT(automatic.PixelStep, 1);
+  EXPECT_EQ(automatic.AntialiasingSigma, 0.0);
+  params.PixelStep = automatic.PixelStep + 1;
+  ASSERT_EQ(af::PlanPyramid(g, P, params, beyond), "");
+  EXPECT_GT(beyond.AntialiasingSigma, 0.0);
+
+  params.PixelStep = -1;
+  EXPECT_NE(af::PlanPyramid(g, P, params, coarse).find("PixelStep"), std::string::npos);
+  params.PixelStep = 65;
+  EXPECT_NE(af::PlanPyramid(g, P, params, coarse).find("PixelStep"), std::string::npos);
+}
+
+TEST(PerspectivePyramid, UpsamplingReproducesABilinearImageOnEveryDetectorPixel)
+{
+  af::PyramidGeometry coarse;
+  coarse.PixelStep = 4;
+  coarse.I0 = 3;
+  coarse.I1 = 9;
+  coarse.J0 = 5;
+  coarse.J1 = 8;
+  // Two components: 1 + 0.5 u - 0.25 v + 0.01 u v and its negative, on coarse pixels.
+  const auto f = [](double u, double v) { return 1.0 + 0.5 * u - 0.25 * v + 0.01 * u * v; };
+  const int w = coarse.Width(), h = coarse.Height();
+  std::vector<float> image(static_cast<std::size_t>(w) * h * 2);
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const double u = 4.0 * (coarse.I0 + i), v = 4.0 * (coarse.J0 + j);
+      image[2 * (j * w + i)] = static_cast<float>(f(u, v));
+      image[2 * (j * w + i) + 1] = static_cast<float>(-f(u, v));
+    }
+  }
+  int extent[4];
+  af::DetectorExtent(coarse, extent);
+  ASSERT_EQ(extent[0], 12);
+  ASSERT_EQ(extent[1], 36);
+  const int fw = extent[1] - extent[0] + 1, fh = extent[3] - extent[2] + 1;
+  std::vector<float> fine(static_cast<std::size_t>(fw) * fh * 2, -99.0f);
+  // In two halves, as two threads would.
+  af::UpsampleImage(image.data(), coarse, 2, extent, 0, fh / 2, fine.data());
+  af::UpsampleImage(image.data(), coarse, 2, extent, fh / 2, fh, fine.data());
+  double worst = 0.0;
+  for (int r = 0; r < fh; ++r)
+  {
+    for (int c = 0; c < fw; ++c)
+    {
+      const double expected = f(extent[0] + c, extent[2] + r);
+      worst = std::max(worst, std::abs(fine[2 * (r * fw + c)] - expected));
+      worst = std::max(worst, std::abs(fine[2 * (r * fw + c) + 1] + expected));
+    }
+  }
+  EXPECT_LT(worst, 2e-5);
 }
