@@ -496,7 +496,8 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
           continue;
         }
         // Opacity for this segment's length.
-        const double a = 1.0 - std::exp(-tau * exponent[ii]);
+        // Single precision is ample for one segment's opacity (the sums stay double).
+        const double a = 1.0 - std::exp(static_cast<float>(-tau * exponent[ii]));
         const double weight = T[ii] * a;
         if (p.Mode != CompositeMode::OpacityOnly)
         {

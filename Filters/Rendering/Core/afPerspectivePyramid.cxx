@@ -300,16 +300,79 @@ Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, i
   return map;
 }
 
+namespace
+{
+/// One slice with the linear kernel: a sample whose eight taps all lie inside the volume is
+/// interpolated here, one clearly outside gets the fill, and the thin shell between (border
+/// half-voxels, mirrored taps) goes through the general resampler, so the result is its own.
+void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
+                         const std::array<int, 3>& sliceDims, const Mat4& map, float fill,
+                         float* slice)
+{
+  const int nx = volume.Dimensions[0], ny = volume.Dimensions[1], nz = volume.Dimensions[2];
+  const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * ny;
+  // Beyond this much past the half-voxel border a sample is outside whatever the tolerance.
+  constexpr double Margin = 1e-3;
+  const double lo = -0.5 - Margin;
+  const double hx = nx - 0.5 + Margin, hy = ny - 0.5 + Margin, hz = nz - 0.5 + Margin;
+  const double dx = map(0, 0), dy = map(1, 0), dz = map(2, 0);
+  const int w = sliceDims[0];
+  for (int j = 0; j < sliceDims[1]; ++j)
+  {
+    const double x0 = map(0, 3) + j * map(0, 1), y0 = map(1, 3) + j * map(1, 1),
+                 z0 = map(2, 3) + j * map(2, 1);
+    float* out = slice + static_cast<std::size_t>(j) * w;
+    for (int i = 0; i < w; ++i)
+    {
+      const double x = x0 + i * dx, y = y0 + i * dy, z = z0 + i * dz;
+      if (x < lo || y < lo || z < lo || x > hx || y > hy || z > hz)
+      {
+        out[i] = fill;
+        continue;
+      }
+      // floor() for values above -1 (anything lower fails the test below anyway).
+      const int fx = static_cast<int>(x + 1.0) - 1, fy = static_cast<int>(y + 1.0) - 1,
+                fz = static_cast<int>(z + 1.0) - 1;
+      if (fx < 0 || fy < 0 || fz < 0 || fx > nx - 2 || fy > ny - 2 || fz > nz - 2)
+      {
+        const std::size_t at = static_cast<std::size_t>(j) * w + i;
+        ResampleIndexMap(samples, volume, sliceDims, map, Kernel::Linear, fill, at, at + 1, slice);
+        continue;
+      }
+      const float tx = static_cast<float>(x - fx), ty = static_cast<float>(y - fy),
+                  tz = static_cast<float>(z - fz);
+      const float* p = samples + fx + fy * sy + fz * sz;
+      const float a = p[0] + tx * (p[1] - p[0]);
+      const float b = p[sy] + tx * (p[sy + 1] - p[sy]);
+      const float c = p[sz] + tx * (p[sz + 1] - p[sz]);
+      const float d = p[sz + sy] + tx * (p[sz + sy + 1] - p[sz + sy]);
+      const float near = a + ty * (b - a), far = c + ty * (d - c);
+      out[i] = near + tz * (far - near);
+    }
+  }
+}
+} // namespace
+
 void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
                            int kEnd, float* output)
 {
   const std::array<int, 3> sliceDims{ pyramid.Width(), pyramid.Height(), 1 };
   const std::size_t sliceSize = static_cast<std::size_t>(sliceDims[0]) * sliceDims[1];
+  const bool fast = params.Interpolation == Kernel::Linear && volume.Dimensions[0] > 1 &&
+    volume.Dimensions[1] > 1 && volume.Dimensions[2] > 1;
   for (int k = kBegin; k < kEnd; ++k)
   {
-    ResampleIndexMap(samples, volume, sliceDims, SliceIndexMap(volume, pyramid, k),
-                     params.Interpolation, params.Fill, 0, sliceSize, output + k * sliceSize);
+    const Mat4 map = SliceIndexMap(volume, pyramid, k);
+    if (fast)
+    {
+      ResampleSliceLinear(samples, volume, sliceDims, map, params.Fill, output + k * sliceSize);
+    }
+    else
+    {
+      ResampleIndexMap(samples, volume, sliceDims, map, params.Interpolation, params.Fill, 0,
+                       sliceSize, output + k * sliceSize);
+    }
   }
 }
 
@@ -332,7 +395,8 @@ std::vector<float> PreparePyramidInput(
     for (int axis = 0; axis < 3; ++axis)
     {
       const double sigma = blur / volume.Spacing(axis);
-      if (dims[axis] < 2 || sigma < 0.1)
+      // Below a quarter sample a Gaussian's neighbours weigh under 4e-4: no blur worth a pass.
+      if (dims[axis] < 2 || sigma < 0.25)
       {
         continue;
       }
