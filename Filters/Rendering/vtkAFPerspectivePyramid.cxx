@@ -222,16 +222,37 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   output->SetExtent(extent);
   output->SetOrigin(0.0, 0.0, 0.0);
   output->SetSpacing(pyramid.PixelStep, pyramid.PixelStep, 1.0);
-  // The previous pyramid's buffer when the size is the same (a new view of the same volume):
-  // its pages are already mapped, which saves a fifth of the warp.
+  // A previous pyramid's buffer when the size is the same (a new view of the same volume): its
+  // pages are already mapped; touching 256 MB of fresh pages costs more than the warp itself.
   const vtkIdType count = static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() * pyramid.Slices;
-  if (!this->Buffer || this->Buffer->GetReferenceCount() > 1 ||
-      this->Buffer->GetNumberOfTuples() != count)
+  // A buffer is reused only when nothing else holds it (no output of ours, no copy downstream).
+  vtkSmartPointer<vtkFloatArray>* free = nullptr;
+  for (auto& buffer : this->Buffers)
   {
-    this->Buffer = vtkSmartPointer<vtkFloatArray>::New();
-    this->Buffer->SetNumberOfTuples(count);
+    if (buffer && buffer->GetReferenceCount() == 1 && buffer->GetNumberOfTuples() == count)
+    {
+      free = &buffer;
+      break;
+    }
   }
-  vtkFloatArray* scalars = this->Buffer;
+  if (!free)
+  {
+    // Replace one that is not of this size or not free, the older first.
+    free = &this->Buffers[0];
+    for (auto& buffer : this->Buffers)
+    {
+      if (!buffer || buffer->GetNumberOfTuples() != count || buffer->GetReferenceCount() == 1)
+      {
+        free = &buffer;
+        break;
+      }
+    }
+    *free = vtkSmartPointer<vtkFloatArray>::New();
+    (*free)->SetNumberOfTuples(count);
+  }
+  // The one used now goes second, so that the older is tried first next time.
+  std::swap(*free, this->Buffers[1]);
+  vtkFloatArray* scalars = this->Buffers[1];
   scalars->SetName(volume.ArrayName.c_str());
   float* result = scalars->GetPointer(0);
   if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,

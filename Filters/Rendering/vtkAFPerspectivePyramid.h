@@ -143,7 +143,9 @@ protected:
 
 private:
   void FillParams(af::PyramidParams& params) const;
-  vtkSmartPointer<vtkFloatArray> Buffer; // the samples, kept for the next execution
+  // The samples of the last two executions, kept for the next ones: ParaView's pipeline still
+  // holds the last output while the next is made, so the one before it is the one to reuse.
+  vtkSmartPointer<vtkFloatArray> Buffers[2];
   vtkAFPerspectivePyramid(const vtkAFPerspectivePyramid&) = delete;
   void operator=(const vtkAFPerspectivePyramid&) = delete;
 };
