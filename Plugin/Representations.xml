@@ -24,6 +24,16 @@
                             number_of_elements="1" default_values="0.5" panel_visibility="advanced">
         <Documentation>z of the drawn composite in pixel units: in front of an angiogram at z = 0.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Preintegrated" label="Preintegrated" command="SetPreintegrated"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Classify each segment between two slices as a whole (as Over Projection's Preintegrated): for transfer functions narrower than a slice's change of the scalar.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="CompositePixelStep" label="Composite Pixel Step" command="SetPixelStep"
+                         number_of_elements="1" default_values="1">
+        <IntRangeDomain name="range" min="0" max="64" />
+        <Documentation>For a volume composited in the view's own camera: view pixels per ray (as Perspective Pyramid's Pixel Step; 0 automatic). 2 or 3 keeps interaction fluid in a large view.</Documentation>
+      </IntVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -40,6 +50,8 @@
           <PropertyGroup label="Over Composite">
             <Property name="CompositeMode" />
             <Property name="ImageOffset" />
+            <Property name="Preintegrated" />
+            <Property name="CompositePixelStep" />
           </PropertyGroup>
         </ExposedProperties>
       </SubProxy>

@@ -52,7 +52,9 @@ void vtkAFOverCompositeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "CompositeMode: " << this->CompositeMode << "\n"
-     << indent << "ImageOffset: " << this->ImageOffset << "\n";
+     << indent << "ImageOffset: " << this->ImageOffset << "\n"
+     << indent << "Preintegrated: " << this->Preintegrated << "\n"
+     << indent << "PixelStep: " << this->PixelStep << "\n";
 }
 
 void vtkAFOverCompositeRepresentation::SetCompositeMode(int mode)
@@ -70,6 +72,26 @@ void vtkAFOverCompositeRepresentation::SetImageOffset(double z)
   if (z != this->ImageOffset)
   {
     this->ImageOffset = z;
+    this->Modified();
+  }
+}
+
+void vtkAFOverCompositeRepresentation::SetPreintegrated(bool on)
+{
+  if (on != this->Preintegrated)
+  {
+    this->Preintegrated = on;
+    this->Modified();
+  }
+}
+
+void vtkAFOverCompositeRepresentation::SetPixelStep(int step)
+{
+  step = std::clamp(step, 0, 64);
+  if (step != this->PixelStep)
+  {
+    this->PixelStep = step;
+    this->Warp->SetPixelStep(step);
     this->Modified();
   }
 }
@@ -208,6 +230,7 @@ bool vtkAFOverCompositeRepresentation::Composite(vtkImageData* pyramid)
   vtkAFOverProjection* c = this->Compositor;
   c->SetInputData(pyramid);
   c->SetMode(this->CompositeMode);
+  c->SetPreintegrated(this->Preintegrated);
   c->SetColorTransferFunction(this->Property->GetRGBTransferFunction(0));
   c->SetOpacityTransferFunction(this->Property->GetScalarOpacity(0));
   c->SetScalarOpacityUnitDistance(this->Property->GetScalarOpacityUnitDistance(0));

@@ -68,6 +68,20 @@ public:
   double GetImageOffset() const { return this->ImageOffset; }
   ///@}
 
+  ///@{
+  /// Pre-integrated classification, as Over Projection's (default off).
+  void SetPreintegrated(bool on);
+  bool GetPreintegrated() const { return this->Preintegrated; }
+  ///@}
+
+  ///@{
+  /// For a volume composited in the view's own camera: view pixels per ray of its pyramid, as
+  /// Perspective Pyramid's PixelStep (default 1; 0 automatic). 2 or 3 keeps interaction fluid on a
+  /// large view; a Perspective Pyramid input keeps its own step.
+  void SetPixelStep(int step);
+  int GetPixelStep() const { return this->PixelStep; }
+  ///@}
+
   /// The composite last drawn (premultiplied RGBA over the pyramid's pixels), for tests.
   vtkImageData* GetComposite();
 
@@ -95,6 +109,8 @@ private:
 
   int CompositeMode = 2;
   double ImageOffset = 0.5;
+  bool Preintegrated = false;
+  int PixelStep = 1;
   bool Visible = true;
   vtkNew<vtkAFOverProjection> Compositor;
   vtkNew<vtkImageData> Input;   // the delivered pyramid, shallow-copied

@@ -7,6 +7,8 @@ plain volume is composited in the view's own perspective camera and lands on the
 of that camera's pyramid; a parallel camera is refused with a message."""
 import builtins
 
+import time
+
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
@@ -168,6 +170,34 @@ print("free camera on screen vs Over Projection of its pyramid: median %.4f, 95t
       % (np.median(difference), np.percentile(difference, 95)))
 checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
               "a plain volume is composited in the view's camera (95th percentile %.4f)" % np.percentile(difference, 95))
+
+# A composite pixel step warps every second view pixel's ray: the screen is then Over Projection of
+# the step-2 pyramid of the same camera, interpolated onto every pixel.
+warp_time = {}
+for step in (1, 2):
+    plain.CompositePixelStep = step
+    view.CameraPosition = [180.0 + step, 640.0, 150.0]  # a new view: the representation warps again
+    start = time.perf_counter()
+    Render(view)
+    warp_time[step] = time.perf_counter() - start
+stepped = screen()[::-1]
+eye = camera.GetViewTransformMatrix()
+E = np.array([[eye.GetElement(r, c) for c in range(4)] for r in range(3)])
+table.GetColumnByName("ProjectionMatrix").SetTuple(0, list((K @ S @ E).ravel()))
+table.Modified()
+free_pyramid.PixelStep = 2
+image = servermanager.Fetch(reference)
+e = image.GetExtent()
+expected = np.zeros((512 + 2, 512 + 2, 3))
+expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
+    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
+inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+difference = np.abs(stepped[inside] - expected[inside]).max(axis=2)
+print("composite pixel step 2 on screen vs Over Projection of the step-2 pyramid: 95th percentile %.4f;"
+      " a new view in %.2f s (step 1: %.2f s)" % (np.percentile(difference, 95), warp_time[2], warp_time[1]))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
+              "the stepped composite is the step-2 pyramid's (95th percentile %.4f)" % np.percentile(difference, 95))
+plain.CompositePixelStep = 1
 
 # Parallel projection cannot be a pyramid: a message, nothing drawn.
 view.CameraParallelProjection = 1
