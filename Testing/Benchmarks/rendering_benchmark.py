@@ -5,7 +5,7 @@ exact perspective ray marching at 8 samples per voxel of the same transfer funct
 file). Prints time (best of N), the error against the reference, and the peak memory.
 
 Run: scripts/with-xvfb pvpython Testing/Benchmarks/rendering_benchmark.py
-     [--repeats N] [--reference-samples 8]      (or ./run bench)
+     [--repeats N] [--reference-samples 8] [--reference-cache DIR] [--render]   (or ./run bench)
 """
 import argparse
 import os
@@ -30,6 +30,7 @@ parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5
 parser.add_argument("--repeats", type=int, default=3)
 parser.add_argument("--reference-samples", type=int, default=8, help="reference samples per voxel along a ray")
 parser.add_argument("--render", action="store_true", help="also time ParaView's mappers (needs a display)")
+parser.add_argument("--reference-cache", help="keep the references here and reuse them (they take minutes)")
 args = parser.parse_args()
 LoadPlugin(args.plugin, remote=False, ns=globals())
 SIZE = 512
@@ -135,12 +136,36 @@ def reference(values, spacing, origin, P, ctf, otf, lo, hi, samples_per_voxel):
     return out
 
 
-def our_rendering(volume_source, P, ctf, otf, interpolation, spacing_mm):
+def cached_reference(name, *arguments):
+    """reference(*arguments), kept in --reference-cache when one is given."""
+    if not args.reference_cache:
+        return reference(*arguments)
+    os.makedirs(args.reference_cache, exist_ok=True)
+    path = os.path.join(args.reference_cache, "%s-%d-%d.npy" % (name, SIZE, args.reference_samples))
+    if not os.path.exists(path):
+        np.save(path, reference(*arguments))
+    return np.load(path)
+
+
+# (interpolation, slice spacing mm, pixel step, antialiasing, pre-integrated)
+SETTINGS = [("Linear", 0.5, 1, 1, 0), ("Linear", 1.0, 1, 1, 0), ("Linear", 2.0, 1, 1, 0),
+            ("Linear", 1.0, 2, 1, 0), ("Linear", 1.0, 2, 1, 1), ("Linear", 1.0, 3, 0, 0),
+            ("Linear", 1.5, 3, 0, 0), ("Linear", 2.0, 3, 0, 1),
+            ("Cubic B-Spline", 1.0, 1, 1, 0), ("Cubic B-Spline", 1.0, 2, 1, 0)]
+
+
+def setting_name(interpolation, spacing_mm, step, antialiasing, preintegrated):
+    return "%s %.1f mm, step %d%s%s" % ("cubic" if interpolation.startswith("Cubic") else "linear", spacing_mm, step,
+                                        "" if antialiasing else ", no AA", ", pre-int." if preintegrated else "")
+
+
+def our_rendering(volume_source, P, ctf, otf, interpolation, spacing_mm, step=1, antialiasing=1, preintegrated=0):
     """(new view s, re-render s, RGB over black on the 512 x 512 grid, pyramid samples)."""
     pyramid = PerspectivePyramid(Input=volume_source, Camera=table_camera(P), Interpolation=interpolation,
-                                 SliceSpacing=spacing_mm)
+                                 SliceSpacing=spacing_mm, PixelStep=step, Antialiasing=antialiasing)
     rendering = OverProjection(Input=pyramid, Mode="Colour Opacity", ColorTransferFunction=ctf,
-                               OpacityTransferFunction=otf, TableSize=4096, ScalarOpacityUnitDistance=UNIT)
+                               OpacityTransferFunction=otf, TableSize=4096, ScalarOpacityUnitDistance=UNIT,
+                               Preintegrated=preintegrated)
     rendering.UpdatePipeline()
     warp_algorithm, render_algorithm = pyramid.GetClientSideObject(), rendering.GetClientSideObject()
 
@@ -157,7 +182,8 @@ def our_rendering(volume_source, P, ctf, otf, interpolation, spacing_mm):
     e = image.GetExtent()
     rgba = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(e[3] - e[2] + 1, e[1] - e[0] + 1, 4)
     full = np.zeros((SIZE, SIZE, 3))
-    full[e[2]:e[3] + 1, e[0]:e[1] + 1] = rgba[..., :3]
+    u1, v1 = min(e[1], SIZE - 1), min(e[3], SIZE - 1)  # a stepped rendering may reach past the edge
+    full[e[2]:v1 + 1, e[0]:u1 + 1] = rgba[:v1 - e[2] + 1, :u1 - e[0] + 1, :3]
     samples = servermanager.Fetch(pyramid).GetNumberOfPoints()
     Delete(rendering)
     Delete(pyramid)
@@ -225,24 +251,23 @@ def run_case(name, values, spacing, origin, P, K, R, C, lo, hi):
     points = [lo, 0.0, 0.5, 0.0, 300.0, 0.004, 0.5, 0.0, 1000.0, 0.05, 0.5, 0.0, hi, 0.3, 0.5, 0.0]
     otf.Points = points
     t = time.perf_counter()
-    ref = reference(values, spacing, origin, P, ctf, otf, lo, hi, args.reference_samples)
+    ref = cached_reference(name.split()[0].lower(), values, spacing, origin, P, ctf, otf, lo, hi,
+                           args.reference_samples)
     print("\n%s: %s voxels of %s mm; reference (%d samples per voxel, double) in %.0f s"
           % (name, "x".join(map(str, values.shape[::-1])), "x".join("%.3g" % s for s in spacing),
              args.reference_samples, time.perf_counter() - t))
-    print("%-34s %10s %10s %12s %10s %10s %9s" % ("method", "new view", "re-render", "samples", "RMS err",
+    print("%-44s %10s %10s %12s %10s %10s %9s" % ("method", "new view", "re-render", "samples", "RMS err",
                                                    "p99 err", "peak MB"))
-    for interpolation in ("Linear", "Cubic B-Spline"):
-        for slice_mm in (2.0, 1.0, 0.5):
-            view_s, render_s, image, samples = our_rendering(volume_source, P, ctf, otf, interpolation, slice_mm)
-            rms, p99 = error(image, ref)
-            print("%-34s %8.0f ms %8.0f ms %12d %10.4f %10.4f %9.0f"
-                  % ("ours %s, slices %.1f mm" % (interpolation, slice_mm), view_s * 1e3, render_s * 1e3,
-                     samples, rms, p99, peak_rss_mb()))
+    for setting in SETTINGS:
+        view_s, render_s, image, samples = our_rendering(volume_source, P, ctf, otf, *setting)
+        rms, p99 = error(image, ref)
+        print("%-44s %8.0f ms %8.0f ms %12d %10.4f %10.4f %9.0f"
+              % ("ours " + setting_name(*setting), view_s * 1e3, render_s * 1e3, samples, rms, p99, peak_rss_mb()))
     if args.render:
         for mode in ("Ray Cast Only", "GPU Based"):
             seconds, image = paraview_rendering(volume_source, K, R, C, ctf, otf, mode, lo, hi, points)
             rms, p99 = error(image, ref)
-            print("%-34s %8.0f ms %11s %12s %10.4f %10.4f %9.0f"
+            print("%-44s %8.0f ms %11s %12s %10.4f %10.4f %9.0f"
                   % ("ParaView %s" % mode, seconds * 1e3, "(per frame)", "", rms, p99, peak_rss_mb()))
     Delete(volume_source)
 
