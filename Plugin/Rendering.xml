@@ -163,6 +163,23 @@
           Perspective Pyramid, its Feather giving the Gaussian edge; used with Mask Mode.
         </Documentation>
       </InputProperty>
+      <InputProperty name="SecondVariable" label="Second Variable" command="SetInputConnection" port_index="2">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <Hints>
+          <Optional />
+        </Hints>
+        <Documentation>
+          Optional: a second volume of the same subject (a T2-weighted MR beside a T1-weighted
+          one, registered to it) warped by the same camera with the same Perspective Pyramid
+          settings; used by the Two-Variable Materials classification.
+        </Documentation>
+      </InputProperty>
       <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
                             number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
         <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
@@ -191,11 +208,13 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="Transfer Functions" />
           <Entry value="1" text="Materials" />
+          <Entry value="2" text="Two-Variable Materials" />
         </EnumerationDomain>
         <Documentation>
           ParaView's colour and opacity maps, or material fractions: between two materials of
           neighbouring values a sample is their mixture (partial volume), its colour the
-          opacity-weighted mixture of theirs.
+          opacity-weighted mixture of theirs. Two-Variable Materials classify the pair (this
+          pyramid, Second Variable) by material centres in that plane (T1 and T2 MR).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Materials" label="Materials" command="AddMaterial"
@@ -208,6 +227,21 @@
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Classification" value="1" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Materials2" label="Two-Variable Materials" command="AddMaterial2"
+                            clean_command="RemoveAllMaterials2" repeat_command="1"
+                            number_of_elements_per_command="6" number_of_elements="30"
+                            default_values="0 0 0 0 0 0 40 200 0.2 0.4 1 0.002 100 120 0.8 0.4 0.3 0.01 150 90 1 0.9 0.8 0.02 230 150 1 1 0.6 0.05">
+        <Documentation>
+          Two-variable materials: centre (first value, second value), red, green, blue, opacity
+          (per unit distance) each. A sample inside a triangle of centres (Delaunay, in the
+          rectangle of the centres scaled to a square) mixes its three materials by barycentric
+          fractions, one outside mixes the two of the nearest chord. The default is a T1/T2 pair
+          on 0..255: background, CSF, grey matter, white matter, fat.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Classification" value="2" />
         </Hints>
       </DoubleVectorProperty>
       <ProxyProperty name="ColorTransferFunction" label="Color Transfer Function"

@@ -130,21 +130,53 @@ std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather
   return std::string("the matte must be a plane, a sphere or a box (got ") +
     function->GetClassName() + ")";
 }
+/// The one-component scalars of the pyramid on `port`, which must have the input's extent (the
+/// same camera and Perspective Pyramid settings); "" or what to fix.
+std::string SameExtentValues(vtkImageData* input, vtkInformationVector* port, const char* name,
+                             std::vector<float>& values)
+{
+  vtkImageData* other =
+    port->GetNumberOfInformationObjects() ? vtkImageData::GetData(port) : nullptr;
+  int extent[6], otherExtent[6];
+  input->GetExtent(extent);
+  vtkDataArray* scalars = other ? other->GetPointData()->GetScalars() : nullptr;
+  if (other)
+  {
+    other->GetExtent(otherExtent);
+  }
+  if (!scalars || scalars->GetNumberOfComponents() != 1 ||
+      !std::equal(extent, extent + 6, otherExtent))
+  {
+    return std::string("the ") + name +
+      " input is not a one-component pyramid of the same extent; warp that volume with the same "
+      "camera and settings (Perspective Pyramid) and connect it";
+  }
+  values.resize(scalars->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
+  {
+    values[i] = static_cast<float>(scalars->GetComponent(i, 0));
+  }
+  return "";
+}
 } // namespace
 
 vtkAFOverProjection::vtkAFOverProjection()
 {
   afvtk::UseThreadedBackend();
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
   // CT materials: air, fat, soft tissue, bone (HU; the thesis's heated-object colours).
   this->Materials = { -1000, 0, 0, 0, 0, -100, 1, 0.9, 0.5, 0.005, 40, 0.8, 0.2, 0.1, 0.01,
                       1000, 1, 1, 1, 0.3 };
+  // MR (T1, T2 on 0..255): background, CSF (dark T1, bright T2), grey matter, white matter, fat.
+  this->Materials2 = { 0, 0, 0, 0, 0, 0,           40, 200, 0.2, 0.4, 1.0, 0.002,
+                       100, 120, 0.8, 0.4, 0.3, 0.01, 150, 90, 1.0, 0.9, 0.8, 0.02,
+                       230, 150, 1.0, 1.0, 0.6, 0.05 };
 }
 
 int vtkAFOverProjection::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
-  if (port == 1)
+  if (port >= 1)
   {
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   }
@@ -189,6 +221,22 @@ void vtkAFOverProjection::RemoveAllMaterials()
   }
 }
 
+void vtkAFOverProjection::AddMaterial2(double first, double second, double red, double green,
+                                       double blue, double opacity)
+{
+  this->Materials2.insert(this->Materials2.end(), { first, second, red, green, blue, opacity });
+  this->Modified();
+}
+
+void vtkAFOverProjection::RemoveAllMaterials2()
+{
+  if (!this->Materials2.empty())
+  {
+    this->Materials2.clear();
+    this->Modified();
+  }
+}
+
 void vtkAFOverProjection::AddLightDirection(double x, double y, double z)
 {
   this->LightDirections.insert(this->LightDirections.end(), { x, y, z });
@@ -209,7 +257,10 @@ void vtkAFOverProjection::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Mode: " << af::CompositeModeName(static_cast<af::CompositeMode>(this->Mode))
      << "\n"
-     << indent << "Classification: " << (this->Classification == MATERIALS ? "materials" : "transfer functions")
+     << indent << "Classification: "
+     << (this->Classification == TWO_VARIABLE_MATERIALS ? "two-variable materials"
+           : this->Classification == MATERIALS           ? "materials"
+                                                         : "transfer functions")
      << ", " << this->Materials.size() / 5 << " materials\n"
      << indent << "ColorTransferFunction: " << this->ColorTransferFunction << "\n"
      << indent << "OpacityTransferFunction: " << this->OpacityTransferFunction << "\n"
@@ -262,12 +313,15 @@ int vtkAFOverProjection::RequestUpdateExtent(vtkInformation*, vtkInformationVect
   // Every pixel needs its whole ray: all slices of the pyramid (and of the mask), always the same
   // request, so the pyramid is not warped again when only the rendering changes.
   afvtk::RequestWholeInput(inputs);
-  if (vtkInformation* mask = inputs[1]->GetInformationObject(0))
+  for (int port : { 1, 2 })
   {
-    if (mask->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    if (vtkInformation* other = inputs[port]->GetInformationObject(0))
     {
-      mask->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
-                mask->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+      if (other->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+      {
+        other->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+                   other->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+      }
     }
   }
   return 1;
@@ -334,7 +388,55 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     light.Direction = af::Vec3(&this->LightDirections[l]);
     params.Lights.push_back(light);
   }
-  if (this->Mode != ADDITIVE && this->Classification == MATERIALS)
+  std::vector<float> secondCopy;
+  if (this->Mode != ADDITIVE && this->Classification == TWO_VARIABLE_MATERIALS)
+  {
+    problem = SameExtentValues(input, inputs[2], "SecondVariable", secondCopy);
+    if (!problem.empty())
+    {
+      vtkErrorMacro("Over Projection: Classification is Two-Variable Materials but " << problem
+                                                                                    << ".");
+      return 0;
+    }
+    params.Second = secondCopy.data();
+    std::vector<af::Material2> materials(this->Materials2.size() / 6);
+    double lo[2] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
+    double hi[2] = { -lo[0], -lo[1] };
+    for (std::size_t m = 0; m < materials.size(); ++m)
+    {
+      const double* d = &this->Materials2[6 * m];
+      for (int a = 0; a < 2; ++a)
+      {
+        materials[m].Value[a] = d[a];
+        lo[a] = std::min(lo[a], d[a]);
+        hi[a] = std::max(hi[a], d[a]);
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        materials[m].Colour[k] = static_cast<float>(std::clamp(d[2 + k], 0.0, 1.0));
+      }
+      materials[m].Opacity = static_cast<float>(d[5]);
+    }
+    // The table spans the centres and the data of both variables (centres sharing one value of a
+    // variable leave the data's range to span).
+    double range[2][2];
+    scalars->GetRange(range[0], 0);
+    vtkImageData::GetData(inputs[2])->GetPointData()->GetScalars()->GetRange(range[1], 0);
+    for (int a = 0; a < 2; ++a)
+    {
+      lo[a] = std::min(lo[a], range[a][0]);
+      hi[a] = std::max(hi[a], range[a][1]);
+    }
+    std::string error;
+    if (!af::MaterialTable2(materials, lo, hi, std::clamp(this->TableSize, 2, 512), params.Table2,
+                            error))
+    {
+      vtkErrorMacro("Over Projection: " << error << ".");
+      return 0;
+    }
+    params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
+  }
+  else if (this->Mode != ADDITIVE && this->Classification == MATERIALS)
   {
     std::vector<af::Material> materials(this->Materials.size() / 5);
     for (std::size_t m = 0; m < materials.size(); ++m)
@@ -393,27 +495,11 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   std::vector<float> maskCopy;
   if (this->MaskMode != NO_MATTE)
   {
-    vtkImageData* mask =
-      inputs[1]->GetNumberOfInformationObjects() ? vtkImageData::GetData(inputs[1]) : nullptr;
-    int maskExtent[6], extent[6];
-    input->GetExtent(extent);
-    vtkDataArray* values = mask ? mask->GetPointData()->GetScalars() : nullptr;
-    if (mask)
+    problem = SameExtentValues(input, inputs[1], "Mask", maskCopy);
+    if (!problem.empty())
     {
-      mask->GetExtent(maskExtent);
-    }
-    if (!values || values->GetNumberOfComponents() != 1 ||
-        !std::equal(extent, extent + 6, maskExtent))
-    {
-      vtkErrorMacro("Over Projection: MaskMode is In or Out but the Mask input is not a "
-                    "one-component pyramid of the same extent; warp the mask volume with the same "
-                    "camera (Perspective Pyramid) and connect it.");
+      vtkErrorMacro("Over Projection: MaskMode is In or Out but " << problem << ".");
       return 0;
-    }
-    maskCopy.resize(values->GetNumberOfTuples());
-    for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
-    {
-      maskCopy[i] = static_cast<float>(values->GetComponent(i, 0));
     }
     params.Mask = maskCopy.data();
     params.MaskInside = this->MaskMode == MATTE_IN;

@@ -79,19 +79,32 @@ public:
   enum ClassificationType
   {
     TRANSFER_FUNCTIONS = 0,
-    MATERIALS = 1
+    MATERIALS = 1,
+    TWO_VARIABLE_MATERIALS = 2
   };
 
   ///@{
   /// How samples are classified: ParaView's transfer functions (default) or material fractions
   /// (thesis 4.1.5): between two materials of neighbouring values a sample is their mixture; its
   /// colour the opacity-weighted mixture of theirs. Materials: value, red, green, blue, opacity
-  /// each (default CT: air -1000, fat -100, soft tissue 40, bone 1000).
-  vtkSetClampMacro(Classification, int, TRANSFER_FUNCTIONS, MATERIALS);
+  /// each (default CT: air -1000, fat -100, soft tissue 40, bone 1000). Two-variable materials
+  /// classify the pair (this pyramid's value, the SecondVariable pyramid's value), T1- and
+  /// T2-weighted MR say (thesis 4.1.5, "use of several variables"): Materials2 gives each
+  /// material's centre in that plane, red, green, blue and opacity; between the centres a sample is
+  /// a continuous mixture (afOverCompositing.h, MaterialTable2). The default centres are a
+  /// T1/T2 pair on a 0..255 scale: background, CSF, grey matter, white matter, fat.
+  vtkSetClampMacro(Classification, int, TRANSFER_FUNCTIONS, TWO_VARIABLE_MATERIALS);
   vtkGetMacro(Classification, int);
   void AddMaterial(double value, double red, double green, double blue, double opacity);
   void RemoveAllMaterials();
+  void AddMaterial2(double first, double second, double red, double green, double blue,
+                    double opacity);
+  void RemoveAllMaterials2();
   ///@}
+
+  /// The second variable for Two-Variable Materials (port 2): a second volume of the same subject
+  /// (registered to the first) warped by the same camera with the same Perspective Pyramid settings.
+  void SetSecondVariableConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(2, output); }
 
   ///@{
   /// Length in mm the opacity function's values refer to (default 1).
@@ -194,6 +207,7 @@ protected:
   int Mode = COLOUR_OPACITY;
   int Classification = TRANSFER_FUNCTIONS;
   std::vector<double> Materials; // value, r, g, b, opacity per material
+  std::vector<double> Materials2; // first, second, r, g, b, opacity per material
   vtkScalarsToColors* ColorTransferFunction = nullptr;
   vtkPiecewiseFunction* OpacityTransferFunction = nullptr;
   double ScalarOpacityUnitDistance = 1.0;

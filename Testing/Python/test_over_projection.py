@@ -230,6 +230,38 @@ print("materials vs the same opacity map: largest opacity difference %.2e" % np.
 checks.expect(np.abs(a_materials[..., 3] - a_map[..., 3]).max() < 1e-3 and a_materials[..., 3].max() > 0.5,
               "the material classification's opacity is the mixture of the materials'")
 
+# 6b. Two variables (thesis 4.1.5): a second volume warped by the same camera. Materials that pair
+# up along the second variable classify by the first alone, so the rendering is the one-variable
+# material classification's; a second volume must be there and be of the same extent.
+second_volume = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+out = self.GetOutput(); out.ShallowCopy(self.GetInput())
+first = vtk_to_numpy(self.GetInput().GetPointData().GetScalars()).astype(np.float32)
+a = numpy_to_vtk(40.0 * np.sin(first / 97.0).astype(np.float32), deep=1); a.SetName("T2")
+out.GetPointData().SetScalars(a)""")
+second_pyramid = PerspectivePyramid(Input=second_volume, Camera=OutputPort(phantom, 1), SliceSpacing=2.0)
+one_variable = [-1000.0, 0.0, 0.0, 0.0, 0.0, 40.0, 1.0, 0.5, 0.2, 0.02, 1000.0, 1.0, 1.0, 1.0, 0.3]
+paired = [x for m in range(3) for v in (-50.0, 50.0)
+          for x in (one_variable[5 * m], v) + tuple(one_variable[5 * m + 1:5 * m + 5])]
+by_one = OverProjection(Input=pyramid, Mode="Colour Opacity", Classification="Materials",
+                        Materials=one_variable, TableSize=512)
+by_two = OverProjection(Input=pyramid, SecondVariable=second_pyramid, Mode="Colour Opacity",
+                        Classification="Two-Variable Materials", TwoVariableMaterials=paired, TableSize=512)
+i_one, _ = image_of(by_one)
+i_two, _ = image_of(by_two)
+gap = np.abs(i_one - i_two).max()
+print("two variables paired along the second vs one variable: largest difference %.2e" % gap)
+# The two tables sample the same mixture over different ranges (512 entries a side over the data's
+# range, 512 over the materials'): they differ by their interpolation, within 2e-3.
+checks.expect(gap < 2e-3 and i_one[..., 3].max() > 0.3,
+              "two-variable materials that only the first separates render as the one-variable ones (%.2e)" % gap)
+# A material between the pairs at the second variable's high end changes the image where the
+# second variable is high: the second variable is read.
+by_two.TwoVariableMaterials = paired + [0.0, 50.0, 0.0, 1.0, 0.0, 0.2]
+i_three, _ = image_of(by_two)
+checks.expect(np.abs(i_three - i_one).max() > 0.05, "a third material in the plane shows in the image")
+
 # 7. Bad input.
 def fails_with(what, words, **properties):
     f = OverProjection(**properties)
@@ -249,6 +281,13 @@ out.GetPointData().SetScalars(a)""")
 fails_with("a three-component array", ["one-component"], Input=vector)
 fails_with("one material", ["two or more materials"], Input=pyramid, Classification="Materials",
            Materials=[40.0, 1.0, 0.0, 0.0, 0.1])
+fails_with("two variables without the second", ["SecondVariable"], Input=pyramid,
+           Classification="Two-Variable Materials")
+fails_with("a second variable of another extent", ["same extent"], Input=pyramid,
+           Classification="Two-Variable Materials",
+           SecondVariable=PerspectivePyramid(Input=second_volume, Camera=OutputPort(phantom, 2), SliceSpacing=2.0))
+fails_with("two-variable materials on one centre", ["centre"], Input=pyramid, SecondVariable=second_pyramid,
+           Classification="Two-Variable Materials", TwoVariableMaterials=[0, 0, 1, 1, 1, 0.1, 0, 0, 1, 1, 1, 0.2])
 fails_with("a mask of another extent", ["same extent"], Input=pyramid, MaskMode="In",
            Mask=PerspectivePyramid(Input=mask_volume, Camera=OutputPort(phantom, 2), SliceSpacing=2.0))
 checks.finish()

@@ -3,6 +3,8 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -132,11 +134,31 @@ std::string CheckComposite(const CompositeParams& p)
     return "";
   }
   const TransferTable& t = p.Table;
-  if (t.Entries() < 2 || t.Colour.size() != 3 * t.Opacity.size())
+  if (p.Second)
+  {
+    const TransferTable2& t2 = p.Table2;
+    const std::size_t count = static_cast<std::size_t>(std::max(0, t2.Entries)) * std::max(0, t2.Entries);
+    if (t2.Entries < 2 || t2.Opacity.size() != count || t2.Colour.size() != 3 * count)
+    {
+      return "the two-variable table needs two or more entries a side of colour and opacity";
+    }
+    for (int a = 0; a < 2; ++a)
+    {
+      if (!std::isfinite(t2.Minimum[a]) || !std::isfinite(t2.Maximum[a]) || !(t2.Maximum[a] > t2.Minimum[a]))
+      {
+        return "the two-variable table's ranges must be finite and not empty";
+      }
+    }
+    if (p.Preintegrated)
+    {
+      return "pre-integration classifies one variable; turn Preintegrated off for two";
+    }
+  }
+  else if (t.Entries() < 2 || t.Colour.size() != 3 * t.Opacity.size())
   {
     return "the transfer function table needs two or more entries of colour and opacity";
   }
-  if (!std::isfinite(t.Minimum) || !std::isfinite(t.Maximum) || !(t.Maximum > t.Minimum))
+  else if (!std::isfinite(t.Minimum) || !std::isfinite(t.Maximum) || !(t.Maximum > t.Minimum))
   {
     return "the transfer function's scalar range must be finite and not empty";
   }
@@ -144,7 +166,7 @@ std::string CheckComposite(const CompositeParams& p)
   {
     return "the opacity unit distance must be a positive number of mm";
   }
-  for (float a : t.Opacity)
+  for (float a : p.Second ? p.Table2.Opacity : t.Opacity)
   {
     if (!(a >= 0.0f && a <= 1.0f))
     {
@@ -240,6 +262,172 @@ bool MaterialTable(std::vector<Material> materials, double minimum, double maxim
   return true;
 }
 
+bool MaterialTable2(const std::vector<Material2>& materials, const double minimum[2],
+                    const double maximum[2], int entries, TransferTable2& table, std::string& error)
+{
+  const std::size_t n = materials.size();
+  if (n < 2 || entries < 2 || !(maximum[0] > minimum[0]) || !(maximum[1] > minimum[1]) ||
+      !std::isfinite(minimum[0] + minimum[1] + maximum[0] + maximum[1]))
+  {
+    error = "a two-variable classification needs two or more materials and a rectangle of the two "
+            "values";
+    return false;
+  }
+  // Centres in the unit square of the table's rectangle.
+  std::vector<Eigen::Vector2d> c(n);
+  for (std::size_t m = 0; m < n; ++m)
+  {
+    const Material2& mat = materials[m];
+    if (!std::isfinite(mat.Value[0] + mat.Value[1]) || !(mat.Opacity >= 0.0f && mat.Opacity <= 1.0f))
+    {
+      error = "two-variable materials need finite centres and opacities between 0 and 1";
+      return false;
+    }
+    for (int a = 0; a < 2; ++a)
+    {
+      c[m](a) = (mat.Value[a] - minimum[a]) / (maximum[a] - minimum[a]);
+    }
+    for (std::size_t o = 0; o < m; ++o)
+    {
+      if ((c[o] - c[m]).norm() < 1e-9)
+      {
+        error = "two two-variable materials share one centre; give each its own";
+        return false;
+      }
+    }
+  }
+  const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+  { return a.x() * b.y() - a.y() * b.x(); };
+  // Delaunay triangles by the empty-circumcircle test (a handful of materials), on centres moved
+  // by a millionth in distinct directions: four centres on one circle (a rectangle of materials)
+  // then give one of the two triangulations, not both overlapping.
+  std::vector<Eigen::Vector2d> moved(n);
+  for (std::size_t m = 0; m < n; ++m)
+  {
+    const double angle = 2.399963229728653 * static_cast<double>(m + 1); // the golden angle
+    moved[m] = c[m] + 1e-6 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  }
+  std::vector<std::array<std::size_t, 3>> triangles;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k)
+      {
+        const Eigen::Vector2d ab = moved[j] - moved[i], ac = moved[k] - moved[i];
+        const double d = 2.0 * cross(ab, ac);
+        if (std::abs(cross(c[j] - c[i], c[k] - c[i])) < 1e-9)
+        {
+          continue; // collinear
+        }
+        const Eigen::Vector2d centre =
+          moved[i] + Eigen::Vector2d(ac.y() * ab.squaredNorm() - ab.y() * ac.squaredNorm(),
+                                 ab.x() * ac.squaredNorm() - ac.x() * ab.squaredNorm()) / d;
+        const double r2 = (moved[i] - centre).squaredNorm();
+        bool empty = true;
+        for (std::size_t o = 0; o < n && empty; ++o)
+        {
+          empty = o == i || o == j || o == k || (moved[o] - centre).squaredNorm() > r2;
+        }
+        if (empty)
+        {
+          triangles.push_back({ i, j, k });
+        }
+      }
+  // The border: the triangles' edges (the nearest point of the triangulation to a point outside
+  // it lies on one), or, for centres on one line, consecutive centres along it.
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  for (const auto& t : triangles)
+  {
+    edges.push_back({ t[0], t[1] });
+    edges.push_back({ t[1], t[2] });
+    edges.push_back({ t[0], t[2] });
+  }
+  if (triangles.empty())
+  {
+    std::vector<std::size_t> order(n);
+    for (std::size_t m = 0; m < n; ++m)
+    {
+      order[m] = m;
+    }
+    const Eigen::Vector2d axis = (c[1] - c[0]).normalized();
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return c[a].dot(axis) < c[b].dot(axis); });
+    for (std::size_t m = 0; m + 1 < n; ++m)
+    {
+      edges.push_back({ order[m], order[m + 1] });
+    }
+  }
+
+  table = TransferTable2();
+  for (int a = 0; a < 2; ++a)
+  {
+    table.Minimum[a] = minimum[a];
+    table.Maximum[a] = maximum[a];
+  }
+  table.Entries = entries;
+  const std::size_t count = static_cast<std::size_t>(entries) * entries;
+  table.Colour.resize(3 * count);
+  table.Opacity.resize(count);
+  std::vector<double> fraction(n);
+  for (int e1 = 0; e1 < entries; ++e1)
+  {
+    for (int e0 = 0; e0 < entries; ++e0)
+    {
+      const Eigen::Vector2d x(e0 / (entries - 1.0), e1 / (entries - 1.0));
+      std::fill(fraction.begin(), fraction.end(), 0.0);
+      bool inside = false;
+      for (const auto& t : triangles)
+      {
+        const Eigen::Vector2d ab = c[t[1]] - c[t[0]], ac = c[t[2]] - c[t[0]], ax = x - c[t[0]];
+        const double d = cross(ab, ac);
+        const double wb = cross(ax, ac) / d, wc = cross(ab, ax) / d, wa = 1.0 - wb - wc;
+        if (wa >= -1e-12 && wb >= -1e-12 && wc >= -1e-12)
+        {
+          fraction[t[0]] = std::max(0.0, wa);
+          fraction[t[1]] = std::max(0.0, wb);
+          fraction[t[2]] = std::max(0.0, wc);
+          inside = true;
+          break;
+        }
+      }
+      if (!inside)
+      {
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& edge : edges)
+        {
+          const Eigen::Vector2d ab = c[edge.second] - c[edge.first];
+          const double f = std::clamp((x - c[edge.first]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+          const double distance = (c[edge.first] + f * ab - x).squaredNorm();
+          if (distance < best)
+          {
+            best = distance;
+            std::fill(fraction.begin(), fraction.end(), 0.0);
+            fraction[edge.first] = 1.0 - f;
+            fraction[edge.second] += f;
+          }
+        }
+      }
+      const std::size_t at = static_cast<std::size_t>(e1) * entries + e0;
+      double opacity = 0.0, colour[3] = { 0.0, 0.0, 0.0 }, plain[3] = { 0.0, 0.0, 0.0 };
+      for (std::size_t m = 0; m < n; ++m)
+      {
+        const double w = fraction[m] * materials[m].Opacity;
+        opacity += w;
+        for (int k = 0; k < 3; ++k)
+        {
+          colour[k] += w * materials[m].Colour[k];
+          plain[k] += fraction[m] * materials[m].Colour[k];
+        }
+      }
+      table.Opacity[at] = static_cast<float>(opacity);
+      for (int k = 0; k < 3; ++k)
+      {
+        table.Colour[3 * at + k] = static_cast<float>(opacity > 0 ? colour[k] / opacity : plain[k]);
+      }
+    }
+  }
+  return true;
+}
+
 double LargestGradient(const float* samples, const PyramidGeometry& pyramid)
 {
   const RayGeometry ray(pyramid);
@@ -277,6 +465,24 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
     p.Mode == CompositeMode::Additive ? 0.0 : (entries - 1) / (table.Maximum - table.Minimum);
   const bool needGradient = p.Mode == CompositeMode::Gradient || p.Mode == CompositeMode::Shaded;
   const bool integrated = p.Preintegrated && p.Mode != CompositeMode::Additive;
+  // Two variables: the extinction of each entry of the two-variable table.
+  const TransferTable2& table2 = p.Table2;
+  const int entries2 = table2.Entries;
+  std::vector<double> extinction2;
+  double scale2[2] = { 0.0, 0.0 };
+  if (p.Second && p.Mode != CompositeMode::Additive)
+  {
+    extinction2.resize(table2.Opacity.size());
+    for (std::size_t e = 0; e < extinction2.size(); ++e)
+    {
+      extinction2[e] = table2.Opacity[e] >= 1.0f ? MaximumExtinction
+                                                 : -std::log1p(-static_cast<double>(table2.Opacity[e]));
+    }
+    for (int a = 0; a < 2; ++a)
+    {
+      scale2[a] = (entries2 - 1) / (table2.Maximum[a] - table2.Minimum[a]);
+    }
+  }
   // Extinction per unit distance, -ln(1 - a), interpolated linearly between the entries: opacity
   // of a segment is then 1 - exp(-tau ds / d0), one exponential per sample, and weights (mattes,
   // surface strength) scale the amount of material, that is tau.
@@ -379,13 +585,44 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         {
           continue;
         }
-        // Continuous classification.
-        const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
-        const int e = std::min(static_cast<int>(t), entries - 2);
-        const double f = t - e;
         double tau, colour[3];
-        if (!integrated)
+        if (p.Second)
         {
+          // Continuous classification by the pair of values: bilinear in the two-variable table.
+          const float second = p.Second[(static_cast<std::size_t>(k) * h + jj) * w + ii];
+          const double t0 = std::clamp((row[ii] - table2.Minimum[0]) * scale2[0], 0.0, entries2 - 1.0);
+          const double t1 = std::clamp((second - table2.Minimum[1]) * scale2[1], 0.0, entries2 - 1.0);
+          const int e0 = std::min(static_cast<int>(t0), entries2 - 2);
+          const int e1 = std::min(static_cast<int>(t1), entries2 - 2);
+          const double f0 = t0 - e0, f1 = t1 - e1;
+          const std::size_t at = static_cast<std::size_t>(e1) * entries2 + e0;
+          const std::size_t corner[4] = { at, at + 1, at + entries2, at + entries2 + 1 };
+          const double weight[4] = { (1 - f0) * (1 - f1), f0 * (1 - f1), (1 - f0) * f1, f0 * f1 };
+          tau = 0.0;
+          colour[0] = colour[1] = colour[2] = 0.0;
+          for (int q = 0; q < 4; ++q)
+          {
+            tau += weight[q] * extinction2[corner[q]];
+            for (int c = 0; c < 3; ++c)
+            {
+              colour[c] += weight[q] * table2.Colour[3 * corner[q] + c];
+            }
+          }
+          if (!(tau > 0.0))
+          {
+            continue;
+          }
+          if (weighted)
+          {
+            tau *= weightAt(ii, jj, k);
+          }
+        }
+        else if (!integrated)
+        {
+          // Continuous classification.
+          const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
+          const int e = std::min(static_cast<int>(t), entries - 2);
+          const double f = t - e;
           tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
           if (!(tau > 0.0))
           {
@@ -402,6 +639,9 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         }
         else
         {
+          const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
+          const int e = std::min(static_cast<int>(t), entries - 2);
+          const double f = t - e;
           // The integrals at this (back) end of the segment; the nearest slice only opens one.
           const double a = extinction[e], b = extinction[e + 1];
           const double integral = cumulative[e] + f * (a + 0.5 * f * (b - a));

@@ -483,3 +483,108 @@ TEST(OverCompositing, PreintegrationCatchesANarrowPeakThatSlicesStepOver)
   }
   EXPECT_GT(std::abs(sampled[3] - truth[3]), 0.05); // what the slices alone make of it
 }
+
+namespace
+{
+af::Material2 Material2(double first, double second, float red, float green, float blue, float opacity)
+{
+  af::Material2 m;
+  m.Value[0] = first;
+  m.Value[1] = second;
+  m.Colour[0] = red;
+  m.Colour[1] = green;
+  m.Colour[2] = blue;
+  m.Opacity = opacity;
+  return m;
+}
+} // namespace
+
+TEST(OverCompositing, TwoVariableMaterialsMixByTrianglesAndChords)
+{
+  // T1 / T2 on 0..200 and 0..100 (unequal units): three materials in a triangle and one outside.
+  const std::vector<af::Material2> materials = { Material2(20, 10, 1, 0, 0, 0.1f),
+                                                 Material2(180, 10, 0, 1, 0, 0.3f),
+                                                 Material2(100, 90, 0, 0, 1, 0.2f) };
+  const double lo[2] = { 0.0, 0.0 }, hi[2] = { 200.0, 100.0 };
+  af::TransferTable2 table;
+  std::string error;
+  ASSERT_TRUE(af::MaterialTable2(materials, lo, hi, 201, table, error)) << error;
+  // Entry (e0, e1) is the point (e0 * 200 / 200, e1 * 100 / 200).
+  const auto at = [&](double first, double second)
+  { return static_cast<std::size_t>(std::lround(second * 2.0)) * 201 + static_cast<std::size_t>(std::lround(first)); };
+  EXPECT_NEAR(table.Opacity[at(20, 10)], 0.1, 1e-6); // at a centre: that material
+  EXPECT_NEAR(table.Opacity[at(100, 10)], 0.2, 1e-6); // the chord's midpoint: half each
+  EXPECT_NEAR(table.Colour[3 * at(100, 10) + 1], 0.15 / 0.2, 1e-5); // opacity-weighted colour
+  // The centroid: a third of each.
+  const double centroid = (0.1 + 0.3 + 0.2) / 3.0;
+  EXPECT_NEAR(table.Opacity[at(100, 110.0 / 3.0 - 0.1 / 3.0)], centroid, 2e-3);
+  // Outside the triangle, below the first chord: the nearest point of that chord.
+  EXPECT_NEAR(table.Opacity[at(60, 0)], 0.75 * 0.1 + 0.25 * 0.3, 1e-6);
+  // Beyond a corner: all of that material.
+  EXPECT_NEAR(table.Opacity[at(0, 0)], 0.1, 1e-6);
+  // Continuous: neighbouring entries never jump.
+  double jump = 0.0;
+  for (int e1 = 0; e1 < 201; ++e1)
+    for (int e0 = 0; e0 + 1 < 201; ++e0)
+      jump = std::max(jump, static_cast<double>(std::abs(table.Opacity[e1 * 201 + e0 + 1] - table.Opacity[e1 * 201 + e0])));
+  EXPECT_LT(jump, 0.01);
+
+  // Centres on one line: the one-variable mixture along it.
+  const std::vector<af::Material2> line = { Material2(0, 0, 1, 1, 1, 0.0f), Material2(100, 50, 1, 1, 1, 0.4f),
+                                            Material2(200, 100, 1, 1, 1, 0.2f) };
+  ASSERT_TRUE(af::MaterialTable2(line, lo, hi, 201, table, error)) << error;
+  EXPECT_NEAR(table.Opacity[at(50, 25)], 0.2, 1e-6);
+  EXPECT_NEAR(table.Opacity[at(150, 75)], 0.3, 1e-6);
+  EXPECT_NEAR(table.Opacity[at(100, 0)], 0.2, 1e-3); // off the line: its nearest point, (50, 25)
+
+  EXPECT_FALSE(af::MaterialTable2({ materials[0] }, lo, hi, 10, table, error));
+  EXPECT_FALSE(af::MaterialTable2({ materials[0], materials[0] }, lo, hi, 10, table, error));
+  EXPECT_NE(error.find("centre"), std::string::npos);
+  const double flat[2] = { 0.0, 100.0 };
+  EXPECT_FALSE(af::MaterialTable2(materials, lo, flat, 10, table, error));
+}
+
+TEST(OverCompositing, TwoVariablesThatOnlyTheFirstSeparatesRenderAsOne)
+{
+  // Materials that pair up along the second variable (same colour and opacity at its two ends)
+  // classify by the first alone: the rendering equals the one-variable material classification.
+  af::GridGeometry g;
+  const std::vector<float> voxels = RandomCube(12, g);
+  const af::Mat34 P = Camera(af::Vec3::Zero(), af::Vec3(0.2, 1, 0.3), af::Vec3(0, 0, -1));
+  Scene s = Pyramid(voxels, g, P);
+  std::vector<float> second(s.Samples.size());
+  for (std::size_t i = 0; i < second.size(); ++i)
+  {
+    second[i] = static_cast<float>(37.0 * std::sin(0.01 * i)); // anything within -50..50
+  }
+  std::vector<af::Material> one(3);
+  std::vector<af::Material2> two;
+  const double values[3] = { 0.0, 50.0, 100.0 };
+  const float opacity[3] = { 0.0f, 0.1f, 0.4f };
+  for (int m = 0; m < 3; ++m)
+  {
+    one[m].Value = values[m];
+    one[m].Opacity = opacity[m];
+    one[m].Colour[0] = static_cast<float>(m) / 2.0f;
+    for (double v : { -50.0, 50.0 })
+    {
+      two.push_back(Material2(values[m], v, one[m].Colour[0], 1.0f, 1.0f, opacity[m]));
+    }
+  }
+  af::CompositeParams p;
+  std::string error;
+  ASSERT_TRUE(af::MaterialTable(one, 0.0, 100.0, 257, p.Table, error)) << error;
+  const std::vector<float> expected = Render(s.Samples, s.Pyramid, p);
+  const double lo[2] = { 0.0, -50.0 }, hi[2] = { 100.0, 50.0 };
+  ASSERT_TRUE(af::MaterialTable2(two, lo, hi, 257, p.Table2, error)) << error;
+  p.Second = second.data();
+  const std::vector<float> image = Render(s.Samples, s.Pyramid, p);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < image.size(); ++i)
+  {
+    worst = std::max(worst, static_cast<double>(std::abs(image[i] - expected[i])));
+  }
+  EXPECT_LT(worst, 1e-5);
+  p.Preintegrated = true;
+  EXPECT_NE(af::CheckComposite(p).find("one variable"), std::string::npos);
+}
