@@ -548,6 +548,25 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
     return weight;
   };
   constexpr double Unknown = -1.0; // a front weight not evaluated yet
+  // The common case (colour or opacity by one variable, nothing else weighing the samples) has a
+  // loop of its own over a packed single-precision table: extinction, then colour, per entry.
+  const bool plain = (p.Mode == CompositeMode::ColourOpacity || p.Mode == CompositeMode::OpacityOnly) &&
+    !integrated && !p.Second && !weighted && ramps.empty();
+  std::vector<float> packed;
+  if (plain)
+  {
+    packed.resize(4 * static_cast<std::size_t>(entries));
+    for (int e = 0; e < entries; ++e)
+    {
+      packed[4 * e] = static_cast<float>(extinction[e]);
+      for (int c = 0; c < 3; ++c)
+      {
+        packed[4 * e + 1 + c] = table.Colour[3 * e + c];
+      }
+    }
+  }
+  const float lowest = static_cast<float>(table.Minimum), toIndex = static_cast<float>(scale);
+  const float lastIndex = static_cast<float>(entries - 1);
   for (int jj = rowBegin; jj < rowEnd; ++jj)
   {
     const double v = pyramid.J0 + jj;
@@ -570,6 +589,38 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
         for (int ii = 0; ii < w; ++ii)
         {
           sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];
+        }
+        continue;
+      }
+      if (plain)
+      {
+        for (int ii = 0; ii < w; ++ii)
+        {
+          if (T[ii] < p.TerminationTransmittance)
+          {
+            continue;
+          }
+          const float t = std::min(std::max((row[ii] - lowest) * toIndex, 0.0f), lastIndex);
+          const int e = std::min(static_cast<int>(t), entries - 2);
+          const float f = t - static_cast<float>(e);
+          const float* lo = &packed[4 * static_cast<std::size_t>(e)];
+          const float tau = lo[0] + f * (lo[4] - lo[0]);
+          if (!(tau > 0.0f))
+          {
+            continue;
+          }
+          const double a = 1.0 - std::exp(static_cast<float>(-tau * exponent[ii]));
+          const double weight = T[ii] * a;
+          for (int c = 0; c < 3; ++c)
+          {
+            C[3 * ii + c] += weight * (lo[1 + c] + f * (lo[5 + c] - lo[1 + c]));
+          }
+          A[ii] += weight;
+          T[ii] *= 1.0 - a;
+          if (T[ii] < p.TerminationTransmittance)
+          {
+            --active;
+          }
         }
         continue;
       }
