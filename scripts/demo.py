@@ -242,9 +242,13 @@ def angiogram_rendering_demo(output, report):
     cortex.MatteShape.Radius = 60.0
     entry["vessels_over_cortex_seconds"] = timed(cortex)
     rgb_png(os.path.join(output, "rendering_vessels_over_cortex_PA_Left.png"), rendering_of(cortex), report)
-    # The fused stereo pair: side by side for free viewing, and red-cyan.
-    for layout, file in (("Side By Side", "fused_stereo_side_by_side.png"), ("Anaglyph", "fused_stereo_anaglyph.png")):
-        fused = AngiogramFusion(Input=angiograms, Rendering=renderings, StereoMode=layout, RenderingWeight=0.6)
+    # The fused stereo pair: side by side for free viewing, the subtracted vessels in red over the
+    # rendering; and red-cyan, the subtracted angiogram (vessels dark) blended with the rendering.
+    for layout, file, fusion in (
+        ("Side By Side", "fused_stereo_side_by_side.png", dict(FusionMode="Vessels In Colour")),
+        ("Anaglyph", "fused_stereo_anaglyph.png",
+         dict(FusionMode="Blend", AngiogramArray="Subtracted", InvertAngiogram=1, RenderingWeight=0.6))):
+        fused = AngiogramFusion(Input=angiograms, Rendering=renderings, StereoMode=layout, **fusion)
         entry.setdefault("fusion_seconds", {})[layout] = timed(fused)
         image = servermanager.Fetch(fused)
         w, h, _ = image.GetDimensions()
