@@ -131,7 +131,7 @@
         classified colour; Gradient weights the opacity by the surface strength |grad f| (the
         boundaries show); Shaded lights the colour (ambient, diffuse, specular; the light at the
         viewer by default), the normals from gradients of the original data. Classification uses
-        ParaView's colour and opacity transfer functions. A plane or sphere matte keeps its inside
+        ParaView's colour and opacity transfer functions. A plane, sphere or box matte keeps its inside
         or outside, feathered; depth cueing darkens with depth. The output is a 2D float image in
         angiogram pixels (RGBA premultiplied, or one component for Additive), the camera in its
         field data. Changing anything here does not warp the volume again.
@@ -323,8 +323,9 @@
         <ProxyListDomain name="proxy_list">
           <Proxy group="implicit_functions" name="Plane" />
           <Proxy group="implicit_functions" name="Sphere" />
+          <Proxy group="implicit_functions" name="Box" />
         </ProxyListDomain>
-        <Documentation>The matte: a plane (its inside is the side away from the normal) or a sphere, in frame mm.</Documentation>
+        <Documentation>The matte: a plane (its inside is the side away from the normal), a sphere, or a box (placed by its position, rotation and length), in frame mm.</Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="MatteMode" value="0" inverse="1" />
         </Hints>

@@ -82,6 +82,61 @@ std::string MakeTable(vtkScalarsToColors* colours, vtkPiecewiseFunction* opacity
 /// A ParaView implicit function as a matte; "" or what to fix.
 std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather, af::Matte& matte)
 {
+  matte.Inside = inside;
+  matte.Feather = feather;
+  if (auto* box = vtkBox::SafeDownCast(function))
+  {
+    // ParaView's Box places [XMin, XMax] by a transform (position, rotation, length): y = A x + b
+    // takes a frame point x into the box's coordinates. Its frame shape is a box when the columns
+    // of A^-1 are orthogonal (a rotation and a scaling); they give its axes and half sizes in mm.
+    double lo[3], hi[3];
+    box->GetXMin(lo);
+    box->GetXMax(hi);
+    af::Mat3 A = af::Mat3::Identity();
+    af::Vec3 b = af::Vec3::Zero();
+    if (function->GetTransform())
+    {
+      auto* transform = vtkLinearTransform::SafeDownCast(function->GetTransform());
+      if (!transform)
+      {
+        return "the matte's implicit function has a non-linear transform";
+      }
+      vtkMatrix4x4* m = transform->GetMatrix();
+      for (int r = 0; r < 3; ++r)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          A(r, c) = m->GetElement(r, c);
+        }
+        b(r) = m->GetElement(r, 3);
+      }
+    }
+    const af::Mat3 toFrame = A.inverse();
+    if (!toFrame.allFinite())
+    {
+      return "the box matte's transform is singular (a zero length?)";
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = i + 1; j < 3; ++j)
+      {
+        if (std::abs(toFrame.col(i).dot(toFrame.col(j))) >
+            1e-9 * toFrame.col(i).norm() * toFrame.col(j).norm())
+        {
+          return "the box matte is sheared (its transform is not a rotation and a scaling)";
+        }
+      }
+    }
+    const af::Vec3 centre = 0.5 * (af::Vec3(lo) + af::Vec3(hi)), half = 0.5 * (af::Vec3(hi) - af::Vec3(lo));
+    matte.Kind = af::Matte::Box;
+    matte.Centre = toFrame * (centre - b);
+    for (int i = 0; i < 3; ++i)
+    {
+      matte.Axes.row(i) = toFrame.col(i).normalized().transpose();
+      matte.HalfSize(i) = std::abs(half(i)) * toFrame.col(i).norm();
+    }
+    return "";
+  }
   if (auto* transform = vtkLinearTransform::SafeDownCast(function->GetTransform()))
   {
     vtkMatrix4x4* m = transform->GetMatrix();
@@ -91,8 +146,8 @@ std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather
       {
         if (std::abs(m->GetElement(r, c) - (r == c ? 1.0 : 0.0)) > 1e-12)
         {
-          return "the matte's implicit function is transformed; give the shape in frame mm "
-                 "directly (a plane or a sphere)";
+          return "the matte's plane or sphere is transformed; give the shape in frame mm "
+                 "directly";
         }
       }
     }
@@ -101,8 +156,6 @@ std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather
   {
     return "the matte's implicit function has a non-linear transform";
   }
-  matte.Inside = inside;
-  matte.Feather = feather;
   if (auto* plane = vtkPlane::SafeDownCast(function))
   {
     matte.Kind = af::Matte::Plane;
@@ -115,16 +168,6 @@ std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather
     matte.Kind = af::Matte::Sphere;
     matte.Centre = af::Vec3(sphere->GetCenter());
     matte.Radius = sphere->GetRadius();
-    return "";
-  }
-  if (auto* box = vtkBox::SafeDownCast(function))
-  {
-    double lo[3], hi[3];
-    box->GetXMin(lo);
-    box->GetXMax(hi);
-    matte.Kind = af::Matte::Box;
-    matte.Centre = 0.5 * (af::Vec3(lo) + af::Vec3(hi));
-    matte.HalfSize = 0.5 * (af::Vec3(hi) - af::Vec3(lo));
     return "";
   }
   return std::string("the matte must be a plane, a sphere or a box (got ") +
@@ -480,7 +523,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     if (!this->Matte)
     {
       vtkErrorMacro("Over Projection: MatteMode is In or Out but no matte shape is set; choose a "
-                    "plane or a sphere.");
+                    "plane, a sphere or a box.");
       return 0;
     }
     af::Matte matte;

@@ -214,6 +214,42 @@ print("mask (feathered label volume) vs sphere matte: RMS %.4f, 99th percentile 
 checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - a_matte).max() > 0.2,
               "a feathered label mask keeps what the feathered sphere matte keeps (RMS %.4f)" % np.sqrt((gap ** 2).mean()))
 
+# 5b. A box matte placed by ParaView's Box (position, rotation, length) keeps what a box label mask
+# of the same frame box keeps: a 90 x 60 x 70 mm box turned 25 degrees about z.
+box_volume = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
+out = self.GetOutput(); out.ShallowCopy(self.GetInput())
+nx, ny, nz = out.GetDimensions()
+o, s = np.array(out.GetOrigin()), np.array(out.GetSpacing())
+D = np.array([[out.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
+kk, jj, ii = np.mgrid[0:nz, 0:ny, 0:nx]
+X = np.stack([ii * s[0], jj * s[1], kk * s[2]], -1) @ D.T + o
+c, t = np.cos(np.radians(25.0)), np.sin(np.radians(25.0))
+R = np.array([[c, -t, 0.0], [t, c, 0.0], [0.0, 0.0, 1.0]])   # box axes: the columns
+local = (X - np.array([-40.0, -30.0, -30.0])) @ R              # from the box's corner
+inside = np.all((local >= 0) & (local <= np.array([90.0, 60.0, 70.0])), axis=-1).astype(np.float32)
+a = numpy_to_vtk(inside.ravel(), deep=1); a.SetName("Mask")
+out.GetPointData().SetScalars(a)""")
+box_mask = PerspectivePyramid(Input=box_volume, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, Feather=3.0,
+                              FillWithMinimum=0)
+box_masked = OverProjection(Input=pyramid, Mask=box_mask, MaskMode="In", Mode="Colour Opacity",
+                            ColorTransferFunction=ctf, OpacityTransferFunction=otf)
+box_matted = OverProjection(Input=pyramid, Matte="In", MatteFeather=3.0, Mode="Colour Opacity",
+                            ColorTransferFunction=ctf, OpacityTransferFunction=otf)
+box_matted.MatteShape = "Box"
+box_matted.MatteShape.UseReferenceBounds = 0
+box_matted.MatteShape.Position = [-40.0, -30.0, -30.0]
+box_matted.MatteShape.Rotation = [0.0, 0.0, 25.0]
+box_matted.MatteShape.Length = [90.0, 60.0, 70.0]
+b_mask, _ = image_of(box_masked)
+b_matte, _ = image_of(box_matted)
+gap = np.abs(b_mask - b_matte).max(axis=2)
+print("box mask vs ParaView Box matte: RMS %.4f, 99th percentile %.4f; unmasked differs by %.3f"
+      % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), np.abs(unmasked - b_matte).max()))
+checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - b_matte).max() > 0.2,
+              "a turned box matte keeps what the same box as a label mask keeps (RMS %.4f)" % np.sqrt((gap ** 2).mean()))
+
 # 6. Material fractions: the opacity mixes linearly between neighbouring materials, so the
 # accumulated opacity equals that of an opacity map through the same points.
 materials = OverProjection(Input=pyramid, Mode="Opacity Only", Classification="Materials", TableSize=4096)
@@ -281,6 +317,13 @@ out.GetPointData().SetScalars(a)""")
 fails_with("a three-component array", ["one-component"], Input=vector)
 fails_with("one material", ["two or more materials"], Input=pyramid, Classification="Materials",
            Materials=[40.0, 1.0, 0.0, 0.0, 0.1])
+flat_box = OverProjection(Input=pyramid, Matte="In", Mode="Colour Opacity")
+flat_box.MatteShape = "Box"
+flat_box.MatteShape.UseReferenceBounds = 0
+flat_box.MatteShape.Length = [0.0, 60.0, 70.0]
+text = captured_messages(lambda: flat_box.UpdatePipeline())
+checks.expect("ERROR" in text and "singular" in text, "a box matte of zero length: %r" % text[-200:])
+Delete(flat_box)
 fails_with("two variables without the second", ["SecondVariable"], Input=pyramid,
            Classification="Two-Variable Materials")
 fails_with("a second variable of another extent", ["same extent"], Input=pyramid,

@@ -58,7 +58,7 @@ double MatteFactor(const Matte& m, const Vec3& X)
       break;
     case Matte::Box:
     {
-      const Vec3 q = (X - m.Centre).cwiseAbs() - m.HalfSize;
+      const Vec3 q = (m.Axes * (X - m.Centre)).cwiseAbs() - m.HalfSize;
       d = q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
       break;
     }
@@ -196,7 +196,8 @@ std::string CheckComposite(const CompositeParams& p)
         !(m.Feather >= 0) || !std::isfinite(m.Radius + m.Feather + m.Strength) ||
         (m.Kind == Matte::Plane && !(m.Normal.norm() > 0)) ||
         (m.Kind == Matte::Sphere && !(m.Radius > 0)) ||
-        (m.Kind == Matte::Box && !(m.HalfSize.minCoeff() > 0)))
+        (m.Kind == Matte::Box && (!(m.HalfSize.minCoeff() > 0) || !m.Axes.allFinite() ||
+                                  !(m.Axes * m.Axes.transpose()).isIdentity(1e-9))))
     {
       return "a matte has a non-finite or empty shape (plane normal, sphere radius, box size) or "
              "a negative feather";

@@ -79,7 +79,7 @@ struct Matte
   {
     Plane = 0,  ///< inside: Normal . (X - Centre) <= 0
     Sphere = 1, ///< inside: |X - Centre| <= Radius
-    Box = 2,    ///< inside: |X - Centre|_i <= HalfSize_i (frame axes)
+    Box = 2,    ///< inside: |Axes (X - Centre)|_i <= HalfSize_i (Axes' rows the box's unit axes)
     DepthRamp = 3 ///< colour times 1 - Strength (z - near) / (far - near)
   };
   Shape Kind = Plane;
@@ -87,6 +87,7 @@ struct Matte
   Vec3 Centre = Vec3::Zero();
   Vec3 Normal = Vec3::UnitZ();
   Vec3 HalfSize = Vec3::Ones();
+  Mat3 Axes = Mat3::Identity(); ///< box only: rows are its axes in frame coordinates (orthonormal)
   double Radius = 1.0;
   double Feather = 0.0;  ///< FWHM of the Gaussian edge, mm (0: sharp)
   double Strength = 0.5; ///< depth ramp only
