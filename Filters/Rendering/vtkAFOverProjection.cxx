@@ -564,8 +564,9 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     ? 0.5 * af::LargestGradient(samples, pyramid)
     : this->GradientScale;
 
-  // Composite, rows in parallel; a coarser pyramid's rendering is then interpolated onto every
-  // detector pixel it spans.
+  // Composite, rows in parallel (the tables made once for all of them); a coarser pyramid's
+  // rendering is then interpolated onto every detector pixel it spans.
+  const af::CompositeTables tables = af::PrepareComposite(params);
   const int components = af::CompositeComponents(params.Mode);
   int detector[4];
   af::DetectorExtent(pyramid, detector);
@@ -586,8 +587,8 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, compositeShare,
                                       [&](vtkIdType begin, vtkIdType end)
                                       {
-                                        af::CompositeRows(samples, pyramid, params, gradientScale,
-                                                          static_cast<int>(begin),
+                                        af::CompositeRows(samples, pyramid, params, tables,
+                                                          gradientScale, static_cast<int>(begin),
                                                           static_cast<int>(end), image);
                                       }) ||
       (coarse &&

@@ -235,9 +235,73 @@ double LargestGradient(const float* samples, const PyramidGeometry& pyramid)
   return *at;
 }
 
+CompositeTables PrepareComposite(const CompositeParams& p)
+{
+  CompositeTables tables;
+  if (p.Mode == CompositeMode::Additive)
+  {
+    return tables;
+  }
+  const auto extinctionOf = [](float opacity)
+  { return opacity >= 1.0f ? MaximumExtinction : -std::log1p(-static_cast<double>(opacity)); };
+  if (p.Second)
+  {
+    // Two variables: the extinction of each entry of the two-variable table.
+    tables.Extinction2.resize(p.Table2.Opacity.size());
+    std::transform(p.Table2.Opacity.begin(), p.Table2.Opacity.end(), tables.Extinction2.begin(),
+                   extinctionOf);
+    return tables;
+  }
+  // Extinction per unit distance, -ln(1 - a), interpolated linearly between the entries: opacity
+  // of a segment is then 1 - exp(-tau ds / d0), one exponential per sample, and weights (mattes,
+  // surface strength) scale the amount of material, that is tau.
+  const TransferTable& table = p.Table;
+  const int entries = table.Entries();
+  tables.Extinction.resize(entries);
+  std::transform(table.Opacity.begin(), table.Opacity.end(), tables.Extinction.begin(), extinctionOf);
+  const std::vector<double>& extinction = tables.Extinction;
+  if (p.Preintegrated)
+  {
+    // I(e) = int_0^e tau and J_c(e) = int_0^e c tau over the table index (c tau taken as linear
+    // between entries, like tau).
+    tables.Cumulative.assign(entries, 0.0);
+    tables.CumulativeColour.assign(3 * static_cast<std::size_t>(entries), 0.0);
+    for (int e = 1; e < entries; ++e)
+    {
+      tables.Cumulative[e] = tables.Cumulative[e - 1] + 0.5 * (extinction[e - 1] + extinction[e]);
+      for (int c = 0; c < 3; ++c)
+      {
+        tables.CumulativeColour[3 * e + c] = tables.CumulativeColour[3 * (e - 1) + c] +
+          0.5 * (extinction[e - 1] * table.Colour[3 * (e - 1) + c] + extinction[e] * table.Colour[3 * e + c]);
+      }
+    }
+  }
+  else
+  {
+    // The packed single-precision table of the plain loop: extinction, then colour, per entry.
+    tables.Packed.resize(4 * static_cast<std::size_t>(entries));
+    for (int e = 0; e < entries; ++e)
+    {
+      tables.Packed[4 * e] = static_cast<float>(extinction[e]);
+      for (int c = 0; c < 3; ++c)
+      {
+        tables.Packed[4 * e + 1 + c] = table.Colour[3 * e + c];
+      }
+    }
+  }
+  return tables;
+}
+
 void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
                    const CompositeParams& p, double gradientScale, int rowBegin, int rowEnd,
                    float* image)
+{
+  CompositeRows(samples, pyramid, p, PrepareComposite(p), gradientScale, rowBegin, rowEnd, image);
+}
+
+void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
+                   const CompositeParams& p, const CompositeTables& tables, double gradientScale,
+                   int rowBegin, int rowEnd, float* image)
 {
   const RayGeometry ray(pyramid);
   const int w = pyramid.Width(), h = pyramid.Height(), n = pyramid.Slices;
@@ -248,49 +312,18 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
     p.Mode == CompositeMode::Additive ? 0.0 : (entries - 1) / (table.Maximum - table.Minimum);
   const bool needGradient = p.Mode == CompositeMode::Gradient || p.Mode == CompositeMode::Shaded;
   const bool integrated = p.Preintegrated && p.Mode != CompositeMode::Additive;
-  // Two variables: the extinction of each entry of the two-variable table.
   const TransferTable2& table2 = p.Table2;
   const int entries2 = table2.Entries;
-  std::vector<double> extinction2;
   double scale2[2] = { 0.0, 0.0 };
-  if (p.Second && p.Mode != CompositeMode::Additive)
+  for (int a = 0; a < 2 && p.Second; ++a)
   {
-    extinction2.resize(table2.Opacity.size());
-    for (std::size_t e = 0; e < extinction2.size(); ++e)
-    {
-      extinction2[e] = table2.Opacity[e] >= 1.0f ? MaximumExtinction
-                                                 : -std::log1p(-static_cast<double>(table2.Opacity[e]));
-    }
-    for (int a = 0; a < 2; ++a)
-    {
-      scale2[a] = (entries2 - 1) / (table2.Maximum[a] - table2.Minimum[a]);
-    }
+    scale2[a] = (entries2 - 1) / (table2.Maximum[a] - table2.Minimum[a]);
   }
-  // Extinction per unit distance, -ln(1 - a), interpolated linearly between the entries: opacity
-  // of a segment is then 1 - exp(-tau ds / d0), one exponential per sample, and weights (mattes,
-  // surface strength) scale the amount of material, that is tau.
-  std::vector<double> extinction(entries);
-  for (int e = 0; e < entries; ++e)
-  {
-    extinction[e] = table.Opacity[e] >= 1.0f ? MaximumExtinction : -std::log1p(-static_cast<double>(table.Opacity[e]));
-  }
-  // For pre-integration: I(e) = int_0^e tau and J_c(e) = int_0^e c tau over the table index (c tau
-  // taken as linear between entries, like tau).
-  std::vector<double> cumulative, cumulativeColour;
-  if (integrated)
-  {
-    cumulative.assign(entries, 0.0);
-    cumulativeColour.assign(3 * static_cast<std::size_t>(entries), 0.0);
-    for (int e = 1; e < entries; ++e)
-    {
-      cumulative[e] = cumulative[e - 1] + 0.5 * (extinction[e - 1] + extinction[e]);
-      for (int c = 0; c < 3; ++c)
-      {
-        cumulativeColour[3 * e + c] = cumulativeColour[3 * (e - 1) + c] +
-          0.5 * (extinction[e - 1] * table.Colour[3 * (e - 1) + c] + extinction[e] * table.Colour[3 * e + c]);
-      }
-    }
-  }
+  const std::vector<double>& extinction = tables.Extinction;
+  const std::vector<double>& extinction2 = tables.Extinction2;
+  const std::vector<double>& cumulative = tables.Cumulative;
+  const std::vector<double>& cumulativeColour = tables.CumulativeColour;
+  const std::vector<float>& packed = tables.Packed;
   std::vector<const Matte*> opacityMattes, ramps;
   for (const Matte& m : p.Mattes)
   {
@@ -332,22 +365,9 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
   };
   constexpr double Unknown = -1.0; // a front weight not evaluated yet
   // The common case (colour or opacity by one variable, nothing else weighing the samples) has a
-  // loop of its own over a packed single-precision table: extinction, then colour, per entry.
+  // loop of its own over the packed single-precision table.
   const bool plain = (p.Mode == CompositeMode::ColourOpacity || p.Mode == CompositeMode::OpacityOnly) &&
     !integrated && !p.Second && !weighted && ramps.empty();
-  std::vector<float> packed;
-  if (plain)
-  {
-    packed.resize(4 * static_cast<std::size_t>(entries));
-    for (int e = 0; e < entries; ++e)
-    {
-      packed[4 * e] = static_cast<float>(extinction[e]);
-      for (int c = 0; c < 3; ++c)
-      {
-        packed[4 * e + 1 + c] = table.Colour[3 * e + c];
-      }
-    }
-  }
   const float lowest = static_cast<float>(table.Minimum), toIndex = static_cast<float>(scale);
   const float lastIndex = static_cast<float>(entries - 1);
   for (int jj = rowBegin; jj < rowEnd; ++jj)

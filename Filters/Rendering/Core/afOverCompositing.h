@@ -130,9 +130,26 @@ Vec3 PyramidGradient(const float* samples, const PyramidGeometry& pyramid, int i
 /// the automatic GradientScale is half of it.
 double LargestGradient(const float* samples, const PyramidGeometry& pyramid);
 
+/// What compositing needs of the parameters whatever the rows: the extinction of each table
+/// entry, its integrals for pre-integration, the packed table of the plain loop.
+struct CompositeTables
+{
+  std::vector<double> Extinction, Cumulative, CumulativeColour, Extinction2;
+  std::vector<float> Packed; ///< extinction, r, g, b per entry
+};
+
+/// The tables of `params` (checked by CheckComposite), made once per rendering.
+CompositeTables PrepareComposite(const CompositeParams& params);
+
 /// Render pyramid rows [rowBegin, rowEnd) (rows of the pyramid, 0 = pyramid.J0) into `image`, which
 /// holds pyramid.Width() x pyramid.Height() pixels of CompositeComponents(mode) floats. Call
 /// CheckComposite first; with Mode Gradient and GradientScale 0 pass LargestGradient's value.
+/// Threads sharing one rendering share the `tables` of PrepareComposite(params).
+void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
+                   const CompositeParams& params, const CompositeTables& tables,
+                   double gradientScale, int rowBegin, int rowEnd, float* image);
+
+/// The same, preparing the tables itself (for a single call).
 void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
                    const CompositeParams& params, double gradientScale, int rowBegin, int rowEnd,
                    float* image);
