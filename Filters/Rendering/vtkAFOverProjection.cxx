@@ -2,6 +2,7 @@
 
 #include "afOverCompositing.h"
 #include "vtkAFCommon.h"
+#include "vtkAFImageInput.h"
 #include "vtkAFRenderingCamera.h"
 
 #include <vtkBox.h>
@@ -173,10 +174,11 @@ std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather
   return std::string("the matte must be a plane, a sphere or a box (got ") +
     function->GetClassName() + ")";
 }
-/// The one-component scalars of the pyramid on `port`, which must have the input's extent (the
-/// same camera and Perspective Pyramid settings); "" or what to fix.
+/// The one-component scalars of the pyramid on `port` as float (in place, or in `copy`), which
+/// must have the input's extent (the same camera and Perspective Pyramid settings); "" or what to
+/// fix.
 std::string SameExtentValues(vtkImageData* input, vtkInformationVector* port, const char* name,
-                             std::vector<float>& values)
+                             std::vector<float>& copy, const float*& values)
 {
   vtkImageData* other =
     port->GetNumberOfInformationObjects() ? vtkImageData::GetData(port) : nullptr;
@@ -194,11 +196,7 @@ std::string SameExtentValues(vtkImageData* input, vtkInformationVector* port, co
       " input is not a one-component pyramid of the same extent; warp that volume with the same "
       "camera and settings (Perspective Pyramid) and connect it";
   }
-  values.resize(scalars->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
-  {
-    values[i] = static_cast<float>(scalars->GetComponent(i, 0));
-  }
+  values = afvtk::FloatSamples(scalars, copy);
   return "";
 }
 } // namespace
@@ -396,18 +394,8 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
                   "warped volume's array.");
     return 0;
   }
-  auto* floats = vtkFloatArray::SafeDownCast(scalars);
   std::vector<float> copy;
-  const float* samples = floats ? floats->GetPointer(0) : nullptr;
-  if (!samples)
-  {
-    copy.resize(scalars->GetNumberOfTuples());
-    for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
-    {
-      copy[i] = static_cast<float>(scalars->GetComponent(i, 0));
-    }
-    samples = copy.data();
-  }
+  const float* samples = afvtk::FloatSamples(scalars, copy);
 
   // The compositing parameters.
   af::CompositeParams params;
@@ -434,14 +422,13 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   std::vector<float> secondCopy;
   if (this->Mode != ADDITIVE && this->Classification == TWO_VARIABLE_MATERIALS)
   {
-    problem = SameExtentValues(input, inputs[2], "SecondVariable", secondCopy);
+    problem = SameExtentValues(input, inputs[2], "SecondVariable", secondCopy, params.Second);
     if (!problem.empty())
     {
       vtkErrorMacro("Over Projection: Classification is Two-Variable Materials but " << problem
                                                                                     << ".");
       return 0;
     }
-    params.Second = secondCopy.data();
     std::vector<af::Material2> materials(this->Materials2.size() / 6);
     double lo[2] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
     double hi[2] = { -lo[0], -lo[1] };
@@ -538,13 +525,12 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   std::vector<float> maskCopy;
   if (this->MaskMode != NO_MATTE)
   {
-    problem = SameExtentValues(input, inputs[1], "Mask", maskCopy);
+    problem = SameExtentValues(input, inputs[1], "Mask", maskCopy, params.Mask);
     if (!problem.empty())
     {
       vtkErrorMacro("Over Projection: MaskMode is In or Out but " << problem << ".");
       return 0;
     }
-    params.Mask = maskCopy.data();
     params.MaskInside = this->MaskMode == MATTE_IN;
   }
   if (this->DepthCueing > 0)

@@ -18,6 +18,37 @@
 
 namespace afvtk
 {
+const float* FloatSamples(vtkDataArray* scalars, std::vector<float>& copy)
+{
+  copy.clear();
+  if (scalars->GetDataType() == VTK_FLOAT && scalars->GetNumberOfComponents() == 1)
+  {
+    // Float input is read in place: copying a large volume costs more than resampling it.
+    return static_cast<const float*>(scalars->GetVoidPointer(0));
+  }
+  const vtkIdType count = scalars->GetNumberOfTuples();
+  copy.resize(static_cast<std::size_t>(count));
+  if (scalars->GetNumberOfComponents() == 1)
+  {
+    switch (scalars->GetDataType())
+    {
+      vtkTemplateMacro({
+        const auto* source = static_cast<const VTK_TT*>(scalars->GetVoidPointer(0));
+        std::transform(source, source + count, copy.begin(),
+                       [](VTK_TT v) { return static_cast<float>(v); });
+        return copy.data();
+      });
+      default:
+        break;
+    }
+  }
+  for (vtkIdType n = 0; n < count; ++n)
+  {
+    copy[n] = static_cast<float>(scalars->GetComponent(n, 0));
+  }
+  return copy.data();
+}
+
 std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& in)
 {
   if (!image)
@@ -75,30 +106,7 @@ std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInp
   image->GetExtent(extent);
   in.Origin += in.Direction * in.Spacing.cwiseProduct(af::Vec3(extent[0], extent[2], extent[4]));
   const vtkIdType count = scalars->GetNumberOfTuples();
-  in.Voxels.clear();
-  if (scalars->GetDataType() == VTK_FLOAT)
-  {
-    // Float input is read in place: copying a large volume costs more than resampling it.
-    in.Data = static_cast<const float*>(scalars->GetVoidPointer(0));
-  }
-  else
-  {
-    in.Voxels.resize(static_cast<std::size_t>(count));
-    switch (scalars->GetDataType())
-    {
-      vtkTemplateMacro({
-        const auto* source = static_cast<const VTK_TT*>(scalars->GetVoidPointer(0));
-        std::transform(source, source + count, in.Voxels.begin(),
-                       [](VTK_TT v) { return static_cast<float>(v); });
-      });
-      default:
-        for (vtkIdType n = 0; n < count; ++n)
-        {
-          in.Voxels[n] = static_cast<float>(scalars->GetComponent(n, 0));
-        }
-    }
-    in.Data = in.Voxels.data();
-  }
+  in.Data = FloatSamples(scalars, in.Voxels);
   in.Minimum = count > 0 ? *std::min_element(in.Data, in.Data + count) : 0.0;
   in.ArrayName = scalars->GetName() ? scalars->GetName() : "Intensity";
   return "";

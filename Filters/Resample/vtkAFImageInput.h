@@ -31,6 +31,10 @@ struct VolumeInput
   double Minimum = 0.0;
 };
 
+/// The first component of a one-component array as float: the array's own buffer when it is float
+/// (no copy), else `copy` filled with its values.
+ANGIOFUSIONRESAMPLE_EXPORT const float* FloatSamples(vtkDataArray* scalars, std::vector<float>& copy);
+
 /// Check a volume input and copy the chosen array (the active scalars when null) to float;
 /// returns "" or what to fix.
 ANGIOFUSIONRESAMPLE_EXPORT std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& input);
