@@ -17,6 +17,32 @@ def field_matrix(field_data, name, rows, cols, tuple_index=0):
     return np.array([array.GetComponent(tuple_index, c) for c in range(rows * cols)]).reshape(rows, cols)
 
 
+def camera_table(P, size=(512, 512)):
+    """A camera as Angiogram Camera's table: columns ProjectionMatrix (P, 3 x 4 row-major) and
+    ImageSize (width, height); None leaves that column out (for bad-input tests)."""
+    from vtkmodules.vtkCommonCore import vtkDoubleArray
+    from vtkmodules.vtkCommonDataModel import vtkTable
+    table = vtkTable()
+    for name, values in (("ProjectionMatrix", P), ("ImageSize", size)):
+        if values is None:
+            continue
+        values = np.asarray(values, dtype=float).ravel()
+        column = vtkDoubleArray()
+        column.SetName(name)
+        column.SetNumberOfComponents(len(values))
+        column.InsertNextTuple(list(values))
+        table.AddColumn(column)
+    return table
+
+
+def source_of(data):
+    """A pipeline source holding `data` as it is (a TrivialProducer)."""
+    from paraview.simple import TrivialProducer
+    source = TrivialProducer()
+    source.GetClientSideObject().SetOutput(data)
+    return source
+
+
 def image_array(image, name):
     """A 2D image's point array as (rows, columns): index [v, u]."""
     w, h, _ = image.GetDimensions()

@@ -14,12 +14,11 @@ import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkDoubleArray
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkTable
+from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkIOImage import vtkPNGWriter
 
-from af_measure import (field_matrix, head_ct, image_array, image_geometry, pellet_centroid_errors,
-                        pellets_from_truth, pose_error)
+from af_measure import (camera_table, field_matrix, head_ct, image_array, image_geometry, pellet_centroid_errors,
+                        pellets_from_truth, pose_error, source_of)
 
 from paraview import servermanager
 from paraview.simple import *
@@ -263,20 +262,11 @@ def angiogram_rendering_demo(output, report):
     array = numpy_to_vtk(hu.ravel(), deep=1)
     array.SetName("HU")
     image.GetPointData().SetScalars(array)
-    head = TrivialProducer()
-    head.GetClientSideObject().SetOutput(image)
+    head = source_of(image)
     K = np.array([[2500.0, 0, 255.5], [0, 2500.0, 255.5], [0, 0, 1]])
     R = np.array([[-1.0, 0, 0], [0, 0, -1.0], [0, -1.0, 0]])  # source posterior, rows head to feet
     P = K @ np.c_[R, -R @ np.array([0.0, 750.0, 0.0])]
-    camera = vtkTable()
-    for name, values in (("ProjectionMatrix", P.ravel()), ("ImageSize", (512, 512))):
-        a = vtkDoubleArray()
-        a.SetName(name)
-        a.SetNumberOfComponents(len(values))
-        a.InsertNextTuple(list(values))
-        camera.AddColumn(a)
-    camera_source = TrivialProducer()
-    camera_source.GetClientSideObject().SetOutput(camera)
+    camera_source = source_of(camera_table(P))
     pyramid = PerspectivePyramid(Input=head, Camera=camera_source, SliceSpacing=1.0)
     entry["head_ct"] = {"warp_seconds": timed(pyramid)}
     head_heated = functions("HU", -200.0, 1600.0, [-1024.0, 0.0, 0.5, 0.0, -200.0, 0.0, 0.5, 0.0, 100.0, 0.004, 0.5,

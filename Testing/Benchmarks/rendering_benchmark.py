@@ -15,12 +15,12 @@ import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkTable
+from vtkmodules.vtkCommonCore import vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkImageData
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import best_of, head_ct  # noqa: E402
+from af_measure import best_of, camera_table, head_ct, source_of as producer  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -41,12 +41,6 @@ def peak_rss_mb():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def producer(data):
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(data)
-    return source
-
-
 def camera_towards(centre, towards_source, down, distance=750.0, sid=1000.0, pixel=0.4):
     """(P, K, R, C): a C-arm camera like the phantom's, the source `distance` mm from `centre`."""
     forward = -np.asarray(towards_source, float) / np.linalg.norm(towards_source)
@@ -60,14 +54,7 @@ def camera_towards(centre, towards_source, down, distance=750.0, sid=1000.0, pix
 
 
 def table_camera(P):
-    table = vtkTable()
-    for name, values in (("ProjectionMatrix", P.ravel()), ("ImageSize", (SIZE, SIZE))):
-        a = vtkDoubleArray()
-        a.SetName(name)
-        a.SetNumberOfComponents(len(values))
-        a.InsertNextTuple(list(values))
-        table.AddColumn(a)
-    return producer(table)
+    return producer(camera_table(P, (SIZE, SIZE)))
 
 
 def volume_image(values, spacing, origin):

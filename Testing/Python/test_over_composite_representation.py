@@ -14,6 +14,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_measure import camera_table, source_of
 
 from paraview import servermanager
 from paraview.simple import *
@@ -145,17 +146,8 @@ E = np.array([[eye.GetElement(r, c) for c in range(4)] for r in range(3)])
 f = 0.5 * 512 / np.tan(np.radians(0.5 * 24.0))
 K = np.array([[f, 0, 255.5 - 0.06 * 256], [0, f, 255.5 - 0.04 * 256], [0, 0, 1]])
 P = K @ S @ E
-from vtkmodules.vtkCommonCore import vtkDoubleArray
-from vtkmodules.vtkCommonDataModel import vtkTable
-table = vtkTable()
-for name, values in (("ProjectionMatrix", P.ravel()), ("ImageSize", (512, 512))):
-    arr = vtkDoubleArray()
-    arr.SetName(name)
-    arr.SetNumberOfComponents(len(values))
-    arr.InsertNextTuple(list(values))
-    table.AddColumn(arr)
-camera_source = TrivialProducer()
-camera_source.GetClientSideObject().SetOutput(table)
+table = camera_table(P)
+camera_source = source_of(table)
 free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source)
 reference = OverProjection(Input=free_pyramid, Mode="Colour Opacity", ColorTransferFunction=colours,
                            OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0)

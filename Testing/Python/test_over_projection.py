@@ -6,12 +6,12 @@ input is refused with a message."""
 import builtins
 
 import numpy as np
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkFloatArray, vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkTable
+from vtkmodules.vtkCommonCore import vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import field_matrix
+from af_measure import camera_table, field_matrix, source_of as producer
 
 from paraview import servermanager
 from paraview.simple import *
@@ -21,21 +21,8 @@ load_plugin(args.plugin, globals())
 checks = Checks()
 
 
-def producer(data):
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(data)
-    return source
-
-
 def table_camera(P, size=(512, 512)):
-    table = vtkTable()
-    for name, values in (("ProjectionMatrix", np.asarray(P, dtype=float).ravel()), ("ImageSize", size)):
-        a = vtkDoubleArray()
-        a.SetName(name)
-        a.SetNumberOfComponents(len(values))
-        a.InsertNextTuple(list(values))
-        table.AddColumn(a)
-    return producer(table)
+    return producer(camera_table(P, size))
 
 
 def image_of(proxy):
@@ -183,18 +170,26 @@ checks.expect(np.array_equal(images[0], images[1]), "1 and 2 threads give the sa
 # 5. A label mask warped with a Feather is a matte: a sphere mask (1 inside 60 mm of the head's
 # centre) warped by the same camera with a 5 mm FWHM feather keeps what a feathered sphere matte
 # of the same size keeps.
-mask_volume = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
+def derived_volume(code, name="Mask"):
+    """A volume on the localised CT's grid whose scalars `code` computes as `values` (numpy, z, y,
+    x order) from X, the frame mm of every voxel, and first, the CT's own values."""
+    return ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 out = self.GetOutput(); out.ShallowCopy(self.GetInput())
 nx, ny, nz = out.GetDimensions()
 o, s = np.array(out.GetOrigin()), np.array(out.GetSpacing())
 D = np.array([[out.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
 kk, jj, ii = np.mgrid[0:nz, 0:ny, 0:nx]
 X = np.stack([ii * s[0], jj * s[1], kk * s[2]], -1) @ D.T + o
-inside = (np.linalg.norm(X - np.array([0.0, 0.0, 5.0]), axis=-1) <= 60.0).astype(np.float32)
-a = numpy_to_vtk(inside.ravel(), deep=1); a.SetName("Mask")
-out.GetPointData().SetScalars(a)""")
+first = vtk_to_numpy(self.GetInput().GetPointData().GetScalars()).reshape(nz, ny, nx)
+%s
+a = numpy_to_vtk(np.asarray(values, dtype=np.float32).ravel(), deep=1); a.SetName("%s")
+out.GetPointData().SetScalars(a)""" % (code, name))
+
+
+mask_volume = derived_volume(
+    "values = np.linalg.norm(X - np.array([0.0, 0.0, 5.0]), axis=-1) <= 60.0")
 mask_pyramid = PerspectivePyramid(Input=mask_volume, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, Feather=5.0,
                                   FillWithMinimum=0)
 masked = OverProjection(Input=pyramid, Mask=mask_pyramid, MaskMode="In", Mode="Colour Opacity",
@@ -216,21 +211,11 @@ checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - a_matte).m
 
 # 5b. A box matte placed by ParaView's Box (position, rotation, length) keeps what a box label mask
 # of the same frame box keeps: a 90 x 60 x 70 mm box turned 25 degrees about z.
-box_volume = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
-import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk
-out = self.GetOutput(); out.ShallowCopy(self.GetInput())
-nx, ny, nz = out.GetDimensions()
-o, s = np.array(out.GetOrigin()), np.array(out.GetSpacing())
-D = np.array([[out.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
-kk, jj, ii = np.mgrid[0:nz, 0:ny, 0:nx]
-X = np.stack([ii * s[0], jj * s[1], kk * s[2]], -1) @ D.T + o
+box_volume = derived_volume("""
 c, t = np.cos(np.radians(25.0)), np.sin(np.radians(25.0))
 R = np.array([[c, -t, 0.0], [t, c, 0.0], [0.0, 0.0, 1.0]])   # box axes: the columns
 local = (X - np.array([-40.0, -30.0, -30.0])) @ R              # from the box's corner
-inside = np.all((local >= 0) & (local <= np.array([90.0, 60.0, 70.0])), axis=-1).astype(np.float32)
-a = numpy_to_vtk(inside.ravel(), deep=1); a.SetName("Mask")
-out.GetPointData().SetScalars(a)""")
+values = np.all((local >= 0) & (local <= np.array([90.0, 60.0, 70.0])), axis=-1)""")
 box_mask = PerspectivePyramid(Input=box_volume, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, Feather=3.0,
                               FillWithMinimum=0)
 box_masked = OverProjection(Input=pyramid, Mask=box_mask, MaskMode="In", Mode="Colour Opacity",
@@ -269,13 +254,7 @@ checks.expect(np.abs(a_materials[..., 3] - a_map[..., 3]).max() < 1e-3 and a_mat
 # 6b. Two variables (thesis 4.1.5): a second volume warped by the same camera. Materials that pair
 # up along the second variable classify by the first alone, so the rendering is the one-variable
 # material classification's; a second volume must be there and be of the same extent.
-second_volume = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageData", Script="""
-import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-out = self.GetOutput(); out.ShallowCopy(self.GetInput())
-first = vtk_to_numpy(self.GetInput().GetPointData().GetScalars()).astype(np.float32)
-a = numpy_to_vtk(40.0 * np.sin(first / 97.0).astype(np.float32), deep=1); a.SetName("T2")
-out.GetPointData().SetScalars(a)""")
+second_volume = derived_volume("values = 40.0 * np.sin(first.astype(np.float32) / 97.0)", "T2")
 second_pyramid = PerspectivePyramid(Input=second_volume, Camera=OutputPort(phantom, 1), SliceSpacing=2.0)
 one_variable = [-1000.0, 0.0, 0.0, 0.0, 0.0, 40.0, 1.0, 0.5, 0.2, 0.02, 1000.0, 1.0, 1.0, 1.0, 0.3]
 paired = [x for m in range(3) for v in (-50.0, 50.0)

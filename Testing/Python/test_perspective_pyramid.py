@@ -4,12 +4,11 @@ point on its pixel's ray at its slice's depth (an independent numpy evaluation),
 the volume's depth range and only the pixels it projects to, the result is the same with 1 and 2
 threads, and bad input is refused with a message."""
 import numpy as np
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkTable
+from vtkmodules.vtkCommonCore import vtkSMPTools
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import field_matrix
+from af_measure import camera_table, field_matrix, source_of
 
 from paraview import servermanager
 from paraview.simple import *
@@ -95,22 +94,7 @@ checks.expect(np.array_equal(results[0], results[1]), "1 and 2 threads give the 
 
 # Bad input: a message that says what to fix, an empty output.
 def table_camera(P, size=None):
-    table = vtkTable()
-    matrix = vtkDoubleArray()
-    matrix.SetName("ProjectionMatrix")
-    matrix.SetNumberOfComponents(12)
-    if P is not None:
-        matrix.InsertNextTuple(list(np.asarray(P, dtype=float).ravel()))
-        table.AddColumn(matrix)
-    if size:
-        s = vtkDoubleArray()
-        s.SetName("ImageSize")
-        s.SetNumberOfComponents(2)
-        s.InsertNextTuple(size)
-        table.AddColumn(s)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(table)
-    return source
+    return source_of(camera_table(P, size))
 
 
 def fails_with(what, words, **inputs):
