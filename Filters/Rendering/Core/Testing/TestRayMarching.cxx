@@ -1,0 +1,266 @@
+// The fused path against its oracle, the materialised pyramid composited by the core: the same
+// image on the same settings, whatever the bricks skipped, the rows' split or the camera.
+#include "PyramidScenes.h"
+#include "afRayMarching.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace
+{
+using af::Vec3;
+
+/// A head-like volume: air (-1000) around an ellipsoid of soft tissue (40 +- noise) with a shell
+/// of bone (1000) and a few bright vessels, on a turned, offset grid of unequal spacing.
+struct Head
+{
+  af::GridGeometry Grid;
+  std::vector<float> Voxels;
+};
+
+Head MakeHead(unsigned seed, const Vec3& origin = Vec3(-60, -70, -50))
+{
+  Head h;
+  h.Grid.Dimensions = { 57, 63, 41 };
+  h.Grid.Origin = origin;
+  h.Grid.Spacing = Vec3(2.1, 2.2, 2.5);
+  h.Grid.Direction = Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0.0f, 10.0f);
+  const Vec3 centre = aftest::PointOf(h.Grid, Vec3(28, 31, 20));
+  h.Voxels.resize(af::VoxelCount(h.Grid));
+  std::size_t n = 0;
+  for (int k = 0; k < h.Grid.Dimensions[2]; ++k)
+    for (int j = 0; j < h.Grid.Dimensions[1]; ++j)
+      for (int i = 0; i < h.Grid.Dimensions[0]; ++i)
+      {
+        const Vec3 d = aftest::PointOf(h.Grid, Vec3(i, j, k)) - centre;
+        const double r = std::sqrt(d.x() * d.x() / 2500 + d.y() * d.y() / 3600 + d.z() * d.z() / 1900);
+        float v = -1000.0f;
+        if (r < 0.9)
+          v = 40.0f + noise(rng);
+        else if (r < 1.0)
+          v = 1000.0f + noise(rng);
+        if (r < 0.9 && std::abs(d.x() - 0.5 * d.y()) < 3.0)
+          v = 300.0f;
+        h.Voxels[n++] = v;
+      }
+  return h;
+}
+
+/// CT-like classification: air transparent, soft tissue faint, vessels and bone bright.
+af::CompositeParams CtParams(af::CompositeMode mode)
+{
+  af::CompositeParams p;
+  p.Mode = mode;
+  const int entries = 64;
+  p.Table.Minimum = -1000;
+  p.Table.Maximum = 1200;
+  for (int e = 0; e < entries; ++e)
+  {
+    const double s = -1000 + 2200.0 * e / (entries - 1);
+    const float a = s < -200 ? 0.0f : s < 200 ? 0.02f : s < 600 ? 0.3f : 0.8f;
+    p.Table.Opacity.push_back(a);
+    p.Table.Colour.insert(p.Table.Colour.end(),
+                          { float(e) / entries, 0.5f, 1.0f - float(e) / entries });
+  }
+  p.Table.UnitDistance = 2.0;
+  return p;
+}
+
+std::vector<float> March(const Head& head, const af::PyramidGeometry& pyramid,
+                         const af::PyramidParams& pp, const af::CompositeParams& p, int splits = 1,
+                         double* emptyShare = nullptr)
+{
+  EXPECT_EQ(af::CheckMarch(pyramid, pp, p), "");
+  EXPECT_EQ(af::CheckComposite(p), "");
+  const af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  const af::CompositeTables tables = af::PrepareComposite(p);
+  const af::RayMarch march(head.Voxels.data(), head.Grid, bricks, pyramid, pp, p, tables);
+  if (emptyShare)
+  {
+    *emptyShare = march.EmptyBrickShare();
+  }
+  std::vector<float> image(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() *
+                           af::CompositeComponents(p.Mode));
+  const int h = pyramid.Height();
+  for (int s = 0; s < splits; ++s)
+  {
+    march.Rows(s * h / splits, (s + 1) * h / splits, image.data());
+  }
+  return image;
+}
+
+double LargestDifference(const std::vector<float>& a, const std::vector<float>& b)
+{
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+  {
+    worst = std::max(worst, static_cast<double>(std::abs(a[i] - b[i])));
+  }
+  return worst;
+}
+
+af::PyramidParams Unfiltered(float fill)
+{
+  af::PyramidParams pp = aftest::Params();
+  pp.Antialiasing = af::Antialias::Off;
+  pp.Fill = fill;
+  return pp;
+}
+
+struct Case
+{
+  Vec3 Towards, Down;
+  double Distance;
+};
+
+const Case Cases[] = {
+  { Vec3(0, 0, 1), Vec3(0, 1, 0), 750.0 },   // along an axis of the frame
+  { Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 400.0 }, // oblique, wide cone
+  { Vec3(-0.2, 1, -0.7), Vec3(1, 0, 0), 1500.0 },
+};
+} // namespace
+
+TEST(RayMarching, EqualsTheMaterialisedPyramidForColourOpacityAndOpacityOnly)
+{
+  const Head head = MakeHead(3);
+  for (const Case& c : Cases)
+  {
+    const af::Mat34 P = aftest::Camera(Vec3(0, 0, 0), c.Towards, c.Down, c.Distance);
+    for (af::CompositeMode mode : { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly })
+    {
+      const af::PyramidParams pp = Unfiltered(-1000.0f);
+      const aftest::Scene scene = aftest::Pyramid(head.Voxels, head.Grid, P, pp);
+      const af::CompositeParams p = CtParams(mode);
+      const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+      double empty = 0.0;
+      const std::vector<float> marched = March(head, scene.Pyramid, pp, p, 1, &empty);
+      EXPECT_LT(LargestDifference(marched, expected), 1e-6) << af::CompositeModeName(mode);
+      // The air around the head is skipped by whole bricks.
+      EXPECT_GT(empty, 0.2);
+      const float peak = *std::max_element(expected.begin(), expected.end());
+      EXPECT_GT(peak, 0.5f); // the scene is not empty
+    }
+  }
+}
+
+TEST(RayMarching, EqualsTheMaterialisedPyramidWhenTheFillIsVisibleOrTheVolumeEndsAtItsCentres)
+{
+  const Head head = MakeHead(4, Vec3(1.0e4, -2.0e4, 3.0e3)); // far from the origin
+  const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
+  const af::Mat34 P = aftest::Camera(target, Vec3(0.3, -1, 0.4), Vec3(0, 0, 1), 600.0);
+  for (bool outer : { false, true })
+  {
+    // A fill the table shows (soft tissue): every slice of every ray counts.
+    af::PyramidParams pp = Unfiltered(40.0f);
+    pp.EndAtOuterSamples = outer;
+    const aftest::Scene scene = aftest::Pyramid(head.Voxels, head.Grid, P, pp);
+    const af::CompositeParams p = CtParams(af::CompositeMode::ColourOpacity);
+    const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+    EXPECT_LT(LargestDifference(March(head, scene.Pyramid, pp, p), expected), 1e-6);
+  }
+}
+
+TEST(RayMarching, EqualsTheMaterialisedPyramidForTheAdditiveRadiograph)
+{
+  const Head head = MakeHead(5);
+  const af::Mat34 P = aftest::Camera(Vec3(0, 0, 0), Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 500.0);
+  const af::PyramidParams pp = Unfiltered(-1000.0f);
+  const aftest::Scene scene = aftest::Pyramid(head.Voxels, head.Grid, P, pp);
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::Additive;
+  p.AdditiveOffset = 1000.0;
+  const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+  const std::vector<float> marched = March(head, scene.Pyramid, pp, p);
+  const float peak = *std::max_element(expected.begin(), expected.end());
+  EXPECT_GT(peak, 1e4f);
+  EXPECT_LT(LargestDifference(marched, expected), 1e-6 * peak);
+}
+
+TEST(RayMarching, GivesTheSameImageForAnySplitOfTheRowsAndAPixelStep)
+{
+  const Head head = MakeHead(6);
+  const af::Mat34 P = aftest::Camera(Vec3(0, 0, 0), Vec3(-0.2, 1, -0.7), Vec3(1, 0, 0), 900.0);
+  af::PyramidParams pp = Unfiltered(-1000.0f);
+  pp.PixelStep = 3;
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
+  ASSERT_EQ(pyramid.PixelStep, 3);
+  const af::CompositeParams p = CtParams(af::CompositeMode::ColourOpacity);
+  const std::vector<float> one = March(head, pyramid, pp, p, 1);
+  for (int splits : { 2, 7 })
+  {
+    EXPECT_EQ(LargestDifference(March(head, pyramid, pp, p, splits), one), 0.0);
+  }
+  const std::vector<float> expected =
+    aftest::Render(aftest::Build(head.Voxels, head.Grid, pyramid, pp), pyramid, p);
+  EXPECT_LT(LargestDifference(one, expected), 1e-6);
+}
+
+TEST(RayMarching, SkipsNothingItShouldNotWhenTheTableHasATransparentGap)
+{
+  // Visible air and bone, transparent soft tissue between: bricks inside the head are empty only
+  // where no tap reaches the bone, and the image is still the pyramid's.
+  const Head head = MakeHead(7);
+  const af::Mat34 P = aftest::Camera(Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(0, 1, 0), 750.0);
+  const af::PyramidParams pp = Unfiltered(-1000.0f);
+  const aftest::Scene scene = aftest::Pyramid(head.Voxels, head.Grid, P, pp);
+  af::CompositeParams p = CtParams(af::CompositeMode::ColourOpacity);
+  for (int e = 0; e < p.Table.Entries(); ++e)
+  {
+    const double s = -1000 + 2200.0 * e / (p.Table.Entries() - 1);
+    p.Table.Opacity[e] = s < -900 ? 0.001f : s < 700 ? 0.0f : 0.9f;
+  }
+  const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+  EXPECT_LT(LargestDifference(March(head, scene.Pyramid, pp, p), expected), 1e-6);
+}
+
+TEST(RayMarching, RefusesWhatOnlyTheMaterialisedPyramidComputes)
+{
+  const Head head = MakeHead(8);
+  const af::Mat34 P = aftest::Camera(Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(0, 1, 0), 750.0);
+  af::PyramidParams pp = Unfiltered(-1000.0f);
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
+  af::CompositeParams p = CtParams(af::CompositeMode::Shaded);
+  EXPECT_NE(af::CheckMarch(pyramid, pp, p), "");
+  p = CtParams(af::CompositeMode::ColourOpacity);
+  p.Preintegrated = true;
+  EXPECT_NE(af::CheckMarch(pyramid, pp, p), "");
+  p.Preintegrated = false;
+  EXPECT_EQ(af::CheckMarch(pyramid, pp, p), "");
+  pp.Interpolation = af::Kernel::CubicBSpline;
+  EXPECT_NE(af::CheckMarch(pyramid, pp, p), "");
+  pp.Interpolation = af::Kernel::Linear;
+  pp.Feather = 3.0;
+  ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
+  EXPECT_NE(af::CheckMarch(pyramid, pp, p), "");
+}
+
+TEST(BrickMap, HoldsTheRangeOfEveryTapItsSamplesRead)
+{
+  const Head head = MakeHead(9);
+  const af::BrickMap map = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  const auto& n = head.Grid.Dimensions;
+  ASSERT_EQ(map.Bricks[0], (n[0] - 2) / 8 + 1);
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 2000; ++trial)
+  {
+    // A random interior floor and its eight taps lie within its brick's range.
+    const int f[3] = { int(rng() % (n[0] - 1)), int(rng() % (n[1] - 1)), int(rng() % (n[2] - 1)) };
+    const std::size_t b =
+      (static_cast<std::size_t>(f[2] / 8) * map.Bricks[1] + f[1] / 8) * map.Bricks[0] + f[0] / 8;
+    for (int c = 0; c < 8; ++c)
+    {
+      const int x = f[0] + (c & 1), y = f[1] + (c >> 1 & 1), z = f[2] + (c >> 2 & 1);
+      const float v = head.Voxels[(static_cast<std::size_t>(z) * n[1] + y) * n[0] + x];
+      EXPECT_LE(map.Minimum[b], v);
+      EXPECT_GE(map.Maximum[b], v);
+    }
+  }
+}
