@@ -3,6 +3,6 @@
 # Fusion" (angiogram and rendering together, stereo pairs). Core in Core/.
 vtk_module_add_module(AngioFusion::Rendering
   CLASSES vtkAFPerspectivePyramid vtkAFOverProjection vtkAFAngiogramFusion vtkAFRenderingPSF
-  SOURCES vtkAFRenderingCamera.cxx
-  PRIVATE_HEADERS vtkAFRenderingCamera.h)
+  SOURCES vtkAFRenderingCamera.cxx vtkAFTransferTable.cxx
+  PRIVATE_HEADERS vtkAFRenderingCamera.h vtkAFTransferTable.h)
 vtk_module_link(AngioFusion::Rendering PRIVATE afRendering afResample afCommon)

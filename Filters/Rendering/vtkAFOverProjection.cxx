@@ -4,6 +4,7 @@
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
 #include "vtkAFRenderingCamera.h"
+#include "vtkAFTransferTable.h"
 
 #include <vtkBox.h>
 #include <vtkDataArray.h>
@@ -35,52 +36,6 @@ vtkCxxSetObjectMacro(vtkAFOverProjection, Matte, vtkImplicitFunction);
 
 namespace
 {
-/// The classification table from ParaView's functions, or the default ramps over `range`.
-std::string MakeTable(vtkScalarsToColors* colours, vtkPiecewiseFunction* opacity,
-                      const double range[2], int entries, double unitDistance,
-                      af::TransferTable& table)
-{
-  double lo = range[0], hi = range[1];
-  if (colours)
-  {
-    const double* r = colours->GetRange();
-    lo = r[0];
-    hi = r[1];
-  }
-  else if (opacity)
-  {
-    double r[2];
-    opacity->GetRange(r);
-    lo = r[0];
-    hi = r[1];
-  }
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo))
-  {
-    return "the transfer functions span an empty scalar range; rescale them to the data";
-  }
-  table.Minimum = lo;
-  table.Maximum = hi;
-  table.UnitDistance = unitDistance;
-  table.Colour.resize(3 * static_cast<std::size_t>(entries));
-  table.Opacity.resize(entries);
-  for (int e = 0; e < entries; ++e)
-  {
-    const double t = static_cast<double>(e) / (entries - 1);
-    const double s = lo + t * (hi - lo);
-    double rgb[3] = { t, t, t };
-    if (colours)
-    {
-      colours->GetColor(s, rgb);
-    }
-    for (int c = 0; c < 3; ++c)
-    {
-      table.Colour[3 * e + c] = static_cast<float>(std::clamp(rgb[c], 0.0, 1.0));
-    }
-    table.Opacity[e] = static_cast<float>(std::clamp(opacity ? opacity->GetValue(s) : t, 0.0, 1.0));
-  }
-  return "";
-}
-
 /// A ParaView implicit function as a matte; "" or what to fix.
 std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather, af::Matte& matte)
 {
@@ -564,7 +519,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   {
     double range[2];
     scalars->GetRange(range, 0);
-    problem = MakeTable(this->ColorTransferFunction, this->OpacityTransferFunction, range,
+    problem = afvtk::MakeTransferTable(this->ColorTransferFunction, this->OpacityTransferFunction, range,
                         this->TableSize, this->ScalarOpacityUnitDistance, params.Table);
     if (!problem.empty())
     {
