@@ -43,6 +43,21 @@
         </EnumerationDomain>
         <Documentation>For a volume composited in the view's own camera: its pyramid's antialiasing where the view's pixels (times the pixel step) are as coarse as the voxels (as Perspective Pyramid's Antialiasing). Off is the fastest; Supersampled keeps the PSF within 1.3 px at four times the warp's samples where it acts.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
+                            number_of_elements="1" default_values="50">
+        <DoubleRangeDomain name="range" min="0" max="1000" />
+        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms. Such a render uses the coarsest pixel step the fused path's measured cost needs (at least Composite Pixel Step); still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="LastRenderPath" command="GetLastRenderPath" information_only="1"
+                         number_of_elements="1" default_values="-1" panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>How the last view in the view's own camera was made: 1 by ray marching (the fused path), 0 by warping the pyramid, -1 none yet.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="LastPixelStep" command="GetLastPixelStep" information_only="1"
+                         number_of_elements="1" default_values="0" panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>The pixel step of the last view in the view's own camera (coarser during interaction).</Documentation>
+      </IntVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -62,6 +77,9 @@
             <Property name="Preintegrated" />
             <Property name="CompositePixelStep" />
             <Property name="CompositeAntialiasing" />
+            <Property name="InteractiveFrameBudget" />
+            <Property name="LastRenderPath" />
+            <Property name="LastPixelStep" />
           </PropertyGroup>
         </ExposedProperties>
       </SubProxy>

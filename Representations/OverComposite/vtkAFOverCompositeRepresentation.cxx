@@ -1,7 +1,10 @@
 #include "vtkAFOverCompositeRepresentation.h"
 
+#include "vtkAFMarchedView.h"
 #include "vtkAFOverProjection.h"
 #include "vtkAFPerspectivePyramid.h"
+#include "vtkAFTransferTable.h"
+#include "vtkAFCommon.h"
 
 #include "afProjection.h"
 
@@ -10,6 +13,7 @@
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkFieldData.h>
 #include <vtkMatrix4x4.h>
 #include <vtkTable.h>
@@ -24,6 +28,8 @@
 #include <vtkPointData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkSMPTools.h>
 #include <vtkRenderer.h>
 #include <vtkTexture.h>
 #include <vtkUnsignedCharArray.h>
@@ -35,7 +41,9 @@
 vtkStandardNewMacro(vtkAFOverCompositeRepresentation);
 
 vtkAFOverCompositeRepresentation::vtkAFOverCompositeRepresentation()
+  : Marched(new afvtk::MarchedView)
 {
+  afvtk::UseThreadedBackend();
   this->PlaneMapper->SetInputConnection(this->Plane->GetOutputPort());
   this->Texture->SetInputData(this->Texels);
   this->Texture->InterpolateOff(); // one texel per angiogram pixel
@@ -55,7 +63,18 @@ void vtkAFOverCompositeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "ImageOffset: " << this->ImageOffset << "\n"
      << indent << "Preintegrated: " << this->Preintegrated << "\n"
      << indent << "PixelStep: " << this->PixelStep << "\n"
-     << indent << "Antialiasing: " << this->Antialiasing << "\n";
+     << indent << "Antialiasing: " << this->Antialiasing << "\n"
+     << indent << "InteractiveFrameBudget: " << this->InteractiveFrameBudget << " ms\n";
+}
+
+void vtkAFOverCompositeRepresentation::SetInteractiveFrameBudget(double ms)
+{
+  ms = std::isfinite(ms) ? std::max(0.0, ms) : 0.0;
+  if (ms != this->InteractiveFrameBudget)
+  {
+    this->InteractiveFrameBudget = ms;
+    this->Modified();
+  }
 }
 
 void vtkAFOverCompositeRepresentation::SetCompositeMode(int mode)
@@ -110,7 +129,7 @@ void vtkAFOverCompositeRepresentation::SetAntialiasing(int mode)
 
 vtkImageData* vtkAFOverCompositeRepresentation::GetComposite()
 {
-  return this->Compositor->GetOutput();
+  return this->LastPath == 1 ? this->MarchedComposite.Get() : this->Compositor->GetOutput();
 }
 
 void vtkAFOverCompositeRepresentation::SetVisibility(bool visible)
@@ -171,7 +190,12 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
       }
       else
       {
-        this->UpdateFreeCamera(data, view);
+        // ParaView's interaction asks the window for frames at its interactive rate (VTK's
+        // interactor styles set the window's desired update rate while a button is held); a
+        // still render asks for far less than one frame a second.
+        const bool interactive = inInfo->Has(vtkPVRenderView::USE_LOD()) ||
+          view->GetRenderWindow()->GetDesiredUpdateRate() >= 1.0;
+        this->UpdateFreeCamera(data, view, interactive);
       }
     }
   }
@@ -181,60 +205,60 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
 bool vtkAFOverCompositeRepresentation::UpdateTexels()
 {
   vtkImageData* composite = this->Compositor->GetOutput();
-  vtkDataArray* rendering = composite->GetPointData()->GetArray("Rendering");
+  auto* rendering = vtkFloatArray::SafeDownCast(composite->GetPointData()->GetArray("Rendering"));
   if (!rendering)
   {
     // Over Projection said why (a bad transfer function, ...).
     this->ImageActor->SetVisibility(0);
     return false;
   }
-  // Straight alpha for the blend with what lies behind (the angiogram): colour = C / A.
   int extent[6];
   composite->GetExtent(extent);
-  const int w = extent[1] - extent[0] + 1, h = extent[3] - extent[2] + 1;
+  this->WriteTexels(rendering->GetPointer(0), rendering->GetNumberOfComponents(),
+                    extent[1] - extent[0] + 1, extent[3] - extent[2] + 1);
+  return true;
+}
+
+void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int components, int w, int h)
+{
+  // Straight alpha for the blend with what lies behind (the angiogram): colour = C / A.
   const vtkIdType n = static_cast<vtkIdType>(w) * h;
-  const bool grey = rendering->GetNumberOfComponents() == 1;
-  double scale = 1.0;
+  const bool grey = components == 1;
+  float scale = 1.0f;
   if (grey)
   {
-    double range[2];
-    rendering->GetRange(range, 0);
-    scale = range[1] > 0 ? 1.0 / range[1] : 1.0;
+    const float top = n > 0 ? *std::max_element(rendering, rendering + n) : 0.0f;
+    scale = top > 0 ? 1.0f / top : 1.0f;
   }
   vtkNew<vtkUnsignedCharArray> bytes;
   bytes->SetNumberOfComponents(4);
   bytes->SetNumberOfTuples(n);
   unsigned char* out = bytes->GetPointer(0);
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    double rgba[4];
-    if (grey)
-    {
-      const double g = std::clamp(rendering->GetComponent(i, 0) * scale, 0.0, 1.0);
-      rgba[0] = rgba[1] = rgba[2] = 1.0;
-      rgba[3] = g;
-    }
-    else
-    {
-      for (int k = 0; k < 4; ++k)
-      {
-        rgba[k] = rendering->GetComponent(i, k);
-      }
-      const double a = rgba[3];
-      for (int k = 0; k < 3; ++k)
-      {
-        rgba[k] = a > 0 ? std::clamp(rgba[k] / a, 0.0, 1.0) : 0.0;
-      }
-    }
-    for (int k = 0; k < 4; ++k)
-    {
-      out[4 * i + k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(rgba[k], 0.0, 1.0)));
-    }
-  }
+  const auto byte = [](double x) { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
+  vtkSMPTools::For(0, n,
+                   [&](vtkIdType begin, vtkIdType end)
+                   {
+                     for (vtkIdType i = begin; i < end; ++i)
+                     {
+                       unsigned char* texel = out + 4 * i;
+                       if (grey)
+                       {
+                         texel[0] = texel[1] = texel[2] = 255;
+                         texel[3] = byte(rendering[i] * scale);
+                         continue;
+                       }
+                       const float* rgba = rendering + 4 * i;
+                       const double a = rgba[3];
+                       for (int k = 0; k < 3; ++k)
+                       {
+                         texel[k] = byte(a > 0 ? rgba[k] / a : 0.0);
+                       }
+                       texel[3] = byte(a);
+                     }
+                   });
   this->Texels->SetDimensions(w, h, 1);
   this->Texels->GetPointData()->SetScalars(bytes);
   this->Texture->Modified();
-  return true;
 }
 
 bool vtkAFOverCompositeRepresentation::Composite(vtkImageData* pyramid, vtkImageData* volume)
@@ -280,7 +304,8 @@ void vtkAFOverCompositeRepresentation::UpdateComposite(vtkImageData* pyramid)
   this->ImageActor->SetVisibility(this->Visible ? 1 : 0);
 }
 
-void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view)
+void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view,
+                                                        bool interactive)
 {
   vtkCamera* camera = view->GetActiveCamera();
   const int* size = view->GetRenderer()->GetSize();
@@ -318,28 +343,37 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   K << f, 0.0, 0.5 * (W - 1) - centre[0] * 0.5 * W, 0.0, f, 0.5 * (H - 1) + centre[1] * 0.5 * H,
     0.0, 0.0, 1.0;
   const af::Mat34 P = af::ComposeProjection(K, R, t);
+  double row[12];
+  for (int i = 0; i < 12; ++i)
+  {
+    row[i] = P(i / 4, i % 4);
+  }
 
-  double key[13];
-  std::copy(P.data(), P.data() + 12, key);
+  // Nothing to do when the camera, the data, the pixel step and the rendering settings are those
+  // of the image on screen.
+  const int step = this->FreeCameraPixelStep(interactive, W, H);
+  double key[14];
+  std::copy(row, row + 12, key);
   key[12] = static_cast<double>(volume->GetMTime());
+  key[13] = step;
   const vtkMTimeType changed = std::max(this->Property->GetMTime(), this->GetMTime());
-  if (std::equal(key, key + 13, this->WarpedCamera) && changed <= this->CompositeTime)
+  if (std::equal(key, key + 14, this->WarpedCamera) && changed <= this->CompositeTime)
   {
     return;
   }
-  std::copy(key, key + 13, this->WarpedCamera);
+  std::copy(key, key + 14, this->WarpedCamera);
   this->CompositeTime = std::max(changed, volume->GetMTime());
+  this->LastPixelStep = step;
+  if (this->MarchFreeCamera(volume, row, W, H, step))
+  {
+    return;
+  }
 
   // The camera as a table, the warp, the composite.
   this->ViewCamera->Initialize();
   vtkNew<vtkDoubleArray> matrix, imageSize;
   matrix->SetName("ProjectionMatrix");
   matrix->SetNumberOfComponents(12);
-  double row[12];
-  for (int i = 0; i < 12; ++i)
-  {
-    row[i] = P(i / 4, i % 4);
-  }
   matrix->InsertNextTuple(row);
   imageSize->SetName("ImageSize");
   imageSize->SetNumberOfComponents(2);
@@ -347,28 +381,119 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   this->ViewCamera->AddColumn(matrix);
   this->ViewCamera->AddColumn(imageSize);
   this->Input->ShallowCopy(volume);
+  this->Warp->SetPixelStep(step);
   this->Warp->SetInputData(0, this->Input);
   this->Warp->SetInputData(1, this->ViewCamera);
   this->Warp->Update();
   vtkImageData* pyramid = this->Warp->GetOutput();
+  this->LastPath = 0;
   if (pyramid->GetNumberOfPoints() == 0 || !this->Composite(pyramid, this->Input))
   {
     this->ImageActor->SetVisibility(0); // the warp said why (the volume behind the camera, ...)
     return;
   }
-  // The rectangle at the pyramid's near depth whose corners project onto the pixels' edges.
   int extent[6];
   this->Compositor->GetOutput()->GetExtent(extent);
   vtkDataArray* depths = pyramid->GetFieldData()->GetArray("PyramidDepths");
-  const double z = depths->GetComponent(depths->GetNumberOfTuples() - 1, 0);
-  af::Mat34 normalised = P;
+  const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
+  this->PlaceInView(row, depths->GetComponent(depths->GetNumberOfTuples() - 1, 0), pixels);
+}
+
+int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive, int width, int height) const
+{
+  const int still = this->PixelStep;
+  if (!interactive || !(this->InteractiveFrameBudget > 0) || !(this->SecondsPerRay > 0))
+  {
+    return still;
+  }
+  // The fused path's cost is about proportional to its rays: s^2 fewer at pixel step s.
+  const double full = this->SecondsPerRay * width * height;
+  const int needed = static_cast<int>(std::ceil(std::sqrt(full / (1e-3 * this->InteractiveFrameBudget))));
+  return std::clamp(std::max(needed, still), 1, 16);
+}
+
+bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
+                                                       int width, int height, int step)
+{
+  afvtk::MarchedView::Settings settings;
+  settings.ImageSize[0] = width;
+  settings.ImageSize[1] = height;
+  settings.PixelStep = step;
+  settings.Antialiasing = static_cast<af::Antialias>(this->Antialiasing);
+  af::CompositeParams& p = settings.Composite;
+  p.Mode = static_cast<af::CompositeMode>(this->CompositeMode);
+  p.Preintegrated = this->Preintegrated;
+  if (p.Mode != af::CompositeMode::Additive)
+  {
+    vtkDataArray* scalars = volume->GetPointData()->GetScalars();
+    double range[2] = { 0.0, 1.0 };
+    if (scalars)
+    {
+      scalars->GetRange(range, 0);
+    }
+    const std::string problem = afvtk::MakeTransferTable(
+      this->Property->GetRGBTransferFunction(0), this->Property->GetScalarOpacity(0), range,
+      this->Compositor->GetTableSize(), this->Property->GetScalarOpacityUnitDistance(0), p.Table);
+    if (!problem.empty())
+    {
+      return false; // Over Projection on the warped pyramid says it
+    }
+  }
+  af::Mat34 P;
+  for (int i = 0; i < 12; ++i)
+  {
+    P(i / 4, i % 4) = row[i];
+  }
+  switch (this->Marched->Render(volume, P, settings))
+  {
+    case afvtk::MarchedView::Outcome::NeedsPyramid:
+      return false;
+    case afvtk::MarchedView::Outcome::Failed:
+      vtkErrorMacro("Over Composite: " << this->Marched->Why() << ".");
+      this->ImageActor->SetVisibility(0);
+      this->LastPath = 1;
+      return true;
+    case afvtk::MarchedView::Outcome::Rendered:
+      break;
+  }
+  this->LastPath = 1;
+  const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
+  if (step == this->PixelStep)
+  {
+    // The cost of a full-quality render, per view pixel: what the interactive step is chosen by.
+    const double s = pyramid.PixelStep;
+    this->SecondsPerRay = this->Marched->Seconds() / std::max(1.0, this->Marched->Rays() * s * s);
+  }
+
+  // The image, as Over Projection writes it, and its texels.
+  const int* e = this->Marched->Extent();
+  const int w = e[1] - e[0] + 1, h = e[3] - e[2] + 1;
+  const int components = af::CompositeComponents(p.Mode);
+  vtkNew<vtkFloatArray> rendering;
+  rendering->SetName("Rendering");
+  rendering->SetNumberOfComponents(components);
+  rendering->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+  std::copy(this->Marched->Image().begin(), this->Marched->Image().end(), rendering->GetPointer(0));
+  this->MarchedComposite->Initialize();
+  this->MarchedComposite->SetExtent(e[0], e[1], e[2], e[3], 0, 0);
+  this->MarchedComposite->GetPointData()->SetScalars(rendering);
+  this->WriteTexels(rendering->GetPointer(0), components, w, h);
+  this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), e);
+  return true;
+}
+
+void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double z, const int extent[4])
+{
+  // The rectangle at the pyramid's near depth whose corners project onto the pixels' edges.
+  af::Mat34 normalised;
+  for (int i = 0; i < 12; ++i)
+  {
+    normalised(i / 4, i % 4) = row[i];
+  }
   af::NormalizeProjection(normalised);
   const af::Mat3 Minv = normalised.leftCols<3>().inverse();
   const auto corner = [&](double u, double v)
-  {
-    const af::Vec3 X = Minv * (z * af::Vec3(u, v, 1.0) - normalised.col(3));
-    return X;
-  };
+  { return af::Vec3(Minv * (z * af::Vec3(u, v, 1.0) - normalised.col(3))); };
   af::Vec3 o = corner(extent[0] - 0.5, extent[2] - 0.5);
   af::Vec3 p1 = corner(extent[1] + 0.5, extent[2] - 0.5);
   af::Vec3 p2 = corner(extent[0] - 0.5, extent[3] + 0.5);

@@ -19,7 +19,13 @@
  * and the viewport's size; R, t from the view transform), the volume is warped into that camera's
  * pyramid (Perspective Pyramid, linear) and composited, and the image is drawn on a rectangle at
  * the pyramid's near depth that projects exactly onto the viewport's pixels. The warp is redone
- * only when the camera, the viewport or the data change.
+ * only when the camera, the viewport or the data change. Where nothing needs a materialised pyramid
+ * (the linear kernel, no antialiasing acting, Colour Opacity, Opacity Only or Additive without
+ * pre-integration) the camera's pyramid rays are marched through the volume instead (the fused
+ * path, vtkAFMarchedView.h): the same image, with empty bricks, the air around the volume and the
+ * rays behind opaque material skipped. Interactive renders (ParaView's, while the camera is being
+ * dragged) take a coarser pixel step chosen to meet InteractiveFrameBudget; still renders are
+ * full quality.
  *
  * @warning The view must use a perspective camera for ordinary volumes (parallel projection gets a
  * message). Compositing runs on the render process on the delivered data.
@@ -33,6 +39,8 @@
 #include <vtkImageVolumeRepresentation.h>
 #include <vtkNew.h>
 
+#include <memory>
+
 class vtkActor;
 class vtkAFOverProjection;
 class vtkAFPerspectivePyramid;
@@ -42,6 +50,10 @@ class vtkImageData;
 class vtkPlaneSource;
 class vtkPolyDataMapper;
 class vtkTexture;
+namespace afvtk
+{
+class MarchedView;
+}
 
 class ANGIOFUSIONOVERCOMPOSITE_EXPORT vtkAFOverCompositeRepresentation
   : public vtkImageVolumeRepresentation
@@ -90,8 +102,23 @@ public:
   int GetAntialiasing() const { return this->Antialiasing; }
   ///@}
 
+  ///@{
+  /// For a volume composited in the view's own camera: the time an interactive render may take,
+  /// in ms (default 50). An interactive render (the view's window asking for one frame a second or
+  /// more, as ParaView's interaction does) then uses the coarsest pixel step its estimate of the
+  /// fused path's cost needs, at least CompositePixelStep; 0 renders interactive frames at full
+  /// quality. Still renders are always full quality.
+  void SetInteractiveFrameBudget(double ms);
+  double GetInteractiveFrameBudget() const { return this->InteractiveFrameBudget; }
+  ///@}
+
   /// The composite last drawn (premultiplied RGBA over the pyramid's pixels), for tests.
   vtkImageData* GetComposite();
+
+  /// How the last free-camera view was made: 1 by ray marching (the fused path), 0 by warping
+  /// the pyramid, -1 none yet; and the pixel step it used (for tests and benchmarks).
+  int GetLastRenderPath() const { return this->LastPath; }
+  int GetLastPixelStep() const { return this->LastPixelStep; }
 
 protected:
   vtkAFOverCompositeRepresentation();
@@ -109,19 +136,32 @@ private:
   void UpdateComposite(vtkImageData* pyramid);
   /// Warp an ordinary volume into the view camera's pyramid when the camera, the viewport or the
   /// data changed, composite it and place the rectangle at its near depth.
-  void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view);
+  void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view, bool interactive);
+  /// The fused path for the view camera P (row-major); false when its settings need the pyramid.
+  bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step);
+  /// The pixel step of a free-camera render: CompositePixelStep, or for an interactive render the
+  /// coarser step the frame budget needs.
+  int FreeCameraPixelStep(bool interactive, int width, int height) const;
   /// Composite a pyramid with this representation's maps, lighting and mode into the texels;
   /// volume (its source, when at hand) gives the Shaded mode its gradients.
   bool Composite(vtkImageData* pyramid, vtkImageData* volume = nullptr);
   /// The composite as straight-alpha texels; false when there is none.
   bool UpdateTexels();
+  /// Straight-alpha texels of a w x h image of premultiplied RGBA (or grey) floats.
+  void WriteTexels(const float* rendering, int components, int w, int h);
+  /// The drawn rectangle at depth z of the view camera P (row-major), over the pixel extent.
+  void PlaceInView(const double P[12], double z, const int extent[4]);
 
   int CompositeMode = 2;
   double ImageOffset = 0.5;
   bool Preintegrated = false;
   int PixelStep = 1;
   int Antialiasing = 2;
+  double InteractiveFrameBudget = 50.0;
   bool Visible = true;
+  int LastPath = -1;
+  int LastPixelStep = 0;
+  double SecondsPerRay = 0.0; ///< the fused path's cost at the last full-quality render
   vtkNew<vtkAFOverProjection> Compositor;
   vtkNew<vtkImageData> Input;   // the delivered pyramid, shallow-copied
   vtkNew<vtkImageData> Texels;  // straight-alpha RGBA bytes of the composite
@@ -132,7 +172,9 @@ private:
   vtkMTimeType CompositeTime = 0;
   vtkNew<vtkAFPerspectivePyramid> Warp;
   vtkNew<vtkTable> ViewCamera;
-  double WarpedCamera[13] = { 0 }; // P (12) and the volume's MTime the warp was made for
+  double WarpedCamera[14] = { 0 }; // P (12), the volume's MTime and the pixel step rendered
+  std::unique_ptr<afvtk::MarchedView> Marched;
+  vtkNew<vtkImageData> MarchedComposite; // the fused path's image, for GetComposite
 };
 
 #endif

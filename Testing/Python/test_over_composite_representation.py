@@ -159,6 +159,43 @@ print("free camera on screen vs Over Projection of its pyramid: median %.4f, 95t
 checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
               "a plain volume is composited in the view's camera (95th percentile %.4f)" % np.percentile(difference, 95))
 
+# That view was made by the fused path (its rays marched through the volume, no pyramid); a mode
+# that needs gradients warps the pyramid instead.
+class LastRender:
+    """The representation's information properties: how its last free-camera view was made."""
+
+    def GetLastRenderPath(self):
+        plain.UpdatePropertyInformation()
+        return plain.GetPropertyValue("LastRenderPath")
+
+    def GetLastPixelStep(self):
+        plain.UpdatePropertyInformation()
+        return plain.GetPropertyValue("LastPixelStep")
+
+
+over = LastRender()
+checks.expect(over.GetLastRenderPath() == 1 and over.GetLastPixelStep() == 1,
+              "Colour Opacity in the view's camera is marched (path %d)" % over.GetLastRenderPath())
+
+# Interactive renders (ParaView's InteractiveRender, what the view does while the camera is
+# dragged) take the pixel step the frame budget needs; the still render that follows is full
+# quality again.
+plain.InteractiveFrameBudget = 1.0  # far below any real cost: the coarsest step needed
+view.CameraPosition = [181.0, 640.0, 150.0]
+view.InteractiveRender()
+interactive_step = over.GetLastPixelStep()
+view.StillRender()
+still_step = over.GetLastPixelStep()
+print("interactive render at pixel step %d, still render at %d" % (interactive_step, still_step))
+checks.expect(interactive_step > 1 and still_step == 1,
+              "an interactive render is coarser (step %d), the still one full (step %d)"
+              % (interactive_step, still_step))
+plain.InteractiveFrameBudget = 0.0
+view.CameraPosition = [180.0, 640.0, 150.0]
+view.InteractiveRender()
+checks.expect(over.GetLastPixelStep() == 1, "a budget of 0 keeps interactive frames at full quality")
+plain.InteractiveFrameBudget = 50.0
+
 # A composite pixel step warps every second view pixel's ray: the screen is then Over Projection of
 # the step-2 pyramid of the same camera, interpolated onto every pixel.
 warp_time = {}
@@ -205,9 +242,14 @@ print("Gaussian composite antialiasing (sigma %.3f mm): 95th percentile %.4f aga
 checks.expect(sigma > 0 and changed > 2.0 / 255.0, "the Gaussian acts here (sigma %.3f mm)" % sigma)
 checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
               "the composite takes its pyramid's antialiasing (95th percentile %.4f)" % np.percentile(difference, 95))
+checks.expect(over.GetLastRenderPath() == 0, "an antialiasing that acts warps the pyramid")
 plain.CompositeAntialiasing = "Supersampled"
 free_pyramid.Antialiasing = "Supersampled"
 plain.CompositePixelStep = 1
+plain.CompositeMode = "Shaded"
+Render(view)
+checks.expect(over.GetLastRenderPath() == 0, "Shaded in the view's camera warps the pyramid")
+plain.CompositeMode = "Colour Opacity"
 
 # Parallel projection cannot be a pyramid: a message, nothing drawn.
 view.CameraParallelProjection = 1

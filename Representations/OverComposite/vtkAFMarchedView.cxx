@@ -1,0 +1,108 @@
+#include "vtkAFMarchedView.h"
+
+#include "vtkAFImageInput.h"
+
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkSMPTools.h>
+
+#include <atomic>
+#include <chrono>
+
+namespace afvtk
+{
+bool MarchedView::PrepareVolume(vtkImageData* volume)
+{
+  vtkDataArray* scalars = volume->GetPointData()->GetScalars();
+  const vtkMTimeType time = std::max(volume->GetMTime(), scalars ? scalars->GetMTime() : 0);
+  if (this->Voxels && time == this->VolumeTime && scalars == this->VolumeArray)
+  {
+    return true;
+  }
+  this->Voxels = nullptr;
+  VolumeInput input;
+  this->Message = ReadVolumeInput(volume, nullptr, input);
+  if (!this->Message.empty())
+  {
+    return false;
+  }
+  // Keep the samples: the input's own float buffer, or the copy.
+  this->VolumeCopy.swap(input.Voxels);
+  this->Voxels = this->VolumeCopy.empty() ? input.Data : this->VolumeCopy.data();
+  this->Minimum = static_cast<float>(input.Minimum);
+  this->Grid = GridOf(input);
+  this->Bricks = af::BuildBrickMap(this->Voxels, this->Grid);
+  this->VolumeTime = time;
+  this->VolumeArray = scalars;
+  return true;
+}
+
+MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& P, const Settings& s)
+{
+  const auto start = std::chrono::steady_clock::now();
+  this->Message.clear();
+  if (!this->PrepareVolume(volume))
+  {
+    return Outcome::Failed;
+  }
+
+  // The pyramid the warp would make for this camera: linear, the volume's minimum outside.
+  af::PyramidParams params;
+  params.ImageSize[0] = s.ImageSize[0];
+  params.ImageSize[1] = s.ImageSize[1];
+  params.Interpolation = af::Kernel::Linear;
+  params.Antialiasing = s.Antialiasing;
+  params.PixelStep = s.PixelStep;
+  params.Fill = this->Minimum;
+  this->Message = af::PlanPyramid(this->Grid, P, params, this->Geometry);
+  if (!this->Message.empty())
+  {
+    return Outcome::Failed;
+  }
+  this->Message = af::CheckMarch(this->Geometry, params, s.Composite);
+  if (!this->Message.empty())
+  {
+    return Outcome::NeedsPyramid;
+  }
+  this->Message = af::CheckComposite(s.Composite);
+  if (!this->Message.empty())
+  {
+    return Outcome::Failed;
+  }
+
+  // March the rays, rows in parallel.
+  const af::PyramidGeometry& pyramid = this->Geometry;
+  const af::CompositeTables tables = af::PrepareComposite(s.Composite);
+  const af::RayMarch march(this->Voxels, this->Grid, this->Bricks, pyramid, params, s.Composite, tables);
+  const int components = af::CompositeComponents(s.Composite.Mode);
+  const bool coarse = pyramid.PixelStep > 1;
+  std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
+  rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
+  std::atomic<std::size_t> samples{ 0 };
+  vtkSMPTools::For(0, pyramid.Height(), 4,
+                   [&](vtkIdType begin, vtkIdType end)
+                   {
+                     samples += march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
+                   });
+
+  // Onto every view pixel the rays span.
+  af::DetectorExtent(pyramid, this->DetectorPixels);
+  const int* e = this->DetectorPixels;
+  if (coarse)
+  {
+    this->Pixels.resize(static_cast<std::size_t>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * components);
+    vtkSMPTools::For(0, e[3] - e[2] + 1,
+                     [&](vtkIdType begin, vtkIdType end)
+                     {
+                       af::UpsampleImage(this->Coarse.data(), pyramid, components, e,
+                                         static_cast<int>(begin), static_cast<int>(end),
+                                         this->Pixels.data());
+                     });
+  }
+  this->RayCount = static_cast<double>(pyramid.Width()) * pyramid.Height();
+  this->SampleCount = static_cast<double>(samples.load());
+  this->Elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return Outcome::Rendered;
+}
+} // namespace afvtk

@@ -1,0 +1,74 @@
+/**
+ * @file vtkAFMarchedView.h
+ * @brief The "Over Composite" representation's fused path for a volume in the view's own camera:
+ * the camera's pyramid planned, its rays marched through the volume (afRayMarching.h) and the
+ * premultiplied image interpolated onto the view's pixels, with the volume's float copy and brick
+ * map kept until the volume changes.
+ *
+ * It renders what Perspective Pyramid followed by Over Projection render on the same settings
+ * (linear kernel, the volume's minimum outside), without a materialised pyramid, whenever
+ * af::CheckMarch allows; otherwise Render() says so and the representation warps the pyramid.
+ */
+#pragma once
+
+#include "afRayMarching.h"
+
+#include <vtkType.h>
+
+#include <string>
+#include <vector>
+
+class vtkDataArray;
+class vtkImageData;
+
+namespace afvtk
+{
+class MarchedView
+{
+public:
+  struct Settings
+  {
+    int ImageSize[2] = { 0, 0 }; ///< the view's pixels
+    int PixelStep = 1;           ///< view pixels per ray (0 automatic)
+    af::Antialias Antialiasing = af::Antialias::Supersampled;
+    af::CompositeParams Composite; ///< its table already made
+  };
+  enum class Outcome
+  {
+    Rendered,
+    NeedsPyramid, ///< the settings need the materialised pyramid (Why() says which)
+    Failed        ///< bad input or camera (Why() says what to fix)
+  };
+
+  /// Render `volume` (its active scalars) under P. The image covers DetectorExtent() of the
+  /// planned pyramid: premultiplied RGBA, or one value a pixel for Additive.
+  Outcome Render(vtkImageData* volume, const af::Mat34& P, const Settings& settings);
+
+  const std::string& Why() const { return this->Message; }
+  const af::PyramidGeometry& Pyramid() const { return this->Geometry; }
+  const std::vector<float>& Image() const { return this->Pixels; }
+  const int* Extent() const { return this->DetectorPixels; }
+  /// Rays and samples of the last rendering, and its time in seconds.
+  double Rays() const { return this->RayCount; }
+  double Samples() const { return this->SampleCount; }
+  double Seconds() const { return this->Elapsed; }
+
+private:
+  /// The volume as float and its brick map, made again only when the volume changed.
+  bool PrepareVolume(vtkImageData* volume);
+
+  std::string Message;
+  af::PyramidGeometry Geometry;
+  std::vector<float> Pixels, Coarse;
+  int DetectorPixels[4] = { 0, -1, 0, -1 };
+  double RayCount = 0, SampleCount = 0, Elapsed = 0;
+  // The prepared volume and what it was prepared from.
+  vtkMTimeType VolumeTime = 0;
+  vtkDataArray* VolumeArray = nullptr;
+  std::vector<float> VolumeCopy;
+  const float* Voxels = nullptr;
+  float Minimum = 0.0f;
+  af::GridGeometry Grid;
+  af::BrickMap Bricks;
+};
+} // namespace afvtk
