@@ -8,6 +8,11 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define AF_MARCH_AVX2 1
+#include <immintrin.h>
+#endif
+
 namespace af
 {
 namespace
@@ -26,6 +31,65 @@ inline float TableIndex(float s, float lowest, float toIndex, int entries)
   const float last = static_cast<float>(entries - 1);
   return t < last ? t : last;
 }
+
+#ifdef AF_MARCH_AVX2
+__attribute__((target("avx2"))) inline __m256 Tap8(const float* voxels, __m256i base, int offset)
+{
+  return _mm256_i32gather_ps(voxels, _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 4);
+}
+
+/// lo + t (hi - lo), as the scalar interpolation computes it.
+__attribute__((target("avx2"))) inline __m256 Lerp8(__m256 lo, __m256 hi, __m256 t)
+{
+  return _mm256_add_ps(lo, _mm256_mul_ps(t, _mm256_sub_ps(hi, lo)));
+}
+
+/// Linear interpolation of 8 interior samples of a slice row, pixels i .. i + 7: the index
+/// x = row + i step (double), its floors and fractions, the eight taps gathered from the bricked
+/// voxels, and the scalar path's products and sums in the same order (AVX2 without FMA: nothing
+/// fuses), so every lane equals RayMarch::Interpolate.
+__attribute__((target("avx2"))) void InterpolateRow8(const BrickMap& bricks, const double row[3],
+                                                       const double step[3], int i, float* out)
+{
+  const __m256d lanes[2] = { _mm256_set_pd(i + 3, i + 2, i + 1, i), _mm256_set_pd(i + 7, i + 6, i + 5, i + 4) };
+  __m128i floors[3][2];
+  __m128 fractions[3][2];
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int h = 0; h < 2; ++h)
+    {
+      const __m256d x = _mm256_add_pd(_mm256_set1_pd(row[a]), _mm256_mul_pd(lanes[h], _mm256_set1_pd(step[a])));
+      floors[a][h] = _mm256_cvttpd_epi32(x);
+      fractions[a][h] = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(floors[a][h])));
+    }
+  }
+  const __m256i f[3] = { _mm256_set_m128i(floors[0][1], floors[0][0]),
+                         _mm256_set_m128i(floors[1][1], floors[1][0]),
+                         _mm256_set_m128i(floors[2][1], floors[2][0]) };
+  const __m256 tx = _mm256_set_m128(fractions[0][1], fractions[0][0]);
+  const __m256 ty = _mm256_set_m128(fractions[1][1], fractions[1][0]);
+  const __m256 tz = _mm256_set_m128(fractions[2][1], fractions[2][0]);
+  // BrickMap::At for each lane.
+  constexpr int S = BrickMap::Stored;
+  const __m256i local = _mm256_set1_epi32(BrickMap::Size - 1);
+  __m256i brick = _mm256_srli_epi32(f[2], BrickMap::Shift);
+  brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[1])),
+                           _mm256_srli_epi32(f[1], BrickMap::Shift));
+  brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[0])),
+                           _mm256_srli_epi32(f[0], BrickMap::Shift));
+  __m256i base = _mm256_mullo_epi32(brick, _mm256_set1_epi32(S * S * S));
+  base = _mm256_add_epi32(base, _mm256_and_si256(f[0], local));
+  base = _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
+  base = _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
+  const float* voxels = bricks.Voxels.data();
+  const __m256 a = Lerp8(Tap8(voxels, base, 0), Tap8(voxels, base, 1), tx);
+  const __m256 b = Lerp8(Tap8(voxels, base, S), Tap8(voxels, base, S + 1), tx);
+  const __m256 c = Lerp8(Tap8(voxels, base, S * S), Tap8(voxels, base, S * S + 1), tx);
+  const __m256 d = Lerp8(Tap8(voxels, base, S * S + S), Tap8(voxels, base, S * S + S + 1), tx);
+  const __m256 nearer = Lerp8(a, b, ty), farther = Lerp8(c, d, ty);
+  _mm256_storeu_ps(out, Lerp8(nearer, farther, tz));
+}
+#endif
 } // namespace
 
 BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume)
@@ -90,6 +154,31 @@ BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume)
       }
     }
   }
+
+  // The voxels brick by brick, with the next brick's first layer (clamped at the volume's end,
+  // where no interior sample reads it).
+  constexpr int S = BrickMap::Stored;
+  map.Voxels.resize(count * S * S * S);
+  for (int bz = 0; bz < map.Bricks[2]; ++bz)
+    for (int by = 0; by < map.Bricks[1]; ++by)
+      for (int bx = 0; bx < map.Bricks[0]; ++bx)
+      {
+        const std::size_t b = (static_cast<std::size_t>(bz) * map.Bricks[1] + by) * map.Bricks[0] + bx;
+        float* out = map.Voxels.data() + b * S * S * S;
+        for (int z = 0; z < S; ++z)
+        {
+          const int vz = std::min(n[2] - 1, bz * BrickMap::Size + z);
+          for (int y = 0; y < S; ++y)
+          {
+            const int vy = std::min(n[1] - 1, by * BrickMap::Size + y);
+            const float* row = voxels + vz * sz + vy * sy;
+            for (int x = 0; x < S; ++x)
+            {
+              *out++ = row[std::min(n[0] - 1, bx * BrickMap::Size + x)];
+            }
+          }
+        }
+      }
   return map;
 }
 
@@ -132,6 +221,8 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     this->Maps[k] = SliceIndexMap(volume, pyramid, k);
   }
   this->Minv = pyramid.P.leftCols<3>().inverse();
+  // The vector kernel indexes the volume with 32-bit offsets.
+  this->Vector = PlainVectorKernel() && static_cast<double>(bricks.Voxels.size()) < 2.0e9;
   this->Empty.assign(bricks.Minimum.size(), 0);
   if (p.Mode == CompositeMode::Additive)
   {
@@ -142,10 +233,12 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
   this->Entries = table.Entries();
   this->Lowest = static_cast<float>(table.Minimum);
   this->ToIndex = static_cast<float>((this->Entries - 1) / (table.Maximum - table.Minimum));
-  PlainTable plain;
-  plain.Packed = this->Packed;
-  plain.Entries = this->Entries;
-  TransparentEnds(plain, this->ZeroBelow, this->ZeroFrom);
+  this->Table.Packed = this->Packed;
+  this->Table.Entries = this->Entries;
+  this->Table.Lowest = this->Lowest;
+  this->Table.ToIndex = this->ToIndex;
+  this->Table.Colour = p.Mode != CompositeMode::OpacityOnly;
+  TransparentEnds(this->Table, this->ZeroBelow, this->ZeroFrom);
 
   // Which table intervals have extinction (an interval e mixes entries e and e + 1), counted
   // cumulatively so that a range of intervals is tested at once.
@@ -175,6 +268,11 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     anyVisible(pp.Fill, pp.Fill);
 }
 
+void RayMarch::UseVectorKernel(bool on)
+{
+  this->Vector = on && PlainVectorKernel() && static_cast<double>(this->Bricks.Voxels.size()) < 2.0e9;
+}
+
 double RayMarch::EmptyBrickShare() const
 {
   if (this->Empty.empty())
@@ -186,10 +284,7 @@ double RayMarch::EmptyBrickShare() const
 
 bool RayMarch::EmptyBrick(const int f[3]) const
 {
-  const std::array<int, 3>& n = this->Bricks.Bricks;
-  const std::size_t b = (static_cast<std::size_t>(f[2] / BrickMap::Size) * n[1] + f[1] / BrickMap::Size) * n[0] +
-    f[0] / BrickMap::Size;
-  return this->Empty[b] != 0;
+  return this->Empty[this->BrickIndex(f)] != 0;
 }
 
 float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float>& row) const
@@ -237,177 +332,297 @@ float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float
 
 void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::size_t& samples) const
 {
+  // The line integral over every slice (the fill outside the volume included, as the materialised
+  // pyramid holds it), summed as the Additive mode sums the pyramid's slices.
   const PyramidGeometry& pyramid = this->Pyramid;
-  const CompositeParams& p = this->Composite;
-  const int n = pyramid.Slices;
   const GridGeometry& g = this->Volume;
+  const int n = pyramid.Slices;
   const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
-  const auto indexAt = [&](int k, double x[3])
+  const double segment = pyramid.DepthStep() * direction.norm();
+  const double lo = -0.5 - Margin;
+  double sum = 0.0;
+  for (int k = n - 1; k >= 0; --k)
   {
-    // As the pyramid's linear slice resampler computes it: the row's start, then the column.
     const Mat4& m = this->Maps[k];
+    double x[3];
     for (int a = 0; a < 3; ++a)
     {
       x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
     }
-  };
-  const double lo = -0.5 - Margin;
-  const auto outside = [&](const double x[3])
-  {
-    return x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
+    const bool outside = x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
       x[1] > g.Dimensions[1] - 0.5 + Margin || x[2] > g.Dimensions[2] - 0.5 + Margin;
-  };
-
-  if (p.Mode == CompositeMode::Additive)
-  {
-    // The line integral over every slice (the fill outside the volume included, as the
-    // materialised pyramid holds it).
-    const double segment = pyramid.DepthStep() * direction.norm();
-    double sum = 0.0;
-    for (int k = n - 1; k >= 0; --k)
-    {
-      double x[3];
-      indexAt(k, x);
-      const float value = outside(x) ? this->Params.Fill : this->Sample(ii, jj, k, x, row);
-      sum += (value + p.AdditiveOffset) * segment;
-    }
-    samples += n;
-    out[0] = static_cast<float>(sum);
-    return;
+    const float value = outside ? this->Params.Fill : this->Sample(ii, jj, k, x, row);
+    sum += (value + this->Composite.AdditiveOffset) * segment;
   }
+  samples += n;
+  out[0] = static_cast<float>(sum);
+}
 
-  // The slices where the ray is inside the volume (one more either side against rounding), when
-  // the fill outside adds nothing; the index moves linearly from slice to slice.
-  double first[3], last[3], velocity[3];
-  indexAt(n - 1, first);
-  indexAt(0, last);
-  int kBegin = n - 1, kEnd = 0; // front to back: kBegin down to kEnd
-  for (int a = 0; a < 3; ++a)
+float RayMarch::Interpolate(const int f[3], const double x[3]) const
+{
+  // The taps from the brick that holds them all (the same values as the volume's own).
+  constexpr std::size_t sy = BrickMap::Stored, sz = sy * sy;
+  const float tx = static_cast<float>(x[0] - f[0]), ty = static_cast<float>(x[1] - f[1]),
+              tz = static_cast<float>(x[2] - f[2]);
+  const float* p = this->Bricks.Voxels.data() + this->Bricks.At(f);
+  const float a = p[0] + tx * (p[1] - p[0]);
+  const float b = p[sy] + tx * (p[sy + 1] - p[sy]);
+  const float c = p[sz] + tx * (p[sz + 1] - p[sz]);
+  const float d = p[sz + sy] + tx * (p[sz + sy + 1] - p[sz + sy]);
+  const float nearer = a + ty * (b - a), farther = c + ty * (d - c);
+  return nearer + tz * (farther - nearer);
+}
+
+void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const float* T,
+                               float termination, float* values, std::size_t& samples) const
+{
+  // Every sample's taps lie inside the volume: no bounds, no fill, no border shell.
+  const Mat4& m = this->Maps[k];
+  const int tw = i1 - i0;
+  const double step[3] = { m(0, 0), m(1, 0), m(2, 0) };
+  for (int jj = j0; jj < j1; ++jj)
   {
-    velocity[a] = (last[a] - first[a]) / (n - 1); // per slice towards the back
-  }
-  if (!this->FillVisible)
-  {
-    double s0 = 0.0, s1 = n - 1; // steps from the front slice
-    for (int a = 0; a < 3 && s0 <= s1; ++a)
+    const double row[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1), m(2, 3) + jj * m(2, 1) };
+    int ii = i0;
+#ifdef AF_MARCH_AVX2
+    if (this->Vector)
     {
-      const double h = g.Dimensions[a] - 0.5 + Margin;
-      if (std::abs(velocity[a]) < 1e-12)
+      // Eight rays at a time; a group whose rays have all terminated is passed over.
+      for (; ii + 8 <= i1; ii += 8)
       {
-        if (first[a] < lo || first[a] > h)
+        const int at = (jj - j0) * tw + ii - i0;
+        int live = 0;
+        for (int q = 0; q < 8; ++q)
         {
-          s1 = -1.0;
+          live += T[at + q] >= termination ? 1 : 0;
         }
+        if (live > 0)
+        {
+          InterpolateRow8(this->Bricks, row, step, ii, values + at);
+          samples += live;
+        }
+      }
+    }
+#endif
+    for (; ii < i1; ++ii)
+    {
+      const int at = (jj - j0) * tw + ii - i0;
+      if (!(T[at] >= termination))
+      {
         continue;
       }
-      double e0 = (lo - first[a]) / velocity[a], e1 = (h - first[a]) / velocity[a];
-      if (e0 > e1)
+      const double x[3] = { row[0] + ii * m(0, 0), row[1] + ii * m(1, 0), row[2] + ii * m(2, 0) };
+      const int f[3] = { static_cast<int>(x[0]), static_cast<int>(x[1]), static_cast<int>(x[2]) };
+      const std::size_t brick = this->BrickIndex(f);
+      if (this->Empty[brick])
       {
-        std::swap(e0, e1);
-      }
-      s0 = std::max(s0, e0);
-      s1 = std::min(s1, e1);
-    }
-    if (s0 > s1)
-    {
-      out[0] = out[1] = out[2] = out[3] = 0.0f;
-      return;
-    }
-    kBegin = std::min(n - 1, n - 1 - static_cast<int>(std::floor(s0)) + 1);
-    kEnd = std::max(0, n - 1 - static_cast<int>(std::ceil(s1)) - 1);
-  }
-
-  // Front to back with the plain kernel's arithmetic.
-  const float exponent = static_cast<float>(pyramid.DepthStep() * direction.norm() / p.Table.UnitDistance);
-  const float termination = static_cast<float>(p.TerminationTransmittance);
-  const bool colour = p.Mode != CompositeMode::OpacityOnly;
-  float T = 1.0f, R = 0.0f, G = 0.0f, B = 0.0f, A = 0.0f;
-  for (int k = kBegin; k >= kEnd;)
-  {
-    double x[3];
-    indexAt(k, x);
-    float value = this->Params.Fill;
-    if (!outside(x))
-    {
-      const int f[3] = { static_cast<int>(x[0] + 1.0) - 1, static_cast<int>(x[1] + 1.0) - 1,
-                         static_cast<int>(x[2] + 1.0) - 1 };
-      const bool interior = f[0] >= 0 && f[1] >= 0 && f[2] >= 0 && f[0] <= g.Dimensions[0] - 2 &&
-        f[1] <= g.Dimensions[1] - 2 && f[2] <= g.Dimensions[2] - 2;
-      if (interior && this->EmptyBrick(f))
-      {
-        // Jump to the first slice whose sample may lie in another brick.
-        double steps = std::numeric_limits<double>::infinity();
-        for (int a = 0; a < 3; ++a)
-        {
-          const int b = f[a] / BrickMap::Size;
-          if (velocity[a] > 1e-12)
-          {
-            // The brick's far face, or where the interior ends (floor n - 2) when that is nearer:
-            // beyond it lie the border shell and the fill, which are not the brick's.
-            const double face = std::min(BrickMap::Size * (b + 1), g.Dimensions[a] - 1);
-            steps = std::min(steps, (face - x[a]) / velocity[a]);
-          }
-          else if (velocity[a] < -1e-12)
-          {
-            steps = std::min(steps, (x[a] - BrickMap::Size * b) / -velocity[a]);
-          }
-        }
-        k -= std::max(1, static_cast<int>(std::min(1e9, std::ceil(steps - 1e-6))));
+        // A value of the brick's range: the table gives it no extinction, as it gives the sample
+        // itself, so the compositing leaves the pixel as it is.
+        values[at] = this->Bricks.Minimum[brick];
         continue;
       }
-      value = this->Sample(ii, jj, k, x, row);
+      values[at] = this->Interpolate(f, x);
       ++samples;
     }
-    else if (!this->FillVisible)
+  }
+}
+
+void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float* T,
+                             float termination, std::vector<float>& row, float* values,
+                             std::size_t& samples) const
+{
+  const GridGeometry& g = this->Volume;
+  const Mat4& m = this->Maps[k];
+  const int tw = i1 - i0;
+  const double lo = -0.5 - Margin;
+  for (int jj = j0; jj < j1; ++jj)
+  {
+    for (int ii = i0; ii < i1; ++ii)
     {
-      --k;
-      continue;
-    }
-    --k;
-    const float t = TableIndex(value, this->Lowest, this->ToIndex, this->Entries);
-    if (!(t > this->ZeroBelow && t < this->ZeroFrom))
-    {
-      continue;
-    }
-    const int e = std::min(static_cast<int>(t), this->Entries - 2);
-    const float frac = t - static_cast<float>(e);
-    const float* entry = this->Packed + 4 * static_cast<std::size_t>(e);
-    const float tau = entry[0] + frac * (entry[4] - entry[0]);
-    const float through = NegativeExp(-tau * exponent);
-    const float weight = T * (1.0f - through);
-    if (colour)
-    {
-      R += weight * (entry[1] + frac * (entry[5] - entry[1]));
-      G += weight * (entry[2] + frac * (entry[6] - entry[2]));
-      B += weight * (entry[3] + frac * (entry[7] - entry[3]));
-    }
-    A += weight;
-    T *= through;
-    if (!(T >= termination))
-    {
-      break;
+      const int at = (jj - j0) * tw + ii - i0;
+      if (!(T[at] >= termination))
+      {
+        continue;
+      }
+      double x[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
+      }
+      if (x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
+          x[1] > g.Dimensions[1] - 0.5 + Margin || x[2] > g.Dimensions[2] - 0.5 + Margin)
+      {
+        values[at] = this->Params.Fill;
+        continue;
+      }
+      const int f[3] = { static_cast<int>(x[0] + 1.0) - 1, static_cast<int>(x[1] + 1.0) - 1,
+                         static_cast<int>(x[2] + 1.0) - 1 };
+      const bool inner = f[0] >= 0 && f[1] >= 0 && f[2] >= 0 && f[0] <= g.Dimensions[0] - 2 &&
+        f[1] <= g.Dimensions[1] - 2 && f[2] <= g.Dimensions[2] - 2;
+      if (inner && this->EmptyBrick(f))
+      {
+        values[at] = this->Bricks.Minimum[this->BrickIndex(f)];
+        continue;
+      }
+      // Interior floors lie within the outer sample centres: only the shell needs Sample's tests.
+      values[at] = inner ? this->Interpolate(f, x) : this->Sample(ii, jj, k, x, row);
+      ++samples;
     }
   }
-  out[0] = colour ? R : A;
-  out[1] = colour ? G : A;
-  out[2] = colour ? B : A;
-  out[3] = A;
+}
+
+void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, float* image,
+                    std::size_t& samples) const
+{
+  const PyramidGeometry& pyramid = this->Pyramid;
+  const CompositeParams& p = this->Composite;
+  const GridGeometry& g = this->Volume;
+  const int n = pyramid.Slices, tw = i1 - i0, th = j1 - j0, count = tw * th;
+  // Per pixel of the tile: its segment's exponent, the accumulators, the slice's samples.
+  float exponent[TileWidth * TileHeight], values[TileWidth * TileHeight];
+  float T[TileWidth * TileHeight], R[TileWidth * TileHeight], G[TileWidth * TileHeight],
+    B[TileWidth * TileHeight], A[TileWidth * TileHeight];
+  for (int jj = j0; jj < j1; ++jj)
+  {
+    for (int ii = i0; ii < i1; ++ii)
+    {
+      const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
+      exponent[(jj - j0) * tw + ii - i0] =
+        static_cast<float>(pyramid.DepthStep() * direction.norm() / p.Table.UnitDistance);
+    }
+  }
+  std::fill(T, T + count, 1.0f);
+  std::fill(R, R + count, 0.0f);
+  std::fill(G, G + count, 0.0f);
+  std::fill(B, B + count, 0.0f);
+  std::fill(A, A + count, 0.0f);
+  const float termination = static_cast<float>(p.TerminationTransmittance);
+  const double lo = -0.5 - Margin;
+  int active = count;
+  // Front to back: k = n - 1 is the nearest slice.
+  for (int k = n - 1; k >= 0 && active > 0; --k)
+  {
+    // The tile's samples on this slice lie in the box of its corners' (the map is affine).
+    const Mat4& m = this->Maps[k];
+    double low[3], high[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x00 = (m(a, 3) + j0 * m(a, 1)) + i0 * m(a, 0);
+      const double x10 = (m(a, 3) + j0 * m(a, 1)) + (i1 - 1) * m(a, 0);
+      const double x01 = (m(a, 3) + (j1 - 1) * m(a, 1)) + i0 * m(a, 0);
+      const double x11 = (m(a, 3) + (j1 - 1) * m(a, 1)) + (i1 - 1) * m(a, 0);
+      low[a] = std::min(std::min(x00, x10), std::min(x01, x11));
+      high[a] = std::max(std::max(x00, x10), std::max(x01, x11));
+    }
+    bool away = false, interior = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      away = away || high[a] < lo || low[a] > g.Dimensions[a] - 0.5 + Margin;
+      // Rounding may move a corner's own index by an ulp: a little margin inside.
+      interior = interior && low[a] >= 1e-6 && high[a] < g.Dimensions[a] - 1 - 1e-6;
+    }
+    if (away && !this->FillVisible)
+    {
+      continue; // the whole tile is outside the volume here, and the fill adds nothing
+    }
+    if (interior && this->EmptyBricks(low, high))
+    {
+      continue; // every sample lies in a brick the transfer function leaves empty
+    }
+    if (interior)
+    {
+      this->InteriorSamples(i0, i1, j0, j1, k, T, termination, values, samples);
+    }
+    else
+    {
+      this->BorderSamples(i0, i1, j0, j1, k, T, termination, row, values, samples);
+    }
+    for (int r = 0; r < th; ++r)
+    {
+      PlainState state;
+      state.T = T + r * tw;
+      state.R = R + r * tw;
+      state.G = G + r * tw;
+      state.B = B + r * tw;
+      state.A = A + r * tw;
+      active -= CompositePlainRow(values + r * tw, tw, this->Table, this->ZeroBelow, this->ZeroFrom,
+                                  exponent + r * tw, termination, state);
+    }
+  }
+  const int w = pyramid.Width();
+  const bool grey = !this->Table.Colour;
+  for (int jj = j0; jj < j1; ++jj)
+  {
+    float* out = image + (static_cast<std::size_t>(jj) * w + i0) * 4;
+    for (int ii = 0; ii < tw; ++ii)
+    {
+      const int at = (jj - j0) * tw + ii;
+      out[4 * ii] = grey ? A[at] : R[at];
+      out[4 * ii + 1] = grey ? A[at] : G[at];
+      out[4 * ii + 2] = grey ? A[at] : B[at];
+      out[4 * ii + 3] = A[at];
+    }
+  }
 }
 
 std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 {
   const int w = this->Pyramid.Width();
-  const int components = CompositeComponents(this->Composite.Mode);
   std::vector<float> row(static_cast<std::size_t>(w));
   std::size_t samples = 0;
-  for (int jj = rowBegin; jj < rowEnd; ++jj)
+  if (this->Composite.Mode == CompositeMode::Additive)
   {
-    float* out = image + static_cast<std::size_t>(jj) * w * components;
-    for (int ii = 0; ii < w; ++ii)
+    for (int jj = rowBegin; jj < rowEnd; ++jj)
     {
-      this->Ray(ii, jj, row, out + static_cast<std::size_t>(ii) * components, samples);
+      for (int ii = 0; ii < w; ++ii)
+      {
+        this->Ray(ii, jj, row, image + static_cast<std::size_t>(jj) * w + ii, samples);
+      }
+    }
+    return samples;
+  }
+  // Tiles of neighbouring rays march together: their samples on a slice share cache lines and
+  // bricks, and the plain kernel composites a tile row at once.
+  for (int j0 = rowBegin; j0 < rowEnd; j0 += TileHeight)
+  {
+    for (int i0 = 0; i0 < w; i0 += TileWidth)
+    {
+      this->Tile(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight), row, image,
+                 samples);
     }
   }
   return samples;
+}
+
+std::size_t RayMarch::BrickIndex(const int f[3]) const
+{
+  const std::array<int, 3>& n = this->Bricks.Bricks;
+  return (static_cast<std::size_t>(f[2] >> BrickMap::Shift) * n[1] + (f[1] >> BrickMap::Shift)) * n[0] +
+    (f[0] >> BrickMap::Shift);
+}
+
+bool RayMarch::EmptyBricks(const double low[3], const double high[3]) const
+{
+  int b0[3], b1[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    b0[a] = static_cast<int>(low[a]) / BrickMap::Size;
+    b1[a] = std::min(static_cast<int>(high[a]) / BrickMap::Size, this->Bricks.Bricks[a] - 1);
+  }
+  const std::array<int, 3>& n = this->Bricks.Bricks;
+  for (int z = b0[2]; z <= b1[2]; ++z)
+  {
+    for (int y = b0[1]; y <= b1[1]; ++y)
+    {
+      for (int x = b0[0]; x <= b1[0]; ++x)
+      {
+        if (!this->Empty[(static_cast<std::size_t>(z) * n[1] + y) * n[0] + x])
+        {
+          return false;
+        }
+      }
+    }
+  }
+  return true;
 }
 } // namespace af

@@ -28,6 +28,7 @@
 #pragma once
 
 #include "afOverCompositing.h"
+#include "afPlainCompositing.h"
 
 #include <array>
 #include <string>
@@ -38,11 +39,29 @@ namespace af
 /// Each brick's value range: brick (a, b, c) holds the samples whose index floors lie in
 /// [8a, 8a + 7] x [8b, 8b + 7] x [8c, 8c + 7], and so it spans the voxels their linear taps read,
 /// [8a, 8a + 8] (clipped to the volume) on each axis.
+///
+/// It also holds the volume's voxels brick by brick, each brick's 9 x 9 x 9 voxels (its own and the
+/// next brick's first layer) contiguous: a sample's eight taps then lie in one brick, and the
+/// samples of neighbouring rays on neighbouring slices in a few kilobytes, whatever the direction
+/// of the rays (the volume's own x-fastest layout puts a step along z 256 kB away).
 struct BrickMap
 {
-  static constexpr int Size = 8; ///< voxels a side
+  static constexpr int Size = 8;   ///< voxels a side
+  static constexpr int Shift = 3;  ///< log2(Size)
+  static constexpr int Stored = 9; ///< voxels a side held per brick (Size + 1)
   std::array<int, 3> Bricks{ 0, 0, 0 };
   std::vector<float> Minimum, Maximum; ///< per brick, x fastest
+  std::vector<float> Voxels;           ///< Stored^3 per brick, bricks and voxels x fastest
+  /// Where the voxel of index floors f (all in [0, n - 2]) lies in Voxels; its neighbour along x,
+  /// y, z is 1, Stored, Stored^2 further.
+  std::size_t At(const int f[3]) const
+  {
+    const std::size_t b =
+      (static_cast<std::size_t>(f[2] >> Shift) * this->Bricks[1] + (f[1] >> Shift)) * this->Bricks[0] +
+      (f[0] >> Shift);
+    return b * (Stored * Stored * Stored) + (f[0] & (Size - 1)) + Stored * (f[1] & (Size - 1)) +
+      Stored * Stored * (f[2] & (Size - 1));
+  }
 };
 
 /// The brick map of a volume (its voxels x fastest). NaN voxels make a brick's range NaN, which
@@ -70,6 +89,10 @@ public:
   /// samples interpolated, for benchmarks.
   std::size_t Rows(int rowBegin, int rowEnd, float* image) const;
 
+  /// Interpolate interior samples with the AVX2 kernel where the processor has it (the default),
+  /// or with the scalar one; both give the same values (tested).
+  void UseVectorKernel(bool on);
+
   /// The share of bricks the transfer function leaves empty (0..1).
   double EmptyBrickShare() const;
 
@@ -77,9 +100,27 @@ private:
   /// The value of pixel (i, j)'s sample on slice k, as ResamplePyramidSlices computes it; `row`
   /// holds one slice row of scratch for the general resampler at the volume's border.
   float Sample(int i, int j, int k, const double x[3], std::vector<float>& row) const;
-  /// Whether the brick of an interior sample with index floors f is empty.
+  /// The brick of an interior sample with index floors f, and whether it is empty.
+  std::size_t BrickIndex(const int f[3]) const;
   bool EmptyBrick(const int f[3]) const;
+  /// Whether every brick that interior indices in [low, high] fall in is empty.
+  bool EmptyBricks(const double low[3], const double high[3]) const;
+  /// Linear interpolation of an interior sample (index x, its floors f).
+  float Interpolate(const int f[3], const double x[3]) const;
+  /// The samples of a tile's live rays on slice k into `values`: where the whole tile's taps lie
+  /// inside the volume, and elsewhere (the fill, the border shell, EndAtOuterSamples).
+  void InteriorSamples(int i0, int i1, int j0, int j1, int k, const float* T, float termination,
+                       float* values, std::size_t& samples) const;
+  void BorderSamples(int i0, int i1, int j0, int j1, int k, const float* T, float termination,
+                     std::vector<float>& row, float* values, std::size_t& samples) const;
+  /// One ray of the Additive mode (every slice counts).
   void Ray(int i, int j, std::vector<float>& row, float* out, std::size_t& samples) const;
+  /// Pixels [i0, i1) x [j0, j1) (at most TileWidth x TileHeight) marched together, slice by slice,
+  /// with the plain kernel: a slice is skipped for the whole tile where its samples all lie outside
+  /// the volume (the fill transparent) or in empty bricks, and the tile stops once every ray has.
+  void Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, float* image,
+            std::size_t& samples) const;
+  static constexpr int TileWidth = 16, TileHeight = 8;
 
   const float* Voxels;
   GridGeometry Volume;
@@ -90,10 +131,12 @@ private:
   std::vector<Mat4> Maps; ///< SliceIndexMap of each slice
   Mat3 Minv;
   // The plain kernel's table and where its extinction is zero.
+  PlainTable Table;
   const float* Packed = nullptr;
   int Entries = 0;
   float Lowest = 0.0f, ToIndex = 0.0f, ZeroBelow = 0.0f, ZeroFrom = 0.0f;
   bool FillVisible = true; ///< samples outside the volume (the fill) add to the image
+  bool Vector = false;     ///< interior samples by the AVX2 kernel (bit-identical to the scalar one)
   std::vector<unsigned char> Empty; ///< per brick: the transfer function maps its range to zero
 };
 } // namespace af

@@ -73,13 +73,14 @@ af::CompositeParams CtParams(af::CompositeMode mode)
 
 std::vector<float> March(const Head& head, const af::PyramidGeometry& pyramid,
                          const af::PyramidParams& pp, const af::CompositeParams& p, int splits = 1,
-                         double* emptyShare = nullptr)
+                         double* emptyShare = nullptr, bool vector = true)
 {
   EXPECT_EQ(af::CheckMarch(pyramid, pp, p), "");
   EXPECT_EQ(af::CheckComposite(p), "");
   const af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
   const af::CompositeTables tables = af::PrepareComposite(p);
-  const af::RayMarch march(head.Voxels.data(), head.Grid, bricks, pyramid, pp, p, tables);
+  af::RayMarch march(head.Voxels.data(), head.Grid, bricks, pyramid, pp, p, tables);
+  march.UseVectorKernel(vector);
   if (emptyShare)
   {
     *emptyShare = march.EmptyBrickShare();
@@ -202,6 +203,23 @@ TEST(RayMarching, GivesTheSameImageForAnySplitOfTheRowsAndAPixelStep)
   EXPECT_LT(LargestDifference(one, expected), 1e-6);
 }
 
+TEST(RayMarching, GivesTheSameImageWithTheVectorAndTheScalarKernel)
+{
+  const Head head = MakeHead(10, Vec3(-3.0e3, 2.0e3, 500.0));
+  const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
+  const af::Mat34 P = aftest::Camera(target, Vec3(0.4, 0.2, 1), Vec3(0, 1, 0), 650.0);
+  const af::PyramidParams pp = Unfiltered(-1000.0f);
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
+  for (af::CompositeMode mode : { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly })
+  {
+    const af::CompositeParams p = CtParams(mode);
+    const std::vector<float> vector = March(head, pyramid, pp, p, 3, nullptr, true);
+    const std::vector<float> scalar = March(head, pyramid, pp, p, 3, nullptr, false);
+    EXPECT_EQ(LargestDifference(vector, scalar), 0.0) << af::CompositeModeName(mode);
+  }
+}
+
 TEST(RayMarching, SkipsNothingItShouldNotWhenTheTableHasATransparentGap)
 {
   // Visible air and bone, transparent soft tissue between: bricks inside the head are empty only
@@ -242,7 +260,7 @@ TEST(RayMarching, RefusesWhatOnlyTheMaterialisedPyramidComputes)
   EXPECT_NE(af::CheckMarch(pyramid, pp, p), "");
 }
 
-TEST(BrickMap, HoldsTheRangeOfEveryTapItsSamplesRead)
+TEST(BrickMap, HoldsTheRangeAndTheValuesOfEveryTapItsSamplesRead)
 {
   const Head head = MakeHead(9);
   const af::BrickMap map = af::BuildBrickMap(head.Voxels.data(), head.Grid);
@@ -261,6 +279,9 @@ TEST(BrickMap, HoldsTheRangeOfEveryTapItsSamplesRead)
       const float v = head.Voxels[(static_cast<std::size_t>(z) * n[1] + y) * n[0] + x];
       EXPECT_LE(map.Minimum[b], v);
       EXPECT_GE(map.Maximum[b], v);
+      // The bricked copy holds the same tap one, Stored or Stored^2 further along x, y, z.
+      constexpr int S = af::BrickMap::Stored;
+      EXPECT_EQ(map.Voxels[map.At(f) + (c & 1) + S * (c >> 1 & 1) + S * S * (c >> 2 & 1)], v);
     }
   }
 }
