@@ -1,4 +1,5 @@
 #include "vtkAFOverProjection.h"
+#include "vtkAFPerspectivePyramid.h"
 
 #include "afOverCompositing.h"
 #include "vtkAFCommon.h"
@@ -351,6 +352,13 @@ int vtkAFOverProjection::RequestInformation(vtkInformation*, vtkInformationVecto
   {
     extent[a] *= step;
   }
+  if (in->Has(vtkAFPerspectivePyramid::IMAGE_SIZE()))
+  {
+    // The last ray of a coarse pyramid may lie beyond the detector; the rendering does not.
+    const int* size = in->Get(vtkAFPerspectivePyramid::IMAGE_SIZE());
+    extent[1] = std::min(extent[1], size[0] - 1);
+    extent[3] = std::min(extent[3], size[1] - 1);
+  }
   extent[4] = extent[5] = 0;
   out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   out->Set(vtkDataObject::ORIGIN(), 0.0, 0.0, 0.0);
@@ -577,7 +585,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   const af::CompositeTables tables = af::PrepareComposite(params);
   const int components = af::CompositeComponents(params.Mode);
   int detector[4];
-  af::DetectorExtent(pyramid, detector);
+  af::DetectorExtent(pyramid, size, detector);
   int extent[6] = { detector[0], detector[1], detector[2], detector[3], 0, 0 };
   output->SetExtent(extent);
   output->SetOrigin(0.0, 0.0, 0.0);

@@ -12,6 +12,7 @@
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkInformationIntegerVectorKey.h>
 #include <vtkInformationVector.h>
 #include <vtkMatrix3x3.h>
 #include <vtkObjectFactory.h>
@@ -22,6 +23,7 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFPerspectivePyramid);
+vtkInformationKeyRestrictedMacro(vtkAFPerspectivePyramid, IMAGE_SIZE, IntegerVector, 2);
 
 namespace
 {
@@ -137,6 +139,7 @@ int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationV
   const int whole[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
   out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
   out->Set(vtkDataObject::SPACING(), pyramid.PixelStep, pyramid.PixelStep, 1.0);
+  out->Set(IMAGE_SIZE(), params.ImageSize, 2);
   vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT, 1);
   return 1;
 }

@@ -42,6 +42,7 @@ struct PyramidParams;
 }
 
 class vtkFloatArray;
+class vtkInformationIntegerVectorKey;
 
 class ANGIOFUSIONRENDERING_EXPORT vtkAFPerspectivePyramid : public vtkImageAlgorithm
 {
@@ -49,6 +50,10 @@ public:
   static vtkAFPerspectivePyramid* New();
   vtkTypeMacro(vtkAFPerspectivePyramid, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Output information: the detector's width and height in pixels, so that a filter downstream
+  /// (Over Projection) announces a rendering that ends on the detector's last pixel.
+  static vtkInformationIntegerVectorKey* IMAGE_SIZE();
 
   enum InterpolationType
   {

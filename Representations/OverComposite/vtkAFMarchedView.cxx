@@ -87,7 +87,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
                    });
 
   // Onto every view pixel the rays span.
-  af::DetectorExtent(pyramid, this->DetectorPixels);
+  af::DetectorExtent(pyramid, s.ImageSize, this->DetectorPixels);
   const int* e = this->DetectorPixels;
   if (coarse)
   {

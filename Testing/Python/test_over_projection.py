@@ -132,6 +132,22 @@ coarse_image, ce = image_of(coarse_colour)
 checks.expect(ce[0] <= fe[0] and ce[1] >= fe[1] and ce[2] <= fe[2] and ce[3] >= fe[3] and ce[1] - fe[1] < 2,
               "the stepped rendering covers the same detector pixels (%s vs %s)" % (ce, fe))
 
+# A detector smaller than the volume's projection, of even width and height: the last ray of each
+# stepped row and column lies one pixel beyond it, the rendering ends on its last pixel (announced
+# and produced alike).
+small = PerspectivePyramid(Input=localized, Camera=table_camera(P_fine, (300, 256)), SliceSpacing=2.0, PixelStep=2)
+small_colour = OverProjection(Input=small, Mode="Colour Opacity", ColorTransferFunction=ctf,
+                              OpacityTransferFunction=otf)
+small_colour.UpdatePipeline()
+announced = small_colour.GetDataInformation().GetExtent()
+produced = servermanager.Fetch(small_colour).GetExtent()
+stepped = servermanager.Fetch(small).GetExtent()
+print("pixel step 2 on a 300 x 256 detector: pyramid rays to u %d, v %d; rendering %s, announced %s"
+      % (2 * stepped[1], 2 * stepped[3], produced, announced))
+checks.expect(2 * stepped[1] == 300 and 2 * stepped[3] == 256, "the last rays lie beyond the detector here")
+checks.expect(produced[1] == 299 and produced[3] == 255 and tuple(announced[:4]) == tuple(produced[:4]),
+              "the stepped rendering never leaves the detector (%s, announced %s)" % (produced, announced))
+
 
 def shifted_rms(du, dv):
     """RMS of the stepped rendering, moved by (du, dv) pixels, against the every-pixel one."""

@@ -265,13 +265,18 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   return "";
 }
 
-void DetectorExtent(const PyramidGeometry& pyramid, int extent[4])
+void DetectorExtent(const PyramidGeometry& pyramid, const int imageSize[2], int extent[4])
 {
   const int s = pyramid.PixelStep;
   extent[0] = s * pyramid.I0;
   extent[1] = s * pyramid.I1;
   extent[2] = s * pyramid.J0;
   extent[3] = s * pyramid.J1;
+  if (imageSize[0] > 0 && imageSize[1] > 0)
+  {
+    extent[1] = std::min(extent[1], imageSize[0] - 1);
+    extent[3] = std::min(extent[3], imageSize[1] - 1);
+  }
 }
 
 void UpsampleImage(const float* coarse, const PyramidGeometry& pyramid, int components,

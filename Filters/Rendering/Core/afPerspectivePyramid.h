@@ -122,9 +122,10 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            int kEnd, float* output);
 
 /// The detector pixels a pyramid's pixels span, [u0, u1] x [v0, v1]: its own rectangle for
-/// PixelStep 1, else (s I0 .. s I1) x (s J0 .. s J1), which may reach up to s - 1 pixels beyond
-/// the image.
-void DetectorExtent(const PyramidGeometry& pyramid, int extent[4]);
+/// PixelStep 1, else (s I0 .. s I1) x (s J0 .. s J1); the last ray of a row or column may lie up
+/// to s - 1 pixels beyond the image, and the extent then ends at the image's last pixel
+/// (imageSize = detector width, height; 0 0: not clipped).
+void DetectorExtent(const PyramidGeometry& pyramid, const int imageSize[2], int extent[4]);
 
 /// Interpolate an image of `components` floats per pixel sampled on the pyramid's pixels (every
 /// PixelStep-th detector pixel) onto the detector pixels of `extent` (DetectorExtent), bilinearly

@@ -261,13 +261,19 @@ TEST(PerspectivePyramid, APixelStepSamplesEveryStepthPixelRay)
   }
   // The detector pixels it spans cover the fine pyramid's, by less than a step.
   int extent[4];
-  af::DetectorExtent(coarse, extent);
+  const int unclipped[2] = { 0, 0 };
+  af::DetectorExtent(coarse, unclipped, extent);
   EXPECT_LE(extent[0], fine.I0);
   EXPECT_GT(extent[0], fine.I0 - 3);
   EXPECT_GE(extent[1], fine.I1);
   EXPECT_LT(extent[1], fine.I1 + 3);
   EXPECT_LE(extent[2], fine.J0);
   EXPECT_GE(extent[3], fine.J1);
+  // On the detector it ends at the image's last pixel, never beyond.
+  const int size[2] = { fine.I1 + 1, fine.J1 + 1 };
+  af::DetectorExtent(coarse, size, extent);
+  EXPECT_EQ(extent[1], fine.I1);
+  EXPECT_EQ(extent[3], fine.J1);
 
   // Automatic: the largest step with no low-pass (one more would need the Gaussian's).
   params.Antialiasing = af::Antialias::Gaussian;
@@ -308,9 +314,10 @@ TEST(PerspectivePyramid, UpsamplingReproducesABilinearImageOnEveryDetectorPixel)
     }
   }
   int extent[4];
-  af::DetectorExtent(coarse, extent);
+  const int size[2] = { 35, 512 }; // the last ray (u = 36) lies beyond the image
+  af::DetectorExtent(coarse, size, extent);
   ASSERT_EQ(extent[0], 12);
-  ASSERT_EQ(extent[1], 36);
+  ASSERT_EQ(extent[1], 34);
   const int fw = extent[1] - extent[0] + 1, fh = extent[3] - extent[2] + 1;
   std::vector<float> fine(static_cast<std::size_t>(fw) * fh * 2, -99.0f);
   // In two halves, as two threads would.
