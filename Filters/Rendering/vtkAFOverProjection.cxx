@@ -422,6 +422,25 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   params.Mode = static_cast<af::CompositeMode>(this->Mode);
   params.Preintegrated = this->Preintegrated;
   params.AdditiveOffset = this->AdditiveOffset;
+  if (this->Mode == ADDITIVE)
+  {
+    // A radiograph integrates the volume alone: the grid the pyramid records says where the warp
+    // wrote its fill (a pyramid without it integrates every sample, as before).
+    const std::vector<double> grid = afvtk::FieldValues(input, "VolumeGrid");
+    const std::vector<double> edges = afvtk::FieldValues(input, "VolumeEdges");
+    if (grid.size() == 18)
+    {
+      af::GridGeometry& g = params.AdditiveVolume;
+      for (int a = 0; a < 3; ++a)
+      {
+        g.Dimensions[a] = static_cast<int>(grid[a]);
+        g.Origin(a) = grid[3 + a];
+        g.Spacing(a) = grid[6 + a];
+      }
+      g.Direction = Eigen::Map<const af::Mat3>(grid.data() + 9); // as the pyramid wrote it
+      params.AdditiveEndsAtOuterSamples = !edges.empty() && edges[0] != 0.0;
+    }
+  }
   params.GradientScale = this->GradientScale;
   params.Ambient = this->Ambient;
   params.Diffuse = this->Diffuse;

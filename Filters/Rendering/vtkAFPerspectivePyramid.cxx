@@ -308,6 +308,9 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   volumeGrid.insert(volumeGrid.end(), grid.Spacing.data(), grid.Spacing.data() + 3);
   volumeGrid.insert(volumeGrid.end(), grid.Direction.data(), grid.Direction.data() + 9);
   afvtk::AddValues(fd, "VolumeGrid", volumeGrid.data(), static_cast<int>(volumeGrid.size()));
+  // Where the volume ends (0 its voxels' faces, 1 its outer sample centres): what is fill.
+  const double edges = params.EndAtOuterSamples ? 1.0 : 0.0;
+  afvtk::AddValues(fd, "VolumeEdges", &edges, 1);
   if (auto* name = vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray("ViewName")))
   {
     if (name->GetNumberOfValues() > 0)

@@ -60,12 +60,19 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
   {
     return Outcome::Failed;
   }
-  this->Message = af::CheckMarch(this->Geometry, params, s.Composite);
+  // A radiograph integrates the volume alone (as Over Projection does it on the warped pyramid).
+  af::CompositeParams composite = s.Composite;
+  if (composite.Mode == af::CompositeMode::Additive)
+  {
+    composite.AdditiveVolume = this->Grid;
+    composite.AdditiveEndsAtOuterSamples = params.EndAtOuterSamples;
+  }
+  this->Message = af::CheckMarch(this->Geometry, params, composite);
   if (!this->Message.empty())
   {
     return Outcome::NeedsPyramid;
   }
-  this->Message = af::CheckComposite(s.Composite);
+  this->Message = af::CheckComposite(composite);
   if (!this->Message.empty())
   {
     return Outcome::Failed;
@@ -73,9 +80,9 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
 
   // March the rays, rows in parallel.
   const af::PyramidGeometry& pyramid = this->Geometry;
-  const af::CompositeTables tables = af::PrepareComposite(s.Composite);
-  const af::RayMarch march(this->Voxels, this->Grid, this->Bricks, pyramid, params, s.Composite, tables);
-  const int components = af::CompositeComponents(s.Composite.Mode);
+  const af::CompositeTables tables = af::PrepareComposite(composite);
+  const af::RayMarch march(this->Voxels, this->Grid, this->Bricks, pyramid, params, composite, tables);
+  const int components = af::CompositeComponents(composite.Mode);
   const bool coarse = pyramid.PixelStep > 1;
   std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
   rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);

@@ -97,6 +97,19 @@ for trial in range(40):
     worst_col = max(worst_col, np.abs(col_image[jj, ii, :3] - C).max(), abs(col_image[jj, ii, 3] - A))
 print("phantom CT vs numpy: additive %.2e (relative), colour-opacity %.2e" % (worst_add, worst_col))
 checks.expect(worst_add < 1e-5, "the additive image is the line integral of the pyramid (%.2e)" % worst_add)
+# A radiograph integrates the volume alone: whatever the warp writes around it (the volume's
+# minimum by default, or another outside value) adds nothing.
+filled = {}
+for fill in (0.0, -5000.0):
+    outside = PerspectivePyramid(Input=localized, Camera=OutputPort(phantom, 1), SliceSpacing=2.0,
+                                 FillWithMinimum=0, OutsideValue=fill)
+    filled[fill], _ = image_of(OverProjection(Input=outside, Mode="Additive", AdditiveOffset=1000.0))
+fill_change = np.abs(filled[0.0] - filled[-5000.0]).max() / np.abs(filled[0.0]).max()
+default_change = np.abs(filled[0.0] - add_image).max() / np.abs(add_image).max()
+print("additive with outside values 0 and -5000: largest difference %.2e; against the default fill %.2e"
+      % (fill_change, default_change))
+checks.expect(fill_change == 0.0 and default_change == 0.0,
+              "the radiograph does not depend on the outside fill (%.2e, %.2e)" % (fill_change, default_change))
 # The filter interpolates a 4096-entry table; numpy evaluates the functions exactly.
 checks.expect(worst_col < 2e-3, "colour-opacity matches numpy's back-to-front over (%.2e)" % worst_col)
 

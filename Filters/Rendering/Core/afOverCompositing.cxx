@@ -150,6 +150,20 @@ void PlainRows(const float* samples, const PyramidGeometry& pyramid, const Compo
 
 } // namespace
 
+bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples)
+{
+  constexpr double Tolerance = 1e-6;
+  const double border = endAtOuterSamples ? 0.0 : 0.5;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(x[a] >= -border - Tolerance && x[a] <= volume.Dimensions[a] - 1 + border + Tolerance))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 const char* CompositeModeName(CompositeMode mode)
 {
   switch (mode)
@@ -197,6 +211,12 @@ std::string CheckComposite(const CompositeParams& p)
   }
   if (p.Mode == CompositeMode::Additive)
   {
+    const GridGeometry& g = p.AdditiveVolume;
+    if ((g.Dimensions[0] != 0 || g.Dimensions[1] != 0 || g.Dimensions[2] != 0) &&
+        !CheckGrid(g, "the volume of the radiograph").empty())
+    {
+      return CheckGrid(g, "the volume of the radiograph");
+    }
     return "";
   }
   const TransferTable& t = p.Table;
@@ -405,6 +425,16 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
     (m.Kind == Matte::DepthRamp ? ramps : opacityMattes).push_back(&m);
   }
 
+  // Additive over the volume alone: each slice's map from pyramid pixels to the volume's index.
+  std::vector<Mat4> inside;
+  if (p.Mode == CompositeMode::Additive && p.AdditiveVolume.Dimensions[0] > 0)
+  {
+    inside.resize(n);
+    for (int k = 0; k < n; ++k)
+    {
+      inside[k] = SliceIndexMap(p.AdditiveVolume, pyramid, k);
+    }
+  }
   std::optional<VolumeGradientField> source;
   if (needGradient && p.SourceGradient)
   {
@@ -462,6 +492,22 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
       const double z = ray.Depths[k];
       if (p.Mode == CompositeMode::Additive)
       {
+        if (!inside.empty())
+        {
+          // Only the samples the warp read from the volume (the index as it computed it).
+          const Mat4& m = inside[k];
+          for (int ii = 0; ii < w; ++ii)
+          {
+            const double x[3] = { (m(0, 3) + jj * m(0, 1)) + ii * m(0, 0),
+                                  (m(1, 3) + jj * m(1, 1)) + ii * m(1, 0),
+                                  (m(2, 3) + jj * m(2, 1)) + ii * m(2, 0) };
+            if (SampleInsideVolume(x, p.AdditiveVolume, p.AdditiveEndsAtOuterSamples))
+            {
+              sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];
+            }
+          }
+          continue;
+        }
         for (int ii = 0; ii < w; ++ii)
         {
           sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];

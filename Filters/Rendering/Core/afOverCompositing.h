@@ -18,7 +18,9 @@
  * amount of material, as the thesis's mattes scale the material fractions.
  *
  * Modes:
- * - Additive: the line integral of (scalar + AdditiveOffset) ds, one component (a radiograph);
+ * - Additive: the line integral of (scalar + AdditiveOffset) ds, one component (a radiograph),
+ *   over the samples inside the volume when its grid is given (AdditiveVolume): a radiograph
+ *   integrates the volume alone, not the fill the warp wrote around it;
  * - OpacityOnly: the accumulated opacity A, as grey (R = G = B = A);
  * - ColourOpacity: premultiplied RGBA;
  * - Gradient: the extinction weighted by the surface strength min(1, |grad f| / GradientScale),
@@ -99,6 +101,11 @@ struct CompositeParams
   CompositeMode Mode = CompositeMode::ColourOpacity;
   TransferTable Table;
   double AdditiveOffset = 0.0;
+  /// Additive: the grid of the volume the pyramid was warped from (none while its Dimensions are
+  /// 0). A sample then counts only where the warp read the volume (SampleInsideVolume), not where
+  /// it wrote the fill.
+  GridGeometry AdditiveVolume;
+  bool AdditiveEndsAtOuterSamples = false; ///< the pyramid's EndAtOuterSamples
   double GradientScale = 0.0; ///< units per mm at full strength; 0: half the largest gradient
   double Ambient = 0.25, Diffuse = 0.75, Specular = 0.0, SpecularPower = 20.0;
   std::vector<CompositeLight> Lights = { CompositeLight() };
@@ -124,6 +131,11 @@ struct CompositeParams
   GridGeometry SourceGrid;
 };
 
+
+/// Whether the warp read the volume for a sample at continuous index x (else it wrote the fill):
+/// within half a voxel of the outer sample centres (the cell convention), or, with
+/// endAtOuterSamples, within them (up to the resamplers' tolerance of 1e-6 voxel).
+bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples);
 
 /// "" when the parameters can be used, else what to fix (empty or unequal table arrays, a
 /// non-finite or empty range, opacities outside 0..1, no light for Shaded, a bad matte).

@@ -332,8 +332,8 @@ float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float
 
 void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::size_t& samples) const
 {
-  // The line integral over every slice (the fill outside the volume included, as the materialised
-  // pyramid holds it), summed as the Additive mode sums the pyramid's slices.
+  // The line integral over the slices, summed as the Additive mode sums the pyramid's: every
+  // slice, or with the volume's grid given only the samples inside the volume.
   const PyramidGeometry& pyramid = this->Pyramid;
   const GridGeometry& g = this->Volume;
   const int n = pyramid.Slices;
@@ -348,6 +348,11 @@ void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::siz
     for (int a = 0; a < 3; ++a)
     {
       x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
+    }
+    if (this->Composite.AdditiveVolume.Dimensions[0] > 0 &&
+        !SampleInsideVolume(x, this->Composite.AdditiveVolume, this->Composite.AdditiveEndsAtOuterSamples))
+    {
+      continue; // the fill: a radiograph of the volume alone leaves it out
     }
     const bool outside = x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
       x[1] > g.Dimensions[1] - 0.5 + Margin || x[2] > g.Dimensions[2] - 0.5 + Margin;

@@ -628,3 +628,48 @@ TEST(OverCompositing, TheVolumeEndsAtItsVoxelFacesOrAtItsOuterSampleCentres)
     }
   }
 }
+
+TEST(OverCompositing, ARadiographOfTheVolumeAloneIgnoresTheFillAndMeasuresTheChord)
+{
+  // A box of 41^3 voxels of 1 mm holding 1 everywhere, turned and far from the origin; seen along
+  // a turned axis, the central ray's integral is the chord through the box.
+  const af::Mat3 turn = Eigen::AngleAxisd(0.4, af::Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+  const af::GridGeometry g = Grid(af::Vec3(2.0e3, -1.0e3, 500.0), af::Vec3(1.0, 1.0, 1.0), 41, turn);
+  const std::vector<float> ones(af::VoxelCount(g), 1.0f);
+  const af::Vec3 centre = PointOf(g, af::Vec3(20, 20, 20));
+  const af::Vec3 axis = turn.col(2);
+  const af::Mat34 P = Camera(centre, axis, turn.col(1), 600.0);
+  af::CompositeParams p;
+  p.Mode = af::CompositeMode::Additive;
+  p.AdditiveVolume = g;
+  std::vector<float> images[2];
+  for (int f = 0; f < 2; ++f)
+  {
+    af::PyramidParams params = Params();
+    params.Antialiasing = af::Antialias::Off;
+    params.Fill = f == 0 ? -1000.0f : 0.0f;
+    params.SliceSpacing = 0.25;
+    const Scene scene = Pyramid(ones, g, P, params);
+    images[f] = Render(scene.Samples, scene.Pyramid, p);
+    // The central pixel: the chord along the box's axis, 41 mm (voxel faces), to a slice step.
+    const af::Vec3 h = scene.Pyramid.P * centre.homogeneous();
+    const int i = static_cast<int>(std::lround(h(0) / h(2))) - scene.Pyramid.I0;
+    const int j = static_cast<int>(std::lround(h(1) / h(2))) - scene.Pyramid.J0;
+    EXPECT_NEAR(images[f][static_cast<std::size_t>(j) * scene.Pyramid.Width() + i], 41.0, 0.3);
+    if (f == 0)
+    {
+      // Without the grid the fill (-1000 a mm) swamps the rays that pass beside the box's edges;
+      // with it no ray integrates anything but the box's ones.
+      af::CompositeParams everything = p;
+      everything.AdditiveVolume = af::GridGeometry();
+      const std::vector<float> old = Render(scene.Samples, scene.Pyramid, everything);
+      EXPECT_LT(*std::min_element(old.begin(), old.end()), -1000.0f);
+      EXPECT_GE(*std::min_element(images[f].begin(), images[f].end()), 0.0f);
+    }
+  }
+  ASSERT_EQ(images[0].size(), images[1].size());
+  for (std::size_t q = 0; q < images[0].size(); ++q)
+  {
+    ASSERT_EQ(images[0][q], images[1][q]) << "pixel " << q;
+  }
+}

@@ -176,11 +176,16 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForTheAdditiveRadiograph)
   af::CompositeParams p;
   p.Mode = af::CompositeMode::Additive;
   p.AdditiveOffset = 1000.0;
-  const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
-  const std::vector<float> marched = March(head, scene.Pyramid, pp, p);
-  const float peak = *std::max_element(expected.begin(), expected.end());
-  EXPECT_GT(peak, 1e4f);
-  EXPECT_LT(LargestDifference(marched, expected), 1e-6 * peak);
+  for (bool alone : { false, true })
+  {
+    // Every sample, or the volume alone (its grid given).
+    p.AdditiveVolume = alone ? head.Grid : af::GridGeometry();
+    const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+    const std::vector<float> marched = March(head, scene.Pyramid, pp, p);
+    const float peak = *std::max_element(expected.begin(), expected.end());
+    EXPECT_GT(peak, 1e4f);
+    EXPECT_LT(LargestDifference(marched, expected), 1e-6 * peak);
+  }
 }
 
 TEST(RayMarching, GivesTheSameImageForAnySplitOfTheRowsAndAPixelStep)
