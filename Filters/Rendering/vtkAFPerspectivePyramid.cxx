@@ -161,6 +161,82 @@ int vtkAFPerspectivePyramid::RequestUpdateExtent(vtkInformation*, vtkInformation
   return 1;
 }
 
+/// What the warp reads of a volume, and what it was made from.
+struct vtkAFPreparedVolume
+{
+  vtkDataArray* Array = nullptr;
+  vtkMTimeType Time = 0;
+  af::GridGeometry Grid;
+  afvtk::VolumeInput Volume;
+  bool Read = false;
+  std::vector<float> Samples; ///< low-passed and/or B-spline coefficients; empty: the voxels
+  bool Prepared = false;
+  double Blur = 0.0;
+  int Kernel = -1;
+};
+
+vtkAFPerspectivePyramid::~vtkAFPerspectivePyramid() = default;
+
+std::string vtkAFPerspectivePyramid::ReadVolume(vtkImageData* input, vtkDataArray* chosen)
+{
+  if (!this->Prepared)
+  {
+    this->Prepared = std::make_unique<vtkAFPreparedVolume>();
+  }
+  vtkAFPreparedVolume& p = *this->Prepared;
+  vtkDataArray* scalars = chosen ? chosen : input->GetPointData()->GetScalars();
+  const af::GridGeometry grid = afvtk::GridOfImage(input);
+  const bool same = p.Read && scalars && scalars == p.Array && scalars->GetMTime() == p.Time &&
+    grid.Dimensions == p.Grid.Dimensions && grid.Origin == p.Grid.Origin &&
+    grid.Spacing == p.Grid.Spacing && grid.Direction == p.Grid.Direction;
+  if (same)
+  {
+    return "";
+  }
+  // A new volume: read (and check) it again, and forget what was prepared from the old one.
+  p = vtkAFPreparedVolume();
+  const std::string problem = afvtk::ReadVolumeInput(input, chosen, p.Volume);
+  if (problem.empty())
+  {
+    p.Array = scalars;
+    p.Time = scalars ? scalars->GetMTime() : 0;
+    p.Grid = grid;
+    p.Read = true;
+  }
+  return problem;
+}
+
+const float* vtkAFPerspectivePyramid::PreparedSamples(const af::PyramidGeometry& pyramid,
+                                                      const af::PyramidParams& params)
+{
+  vtkAFPreparedVolume& p = *this->Prepared;
+  const int kernel = static_cast<int>(params.Interpolation);
+  if (!p.Prepared || p.Blur != pyramid.BlurSigma() || p.Kernel != kernel)
+  {
+    double progress = 0.0;
+    bool aborted = false;
+    int step = 0;
+    const auto parallel =
+      [&](std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
+    {
+      const double next = PrepareShare * std::min(1.0, ++step / 6.0);
+      aborted = aborted ||
+        !afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(count), progress, next,
+                                        [&](vtkIdType b, vtkIdType e) { work(b, e); });
+      progress = next;
+    };
+    p.Samples = af::PreparePyramidInput(p.Volume.Data, p.Grid, pyramid, params, parallel);
+    p.Prepared = !aborted;
+    p.Blur = pyramid.BlurSigma();
+    p.Kernel = kernel;
+    if (aborted)
+    {
+      return nullptr;
+    }
+  }
+  return p.Samples.empty() ? p.Volume.Data : p.Samples.data();
+}
+
 int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                          vtkInformationVector* outputs)
 {
@@ -174,14 +250,13 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
                   "(vtkImageData with point scalars) in the camera's coordinates.");
     return 0;
   }
-  afvtk::VolumeInput volume;
-  std::string problem =
-    afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), volume);
+  std::string problem = this->ReadVolume(input, this->GetInputArrayToProcess(0, inputs));
   if (!problem.empty())
   {
     vtkErrorMacro("Perspective Pyramid: " << problem << ".");
     return 0;
   }
+  const afvtk::VolumeInput& volume = this->Prepared->Volume;
   const af::GridGeometry grid = afvtk::GridOfImage(input); // as RequestInformation planned it
   vtkDataObject* camera =
     inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;
@@ -204,22 +279,8 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   }
 
   // The samples the kernel reads (low-passed, B-spline coefficients), then one slice per task.
-  double progress = 0.0;
-  bool aborted = false;
-  int step = 0;
-  const auto parallel =
-    [&](std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
-  {
-    const double next = PrepareShare * std::min(1.0, ++step / 6.0);
-    aborted = aborted ||
-      !afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(count), progress, next,
-                                      [&](vtkIdType b, vtkIdType e) { work(b, e); });
-    progress = next;
-  };
-  const std::vector<float> prepared =
-    af::PreparePyramidInput(volume.Data, grid, pyramid, params, parallel);
-  const float* samples = prepared.empty() ? volume.Data : prepared.data();
-  if (aborted)
+  const float* samples = this->PreparedSamples(pyramid, params);
+  if (!samples)
   {
     return 1;
   }

@@ -34,12 +34,15 @@
 #include <vtkImageAlgorithm.h>
 #include <vtkSmartPointer.h>
 
+#include <memory>
 #include <string>
 
 namespace af
 {
+struct PyramidGeometry;
 struct PyramidParams;
 }
+struct vtkAFPreparedVolume;
 
 class vtkFloatArray;
 class vtkInformationIntegerVectorKey;
@@ -151,7 +154,7 @@ public:
 
 protected:
   vtkAFPerspectivePyramid();
-  ~vtkAFPerspectivePyramid() override = default;
+  ~vtkAFPerspectivePyramid() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -175,6 +178,13 @@ private:
   // The samples of the last two executions, kept for the next ones: ParaView's pipeline still
   // holds the last output while the next is made, so the one before it is the one to reuse.
   vtkSmartPointer<vtkFloatArray> Buffers[2];
+  /// The volume read as float samples, kept for the next views until its array, its values or
+  /// its grid change; "" or what to fix.
+  std::string ReadVolume(vtkImageData* input, vtkDataArray* chosen);
+  /// The samples the kernel reads (low-passed, B-spline coefficients, or the volume's own), kept
+  /// until the volume, the blur or the kernel change; null when the user aborted.
+  const float* PreparedSamples(const af::PyramidGeometry& pyramid, const af::PyramidParams& params);
+  std::unique_ptr<vtkAFPreparedVolume> Prepared;
   vtkAFPerspectivePyramid(const vtkAFPerspectivePyramid&) = delete;
   void operator=(const vtkAFPerspectivePyramid&) = delete;
 };

@@ -22,7 +22,7 @@ from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import black_view, head_ct, source_of  # noqa: E402
+from af_measure import black_view, head_ct, source_of, write_png  # noqa: E402
 
 from paraview.simple import *  # noqa: E402
 
@@ -30,6 +30,7 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
 parser.add_argument("--views", type=int, default=6, help="camera positions of the orbit")
 parser.add_argument("--render", action="store_true", help="(accepted for ./run bench; this benchmark always renders)")
+parser.add_argument("--images", help="write each setting's first view here as PNG (to judge slice rings by eye)")
 args = parser.parse_args()
 LoadPlugin(args.plugin, remote=False, ns=globals())
 SIZE = 512
@@ -134,6 +135,10 @@ print("%-42s %14s %14s %14s %10s %10s" % ("setting", "camera change", "TF change
 raycast = rows[0][1]
 for name, (change, edit, interactive, images) in rows:
     rms, p99 = difference(images, gpu[3])
+    if args.images:
+        os.makedirs(args.images, exist_ok=True)
+        file = "".join(c if c.isalnum() else "_" for c in name.lower()).strip("_") + ".png"
+        write_png(os.path.join(args.images, file), (np.clip(images[0], 0, 1) * 255).astype(np.uint8)[::-1])
     print("%-42s %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f" % (name, change, edit, interactive, rms, p99))
 ours = rows[2][1]
 print("\nOver Composite defaults against Ray Cast Only: camera change %.1fx, transfer-function change %.1fx, "

@@ -134,4 +134,42 @@ nan_spacing = ProgrammableFilter(Input=localized, OutputDataSetType="vtkImageDat
                                  Script="out = self.GetOutput(); out.ShallowCopy(self.GetInput()); "
                                         "out.SetSpacing(1.0, float('nan'), 2.0)")
 fails_with("NaN spacing", ["spacing"], Input=nan_spacing, Camera=angiogram)
+# The volume as the kernel reads it (here its B-spline coefficients) is kept for the next view of
+# the same volume, and made again when the volume changes: each view equals a fresh filter's.
+import time  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkImageData  # noqa: E402
+
+mine = vtkImageData()
+mine.DeepCopy(volume_data)
+source = source_of(mine)
+P_b = P_true.copy()
+P_b[:, 3] += P_true[:, 0] * 3.0  # the camera moved: a new view
+kept = PerspectivePyramid(Input=source, Camera=source_of(camera_table(P_true)), Interpolation="Cubic B-Spline")
+kept.UpdatePipeline()
+
+
+def same_as_fresh(P_view, what):
+    table = camera_table(P_view)
+    kept.Camera = source_of(table)
+    start = time.perf_counter()
+    kept.UpdatePipeline()
+    seconds = time.perf_counter() - start
+    fresh = PerspectivePyramid(Input=source, Camera=source_of(table), Interpolation="Cubic B-Spline")
+    start = time.perf_counter()
+    fresh.UpdatePipeline()
+    fresh_seconds = time.perf_counter() - start
+    a = vtk_to_numpy(servermanager.Fetch(kept).GetPointData().GetScalars())
+    b = vtk_to_numpy(servermanager.Fetch(fresh).GetPointData().GetScalars())
+    print("%s: %.3f s with the kept coefficients, %.3f s fresh" % (what, seconds, fresh_seconds))
+    checks.expect(a.shape == b.shape and np.array_equal(a, b), "%s equals a fresh pyramid's" % what)
+    Delete(fresh)
+    return a
+
+
+same_as_fresh(P_b, "a new view of the same volume")
+values = vtk_to_numpy(mine.GetPointData().GetScalars())
+values *= 0.5  # the volume's values change in place
+mine.GetPointData().GetScalars().Modified()
+changed = same_as_fresh(P_b, "the view after the volume changed")
+checks.expect(np.abs(changed).max() > 0, "the changed volume is warped")
 checks.finish()
