@@ -35,13 +35,13 @@
         <Documentation>For a volume composited in the view's own camera: view pixels per ray (as Perspective Pyramid's Pixel Step; 0 automatic). 2 or 3 keeps interaction fluid in a large view.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="CompositeAntialiasing" label="Composite Antialiasing" command="SetAntialiasing"
-                         number_of_elements="1" default_values="2">
+                         number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Off" />
           <Entry value="1" text="Gaussian" />
           <Entry value="2" text="Supersampled" />
         </EnumerationDomain>
-        <Documentation>For a volume composited in the view's own camera: its pyramid's antialiasing where the view's pixels (times the pixel step) are as coarse as the voxels (as Perspective Pyramid's Antialiasing). Off is the fastest; Supersampled keeps the PSF within 1.3 px at four times the warp's samples where it acts.</Documentation>
+        <Documentation>For a volume composited in the view's own camera: its pyramid's antialiasing where the view's pixels (times the pixel step) are as coarse as the voxels (as Perspective Pyramid's Antialiasing). Off (the default) renders by ray marching, the fastest path: a render view frames a volume at about a view pixel per voxel or finer, where antialiasing blurs more than it removes. Supersampled keeps the PSF within 1.3 px at four times the warp's samples where it acts; Gaussian keeps small objects' positions. Interactive renders are never antialiased.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
                             number_of_elements="1" default_values="50">

@@ -351,20 +351,22 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
 
   // Nothing to do when the camera, the data, the pixel step and the rendering settings are those
   // of the image on screen.
-  const int step = this->FreeCameraPixelStep(interactive, W, H);
-  double key[14];
+  const bool coarse = interactive && this->InteractiveFrameBudget > 0;
+  const int step = this->FreeCameraPixelStep(coarse);
+  double key[15];
   std::copy(row, row + 12, key);
   key[12] = static_cast<double>(volume->GetMTime());
   key[13] = step;
+  key[14] = coarse ? 1.0 : 0.0;
   const vtkMTimeType changed = std::max(this->Property->GetMTime(), this->GetMTime());
-  if (std::equal(key, key + 14, this->WarpedCamera) && changed <= this->CompositeTime)
+  if (std::equal(key, key + 15, this->WarpedCamera) && changed <= this->CompositeTime)
   {
     return;
   }
-  std::copy(key, key + 14, this->WarpedCamera);
+  std::copy(key, key + 15, this->WarpedCamera);
   this->CompositeTime = std::max(changed, volume->GetMTime());
   this->LastPixelStep = step;
-  if (this->MarchFreeCamera(volume, row, W, H, step))
+  if (this->MarchFreeCamera(volume, row, W, H, step, coarse))
   {
     return;
   }
@@ -399,27 +401,32 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   this->PlaceInView(row, depths->GetComponent(depths->GetNumberOfTuples() - 1, 0), pixels);
 }
 
-int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive, int width, int height) const
+int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive) const
 {
   const int still = this->PixelStep;
-  if (!interactive || !(this->InteractiveFrameBudget > 0) || !(this->SecondsPerRay > 0))
+  if (!interactive)
   {
     return still;
   }
-  // The fused path's cost is about proportional to its rays: s^2 fewer at pixel step s.
-  const double full = this->SecondsPerRay * width * height;
-  const int needed = static_cast<int>(std::ceil(std::sqrt(full / (1e-3 * this->InteractiveFrameBudget))));
+  // The fused path's cost is about proportional to its rays, s^2 fewer at pixel step s; before
+  // anything was measured, a step of 4 (16 times fewer rays).
+  const int needed = this->FullFrameSeconds > 0
+    ? static_cast<int>(std::ceil(std::sqrt(this->FullFrameSeconds / (1e-3 * this->InteractiveFrameBudget))))
+    : 4;
   return std::clamp(std::max(needed, still), 1, 16);
 }
 
 bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
-                                                       int width, int height, int step)
+                                                       int width, int height, int step,
+                                                       bool interactive)
 {
   afvtk::MarchedView::Settings settings;
   settings.ImageSize[0] = width;
   settings.ImageSize[1] = height;
   settings.PixelStep = step;
-  settings.Antialiasing = static_cast<af::Antialias>(this->Antialiasing);
+  // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
+  settings.Antialiasing =
+    interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->Antialiasing);
   af::CompositeParams& p = settings.Composite;
   p.Mode = static_cast<af::CompositeMode>(this->CompositeMode);
   p.Preintegrated = this->Preintegrated;
@@ -458,12 +465,10 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   }
   this->LastPath = 1;
   const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
-  if (step == this->PixelStep)
-  {
-    // The cost of a full-quality render, per view pixel: what the interactive step is chosen by.
-    const double s = pyramid.PixelStep;
-    this->SecondsPerRay = this->Marched->Seconds() / std::max(1.0, this->Marched->Rays() * s * s);
-  }
+  // What a frame of every pixel's ray would cost at this view: what the interactive step is
+  // chosen by.
+  const double s = pyramid.PixelStep;
+  this->FullFrameSeconds = this->Marched->Seconds() * s * s;
 
   // The image, as Over Projection writes it, and its texels.
   const int* e = this->Marched->Extent();

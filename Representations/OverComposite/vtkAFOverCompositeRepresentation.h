@@ -96,8 +96,9 @@ public:
 
   ///@{
   /// For a volume composited in the view's own camera: its pyramid's antialiasing, as Perspective
-  /// Pyramid's (0 off, 1 Gaussian, 2 supersampled, the default); a Perspective Pyramid input
-  /// keeps its own.
+  /// Pyramid's (0 off, the default, 1 Gaussian, 2 supersampled); a Perspective Pyramid input
+  /// keeps its own. Off because a render view frames a volume at about a view pixel per voxel or
+  /// finer, where antialiasing blurs more than it removes (and only Off takes the fused path).
   void SetAntialiasing(int mode);
   int GetAntialiasing() const { return this->Antialiasing; }
   ///@}
@@ -138,10 +139,11 @@ private:
   /// data changed, composite it and place the rectangle at its near depth.
   void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view, bool interactive);
   /// The fused path for the view camera P (row-major); false when its settings need the pyramid.
-  bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step);
-  /// The pixel step of a free-camera render: CompositePixelStep, or for an interactive render the
-  /// coarser step the frame budget needs.
-  int FreeCameraPixelStep(bool interactive, int width, int height) const;
+  bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step,
+                       bool interactive);
+  /// The pixel step of a free-camera render: CompositePixelStep, or for an interactive render
+  /// (within a frame budget) the coarser step the budget needs.
+  int FreeCameraPixelStep(bool interactive) const;
   /// Composite a pyramid with this representation's maps, lighting and mode into the texels;
   /// volume (its source, when at hand) gives the Shaded mode its gradients.
   bool Composite(vtkImageData* pyramid, vtkImageData* volume = nullptr);
@@ -156,12 +158,12 @@ private:
   double ImageOffset = 0.5;
   bool Preintegrated = false;
   int PixelStep = 1;
-  int Antialiasing = 2;
+  int Antialiasing = 0;
   double InteractiveFrameBudget = 50.0;
   bool Visible = true;
   int LastPath = -1;
   int LastPixelStep = 0;
-  double SecondsPerRay = 0.0; ///< the fused path's cost at the last full-quality render
+  double FullFrameSeconds = 0.0; ///< the last fused render's time scaled to every pixel's ray
   vtkNew<vtkAFOverProjection> Compositor;
   vtkNew<vtkImageData> Input;   // the delivered pyramid, shallow-copied
   vtkNew<vtkImageData> Texels;  // straight-alpha RGBA bytes of the composite
@@ -172,7 +174,7 @@ private:
   vtkMTimeType CompositeTime = 0;
   vtkNew<vtkAFPerspectivePyramid> Warp;
   vtkNew<vtkTable> ViewCamera;
-  double WarpedCamera[14] = { 0 }; // P (12), the volume's MTime and the pixel step rendered
+  double WarpedCamera[15] = { 0 }; // P (12), the volume's MTime, the pixel step, interactive
   std::unique_ptr<afvtk::MarchedView> Marched;
   vtkNew<vtkImageData> MarchedComposite; // the fused path's image, for GetComposite
 };

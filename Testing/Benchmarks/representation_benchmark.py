@@ -127,7 +127,8 @@ rows = [
     ("ParaView Volume, GPU Based (llvmpipe)", gpu),
     ("Over Composite, defaults", run("Over Composite")),
     ("Over Composite, Composite Pixel Step 2", run("Over Composite", settings={"CompositePixelStep": 2})),
-    ("Over Composite, Antialiasing Off", run("Over Composite", settings={"CompositeAntialiasing": "Off"})),
+    ("Over Composite, Supersampled (pyramid path)",
+     run("Over Composite", settings={"CompositeAntialiasing": "Supersampled"})),
     ("Over Composite, Shaded (pyramid path)", run("Over Composite", settings={"CompositeMode": "Shaded"})),
 ]
 print("%-42s %14s %14s %14s %10s %10s" % ("setting", "camera change", "TF change", "interactive",

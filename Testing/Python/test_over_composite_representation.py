@@ -144,7 +144,7 @@ K = np.array([[f, 0, 255.5 - 0.06 * 256], [0, f, 255.5 - 0.04 * 256], [0, 0, 1]]
 P = K @ S @ E
 table = camera_table(P)
 camera_source = source_of(table)
-free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source)
+free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source, Antialiasing="Off")  # the representation's default
 reference = OverProjection(Input=free_pyramid, Mode="Colour Opacity", ColorTransferFunction=colours,
                            OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0)
 image = servermanager.Fetch(reference)
@@ -243,8 +243,8 @@ checks.expect(sigma > 0 and changed > 2.0 / 255.0, "the Gaussian acts here (sigm
 checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
               "the composite takes its pyramid's antialiasing (95th percentile %.4f)" % np.percentile(difference, 95))
 checks.expect(over.GetLastRenderPath() == 0, "an antialiasing that acts warps the pyramid")
-plain.CompositeAntialiasing = "Supersampled"
-free_pyramid.Antialiasing = "Supersampled"
+plain.CompositeAntialiasing = "Off"
+free_pyramid.Antialiasing = "Off"
 plain.CompositePixelStep = 1
 plain.CompositeMode = "Shaded"
 Render(view)
