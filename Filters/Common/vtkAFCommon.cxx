@@ -3,6 +3,7 @@
 #include <vtkAlgorithm.h>
 #include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -18,8 +19,30 @@
 #include <cstdlib>
 #include <mutex>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace afvtk
 {
+vtkFloatArray* NewLargeFloatArray(vtkIdType count)
+{
+  constexpr std::size_t Huge = std::size_t(2) << 20;
+  const std::size_t bytes = static_cast<std::size_t>(std::max<vtkIdType>(count, 1)) * sizeof(float);
+  const std::size_t rounded = (bytes + Huge - 1) / Huge * Huge; // aligned_alloc wants a multiple
+  void* memory = std::aligned_alloc(Huge, rounded);
+  if (!memory)
+  {
+    return nullptr;
+  }
+#if defined(__linux__)
+  madvise(memory, rounded, MADV_HUGEPAGE); // advice only: without it, ordinary pages
+#endif
+  vtkFloatArray* array = vtkFloatArray::New();
+  array->SetArray(static_cast<float*>(memory), count, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  return array;
+}
+
 void UseThreadedBackend()
 {
   static std::once_flag once;

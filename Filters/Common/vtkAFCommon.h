@@ -20,6 +20,7 @@
 
 class vtkAlgorithm;
 class vtkFieldData;
+class vtkFloatArray;
 class vtkInformation;
 class vtkInformationVector;
 
@@ -28,6 +29,12 @@ class vtkPointSet;
 
 namespace afvtk
 {
+/// A float array of `count` values (uninitialised) for a large output: on Linux its memory is
+/// aligned to 2 MB and asks for transparent huge pages, so that its first touch takes one page
+/// fault per 2 MB instead of one per 4 kB (a 250 MB pyramid: 0.2 s instead of 1 s here). Null
+/// when the memory cannot be had.
+ANGIOFUSIONCOMMON_EXPORT vtkFloatArray* NewLargeFloatArray(vtkIdType count);
+
 /// Select the STDThread backend once, unless VTK_SMP_BACKEND_IN_USE names another.
 ANGIOFUSIONCOMMON_EXPORT void UseThreadedBackend();
 

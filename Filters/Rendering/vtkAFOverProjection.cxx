@@ -25,6 +25,7 @@
 #include <vtkSMPTools.h>
 #include <vtkSphere.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkTimerLog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -619,6 +620,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     coarse ? static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components : 0);
   float* image = coarse ? coarseImage.data() : rendering->GetPointer(0);
   const double compositeShare = coarse ? 0.9 : 1.0;
+  vtkTimerLogScope timer("Over Projection: composite");
   if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, compositeShare,
                                       [&](vtkIdType begin, vtkIdType end)
                                       {

@@ -19,6 +19,7 @@
 #include <vtkPointData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
+#include <vtkTimerLog.h>
 
 #include <sstream>
 
@@ -250,7 +251,12 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
                   "(vtkImageData with point scalars) in the camera's coordinates.");
     return 0;
   }
-  std::string problem = this->ReadVolume(input, this->GetInputArrayToProcess(0, inputs));
+  // Each phase is a timer-log event (ParaView's Tools > Timer Log), for profiling a new view.
+  std::string problem;
+  {
+    vtkTimerLogScope timer("Perspective Pyramid: read the volume");
+    problem = this->ReadVolume(input, this->GetInputArrayToProcess(0, inputs));
+  }
   if (!problem.empty())
   {
     vtkErrorMacro("Perspective Pyramid: " << problem << ".");
@@ -279,7 +285,11 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   }
 
   // The samples the kernel reads (low-passed, B-spline coefficients), then one slice per task.
-  const float* samples = this->PreparedSamples(pyramid, params);
+  const float* samples = nullptr;
+  {
+    vtkTimerLogScope timer("Perspective Pyramid: low-pass and prefilter");
+    samples = this->PreparedSamples(pyramid, params);
+  }
   if (!samples)
   {
     return 1;
@@ -313,14 +323,21 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
         break;
       }
     }
-    *free = vtkSmartPointer<vtkFloatArray>::New();
-    (*free)->SetNumberOfTuples(count);
+    // Fresh memory: the first touch of 4 kB pages costs more than the warp of a large pyramid.
+    *free = vtkSmartPointer<vtkFloatArray>::Take(afvtk::NewLargeFloatArray(count));
+    if (!*free)
+    {
+      vtkErrorMacro("Perspective Pyramid: no memory for " << count << " samples; raise SliceSpacing "
+                                                          "or PixelStep.");
+      return 0;
+    }
   }
   // The one used now goes second, so that the older is tried first next time.
   std::swap(*free, this->Buffers[1]);
   vtkFloatArray* scalars = this->Buffers[1];
   scalars->SetName(volume.ArrayName.c_str());
   float* result = scalars->GetPointer(0);
+  vtkTimerLogScope timer("Perspective Pyramid: resample the slices");
   if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,
                                       [&](vtkIdType begin, vtkIdType end)
                                       {
