@@ -2,6 +2,8 @@
 
 #include "vtkAFImageInput.h"
 
+#include "afVolumeGradients.h"
+
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
@@ -33,6 +35,7 @@ bool MarchedView::PrepareVolume(vtkImageData* volume)
   this->Minimum = static_cast<float>(input.Minimum);
   this->Grid = GridOf(input);
   this->Bricks = af::BuildBrickMap(this->Voxels, this->Grid);
+  this->Gradients.clear(); // made again when Shaded asks for them
   this->VolumeTime = time;
   this->VolumeArray = scalars;
   return true;
@@ -60,8 +63,24 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
   {
     return Outcome::Failed;
   }
-  // A radiograph integrates the volume alone (as Over Projection does it on the warped pyramid).
+  // A radiograph integrates the volume alone (as Over Projection does it on the warped pyramid);
+  // Shaded takes the volume's own gradients (as Over Projection's SourceVolume gives them).
   af::CompositeParams composite = s.Composite;
+  if (composite.Mode == af::CompositeMode::Shaded)
+  {
+    if (this->Gradients.empty())
+    {
+      this->Gradients.resize(3 * af::VoxelCount(this->Grid));
+      vtkSMPTools::For(0, this->Grid.Dimensions[2],
+                       [&](vtkIdType begin, vtkIdType end)
+                       {
+                         af::VolumeGradients(this->Voxels, this->Grid, static_cast<int>(begin),
+                                             static_cast<int>(end), this->Gradients.data());
+                       });
+    }
+    composite.SourceGradient = this->Gradients.data();
+    composite.SourceGrid = this->Grid;
+  }
   if (composite.Mode == af::CompositeMode::Additive)
   {
     composite.AdditiveVolume = this->Grid;

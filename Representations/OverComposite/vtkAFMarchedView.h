@@ -70,5 +70,6 @@ private:
   float Minimum = 0.0f;
   af::GridGeometry Grid;
   af::BrickMap Bricks;
+  std::vector<float> Gradients; ///< the volume's own (Shaded), kept with it
 };
 } // namespace afvtk

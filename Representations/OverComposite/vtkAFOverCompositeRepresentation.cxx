@@ -32,6 +32,7 @@
 #include <vtkSMPTools.h>
 #include <vtkRenderer.h>
 #include <vtkTexture.h>
+#include <vtkTimerLog.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolumeProperty.h>
 
@@ -430,6 +431,11 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   af::CompositeParams& p = settings.Composite;
   p.Mode = static_cast<af::CompositeMode>(this->CompositeMode);
   p.Preintegrated = this->Preintegrated;
+  // The Volume representation's lighting, as the warp path passes it to Over Projection.
+  p.Ambient = this->Property->GetAmbient(0);
+  p.Diffuse = this->Property->GetDiffuse(0);
+  p.Specular = this->Property->GetSpecular(0);
+  p.SpecularPower = this->Property->GetSpecularPower(0);
   if (p.Mode != af::CompositeMode::Additive)
   {
     vtkDataArray* scalars = volume->GetPointData()->GetScalars();
@@ -451,7 +457,12 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   {
     P(i / 4, i % 4) = row[i];
   }
-  switch (this->Marched->Render(volume, P, settings))
+  afvtk::MarchedView::Outcome outcome;
+  {
+    vtkTimerLogScope timer("Over Composite: march the rays");
+    outcome = this->Marched->Render(volume, P, settings);
+  }
+  switch (outcome)
   {
     case afvtk::MarchedView::Outcome::NeedsPyramid:
       return false;

@@ -246,9 +246,28 @@ checks.expect(over.GetLastRenderPath() == 0, "an antialiasing that acts warps th
 plain.CompositeAntialiasing = "Off"
 free_pyramid.Antialiasing = "Off"
 plain.CompositePixelStep = 1
+# Shaded in the view's camera is marched too, with the volume's own gradients: the screen is Over
+# Projection of the camera's pyramid with the volume as its SourceVolume and the same lighting.
 plain.CompositeMode = "Shaded"
+plain.Ambient, plain.Diffuse, plain.Specular = 0.3, 0.7, 0.0
 Render(view)
-checks.expect(over.GetLastRenderPath() == 0, "Shaded in the view's camera warps the pyramid")
+shaded_free = screen()[::-1]
+checks.expect(over.GetLastRenderPath() == 1, "Shaded in the view's camera is marched (path %d)" % over.GetLastRenderPath())
+free_pyramid.PixelStep = 1
+shaded_reference = OverProjection(Input=free_pyramid, SourceVolume=ct, Mode="Shaded", ColorTransferFunction=colours,
+                                  OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0,
+                                  Ambient=0.3, Diffuse=0.7, Specular=0.0)
+image = servermanager.Fetch(shaded_reference)
+e = image.GetExtent()
+expected = np.zeros((512, 512, 3))
+expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
+    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
+inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+difference = np.abs(shaded_free[inside] - expected[inside]).max(axis=2)
+print("Shaded in the view's camera vs Over Projection of its pyramid: median %.4f, 95th percentile %.4f"
+      % (np.median(difference), np.percentile(difference, 95)))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and np.abs(expected).max() > 0.1,
+              "Shaded in the view's camera is the pyramid's (95th percentile %.4f)" % np.percentile(difference, 95))
 plain.CompositeMode = "Colour Opacity"
 
 # Parallel projection cannot be a pyramid: a message, nothing drawn.

@@ -192,10 +192,9 @@ std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp, 
   {
     return "the pyramid is antialiased or feathered";
   }
-  if (p.Mode != CompositeMode::ColourOpacity && p.Mode != CompositeMode::OpacityOnly &&
-      p.Mode != CompositeMode::Additive)
+  if (p.Mode == CompositeMode::Gradient || (p.Mode == CompositeMode::Shaded && !p.SourceGradient))
   {
-    return "the mode needs gradients";
+    return "the mode needs the pyramid's own gradients";
   }
   if (p.Mode != CompositeMode::Additive &&
       (p.Preintegrated || p.Second || p.Mask || !p.Mattes.empty()))
@@ -214,6 +213,7 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
   , Pyramid(pyramid)
   , Params(pp)
   , Composite(p)
+  , Tables(tables)
 {
   this->Maps.resize(pyramid.Slices);
   for (int k = 0; k < pyramid.Slices; ++k)
@@ -229,6 +229,10 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     return; // every sample adds: nothing is skipped
   }
   const TransferTable& table = p.Table;
+  if (p.Mode == CompositeMode::Shaded)
+  {
+    this->Gradients.emplace(p.SourceGradient, p.SourceGrid);
+  }
   this->Packed = tables.Packed.data();
   this->Entries = table.Entries();
   this->Lowest = static_cast<float>(table.Minimum);
@@ -476,6 +480,81 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
   }
 }
 
+int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, float* live,
+                         double* T, double* C, double* A) const
+{
+  // The general compositing's Shaded arithmetic (afOverCompositing.cxx), sample by sample.
+  const PyramidGeometry& pyramid = this->Pyramid;
+  const CompositeParams& p = this->Composite;
+  const TransferTable& table = p.Table;
+  const std::vector<double>& extinction = this->Tables.Extinction;
+  const int entries = table.Entries(), tw = i1 - i0;
+  const double scale = (entries - 1) / (table.Maximum - table.Minimum);
+  const double z = pyramid.Depth(k), step = pyramid.DepthStep();
+  const Vec3 source = -this->Minv * pyramid.P.col(3);
+  int terminated = 0;
+  for (int jj = j0; jj < j1; ++jj)
+  {
+    for (int ii = i0; ii < i1; ++ii)
+    {
+      const int at = (jj - j0) * tw + ii - i0;
+      if (!(live[at] > 0.0f))
+      {
+        continue;
+      }
+      const double t = std::clamp((values[at] - table.Minimum) * scale, 0.0, entries - 1.0);
+      const int e = std::min(static_cast<int>(t), entries - 2);
+      const double f = t - e;
+      const double tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
+      if (!(tau > 0.0))
+      {
+        continue;
+      }
+      const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
+      // The stronger gradient of the sample and of its segment's front end (half a slice nearer).
+      Vec3 g = this->Gradients->At(source + z * direction);
+      const Vec3 front = this->Gradients->At(source + (z - 0.5 * step) * direction);
+      g = front.squaredNorm() > g.squaredNorm() ? front : g;
+      const double magnitude = g.norm();
+      double light = p.Ambient;
+      if (magnitude > 0)
+      {
+        const Vec3 normal = g / magnitude;
+        const Vec3 view = -direction.normalized();
+        for (const CompositeLight& l : p.Lights)
+        {
+          const Vec3 L = l.AtViewer ? view : Vec3(l.Direction.normalized());
+          const double diffuse = std::abs(normal.dot(L));
+          const Vec3 half = (L + view).normalized();
+          const double specular = p.Specular > 0 ? std::pow(std::abs(normal.dot(half)), p.SpecularPower) : 0.0;
+          light += l.Intensity * (p.Diffuse * diffuse + p.Specular * specular);
+        }
+      }
+      else
+      {
+        light += p.Diffuse; // no surface: lit as if facing the light
+      }
+      const double segment = step * direction.norm() / table.UnitDistance;
+      const double a = 1.0 - std::exp(static_cast<float>(-tau * segment));
+      const double weight = T[at] * a;
+      for (int c = 0; c < 3; ++c)
+      {
+        const double colour = (1.0 - f) * table.Colour[3 * e + c] + f * table.Colour[3 * e + 3 + c];
+        C[3 * at + c] += weight * light * colour;
+      }
+      A[at] += weight;
+      T[at] *= 1.0 - a;
+      if (T[at] < p.TerminationTransmittance)
+      {
+        live[at] = 0.0f;
+        ++terminated;
+      }
+    }
+  }
+  return terminated;
+}
+
+template <bool Shaded>
 void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, float* image,
                     std::size_t& samples) const
 {
@@ -495,6 +574,14 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
       exponent[(jj - j0) * tw + ii - i0] =
         static_cast<float>(pyramid.DepthStep() * direction.norm() / p.Table.UnitDistance);
     }
+  }
+  // Shaded: the general compositing's double accumulators, T above holding 1 while a ray lives.
+  double shadedT[TileWidth * TileHeight], shadedC[3 * TileWidth * TileHeight], shadedA[TileWidth * TileHeight];
+  if (Shaded)
+  {
+    std::fill(shadedT, shadedT + count, 1.0);
+    std::fill(shadedC, shadedC + 3 * count, 0.0);
+    std::fill(shadedA, shadedA + count, 0.0);
   }
   std::fill(T, T + count, 1.0f);
   std::fill(R, R + count, 0.0f);
@@ -542,6 +629,11 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
     {
       this->BorderSamples(i0, i1, j0, j1, k, T, termination, row, values, samples);
     }
+    if (Shaded)
+    {
+      active -= this->ShadeSlice(i0, i1, j0, j1, k, values, T, shadedT, shadedC, shadedA);
+      continue;
+    }
     for (int r = 0; r < th; ++r)
     {
       PlainState state;
@@ -556,6 +648,16 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
   }
   const int w = pyramid.Width();
   const bool grey = !this->Table.Colour;
+  if (Shaded)
+  {
+    for (int at = 0; at < count; ++at)
+    {
+      R[at] = static_cast<float>(shadedC[3 * at]);
+      G[at] = static_cast<float>(shadedC[3 * at + 1]);
+      B[at] = static_cast<float>(shadedC[3 * at + 2]);
+      A[at] = static_cast<float>(shadedA[at]);
+    }
+  }
   for (int jj = j0; jj < j1; ++jj)
   {
     float* out = image + (static_cast<std::size_t>(jj) * w + i0) * 4;
@@ -592,8 +694,16 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
   {
     for (int i0 = 0; i0 < w; i0 += TileWidth)
     {
-      this->Tile(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight), row, image,
-                 samples);
+      if (this->Composite.Mode == CompositeMode::Shaded)
+      {
+        this->Tile<true>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight), row,
+                         image, samples);
+      }
+      else
+      {
+        this->Tile<false>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight), row,
+                          image, samples);
+      }
     }
   }
   return samples;

@@ -20,9 +20,13 @@
  *
  * Every pixel depends only on its own ray: any split of the rows over threads gives the same image.
  *
+ * Shaded takes the volume's own gradients (CompositeParams::SourceGradient, as Over Projection's
+ * SourceVolume gives them) and the general compositing's arithmetic, sample by sample.
+ *
  * @warning Only what the materialised path computes per sample can be fused: the linear kernel,
  * no antialiasing low-pass or supersampled slices, no feather; one variable classified by its
- * table (Colour Opacity, Opacity Only) or Additive; no mattes, masks, pre-integration or shading.
+ * table (Colour Opacity, Opacity Only, Shaded with the volume's gradients) or Additive; no mattes,
+ * masks, pre-integration, nor the Gradient mode (its scale is the pyramid's largest gradient).
  * CheckMarch says which of these a setting needs, and the caller then warps the pyramid instead.
  */
 #pragma once
@@ -31,6 +35,7 @@
 #include "afPlainCompositing.h"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -118,8 +123,14 @@ private:
   /// Pixels [i0, i1) x [j0, j1) (at most TileWidth x TileHeight) marched together, slice by slice,
   /// with the plain kernel: a slice is skipped for the whole tile where its samples all lie outside
   /// the volume (the fill transparent) or in empty bricks, and the tile stops once every ray has.
+  template <bool Shaded>
   void Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, float* image,
             std::size_t& samples) const;
+  /// Shaded: composite a tile's samples on slice k (`values`) with the general compositing's
+  /// arithmetic (double accumulators T, C, A; `live` is 1 while a ray has not terminated).
+  /// Returns how many rays terminated.
+  int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, float* live, double* T,
+                 double* C, double* A) const;
   static constexpr int TileWidth = 16, TileHeight = 8;
 
   const float* Voxels;
@@ -128,6 +139,8 @@ private:
   PyramidGeometry Pyramid;
   PyramidParams Params;
   const CompositeParams& Composite;
+  const CompositeTables& Tables;
+  std::optional<VolumeGradientField> Gradients; ///< Shaded: the volume's own gradients
   std::vector<Mat4> Maps; ///< SliceIndexMap of each slice
   Mat3 Minv;
   // The plain kernel's table and where its extinction is zero.

@@ -2,6 +2,7 @@
 // image on the same settings, whatever the bricks skipped, the rows' split or the camera.
 #include "PyramidScenes.h"
 #include "afRayMarching.h"
+#include "afVolumeGradients.h"
 
 #include <gtest/gtest.h>
 
@@ -243,6 +244,32 @@ TEST(RayMarching, SkipsNothingItShouldNotWhenTheTableHasATransparentGap)
   EXPECT_LT(LargestDifference(March(head, scene.Pyramid, pp, p), expected), 1e-6);
 }
 
+TEST(RayMarching, EqualsTheMaterialisedPyramidForShadingWithTheVolumesGradients)
+{
+  const Head head = MakeHead(11, Vec3(500.0, -800.0, 300.0));
+  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
+  const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
+  for (const Case& c : Cases)
+  {
+    const af::Mat34 P = aftest::Camera(target, c.Towards, c.Down, c.Distance);
+    const af::PyramidParams pp = Unfiltered(-1000.0f);
+    const aftest::Scene scene = aftest::Pyramid(head.Voxels, head.Grid, P, pp);
+    af::CompositeParams p = CtParams(af::CompositeMode::Shaded);
+    p.SourceGradient = gradients.data();
+    p.SourceGrid = head.Grid;
+    p.Specular = 0.3; // and a light from the side beside the one at the viewer
+    af::CompositeLight side;
+    side.AtViewer = false;
+    side.Direction = Vec3(1, 1, 0);
+    p.Lights.push_back(side);
+    const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+    const std::vector<float> marched = March(head, scene.Pyramid, pp, p, 3);
+    EXPECT_LT(LargestDifference(marched, expected), 1e-6);
+    EXPECT_GT(*std::max_element(expected.begin(), expected.end()), 0.3f);
+  }
+}
+
 TEST(RayMarching, RefusesWhatOnlyTheMaterialisedPyramidComputes)
 {
   const Head head = MakeHead(8);
@@ -251,6 +278,8 @@ TEST(RayMarching, RefusesWhatOnlyTheMaterialisedPyramidComputes)
   af::PyramidGeometry pyramid;
   ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
   af::CompositeParams p = CtParams(af::CompositeMode::Shaded);
+  EXPECT_NE(af::CheckMarch(pyramid, pp, p), ""); // Shaded without the volume's gradients
+  p = CtParams(af::CompositeMode::Gradient);
   EXPECT_NE(af::CheckMarch(pyramid, pp, p), "");
   p = CtParams(af::CompositeMode::ColourOpacity);
   p.Preintegrated = true;
