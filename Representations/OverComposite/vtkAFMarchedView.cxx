@@ -78,6 +78,10 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
                                              static_cast<int>(end), this->Gradients.data());
                        });
     }
+    if (this->Bricks.Gradients.empty())
+    {
+      af::AddBrickedGradients(this->Bricks, this->Gradients.data(), this->Grid);
+    }
     composite.SourceGradient = this->Gradients.data();
     composite.SourceGrid = this->Grid;
   }

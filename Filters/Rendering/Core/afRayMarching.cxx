@@ -182,6 +182,34 @@ BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume)
   return map;
 }
 
+void AddBrickedGradients(BrickMap& map, const float* gradient, const GridGeometry& volume)
+{
+  const int n[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
+  constexpr int S = BrickMap::Stored;
+  const std::size_t count = static_cast<std::size_t>(map.Bricks[0]) * map.Bricks[1] * map.Bricks[2];
+  map.Gradients.resize(3 * count * S * S * S);
+  float* out = map.Gradients.data();
+  for (int bz = 0; bz < map.Bricks[2]; ++bz)
+    for (int by = 0; by < map.Bricks[1]; ++by)
+      for (int bx = 0; bx < map.Bricks[0]; ++bx)
+        for (int z = 0; z < S; ++z)
+        {
+          const int vz = std::min(n[2] - 1, bz * BrickMap::Size + z);
+          for (int y = 0; y < S; ++y)
+          {
+            const int vy = std::min(n[1] - 1, by * BrickMap::Size + y);
+            for (int x = 0; x < S; ++x)
+            {
+              const int vx = std::min(n[0] - 1, bx * BrickMap::Size + x);
+              const float* g = gradient + 3 * ((static_cast<std::size_t>(vz) * n[1] + vy) * n[0] + vx);
+              *out++ = g[0];
+              *out++ = g[1];
+              *out++ = g[2];
+            }
+          }
+        }
+}
+
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp, const CompositeParams& p)
 {
   if (pp.Interpolation != Kernel::Linear)
@@ -232,6 +260,8 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
   if (p.Mode == CompositeMode::Shaded)
   {
     this->Gradients.emplace(p.SourceGradient, p.SourceGrid);
+    this->GradientFromIndex =
+      (p.SourceGrid.Spacing.cwiseInverse().asDiagonal() * p.SourceGrid.Direction.inverse()).transpose();
   }
   this->Packed = tables.Packed.data();
   this->Entries = table.Entries();
@@ -480,6 +510,34 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
   }
 }
 
+Vec3 RayMarch::GradientAt(const double x[3], const Vec3& X) const
+{
+  const GridGeometry& g = this->Volume;
+  const bool bricked = !this->Bricks.Gradients.empty() && x[0] >= 0.0 && x[1] >= 0.0 && x[2] >= 0.0 &&
+    x[0] < g.Dimensions[0] - 1 && x[1] < g.Dimensions[1] - 1 && x[2] < g.Dimensions[2] - 1;
+  if (!bricked)
+  {
+    return this->Gradients->At(X);
+  }
+  // Trilinear in double, as the field interpolates (the choice between the sample's and the
+  // front's gradient must not flip on rounding).
+  const int f[3] = { static_cast<int>(x[0]), static_cast<int>(x[1]), static_cast<int>(x[2]) };
+  const double tx = x[0] - f[0], ty = x[1] - f[1], tz = x[2] - f[2];
+  constexpr std::size_t sy = 3 * BrickMap::Stored, sz = sy * BrickMap::Stored;
+  const float* p = this->Bricks.Gradients.data() + 3 * this->Bricks.At(f);
+  double index[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    const double a = p[c] + tx * (p[3 + c] - p[c]);
+    const double b = p[sy + c] + tx * (p[sy + 3 + c] - p[sy + c]);
+    const double d = p[sz + c] + tx * (p[sz + 3 + c] - p[sz + c]);
+    const double e = p[sz + sy + c] + tx * (p[sz + sy + 3 + c] - p[sz + sy + c]);
+    const double nearer = a + ty * (b - a), farther = d + ty * (e - d);
+    index[c] = nearer + tz * (farther - nearer);
+  }
+  return this->GradientFromIndex * Vec3(index[0], index[1], index[2]);
+}
+
 int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, float* live,
                          double* T, double* C, double* A) const
 {
@@ -511,9 +569,21 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
         continue;
       }
       const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
-      // The stronger gradient of the sample and of its segment's front end (half a slice nearer).
-      Vec3 g = this->Gradients->At(source + z * direction);
-      const Vec3 front = this->Gradients->At(source + (z - 0.5 * step) * direction);
+      // The stronger gradient of the sample and of its segment's front end (half a slice nearer):
+      // the index is affine along the ray, so the front's is half a slice's index step nearer.
+      const Mat4& m = this->Maps[k];
+      const Mat4& nearest = this->Maps[pyramid.Slices - 1];
+      const Mat4& farthest = this->Maps[0];
+      double x[3], xf[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
+        const double xn = (nearest(a, 3) + jj * nearest(a, 1)) + ii * nearest(a, 0);
+        const double xo = (farthest(a, 3) + jj * farthest(a, 1)) + ii * farthest(a, 0);
+        xf[a] = x[a] + 0.5 * (xn - xo) / (pyramid.Slices - 1);
+      }
+      Vec3 g = this->GradientAt(x, source + z * direction);
+      const Vec3 front = this->GradientAt(xf, source + (z - 0.5 * step) * direction);
       g = front.squaredNorm() > g.squaredNorm() ? front : g;
       const double magnitude = g.norm();
       double light = p.Ambient;

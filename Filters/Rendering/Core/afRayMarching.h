@@ -57,6 +57,7 @@ struct BrickMap
   std::array<int, 3> Bricks{ 0, 0, 0 };
   std::vector<float> Minimum, Maximum; ///< per brick, x fastest
   std::vector<float> Voxels;           ///< Stored^3 per brick, bricks and voxels x fastest
+  std::vector<float> Gradients;        ///< optional: 3 per stored voxel (AddBrickedGradients)
   /// Where the voxel of index floors f (all in [0, n - 2]) lies in Voxels; its neighbour along x,
   /// y, z is 1, Stored, Stored^2 further.
   std::size_t At(const int f[3]) const
@@ -72,6 +73,10 @@ struct BrickMap
 /// The brick map of a volume (its voxels x fastest). NaN voxels make a brick's range NaN, which
 /// is never skipped.
 BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume);
+
+/// Hold the volume's gradients (VolumeGradients of it: 3 floats per voxel, per index step) in the
+/// bricks' layout too, for Shaded: a sample's gradient then comes from the taps its value came from.
+void AddBrickedGradients(BrickMap& map, const float* gradient, const GridGeometry& volume);
 
 /// "" when a pyramid of these settings can be marched (the fused path gives its image), else the
 /// setting that needs the materialised pyramid.
@@ -141,6 +146,10 @@ private:
   const CompositeParams& Composite;
   const CompositeTables& Tables;
   std::optional<VolumeGradientField> Gradients; ///< Shaded: the volume's own gradients
+  Mat3 GradientFromIndex; ///< A^T, A the volume's index-from-physical map
+  /// The gradient (frame mm) at continuous index x: from the bricked gradients where x is
+  /// interior and they are there, else the field's own interpolation at X.
+  Vec3 GradientAt(const double x[3], const Vec3& X) const;
   std::vector<Mat4> Maps; ///< SliceIndexMap of each slice
   Mat3 Minv;
   // The plain kernel's table and where its extinction is zero.

@@ -74,11 +74,16 @@ af::CompositeParams CtParams(af::CompositeMode mode)
 
 std::vector<float> March(const Head& head, const af::PyramidGeometry& pyramid,
                          const af::PyramidParams& pp, const af::CompositeParams& p, int splits = 1,
-                         double* emptyShare = nullptr, bool vector = true)
+                         double* emptyShare = nullptr, bool vector = true,
+                         const std::vector<float>* gradients = nullptr)
 {
   EXPECT_EQ(af::CheckMarch(pyramid, pp, p), "");
   EXPECT_EQ(af::CheckComposite(p), "");
-  const af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  if (gradients)
+  {
+    af::AddBrickedGradients(bricks, gradients->data(), head.Grid);
+  }
   const af::CompositeTables tables = af::PrepareComposite(p);
   af::RayMarch march(head.Voxels.data(), head.Grid, bricks, pyramid, pp, p, tables);
   march.UseVectorKernel(vector);
@@ -266,6 +271,9 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForShadingWithTheVolumesGradients)
     const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
     const std::vector<float> marched = March(head, scene.Pyramid, pp, p, 3);
     EXPECT_LT(LargestDifference(marched, expected), 1e-6);
+    // With the gradients in the bricks' layout (their taps read from the bricks): within 1e-5.
+    const std::vector<float> bricked = March(head, scene.Pyramid, pp, p, 3, nullptr, true, &gradients);
+    EXPECT_LT(LargestDifference(bricked, expected), 1e-5);
     EXPECT_GT(*std::max_element(expected.begin(), expected.end()), 0.3f);
   }
 }
