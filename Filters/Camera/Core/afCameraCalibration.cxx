@@ -1,4 +1,5 @@
 #include "afCameraCalibration.h"
+#include "afCameraModelSelection.h"
 #include "afCameraRefinement.h"
 
 #include <Eigen/Cholesky>
@@ -340,9 +341,12 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
             "angiogram's metadata or the properties)";
     return false;
   }
-  if (!(options.InlierThreshold > 0) || options.PixelNoise < 0 || !std::isfinite(options.PixelNoise))
+  if (!(options.InlierThreshold > 0) || options.PixelNoise < 0 || !std::isfinite(options.PixelNoise) ||
+      !(options.FalseAlarmRate > 0 && options.FalseAlarmRate < 0.5) ||
+      !(options.MetadataFalseAlarmRate > 0 && options.MetadataFalseAlarmRate < 0.5))
   {
-    error = "the inlier threshold must be positive and the pixel noise 0 (estimate) or positive";
+    error = "the inlier threshold must be positive, the pixel noise 0 (estimate) or positive and "
+            "the false-alarm rates between 0 and 0.5";
     return false;
   }
 
@@ -412,57 +416,76 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     error = "too few markers for the " + std::string(CameraModelName(models.front())) + " model";
     return false;
   }
-  std::vector<ModelFit> fits;
-  for (CameraModel model : models)
-  {
-    ModelFit mf;
-    mf.Model = model;
-    mf.State = initial;
+  // Each model from the DLT camera and from every larger model's fit: a smaller model's least
+  // squares must not stop in a local minimum above what the larger fit hands it, or the test
+  // between them sees a misfit that is not there.
+  const auto constrain = [&](CameraState s, CameraModel model) {
     if (model == CameraModel::Pinhole)
     {
-      mf.State.Fu = mf.State.Fv = 0.5 * (initial.Fu + initial.Fv);
-      mf.State.Skew = 0.0;
+      s.Fu = s.Fv = 0.5 * (s.Fu + s.Fv);
+      s.Skew = 0.0;
     }
     else if (model == CameraModel::KnownIntrinsics)
     {
       const Mat3& K = options.KnownK;
-      mf.State.Fu = fit.Mirrored ? -K(0, 0) : K(0, 0);
-      mf.State.Skew = fit.Mirrored ? -K(0, 1) : K(0, 1);
-      mf.State.U0 = fit.Mirrored ? -K(0, 2) : K(0, 2);
-      mf.State.Fv = K(1, 1);
-      mf.State.V0 = K(1, 2);
+      s.Fu = fit.Mirrored ? -K(0, 0) : K(0, 0);
+      s.Skew = fit.Mirrored ? -K(0, 1) : K(0, 1);
+      s.U0 = fit.Mirrored ? -K(0, 2) : K(0, 2);
+      s.Fv = K(1, 1);
+      s.V0 = K(1, 2);
     }
-    mf.Cost = Refine(mf.State, model, frame, pixels, use, options.MaxIterations, mf.Iterations);
-    mf.Valid = std::isfinite(mf.Cost);
-    fits.push_back(mf);
+    return s;
+  };
+  std::vector<ModelFit> fits;
+  for (CameraModel model : models)
+  {
+    std::vector<CameraState> starts = { constrain(initial, model) };
+    for (const ModelFit& f : fits)
+    {
+      if (f.Valid)
+      {
+        starts.push_back(constrain(f.State, model));
+      }
+    }
+    if (model == CameraModel::KnownIntrinsics && fits.empty() && 2 * use.size() > 9)
+    {
+      CameraState pinhole = constrain(initial, CameraModel::Pinhole);
+      int ignored = 0;
+      Refine(pinhole, CameraModel::Pinhole, frame, pixels, use, options.MaxIterations, ignored);
+      starts.push_back(constrain(pinhole, model));
+    }
+    ModelFit best;
+    best.Model = model;
+    best.Cost = std::numeric_limits<double>::infinity();
+    for (CameraState state : starts)
+    {
+      int iterations = 0;
+      const double cost = Refine(state, model, frame, pixels, use, options.MaxIterations, iterations);
+      if (cost < best.Cost)
+      {
+        best.State = state;
+        best.Cost = cost;
+        best.Iterations = iterations;
+      }
+    }
+    best.Valid = std::isfinite(best.Cost);
+    fits.push_back(best);
   }
 
-  // Automatic: the smallest geometric AIC, J + 2 k sigma^2 (Kanatani), sigma^2 from the pixel
-  // noise when given, else from the projective fit's residual.
+  // Automatic: the least model that no larger one beats by more than the pixel noise explains.
   const double m = 2.0 * use.size();
-  double sigma2 = options.PixelNoise * options.PixelNoise;
-  if (!(sigma2 > 0))
-  {
-    sigma2 = fits[0].Cost / std::max(1.0, m - CameraModelDegrees(fits[0].Model));
-  }
   const ModelFit* chosen = &fits[0];
   if (fits.size() > 1)
   {
-    std::ostringstream why;
-    why << "geometric AIC (J + 2 k sigma^2, sigma " << Fixed(std::sqrt(sigma2), 3) << " px):";
-    double best = std::numeric_limits<double>::infinity();
+    std::vector<ModelCost> costs;
     for (const ModelFit& f : fits)
     {
-      const double aic = f.Cost + 2.0 * CameraModelDegrees(f.Model) * sigma2;
-      why << " " << CameraModelName(f.Model) << " " << Fixed(aic, 2) << " (RMS "
-          << Fixed(std::sqrt(f.Cost / (0.5 * m)), 3) << " px)";
-      if (f.Valid && aic < best)
-      {
-        best = aic;
-        chosen = &f;
-      }
+      costs.push_back({ f.Model, f.Cost, f.Valid });
     }
-    fit.Reason = std::string(CameraModelName(chosen->Model)) + " has the smallest " + why.str();
+    const ModelChoice choice = ChooseCameraModel(costs, m, options.PixelNoise, options.FalseAlarmRate,
+                                                 options.MetadataFalseAlarmRate);
+    chosen = &fits[choice.Index];
+    fit.Reason = choice.Reason;
   }
   else
   {

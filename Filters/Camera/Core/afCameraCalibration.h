@@ -7,6 +7,8 @@
  * refinement of the reprojection error, which is the maximum-likelihood estimate under isotropic
  * Gaussian pixel noise. The camera is parameterised with only the degrees of freedom its model
  * has: Projective (11), Pinhole (square pixels, zero skew: 9), Known Intrinsics (pose only: 6).
+ * Automatic fits every model the markers and metadata allow and keeps the least one that no larger
+ * model beats in a likelihood-ratio test (afCameraModelSelection.h).
  */
 #pragma once
 
@@ -22,7 +24,7 @@ enum class CameraModel
   Projective = 0,      ///< 11 DoF: fu, fv, skew, u0, v0, rotation, source
   Pinhole = 1,         ///< 9 DoF: f, u0, v0, rotation, source (square pixels, zero skew)
   KnownIntrinsics = 2, ///< 6 DoF: rotation, source (K given)
-  Automatic = 3        ///< the least model that fits the markers within their noise
+  Automatic = 3        ///< the least model that no larger one beats beyond the pixel noise
 };
 
 const char* CameraModelName(CameraModel model);
@@ -38,6 +40,10 @@ struct CameraFitOptions
   bool Robust = false;          ///< RANSAC over 6-marker samples before the refinement
   double InlierThreshold = 3.0; ///< px, for the robust fit
   double PixelNoise = 0.0;      ///< px (1 sigma); 0: estimated from the residuals
+  /// Automatic: the chance per test of taking a larger model than the camera has (a false alarm)
+  double FalseAlarmRate = 0.001;
+  /// Automatic: the chance of overruling correct metadata (Known Intrinsics) by a fitted model
+  double MetadataFalseAlarmRate = 0.0001;
   int MaxIterations = 100;
 };
 
