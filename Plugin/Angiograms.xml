@@ -275,8 +275,9 @@
         reprojection error (the maximum-likelihood camera under isotropic pixel noise) with only the
         degrees of freedom of the chosen camera model: Projective (11), Pinhole (9: square pixels,
         no skew) or Known Intrinsics (6: the pose; focal length from the source-to-detector distance
-        and the pixel spacing). Automatic picks the model with the smallest geometric AIC and says
-        why. Outputs: a table with the projection matrix (12 values, row-major, normalised), the
+        and the pixel spacing). Automatic keeps Pinhole (or Known Intrinsics, when the angiogram's
+        metadata give them) unless a likelihood-ratio test proves a larger model at a false-alarm
+        rate of 0.001 (0.0001 to overrule the metadata), and says why (ModelReason). Outputs: a table with the projection matrix (12 values, row-major, normalised), the
         decomposition P = K [R | t] (focal length, piercing point, source position, rotation,
         aspect, skew), the residuals, the covariance of the source and piercing point from the
         Jacobian, the condition number, and a ParaView view camera (position, focal point, view up,
@@ -329,8 +330,12 @@
         </EnumerationDomain>
         <Documentation>
           Projective: 11 degrees of freedom (focal lengths, skew, piercing point, pose). Pinhole: 9
-          (square pixels, zero skew). Known Intrinsics: 6 (the pose only). Automatic: the model with
-          the smallest geometric AIC (residual + 2 k sigma^2), among those the metadata allow.
+          (square pixels, zero skew). Known Intrinsics: 6 (the pose only). Automatic: the least model
+          that no larger one beats: each larger model's drop of the squared residual, over sigma^2,
+          is tested against chi-square (PixelNoise given) or F (sigma from the Projective fit's
+          residual) at a false-alarm rate of 0.001 (0.0001 against Known Intrinsics, which are used
+          when the metadata give them); X-ray detectors have square pixels and no skew, so Pinhole
+          is kept unless the markers prove skew or unequal pixel sizes.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Robust" label="Robust" command="SetRobust" number_of_elements="1"

@@ -368,9 +368,15 @@
         millimetres (thesis 2.3.2); over all slices they fix the frame-from-scanner transform by
         least squares (rigid by default, or similarity or affine) with outlier rejection. Outputs:
         the volume in frame coordinates, every rod section found (Label "localizer/rod", Slice,
-        ScannerPosition, ModelPosition, Residual, Used), and a table with each slice's residual and own transform, so that motion
+        ScannerPosition, ModelPosition, Residual, Used, Excluded: why a section is not used), and a
+        table with each slice's residual, sections off their rods and own transform, so that motion
         between slices shows. The transform (FrameFromScanner, 4x4 row-major) and the residuals are
-        field data of every output.
+        field data of every output. A fit is refused (an error, empty outputs) unless every
+        localizer of the modality is found in the slices that cut it (but for a few), the used
+        diagonal sections lie within a rod diameter (RMS) of the model, and the frame lies within 60
+        degrees of the model's nominal orientation; the error names another shipped frame model that
+        fits the same sections. A section whose parallel-rod sections lie farther from their rods
+        than the rod's radius plus the collinearity tolerance is never used.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection" port_index="0">
         <ProxyGroupDomain name="groups">

@@ -10,7 +10,8 @@
  * The normalised DLT starts a Levenberg-Marquardt fit of the reprojection error with the camera
  * model's degrees of freedom: Projective (11), Pinhole (9: square pixels, no skew) or Known
  * Intrinsics (6: focal length from SID / pixel spacing, piercing point from the metadata or the
- * image centre, or the properties). Automatic picks the model with the smallest geometric AIC.
+ * image centre, or the properties). Automatic keeps the least model that no larger one beats in a
+ * likelihood-ratio test (afCameraModelSelection.h).
  *
  * Outputs:
  * - port 0, "Camera": a vtkTable with one row: ProjectionMatrix (12, row-major, normalised),

@@ -1,6 +1,7 @@
 #include "vtkAFFrameLocalization.h"
 
 #include "afAffineResample.h"
+#include "afFrameAcceptance.h"
 #include "afFrameLocalization.h"
 #include "afRodDetection.h"
 #include "vtkAFCommon.h"
@@ -28,6 +29,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFFrameLocalization);
@@ -38,7 +40,8 @@ const char* const RodNames[3] = { "first", "diagonal", "second" };
 
 std::string StringField(vtkDataObject* data, const char* name)
 {
-  auto* a = data ? vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name)) : nullptr;
+  auto* a =
+    data ? vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name)) : nullptr;
   return a && a->GetNumberOfValues() > 0 ? a->GetValue(0) : std::string();
 }
 
@@ -71,10 +74,15 @@ void AddSummary(vtkFieldData* fd, const af::FrameLocalizationResult& r, const st
   afvtk::AddMatrix(fd, "FrameFromScanner", r.FrameFromScanner);
   afvtk::AddMatrix(fd, "ScannerFromFrame", af::Mat4(r.FrameFromScanner.inverse()));
   const std::pair<const char*, double> values[] = {
-    { "RMSResidual", r.RmsResidual }, { "MaxResidual", r.MaxResidual },
-    { "RodRMSResidual", r.RodRms },   { "SlicesUsed", r.SlicesUsed },
-    { "SectionsUsed", r.SectionsUsed }, { "Outliers", r.Outliers },
-    { "Scale", r.Scale },             { "Threshold", threshold },
+    { "RMSResidual", r.RmsResidual },
+    { "MaxResidual", r.MaxResidual },
+    { "RodRMSResidual", r.RodRms },
+    { "SlicesUsed", r.SlicesUsed },
+    { "SectionsUsed", r.SectionsUsed },
+    { "Outliers", r.Outliers },
+    { "OffRod", r.OffRod },
+    { "Scale", r.Scale },
+    { "Threshold", threshold },
   };
   for (const auto& v : values)
   {
@@ -171,8 +179,7 @@ int vtkAFFrameLocalization::RequestInformation(vtkInformation*, vtkInformationVe
     const bool named = this->FrameModel == "File"
       ? af::ReadFrameModelFile(this->FrameModelFile, model, error)
       : af::GetEmbeddedFrameModel(this->FrameModel, model, error);
-    const double voxel =
-      this->OutputSpacing > 0 ? this->OutputSpacing : grid.Spacing.minCoeff();
+    const double voxel = this->OutputSpacing > 0 ? this->OutputSpacing : grid.Spacing.minCoeff();
     if (named && !model.Localizers.empty() && std::isfinite(voxel) && voxel > 0)
     {
       const af::GridGeometry frame = FrameAxesGrid(model, voxel);
@@ -274,8 +281,8 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     }
     if (modality != "CT" && modality != "MR")
     {
-      vtkErrorMacro("Frame Localization: the volume's modality is \"" << modality
-                    << "\"; rods are found in CT or MR: set Modality.");
+      vtkErrorMacro("Frame Localization: the volume's modality is \""
+                    << modality << "\"; rods are found in CT or MR: set Modality.");
       return 0;
     }
   }
@@ -292,12 +299,14 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     rodDiameter = std::max(rodDiameter, l.RodDiameter);
     const af::Vec3 up = (l.Rods[0].End - l.Rods[0].Start).normalized();
     const af::Vec3 diagonal = (l.Rods[1].End - l.Rods[1].Start).normalized();
-    rodAngle = std::max(rodAngle, af::Degrees(std::acos(std::min(1.0, std::abs(up.dot(diagonal))))));
+    rodAngle =
+      std::max(rodAngle, af::Degrees(std::acos(std::min(1.0, std::abs(up.dot(diagonal))))));
   }
   if (params.Localizers.empty())
   {
-    vtkErrorMacro("Frame Localization: frame model \"" << model.Name << "\" has no N-localizer for "
-                  << modality << "; choose the frame model that was imaged.");
+    vtkErrorMacro("Frame Localization: frame model \""
+                  << model.Name << "\" has no N-localizer for " << modality
+                  << "; choose the frame model that was imaged.");
     return 0;
   }
   double threshold = this->Threshold;
@@ -325,9 +334,10 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
       const double k = std::round(index.z());
       if (!index.allFinite() || std::abs(index.z() - k) > 0.25 || k < 0 || k >= dims[2])
       {
-        vtkErrorMacro("Frame Localization: picked point " << i << " lies at slice index "
-                      << index.z() << ", not on a slice of the volume; pick the rod sections on "
-                      "the volume's slices.");
+        vtkErrorMacro("Frame Localization: picked point "
+                      << i << " lies at slice index " << index.z()
+                      << ", not on a slice of the volume; pick the rod sections on "
+                         "the volume's slices.");
         return 0;
       }
       points.push_back({ static_cast<int>(k), af::Vec3(x) });
@@ -340,13 +350,16 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     detection.RodDiameter = rodDiameter;
     // The most oblique rod, tilted by up to MaxObliquity more, through one slice spacing.
     const double steepest = af::Radians(std::min(80.0, rodAngle + this->MaxObliquity));
-    const double sliceStep = std::abs((scannerFromIndex.col(2)).dot(
-      scannerFromIndex.col(0).cross(scannerFromIndex.col(1)).normalized()));
+    const double sliceStep =
+      std::abs((scannerFromIndex.col(2))
+                 .dot(scannerFromIndex.col(0).cross(scannerFromIndex.col(1)).normalized()));
     detection.MaxLength = rodDiameter / std::cos(steepest) + sliceStep * std::tan(steepest);
     const std::size_t sliceSize = static_cast<std::size_t>(dims[0]) * dims[1];
     std::vector<std::vector<af::RodSection>> found(dims[2]);
     const bool finished = afvtk::ParallelForWithProgress(
-      this, dims[2], 0.0, 0.8, [&](vtkIdType begin, vtkIdType end) {
+      this, dims[2], 0.0, 0.8,
+      [&](vtkIdType begin, vtkIdType end)
+      {
         for (vtkIdType k = begin; k < end; ++k)
         {
           const af::SliceImage slice{ volume.Data + k * sliceSize, dims[0], dims[1],
@@ -368,8 +381,9 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     if (points.empty())
     {
       vtkErrorMacro("Frame Localization: no rod sections found in any slice at threshold "
-                    << threshold << " (" << rule << "); check the modality and the threshold, "
-                    "and that the localizer rods are inside the volume.");
+                    << threshold << " (" << rule
+                    << "); check the modality and the threshold, "
+                       "and that the localizer rods are inside the volume.");
       return 0;
     }
   }
@@ -390,6 +404,13 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   af::FrameLocalizationResult result;
   if (!af::LocalizeFrame(points, model, params, result, error))
   {
+    // The same sections may fit another shipped frame: name it.
+    const std::string better = af::SuggestFrameModel(points, modality, model.Name, params);
+    if (!better.empty())
+    {
+      error +=
+        "; this looks like " + af::FrameModelPhrase(better) + ": set FrameModel to " + better;
+    }
     vtkErrorMacro("Frame Localization: " << error << ".");
     return 0;
   }
@@ -419,16 +440,18 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   {
     const double voxel = this->OutputSpacing > 0 ? this->OutputSpacing : volume.Spacing.minCoeff();
     const af::GridGeometry grid = FrameAxesGrid(model, voxel);
-    const std::size_t n = static_cast<std::size_t>(grid.Dimensions[0]) * grid.Dimensions[1] *
-      grid.Dimensions[2];
+    const std::size_t n =
+      static_cast<std::size_t>(grid.Dimensions[0]) * grid.Dimensions[1] * grid.Dimensions[2];
     std::vector<float> coefficients(volume.Data, volume.Data + count);
     int inDims[3] = { dims[0], dims[1], dims[2] };
     for (int axis = 0; axis < 3; ++axis)
     {
       const auto items = static_cast<vtkIdType>(af::PrefilterWorkItems(inDims, axis));
-      if (!afvtk::ParallelForWithProgress(this, items, 0.85, 0.85, [&](vtkIdType b, vtkIdType e) {
-            af::BSplinePrefilterAxis(coefficients.data(), inDims, axis, b, e);
-          }))
+      if (!afvtk::ParallelForWithProgress(this, items, 0.85, 0.85,
+                                          [&](vtkIdType b, vtkIdType e) {
+                                            af::BSplinePrefilterAxis(coefficients.data(), inDims,
+                                                                     axis, b, e);
+                                          }))
       {
         volumeOut->Initialize();
         return 1;
@@ -440,11 +463,13 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     const af::Mat4 scannerFromFrame = frameFromScanner.inverse();
     const af::GridGeometry inputGrid = afvtk::GridOf(volume);
     if (!afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(n), 0.85, 0.95,
-                                        [&](vtkIdType b, vtkIdType e) {
+                                        [&](vtkIdType b, vtkIdType e)
+                                        {
                                           af::ResampleAffine(coefficients.data(), inputGrid, grid,
-                                                             scannerFromFrame, af::Kernel::CubicBSpline,
-                                                             static_cast<float>(volume.Minimum), b, e,
-                                                             scalars->GetPointer(0));
+                                                             scannerFromFrame,
+                                                             af::Kernel::CubicBSpline,
+                                                             static_cast<float>(volume.Minimum), b,
+                                                             e, scalars->GetPointer(0));
                                         }))
     {
       volumeOut->Initialize();
@@ -460,7 +485,8 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   vtkNew<vtkPoints> framePoints;
   framePoints->SetDataTypeToDouble();
   vtkNew<vtkCellArray> verts;
-  vtkNew<vtkStringArray> labels, localizers, rods;
+  vtkNew<vtkStringArray> labels, localizers, rods, excluded;
+  excluded->SetName("Excluded");
   labels->SetName("Label");
   localizers->SetName("Localizer");
   rods->SetName("Rod");
@@ -476,13 +502,28 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   residuals->SetName("Residual");
   std::vector<double> pointResidual(points.size(), std::nan(""));
   std::vector<int> pointUsed(points.size(), 0);
+  std::vector<std::string> pointExcluded(points.size());
   std::vector<af::Vec3> pointModel(points.size(), af::Vec3::Constant(std::nan("")));
   for (const af::NSection& s : result.Sections)
   {
     const af::FrameLocalizer& l = model.Localizers[s.Localizer];
+    const double gate = 0.5 * l.RodDiameter + this->CollinearityTolerance;
+    std::ostringstream why;
+    why.setf(std::ios::fixed);
+    why.precision(2);
+    if (s.OffRod)
+    {
+      why << "off its rod: a parallel-rod section " << s.RodDistance
+          << " mm from its rod, more than " << gate << " mm (radius + collinearity tolerance)";
+    }
+    else if (s.Outlier)
+    {
+      why << "outlier: diagonal residual " << s.Residual << " mm";
+    }
     for (int r = 0; r < 3; ++r)
     {
       pointUsed[s.Points[r]] = s.Used ? 1 : 0;
+      pointExcluded[s.Points[r]] = why.str();
       if (r == 1)
       {
         pointResidual[s.Points[r]] = s.Residual;
@@ -510,6 +551,7 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     rods->InsertNextValue(rod);
     sliceIds->InsertNextValue(points[i].Slice);
     used->InsertNextValue(pointUsed[i]);
+    excluded->InsertNextValue(l >= 0 ? pointExcluded[i] : "not assigned to a localizer");
     assigned->InsertNextValue(l >= 0 ? 1 : 0);
     scannerPositions->InsertNextTuple(points[i].Scanner.data());
     modelPositions->InsertNextTuple(pointModel[i].data());
@@ -519,8 +561,8 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   sectionsOut->SetVerts(verts);
   vtkPointData* pd = sectionsOut->GetPointData();
   for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-         labels, localizers, rods, sliceIds, used, assigned, scannerPositions, modelPositions,
-         residuals })
+         labels, localizers, rods, sliceIds, used, excluded, assigned, scannerPositions,
+         modelPositions, residuals })
   {
     pd->AddArray(a);
   }
@@ -539,8 +581,16 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   translationColumn->SetNumberOfComponents(3);
   matrixColumn->SetName("FrameFromScanner");
   matrixColumn->SetNumberOfComponents(16);
+  vtkNew<vtkIntArray> offRodColumn;
+  offRodColumn->SetName("OffRod");
+  std::map<int, int> offRodBySlice;
+  for (const af::NSection& s : result.Sections)
+  {
+    offRodBySlice[s.Slice] += s.OffRod ? 1 : 0;
+  }
   for (const af::SliceLocalization& s : result.Slices)
   {
+    offRodColumn->InsertNextValue(offRodBySlice[s.Slice]);
     sliceColumn->InsertNextValue(s.Slice);
     sectionColumn->InsertNextValue(s.Sections);
     usedColumn->InsertNextValue(s.Used);
@@ -561,14 +611,15 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     matrixColumn->InsertNextTuple(m);
   }
   for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-         sliceColumn, sectionColumn, usedColumn, rmsColumn, hasColumn, mmColumn, degColumn,
-         translationColumn, matrixColumn })
+         sliceColumn, sectionColumn, usedColumn, offRodColumn, rmsColumn, hasColumn, mmColumn,
+         degColumn, translationColumn, matrixColumn })
   {
     slicesOut->AddColumn(a);
   }
 
   // The transform and residuals on every output.
-  for (vtkDataObject* out : std::initializer_list<vtkDataObject*>{ volumeOut, sectionsOut, slicesOut })
+  for (vtkDataObject* out :
+       std::initializer_list<vtkDataObject*>{ volumeOut, sectionsOut, slicesOut })
   {
     if (out != volumeOut)
     {
@@ -582,10 +633,11 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   info.setf(std::ios::fixed);
   info.precision(3);
   info << "Frame \"" << model.Name << "\", " << modality << ", "
-       << (usePicked ? "picked sections" : "threshold " + std::to_string(threshold) + " (" + rule + ")")
+       << (usePicked ? "picked sections"
+                     : "threshold " + std::to_string(threshold) + " (" + rule + ")")
        << "\n"
        << result.SectionsUsed << " N sections used in " << result.SlicesUsed << " slices ("
-       << result.Outliers << " rejected):";
+       << result.Outliers << " outliers, " << result.OffRod << " off their rods):";
   for (int l : params.Localizers)
   {
     info << " " << model.Localizers[l].Name << " " << result.SectionsPerLocalizer[l] << "/"

@@ -13,6 +13,13 @@
  * equation; frameFromScanner is fitted by least squares over all slices (rigid, similarity or
  * affine) with outlier rejection. See afFrameLocalization.h.
  *
+ * A fit is refused (an error and empty outputs) unless every localizer of the modality is found in
+ * the slices that cut it (but for a few), the used diagonal sections lie within a rod diameter
+ * (RMS) of the model, and the frame lies within 60 degrees of the model's nominal orientation;
+ * when another shipped frame model fits the same sections, the error names it. A section whose
+ * parallel-rod sections lie farther from their rods than the radius plus CollinearityTolerance is
+ * never used (afFrameAcceptance.h).
+ *
  * Outputs:
  * - port 0, "Volume": the input volume in frame coordinates, either with its origin, spacing and
  *   direction rewritten (no interpolation; default) or resampled (cubic B-spline) onto a grid
@@ -20,12 +27,13 @@
  * - port 1, "Rod Sections": every section found, at its frame position, with point arrays Label
  *   ("<localizer>/<rod>"), Localizer, Rod, Slice, ScannerPosition (mm), ModelPosition (mm: the
  *   diagonal section's frame point by the N-localizer equation, or the nearest point of a
- *   parallel rod), Residual (mm, between the two), Used, Assigned;
+ *   parallel rod), Residual (mm, between the two), Used, Excluded (why a section is not used:
+ *   an outlier, or off its rod with the distance; empty when used), Assigned;
  * - port 2, "Slices": a table with one row per slice holding sections: Slice, Sections, Used,
- *   RMSResidual (mm), HasTransform, DeviationMm, DeviationDegrees, Translation (3) and
+ *   OffRod (sections not used because they lie off their rods), RMSResidual (mm), HasTransform, DeviationMm, DeviationDegrees, Translation (3) and
  *   FrameFromScanner (16, row-major) of the slice's own fit.
  * Every output carries field data FrameFromScanner and ScannerFromFrame (4x4 row-major),
- * RMSResidual, MaxResidual, RodRMSResidual (mm), SlicesUsed, SectionsUsed, Outliers, Scale,
+ * RMSResidual, MaxResidual, RodRMSResidual (mm), SlicesUsed, SectionsUsed, Outliers, OffRod, Scale,
  * Threshold, Modality, FrameModelName, TransformModel, and LocalizationWarnings.
  *
  * @warning ParaView's own slice and volume views draw an image along its grid axes; the rewritten

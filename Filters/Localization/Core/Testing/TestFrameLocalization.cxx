@@ -1,5 +1,6 @@
 // Frame localisation from rod sections: exact recovery, noise, tilt, rotation, offsets, missing
 // and spurious sections, motion between slices, and what fails with which message.
+#include "SyntheticSections.h"
 #include "afFrameLocalization.h"
 
 #include <gtest/gtest.h>
@@ -12,90 +13,11 @@ using af::Mat3;
 using af::Mat4;
 using af::Vec3;
 
-struct Acquisition
-{
-  Mat4 ScannerFromFrame = Mat4::Identity();
-  Vec3 Origin = Vec3(0, 0, -70); ///< scanner mm, centre of slice 0
-  Vec3 Normal = Vec3(0, 0, 1);
-  double Spacing = 2.0;
-  int Slices = 70;
-  double Noise = 0.0; ///< in-plane section noise, mm (each axis)
-  unsigned Seed = 1;
-  std::vector<std::string> Skip; ///< localizers not imaged
-};
-
-af::FrameModel Phantom()
-{
-  af::FrameModel model;
-  std::string error;
-  EXPECT_TRUE(af::GetEmbeddedFrameModel("AngioFusionPhantom", model, error)) << error;
-  return model;
-}
-
-std::vector<int> CtLocalizers(const af::FrameModel& model)
-{
-  std::vector<int> ids;
-  for (std::size_t i = 0; i < model.Localizers.size(); ++i)
-  {
-    if (model.Localizers[i].UsedBy("CT"))
-    {
-      ids.push_back(static_cast<int>(i));
-    }
-  }
-  return ids;
-}
-
-/// Rod sections of a stack of parallel slices: each rod's crossing of each slice plane, away from
-/// the rod's ends, with Gaussian noise in the plane.
-std::vector<af::RodPoint> Sections(const af::FrameModel& model, const Acquisition& a)
-{
-  std::mt19937 rng(a.Seed);
-  std::normal_distribution<double> noise(0.0, a.Noise);
-  const Vec3 n = a.Normal.normalized();
-  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  std::vector<af::RodPoint> points;
-  for (int k = 0; k < a.Slices; ++k)
-  {
-    const Vec3 o = a.Origin + k * a.Spacing * n;
-    for (const af::FrameLocalizer& l : model.Localizers)
-    {
-      if (!l.UsedBy("CT") || std::find(a.Skip.begin(), a.Skip.end(), l.Name) != a.Skip.end())
-      {
-        continue;
-      }
-      std::vector<Vec3> crossings;
-      for (const af::FrameRod& rod : l.Rods)
-      {
-        const Vec3 s = af::TransformPoint(a.ScannerFromFrame, rod.Start);
-        const Vec3 e = af::TransformPoint(a.ScannerFromFrame, rod.End);
-        const double t = n.dot(o - s) / n.dot(e - s);
-        if (t < 0.03 || t > 0.97)
-        {
-          break;
-        }
-        crossings.push_back(s + t * (e - s));
-      }
-      if (crossings.size() < 3)
-      {
-        continue;
-      }
-      for (const Vec3& c : crossings)
-      {
-        points.push_back({ k, c + noise(rng) * e1 + noise(rng) * e2 });
-      }
-    }
-  }
-  return points;
-}
-
-af::FrameLocalizationParams Params(const af::FrameModel& model, double spacing = 2.0)
-{
-  af::FrameLocalizationParams p;
-  p.Localizers = CtLocalizers(model);
-  p.SliceSpacing = spacing;
-  p.HasNominal = af::NominalFrameFromPatient(model, p.NominalFrameFromScanner);
-  return p;
-}
+using aftest::Acquisition;
+using aftest::CtLocalizers;
+using aftest::Params;
+using aftest::Phantom;
+using aftest::Sections;
 
 void ExpectPose(const Mat4& found, const Mat4& truth, double mm, double degrees)
 {
@@ -108,7 +30,8 @@ void ExpectPose(const Mat4& found, const Mat4& truth, double mm, double degrees)
     worst = std::max(worst, (af::TransformPoint(found, scanner) - x).norm());
   }
   EXPECT_LE(worst, mm);
-  EXPECT_LE(af::RotationAngleBetween(found.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>()), degrees);
+  EXPECT_LE(af::RotationAngleBetween(found.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>()),
+            degrees);
 }
 
 TEST(FrameLocalization, RecoversExactPoseFromNoiseFreeSections)
@@ -176,7 +99,8 @@ TEST(FrameLocalization, StaysWithinBoundsForTiltRotationOffsetAndNoise)
     a.Noise = 0.1;
     af::FrameLocalizationResult r;
     std::string error;
-    ASSERT_TRUE(af::LocalizeFrame(Sections(model, a), model, Params(model, c.Spacing), r, error)) << error;
+    ASSERT_TRUE(af::LocalizeFrame(Sections(model, a), model, Params(model, c.Spacing), r, error))
+      << error;
     // 0.1 mm section noise: each diagonal point carries about 0.3 mm, averaged over the slices.
     ExpectPose(r.FrameFromScanner, af::InvertRigid(a.ScannerFromFrame), 0.2, 0.1);
     EXPECT_LE(r.RmsResidual, 0.45);
@@ -213,7 +137,8 @@ TEST(FrameLocalization, LocalizesTheShippedLeksellAndBrwFrames)
     a.Slices = 100;
     a.Noise = 0.1;
     af::FrameLocalizationResult result;
-    ASSERT_TRUE(af::LocalizeFrame(Sections(model, a), model, Params(model), result, error)) << error;
+    ASSERT_TRUE(af::LocalizeFrame(Sections(model, a), model, Params(model), result, error))
+      << error;
     ExpectPose(result.FrameFromScanner, af::InvertRigid(a.ScannerFromFrame), 0.2, 0.1);
     EXPECT_TRUE(result.Warnings.empty()) << (result.Warnings.empty() ? "" : result.Warnings[0]);
     for (std::size_t l = 0; l < model.Localizers.size(); ++l)
