@@ -35,7 +35,9 @@ void CheckCoverage(const FrameModel& model, const std::vector<int>& localizers,
     if (found == 0)
     {
       broken.push_back(name + " is not found, although " + std::to_string(expected) +
-                       " slices cut it under this fit");
+                       " slices cut it under this fit (its rods may be occluded or below the "
+                       "threshold; a frame imaged without this plate needs a frame model file "
+                       "without it)");
     }
     else if (expected - found > allowed)
     {
