@@ -69,13 +69,20 @@ out.GetPointData().SetScalars(arr)
 """ % tuple(scanner_rod))
 occluded = FrameLocalization(Input=occlude)
 text = captured_messages(lambda: occluded.UpdatePipeline())
-checks.expect('"Anterior" was not found, although slices' in text,
-              "an occluded rod is reported by localizer name; got %r" % text[-300:])
-found = frame_from_scanner(occluded)
-checks.expect(found is not None, "two localizers still locate the frame")
+checks.expect('localizer "Anterior" is not found, although' in text and "frame model file without it" in text,
+              "an occluded rod refuses the fit, naming the localizer and what to do; got %r" % text[-400:])
+checks.expect(frame_from_scanner(occluded) is None, "a refused fit leaves the outputs empty")
+# A frame model without the anterior plate: the two lateral localizers locate the frame.
+lateral = dict(model, name="LateralOnly", localizers=[l for l in model["localizers"] if l["name"] != "Anterior"])
+lateral_path = os.path.join(tempfile.mkdtemp(), "lateral.json")
+with open(lateral_path, "w") as f:
+    json.dump(lateral, f)
+two_plates = FrameLocalization(Input=occlude, FrameModel="File", FrameModelFile=lateral_path)
+found = frame_from_scanner(two_plates)
+checks.expect(found is not None, "two localizers locate the frame when the model has only those")
 if found is not None:
     worst, angle = pose_error(found, truth)
-    print("occluded anterior rod: frame %.3f mm / %.4f deg" % (worst, angle))
+    print("occluded anterior rod, lateral-only model: frame %.3f mm / %.4f deg" % (worst, angle))
     checks.expect(worst <= 0.2 and angle <= 0.1, "occluded rod: %.3f mm / %.4f deg" % (worst, angle))
 
 # Picked sections: the exact rod crossings of every fourth slice, as a user would pick them.
@@ -193,8 +200,19 @@ with open(os.path.join(folder, "broken.json"), "w") as f:
     f.write('{"format": "angiofusion-frame-model", "version": 1, "units": "mm", "name": "X", "localizers": [')
 fails_with(FrameLocalization(Input=phantom, FrameModel="File", FrameModelFile=os.path.join(folder, "broken.json")),
            ["broken.json"], "a malformed frame file")
-fails_with(FrameLocalization(Input=phantom, FrameModel="LeksellG"), ["LeksellG", "frame model"],
-           "the wrong frame model")
+for wrong in ("LeksellG", "BRW"):
+    fails_with(FrameLocalization(Input=phantom, FrameModel=wrong),
+               [wrong, "frame model", "this looks like the AngioFusion phantom's frame: set FrameModel to AngioFusionPhantom"],
+               "the wrong frame model (%s)" % wrong)
+# The sections table says why a section is not used.
+sections = servermanager.Fetch(FrameLocalization(Input=phantom), idx=1)
+excluded = sections.GetPointData().GetAbstractArray("Excluded")
+checks.expect(excluded is not None, "the sections carry an Excluded column")
+if excluded is not None:
+    used = vtk_to_numpy(sections.GetPointData().GetArray("Used"))
+    reasons = [excluded.GetValue(i) for i in range(sections.GetNumberOfPoints())]
+    checks.expect(all((r == "") == bool(u) for r, u in zip(reasons, used)),
+                  "a section is used exactly when no reason excludes it")
 wavelet = Wavelet()
 fails_with(FrameLocalization(Input=wavelet), ["names no frame model"], "a volume without a frame model")
 fails_with(FrameLocalization(Input=wavelet, FrameModel="AngioFusionPhantom", Modality="CT"),
