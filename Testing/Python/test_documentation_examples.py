@@ -1,13 +1,55 @@
 """The pvpython examples in README.md, Documentation/UserGuide.md and the filter pages that show one
-run as written (with the plugin path they use replaced by the built one)."""
+run as written (with the plugin path they use replaced by the built one), and no pipeline object
+reports an error while they run: a filter that fails with vtkErrorMacro raises nothing in Python, so
+every proxy's VTK algorithm and its executive get an ErrorEvent observer when the proxy is made."""
 import os
 import re
 import sys
 import traceback
 
 from af_test_support import parse_args
+from paraview import servermanager
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
+from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
 
 args = parse_args()
+errors = []
+
+
+@calldata_type(VTK_STRING)
+def record_error(obj, event, message):
+    errors.append("%s: %s" % (obj.GetClassName(), (message or "").strip()))
+    print("ERROR EVENT from %s" % errors[-1])
+
+
+original_init = servermanager.Proxy.__init__
+
+
+def observed_init(self, *a, **kw):
+    """Make the proxy, then watch its VTK algorithm (and executive) for errors."""
+    original_init(self, *a, **kw)
+    try:
+        vtk_object = self.SMProxy.GetClientSideObject()
+    except Exception:
+        return
+    if isinstance(vtk_object, vtkAlgorithm):
+        vtk_object.AddObserver("ErrorEvent", record_error)
+        vtk_object.GetExecutive().AddObserver("ErrorEvent", record_error)
+
+
+servermanager.Proxy.__init__ = observed_init
+
+# The observers must see a failing filter, or this test could not fail for one.
+from paraview import simple  # noqa: E402
+simple.LoadPlugin(args.plugin, remote=False, ns=globals())
+probe = simple.FrameLocalization(Input=simple.Wavelet(), FrameModel="AngioFusionPhantom", Modality="CT")
+probe.UpdatePipeline()
+if not any("Frame Localization" in e for e in errors):
+    print("FAILED: a Frame Localization that fails reported no ErrorEvent; the observers do not work")
+    sys.exit(1)
+simple.Delete(probe)
+errors.clear()
 root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 written_path = "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"
 passed = failed = 0
@@ -19,15 +61,21 @@ for document in documents:
         blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
     for number, code in enumerate(blocks, start=1):
         code = code.replace(written_path, args.plugin)
+        errors.clear()
         try:
             exec(compile(code, "%s, python block %d" % (document, number), "exec"), {"__name__": "__doc__"})
-            passed += 1
         except Exception:
             failed += 1
             print("FAILED: %s, python block %d" % (document, number))
             traceback.print_exc()
+            continue
+        if errors:
+            failed += 1
+            print("FAILED: %s, python block %d: a pipeline object reported %d error(s): %s"
+                  % (document, number, len(errors), errors[0]))
+        else:
+            passed += 1
 
-from paraview import simple
 for view in list(simple.GetViews()):
     simple.Delete(view)
 print("%d passed, %d failed" % (passed, failed))
