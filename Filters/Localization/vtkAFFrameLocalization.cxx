@@ -398,6 +398,7 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   // LPS scanner coordinates are patient coordinates: the frame's nominal orientation applies.
   params.HasNominal = af::NominalFrameFromPatient(model, params.NominalFrameFromScanner);
   params.HasStack = true;
+  params.RequireEverySlice = !usePicked;
   params.Stack.Origin = volume.Origin;
   params.Stack.ScannerFromIndex = scannerFromIndex;
   params.Stack.Dimensions = { dims[0], dims[1], dims[2] };

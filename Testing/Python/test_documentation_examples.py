@@ -42,8 +42,9 @@ servermanager.Proxy.__init__ = observed_init
 
 # The observers must see a failing filter, or this test could not fail for one.
 from paraview import simple  # noqa: E402
-simple.LoadPlugin(args.plugin, remote=False, ns=globals())
-probe = simple.FrameLocalization(Input=simple.Wavelet(), FrameModel="AngioFusionPhantom", Modality="CT")
+plugin = {"__name__": "probe"}  # LoadPlugin fills a namespace only when it is not empty
+simple.LoadPlugin(args.plugin, remote=False, ns=plugin)
+probe = plugin["FrameLocalization"](Input=simple.Wavelet(), FrameModel="AngioFusionPhantom", Modality="CT")
 probe.UpdatePipeline()
 if not any("Frame Localization" in e for e in errors):
     print("FAILED: a Frame Localization that fails reported no ErrorEvent; the observers do not work")

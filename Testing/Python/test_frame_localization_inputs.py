@@ -211,7 +211,7 @@ checks.expect(excluded is not None, "the sections carry an Excluded column")
 if excluded is not None:
     used = vtk_to_numpy(sections.GetPointData().GetArray("Used"))
     reasons = [excluded.GetValue(i) for i in range(sections.GetNumberOfPoints())]
-    checks.expect(all((r == "") == bool(u) for r, u in zip(reasons, used)),
+    checks.expect(builtins.all((r == "") == bool(u) for r, u in zip(reasons, used)),
                   "a section is used exactly when no reason excludes it")
 wavelet = Wavelet()
 fails_with(FrameLocalization(Input=wavelet), ["names no frame model"], "a volume without a frame model")

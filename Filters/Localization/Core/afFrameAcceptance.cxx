@@ -98,7 +98,7 @@ bool CheckLocalization(const FrameModel& model, const std::vector<int>& localize
                        std::string& error)
 {
   std::vector<std::string> broken;
-  if (params.HasStack)
+  if (params.HasStack && params.RequireEverySlice)
   {
     CheckCoverage(model, localizers, result, broken);
   }

@@ -6,7 +6,7 @@
  * as a BRW localizer fit one orientation of it to 3 mm. The fit is refused unless
  * - every localizer the model names for the modality is found in the slices that cut it under
  *   the fit, but for a few (the larger of 3 and a quarter of them: the slices at the rods' ends,
- *   where the sections merge);
+ *   where the sections merge); for detected sections only (RequireEverySlice), not picked ones;
  * - the used diagonal sections lie within one rod diameter (RMS) of their model positions, and at
  *   least half of the sections assigned are used;
  * - the fitted frame lies within NominalToleranceDegrees of the orientation the model's axis words

@@ -107,6 +107,9 @@ struct FrameLocalizationParams
   bool HasNominal = false;            ///< NominalFrameFromScanner breaks ties of symmetric frames
   Mat3 NominalFrameFromScanner = Mat3::Identity();
   bool HasStack = false; ///< Stack lets the result say which slices cut each localizer
+  /// With Stack: refuse a localizer missing from the slices that cut it (sections found in every
+  /// slice); false for picked sections, which a user places in some slices only
+  bool RequireEverySlice = true;
   SliceStack Stack;
 };
 

@@ -163,6 +163,10 @@ TEST(FrameAcceptance, RefusesALocalizerMissingFromTheSlicesThatCutIt)
   ASSERT_FALSE(af::LocalizeFrame(points, phantom, ParamsWithStack(phantom, a), r, error));
   EXPECT_NE(error.find("localizer \"Anterior\" is found in only 10 of the"), std::string::npos)
     << error;
+  // Picked sections skip slices by design: their coverage is not a rule.
+  af::FrameLocalizationParams picked = ParamsWithStack(phantom, a);
+  picked.RequireEverySlice = false;
+  EXPECT_TRUE(af::LocalizeFrame(points, phantom, picked, r, error)) << error;
 
   // A few slices missed are allowed.
   points.clear();
