@@ -5,6 +5,10 @@ same run (OpenCV runs in Debian's python3 through Support/opencv_camera.py; inst
 Run: pvpython Testing/Benchmarks/camera_benchmark.py   (or ./run bench)
 Errors: source position against the truth (RMS, mm) and the reprojection of held-out points inside
 the head (RMS, px), which is what rendering in the recovered geometry depends on.
+
+A second table fits randomised C-arm scenes (8-30 markers on two plates, 0.1-1 px noise, narrow and
+wide cones, nearly flat plates; square pixels, and a detector with pixels 4% taller) with Automatic,
+Pinhole and Projective, and prints each one's mean held-out error over the true model's.
 """
 import argparse
 import json
@@ -27,6 +31,7 @@ from paraview.simple import *  # noqa: E402
 parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
 parser.add_argument("--trials", type=int, default=100)
+parser.add_argument("--scenes", type=int, default=200, help="randomised C-arm scenes for the model-choice table")
 parser.add_argument("--render", action="store_true", help="accepted for ./run bench; nothing here renders")
 args = parser.parse_args()
 LoadPlugin(args.plugin, remote=False, ns=globals())
@@ -122,3 +127,70 @@ if not opencv_ok:
 print("%-42s %7s %8s %9s %12s %14s  %s" % ("method", "markers", "noise px", "ms/camera", "source mm", "held-out px", "models chosen"))
 for r in rows:
     print("%-42s %7d %8.1f %9.3f %12.3f %14.3f  %s" % r)
+
+
+# Model choice on randomised scenes: held-out error of Automatic, Pinhole and Projective.
+def rotation(rx, ry, rz):
+    cx, sx, cy, sy, cz, sz = (f(np.radians(a)) for a in (rx, ry, rz) for f in (np.cos, np.sin))
+    Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    return Rz @ Ry @ Rx
+
+
+def random_scene(rng, aspect):
+    count = int(rng.integers(8, 31))
+    noise = rng.uniform(0.1, 1.0)
+    distance = rng.uniform(450, 600) if rng.random() < 0.5 else rng.uniform(900, 1400)
+    sid = distance + rng.uniform(250, 400)
+    separation = rng.uniform(15, 30) if rng.random() < 0.25 else rng.uniform(160, 260)
+    markers = np.c_[rng.uniform(-60, 60, (count, 2)), np.where(np.arange(count) % 2, 0.5, -0.5) * separation]
+    R = rotation(rng.uniform(-15, 15), rng.uniform(-15, 15), rng.uniform(-180, 180))
+    f = sid / rng.uniform(0.2, 0.4)
+    K = np.array([[f, 0, 511.5 + rng.uniform(-40, 40)], [0, aspect * f, 511.5 + rng.uniform(-40, 40)], [0, 0, 1]])
+    source = R.T @ np.array([0.0, 0.0, -distance])
+    P = K @ np.c_[R, -R @ source]
+    h = np.c_[markers, np.ones(count)] @ P.T
+    pixels = h[:, :2] / h[:, 2:] + rng.normal(0, noise, (count, 2))
+    inside = rng.uniform(-1, 1, (600, 3))
+    held = (inside[np.sum(inside ** 2, axis=1) <= 1][:200]) * np.array([75.0, 95.0, 85.0])
+    return markers, pixels, P, held, noise
+
+
+def held_error(P_true, P_found, held):
+    a = np.c_[held, np.ones(len(held))] @ P_true.T
+    b = np.c_[held, np.ones(len(held))] @ P_found.T
+    return np.sqrt(np.mean(np.sum((a[:, :2] / a[:, 2:] - b[:, :2] / b[:, 2:]) ** 2, axis=1)))
+
+
+models = ("Automatic", "Pinhole", "Projective")
+frame_in, pixels_in = point_set([[0.0, 0.0, 0.0]], ["M00"]), point_set([[0.0, 0.0, 0.0]], ["M00"])
+cameras = {m: AngiogramCamera(Input=frame_in, Markers=pixels_in, CameraModel=m) for m in models}
+print()
+print("Model choice on %d randomised C-arm scenes each (8-30 markers, 0.1-1 px noise, narrow and wide"
+      " cones, a quarter nearly flat; noise given in half): mean held-out error / the true model's" % args.scenes)
+print("%-28s %10s %10s %11s %9s  %s" % ("detector", "Automatic", "Pinhole", "Projective", "ms/scene", "Automatic chose"))
+rng = np.random.default_rng(11)
+for label, aspect, truth in (("square pixels", 1.0, "Pinhole"), ("pixels 4% taller", 1.04, "Projective")):
+    sums = {m: 0.0 for m in models}
+    chosen, seconds = {}, 0.0
+    for i in range(args.scenes):
+        markers, pixels, P_true, held, noise = random_scene(rng, aspect)
+        labels = ["M%02d" % k for k in range(len(markers))]
+        for producer, points in ((frame_in, markers), (pixels_in, np.c_[pixels, np.zeros(len(pixels))])):
+            producer.GetClientSideObject().SetOutput(point_set(points, labels).GetClientSideObject().GetOutputDataObject(0))
+            producer.MarkModified(producer)
+        for m in models:
+            cameras[m].PixelNoise = noise if i % 2 else 0.0
+            algorithm = cameras[m].GetClientSideObject()
+            t, _ = best_of(lambda: (algorithm.Modified(), algorithm.Update()), 1)
+            seconds += t
+            table = algorithm.GetOutputDataObject(0)
+            found = np.array([table.GetColumnByName("ProjectionMatrix").GetComponent(0, c) for c in range(12)]).reshape(3, 4)
+            sums[m] += held_error(P_true, found, held)
+            if m == "Automatic":
+                name = table.GetColumnByName("CameraModel").GetValue(0)
+                chosen[name] = chosen.get(name, 0) + 1
+    print("%-28s %10.3f %10.3f %11.3f %9.2f  %s" % (label, sums["Automatic"] / sums[truth], sums["Pinhole"] / sums[truth],
+                                                  sums["Projective"] / sums[truth], 1e3 * seconds / args.scenes,
+                                                  ", ".join("%s %d" % kv for kv in sorted(chosen.items()))))

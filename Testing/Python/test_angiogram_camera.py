@@ -89,8 +89,11 @@ checks.expect(table.GetColumnByName("CameraModel").GetValue(0) == "Known Intrins
               "automatic picks Known Intrinsics with metadata: %s" % table.GetColumnByName("ModelReason").GetValue(0))
 without = AngiogramCamera(Input=labelled_point_source(frame), Markers=labelled_point_source(noisy), PixelNoise=0.3)
 table = servermanager.Fetch(without)
-checks.expect(table.GetColumnByName("CameraModel").GetValue(0) in ("Pinhole", "Projective"),
-              "without metadata it fits the intrinsics too")
+reason = table.GetColumnByName("ModelReason").GetValue(0)
+checks.expect(table.GetColumnByName("CameraModel").GetValue(0) == "Pinhole",
+              "without metadata, square pixels and no skew: Pinhole (%s)" % reason)
+checks.expect("Projective against Pinhole: chi-square" in reason and "false-alarm rate 0.001" in reason,
+              "the reason names the test, its statistic and the threshold: %s" % reason)
 geometry = servermanager.Fetch(automatic, idx=1)
 checks.expect(geometry.GetNumberOfLines() == 4 + 1 + len(frame), "geometry: 4 frustum edges, the rim, a ray per marker")
 checks.expect(geometry.GetFieldData().GetArray("ProjectionMatrix") is not None, "geometry carries the camera")
