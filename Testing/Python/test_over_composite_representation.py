@@ -81,6 +81,13 @@ def composite_of(mode):
     return full
 
 
+# Screen against Over Projection: most pixels agree to a byte; the worst pixel sits on a one-pixel
+# edge or ring where the rasteriser takes the neighbouring texel, so it differs by up to the image's
+# step across one pixel (0.08-0.15 measured). A missing, shifted or mis-scaled image differs by up
+# to 1 there, so the worst pixel is bounded at WORST_ON_SCREEN as well as the percentile.
+WORST_ON_SCREEN = 0.25
+
+
 look_at_pixels()
 shown = screen()
 expected = composite_of("Colour Opacity")
@@ -88,8 +95,9 @@ inner = (slice(extent[2] + 2, extent[3] - 1), slice(extent[0] + 2, extent[1] - 1
 difference = np.abs(shown[inner] - expected[inner]).max(axis=2)
 print("Colour Opacity on screen vs Over Projection: median %.4f, 99th percentile %.4f, largest %.4f"
       % (np.median(difference), np.percentile(difference, 99), difference.max()))
-checks.expect(np.percentile(difference, 99) < 3.0 / 255.0,
-              "the screen shows the composite in the angiogram's pixels (99th percentile %.4f)" % np.percentile(difference, 99))
+checks.expect(np.percentile(difference, 99) < 3.0 / 255.0 and difference.max() < WORST_ON_SCREEN,
+              "the screen shows the composite in the angiogram's pixels (99th percentile %.4f, worst %.4f)"
+              % (np.percentile(difference, 99), difference.max()))
 if args.output:
     import os
     os.makedirs(args.output, exist_ok=True)
@@ -107,11 +115,13 @@ Render(view)
 shaded = screen()
 expected = composite_of("Shaded")
 difference = np.abs(shaded[inner] - expected[inner]).max(axis=2)
-print("Shaded on screen vs Over Projection: 95th percentile %.4f, 99th %.4f; pyramid executions %d"
-      % (np.percentile(difference, 95), np.percentile(difference, 99), runs["pyramid"]))
+print("Shaded on screen vs Over Projection: 95th percentile %.4f, 99th %.4f, largest %.4f; pyramid executions %d"
+      % (np.percentile(difference, 95), np.percentile(difference, 99), difference.max(), runs["pyramid"]))
 # The shaded image has sharp one-pixel rings (the skin crossing the slices): a few pixels on
 # their edges differ by a texel in the rasteriser; 95 % of the pixels agree to a byte or so.
-checks.expect(np.percentile(difference, 95) < 3.0 / 255.0, "the shaded composite on screen (%.4f)" % np.percentile(difference, 95))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and difference.max() < WORST_ON_SCREEN,
+              "the shaded composite on screen (95th percentile %.4f, worst %.4f)"
+              % (np.percentile(difference, 95), difference.max()))
 checks.expect(runs["pyramid"] == 0, "no re-warp for a transfer function or mode change (%d)" % runs["pyramid"])
 
 # A plain volume (the localised CT) is composited in the view's own perspective camera: the
@@ -154,10 +164,11 @@ expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetAr
     e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
 inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
 difference = np.abs(free[inside] - expected[inside]).max(axis=2)
-print("free camera on screen vs Over Projection of its pyramid: median %.4f, 95th percentile %.4f"
-      % (np.median(difference), np.percentile(difference, 95)))
-checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
-              "a plain volume is composited in the view's camera (95th percentile %.4f)" % np.percentile(difference, 95))
+print("free camera on screen vs Over Projection of its pyramid: median %.4f, 95th percentile %.4f, largest %.4f"
+      % (np.median(difference), np.percentile(difference, 95), difference.max()))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and difference.max() < WORST_ON_SCREEN,
+              "a plain volume is composited in the view's camera (95th percentile %.4f, worst %.4f)"
+              % (np.percentile(difference, 95), difference.max()))
 
 # A composite pixel step warps every second view pixel's ray: the screen is then Over Projection of
 # the step-2 pyramid of the same camera, interpolated onto every pixel.
@@ -181,10 +192,11 @@ expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetAr
     e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
 inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
 difference = np.abs(stepped[inside] - expected[inside]).max(axis=2)
-print("composite pixel step 2 on screen vs Over Projection of the step-2 pyramid: 95th percentile %.4f;"
-      " a new view in %.2f s (step 1: %.2f s)" % (np.percentile(difference, 95), warp_time[2], warp_time[1]))
-checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
-              "the stepped composite is the step-2 pyramid's (95th percentile %.4f)" % np.percentile(difference, 95))
+print("composite pixel step 2 on screen vs Over Projection of the step-2 pyramid: 95th percentile %.4f, largest %.4f;"
+      " a new view in %.2f s (step 1: %.2f s)" % (np.percentile(difference, 95), difference.max(), warp_time[2], warp_time[1]))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and difference.max() < WORST_ON_SCREEN,
+              "the stepped composite is the step-2 pyramid's (95th percentile %.4f, worst %.4f)"
+              % (np.percentile(difference, 95), difference.max()))
 
 # The composite's antialiasing reaches its pyramid: the Gaussian at step 2, where a pixel pair
 # covers most of a voxel and it blurs the volume, is Over Projection of the same Gaussian pyramid.
@@ -200,11 +212,12 @@ expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetAr
     e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
 difference = np.abs(blurred[inside] - expected[inside]).max(axis=2)
 changed = np.abs(blurred[inside] - stepped[inside]).max()
-print("Gaussian composite antialiasing (sigma %.3f mm): 95th percentile %.4f against Over Projection; "
-      "%.4f from the default" % (sigma, np.percentile(difference, 95), changed))
+print("Gaussian composite antialiasing (sigma %.3f mm): 95th percentile %.4f, largest %.4f against Over Projection; "
+      "%.4f from the default" % (sigma, np.percentile(difference, 95), difference.max(), changed))
 checks.expect(sigma > 0 and changed > 2.0 / 255.0, "the Gaussian acts here (sigma %.3f mm)" % sigma)
-checks.expect(np.percentile(difference, 95) < 3.0 / 255.0,
-              "the composite takes its pyramid's antialiasing (95th percentile %.4f)" % np.percentile(difference, 95))
+checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and difference.max() < WORST_ON_SCREEN,
+              "the composite takes its pyramid's antialiasing (95th percentile %.4f, worst %.4f)"
+              % (np.percentile(difference, 95), difference.max()))
 plain.CompositeAntialiasing = "Supersampled"
 free_pyramid.Antialiasing = "Supersampled"
 plain.CompositePixelStep = 1

@@ -227,10 +227,13 @@ unmasked, _ = image_of(colour)
 a_mask, _ = image_of(masked)
 a_matte, _ = image_of(matted)
 gap = np.abs(a_mask - a_matte).max(axis=2)
-print("mask (feathered label volume) vs sphere matte: RMS %.4f, 99th percentile %.4f; unmasked differs by %.3f"
-      % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), np.abs(unmasked - a_matte).max()))
-checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - a_matte).max() > 0.2,
-              "a feathered label mask keeps what the feathered sphere matte keeps (RMS %.4f)" % np.sqrt((gap ** 2).mean()))
+print("mask (feathered label volume) vs sphere matte: RMS %.4f, 99th percentile %.4f, largest %.4f; unmasked differs by %.3f"
+      % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), gap.max(), np.abs(unmasked - a_matte).max()))
+# The label mask is sampled on the pyramid's grid, the matte is analytic: they differ most where the
+# feather crosses a voxel (0.03 measured); a sphere in the wrong place differs by up to 1.
+checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and gap.max() < 0.1 and np.abs(unmasked - a_matte).max() > 0.2,
+              "a feathered label mask keeps what the feathered sphere matte keeps (RMS %.4f, worst %.4f)"
+              % (np.sqrt((gap ** 2).mean()), gap.max()))
 
 # 5b. A box matte placed by ParaView's Box (position, rotation, length) keeps what a box label mask
 # of the same frame box keeps: a 90 x 60 x 70 mm box turned 25 degrees about z.
@@ -253,10 +256,14 @@ box_matted.MatteShape.Length = [90.0, 60.0, 70.0]
 b_mask, _ = image_of(box_masked)
 b_matte, _ = image_of(box_matted)
 gap = np.abs(b_mask - b_matte).max(axis=2)
-print("box mask vs ParaView Box matte: RMS %.4f, 99th percentile %.4f; unmasked differs by %.3f"
-      % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), np.abs(unmasked - b_matte).max()))
-checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and np.abs(unmasked - b_matte).max() > 0.2,
-              "a turned box matte keeps what the same box as a label mask keeps (RMS %.4f)" % np.sqrt((gap ** 2).mean()))
+print("box mask vs ParaView Box matte: RMS %.4f, 99th percentile %.4f, largest %.4f; unmasked differs by %.3f"
+      % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), gap.max(), np.abs(unmasked - b_matte).max()))
+# At the turned box's edges and corners the voxelised label mask and the analytic box differ by a
+# large part of the feather's step (0.31 measured at the worst pixel), so the RMS is the contract
+# there; the worst-pixel bound still catches a box moved or turned by a voxel's worth.
+checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and gap.max() < 0.5 and np.abs(unmasked - b_matte).max() > 0.2,
+              "a turned box matte keeps what the same box as a label mask keeps (RMS %.4f, worst %.4f)"
+              % (np.sqrt((gap ** 2).mean()), gap.max()))
 
 # 6. Material fractions: the opacity mixes linearly between neighbouring materials, so the
 # accumulated opacity equals that of an opacity map through the same points.
