@@ -164,8 +164,6 @@ def held_error(P_true, P_found, held):
 
 
 models = ("Automatic", "Pinhole", "Projective")
-frame_in, pixels_in = point_set([[0.0, 0.0, 0.0]], ["M00"]), point_set([[0.0, 0.0, 0.0]], ["M00"])
-cameras = {m: AngiogramCamera(Input=frame_in, Markers=pixels_in, CameraModel=m) for m in models}
 print()
 print("Model choice on %d randomised C-arm scenes each (8-30 markers, 0.1-1 px noise, narrow and wide"
       " cones, a quarter nearly flat; noise given in half): mean held-out error / the true model's" % args.scenes)
@@ -177,12 +175,11 @@ for label, aspect, truth in (("square pixels", 1.0, "Pinhole"), ("pixels 4% tall
     for i in range(args.scenes):
         markers, pixels, P_true, held, noise = random_scene(rng, aspect)
         labels = ["M%02d" % k for k in range(len(markers))]
-        for producer, points in ((frame_in, markers), (pixels_in, np.c_[pixels, np.zeros(len(pixels))])):
-            producer.GetClientSideObject().SetOutput(point_set(points, labels).GetClientSideObject().GetOutputDataObject(0))
-            producer.MarkModified(producer)
+        frame_in, pixels_in = point_set(markers, labels), point_set(np.c_[pixels, np.zeros(len(pixels))], labels)
         for m in models:
-            cameras[m].PixelNoise = noise if i % 2 else 0.0
-            algorithm = cameras[m].GetClientSideObject()
+            camera = AngiogramCamera(Input=frame_in, Markers=pixels_in, CameraModel=m, ImageSize=[1024, 1024],
+                                     PixelNoise=noise if i % 2 else 0.0)
+            algorithm = camera.GetClientSideObject()
             t, _ = best_of(lambda: (algorithm.Modified(), algorithm.Update()), 1)
             seconds += t
             table = algorithm.GetOutputDataObject(0)
@@ -191,6 +188,9 @@ for label, aspect, truth in (("square pixels", 1.0, "Pinhole"), ("pixels 4% tall
             if m == "Automatic":
                 name = table.GetColumnByName("CameraModel").GetValue(0)
                 chosen[name] = chosen.get(name, 0) + 1
+            Delete(camera)
+        Delete(frame_in)
+        Delete(pixels_in)
     print("%-28s %10.3f %10.3f %11.3f %9.2f  %s" % (label, sums["Automatic"] / sums[truth], sums["Pinhole"] / sums[truth],
                                                   sums["Projective"] / sums[truth], 1e3 * seconds / args.scenes,
                                                   ", ".join("%s %d" % kv for kv in sorted(chosen.items()))))
