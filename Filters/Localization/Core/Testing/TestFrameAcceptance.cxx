@@ -3,6 +3,7 @@
 #include "SyntheticSections.h"
 #include "afFrameAcceptance.h"
 #include "afFrameLocalization.h"
+#include "afLocalizerAssignment.h"
 
 #include <gtest/gtest.h>
 
@@ -102,6 +103,36 @@ TEST(FrameAcceptance, RefusesEveryShippedFrameReadAsAnotherAndNamesTheRightOne)
       EXPECT_EQ(af::SuggestFrameModel(points, "CT", tried, p), imaged);
     }
   }
+}
+
+// The reported case: a Leksell G box, pitched 26 degrees and rolled 20 in the scanner, read as BRW.
+// Oblique slices make the lateral plates' triples as long as BRW's; three of them fit a BRW reading
+// to under 3 mm RMS, hundreds of millimetres from the truth, and only warnings said so.
+TEST(FrameAcceptance, RefusesALeksellBoxThatFitsBrwToUnderThreeMillimetres)
+{
+  const af::FrameModel leksell = Model("LeksellG");
+  const af::FrameModel brw = Model("BRW");
+  Acquisition a = NominalCt(leksell, Vec3(26, 20, 0), 120);
+  a.Noise = 0.2;
+  const std::vector<af::RodPoint> points = aftest::Sections(leksell, a);
+  const af::FrameLocalizationParams p = ParamsWithStack(brw, a);
+  af::FrameLocalizationResult r;
+  std::string error;
+  ASSERT_FALSE(af::LocalizeFrame(points, brw, p, r, error));
+  const double off = PoseError(leksell, r.FrameFromScanner, a.ScannerFromFrame);
+  const double degrees = af::RotationAngleBetween(
+    af::NearestRotation(r.FrameFromScanner), a.ScannerFromFrame.topLeftCorner<3, 3>().transpose());
+  std::cout << "Leksell G read as BRW: " << r.RmsResidual << " mm RMS, " << off << " mm and "
+            << degrees << " degrees from the truth; " << error << "\n";
+  EXPECT_LT(r.RmsResidual, p.AssignmentTolerance)
+    << "the case needs a wrong fit that the residual alone passes";
+  EXPECT_GT(off, 100.0);
+  EXPECT_NE(error.find("refused the fit of frame model \"BRW\""), std::string::npos) << error;
+  EXPECT_NE(error.find("slices that cut it under this fit"), std::string::npos) << error;
+  EXPECT_EQ(af::SuggestFrameModel(points, "CT", "BRW", p), "LeksellG");
+  // The right model, on the same sections, is accepted.
+  EXPECT_TRUE(af::LocalizeFrame(points, leksell, ParamsWithStack(leksell, a), r, error)) << error;
+  EXPECT_LE(PoseError(leksell, r.FrameFromScanner, a.ScannerFromFrame), 0.5);
 }
 
 TEST(FrameAcceptance, RefusesAFitThatLeavesMoreThanARodDiameterSayingWhy)
