@@ -54,8 +54,8 @@ const char* CameraModelName(CameraModel model)
   return "Unknown";
 }
 
-bool EstimateProjectionDLT(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels, Mat34& P,
-                           std::string& error)
+bool EstimateProjectionDLT(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
+                           Mat34& P, std::string& error)
 {
   const std::size_t n = frame.size();
   if (n != pixels.size())
@@ -172,7 +172,8 @@ namespace
 /// Reprojection errors of all markers under a refined fit of the markers in `use`, with the
 /// model the caller asked for (Pinhole for Automatic, Known Intrinsics when they are known).
 bool TrialErrors(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
-                 const CameraFitOptions& options, const std::vector<int>& use, std::vector<double>& errors)
+                 const CameraFitOptions& options, const std::vector<int>& use,
+                 std::vector<double>& errors)
 {
   std::vector<Vec3> X;
   std::vector<Vec2> x;
@@ -232,7 +233,8 @@ bool RobustInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixe
 {
   const int n = static_cast<int>(frame.size());
   const CameraModel model = options.Model != CameraModel::Automatic ? options.Model
-    : options.HasKnownIntrinsics ? CameraModel::KnownIntrinsics : CameraModel::Pinhole;
+    : options.HasKnownIntrinsics                                    ? CameraModel::KnownIntrinsics
+                                                                    : CameraModel::Pinhole;
   // Two markers may be left out while the rest still over-determine the camera.
   const bool leaveTwo = 2 * (n - 2) - CameraModelDegrees(model) >= 3;
   std::vector<std::vector<int>> trials;
@@ -341,7 +343,8 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
             "angiogram's metadata or the properties)";
     return false;
   }
-  if (!(options.InlierThreshold > 0) || options.PixelNoise < 0 || !std::isfinite(options.PixelNoise) ||
+  if (!(options.InlierThreshold > 0) || options.PixelNoise < 0 ||
+      !std::isfinite(options.PixelNoise) ||
       !(options.FalseAlarmRate > 0 && options.FalseAlarmRate < 0.5) ||
       !(options.MetadataFalseAlarmRate > 0 && options.MetadataFalseAlarmRate < 0.5))
   {
@@ -419,7 +422,8 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   // Each model from the DLT camera and from every larger model's fit: a smaller model's least
   // squares must not stop in a local minimum above what the larger fit hands it, or the test
   // between them sees a misfit that is not there.
-  const auto constrain = [&](CameraState s, CameraModel model) {
+  const auto constrain = [&](CameraState s, CameraModel model)
+  {
     if (model == CameraModel::Pinhole)
     {
       s.Fu = s.Fv = 0.5 * (s.Fu + s.Fv);
@@ -447,12 +451,16 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
         starts.push_back(constrain(f.State, model));
       }
     }
-    if (model == CameraModel::KnownIntrinsics && fits.empty() && 2 * use.size() > 9)
+    // A model asked for alone starts from the next larger model's fit as well, as in Automatic.
+    const CameraModel larger =
+      model == CameraModel::KnownIntrinsics ? CameraModel::Pinhole : CameraModel::Projective;
+    if (fits.empty() && model != CameraModel::Projective &&
+        2 * use.size() > static_cast<std::size_t>(CameraModelDegrees(larger)))
     {
-      CameraState pinhole = constrain(initial, CameraModel::Pinhole);
+      CameraState state = constrain(initial, larger);
       int ignored = 0;
-      Refine(pinhole, CameraModel::Pinhole, frame, pixels, use, options.MaxIterations, ignored);
-      starts.push_back(constrain(pinhole, model));
+      Refine(state, larger, frame, pixels, use, options.MaxIterations, ignored);
+      starts.push_back(constrain(state, model));
     }
     ModelFit best;
     best.Model = model;
@@ -460,7 +468,8 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     for (CameraState state : starts)
     {
       int iterations = 0;
-      const double cost = Refine(state, model, frame, pixels, use, options.MaxIterations, iterations);
+      const double cost =
+        Refine(state, model, frame, pixels, use, options.MaxIterations, iterations);
       if (cost < best.Cost)
       {
         best.State = state;
@@ -482,8 +491,8 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     {
       costs.push_back({ f.Model, f.Cost, f.Valid });
     }
-    const ModelChoice choice = ChooseCameraModel(costs, m, options.PixelNoise, options.FalseAlarmRate,
-                                                 options.MetadataFalseAlarmRate);
+    const ModelChoice choice = ChooseCameraModel(
+      costs, m, options.PixelNoise, options.FalseAlarmRate, options.MetadataFalseAlarmRate);
     chosen = &fits[choice.Index];
     fit.Reason = choice.Reason;
   }
@@ -538,8 +547,8 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   }
   fit.RmsPx = std::sqrt(inlierSum / use.size());
   const int k = CameraModelDegrees(fit.Model);
-  fit.PixelNoise = options.PixelNoise > 0 ? options.PixelNoise
-                                          : std::sqrt(chosen->Cost / std::max(1.0, m - k));
+  fit.PixelNoise =
+    options.PixelNoise > 0 ? options.PixelNoise : std::sqrt(chosen->Cost / std::max(1.0, m - k));
   const Eigen::MatrixXd J = Jacobian(st, fit.Model, frame, pixels, use);
   // Condition number of the column-scaled Jacobian: which parameter the markers barely fix.
   Eigen::MatrixXd scaled = J;
@@ -555,12 +564,13 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   {
     int worst = 0;
     svd.matrixV().col(k - 1).cwiseAbs().maxCoeff(&worst);
-    fit.Warnings.push_back("the markers barely determine the " + std::string(ParameterName(fit.Model, worst)) +
-                           " (condition number " + Fixed(fit.ConditionNumber, 0) +
+    fit.Warnings.push_back("the markers barely determine the " +
+                           std::string(ParameterName(fit.Model, worst)) + " (condition number " +
+                           Fixed(fit.ConditionNumber, 0) +
                            "); fix it from the metadata (Known Intrinsics) or add markers");
   }
-  const Eigen::MatrixXd covariance =
-    fit.PixelNoise * fit.PixelNoise * (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd covariance = fit.PixelNoise * fit.PixelNoise *
+    (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
   fit.SourceCovariance = covariance.bottomRightCorner<3, 3>();
   if (fit.Model == CameraModel::Projective)
   {
@@ -586,8 +596,9 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   }
   if (2 * use.size() - k < 2)
   {
-    fit.Warnings.push_back("only " + std::to_string(use.size()) + " markers for " + std::to_string(k) +
-                           " parameters: the residual cannot show the noise or a mislabelled marker");
+    fit.Warnings.push_back(
+      "only " + std::to_string(use.size()) + " markers for " + std::to_string(k) +
+      " parameters: the residual cannot show the noise or a mislabelled marker");
   }
   return true;
 }
