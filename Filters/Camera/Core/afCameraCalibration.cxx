@@ -1,4 +1,5 @@
 #include "afCameraCalibration.h"
+#include "afCameraModelSelection.h"
 #include "afCameraRefinement.h"
 
 #include <Eigen/Cholesky>
@@ -53,8 +54,8 @@ const char* CameraModelName(CameraModel model)
   return "Unknown";
 }
 
-bool EstimateProjectionDLT(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels, Mat34& P,
-                           std::string& error)
+bool EstimateProjectionDLT(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
+                           Mat34& P, std::string& error)
 {
   const std::size_t n = frame.size();
   if (n != pixels.size())
@@ -171,7 +172,8 @@ namespace
 /// Reprojection errors of all markers under a refined fit of the markers in `use`, with the
 /// model the caller asked for (Pinhole for Automatic, Known Intrinsics when they are known).
 bool TrialErrors(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
-                 const CameraFitOptions& options, const std::vector<int>& use, std::vector<double>& errors)
+                 const CameraFitOptions& options, const std::vector<int>& use,
+                 std::vector<double>& errors)
 {
   std::vector<Vec3> X;
   std::vector<Vec2> x;
@@ -231,7 +233,8 @@ bool RobustInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixe
 {
   const int n = static_cast<int>(frame.size());
   const CameraModel model = options.Model != CameraModel::Automatic ? options.Model
-    : options.HasKnownIntrinsics ? CameraModel::KnownIntrinsics : CameraModel::Pinhole;
+    : options.HasKnownIntrinsics                                    ? CameraModel::KnownIntrinsics
+                                                                    : CameraModel::Pinhole;
   // Two markers may be left out while the rest still over-determine the camera.
   const bool leaveTwo = 2 * (n - 2) - CameraModelDegrees(model) >= 3;
   std::vector<std::vector<int>> trials;
@@ -340,9 +343,13 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
             "angiogram's metadata or the properties)";
     return false;
   }
-  if (!(options.InlierThreshold > 0) || options.PixelNoise < 0 || !std::isfinite(options.PixelNoise))
+  if (!(options.InlierThreshold > 0) || options.PixelNoise < 0 ||
+      !std::isfinite(options.PixelNoise) ||
+      !(options.FalseAlarmRate > 0 && options.FalseAlarmRate < 0.5) ||
+      !(options.MetadataFalseAlarmRate > 0 && options.MetadataFalseAlarmRate < 0.5))
   {
-    error = "the inlier threshold must be positive and the pixel noise 0 (estimate) or positive";
+    error = "the inlier threshold must be positive, the pixel noise 0 (estimate) or positive and "
+            "the false-alarm rates between 0 and 0.5";
     return false;
   }
 
@@ -412,57 +419,82 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     error = "too few markers for the " + std::string(CameraModelName(models.front())) + " model";
     return false;
   }
-  std::vector<ModelFit> fits;
-  for (CameraModel model : models)
+  // Each model from the DLT camera and from every larger model's fit: a smaller model's least
+  // squares must not stop in a local minimum above what the larger fit hands it, or the test
+  // between them sees a misfit that is not there.
+  const auto constrain = [&](CameraState s, CameraModel model)
   {
-    ModelFit mf;
-    mf.Model = model;
-    mf.State = initial;
     if (model == CameraModel::Pinhole)
     {
-      mf.State.Fu = mf.State.Fv = 0.5 * (initial.Fu + initial.Fv);
-      mf.State.Skew = 0.0;
+      s.Fu = s.Fv = 0.5 * (s.Fu + s.Fv);
+      s.Skew = 0.0;
     }
     else if (model == CameraModel::KnownIntrinsics)
     {
       const Mat3& K = options.KnownK;
-      mf.State.Fu = fit.Mirrored ? -K(0, 0) : K(0, 0);
-      mf.State.Skew = fit.Mirrored ? -K(0, 1) : K(0, 1);
-      mf.State.U0 = fit.Mirrored ? -K(0, 2) : K(0, 2);
-      mf.State.Fv = K(1, 1);
-      mf.State.V0 = K(1, 2);
+      s.Fu = fit.Mirrored ? -K(0, 0) : K(0, 0);
+      s.Skew = fit.Mirrored ? -K(0, 1) : K(0, 1);
+      s.U0 = fit.Mirrored ? -K(0, 2) : K(0, 2);
+      s.Fv = K(1, 1);
+      s.V0 = K(1, 2);
     }
-    mf.Cost = Refine(mf.State, model, frame, pixels, use, options.MaxIterations, mf.Iterations);
-    mf.Valid = std::isfinite(mf.Cost);
-    fits.push_back(mf);
+    return s;
+  };
+  std::vector<ModelFit> fits;
+  for (CameraModel model : models)
+  {
+    std::vector<CameraState> starts = { constrain(initial, model) };
+    for (const ModelFit& f : fits)
+    {
+      if (f.Valid)
+      {
+        starts.push_back(constrain(f.State, model));
+      }
+    }
+    // A model asked for alone starts from the next larger model's fit as well, as in Automatic.
+    const CameraModel larger =
+      model == CameraModel::KnownIntrinsics ? CameraModel::Pinhole : CameraModel::Projective;
+    if (fits.empty() && model != CameraModel::Projective &&
+        2 * use.size() > static_cast<std::size_t>(CameraModelDegrees(larger)))
+    {
+      CameraState state = constrain(initial, larger);
+      int ignored = 0;
+      Refine(state, larger, frame, pixels, use, options.MaxIterations, ignored);
+      starts.push_back(constrain(state, model));
+    }
+    ModelFit best;
+    best.Model = model;
+    best.Cost = std::numeric_limits<double>::infinity();
+    for (CameraState state : starts)
+    {
+      int iterations = 0;
+      const double cost =
+        Refine(state, model, frame, pixels, use, options.MaxIterations, iterations);
+      if (cost < best.Cost)
+      {
+        best.State = state;
+        best.Cost = cost;
+        best.Iterations = iterations;
+      }
+    }
+    best.Valid = std::isfinite(best.Cost);
+    fits.push_back(best);
   }
 
-  // Automatic: the smallest geometric AIC, J + 2 k sigma^2 (Kanatani), sigma^2 from the pixel
-  // noise when given, else from the projective fit's residual.
+  // Automatic: the least model that no larger one beats by more than the pixel noise explains.
   const double m = 2.0 * use.size();
-  double sigma2 = options.PixelNoise * options.PixelNoise;
-  if (!(sigma2 > 0))
-  {
-    sigma2 = fits[0].Cost / std::max(1.0, m - CameraModelDegrees(fits[0].Model));
-  }
   const ModelFit* chosen = &fits[0];
   if (fits.size() > 1)
   {
-    std::ostringstream why;
-    why << "geometric AIC (J + 2 k sigma^2, sigma " << Fixed(std::sqrt(sigma2), 3) << " px):";
-    double best = std::numeric_limits<double>::infinity();
+    std::vector<ModelCost> costs;
     for (const ModelFit& f : fits)
     {
-      const double aic = f.Cost + 2.0 * CameraModelDegrees(f.Model) * sigma2;
-      why << " " << CameraModelName(f.Model) << " " << Fixed(aic, 2) << " (RMS "
-          << Fixed(std::sqrt(f.Cost / (0.5 * m)), 3) << " px)";
-      if (f.Valid && aic < best)
-      {
-        best = aic;
-        chosen = &f;
-      }
+      costs.push_back({ f.Model, f.Cost, f.Valid });
     }
-    fit.Reason = std::string(CameraModelName(chosen->Model)) + " has the smallest " + why.str();
+    const ModelChoice choice = ChooseCameraModel(
+      costs, m, options.PixelNoise, options.FalseAlarmRate, options.MetadataFalseAlarmRate);
+    chosen = &fits[choice.Index];
+    fit.Reason = choice.Reason;
   }
   else
   {
@@ -515,8 +547,8 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   }
   fit.RmsPx = std::sqrt(inlierSum / use.size());
   const int k = CameraModelDegrees(fit.Model);
-  fit.PixelNoise = options.PixelNoise > 0 ? options.PixelNoise
-                                          : std::sqrt(chosen->Cost / std::max(1.0, m - k));
+  fit.PixelNoise =
+    options.PixelNoise > 0 ? options.PixelNoise : std::sqrt(chosen->Cost / std::max(1.0, m - k));
   const Eigen::MatrixXd J = Jacobian(st, fit.Model, frame, pixels, use);
   // Condition number of the column-scaled Jacobian: which parameter the markers barely fix.
   Eigen::MatrixXd scaled = J;
@@ -532,12 +564,13 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   {
     int worst = 0;
     svd.matrixV().col(k - 1).cwiseAbs().maxCoeff(&worst);
-    fit.Warnings.push_back("the markers barely determine the " + std::string(ParameterName(fit.Model, worst)) +
-                           " (condition number " + Fixed(fit.ConditionNumber, 0) +
+    fit.Warnings.push_back("the markers barely determine the " +
+                           std::string(ParameterName(fit.Model, worst)) + " (condition number " +
+                           Fixed(fit.ConditionNumber, 0) +
                            "); fix it from the metadata (Known Intrinsics) or add markers");
   }
-  const Eigen::MatrixXd covariance =
-    fit.PixelNoise * fit.PixelNoise * (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd covariance = fit.PixelNoise * fit.PixelNoise *
+    (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
   fit.SourceCovariance = covariance.bottomRightCorner<3, 3>();
   if (fit.Model == CameraModel::Projective)
   {
@@ -563,8 +596,9 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   }
   if (2 * use.size() - k < 2)
   {
-    fit.Warnings.push_back("only " + std::to_string(use.size()) + " markers for " + std::to_string(k) +
-                           " parameters: the residual cannot show the noise or a mislabelled marker");
+    fit.Warnings.push_back(
+      "only " + std::to_string(use.size()) + " markers for " + std::to_string(k) +
+      " parameters: the residual cannot show the noise or a mislabelled marker");
   }
   return true;
 }
