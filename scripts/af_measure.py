@@ -231,6 +231,22 @@ def insert_rods(values, spacing, scanner_from_frame, localizers, value, samples=
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
+def centred_head_ct_image(dtype=np.float32):
+    """The head CT as a vtkImageData centred on its own origin (array "ImageScalars" of `dtype`),
+    with its spacing (x, y, z) mm and HU (z, y, x)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    hu, spacing = head_ct()
+    image = vtkImageData()
+    image.SetDimensions(hu.shape[2], hu.shape[1], hu.shape[0])
+    image.SetSpacing(spacing)
+    image.SetOrigin([-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)])
+    array = numpy_to_vtk(hu.ravel().astype(dtype), deep=1)
+    array.SetName("ImageScalars")
+    image.GetPointData().SetScalars(array)
+    return image, hu, spacing
+
+
 def head_ct():
     """(HU as float32 (z, y, x), spacing (x, y, z) mm) of the InVesalius "Cranium" head CT."""
     path = os.path.join(ROOT, "data/invesalius/usr/share/doc/invesalius-examples/examples/Cranium.inv3")

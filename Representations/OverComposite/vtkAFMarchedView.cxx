@@ -41,7 +41,8 @@ bool MarchedView::PrepareVolume(vtkImageData* volume)
   return true;
 }
 
-MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& P, const Settings& s)
+MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& P,
+                                         const Settings& s)
 {
   const auto start = std::chrono::steady_clock::now();
   this->Message.clear();
@@ -104,16 +105,17 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
   // March the rays, rows in parallel.
   const af::PyramidGeometry& pyramid = this->Geometry;
   const af::CompositeTables tables = af::PrepareComposite(composite);
-  const af::RayMarch march(this->Voxels, this->Grid, this->Bricks, pyramid, params, composite, tables);
+  const af::RayMarch march(this->Voxels, this->Grid, this->Bricks, pyramid, params, composite,
+                           tables);
   const int components = af::CompositeComponents(composite.Mode);
   const bool coarse = pyramid.PixelStep > 1;
   std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
   rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
   std::atomic<std::size_t> samples{ 0 };
   vtkSMPTools::For(0, pyramid.Height(), 4,
-                   [&](vtkIdType begin, vtkIdType end)
-                   {
-                     samples += march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
+                   [&](vtkIdType begin, vtkIdType end) {
+                     samples +=
+                       march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
                    });
 
   // Onto every view pixel the rays span.

@@ -15,9 +15,8 @@ import sys
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkCommonMath import vtkMatrix4x4
 from vtkmodules.vtkCommonSystem import vtkTimerLog
 from vtkmodules.vtkCommonTransforms import vtkPerspectiveTransform
@@ -25,7 +24,7 @@ from vtkmodules.vtkImagingCore import vtkImageReslice
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import best_of, c_arm_camera, camera_table, field_matrix, head_ct, source_of  # noqa: E402
+from af_measure import best_of, c_arm_camera, camera_table, centred_head_ct_image, field_matrix, source_of  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -38,14 +37,7 @@ args = parser.parse_args()
 LoadPlugin(args.plugin, remote=False, ns=globals())
 SIZE = 512
 
-hu, spacing = head_ct()
-image = vtkImageData()
-image.SetDimensions(hu.shape[2], hu.shape[1], hu.shape[0])
-image.SetSpacing(spacing)
-image.SetOrigin([-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)])
-array = numpy_to_vtk(hu.ravel().astype(np.int16), deep=1)
-array.SetName("ImageScalars")
-image.GetPointData().SetScalars(array)
+image, hu, spacing = centred_head_ct_image(np.int16)
 volume = source_of(image)
 P, _, _, _ = c_arm_camera([0, 0, 0], [0, 1, 0], [0, 0, -1], 750.0, 1000.0 / 0.4, (SIZE, SIZE))
 table = camera_table(P, (SIZE, SIZE))

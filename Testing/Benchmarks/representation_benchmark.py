@@ -16,13 +16,12 @@ import sys
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import black_view, head_ct, source_of, write_png  # noqa: E402
+from af_measure import black_view, centred_head_ct_image, source_of, write_png  # noqa: E402
 
 from paraview.simple import *  # noqa: E402
 
@@ -35,14 +34,7 @@ args = parser.parse_args()
 LoadPlugin(args.plugin, remote=False, ns=globals())
 SIZE = 512
 
-hu, spacing = head_ct()
-image = vtkImageData()
-image.SetDimensions(hu.shape[2], hu.shape[1], hu.shape[0])
-image.SetSpacing(spacing)
-image.SetOrigin([-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)])
-array = numpy_to_vtk(hu.ravel(), deep=1)
-array.SetName("ImageScalars")
-image.GetPointData().SetScalars(array)
+image, hu, spacing = centred_head_ct_image()
 volume = source_of(image)
 
 LO, HI = -1000.0, 2000.0

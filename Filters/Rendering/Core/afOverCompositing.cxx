@@ -164,6 +164,27 @@ bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endA
   return true;
 }
 
+double Lighting(const CompositeParams& p, const Vec3& g, const Vec3& direction)
+{
+  double light = p.Ambient;
+  const double magnitude = g.norm();
+  if (!(magnitude > 0))
+  {
+    return light + p.Diffuse; // no surface: lit as if facing the light
+  }
+  const Vec3 normal = g / magnitude;
+  const Vec3 view = -direction.normalized();
+  for (const CompositeLight& l : p.Lights)
+  {
+    const Vec3 L = l.AtViewer ? view : Vec3(l.Direction.normalized());
+    const double diffuse = std::abs(normal.dot(L));
+    const Vec3 half = (L + view).normalized();
+    const double specular = p.Specular > 0 ? std::pow(std::abs(normal.dot(half)), p.SpecularPower) : 0.0;
+    light += l.Intensity * (p.Diffuse * diffuse + p.Specular * specular);
+  }
+  return light;
+}
+
 const char* CompositeModeName(CompositeMode mode)
 {
   switch (mode)
@@ -663,26 +684,7 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
           }
           else
           {
-            double light = p.Ambient;
-            if (magnitude > 0)
-            {
-              const Vec3 normal = g / magnitude;
-              const Vec3 view = -direction[ii].normalized();
-              for (const CompositeLight& l : p.Lights)
-              {
-                const Vec3 L = l.AtViewer ? view : Vec3(l.Direction.normalized());
-                const double diffuse = std::abs(normal.dot(L));
-                const Vec3 half = (L + view).normalized();
-                const double specular =
-                  p.Specular > 0 ? std::pow(std::abs(normal.dot(half)), p.SpecularPower) : 0.0;
-                light += l.Intensity * (p.Diffuse * diffuse + p.Specular * specular);
-              }
-            }
-            else
-            {
-              light += p.Diffuse; // no surface: lit as if facing the light
-            }
-            shade *= light;
+            shade *= Lighting(p, g, direction[ii]);
           }
         }
         if (!(tau > 0.0))

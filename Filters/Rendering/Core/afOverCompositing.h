@@ -137,6 +137,11 @@ struct CompositeParams
 /// endAtOuterSamples, within them (up to the resamplers' tolerance of 1e-6 voxel).
 bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples);
 
+/// Shaded: the light a sample with gradient g (frame mm) on a ray of direction `direction` receives,
+/// ambient + for each light diffuse |N.L| + specular |N.H|^n (N = g / |g|, two-sided; the light at
+/// the viewer along -direction); ambient + diffuse where g is zero (no surface).
+double Lighting(const CompositeParams& params, const Vec3& g, const Vec3& direction);
+
 /// "" when the parameters can be used, else what to fix (empty or unequal table arrays, a
 /// non-finite or empty range, opacities outside 0..1, no light for Shaded, a bad matte).
 std::string CheckComposite(const CompositeParams& params);

@@ -49,16 +49,18 @@ __attribute__((target("avx2"))) inline __m256 Lerp8(__m256 lo, __m256 hi, __m256
 /// voxels, and the scalar path's products and sums in the same order (AVX2 without FMA: nothing
 /// fuses), so every lane equals RayMarch::Interpolate.
 __attribute__((target("avx2"))) void InterpolateRow8(const BrickMap& bricks, const double row[3],
-                                                       const double step[3], int i, float* out)
+                                                     const double step[3], int i, float* out)
 {
-  const __m256d lanes[2] = { _mm256_set_pd(i + 3, i + 2, i + 1, i), _mm256_set_pd(i + 7, i + 6, i + 5, i + 4) };
+  const __m256d lanes[2] = { _mm256_set_pd(i + 3, i + 2, i + 1, i),
+                             _mm256_set_pd(i + 7, i + 6, i + 5, i + 4) };
   __m128i floors[3][2];
   __m128 fractions[3][2];
   for (int a = 0; a < 3; ++a)
   {
     for (int h = 0; h < 2; ++h)
     {
-      const __m256d x = _mm256_add_pd(_mm256_set1_pd(row[a]), _mm256_mul_pd(lanes[h], _mm256_set1_pd(step[a])));
+      const __m256d x =
+        _mm256_add_pd(_mm256_set1_pd(row[a]), _mm256_mul_pd(lanes[h], _mm256_set1_pd(step[a])));
       floors[a][h] = _mm256_cvttpd_epi32(x);
       fractions[a][h] = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(floors[a][h])));
     }
@@ -79,8 +81,10 @@ __attribute__((target("avx2"))) void InterpolateRow8(const BrickMap& bricks, con
                            _mm256_srli_epi32(f[0], BrickMap::Shift));
   __m256i base = _mm256_mullo_epi32(brick, _mm256_set1_epi32(S * S * S));
   base = _mm256_add_epi32(base, _mm256_and_si256(f[0], local));
-  base = _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
-  base = _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
+  base =
+    _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
+  base = _mm256_add_epi32(
+    base, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
   const float* voxels = bricks.Voxels.data();
   const __m256 a = Lerp8(Tap8(voxels, base, 0), Tap8(voxels, base, 1), tx);
   const __m256 b = Lerp8(Tap8(voxels, base, S), Tap8(voxels, base, S + 1), tx);
@@ -92,125 +96,8 @@ __attribute__((target("avx2"))) void InterpolateRow8(const BrickMap& bricks, con
 #endif
 } // namespace
 
-BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume)
-{
-  BrickMap map;
-  const int n[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
-  for (int a = 0; a < 3; ++a)
-  {
-    // Index floors 0 .. n - 2 (a sample's linear taps floor and floor + 1).
-    map.Bricks[a] = std::max(1, (n[a] - 2) / BrickMap::Size + 1);
-  }
-  const std::size_t count = static_cast<std::size_t>(map.Bricks[0]) * map.Bricks[1] * map.Bricks[2];
-  map.Minimum.assign(count, std::numeric_limits<float>::infinity());
-  map.Maximum.assign(count, -std::numeric_limits<float>::infinity());
-  const std::size_t sy = static_cast<std::size_t>(n[0]), sz = sy * n[1];
-  // A voxel v is read by the samples whose floors are v - 1 and v: bricks floor((v - 1) / 8) and
-  // floor(v / 8) on each axis.
-  const auto bricksOf = [&](int v, int a, int& first, int& last)
-  {
-    last = std::min(v / BrickMap::Size, map.Bricks[a] - 1);
-    first = v > 0 ? std::min((v - 1) / BrickMap::Size, map.Bricks[a] - 1) : 0;
-  };
-  for (int z = 0; z < n[2]; ++z)
-  {
-    int z0, z1;
-    bricksOf(z, 2, z0, z1);
-    for (int y = 0; y < n[1]; ++y)
-    {
-      int y0, y1;
-      bricksOf(y, 1, y0, y1);
-      const float* row = voxels + z * sz + y * sy;
-      for (int bx = 0; bx < map.Bricks[0]; ++bx)
-      {
-        // The voxels of this brick's x range in this row, [8 bx, 8 bx + 8].
-        const int x0 = bx * BrickMap::Size, x1 = std::min(n[0] - 1, x0 + BrickMap::Size);
-        float lo = row[x0], hi = row[x0];
-        bool nan = std::isnan(row[x0]);
-        for (int x = x0 + 1; x <= x1; ++x)
-        {
-          lo = std::min(lo, row[x]);
-          hi = std::max(hi, row[x]);
-          nan = nan || std::isnan(row[x]);
-        }
-        if (nan)
-        {
-          lo = hi = std::numeric_limits<float>::quiet_NaN();
-        }
-        for (int bz = z0; bz <= z1; ++bz)
-        {
-          for (int by = y0; by <= y1; ++by)
-          {
-            const std::size_t b = (static_cast<std::size_t>(bz) * map.Bricks[1] + by) * map.Bricks[0] + bx;
-            if (std::isnan(lo) || std::isnan(map.Minimum[b]))
-            {
-              map.Minimum[b] = map.Maximum[b] = std::numeric_limits<float>::quiet_NaN();
-              continue;
-            }
-            map.Minimum[b] = std::min(map.Minimum[b], lo);
-            map.Maximum[b] = std::max(map.Maximum[b], hi);
-          }
-        }
-      }
-    }
-  }
-
-  // The voxels brick by brick, with the next brick's first layer (clamped at the volume's end,
-  // where no interior sample reads it).
-  constexpr int S = BrickMap::Stored;
-  map.Voxels.resize(count * S * S * S);
-  for (int bz = 0; bz < map.Bricks[2]; ++bz)
-    for (int by = 0; by < map.Bricks[1]; ++by)
-      for (int bx = 0; bx < map.Bricks[0]; ++bx)
-      {
-        const std::size_t b = (static_cast<std::size_t>(bz) * map.Bricks[1] + by) * map.Bricks[0] + bx;
-        float* out = map.Voxels.data() + b * S * S * S;
-        for (int z = 0; z < S; ++z)
-        {
-          const int vz = std::min(n[2] - 1, bz * BrickMap::Size + z);
-          for (int y = 0; y < S; ++y)
-          {
-            const int vy = std::min(n[1] - 1, by * BrickMap::Size + y);
-            const float* row = voxels + vz * sz + vy * sy;
-            for (int x = 0; x < S; ++x)
-            {
-              *out++ = row[std::min(n[0] - 1, bx * BrickMap::Size + x)];
-            }
-          }
-        }
-      }
-  return map;
-}
-
-void AddBrickedGradients(BrickMap& map, const float* gradient, const GridGeometry& volume)
-{
-  const int n[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
-  constexpr int S = BrickMap::Stored;
-  const std::size_t count = static_cast<std::size_t>(map.Bricks[0]) * map.Bricks[1] * map.Bricks[2];
-  map.Gradients.resize(3 * count * S * S * S);
-  float* out = map.Gradients.data();
-  for (int bz = 0; bz < map.Bricks[2]; ++bz)
-    for (int by = 0; by < map.Bricks[1]; ++by)
-      for (int bx = 0; bx < map.Bricks[0]; ++bx)
-        for (int z = 0; z < S; ++z)
-        {
-          const int vz = std::min(n[2] - 1, bz * BrickMap::Size + z);
-          for (int y = 0; y < S; ++y)
-          {
-            const int vy = std::min(n[1] - 1, by * BrickMap::Size + y);
-            for (int x = 0; x < S; ++x)
-            {
-              const int vx = std::min(n[0] - 1, bx * BrickMap::Size + x);
-              const float* g = gradient + 3 * ((static_cast<std::size_t>(vz) * n[1] + vy) * n[0] + vx);
-              *out++ = g[0];
-              *out++ = g[1];
-              *out++ = g[2];
-            }
-          }
-        }
-}
-
-std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp, const CompositeParams& p)
+std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
+                       const CompositeParams& p)
 {
   if (pp.Interpolation != Kernel::Linear)
   {
@@ -233,8 +120,8 @@ std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp, 
 }
 
 RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickMap& bricks,
-                   const PyramidGeometry& pyramid, const PyramidParams& pp, const CompositeParams& p,
-                   const CompositeTables& tables)
+                   const PyramidGeometry& pyramid, const PyramidParams& pp,
+                   const CompositeParams& p, const CompositeTables& tables)
   : Voxels(voxels)
   , Volume(volume)
   , Bricks(bricks)
@@ -261,7 +148,8 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
   {
     this->Gradients.emplace(p.SourceGradient, p.SourceGrid);
     this->GradientFromIndex =
-      (p.SourceGrid.Spacing.cwiseInverse().asDiagonal() * p.SourceGrid.Direction.inverse()).transpose();
+      (p.SourceGrid.Spacing.cwiseInverse().asDiagonal() * p.SourceGrid.Direction.inverse())
+        .transpose();
   }
   this->Packed = tables.Packed.data();
   this->Entries = table.Entries();
@@ -304,7 +192,8 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
 
 void RayMarch::UseVectorKernel(bool on)
 {
-  this->Vector = on && PlainVectorKernel() && static_cast<double>(this->Bricks.Voxels.size()) < 2.0e9;
+  this->Vector =
+    on && PlainVectorKernel() && static_cast<double>(this->Bricks.Voxels.size()) < 2.0e9;
 }
 
 double RayMarch::EmptyBrickShare() const
@@ -313,7 +202,17 @@ double RayMarch::EmptyBrickShare() const
   {
     return 0.0;
   }
-  return static_cast<double>(std::count(this->Empty.begin(), this->Empty.end(), 1)) / this->Empty.size();
+  return static_cast<double>(std::count(this->Empty.begin(), this->Empty.end(), 1)) /
+    this->Empty.size();
+}
+
+bool RayMarch::Outside(const double x[3]) const
+{
+  // Beyond the half-voxel border by more than the margin: the fill, whatever the tolerance.
+  const GridGeometry& g = this->Volume;
+  const double lo = -0.5 - Margin;
+  return x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
+    x[1] > g.Dimensions[1] - 0.5 + Margin || x[2] > g.Dimensions[2] - 0.5 + Margin;
 }
 
 bool RayMarch::EmptyBrick(const int f[3]) const
@@ -346,8 +245,8 @@ float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float
     // The border shell: the general resampler, on this slice row as the pyramid's resampler calls
     // it (its row start computed the same way, so the same sample).
     Mat4 rowMap = map;
-    rowMap.block<3, 1>(0, 3) = map.block<3, 1>(0, 3) + static_cast<double>(j) * map.block<3, 1>(0, 1) +
-      0.0 * map.block<3, 1>(0, 2);
+    rowMap.block<3, 1>(0, 3) = map.block<3, 1>(0, 3) +
+      static_cast<double>(j) * map.block<3, 1>(0, 1) + 0.0 * map.block<3, 1>(0, 2);
     const std::array<int, 3> dims{ static_cast<int>(row.size()), 1, 1 };
     ResampleIndexMap(this->Voxels, g, dims, rowMap, Kernel::Linear, fill, i, i + 1, row.data());
     return row[i];
@@ -369,11 +268,9 @@ void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::siz
   // The line integral over the slices, summed as the Additive mode sums the pyramid's: every
   // slice, or with the volume's grid given only the samples inside the volume.
   const PyramidGeometry& pyramid = this->Pyramid;
-  const GridGeometry& g = this->Volume;
   const int n = pyramid.Slices;
   const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
   const double segment = pyramid.DepthStep() * direction.norm();
-  const double lo = -0.5 - Margin;
   double sum = 0.0;
   for (int k = n - 1; k >= 0; --k)
   {
@@ -384,13 +281,12 @@ void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::siz
       x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
     }
     if (this->Composite.AdditiveVolume.Dimensions[0] > 0 &&
-        !SampleInsideVolume(x, this->Composite.AdditiveVolume, this->Composite.AdditiveEndsAtOuterSamples))
+        !SampleInsideVolume(x, this->Composite.AdditiveVolume,
+                            this->Composite.AdditiveEndsAtOuterSamples))
     {
       continue; // the fill: a radiograph of the volume alone leaves it out
     }
-    const bool outside = x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
-      x[1] > g.Dimensions[1] - 0.5 + Margin || x[2] > g.Dimensions[2] - 0.5 + Margin;
-    const float value = outside ? this->Params.Fill : this->Sample(ii, jj, k, x, row);
+    const float value = this->Outside(x) ? this->Params.Fill : this->Sample(ii, jj, k, x, row);
     sum += (value + this->Composite.AdditiveOffset) * segment;
   }
   samples += n;
@@ -421,7 +317,8 @@ void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const floa
   const double step[3] = { m(0, 0), m(1, 0), m(2, 0) };
   for (int jj = j0; jj < j1; ++jj)
   {
-    const double row[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1), m(2, 3) + jj * m(2, 1) };
+    const double row[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1),
+                            m(2, 3) + jj * m(2, 1) };
     int ii = i0;
 #ifdef AF_MARCH_AVX2
     if (this->Vector)
@@ -473,7 +370,6 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
   const GridGeometry& g = this->Volume;
   const Mat4& m = this->Maps[k];
   const int tw = i1 - i0;
-  const double lo = -0.5 - Margin;
   for (int jj = j0; jj < j1; ++jj)
   {
     for (int ii = i0; ii < i1; ++ii)
@@ -488,8 +384,7 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
       {
         x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
       }
-      if (x[0] < lo || x[1] < lo || x[2] < lo || x[0] > g.Dimensions[0] - 0.5 + Margin ||
-          x[1] > g.Dimensions[1] - 0.5 + Margin || x[2] > g.Dimensions[2] - 0.5 + Margin)
+      if (this->Outside(x))
       {
         values[at] = this->Params.Fill;
         continue;
@@ -513,8 +408,9 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
 Vec3 RayMarch::GradientAt(const double x[3], const Vec3& X) const
 {
   const GridGeometry& g = this->Volume;
-  const bool bricked = !this->Bricks.Gradients.empty() && x[0] >= 0.0 && x[1] >= 0.0 && x[2] >= 0.0 &&
-    x[0] < g.Dimensions[0] - 1 && x[1] < g.Dimensions[1] - 1 && x[2] < g.Dimensions[2] - 1;
+  const bool bricked = !this->Bricks.Gradients.empty() && x[0] >= 0.0 && x[1] >= 0.0 &&
+    x[2] >= 0.0 && x[0] < g.Dimensions[0] - 1 && x[1] < g.Dimensions[1] - 1 &&
+    x[2] < g.Dimensions[2] - 1;
   if (!bricked)
   {
     return this->Gradients->At(X);
@@ -585,25 +481,7 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
       Vec3 g = this->GradientAt(x, source + z * direction);
       const Vec3 front = this->GradientAt(xf, source + (z - 0.5 * step) * direction);
       g = front.squaredNorm() > g.squaredNorm() ? front : g;
-      const double magnitude = g.norm();
-      double light = p.Ambient;
-      if (magnitude > 0)
-      {
-        const Vec3 normal = g / magnitude;
-        const Vec3 view = -direction.normalized();
-        for (const CompositeLight& l : p.Lights)
-        {
-          const Vec3 L = l.AtViewer ? view : Vec3(l.Direction.normalized());
-          const double diffuse = std::abs(normal.dot(L));
-          const Vec3 half = (L + view).normalized();
-          const double specular = p.Specular > 0 ? std::pow(std::abs(normal.dot(half)), p.SpecularPower) : 0.0;
-          light += l.Intensity * (p.Diffuse * diffuse + p.Specular * specular);
-        }
-      }
-      else
-      {
-        light += p.Diffuse; // no surface: lit as if facing the light
-      }
+      const double light = Lighting(p, g, direction);
       const double segment = step * direction.norm() / table.UnitDistance;
       const double a = 1.0 - std::exp(static_cast<float>(-tau * segment));
       const double weight = T[at] * a;
@@ -646,7 +524,8 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
     }
   }
   // Shaded: the general compositing's double accumulators, T above holding 1 while a ray lives.
-  double shadedT[TileWidth * TileHeight], shadedC[3 * TileWidth * TileHeight], shadedA[TileWidth * TileHeight];
+  double shadedT[TileWidth * TileHeight], shadedC[3 * TileWidth * TileHeight],
+    shadedA[TileWidth * TileHeight];
   if (Shaded)
   {
     std::fill(shadedT, shadedT + count, 1.0);
@@ -766,13 +645,13 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
     {
       if (this->Composite.Mode == CompositeMode::Shaded)
       {
-        this->Tile<true>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight), row,
-                         image, samples);
+        this->Tile<true>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight),
+                         row, image, samples);
       }
       else
       {
-        this->Tile<false>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight), row,
-                          image, samples);
+        this->Tile<false>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight),
+                          row, image, samples);
       }
     }
   }
@@ -782,7 +661,8 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 std::size_t RayMarch::BrickIndex(const int f[3]) const
 {
   const std::array<int, 3>& n = this->Bricks.Bricks;
-  return (static_cast<std::size_t>(f[2] >> BrickMap::Shift) * n[1] + (f[1] >> BrickMap::Shift)) * n[0] +
+  return (static_cast<std::size_t>(f[2] >> BrickMap::Shift) * n[1] + (f[1] >> BrickMap::Shift)) *
+    n[0] +
     (f[0] >> BrickMap::Shift);
 }
 

@@ -31,6 +31,7 @@
  */
 #pragma once
 
+#include "afBrickMap.h"
 #include "afOverCompositing.h"
 #include "afPlainCompositing.h"
 
@@ -41,43 +42,6 @@
 
 namespace af
 {
-/// Each brick's value range: brick (a, b, c) holds the samples whose index floors lie in
-/// [8a, 8a + 7] x [8b, 8b + 7] x [8c, 8c + 7], and so it spans the voxels their linear taps read,
-/// [8a, 8a + 8] (clipped to the volume) on each axis.
-///
-/// It also holds the volume's voxels brick by brick, each brick's 9 x 9 x 9 voxels (its own and the
-/// next brick's first layer) contiguous: a sample's eight taps then lie in one brick, and the
-/// samples of neighbouring rays on neighbouring slices in a few kilobytes, whatever the direction
-/// of the rays (the volume's own x-fastest layout puts a step along z 256 kB away).
-struct BrickMap
-{
-  static constexpr int Size = 8;   ///< voxels a side
-  static constexpr int Shift = 3;  ///< log2(Size)
-  static constexpr int Stored = 9; ///< voxels a side held per brick (Size + 1)
-  std::array<int, 3> Bricks{ 0, 0, 0 };
-  std::vector<float> Minimum, Maximum; ///< per brick, x fastest
-  std::vector<float> Voxels;           ///< Stored^3 per brick, bricks and voxels x fastest
-  std::vector<float> Gradients;        ///< optional: 3 per stored voxel (AddBrickedGradients)
-  /// Where the voxel of index floors f (all in [0, n - 2]) lies in Voxels; its neighbour along x,
-  /// y, z is 1, Stored, Stored^2 further.
-  std::size_t At(const int f[3]) const
-  {
-    const std::size_t b =
-      (static_cast<std::size_t>(f[2] >> Shift) * this->Bricks[1] + (f[1] >> Shift)) * this->Bricks[0] +
-      (f[0] >> Shift);
-    return b * (Stored * Stored * Stored) + (f[0] & (Size - 1)) + Stored * (f[1] & (Size - 1)) +
-      Stored * Stored * (f[2] & (Size - 1));
-  }
-};
-
-/// The brick map of a volume (its voxels x fastest). NaN voxels make a brick's range NaN, which
-/// is never skipped.
-BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume);
-
-/// Hold the volume's gradients (VolumeGradients of it: 3 floats per voxel, per index step) in the
-/// bricks' layout too, for Shaded: a sample's gradient then comes from the taps its value came from.
-void AddBrickedGradients(BrickMap& map, const float* gradient, const GridGeometry& volume);
-
 /// "" when a pyramid of these settings can be marched (the fused path gives its image), else the
 /// setting that needs the materialised pyramid.
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pyramidParams,
@@ -113,6 +77,8 @@ private:
   /// The brick of an interior sample with index floors f, and whether it is empty.
   std::size_t BrickIndex(const int f[3]) const;
   bool EmptyBrick(const int f[3]) const;
+  /// Whether the resampler writes the fill for a sample at continuous index x (clearly outside).
+  bool Outside(const double x[3]) const;
   /// Whether every brick that interior indices in [low, high] fall in is empty.
   bool EmptyBricks(const double low[3], const double high[3]) const;
   /// Linear interpolation of an interior sample (index x, its floors f).
@@ -146,7 +112,7 @@ private:
   const CompositeParams& Composite;
   const CompositeTables& Tables;
   std::optional<VolumeGradientField> Gradients; ///< Shaded: the volume's own gradients
-  Mat3 GradientFromIndex; ///< A^T, A the volume's index-from-physical map
+  Mat3 GradientFromIndex;                       ///< A^T, A the volume's index-from-physical map
   /// The gradient (frame mm) at continuous index x: from the bricked gradients where x is
   /// interior and they are there, else the field's own interpolation at X.
   Vec3 GradientAt(const double x[3], const Vec3& X) const;
@@ -158,7 +124,7 @@ private:
   int Entries = 0;
   float Lowest = 0.0f, ToIndex = 0.0f, ZeroBelow = 0.0f, ZeroFrom = 0.0f;
   bool FillVisible = true; ///< samples outside the volume (the fill) add to the image
-  bool Vector = false;     ///< interior samples by the AVX2 kernel (bit-identical to the scalar one)
+  bool Vector = false; ///< interior samples by the AVX2 kernel (bit-identical to the scalar one)
   std::vector<unsigned char> Empty; ///< per brick: the transfer function maps its range to zero
 };
 } // namespace af

@@ -39,7 +39,8 @@ Head MakeHead(unsigned seed, const Vec3& origin = Vec3(-60, -70, -50))
       for (int i = 0; i < h.Grid.Dimensions[0]; ++i)
       {
         const Vec3 d = aftest::PointOf(h.Grid, Vec3(i, j, k)) - centre;
-        const double r = std::sqrt(d.x() * d.x() / 2500 + d.y() * d.y() / 3600 + d.z() * d.z() / 1900);
+        const double r =
+          std::sqrt(d.x() * d.x() / 2500 + d.y() * d.y() / 3600 + d.z() * d.z() / 1900);
         float v = -1000.0f;
         if (r < 0.9)
           v = 40.0f + noise(rng);
@@ -127,7 +128,7 @@ struct Case
 };
 
 const Case Cases[] = {
-  { Vec3(0, 0, 1), Vec3(0, 1, 0), 750.0 },   // along an axis of the frame
+  { Vec3(0, 0, 1), Vec3(0, 1, 0), 750.0 },     // along an axis of the frame
   { Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 400.0 }, // oblique, wide cone
   { Vec3(-0.2, 1, -0.7), Vec3(1, 0, 0), 1500.0 },
 };
@@ -139,7 +140,8 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForColourOpacityAndOpacityOnly)
   for (const Case& c : Cases)
   {
     const af::Mat34 P = aftest::Camera(Vec3(0, 0, 0), c.Towards, c.Down, c.Distance);
-    for (af::CompositeMode mode : { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly })
+    for (af::CompositeMode mode :
+         { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly })
     {
       const af::PyramidParams pp = Unfiltered(-1000.0f);
       const aftest::Scene scene = aftest::Pyramid(head.Voxels, head.Grid, P, pp);
@@ -222,7 +224,8 @@ TEST(RayMarching, GivesTheSameImageWithTheVectorAndTheScalarKernel)
   const af::PyramidParams pp = Unfiltered(-1000.0f);
   af::PyramidGeometry pyramid;
   ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
-  for (af::CompositeMode mode : { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly })
+  for (af::CompositeMode mode :
+       { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly })
   {
     const af::CompositeParams p = CtParams(mode);
     const std::vector<float> vector = March(head, pyramid, pp, p, 3, nullptr, true);
@@ -272,7 +275,8 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForShadingWithTheVolumesGradients)
     const std::vector<float> marched = March(head, scene.Pyramid, pp, p, 3);
     EXPECT_LT(LargestDifference(marched, expected), 1e-6);
     // With the gradients in the bricks' layout (their taps read from the bricks): within 1e-5.
-    const std::vector<float> bricked = March(head, scene.Pyramid, pp, p, 3, nullptr, true, &gradients);
+    const std::vector<float> bricked =
+      March(head, scene.Pyramid, pp, p, 3, nullptr, true, &gradients);
     EXPECT_LT(LargestDifference(bricked, expected), 1e-5);
     EXPECT_GT(*std::max_element(expected.begin(), expected.end()), 0.3f);
   }
