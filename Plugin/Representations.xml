@@ -46,7 +46,7 @@
       <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
                             number_of_elements="1" default_values="50">
         <DoubleRangeDomain name="range" min="0" max="1000" />
-        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms. Such a render uses the coarsest pixel step the fused path's measured cost needs (at least Composite Pixel Step); still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
+        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms, ParaView's drawing of the frame included. Such a render is marched without antialiasing at the pixel step that the last marched frame's cost and the last drawing's time say fits (at least Composite Pixel Step); still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="LastRenderPath" command="GetLastRenderPath" information_only="1"
                          number_of_elements="1" default_values="-1" panel_visibility="never">

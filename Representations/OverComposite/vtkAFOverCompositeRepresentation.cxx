@@ -37,6 +37,7 @@
 #include <vtkVolumeProperty.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 vtkStandardNewMacro(vtkAFOverCompositeRepresentation);
@@ -353,7 +354,8 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   // Nothing to do when the camera, the data, the pixel step and the rendering settings are those
   // of the image on screen.
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
-  const int step = this->FreeCameraPixelStep(coarse);
+  // What ParaView's drawing of the last frame took (the rest of a frame besides ours).
+  const int step = this->FreeCameraPixelStep(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
   double key[15];
   std::copy(row, row + 12, key);
   key[12] = static_cast<double>(volume->GetMTime());
@@ -402,17 +404,20 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   this->PlaceInView(row, depths->GetComponent(depths->GetNumberOfTuples() - 1, 0), pixels);
 }
 
-int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive) const
+int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive, double drawSeconds) const
 {
   const int still = this->PixelStep;
   if (!interactive)
   {
     return still;
   }
-  // The fused path's cost is about proportional to its rays, s^2 fewer at pixel step s; before
-  // anything was measured, a step of 4 (16 times fewer rays).
+  // The fused path's cost is about proportional to its rays, s^2 fewer at pixel step s; it gets
+  // the budget less ParaView's own drawing (at least a quarter of it). Before anything was
+  // measured, a step of 4 (16 times fewer rays).
+  const double budget = 1e-3 * this->InteractiveFrameBudget;
+  const double ours = std::max(0.25 * budget, budget - std::max(0.0, drawSeconds));
   const int needed = this->FullFrameSeconds > 0
-    ? static_cast<int>(std::ceil(std::sqrt(this->FullFrameSeconds / (1e-3 * this->InteractiveFrameBudget))))
+    ? static_cast<int>(std::ceil(std::sqrt(this->FullFrameSeconds / ours)))
     : 4;
   return std::clamp(std::max(needed, still), 1, 16);
 }
@@ -421,6 +426,7 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
                                                        int width, int height, int step,
                                                        bool interactive)
 {
+  const auto start = std::chrono::steady_clock::now();
   afvtk::MarchedView::Settings settings;
   settings.ImageSize[0] = width;
   settings.ImageSize[1] = height;
@@ -476,10 +482,6 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   }
   this->LastPath = 1;
   const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
-  // What a frame of every pixel's ray would cost at this view: what the interactive step is
-  // chosen by.
-  const double s = pyramid.PixelStep;
-  this->FullFrameSeconds = this->Marched->Seconds() * s * s;
 
   // The image, as Over Projection writes it, and its texels.
   const int* e = this->Marched->Extent();
@@ -495,6 +497,11 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   this->MarchedComposite->GetPointData()->SetScalars(rendering);
   this->WriteTexels(rendering->GetPointer(0), components, w, h);
   this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), e);
+  // What this view would cost with every pixel's ray (rays, and so time, scale with 1 / s^2):
+  // what the interactive step is chosen by.
+  const double s = pyramid.PixelStep;
+  this->FullFrameSeconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * s * s;
   return true;
 }
 

@@ -105,10 +105,11 @@ public:
 
   ///@{
   /// For a volume composited in the view's own camera: the time an interactive render may take,
-  /// in ms (default 50). An interactive render (the view's window asking for one frame a second or
-  /// more, as ParaView's interaction does) then uses the coarsest pixel step its estimate of the
-  /// fused path's cost needs, at least CompositePixelStep; 0 renders interactive frames at full
-  /// quality. Still renders are always full quality.
+  /// in ms, ParaView's drawing of the frame included (default 50). An interactive render (the
+  /// view's window asking for one frame a second or more, as ParaView's interaction does) then
+  /// uses the pixel step the last fused frame's cost and the last drawing's time say fits, at
+  /// least CompositePixelStep; 0 renders interactive frames at full quality. Still renders are
+  /// always full quality.
   void SetInteractiveFrameBudget(double ms);
   double GetInteractiveFrameBudget() const { return this->InteractiveFrameBudget; }
   ///@}
@@ -142,8 +143,8 @@ private:
   bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step,
                        bool interactive);
   /// The pixel step of a free-camera render: CompositePixelStep, or for an interactive render
-  /// (within a frame budget) the coarser step the budget needs.
-  int FreeCameraPixelStep(bool interactive) const;
+  /// (within a frame budget) the coarser step the budget less ParaView's drawing needs.
+  int FreeCameraPixelStep(bool interactive, double drawSeconds) const;
   /// Composite a pyramid with this representation's maps, lighting and mode into the texels;
   /// volume (its source, when at hand) gives the Shaded mode its gradients.
   bool Composite(vtkImageData* pyramid, vtkImageData* volume = nullptr);

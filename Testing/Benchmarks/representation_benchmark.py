@@ -121,7 +121,7 @@ rows = [
     ("Over Composite, Composite Pixel Step 2", run("Over Composite", settings={"CompositePixelStep": 2})),
     ("Over Composite, Supersampled (pyramid path)",
      run("Over Composite", settings={"CompositeAntialiasing": "Supersampled"})),
-    ("Over Composite, Shaded (pyramid path)", run("Over Composite", settings={"CompositeMode": "Shaded"})),
+    ("Over Composite, Shaded (vs unshaded GPU)", run("Over Composite", settings={"CompositeMode": "Shaded"})),
 ]
 print("%-42s %14s %14s %14s %10s %10s" % ("setting", "camera change", "TF change", "interactive",
                                           "RMS vs GPU", "p99 vs GPU"))
