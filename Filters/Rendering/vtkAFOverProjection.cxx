@@ -545,8 +545,13 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   }
   else if (this->Mode != ADDITIVE)
   {
-    double range[2];
-    scalars->GetRange(range, 0);
+    // The data's range only when no function gives one: over a new pyramid of 64 million
+    // samples it costs more than the compositing.
+    double range[2] = { 0.0, 1.0 };
+    if (!this->ColorTransferFunction && !this->OpacityTransferFunction)
+    {
+      scalars->GetRange(range, 0);
+    }
     problem = afvtk::MakeTransferTable(this->ColorTransferFunction, this->OpacityTransferFunction, range,
                         this->TableSize, this->ScalarOpacityUnitDistance, params.Table);
     if (!problem.empty())

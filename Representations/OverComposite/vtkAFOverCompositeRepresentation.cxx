@@ -446,9 +446,9 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   {
     vtkDataArray* scalars = volume->GetPointData()->GetScalars();
     double range[2] = { 0.0, 1.0 };
-    if (scalars)
+    if (scalars && !this->Property->GetRGBTransferFunction(0) && !this->Property->GetScalarOpacity(0))
     {
-      scalars->GetRange(range, 0);
+      scalars->GetRange(range, 0); // only when no function gives the table its range
     }
     const std::string problem = afvtk::MakeTransferTable(
       this->Property->GetRGBTransferFunction(0), this->Property->GetScalarOpacity(0), range,

@@ -111,7 +111,7 @@ for name, properties, mode in SETTINGS:
         wall, totals = stages(action)
         # (No Fetch here: a fetched copy would hold the pyramid's buffer, and the next view would
         # have to allocate and touch a fresh one.)
-        samples = pyramid.GetDataInformation().GetNumberOfPoints()
+        samples = pyramid.GetClientSideObject().GetOutputDataObject(0).GetNumberOfPoints()
         resample = totals.get(NAMES[2], 0.0)
         rate = samples / resample / 1e6 if resample > 0 else float("nan")
         if view == "new":
