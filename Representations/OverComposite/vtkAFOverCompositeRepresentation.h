@@ -98,7 +98,8 @@ public:
   /// For a volume composited in the view's own camera: its pyramid's antialiasing, as Perspective
   /// Pyramid's (0 off, the default, 1 Gaussian, 2 supersampled); a Perspective Pyramid input
   /// keeps its own. Off because a render view frames a volume at about a view pixel per voxel or
-  /// finer, where antialiasing blurs more than it removes (and only Off takes the fused path).
+  /// finer, where antialiasing changes the picture little at several times the time (and only Off
+  /// takes the fused path).
   void SetAntialiasing(int mode);
   int GetAntialiasing() const { return this->Antialiasing; }
   ///@}
