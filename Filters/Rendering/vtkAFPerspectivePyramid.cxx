@@ -1,5 +1,6 @@
 #include "vtkAFPerspectivePyramid.h"
 
+#include "afBrickMap.h"
 #include "afPerspectivePyramid.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
@@ -171,6 +172,7 @@ struct vtkAFPreparedVolume
   afvtk::VolumeInput Volume;
   bool Read = false;
   std::vector<float> Samples; ///< low-passed and/or B-spline coefficients; empty: the voxels
+  af::BrickMap Bricks;        ///< of what the linear kernel reads (its vector kernel's layout)
   bool Prepared = false;
   double Blur = 0.0;
   int Kernel = -1;
@@ -227,6 +229,9 @@ const float* vtkAFPerspectivePyramid::PreparedSamples(const af::PyramidGeometry&
       progress = next;
     };
     p.Samples = af::PreparePyramidInput(p.Volume.Data, p.Grid, pyramid, params, parallel);
+    p.Bricks = params.Interpolation == af::Kernel::Linear && !aborted
+      ? af::BuildBrickMap(p.Samples.empty() ? p.Volume.Data : p.Samples.data(), p.Grid)
+      : af::BrickMap();
     p.Prepared = !aborted;
     p.Blur = pyramid.BlurSigma();
     p.Kernel = kernel;
@@ -338,12 +343,14 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   scalars->SetName(volume.ArrayName.c_str());
   float* result = scalars->GetPointer(0);
   vtkTimerLogScope timer("Perspective Pyramid: resample the slices");
+  const af::BrickMap* bricks = this->Prepared->Bricks.Voxels.empty() ? nullptr : &this->Prepared->Bricks;
   if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,
                                       [&](vtkIdType begin, vtkIdType end)
                                       {
                                         af::ResamplePyramidSlices(samples, grid, pyramid,
                                                                   params, static_cast<int>(begin),
-                                                                  static_cast<int>(end), result);
+                                                                  static_cast<int>(end), result,
+                                                                  bricks);
                                       }))
   {
     output->Initialize();

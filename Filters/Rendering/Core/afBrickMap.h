@@ -49,6 +49,20 @@ struct BrickMap
 /// is never skipped.
 BrickMap BuildBrickMap(const float* voxels, const GridGeometry& volume);
 
+/// Linear interpolation of an interior sample (continuous index x, all its floors f in
+/// [0, n - 2]) from the bricks: the same arithmetic, and so the same value, as the pyramid's
+/// linear slice resampler reading the volume itself.
+float InterpolateBricked(const BrickMap& bricks, const int f[3], const double x[3]);
+
+/// Whether this processor runs InterpolateBricked8 (AVX2) on these bricks (32-bit offsets).
+bool BrickedVectorKernel(const BrickMap& bricks);
+
+/// Eight interior samples of a slice row: indices row + i step for pixels i .. i + 7 (double),
+/// written to out[0 .. 7], each equal to InterpolateBricked's (AVX2 without FMA: the same products
+/// and sums in the same order). Call only where BrickedVectorKernel says so.
+void InterpolateBricked8(const BrickMap& bricks, const double row[3], const double step[3], int i,
+                         float* out);
+
 /// Hold the volume's gradients (VolumeGradients of it: 3 floats per voxel, per index step) in the
 /// bricks' layout too, for Shaded: a sample's gradient then comes from the taps its value came
 /// from.

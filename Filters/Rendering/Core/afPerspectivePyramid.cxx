@@ -1,5 +1,7 @@
 #include "afPerspectivePyramid.h"
 
+#include "afBrickMap.h"
+
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -335,13 +337,30 @@ Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, i
 
 namespace
 {
+/// Whether samples i .. i + 7 of a slice row (index row + i step) all have their eight taps
+/// inside the volume, floors in [0, n - 2]: both ends a little inside [0, n - 1).
+bool InteriorRun(const double row[3], const double step[3], int i, const GridGeometry& volume)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const double first = row[a] + i * step[a], last = row[a] + (i + 7) * step[a];
+    const double top = volume.Dimensions[a] - 1 - 1e-6;
+    if (!(first >= 1e-6 && last >= 1e-6 && first < top && last < top))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 /// One slice with the linear kernel: a sample whose eight taps all lie inside the volume is
 /// interpolated here, one clearly outside gets the fill, and the thin shell between (border
 /// half-voxels, mirrored taps) goes through the general resampler, so the result is its own.
 void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
                          const std::array<int, 3>& sliceDims, const Mat4& map, float fill,
-                         float* slice)
+                         const BrickMap* bricks, float* slice)
 {
+  const bool vector = bricks && BrickedVectorKernel(*bricks);
   const int nx = volume.Dimensions[0], ny = volume.Dimensions[1], nz = volume.Dimensions[2];
   const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * ny;
   // Beyond this much past the half-voxel border a sample is outside whatever the tolerance.
@@ -355,8 +374,20 @@ void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
     const double x0 = map(0, 3) + j * map(0, 1), y0 = map(1, 3) + j * map(1, 1),
                  z0 = map(2, 3) + j * map(2, 1);
     float* out = slice + static_cast<std::size_t>(j) * w;
+    const double row[3] = { x0, y0, z0 }, step[3] = { dx, dy, dz };
     for (int i = 0; i < w; ++i)
     {
+      // Eight at a time from the bricks where all their taps lie inside the volume (the index is
+      // affine along the row: the run's two ends tell), the same values as below.
+      while (vector && i + 8 <= w && InteriorRun(row, step, i, volume))
+      {
+        InterpolateBricked8(*bricks, row, step, i, out + i);
+        i += 8;
+      }
+      if (i >= w)
+      {
+        break;
+      }
       const double x = x0 + i * dx, y = y0 + i * dy, z = z0 + i * dz;
       if (x < lo || y < lo || z < lo || x > hx || y > hy || z > hz)
       {
@@ -440,7 +471,7 @@ void PixelTent(const float* fine, int w, int h, float b, std::vector<float>& row
 
 void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
-                           int kEnd, float* output)
+                           int kEnd, float* output, const BrickMap* bricks)
 {
   const int w = pyramid.Width(), h = pyramid.Height();
   const std::size_t sliceSize = static_cast<std::size_t>(w) * h;
@@ -464,7 +495,7 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
     float* slice = halfPixels ? fine.data() : output + k * sliceSize;
     if (fast)
     {
-      ResampleSliceLinear(samples, volume, sliceDims, map, params.Fill, slice);
+      ResampleSliceLinear(samples, volume, sliceDims, map, params.Fill, bricks, slice);
     }
     else
     {

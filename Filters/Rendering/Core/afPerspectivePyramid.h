@@ -51,6 +51,8 @@
 
 namespace af
 {
+struct BrickMap;
+
 /// How a pyramid whose pixels are coarse against the voxels is kept from aliasing.
 enum class Antialias
 {
@@ -116,10 +118,12 @@ Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, i
 /// Fill the pyramid's samples (x = i fastest, then j, then k). `samples` holds the volume prepared
 /// by PreparePyramidInput (low-passed and/or B-spline coefficients as the kernel needs). Slices
 /// [kBegin, kEnd) are done; each depends only on its own index, so any split over threads gives
-/// the same result.
+/// the same result. With the linear kernel, `bricks` (BuildBrickMap of `samples`, optional) lets
+/// interior runs of a slice row be interpolated eight at a time from the bricks (AVX2): the same
+/// values, with the taps of any slice orientation a few kilobytes apart.
 void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
-                           int kEnd, float* output);
+                           int kEnd, float* output, const BrickMap* bricks = nullptr);
 
 /// The detector pixels a pyramid's pixels span, [u0, u1] x [v0, v1]: its own rectangle for
 /// PixelStep 1, else (s I0 .. s I1) x (s J0 .. s J1); the last ray of a row or column may lie up

@@ -8,11 +8,6 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-#define AF_MARCH_AVX2 1
-#include <immintrin.h>
-#endif
-
 namespace af
 {
 namespace
@@ -32,68 +27,6 @@ inline float TableIndex(float s, float lowest, float toIndex, int entries)
   return t < last ? t : last;
 }
 
-#ifdef AF_MARCH_AVX2
-__attribute__((target("avx2"))) inline __m256 Tap8(const float* voxels, __m256i base, int offset)
-{
-  return _mm256_i32gather_ps(voxels, _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 4);
-}
-
-/// lo + t (hi - lo), as the scalar interpolation computes it.
-__attribute__((target("avx2"))) inline __m256 Lerp8(__m256 lo, __m256 hi, __m256 t)
-{
-  return _mm256_add_ps(lo, _mm256_mul_ps(t, _mm256_sub_ps(hi, lo)));
-}
-
-/// Linear interpolation of 8 interior samples of a slice row, pixels i .. i + 7: the index
-/// x = row + i step (double), its floors and fractions, the eight taps gathered from the bricked
-/// voxels, and the scalar path's products and sums in the same order (AVX2 without FMA: nothing
-/// fuses), so every lane equals RayMarch::Interpolate.
-__attribute__((target("avx2"))) void InterpolateRow8(const BrickMap& bricks, const double row[3],
-                                                     const double step[3], int i, float* out)
-{
-  const __m256d lanes[2] = { _mm256_set_pd(i + 3, i + 2, i + 1, i),
-                             _mm256_set_pd(i + 7, i + 6, i + 5, i + 4) };
-  __m128i floors[3][2];
-  __m128 fractions[3][2];
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int h = 0; h < 2; ++h)
-    {
-      const __m256d x =
-        _mm256_add_pd(_mm256_set1_pd(row[a]), _mm256_mul_pd(lanes[h], _mm256_set1_pd(step[a])));
-      floors[a][h] = _mm256_cvttpd_epi32(x);
-      fractions[a][h] = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(floors[a][h])));
-    }
-  }
-  const __m256i f[3] = { _mm256_set_m128i(floors[0][1], floors[0][0]),
-                         _mm256_set_m128i(floors[1][1], floors[1][0]),
-                         _mm256_set_m128i(floors[2][1], floors[2][0]) };
-  const __m256 tx = _mm256_set_m128(fractions[0][1], fractions[0][0]);
-  const __m256 ty = _mm256_set_m128(fractions[1][1], fractions[1][0]);
-  const __m256 tz = _mm256_set_m128(fractions[2][1], fractions[2][0]);
-  // BrickMap::At for each lane.
-  constexpr int S = BrickMap::Stored;
-  const __m256i local = _mm256_set1_epi32(BrickMap::Size - 1);
-  __m256i brick = _mm256_srli_epi32(f[2], BrickMap::Shift);
-  brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[1])),
-                           _mm256_srli_epi32(f[1], BrickMap::Shift));
-  brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[0])),
-                           _mm256_srli_epi32(f[0], BrickMap::Shift));
-  __m256i base = _mm256_mullo_epi32(brick, _mm256_set1_epi32(S * S * S));
-  base = _mm256_add_epi32(base, _mm256_and_si256(f[0], local));
-  base =
-    _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
-  base = _mm256_add_epi32(
-    base, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
-  const float* voxels = bricks.Voxels.data();
-  const __m256 a = Lerp8(Tap8(voxels, base, 0), Tap8(voxels, base, 1), tx);
-  const __m256 b = Lerp8(Tap8(voxels, base, S), Tap8(voxels, base, S + 1), tx);
-  const __m256 c = Lerp8(Tap8(voxels, base, S * S), Tap8(voxels, base, S * S + 1), tx);
-  const __m256 d = Lerp8(Tap8(voxels, base, S * S + S), Tap8(voxels, base, S * S + S + 1), tx);
-  const __m256 nearer = Lerp8(a, b, ty), farther = Lerp8(c, d, ty);
-  _mm256_storeu_ps(out, Lerp8(nearer, farther, tz));
-}
-#endif
 } // namespace
 
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
@@ -136,8 +69,7 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     this->Maps[k] = SliceIndexMap(volume, pyramid, k);
   }
   this->Minv = pyramid.P.leftCols<3>().inverse();
-  // The vector kernel indexes the volume with 32-bit offsets.
-  this->Vector = PlainVectorKernel() && static_cast<double>(bricks.Voxels.size()) < 2.0e9;
+  this->Vector = BrickedVectorKernel(bricks);
   this->Empty.assign(bricks.Minimum.size(), 0);
   if (p.Mode == CompositeMode::Additive)
   {
@@ -192,8 +124,7 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
 
 void RayMarch::UseVectorKernel(bool on)
 {
-  this->Vector =
-    on && PlainVectorKernel() && static_cast<double>(this->Bricks.Voxels.size()) < 2.0e9;
+  this->Vector = on && BrickedVectorKernel(this->Bricks);
 }
 
 double RayMarch::EmptyBrickShare() const
@@ -295,17 +226,7 @@ void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::siz
 
 float RayMarch::Interpolate(const int f[3], const double x[3]) const
 {
-  // The taps from the brick that holds them all (the same values as the volume's own).
-  constexpr std::size_t sy = BrickMap::Stored, sz = sy * sy;
-  const float tx = static_cast<float>(x[0] - f[0]), ty = static_cast<float>(x[1] - f[1]),
-              tz = static_cast<float>(x[2] - f[2]);
-  const float* p = this->Bricks.Voxels.data() + this->Bricks.At(f);
-  const float a = p[0] + tx * (p[1] - p[0]);
-  const float b = p[sy] + tx * (p[sy + 1] - p[sy]);
-  const float c = p[sz] + tx * (p[sz + 1] - p[sz]);
-  const float d = p[sz + sy] + tx * (p[sz + sy + 1] - p[sz + sy]);
-  const float nearer = a + ty * (b - a), farther = c + ty * (d - c);
-  return nearer + tz * (farther - nearer);
+  return InterpolateBricked(this->Bricks, f, x);
 }
 
 void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const float* T,
@@ -320,7 +241,6 @@ void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const floa
     const double row[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1),
                             m(2, 3) + jj * m(2, 1) };
     int ii = i0;
-#ifdef AF_MARCH_AVX2
     if (this->Vector)
     {
       // Eight rays at a time; a group whose rays have all terminated is passed over.
@@ -334,12 +254,11 @@ void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const floa
         }
         if (live > 0)
         {
-          InterpolateRow8(this->Bricks, row, step, ii, values + at);
+          InterpolateBricked8(this->Bricks, row, step, ii, values + at);
           samples += live;
         }
       }
     }
-#endif
     for (; ii < i1; ++ii)
     {
       const int at = (jj - j0) * tw + ii - i0;

@@ -331,3 +331,39 @@ TEST(BrickMap, HoldsTheRangeAndTheValuesOfEveryTapItsSamplesRead)
     }
   }
 }
+
+TEST(BrickMap, TheWarpReadsTheSameSamplesFromTheBricks)
+{
+  // Any camera, supersampled or not: the pyramid warped with the bricks' vector kernel is the
+  // pyramid warped from the volume itself, sample for sample.
+  const Head head = MakeHead(12, Vec3(-2.0e3, 1.0e3, 40.0));
+  const af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  if (!af::BrickedVectorKernel(bricks))
+  {
+    GTEST_SKIP() << "this processor has no AVX2: the warp reads the volume itself";
+  }
+  const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
+  for (const Case& c : Cases)
+  {
+    for (af::Antialias aa : { af::Antialias::Off, af::Antialias::Supersampled })
+    {
+      af::PyramidParams pp = Unfiltered(-1000.0f);
+      pp.Antialiasing = aa;
+      pp.PixelStep = aa == af::Antialias::Supersampled ? 10 : 1; // coarse enough to supersample
+      af::PyramidGeometry pyramid;
+      ASSERT_EQ(af::PlanPyramid(head.Grid, aftest::Camera(target, c.Towards, c.Down, c.Distance),
+                                pp, pyramid),
+                "");
+      ASSERT_EQ(pyramid.Supersampling, aa == af::Antialias::Supersampled ? 2 : 1);
+      const std::size_t count =
+        static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * pyramid.Slices;
+      std::vector<float> plain(count), bricked(count);
+      af::ResamplePyramidSlices(head.Voxels.data(), head.Grid, pyramid, pp, 0, pyramid.Slices,
+                                plain.data());
+      af::ResamplePyramidSlices(head.Voxels.data(), head.Grid, pyramid, pp, 0, pyramid.Slices,
+                                bricked.data(), &bricks);
+      EXPECT_EQ(LargestDifference(plain, bricked), 0.0)
+        << "supersampling " << pyramid.Supersampling;
+    }
+  }
+}
