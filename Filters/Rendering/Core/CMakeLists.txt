@@ -2,7 +2,7 @@
 # compositing that renders it, and the fusion of the rendering with the angiogram.
 add_library(afRendering STATIC afPerspectivePyramid.cxx afOverCompositing.cxx afPlainCompositing.cxx
   afRenderingPSF.cxx afPsfAnalysis.cxx
-  afMaterialClassification.cxx afFusion.cxx afVolumeGradients.cxx afRayMarching.cxx afBrickMap.cxx)
+  afMaterialClassification.cxx afFusion.cxx afVolumeGradients.cxx afRayMarching.cxx afBrickMap.cxx afShading.cxx)
 target_include_directories(afRendering PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(afRendering PUBLIC afResample afCommon)
 target_compile_options(afRendering PRIVATE -Wall -Wextra)

@@ -150,41 +150,6 @@ void PlainRows(const float* samples, const PyramidGeometry& pyramid, const Compo
 
 } // namespace
 
-bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples)
-{
-  constexpr double Tolerance = 1e-6;
-  const double border = endAtOuterSamples ? 0.0 : 0.5;
-  for (int a = 0; a < 3; ++a)
-  {
-    if (!(x[a] >= -border - Tolerance && x[a] <= volume.Dimensions[a] - 1 + border + Tolerance))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
-double Lighting(const CompositeParams& p, const Vec3& g, const Vec3& direction)
-{
-  double light = p.Ambient;
-  const double magnitude = g.norm();
-  if (!(magnitude > 0))
-  {
-    return light + p.Diffuse; // no surface: lit as if facing the light
-  }
-  const Vec3 normal = g / magnitude;
-  const Vec3 view = -direction.normalized();
-  for (const CompositeLight& l : p.Lights)
-  {
-    const Vec3 L = l.AtViewer ? view : Vec3(l.Direction.normalized());
-    const double diffuse = std::abs(normal.dot(L));
-    const Vec3 half = (L + view).normalized();
-    const double specular = p.Specular > 0 ? std::pow(std::abs(normal.dot(half)), p.SpecularPower) : 0.0;
-    light += l.Intensity * (p.Diffuse * diffuse + p.Specular * specular);
-  }
-  return light;
-}
-
 const char* CompositeModeName(CompositeMode mode)
 {
   switch (mode)

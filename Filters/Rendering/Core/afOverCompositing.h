@@ -132,11 +132,6 @@ struct CompositeParams
 };
 
 
-/// Whether the warp read the volume for a sample at continuous index x (else it wrote the fill):
-/// within half a voxel of the outer sample centres (the cell convention), or, with
-/// endAtOuterSamples, within them (up to the resamplers' tolerance of 1e-6 voxel).
-bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples);
-
 /// Shaded: the light a sample with gradient g (frame mm) on a ray of direction `direction` receives,
 /// ambient + for each light diffuse |N.L| + specular |N.H|^n (N = g / |g|, two-sided; the light at
 /// the viewer along -direction); ambient + diffuse where g is zero (no surface).

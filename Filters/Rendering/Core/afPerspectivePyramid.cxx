@@ -267,6 +267,20 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   return "";
 }
 
+bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples)
+{
+  constexpr double Tolerance = 1e-6;
+  const double border = endAtOuterSamples ? 0.0 : 0.5;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(x[a] >= -border - Tolerance && x[a] <= volume.Dimensions[a] - 1 + border + Tolerance))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 void DetectorExtent(const PyramidGeometry& pyramid, const int imageSize[2], int extent[4])
 {
   const int s = pyramid.PixelStep;

@@ -125,6 +125,11 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
                            int kEnd, float* output, const BrickMap* bricks = nullptr);
 
+/// Whether the warp read the volume for a sample at continuous index x (else it wrote the fill):
+/// within half a voxel of the outer sample centres (the cell convention), or, with
+/// endAtOuterSamples, within them (up to the resamplers' tolerance of 1e-6 voxel).
+bool SampleInsideVolume(const double x[3], const GridGeometry& volume, bool endAtOuterSamples);
+
 /// The detector pixels a pyramid's pixels span, [u0, u1] x [v0, v1]: its own rectangle for
 /// PixelStep 1, else (s I0 .. s I1) x (s J0 .. s J1); the last ray of a row or column may lie up
 /// to s - 1 pixels beyond the image, and the extent then ends at the image's last pixel

@@ -182,16 +182,8 @@ float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float
     ResampleIndexMap(this->Voxels, g, dims, rowMap, Kernel::Linear, fill, i, i + 1, row.data());
     return row[i];
   }
-  const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * ny;
-  const float tx = static_cast<float>(x[0] - fx), ty = static_cast<float>(x[1] - fy),
-              tz = static_cast<float>(x[2] - fz);
-  const float* p = this->Voxels + fx + fy * sy + fz * sz;
-  const float a = p[0] + tx * (p[1] - p[0]);
-  const float b = p[sy] + tx * (p[sy + 1] - p[sy]);
-  const float c = p[sz] + tx * (p[sz + 1] - p[sz]);
-  const float d = p[sz + sy] + tx * (p[sz + sy + 1] - p[sz + sy]);
-  const float nearer = a + ty * (b - a), farther = c + ty * (d - c);
-  return nearer + tz * (farther - nearer);
+  const int f[3] = { fx, fy, fz };
+  return InterpolateBricked(this->Bricks, f, x);
 }
 
 void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::size_t& samples) const
