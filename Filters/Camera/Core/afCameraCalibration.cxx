@@ -1,6 +1,7 @@
 #include "afCameraCalibration.h"
 #include "afCameraModelSelection.h"
 #include "afCameraRefinement.h"
+#include "afText.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
@@ -15,15 +16,6 @@ namespace af
 {
 namespace
 {
-std::string Fixed(double v, int digits)
-{
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 struct ModelFit
 {
   CameraModel Model;

@@ -20,7 +20,8 @@ configure_file(afEmbeddedFrameModels.h.in
 add_library(afCommon STATIC
   afFrameModel.cxx
   afProjection.cxx
-  afRigidTransform.cxx)
+  afRigidTransform.cxx
+  afText.cxx)
 target_include_directories(afCommon PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}"
   "${CMAKE_CURRENT_BINARY_DIR}")

@@ -1,5 +1,6 @@
 #include "afFrameAcceptance.h"
 #include "afLocalizerAssignment.h"
+#include "afText.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +10,6 @@ namespace af
 {
 namespace
 {
-std::string Fixed(double value, int digits = 2)
-{
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << value;
-  return s.str();
-}
-
 /// Every localizer is found in the slices that cut it, but for a few.
 void CheckCoverage(const FrameModel& model, const std::vector<int>& localizers,
                    const FrameLocalizationResult& result, std::vector<std::string>& broken)

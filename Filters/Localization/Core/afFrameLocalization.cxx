@@ -1,6 +1,7 @@
 #include "afFrameLocalization.h"
 #include "afFrameAcceptance.h"
 #include "afLocalizerAssignment.h"
+#include "afText.h"
 
 #include <algorithm>
 #include <cctype>
@@ -17,15 +18,6 @@ double DistanceToLine(const Vec3& p, const FrameRod& rod)
   const Vec3 u = (rod.End - rod.Start).normalized();
   const Vec3 d = p - rod.Start;
   return (d - d.dot(u) * u).norm();
-}
-
-std::string Fixed(double value, int digits = 2)
-{
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << value;
-  return s.str();
 }
 } // namespace
 
