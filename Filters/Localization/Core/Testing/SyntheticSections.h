@@ -122,4 +122,29 @@ inline af::FrameLocalizationParams Params(const af::FrameModel& model, double sp
   return p;
 }
 
+/// A CT of `model` near its nominal orientation in patient coordinates, the frame centre near the
+/// scanner origin, turned by `angles` (degrees), 0.1 mm section noise.
+inline Acquisition NominalCt(const af::FrameModel& model, const Vec3& angles, int slices = 100)
+{
+  Mat3 frameFromPatient;
+  EXPECT_TRUE(af::NominalFrameFromPatient(model, frameFromPatient));
+  Vec3 centre = Vec3::Zero();
+  int n = 0;
+  for (const af::FrameLocalizer& l : model.Localizers)
+  {
+    for (const af::FrameRod& rod : l.Rods)
+    {
+      centre += rod.Start + rod.End;
+      n += 2;
+    }
+  }
+  centre /= n;
+  Acquisition a;
+  const Mat3 r = af::RotationFromAnglesXYZ(angles) * frameFromPatient.transpose();
+  a.ScannerFromFrame = af::MakeRigid(r, Vec3(2, -3, 5) - r * centre);
+  a.Origin = Vec3(0, 0, -0.5 * 2.0 * slices);
+  a.Slices = slices;
+  a.Noise = 0.1;
+  return a;
+}
 } // namespace aftest

@@ -15,6 +15,7 @@ using af::Vec3;
 
 using aftest::Acquisition;
 using aftest::CtLocalizers;
+using aftest::NominalCt;
 using aftest::Params;
 using aftest::Phantom;
 using aftest::Sections;
@@ -116,26 +117,8 @@ TEST(FrameLocalization, LocalizesTheShippedLeksellAndBrwFrames)
     af::FrameModel model;
     std::string error;
     ASSERT_TRUE(af::GetEmbeddedFrameModel(name, model, error)) << error;
-    Mat3 frameFromPatient;
-    ASSERT_TRUE(af::NominalFrameFromPatient(model, frameFromPatient));
     // The frame centre near the scanner origin, turned a few degrees from its nominal pose.
-    Vec3 centre = Vec3::Zero();
-    int n = 0;
-    for (const af::FrameLocalizer& l : model.Localizers)
-    {
-      for (const af::FrameRod& rod : l.Rods)
-      {
-        centre += rod.Start + rod.End;
-        n += 2;
-      }
-    }
-    centre /= n;
-    Acquisition a;
-    const Mat3 r = af::RotationFromAnglesXYZ(Vec3(4, -3, 6)) * frameFromPatient.transpose();
-    a.ScannerFromFrame = af::MakeRigid(r, Vec3(2, -3, 5) - r * centre);
-    a.Origin = Vec3(0, 0, -100);
-    a.Slices = 100;
-    a.Noise = 0.1;
+    const Acquisition a = NominalCt(model, Vec3(4, -3, 6));
     af::FrameLocalizationResult result;
     ASSERT_TRUE(af::LocalizeFrame(Sections(model, a), model, Params(model), result, error))
       << error;
