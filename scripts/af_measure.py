@@ -55,6 +55,20 @@ def black_view(width, height=None):
     return view
 
 
+def view_pixels(view):
+    """A render view's pixels as read back from its window (back buffer): (rows, columns, channels)
+    uint8, row 0 at the bottom (VTK's order)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(view.GetRenderWindow())
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    shot = grab.GetOutput()
+    w, h, _ = shot.GetDimensions()
+    return vtk_to_numpy(shot.GetPointData().GetScalars()).reshape(h, w, -1)
+
+
 def write_png(path, pixels):
     """Write an (rows, columns[, 3]) uint8 array with row 0 at the top of the picture; returns the
     vtkImageData written (VTK's rows run upwards)."""

@@ -20,7 +20,8 @@ from vtkmodules.vtkCommonDataModel import vtkImageData
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, source_of as producer  # noqa: E402
+from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, view_pixels  # noqa: E402
+from af_measure import source_of as producer  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -204,14 +205,7 @@ def paraview_rendering(volume_source, K, R, C, ctf, otf, mode, lo, hi, points):
         t = time.perf_counter()
         view.StillRender()
         frames.append(time.perf_counter() - t)
-    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
-    grab = vtkWindowToImageFilter()
-    grab.SetInput(view.GetRenderWindow())
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    shot = grab.GetOutput()
-    w, h, _ = shot.GetDimensions()
-    rgb = vtk_to_numpy(shot.GetPointData().GetScalars()).reshape(h, w, -1)[::-1, :, :3] / 255.0
+    rgb = view_pixels(view)[::-1, :, :3] / 255.0
     Delete(display)
     Delete(view)
     return min(frames), rgb

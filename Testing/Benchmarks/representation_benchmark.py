@@ -16,12 +16,10 @@ import sys
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import black_view, centred_head_ct_image, source_of, write_png  # noqa: E402
+from af_measure import black_view, centred_head_ct_image, source_of, view_pixels, write_png  # noqa: E402
 
 from paraview.simple import *  # noqa: E402
 
@@ -50,13 +48,7 @@ def cameras():
 
 
 def grab(view):
-    shot = vtkWindowToImageFilter()
-    shot.SetInput(view.GetRenderWindow())
-    shot.ReadFrontBufferOff()
-    shot.Update()
-    out = shot.GetOutput()
-    w, h, _ = out.GetDimensions()
-    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3] / 255.0
+    return view_pixels(view)[:, :, :3] / 255.0
 
 
 def run(representation, mode=None, settings=None):

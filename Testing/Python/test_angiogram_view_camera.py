@@ -2,11 +2,9 @@
 view angle, window centre) shows a 3D point where the projection matrix puts it: a small sphere's
 rendered centroid against P X, for a centred and an off-centre piercing point."""
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 from af_test_support import Checks, labelled_point_source, load_plugin, parse_args
-from af_measure import field_matrix, pellets_from_truth
+from af_measure import field_matrix, pellets_from_truth, view_pixels
 
 from paraview import servermanager
 from paraview.simple import *
@@ -57,13 +55,7 @@ for name, shift in (("centred piercing point", (0.0, 0.0)), ("piercing point off
     view.CameraViewAngle = value("ViewAngle")[0]
     view.GetActiveCamera().SetWindowCenter(*value("WindowCenter"))
     Render(view)
-    grab = vtkWindowToImageFilter()
-    grab.SetInput(view.GetRenderWindow())
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    image = grab.GetOutput()
-    w, h, _ = image.GetDimensions()
-    pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[::-1, :, 0].astype(float)
+    pixels = view_pixels(view)[::-1, :, 0].astype(float)
     for X in targets:
         expected = project(P, X)
         window = pixels[int(expected[1]) - 12:int(expected[1]) + 13, int(expected[0]) - 12:int(expected[0]) + 13]

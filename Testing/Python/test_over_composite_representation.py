@@ -11,10 +11,9 @@ import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import black_view, camera_table, source_of
+from af_measure import black_view, camera_table, source_of, view_pixels
 
 from paraview import servermanager
 from paraview.simple import *
@@ -57,15 +56,21 @@ def look_at_pixels():
     Render(view)
 
 
+def view_rendering(proxy, margin=0):
+    """Over Projection's rendering laid on the 512 x 512 view's pixels (premultiplied RGB over black,
+    room for `margin` pixels past the view's edge), and the inner pixels to compare."""
+    image = servermanager.Fetch(proxy)
+    e = image.GetExtent()
+    expected = np.zeros((512 + margin, 512 + margin, 3))
+    expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
+        e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
+    inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+    return expected, inside
+
+
 def screen():
-    grab = vtkWindowToImageFilter()
-    grab.SetInput(view.GetRenderWindow())
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    shot = grab.GetOutput()
-    w, h, _ = shot.GetDimensions()
     # VTK's rows run upwards, as v does in this camera: row index = v.
-    return vtk_to_numpy(shot.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3] / 255.0
+    return view_pixels(view)[:, :, :3] / 255.0
 
 
 def composite_of(mode):
@@ -157,12 +162,7 @@ camera_source = source_of(table)
 free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source, Antialiasing="Off")  # the representation's default
 reference = OverProjection(Input=free_pyramid, Mode="Colour Opacity", ColorTransferFunction=colours,
                            OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0)
-image = servermanager.Fetch(reference)
-e = image.GetExtent()
-expected = np.zeros((512, 512, 3))
-expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
-    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
-inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+expected, inside = view_rendering(reference)
 difference = np.abs(free[inside] - expected[inside]).max(axis=2)
 print("free camera on screen vs Over Projection of its pyramid: median %.4f, 95th percentile %.4f, largest %.4f"
       % (np.median(difference), np.percentile(difference, 95), difference.max()))
@@ -222,12 +222,7 @@ E = np.array([[eye.GetElement(r, c) for c in range(4)] for r in range(3)])
 table.GetColumnByName("ProjectionMatrix").SetTuple(0, list((K @ S @ E).ravel()))
 table.Modified()
 free_pyramid.PixelStep = 2
-image = servermanager.Fetch(reference)
-e = image.GetExtent()
-expected = np.zeros((512 + 2, 512 + 2, 3))
-expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
-    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
-inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+expected, inside = view_rendering(reference, margin=2)
 difference = np.abs(stepped[inside] - expected[inside]).max(axis=2)
 print("composite pixel step 2 on screen vs Over Projection of the step-2 pyramid: 95th percentile %.4f, largest %.4f;"
       " a new view in %.2f s (step 1: %.2f s)" % (np.percentile(difference, 95), difference.max(), warp_time[2], warp_time[1]))
@@ -242,11 +237,7 @@ Render(view)
 blurred = screen()[::-1]
 free_pyramid.Antialiasing = "Gaussian"
 sigma = servermanager.Fetch(free_pyramid).GetFieldData().GetArray("AntialiasingSigma").GetValue(0)
-image = servermanager.Fetch(reference)
-e = image.GetExtent()
-expected = np.zeros((512 + 2, 512 + 2, 3))
-expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
-    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
+expected, _ = view_rendering(reference, margin=2)
 difference = np.abs(blurred[inside] - expected[inside]).max(axis=2)
 changed = np.abs(blurred[inside] - stepped[inside]).max()
 print("Gaussian composite antialiasing (sigma %.3f mm): 95th percentile %.4f, largest %.4f against Over Projection; "
@@ -270,12 +261,7 @@ free_pyramid.PixelStep = 1
 shaded_reference = OverProjection(Input=free_pyramid, SourceVolume=ct, Mode="Shaded", ColorTransferFunction=colours,
                                   OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0,
                                   Ambient=0.3, Diffuse=0.7, Specular=0.0)
-image = servermanager.Fetch(shaded_reference)
-e = image.GetExtent()
-expected = np.zeros((512, 512, 3))
-expected[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(image.GetPointData().GetArray("Rendering")).reshape(
-    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[..., :3]
-inside = (slice(max(e[2], 0) + 2, min(e[3], 511) - 1), slice(max(e[0], 0) + 2, min(e[1], 511) - 1))
+expected, inside = view_rendering(shaded_reference)
 difference = np.abs(shaded_free[inside] - expected[inside]).max(axis=2)
 print("Shaded in the view's camera vs Over Projection of its pyramid: median %.4f, 95th percentile %.4f"
       % (np.median(difference), np.percentile(difference, 95)))
