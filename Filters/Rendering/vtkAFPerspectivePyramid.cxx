@@ -163,14 +163,10 @@ int vtkAFPerspectivePyramid::RequestUpdateExtent(vtkInformation*, vtkInformation
   return 1;
 }
 
-/// What the warp reads of a volume, and what it was made from.
+/// What the warp reads of a volume: the volume read once, and what the kernel reads of it.
 struct vtkAFPreparedVolume
 {
-  vtkDataArray* Array = nullptr;
-  vtkMTimeType Time = 0;
-  af::GridGeometry Grid;
-  afvtk::VolumeInput Volume;
-  bool Read = false;
+  afvtk::VolumeInputCache Input;
   std::vector<float> Samples; ///< low-passed and/or B-spline coefficients; empty: the voxels
   af::BrickMap Bricks;        ///< of what the linear kernel reads (its vector kernel's layout)
   bool Prepared = false;
@@ -187,24 +183,13 @@ std::string vtkAFPerspectivePyramid::ReadVolume(vtkImageData* input, vtkDataArra
     this->Prepared = std::make_unique<vtkAFPreparedVolume>();
   }
   vtkAFPreparedVolume& p = *this->Prepared;
-  vtkDataArray* scalars = chosen ? chosen : input->GetPointData()->GetScalars();
-  const af::GridGeometry grid = afvtk::GridOfImage(input);
-  const bool same = p.Read && scalars && scalars == p.Array && scalars->GetMTime() == p.Time &&
-    grid.Dimensions == p.Grid.Dimensions && grid.Origin == p.Grid.Origin &&
-    grid.Spacing == p.Grid.Spacing && grid.Direction == p.Grid.Direction;
-  if (same)
+  const std::string problem = p.Input.Read(input, chosen);
+  if (!problem.empty() || p.Input.Changed())
   {
-    return "";
-  }
-  // A new volume: read (and check) it again, and forget what was prepared from the old one.
-  p = vtkAFPreparedVolume();
-  const std::string problem = afvtk::ReadVolumeInput(input, chosen, p.Volume);
-  if (problem.empty())
-  {
-    p.Array = scalars;
-    p.Time = scalars ? scalars->GetMTime() : 0;
-    p.Grid = grid;
-    p.Read = true;
+    // A new volume (or none): forget what was prepared from the old one.
+    p.Samples.clear();
+    p.Bricks = af::BrickMap();
+    p.Prepared = false;
   }
   return problem;
 }
@@ -228,9 +213,10 @@ const float* vtkAFPerspectivePyramid::PreparedSamples(const af::PyramidGeometry&
                                         [&](vtkIdType b, vtkIdType e) { work(b, e); });
       progress = next;
     };
-    p.Samples = af::PreparePyramidInput(p.Volume.Data, p.Grid, pyramid, params, parallel);
+    const float* voxels = p.Input.Volume().Data;
+    p.Samples = af::PreparePyramidInput(voxels, p.Input.Grid(), pyramid, params, parallel);
     p.Bricks = params.Interpolation == af::Kernel::Linear && !aborted
-      ? af::BuildBrickMap(p.Samples.empty() ? p.Volume.Data : p.Samples.data(), p.Grid)
+      ? af::BuildBrickMap(p.Samples.empty() ? voxels : p.Samples.data(), p.Input.Grid())
       : af::BrickMap();
     p.Prepared = !aborted;
     p.Blur = pyramid.BlurSigma();
@@ -240,7 +226,7 @@ const float* vtkAFPerspectivePyramid::PreparedSamples(const af::PyramidGeometry&
       return nullptr;
     }
   }
-  return p.Samples.empty() ? p.Volume.Data : p.Samples.data();
+  return p.Samples.empty() ? p.Input.Volume().Data : p.Samples.data();
 }
 
 int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector** inputs,
@@ -267,7 +253,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
     vtkErrorMacro("Perspective Pyramid: " << problem << ".");
     return 0;
   }
-  const afvtk::VolumeInput& volume = this->Prepared->Volume;
+  const afvtk::VolumeInput& volume = this->Prepared->Input.Volume();
   const af::GridGeometry grid = afvtk::GridOfImage(input); // as RequestInformation planned it
   vtkDataObject* camera =
     inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;

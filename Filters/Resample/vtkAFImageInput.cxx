@@ -112,6 +112,32 @@ std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInp
   return "";
 }
 
+std::string VolumeInputCache::Read(vtkImageData* image, vtkDataArray* chosen)
+{
+  vtkDataArray* scalars = chosen ? chosen : image->GetPointData()->GetScalars();
+  const af::GridGeometry grid = GridOfImage(image);
+  const af::GridGeometry& g = this->Geometry;
+  this->Fresh = !(this->Valid && scalars && scalars == this->Array &&
+                  scalars->GetMTime() == this->Time && grid.Dimensions == g.Dimensions &&
+                  grid.Origin == g.Origin && grid.Spacing == g.Spacing &&
+                  grid.Direction == g.Direction);
+  if (!this->Fresh)
+  {
+    return "";
+  }
+  this->Valid = false;
+  this->Input = VolumeInput();
+  const std::string problem = ReadVolumeInput(image, chosen, this->Input);
+  if (problem.empty())
+  {
+    this->Geometry = grid;
+    this->Array = scalars;
+    this->Time = scalars ? scalars->GetMTime() : 0;
+    this->Valid = true;
+  }
+  return problem;
+}
+
 bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid)
 {
   if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))

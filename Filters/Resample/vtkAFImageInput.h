@@ -8,6 +8,8 @@
 #include "AngioFusionResampleModule.h"
 #include "afVolumeResampling.h"
 
+#include <vtkType.h>
+
 #include <string>
 #include <vector>
 
@@ -38,6 +40,30 @@ ANGIOFUSIONRESAMPLE_EXPORT const float* FloatSamples(vtkDataArray* scalars, std:
 /// Check a volume input and copy the chosen array (the active scalars when null) to float;
 /// returns "" or what to fix.
 ANGIOFUSIONRESAMPLE_EXPORT std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& input);
+
+/// A volume input read once and kept: Read() reads and checks the image again (ReadVolumeInput)
+/// only when its array, that array's values or its grid changed, so that a filter that runs again
+/// for another reason (a new camera) neither converts the volume to float again nor rebuilds what
+/// it derives from it (Changed() says when to).
+class ANGIOFUSIONRESAMPLE_EXPORT VolumeInputCache
+{
+public:
+  /// "" or what to fix (then nothing is kept).
+  std::string Read(vtkImageData* image, vtkDataArray* chosen);
+  /// Whether the last Read() read the volume anew.
+  bool Changed() const { return this->Fresh; }
+  const VolumeInput& Volume() const { return this->Input; }
+  /// The volume's grid (GridOfImage of it).
+  const af::GridGeometry& Grid() const { return this->Geometry; }
+
+private:
+  VolumeInput Input;
+  af::GridGeometry Geometry;
+  vtkDataArray* Array = nullptr;
+  vtkMTimeType Time = 0; // the array's when read
+  bool Valid = false;
+  bool Fresh = false;
+};
 
 /// The grid an input's pipeline information announces (false when it announces none).
 ANGIOFUSIONRESAMPLE_EXPORT bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid);

@@ -16,28 +16,21 @@ namespace afvtk
 {
 bool MarchedView::PrepareVolume(vtkImageData* volume)
 {
-  vtkDataArray* scalars = volume->GetPointData()->GetScalars();
-  const vtkMTimeType time = std::max(volume->GetMTime(), scalars ? scalars->GetMTime() : 0);
-  if (this->Voxels && time == this->VolumeTime && scalars == this->VolumeArray)
-  {
-    return true;
-  }
-  this->Voxels = nullptr;
-  VolumeInput input;
-  this->Message = ReadVolumeInput(volume, nullptr, input);
+  this->Message = this->Input.Read(volume, nullptr);
   if (!this->Message.empty())
   {
+    this->Voxels = nullptr;
     return false;
   }
-  // Keep the samples: the input's own float buffer, or the copy.
-  this->VolumeCopy.swap(input.Voxels);
-  this->Voxels = this->VolumeCopy.empty() ? input.Data : this->VolumeCopy.data();
-  this->Minimum = static_cast<float>(input.Minimum);
-  this->Grid = GridOf(input);
-  this->Bricks = af::BuildBrickMap(this->Voxels, this->Grid);
-  this->Gradients.clear(); // made again when Shaded asks for them
-  this->VolumeTime = time;
-  this->VolumeArray = scalars;
+  if (this->Input.Changed() || !this->Voxels)
+  {
+    const VolumeInput& input = this->Input.Volume();
+    this->Voxels = input.Data;
+    this->Minimum = static_cast<float>(input.Minimum);
+    this->Grid = this->Input.Grid();
+    this->Bricks = af::BuildBrickMap(this->Voxels, this->Grid);
+    this->Gradients.clear(); // made again when Shaded asks for them
+  }
   return true;
 }
 

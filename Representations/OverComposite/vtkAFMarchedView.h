@@ -12,6 +12,7 @@
 #pragma once
 
 #include "afRayMarching.h"
+#include "vtkAFImageInput.h"
 
 #include <vtkType.h>
 
@@ -62,10 +63,8 @@ private:
   std::vector<float> Pixels, Coarse;
   int DetectorPixels[4] = { 0, -1, 0, -1 };
   double RayCount = 0, SampleCount = 0, Elapsed = 0;
-  // The prepared volume and what it was prepared from.
-  vtkMTimeType VolumeTime = 0;
-  vtkDataArray* VolumeArray = nullptr;
-  std::vector<float> VolumeCopy;
+  // The volume read once, and what is made of it.
+  VolumeInputCache Input;
   const float* Voxels = nullptr;
   float Minimum = 0.0f;
   af::GridGeometry Grid;
