@@ -95,6 +95,8 @@ def run(representation, mode=None, settings=None):
         view.CameraPosition = position
     Delete(display)
     Delete(view)
+    print("  %s%s: camera changes %s ms" % (representation, " " + mode if mode else "",
+                                           " ".join("%.0f" % (1e3 * c) for c in changes)))
     return 1e3 * np.median(changes), 1e3 * np.median(edits), 1e3 * np.median(interactive), images
 
 
