@@ -131,7 +131,24 @@ void vtkAFOverCompositeRepresentation::SetAntialiasing(int mode)
 
 vtkImageData* vtkAFOverCompositeRepresentation::GetComposite()
 {
-  return this->LastPath == 1 ? this->MarchedComposite.Get() : this->Compositor->GetOutput();
+  if (this->LastPath != 1)
+  {
+    return this->Compositor->GetOutput();
+  }
+  // The fused path's last image, as Over Projection writes it.
+  const int* e = this->Marched->Extent();
+  const std::vector<float>& image = this->Marched->Image();
+  const std::size_t pixels = static_cast<std::size_t>(e[1] - e[0] + 1) * (e[3] - e[2] + 1);
+  const int components = pixels > 0 ? static_cast<int>(image.size() / pixels) : 1;
+  vtkNew<vtkFloatArray> rendering;
+  rendering->SetName("Rendering");
+  rendering->SetNumberOfComponents(components);
+  rendering->SetNumberOfTuples(static_cast<vtkIdType>(image.size() / components));
+  std::copy(image.begin(), image.end(), rendering->GetPointer(0));
+  this->MarchedComposite->Initialize();
+  this->MarchedComposite->SetExtent(e[0], e[1], e[2], e[3], 0, 0);
+  this->MarchedComposite->GetPointData()->SetScalars(rendering);
+  return this->MarchedComposite;
 }
 
 void vtkAFOverCompositeRepresentation::SetVisibility(bool visible)
@@ -483,19 +500,10 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   this->LastPath = 1;
   const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
 
-  // The image, as Over Projection writes it, and its texels.
+  // Its texels (GetComposite makes the image as Over Projection writes it, only when asked).
   const int* e = this->Marched->Extent();
-  const int w = e[1] - e[0] + 1, h = e[3] - e[2] + 1;
-  const int components = af::CompositeComponents(p.Mode);
-  vtkNew<vtkFloatArray> rendering;
-  rendering->SetName("Rendering");
-  rendering->SetNumberOfComponents(components);
-  rendering->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
-  std::copy(this->Marched->Image().begin(), this->Marched->Image().end(), rendering->GetPointer(0));
-  this->MarchedComposite->Initialize();
-  this->MarchedComposite->SetExtent(e[0], e[1], e[2], e[3], 0, 0);
-  this->MarchedComposite->GetPointData()->SetScalars(rendering);
-  this->WriteTexels(rendering->GetPointer(0), components, w, h);
+  this->WriteTexels(this->Marched->Image().data(), af::CompositeComponents(p.Mode), e[1] - e[0] + 1,
+                    e[3] - e[2] + 1);
   this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), e);
   // What this view would cost with every pixel's ray (rays, and so time, scale with 1 / s^2):
   // what the interactive step is chosen by.
