@@ -36,12 +36,15 @@ struct BrickMap
   /// y, z is 1, Stored, Stored^2 further.
   std::size_t At(const int f[3]) const
   {
-    const std::size_t b =
-      (static_cast<std::size_t>(f[2] >> Shift) * this->Bricks[1] + (f[1] >> Shift)) *
-        this->Bricks[0] +
+    return this->BrickOf(f) * (Stored * Stored * Stored) + (f[0] & (Size - 1)) +
+      Stored * (f[1] & (Size - 1)) + Stored * Stored * (f[2] & (Size - 1));
+  }
+  /// The brick of a sample with index floors f (all in [0, n - 2]).
+  std::size_t BrickOf(const int f[3]) const
+  {
+    return (static_cast<std::size_t>(f[2] >> Shift) * this->Bricks[1] + (f[1] >> Shift)) *
+      this->Bricks[0] +
       (f[0] >> Shift);
-    return b * (Stored * Stored * Stored) + (f[0] & (Size - 1)) + Stored * (f[1] & (Size - 1)) +
-      Stored * Stored * (f[2] & (Size - 1));
   }
 };
 

@@ -571,10 +571,7 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 
 std::size_t RayMarch::BrickIndex(const int f[3]) const
 {
-  const std::array<int, 3>& n = this->Bricks.Bricks;
-  return (static_cast<std::size_t>(f[2] >> BrickMap::Shift) * n[1] + (f[1] >> BrickMap::Shift)) *
-    n[0] +
-    (f[0] >> BrickMap::Shift);
+  return this->Bricks.BrickOf(f);
 }
 
 bool RayMarch::EmptyBricks(const double low[3], const double high[3]) const
