@@ -275,4 +275,26 @@ plain.CompositeMode = "Colour Opacity"
 view.CameraParallelProjection = 1
 text = captured_messages(lambda: Render(view))
 checks.expect("perspective" in text, "a parallel camera: the message says so (%r)" % text[-200:])
+
+# A volume with a non-finite spacing, in the view's own camera: a message that says what to fix,
+# nothing drawn, no crash.
+from vtkmodules.util.numpy_support import numpy_to_vtk  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkImageData  # noqa: E402
+
+view.CameraParallelProjection = 0
+Hide(ct, view)
+broken = vtkImageData()
+broken.SetDimensions(20, 20, 20)
+broken.SetSpacing(1.0, float("nan"), 1.0)
+values = numpy_to_vtk(np.linspace(0.0, 1.0, 8000).astype(np.float32), deep=1)
+values.SetName("Intensity")
+broken.GetPointData().SetScalars(values)
+shown = Show(source_of(broken), view)
+shown.SetRepresentationType("Over Composite")
+ColorBy(shown, ("POINTS", "Intensity"))
+view.CameraPosition = [10.0, -100.0, 10.0]
+view.CameraFocalPoint = [10.0, 10.0, 10.0]
+text = captured_messages(lambda: Render(view))
+checks.expect("spacing" in text and "finite" in text,
+              "a volume with a NaN spacing: the message says what to fix (%r)" % text[-200:])
 checks.finish()
