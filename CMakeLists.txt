@@ -35,6 +35,23 @@ if (BUILD_TESTING)
   find_package(GTest REQUIRED)
 endif ()
 
+# angiofusion_add_core(<name> SOURCES ... [PUBLIC ...] [PRIVATE ...] [TESTS ...] [TEST_LIBRARIES ...])
+# One VTK-free core library (a static library of namespace af, its folder on the include path, our
+# warnings) and, with BUILD_TESTING, its GoogleTest executable <name>Tests run by ctest.
+function (angiofusion_add_core name)
+  cmake_parse_arguments(PARSE_ARGV 1 core "" "" "SOURCES;PUBLIC;PRIVATE;TESTS;TEST_LIBRARIES")
+  add_library(${name} STATIC ${core_SOURCES})
+  target_include_directories(${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${name} PUBLIC ${core_PUBLIC} PRIVATE ${core_PRIVATE})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if (BUILD_TESTING AND core_TESTS)
+    add_executable(${name}Tests ${core_TESTS})
+    target_link_libraries(${name}Tests PRIVATE ${name} ${core_TEST_LIBRARIES} GTest::gtest_main)
+    include(GoogleTest)
+    gtest_discover_tests(${name}Tests DISCOVERY_TIMEOUT 60)
+  endif ()
+endfunction ()
+
 # VTK-free cores (namespace af). They come first so the plugin's modules and the tests can link them.
 add_subdirectory(Filters/Common/Core)
 add_subdirectory(Filters/Phantom/Core)

@@ -1,6 +1,7 @@
 # AngioFusion::Common: VTK-side helpers every AngioFusion module uses (threading backend, progress
-# over parallel chunks, field-data conventions). The VTK-free core of the same name is in Core/.
+# over parallel chunks, field-data conventions, volume inputs and their grids). The VTK-free core
+# of the same name is in Core/.
 vtk_module_add_module(AngioFusion::Common
-  SOURCES vtkAFCommon.cxx
-  HEADERS vtkAFCommon.h)
+  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx
+  HEADERS vtkAFCommon.h vtkAFImageInput.h)
 vtk_module_link(AngioFusion::Common PUBLIC afCommon)

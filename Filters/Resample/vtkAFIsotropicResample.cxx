@@ -2,6 +2,7 @@
 
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
+#include "afVolumeResampling.h"
 
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>

@@ -17,25 +17,9 @@ endforeach ()
 configure_file(afEmbeddedFrameModels.h.in
   "${CMAKE_CURRENT_BINARY_DIR}/afEmbeddedFrameModels.h" @ONLY)
 
-add_library(afCommon STATIC
-  afFrameModel.cxx
-  afProjection.cxx
-  afRigidTransform.cxx
-  afText.cxx)
-target_include_directories(afCommon PUBLIC
-  "${CMAKE_CURRENT_SOURCE_DIR}"
-  "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(afCommon
+angiofusion_add_core(afCommon
+  SOURCES afFrameModel.cxx afGridGeometry.cxx afProjection.cxx afRigidTransform.cxx afText.cxx
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json)
-target_compile_options(afCommon PRIVATE -Wall -Wextra)
-
-if (BUILD_TESTING)
-  add_executable(afCommonTests
-    Testing/TestFrameModel.cxx
-    Testing/TestProjection.cxx
-    Testing/TestRigidTransform.cxx)
-  target_link_libraries(afCommonTests PRIVATE afCommon GTest::gtest_main)
-  include(GoogleTest)
-  gtest_discover_tests(afCommonTests DISCOVERY_TIMEOUT 60)
-endif ()
+  PRIVATE nlohmann_json::nlohmann_json
+  TESTS Testing/TestFrameModel.cxx Testing/TestProjection.cxx Testing/TestRigidTransform.cxx)
+target_include_directories(afCommon PUBLIC "${CMAKE_CURRENT_BINARY_DIR}")

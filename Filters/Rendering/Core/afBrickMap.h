@@ -7,7 +7,7 @@
  */
 #pragma once
 
-#include "afVolumeResampling.h"
+#include "afGridGeometry.h"
 
 #include <array>
 #include <cstddef>

@@ -6,7 +6,7 @@
  */
 #pragma once
 
-#include "afVolumeResampling.h"
+#include "afGridGeometry.h"
 
 #include <array>
 

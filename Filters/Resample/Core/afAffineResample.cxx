@@ -254,39 +254,6 @@ Mat4 InvertAffine(const Mat4& m)
   return result;
 }
 
-std::string CheckGrid(const GridGeometry& grid, const std::string& what)
-{
-  std::ostringstream msg;
-  for (int a = 0; a < 3; ++a)
-  {
-    if (grid.Dimensions[a] < 1)
-    {
-      msg << what << " has " << grid.Dimensions[a] << " samples along axis " << a
-          << "; it needs at least one along every axis";
-      return msg.str();
-    }
-    if (!std::isfinite(grid.Spacing[a]) || grid.Spacing[a] <= 0.0)
-    {
-      msg << what << "'s spacing along axis " << a << " is " << grid.Spacing[a]
-          << "; it must be positive and finite";
-      return msg.str();
-    }
-  }
-  if (!grid.Origin.allFinite())
-  {
-    return what + "'s origin is not finite";
-  }
-  if (!grid.Direction.allFinite() || std::abs(grid.Direction.determinant()) < 1e-6)
-  {
-    return what + "'s direction matrix is not finite or not invertible";
-  }
-  if (static_cast<double>(grid.Dimensions[0]) * grid.Dimensions[1] * grid.Dimensions[2] > 1e15)
-  {
-    return what + " has more than 1e15 voxels";
-  }
-  return "";
-}
-
 std::string CheckAffineResample(const GridGeometry& inputGrid, const GridGeometry& outputGrid,
                                 const Mat4& inputFromOutput, Kernel kernel)
 {

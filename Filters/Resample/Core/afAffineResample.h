@@ -37,10 +37,6 @@ std::string CheckAffine(const Mat4& affine, const std::string& what);
 /// Inverse of an affine 4x4 that CheckAffine accepts: [A^-1, -A^-1 t; 0 0 0 1].
 Mat4 InvertAffine(const Mat4& affine);
 
-/// "" when a grid can be resampled from or into, else what to fix: dimensions >= 1, finite positive
-/// spacing, a finite origin, a finite direction with |det| >= 1e-6. `what` names the grid.
-std::string CheckGrid(const GridGeometry& grid, const std::string& what);
-
 /// "" when ResampleAffine can run, else what to fix: each grid needs dimensions >= 1, finite
 /// positive spacing, a finite origin and an invertible direction; the matrix must be a finite,
 /// invertible affine map (last row 0 0 0 1); the kernel one of Nearest, Linear, CubicBSpline,

@@ -16,22 +16,14 @@
  */
 #pragma once
 
+#include "afGridGeometry.h"
 #include "afResample.h"
-#include "afRigidTransform.h"
 
 #include <array>
 #include <string>
 
 namespace af
 {
-struct GridGeometry
-{
-  std::array<int, 3> Dimensions{ 0, 0, 0 };
-  Vec3 Origin = Vec3::Zero();
-  Vec3 Spacing = Vec3::Ones();
-  Mat3 Direction = Mat3::Identity(); ///< unit columns
-};
-
 enum class TiltExtent
 {
   KeepGrid = 0,   ///< the input's in-plane grid; uncovered samples get the fill value

@@ -1,12 +1,12 @@
 /**
  * @file vtkAFImageInput.h
- * @brief Reading and checking a volume input once, for AngioFusion's image filters (used by the
- * Resample and Localization modules).
+ * @brief Reading and checking a volume input once, for every AngioFusion filter that reads a
+ * volume, and the grid of an image or of its pipeline information.
  */
 #pragma once
 
-#include "AngioFusionResampleModule.h"
-#include "afVolumeResampling.h"
+#include "AngioFusionCommonModule.h"
+#include "afGridGeometry.h"
 
 #include <vtkType.h>
 
@@ -35,17 +35,17 @@ struct VolumeInput
 
 /// The first component of a one-component array as float: the array's own buffer when it is float
 /// (no copy), else `copy` filled with its values.
-ANGIOFUSIONRESAMPLE_EXPORT const float* FloatSamples(vtkDataArray* scalars, std::vector<float>& copy);
+ANGIOFUSIONCOMMON_EXPORT const float* FloatSamples(vtkDataArray* scalars, std::vector<float>& copy);
 
 /// Check a volume input and copy the chosen array (the active scalars when null) to float;
 /// returns "" or what to fix.
-ANGIOFUSIONRESAMPLE_EXPORT std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& input);
+ANGIOFUSIONCOMMON_EXPORT std::string ReadVolumeInput(vtkImageData* image, vtkDataArray* chosen, VolumeInput& input);
 
 /// A volume input read once and kept: Read() reads and checks the image again (ReadVolumeInput)
 /// only when its array, that array's values or its grid changed, so that a filter that runs again
 /// for another reason (a new camera) neither converts the volume to float again nor rebuilds what
 /// it derives from it (Changed() says when to).
-class ANGIOFUSIONRESAMPLE_EXPORT VolumeInputCache
+class ANGIOFUSIONCOMMON_EXPORT VolumeInputCache
 {
 public:
   /// "" or what to fix (then nothing is kept).
@@ -66,19 +66,19 @@ private:
 };
 
 /// The grid an input's pipeline information announces (false when it announces none).
-ANGIOFUSIONRESAMPLE_EXPORT bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid);
+ANGIOFUSIONCOMMON_EXPORT bool GridFromInformation(vtkInformation* info, af::GridGeometry& grid);
 
 /// Announce a grid on an output's pipeline information.
-ANGIOFUSIONRESAMPLE_EXPORT void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid);
+ANGIOFUSIONCOMMON_EXPORT void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid);
 
 /// The grid of an image as it is: its first sample's position (an extent not starting at 0 moves
 /// it), spacing, direction and dimensions.
-ANGIOFUSIONRESAMPLE_EXPORT af::GridGeometry GridOfImage(vtkImageData* image);
+ANGIOFUSIONCOMMON_EXPORT af::GridGeometry GridOfImage(vtkImageData* image);
 
 /// The grid of a volume read by ReadVolumeInput.
-ANGIOFUSIONRESAMPLE_EXPORT af::GridGeometry GridOf(const VolumeInput& input);
+ANGIOFUSIONCOMMON_EXPORT af::GridGeometry GridOf(const VolumeInput& input);
 
 /// Geometry of an output image (origin, spacing, direction, extent).
-ANGIOFUSIONRESAMPLE_EXPORT void SetImageGeometry(vtkImageData* image, const int dims[3], const af::Vec3& origin,
+ANGIOFUSIONCOMMON_EXPORT void SetImageGeometry(vtkImageData* image, const int dims[3], const af::Vec3& origin,
                       const af::Vec3& spacing, const af::Mat3& direction);
 } // namespace afvtk
