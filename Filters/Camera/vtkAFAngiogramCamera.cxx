@@ -80,17 +80,6 @@ int vtkAFAngiogramCamera::FillOutputPortInformation(int port, vtkInformation* in
   return 1;
 }
 
-vtkTypeBool vtkAFAngiogramCamera::ProcessRequest(vtkInformation* request,
-                                                 vtkInformationVector** inputs,
-                                                 vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                       vtkInformationVector* outputs)
 {
@@ -119,7 +108,7 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   }
   if (!error.empty())
   {
-    vtkErrorMacro("Angiogram Camera: " << error << ".");
+    vtkAFErrorMacro("Angiogram Camera", error);
     return 0;
   }
   std::vector<std::string> labels, unmatched;
@@ -218,12 +207,12 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   af::CameraFit fit;
   if (!af::CalibrateCamera(X, x, options, fit, error))
   {
-    vtkErrorMacro("Angiogram Camera: " << error << ".");
+    vtkAFErrorMacro("Angiogram Camera", error);
     return 0;
   }
   for (const std::string& w : fit.Warnings)
   {
-    vtkWarningMacro("Angiogram Camera: " << w << ".");
+    vtkAFWarningMacro("Angiogram Camera", w);
   }
   const af::CameraDecomposition& cam = fit.Camera;
 

@@ -36,15 +36,15 @@
 
 #include "AngioFusionCameraModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
 #include <string>
 
-class ANGIOFUSIONCAMERA_EXPORT vtkAFAngiogramCamera : public vtkAlgorithm
+class ANGIOFUSIONCAMERA_EXPORT vtkAFAngiogramCamera : public vtkAFAlgorithm
 {
 public:
   static vtkAFAngiogramCamera* New();
-  vtkTypeMacro(vtkAFAngiogramCamera, vtkAlgorithm);
+  vtkTypeMacro(vtkAFAngiogramCamera, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum ModelType
@@ -113,11 +113,9 @@ protected:
   vtkAFAngiogramCamera();
   ~vtkAFAngiogramCamera() override = default;
 
-  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                             vtkInformationVector* outputs) override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int CameraModel = AUTOMATIC;
   bool Robust = false;

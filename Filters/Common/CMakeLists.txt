@@ -2,6 +2,7 @@
 # over parallel chunks, field-data conventions, volume inputs and their grids). The VTK-free core
 # of the same name is in Core/.
 vtk_module_add_module(AngioFusion::Common
+  CLASSES vtkAFAlgorithm
   SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx
   HEADERS vtkAFCommon.h vtkAFImageInput.h)
 vtk_module_link(AngioFusion::Common PUBLIC afCommon)

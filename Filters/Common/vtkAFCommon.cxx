@@ -232,4 +232,15 @@ std::string ReadLabelledPoints(vtkPointSet* set, const std::string& which,
   }
   return "";
 }
+
+std::string Sentence(const char* label, const std::string& problem)
+{
+  std::string sentence = std::string(label) + ": " + problem;
+  const char last = problem.empty() ? ' ' : problem.back();
+  if (last != '.' && last != '!' && last != '?')
+  {
+    sentence += '.';
+  }
+  return sentence;
+}
 } // namespace afvtk

@@ -76,4 +76,13 @@ ANGIOFUSIONCOMMON_EXPORT std::string ReadProjectionMatrix(vtkDataObject* data, a
 /// a label used twice). `which` names the set in the message ("moving", "3D marker", ...).
 ANGIOFUSIONCOMMON_EXPORT std::string ReadLabelledPoints(vtkPointSet* set, const std::string& which,
                                                         std::map<std::string, af::Vec3>& points);
+
+/// The sentence every AngioFusion message reads as: "<label>: <problem>." (the period added
+/// unless `problem` ends a sentence already). `label` is the proxy's name in the GUI ("Over
+/// Projection"), so that a message in ParaView's output window says which filter wrote it.
+ANGIOFUSIONCOMMON_EXPORT std::string Sentence(const char* label, const std::string& problem);
 } // namespace afvtk
+
+/// vtkErrorMacro / vtkWarningMacro with afvtk::Sentence(label, problem).
+#define vtkAFErrorMacro(label, problem) vtkErrorMacro(<< afvtk::Sentence(label, problem))
+#define vtkAFWarningMacro(label, problem) vtkWarningMacro(<< afvtk::Sentence(label, problem))

@@ -115,7 +115,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
     image, this->GetInputArrayToProcess(0, inputs), "Unsubtracted", pixels, dims[0], dims[1]);
   if (!problem.empty())
   {
-    vtkErrorMacro("Angiogram Fiducial Detection: " << problem << ".");
+    vtkAFErrorMacro("Angiogram Fiducial Detection", problem);
     return 0;
   }
 
@@ -143,7 +143,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
            (this->FrameModel != "File" &&
             !af::GetEmbeddedFrameModel(this->FrameModel, model, error)))
   {
-    vtkErrorMacro("Angiogram Fiducial Detection: " << error << ".");
+    vtkAFErrorMacro("Angiogram Fiducial Detection", error);
     return 0;
   }
   if (model.Pellets.empty())
@@ -287,7 +287,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
   const af::ImageView view2d{ pixels.data(), dims[0], dims[1] };
   if (!af::DetectFiducials(view2d, pellets, params, result, error))
   {
-    vtkErrorMacro("Angiogram Fiducial Detection: " << error << ".");
+    vtkAFErrorMacro("Angiogram Fiducial Detection", error);
     return 0;
   }
   const af::PelletMatchingResult& match = result.Matching;
@@ -296,7 +296,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
     // Expected for symmetric frames with a prior: reported in the info and the field data.
     if (!match.PriorDecided)
     {
-      vtkWarningMacro("Angiogram Fiducial Detection: " << w << ".");
+      vtkAFWarningMacro("Angiogram Fiducial Detection", w);
     }
   }
   this->UpdateProgress(0.9);

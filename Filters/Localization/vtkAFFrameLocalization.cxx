@@ -142,25 +142,6 @@ int vtkAFFrameLocalization::FillOutputPortInformation(int port, vtkInformation* 
   return 1;
 }
 
-vtkTypeBool vtkAFFrameLocalization::ProcessRequest(vtkInformation* request,
-                                                   vtkInformationVector** inputs,
-                                                   vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
-  {
-    return this->RequestInformation(request, inputs, outputs);
-  }
-  if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()))
-  {
-    return this->RequestUpdateExtent(request, inputs, outputs);
-  }
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFFrameLocalization::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
                                                vtkInformationVector* outputs)
 {
@@ -227,7 +208,7 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   std::string error = afvtk::ReadVolumeInput(image, nullptr, volume);
   if (!error.empty())
   {
-    vtkErrorMacro("Frame Localization: " << error << ".");
+    vtkAFErrorMacro("Frame Localization", error);
     return 0;
   }
   const int* dims = volume.Dimensions;
@@ -260,13 +241,13 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   {
     if (!af::ReadFrameModelFile(this->FrameModelFile, model, error))
     {
-      vtkErrorMacro("Frame Localization: " << error << ".");
+      vtkAFErrorMacro("Frame Localization", error);
       return 0;
     }
   }
   else if (!af::GetEmbeddedFrameModel(this->FrameModel, model, error))
   {
-    vtkErrorMacro("Frame Localization: " << error << ".");
+    vtkAFErrorMacro("Frame Localization", error);
     return 0;
   }
 
@@ -412,12 +393,12 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
       error +=
         "; this looks like " + af::FrameModelPhrase(better) + ": set FrameModel to " + better;
     }
-    vtkErrorMacro("Frame Localization: " << error << ".");
+    vtkAFErrorMacro("Frame Localization", error);
     return 0;
   }
   for (const std::string& w : result.Warnings)
   {
-    vtkWarningMacro("Frame Localization: " << w << ".");
+    vtkAFWarningMacro("Frame Localization", w);
   }
   const af::Mat4& frameFromScanner = result.FrameFromScanner;
   this->UpdateProgress(0.85);

@@ -46,15 +46,15 @@
 
 #include "AngioFusionLocalizationModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
 #include <string>
 
-class ANGIOFUSIONLOCALIZATION_EXPORT vtkAFFrameLocalization : public vtkAlgorithm
+class ANGIOFUSIONLOCALIZATION_EXPORT vtkAFFrameLocalization : public vtkAFAlgorithm
 {
 public:
   static vtkAFFrameLocalization* New();
-  vtkTypeMacro(vtkAFFrameLocalization, vtkAlgorithm);
+  vtkTypeMacro(vtkAFFrameLocalization, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum ModalityType
@@ -153,13 +153,11 @@ protected:
   vtkAFFrameLocalization();
   ~vtkAFFrameLocalization() override = default;
 
-  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                             vtkInformationVector* outputs) override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   std::string FrameModel = "Automatic";
   std::string FrameModelFile;

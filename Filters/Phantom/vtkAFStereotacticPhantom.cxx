@@ -340,21 +340,6 @@ int vtkAFStereotacticPhantom::FillOutputPortInformation(int port, vtkInformation
   return 1;
 }
 
-vtkTypeBool vtkAFStereotacticPhantom::ProcessRequest(vtkInformation* request,
-                                                     vtkInformationVector** inputs,
-                                                     vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
-  {
-    return this->RequestInformation(request, inputs, outputs);
-  }
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 // Errors are reported once, from RequestData; RequestInformation only needs to know.
 #define ReportError(message)                                                                       \
   do                                                                                               \

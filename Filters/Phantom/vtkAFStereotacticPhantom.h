@@ -33,15 +33,15 @@
 
 #include "AngioFusionPhantomModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
 #include <memory>
 
-class ANGIOFUSIONPHANTOM_EXPORT vtkAFStereotacticPhantom : public vtkAlgorithm
+class ANGIOFUSIONPHANTOM_EXPORT vtkAFStereotacticPhantom : public vtkAFAlgorithm
 {
 public:
   static vtkAFStereotacticPhantom* New();
-  vtkTypeMacro(vtkAFStereotacticPhantom, vtkAlgorithm);
+  vtkTypeMacro(vtkAFStereotacticPhantom, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum ModalityType
@@ -183,11 +183,9 @@ protected:
   vtkAFStereotacticPhantom();
   ~vtkAFStereotacticPhantom() override;
 
-  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                             vtkInformationVector* outputs) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Modality = CT;
   int SliceOrientation = AXIAL;

@@ -48,16 +48,6 @@ int vtkAFStereoCursor::FillOutputPortInformation(int port, vtkInformation* info)
   return 1;
 }
 
-vtkTypeBool vtkAFStereoCursor::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                              vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFStereoCursor::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                    vtkInformationVector* outputs)
 {

@@ -16,13 +16,13 @@
 
 #include "AngioFusionPlanningModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
-class ANGIOFUSIONPLANNING_EXPORT vtkAFStereoCursor : public vtkAlgorithm
+class ANGIOFUSIONPLANNING_EXPORT vtkAFStereoCursor : public vtkAFAlgorithm
 {
 public:
   static vtkAFStereoCursor* New();
-  vtkTypeMacro(vtkAFStereoCursor, vtkAlgorithm);
+  vtkTypeMacro(vtkAFStereoCursor, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -34,7 +34,6 @@ public:
   vtkGetMacro(Size, double);
   ///@}
 
-  vtkTypeBool ProcessRequest(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 protected:
   vtkAFStereoCursor();
@@ -42,7 +41,7 @@ protected:
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double Position[3] = { 0.0, 0.0, 0.0 };
   double Size = 10.0;

@@ -177,16 +177,6 @@ int vtkAFTrajectory::FillOutputPortInformation(int port, vtkInformation* info)
   return 1;
 }
 
-vtkTypeBool vtkAFTrajectory::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                            vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                  vtkInformationVector* outputs)
 {
@@ -205,7 +195,7 @@ int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
     const std::string problem = ReadEndPoints(vtkPointSet::GetData(inputs[0]), entry, target);
     if (!problem.empty())
     {
-      vtkErrorMacro("Trajectory: " << problem << ".");
+      vtkAFErrorMacro("Trajectory", problem);
       return 0;
     }
   }
@@ -216,7 +206,7 @@ int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
   }
   if (!problem.empty())
   {
-    vtkErrorMacro("Trajectory: " << problem << ".");
+    vtkAFErrorMacro("Trajectory", problem);
     return 0;
   }
   af::TrajectoryPlan plan =

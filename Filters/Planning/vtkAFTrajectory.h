@@ -36,13 +36,13 @@
 
 #include "AngioFusionPlanningModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
-class ANGIOFUSIONPLANNING_EXPORT vtkAFTrajectory : public vtkAlgorithm
+class ANGIOFUSIONPLANNING_EXPORT vtkAFTrajectory : public vtkAFAlgorithm
 {
 public:
   static vtkAFTrajectory* New();
-  vtkTypeMacro(vtkAFTrajectory, vtkAlgorithm);
+  vtkTypeMacro(vtkAFTrajectory, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -83,8 +83,6 @@ public:
   vtkGetVector2Macro(VesselRange, double);
   ///@}
 
-  vtkTypeBool ProcessRequest(vtkInformation*, vtkInformationVector**,
-                             vtkInformationVector*) override;
 
 protected:
   vtkAFTrajectory();
@@ -92,7 +90,7 @@ protected:
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double Entry[3] = { 0.0, 0.0, 100.0 };
   double Target[3] = { 0.0, 0.0, 0.0 };

@@ -47,17 +47,6 @@ int vtkAFLandmarkRegistration::FillOutputPortInformation(int port, vtkInformatio
   return 1;
 }
 
-vtkTypeBool vtkAFLandmarkRegistration::ProcessRequest(vtkInformation* request,
-                                                      vtkInformationVector** inputs,
-                                                      vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFLandmarkRegistration::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                            vtkInformationVector* outputs)
 {
@@ -80,7 +69,7 @@ int vtkAFLandmarkRegistration::RequestData(vtkInformation*, vtkInformationVector
   }
   if (!error.empty())
   {
-    vtkErrorMacro("Landmark Registration: " << error << ".");
+    vtkAFErrorMacro("Landmark Registration", error);
     return 0;
   }
   std::vector<std::string> labels, unmatched;
@@ -123,7 +112,7 @@ int vtkAFLandmarkRegistration::RequestData(vtkInformation*, vtkInformationVector
   af::LandmarkRegistration result;
   if (!af::RegisterLandmarks(m, f, static_cast<af::TransformModel>(this->Model), result, error))
   {
-    vtkErrorMacro("Landmark Registration: " << error << ".");
+    vtkAFErrorMacro("Landmark Registration", error);
     return 0;
   }
 

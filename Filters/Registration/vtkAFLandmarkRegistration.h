@@ -17,13 +17,13 @@
 
 #include "AngioFusionRegistrationModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
-class ANGIOFUSIONREGISTRATION_EXPORT vtkAFLandmarkRegistration : public vtkAlgorithm
+class ANGIOFUSIONREGISTRATION_EXPORT vtkAFLandmarkRegistration : public vtkAFAlgorithm
 {
 public:
   static vtkAFLandmarkRegistration* New();
-  vtkTypeMacro(vtkAFLandmarkRegistration, vtkAlgorithm);
+  vtkTypeMacro(vtkAFLandmarkRegistration, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum ModelType
@@ -47,11 +47,9 @@ protected:
   vtkAFLandmarkRegistration();
   ~vtkAFLandmarkRegistration() override = default;
 
-  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                             vtkInformationVector* outputs) override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Model = RIGID;
 

@@ -232,7 +232,7 @@ int vtkAFAngiogramFusion::RequestData(vtkInformation*, vtkInformationVector** in
                this->AngiogramWindow, this->InvertAngiogram, w, h, grey, vessels, placed);
     if (!problem.empty())
     {
-      vtkErrorMacro("Angiogram Fusion: " << problem << ".");
+      vtkAFErrorMacro("Angiogram Fusion", problem);
       return 0;
     }
     if (view == 1 && (w != width || h != height))

@@ -250,7 +250,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   }
   if (!problem.empty())
   {
-    vtkErrorMacro("Perspective Pyramid: " << problem << ".");
+    vtkAFErrorMacro("Perspective Pyramid", problem);
     return 0;
   }
   const afvtk::VolumeInput& volume = this->Prepared->Input.Volume();
@@ -262,7 +262,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   problem = ReadCamera(camera, this->ImageSize, P, params.ImageSize);
   if (!problem.empty())
   {
-    vtkErrorMacro("Perspective Pyramid: " << problem << ".");
+    vtkAFErrorMacro("Perspective Pyramid", problem);
     return 0;
   }
   this->FillParams(params);
@@ -271,7 +271,7 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   problem = af::PlanPyramid(grid, P, params, pyramid);
   if (!problem.empty())
   {
-    vtkErrorMacro("Perspective Pyramid: " << problem << ".");
+    vtkAFErrorMacro("Perspective Pyramid", problem);
     return 0;
   }
 

@@ -96,21 +96,6 @@ int vtkAFRenderingPSF::FillOutputPortInformation(int port, vtkInformation* info)
   return 1;
 }
 
-vtkTypeBool vtkAFRenderingPSF::ProcessRequest(vtkInformation* request,
-                                              vtkInformationVector** inputs,
-                                              vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
-  {
-    return this->RequestInformation(request, inputs, outputs);
-  }
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFRenderingPSF::RequestInformation(vtkInformation*, vtkInformationVector**,
                                           vtkInformationVector* outputs)
 {
@@ -154,7 +139,7 @@ int vtkAFRenderingPSF::RequestData(vtkInformation*, vtkInformationVector** input
     const std::string problem = afvtk::ReadRenderingCamera(camera, geometry.P, size);
     if (!problem.empty())
     {
-      vtkErrorMacro("Rendering PSF: " << problem << ".");
+      vtkAFErrorMacro("Rendering PSF", problem);
       return 0;
     }
   }
@@ -202,7 +187,7 @@ int vtkAFRenderingPSF::RequestData(vtkInformation*, vtkInformationVector** input
   }
   if (!problem.empty())
   {
-    vtkErrorMacro("Rendering PSF: " << problem << ".");
+    vtkAFErrorMacro("Rendering PSF", problem);
     return 0;
   }
 

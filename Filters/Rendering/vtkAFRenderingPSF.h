@@ -28,13 +28,13 @@
 
 #include "AngioFusionRenderingModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
-class ANGIOFUSIONRENDERING_EXPORT vtkAFRenderingPSF : public vtkAlgorithm
+class ANGIOFUSIONRENDERING_EXPORT vtkAFRenderingPSF : public vtkAFAlgorithm
 {
 public:
   static vtkAFRenderingPSF* New();
-  vtkTypeMacro(vtkAFRenderingPSF, vtkAlgorithm);
+  vtkTypeMacro(vtkAFRenderingPSF, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum OutputPorts
@@ -106,8 +106,6 @@ public:
   vtkGetMacro(RandomSeed, int);
   ///@}
 
-  vtkTypeBool ProcessRequest(vtkInformation*, vtkInformationVector**,
-                             vtkInformationVector*) override;
 
 protected:
   vtkAFRenderingPSF();
@@ -115,8 +113,8 @@ protected:
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double Centre[3] = { 0.0, 0.0, 0.0 };
   double VoxelSpacing[3] = { 1.0, 1.0, 1.0 };

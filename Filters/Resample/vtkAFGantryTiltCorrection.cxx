@@ -105,7 +105,7 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
   }
   if (!error.empty())
   {
-    vtkErrorMacro("Gantry Tilt Correction: " << error);
+    vtkAFErrorMacro("Gantry Tilt Correction", error);
     return 0;
   }
 

@@ -105,7 +105,7 @@ int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** 
   }
   if (!error.empty())
   {
-    vtkErrorMacro("Isotropic Resample: " << error);
+    vtkAFErrorMacro("Isotropic Resample", error);
     return 0;
   }
 

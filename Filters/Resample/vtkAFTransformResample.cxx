@@ -224,7 +224,7 @@ int vtkAFTransformResample::RequestData(vtkInformation*, vtkInformationVector** 
   const std::string error = this->ReadRequest(inputs, request);
   if (!error.empty())
   {
-    vtkErrorMacro("Resample With Transform: " << error << ".");
+    vtkAFErrorMacro("Resample With Transform", error);
     return 0;
   }
   const afvtk::VolumeInput& in = request.In;

@@ -145,17 +145,6 @@ int vtkAFStereoTriangulation::FillOutputPortInformation(int port, vtkInformation
   return 1;
 }
 
-vtkTypeBool vtkAFStereoTriangulation::ProcessRequest(vtkInformation* request,
-                                                     vtkInformationVector** inputs,
-                                                     vtkInformationVector* outputs)
-{
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
-}
-
 int vtkAFStereoTriangulation::RequestData(vtkInformation*, vtkInformationVector** inputs,
                                           vtkInformationVector* outputs)
 {
@@ -204,7 +193,7 @@ int vtkAFStereoTriangulation::RequestData(vtkInformation*, vtkInformationVector*
     const std::string error = ReadView(set, camera, v, views[v]);
     if (!error.empty())
     {
-      vtkErrorMacro("Stereo Triangulation: " << error << ".");
+      vtkAFErrorMacro("Stereo Triangulation", error);
       return 0;
     }
     pointCount += set->GetNumberOfPoints();

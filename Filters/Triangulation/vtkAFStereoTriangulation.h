@@ -30,13 +30,13 @@
 
 #include "AngioFusionTriangulationModule.h"
 
-#include <vtkAlgorithm.h>
+#include "vtkAFAlgorithm.h"
 
-class ANGIOFUSIONTRIANGULATION_EXPORT vtkAFStereoTriangulation : public vtkAlgorithm
+class ANGIOFUSIONTRIANGULATION_EXPORT vtkAFStereoTriangulation : public vtkAFAlgorithm
 {
 public:
   static vtkAFStereoTriangulation* New();
-  vtkTypeMacro(vtkAFStereoTriangulation, vtkAlgorithm);
+  vtkTypeMacro(vtkAFStereoTriangulation, vtkAFAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -62,11 +62,9 @@ protected:
   vtkAFStereoTriangulation();
   ~vtkAFStereoTriangulation() override = default;
 
-  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                             vtkInformationVector* outputs) override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double PixelNoise = 0.3;
   double MinimumStereoAngle = 0.5;
