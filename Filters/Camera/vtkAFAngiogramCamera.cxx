@@ -1,6 +1,8 @@
 #include "vtkAFAngiogramCamera.h"
 
 #include "afCameraCalibration.h"
+#include "afDetectorCamera.h"
+#include "afFieldNames.h"
 #include "vtkAFCommon.h"
 
 #include <vtkCellArray.h>
@@ -216,15 +218,13 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   }
   const af::CameraDecomposition& cam = fit.Camera;
 
-  // A ParaView camera: at the source, looking along the optical axis, up = -v (row 0 on top).
-  const af::Vec3 axis = cam.R.row(2).transpose();
-  const af::Vec3 up = -cam.R.row(1).transpose();
+  // A ParaView camera: at the source, looking along the optical axis, up = -v (row 0 on top),
+  // its focal point at the markers' mean depth.
   double depth = 0.0;
   for (const af::Vec3& p : X)
   {
     depth += af::ProjectiveDepth(fit.P, p) / static_cast<double>(X.size());
   }
-  const af::Vec3 focal = cam.Source + depth * axis;
   if (dims[0] == 0)
   {
     vtkWarningMacro("Angiogram Camera: the image size is unknown (no angiogram on port 2, ImageSize "
@@ -233,11 +233,11 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   }
   const int width = dims[0] > 0 ? dims[0] : static_cast<int>(std::ceil(2 * std::abs(cam.U0) + 1));
   const int height = dims[1] > 0 ? dims[1] : static_cast<int>(std::ceil(2 * cam.V0 + 1));
-  const double viewAngle = af::Degrees(2.0 * std::atan(0.5 * height / std::abs(cam.Fv)));
-  // vtkCamera's window centre moves the view window: a piercing point right of the image centre
-  // needs the window moved left (checked by rendering in Python.AngiogramViewCamera).
-  const double windowCenter[2] = { -(cam.U0 - 0.5 * (width - 1)) / (0.5 * width),
-                                   (cam.V0 - 0.5 * (height - 1)) / (0.5 * height) };
+  const af::ViewCamera view = af::ViewOfDetector(cam, width, height, depth);
+  const af::Vec3& focal = view.FocalPoint;
+  const af::Vec3& up = view.ViewUp;
+  const double viewAngle = view.ViewAngle;
+  const double windowCenter[2] = { view.WindowCenter[0], view.WindowCenter[1] };
 
   // The camera's values, for the table and as field data.
   const auto sd = [](double variance) { return std::sqrt(std::max(0.0, variance)); };
@@ -250,7 +250,7 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
     { "PixelAspect", { cam.Fv / std::abs(cam.Fu) } },
     { "Skew", { cam.Skew } },
     { "PiercingPoint", { cam.U0, cam.V0 } },
-    { "SourcePosition", { cam.Source.x(), cam.Source.y(), cam.Source.z() } },
+    { af::field::SourcePosition, { cam.Source.x(), cam.Source.y(), cam.Source.z() } },
     { "Rotation", std::vector<double>(9) },
     { "SourceStd", { sd(fit.SourceCovariance(0, 0)), sd(fit.SourceCovariance(1, 1)), sd(fit.SourceCovariance(2, 2)) } },
     { "PiercingStd", { sd(fit.PiercingCovariance(0, 0)), sd(fit.PiercingCovariance(1, 1)) } },
@@ -272,10 +272,10 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   {
     matrix[i] = fit.P(i / 4, i % 4);
   }
-  columns.insert(columns.begin(), { "ProjectionMatrix", matrix });
+  columns.insert(columns.begin(), { af::field::ProjectionMatrix, matrix });
   if (dims[0] > 0)
   {
-    columns.push_back({ "ImageSize", { double(width), double(height) } });
+    columns.push_back({ af::field::ImageSize, { double(width), double(height) } });
   }
   std::string warnings;
   for (const std::string& w : fit.Warnings)

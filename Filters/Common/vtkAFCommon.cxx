@@ -1,5 +1,7 @@
 #include "vtkAFCommon.h"
 
+#include "afFieldNames.h"
+
 #include <vtkAlgorithm.h>
 #include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
@@ -183,11 +185,11 @@ std::string ReadProjectionMatrix(vtkDataObject* data, af::Mat34& P)
   vtkDataArray* matrix = nullptr;
   if (auto* table = vtkTable::SafeDownCast(data))
   {
-    matrix = vtkArrayDownCast<vtkDataArray>(table->GetColumnByName("ProjectionMatrix"));
+    matrix = vtkArrayDownCast<vtkDataArray>(table->GetColumnByName(af::field::ProjectionMatrix));
   }
   if (!matrix && data)
   {
-    matrix = data->GetFieldData()->GetArray("ProjectionMatrix");
+    matrix = data->GetFieldData()->GetArray(af::field::ProjectionMatrix);
   }
   const int components = matrix ? matrix->GetNumberOfComponents() : 0;
   if (!matrix || (components != 12 && components * matrix->GetNumberOfTuples() != 12))

@@ -1,6 +1,7 @@
 #include "vtkAFAngiogramFiducialDetection.h"
 
 #include "afFiducialDetection.h"
+#include "afFieldNames.h"
 #include "vtkAFAngiogramPixels.h"
 #include "vtkAFCommon.h"
 
@@ -261,7 +262,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
   }
   else if (this->OrientationPrior == INPUT_PROJECTION_MATRIX)
   {
-    const std::vector<double> values = afvtk::FieldValues(image, "ProjectionMatrix");
+    const std::vector<double> values = afvtk::FieldValues(image, af::field::ProjectionMatrix);
     af::Mat34 nominal;
     for (int i = 0; i < 12 && values.size() == 12; ++i)
     {

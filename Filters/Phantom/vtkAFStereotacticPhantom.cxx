@@ -1,5 +1,6 @@
 #include "vtkAFStereotacticPhantom.h"
 
+#include "afFieldNames.h"
 #include "afPhantomAngiograms.h"
 #include "afPhantomScene.h"
 #include "afPhantomVolume.h"
@@ -182,8 +183,8 @@ void AddTruth(vtkFieldData* fd, const af::PhantomScene& scene, const af::VolumeG
 void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view,
                       const af::PhantomScene& scene)
 {
-  afvtk::AddMatrix(fd, "ProjectionMatrix", view.P);
-  afvtk::AddString(fd, "ViewName", view.Name);
+  afvtk::AddMatrix(fd, af::field::ProjectionMatrix, view.P);
+  afvtk::AddString(fd, af::field::ViewName, view.Name);
   afvtk::AddString(fd, "ViewDirection", view.Direction);
   afvtk::AddString(fd, "Eye", view.Eye);
   afvtk::AddValues(fd, "GantryAngle", &view.GantryAngle, 1);
@@ -191,7 +192,7 @@ void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view,
   afvtk::AddValues(fd, "ImagerPixelSpacing", spacing, 2);
   afvtk::AddValues(fd, "SourceToDetectorDistance", &view.SourceToDetector, 1);
   afvtk::AddValues(fd, "SourceToPatientDistance", &view.SourceToIsocenter, 1);
-  afvtk::AddValues(fd, "SourcePosition", view.Source.data(), 3);
+  afvtk::AddValues(fd, af::field::SourcePosition, view.Source.data(), 3);
   const double piercing[2] = { view.K(0, 2), view.K(1, 2) };
   afvtk::AddValues(fd, "PiercingPoint", piercing, 2);
   const double focal[2] = { view.K(0, 0), view.K(1, 1) };

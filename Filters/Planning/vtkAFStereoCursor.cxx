@@ -1,5 +1,6 @@
 #include "vtkAFStereoCursor.h"
 
+#include "afFieldNames.h"
 #include "afProjection.h"
 #include "vtkAFCommon.h"
 
@@ -94,7 +95,7 @@ int vtkAFStereoCursor::RequestData(vtkInformation*, vtkInformationVector** input
       return 0;
     }
     std::string name = "Camera " + std::to_string(c);
-    if (auto* n = vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray("ViewName")))
+    if (auto* n = vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
     {
       name = n->GetNumberOfValues() ? n->GetValue(0) : name;
     }

@@ -1,5 +1,6 @@
 #include "vtkAFTrajectory.h"
 
+#include "afFieldNames.h"
 #include "afProjection.h"
 #include "afTrajectory.h"
 #include "vtkAFCommon.h"
@@ -315,7 +316,7 @@ int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
     }
     std::string name = "Camera " + std::to_string(c);
     if (auto* n =
-          vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray("ViewName")))
+          vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
     {
       name = n->GetNumberOfValues() ? n->GetValue(0) : name;
     }

@@ -1,4 +1,5 @@
 #include "vtkAFOverProjection.h"
+#include "afFieldNames.h"
 #include "vtkAFPerspectivePyramid.h"
 
 #include "afOverCompositing.h"
@@ -196,7 +197,7 @@ std::string vtkAFOverProjection::ReadSourceGradients(vtkImageData* pyramid, vtkI
     return "the SourceVolume input has no one-component point scalars; connect the volume the "
            "pyramid was warped from";
   }
-  const std::vector<double> recorded = afvtk::FieldValues(pyramid, "VolumeGrid");
+  const std::vector<double> recorded = afvtk::FieldValues(pyramid, af::field::VolumeGrid);
   const af::GridGeometry grid = afvtk::GridOfImage(volume);
   std::vector<double> actual(grid.Dimensions.begin(), grid.Dimensions.end());
   actual.insert(actual.end(), grid.Origin.data(), grid.Origin.data() + 3);
@@ -427,8 +428,8 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   {
     // A radiograph integrates the volume alone: the grid the pyramid records says where the warp
     // wrote its fill (a pyramid without it integrates every sample, as before).
-    const std::vector<double> grid = afvtk::FieldValues(input, "VolumeGrid");
-    const std::vector<double> edges = afvtk::FieldValues(input, "VolumeEdges");
+    const std::vector<double> grid = afvtk::FieldValues(input, af::field::VolumeGrid);
+    const std::vector<double> edges = afvtk::FieldValues(input, af::field::VolumeEdges);
     if (grid.size() == 18)
     {
       af::GridGeometry& g = params.AdditiveVolume;
@@ -649,7 +650,7 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   output->GetPointData()->SetScalars(rendering);
   vtkFieldData* fd = output->GetFieldData();
   fd->PassData(input->GetFieldData());
-  fd->RemoveArray("PixelStep"); // the rendering has every detector pixel
+  fd->RemoveArray(af::field::PixelStep); // the rendering has every detector pixel
   afvtk::AddString(fd, "RenderingMode", af::CompositeModeName(params.Mode));
   afvtk::AddValues(fd, "GradientScale", &gradientScale, 1);
   return 1;

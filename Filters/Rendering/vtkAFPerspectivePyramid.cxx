@@ -1,9 +1,11 @@
 #include "vtkAFPerspectivePyramid.h"
 
 #include "afBrickMap.h"
+#include "afFieldNames.h"
 #include "afPerspectivePyramid.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
+#include "vtkAFPyramidRecord.h"
 #include "vtkAFRenderingCamera.h"
 
 #include <vtkAlgorithmOutput.h>
@@ -344,50 +346,22 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   }
   output->GetPointData()->SetScalars(scalars);
 
-  vtkFieldData* fd = output->GetFieldData();
-  // The detector's camera: the pyramid's own, its pixel grid refined back by the PixelStep.
-  af::Mat34 detector = pyramid.P;
-  detector.topRows<2>() *= pyramid.PixelStep;
-  afvtk::AddMatrix(fd, "ProjectionMatrix", detector);
-  const double pixelStep = pyramid.PixelStep;
-  afvtk::AddValues(fd, "PixelStep", &pixelStep, 1);
-  const double size[2] = { double(params.ImageSize[0]), double(params.ImageSize[1]) };
-  afvtk::AddValues(fd, "ImageSize", size, 2);
-  std::vector<double> depths(pyramid.Slices);
-  for (int k = 0; k < pyramid.Slices; ++k)
-  {
-    depths[k] = pyramid.Depth(k);
-  }
-  vtkNew<vtkDoubleArray> depthArray;
-  depthArray->SetName("PyramidDepths");
-  depthArray->SetNumberOfTuples(pyramid.Slices);
-  std::copy(depths.begin(), depths.end(), depthArray->GetPointer(0));
-  fd->AddArray(depthArray);
-  const double spacing = pyramid.DepthStep(), sigma = pyramid.AntialiasingSigma;
-  afvtk::AddValues(fd, "PyramidSliceSpacing", &spacing, 1);
-  afvtk::AddValues(fd, "AntialiasingSigma", &sigma, 1);
-  const double supersampling = pyramid.Supersampling, tent = pyramid.PixelTent;
-  afvtk::AddValues(fd, "Supersampling", &supersampling, 1);
-  afvtk::AddValues(fd, "PixelTent", &tent, 1);
-  afvtk::AddString(fd, "PyramidInterpolation", af::KernelName(params.Interpolation));
-  const af::Vec3 source = -pyramid.P.leftCols<3>().inverse() * pyramid.P.col(3);
-  afvtk::AddValues(fd, "SourcePosition", source.data(), 3);
-  // The volume's grid (dimensions, origin, spacing, direction): Over Projection checks that a
-  // source volume connected for its gradients is this one.
-  std::vector<double> volumeGrid(grid.Dimensions.begin(), grid.Dimensions.end());
-  volumeGrid.insert(volumeGrid.end(), grid.Origin.data(), grid.Origin.data() + 3);
-  volumeGrid.insert(volumeGrid.end(), grid.Spacing.data(), grid.Spacing.data() + 3);
-  volumeGrid.insert(volumeGrid.end(), grid.Direction.data(), grid.Direction.data() + 9);
-  afvtk::AddValues(fd, "VolumeGrid", volumeGrid.data(), static_cast<int>(volumeGrid.size()));
-  // Where the volume ends (0 its voxels' faces, 1 its outer sample centres): what is fill.
-  const double edges = params.EndAtOuterSamples ? 1.0 : 0.0;
-  afvtk::AddValues(fd, "VolumeEdges", &edges, 1);
-  if (auto* name = vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray("ViewName")))
+  // What the pyramid is, for Over Projection and the representation (vtkAFPyramidRecord.h).
+  afvtk::PyramidRecord record;
+  record.Geometry = pyramid;
+  record.ImageSize = { params.ImageSize[0], params.ImageSize[1] };
+  record.Interpolation = af::KernelName(params.Interpolation);
+  record.HasVolume = true;
+  record.Volume = grid;
+  record.VolumeEndsAtOuterSamples = params.EndAtOuterSamples;
+  if (auto* name = vtkStringArray::SafeDownCast(
+        camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
   {
     if (name->GetNumberOfValues() > 0)
     {
-      afvtk::AddString(fd, "ViewName", name->GetValue(0));
+      record.ViewName = name->GetValue(0);
     }
   }
+  afvtk::WritePyramidRecord(record, output);
   return 1;
 }

@@ -1,5 +1,6 @@
 #include "vtkAFStereoTriangulation.h"
 
+#include "afFieldNames.h"
 #include "afTriangulation.h"
 #include "vtkAFCommon.h"
 
@@ -47,7 +48,7 @@ std::string ReadView(vtkPointSet* set, vtkDataObject* camera, int index, ViewInp
   {
     return where.str() + " is not a point set; connect 2D points (u, v, 0) in pixels";
   }
-  if (auto* name = vtkStringArray::SafeDownCast(set->GetFieldData()->GetAbstractArray("ViewName")))
+  if (auto* name = vtkStringArray::SafeDownCast(set->GetFieldData()->GetAbstractArray(af::field::ViewName)))
   {
     if (name->GetNumberOfValues() > 0 && !name->GetValue(0).empty())
     {

@@ -3,6 +3,7 @@
 #include "afAngiogramDicom.h"
 #include "afAngiogramMetadata.h"
 #include "afDicomScan.h"
+#include "afFieldNames.h"
 #include "afPngCheck.h"
 #include "vtkAFCommon.h"
 
@@ -467,7 +468,7 @@ int vtkAFAngiogramReader::RequestData(vtkInformation*, vtkInformationVector**,
   addOptional("SecondaryAngle", m.SecondaryAngle);
   if (m.ViewName)
   {
-    afvtk::AddString(fd, "ViewName", *m.ViewName);
+    afvtk::AddString(fd, af::field::ViewName, *m.ViewName);
   }
   if (in.Format == FileKind::Dicom && !in.Dicom.PhotometricInterpretation.empty())
   {
@@ -475,7 +476,7 @@ int vtkAFAngiogramReader::RequestData(vtkInformation*, vtkInformationVector**,
   }
   if (m.ProjectionMatrix)
   {
-    afvtk::AddValues(fd, "ProjectionMatrix", m.ProjectionMatrix->data(), 12);
+    afvtk::AddValues(fd, af::field::ProjectionMatrix, m.ProjectionMatrix->data(), 12);
   }
   this->UpdateProgress(1.0);
   return 1;

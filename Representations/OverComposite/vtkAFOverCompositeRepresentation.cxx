@@ -3,10 +3,12 @@
 #include "vtkAFMarchedView.h"
 #include "vtkAFOverProjection.h"
 #include "vtkAFPerspectivePyramid.h"
+#include "vtkAFPyramidRecord.h"
 #include "vtkAFTransferTable.h"
 #include "vtkAFCommon.h"
 
-#include "afProjection.h"
+#include "afDetectorCamera.h"
+#include "afFieldNames.h"
 
 #include <vtkActor.h>
 #include <vtkAlgorithmOutput.h>
@@ -109,7 +111,7 @@ void vtkAFOverCompositeRepresentation::SetPreintegrated(bool on)
 
 void vtkAFOverCompositeRepresentation::SetPixelStep(int step)
 {
-  step = std::clamp(step, 0, 64);
+  step = std::clamp(step, 0, af::MaximumPixelStep);
   if (step != this->PixelStep)
   {
     this->PixelStep = step;
@@ -203,7 +205,7 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
       {
         this->ImageActor->SetVisibility(0);
       }
-      else if (data->GetFieldData()->GetArray("PyramidDepths"))
+      else if (data->GetFieldData()->GetArray(af::field::PyramidDepths))
       {
         this->UpdateComposite(data);
       }
@@ -343,25 +345,19 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   }
   // The view camera as P = K [R | t] in AngioFusion's convention: u right, v down, depth ahead.
   vtkMatrix4x4* eye = camera->GetViewTransformMatrix();
-  af::Mat3 R;
-  af::Vec3 t;
+  af::Mat3 eyeRotation;
+  af::Vec3 eyeTranslation;
   for (int r = 0; r < 3; ++r)
   {
-    const double sign = r == 0 ? 1.0 : -1.0; // eye y up and z back become v down and depth ahead
     for (int k = 0; k < 3; ++k)
     {
-      R(r, k) = sign * eye->GetElement(r, k);
+      eyeRotation(r, k) = eye->GetElement(r, k);
     }
-    t(r) = sign * eye->GetElement(r, 3);
+    eyeTranslation(r) = eye->GetElement(r, 3);
   }
-  const double angle = camera->GetViewAngle() * 3.14159265358979323846 / 180.0;
-  const double f = camera->GetUseHorizontalViewAngle() ? 0.5 * W / std::tan(0.5 * angle)
-                                                        : 0.5 * H / std::tan(0.5 * angle);
-  const double* centre = camera->GetWindowCenter();
-  af::Mat3 K;
-  K << f, 0.0, 0.5 * (W - 1) - centre[0] * 0.5 * W, 0.0, f, 0.5 * (H - 1) + centre[1] * 0.5 * H,
-    0.0, 0.0, 1.0;
-  const af::Mat34 P = af::ComposeProjection(K, R, t);
+  const af::Mat34 P = af::DetectorOfView(eyeRotation, eyeTranslation, camera->GetViewAngle(),
+                                         camera->GetUseHorizontalViewAngle(),
+                                         af::Vec2(camera->GetWindowCenter()), W, H);
   double row[12];
   for (int i = 0; i < 12; ++i)
   {
@@ -394,10 +390,10 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   // The camera as a table, the warp, the composite.
   this->ViewCamera->Initialize();
   vtkNew<vtkDoubleArray> matrix, imageSize;
-  matrix->SetName("ProjectionMatrix");
+  matrix->SetName(af::field::ProjectionMatrix);
   matrix->SetNumberOfComponents(12);
   matrix->InsertNextTuple(row);
-  imageSize->SetName("ImageSize");
+  imageSize->SetName(af::field::ImageSize);
   imageSize->SetNumberOfComponents(2);
   imageSize->InsertNextTuple2(W, H);
   this->ViewCamera->AddColumn(matrix);
@@ -416,9 +412,10 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   }
   int extent[6];
   this->Compositor->GetOutput()->GetExtent(extent);
-  vtkDataArray* depths = pyramid->GetFieldData()->GetArray("PyramidDepths");
+  afvtk::PyramidRecord record;
+  afvtk::ReadPyramidRecord(pyramid, record); // the warp's own output: it reads
   const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
-  this->PlaceInView(row, depths->GetComponent(depths->GetNumberOfTuples() - 1, 0), pixels);
+  this->PlaceInView(row, record.Geometry.NearDepth, pixels);
 }
 
 int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive, double drawSeconds) const

@@ -1,11 +1,14 @@
 # VTK-level tests: the plugin's classes driven through the VTK pipeline, without ParaView.
 add_executable(AngioFusionVTKTests
+  TestPyramidRecord.cxx
   TestStereotacticPhantom.cxx)
 target_link_libraries(AngioFusionVTKTests PRIVATE
+  AngioFusion::Common
   AngioFusion::Phantom
   VTK::CommonCore
   VTK::CommonDataModel
   VTK::CommonExecutionModel
+  VTK::RenderingCore
   afCommon
   GTest::gtest_main)
 include(GoogleTest)

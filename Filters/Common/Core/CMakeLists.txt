@@ -18,8 +18,14 @@ configure_file(afEmbeddedFrameModels.h.in
   "${CMAKE_CURRENT_BINARY_DIR}/afEmbeddedFrameModels.h" @ONLY)
 
 angiofusion_add_core(afCommon
-  SOURCES afFrameModel.cxx afGridGeometry.cxx afProjection.cxx afRigidTransform.cxx afText.cxx
+  SOURCES
+    afDetectorCamera.cxx afFrameModel.cxx afGridGeometry.cxx afProjection.cxx
+    afPyramidGeometry.cxx afRigidTransform.cxx afText.cxx
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json
-  TESTS Testing/TestFrameModel.cxx Testing/TestProjection.cxx Testing/TestRigidTransform.cxx)
+  TESTS
+    Testing/TestDetectorCamera.cxx
+    Testing/TestFrameModel.cxx
+    Testing/TestProjection.cxx
+    Testing/TestRigidTransform.cxx)
 target_include_directories(afCommon PUBLIC "${CMAKE_CURRENT_BINARY_DIR}")

@@ -14,7 +14,7 @@ Mat34 ComposeProjection(const Mat3& K, const Mat3& R, const Vec3& t)
   return K * Rt;
 }
 
-bool NormalizeProjection(Mat34& P)
+bool NormalizeProjection(Mat34& P, bool mirrored)
 {
   if (!P.allFinite())
   {
@@ -29,7 +29,11 @@ bool NormalizeProjection(Mat34& P)
   {
     return false;
   }
-  P *= (det > 0 ? 1.0 : -1.0) / rowNorm;
+  P /= rowNorm;
+  if ((det > 0) == mirrored)
+  {
+    P = -P;
+  }
   return true;
 }
 

@@ -32,9 +32,11 @@ struct CameraDecomposition
 /// P = K [R | t].
 Mat34 ComposeProjection(const Mat3& K, const Mat3& R, const Vec3& t);
 
-/// Scale P so that its last row's first three entries have unit length and det(P[:, 0:3]) > 0.
-/// Returns false (and leaves P unchanged) when P[:, 0:3] is singular or not finite.
-bool NormalizeProjection(Mat34& P);
+/// The one normalisation of a projection matrix: scale P so that its last row's first three
+/// entries have unit length and det(P[:, 0:3]) > 0, or < 0 for a `mirrored` image (so that the
+/// scene keeps positive depth: see IsMirrored in afDetectorCamera.h). Returns false (and leaves P
+/// unchanged) when P[:, 0:3] is singular or not finite.
+bool NormalizeProjection(Mat34& P, bool mirrored = false);
 
 /// Decompose a projection matrix (normalised or not) into K [R | t] with fu, fv > 0 and det R = +1.
 /// Returns false when P[:, 0:3] is singular or not finite.

@@ -59,45 +59,6 @@ AxisWeights GaussianAxisWeights(double sigma, int n)
 }
 } // namespace
 
-double PyramidGeometry::Depth(int k) const
-{
-  return this->Slices > 1 ? this->FarDepth - k * this->DepthStep() : this->FarDepth;
-}
-
-double PyramidGeometry::BlurSigma() const
-{
-  return std::sqrt(this->AntialiasingSigma * this->AntialiasingSigma +
-                   this->FeatherSigma * this->FeatherSigma);
-}
-
-double PyramidGeometry::DepthStep() const
-{
-  return this->Slices > 1 ? (this->FarDepth - this->NearDepth) / (this->Slices - 1) : 0.0;
-}
-
-Vec3 PyramidGeometry::Point(double i, double j, int k) const
-{
-  const Mat3 M = this->P.leftCols<3>();
-  return M.inverse() * (this->Depth(k) * Vec3(i, j, 1.0) - this->P.col(3));
-}
-
-bool NormalisePyramidCamera(const Mat34& P, const Vec3& inFront, Mat34& normalised)
-{
-  const Mat3 M = P.leftCols<3>();
-  const double rowNorm = M.row(2).norm();
-  if (!P.allFinite() || !(rowNorm > 0) ||
-      !(std::abs(M.determinant()) > 1e-12 * std::pow(M.norm(), 3)))
-  {
-    return false;
-  }
-  normalised = P / rowNorm;
-  if (normalised.row(2).dot(inFront.homogeneous()) < 0)
-  {
-    normalised = -normalised;
-  }
-  return true;
-}
-
 std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const PyramidParams& params,
                         PyramidGeometry& pyramid)
 {
@@ -135,9 +96,10 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   {
     return "the interpolation must be Nearest, Linear, Cubic B-spline or Catmull-Rom";
   }
-  if (params.PixelStep < 0 || params.PixelStep > 64)
+  const std::string stepProblem = CheckPixelStep(params.PixelStep, true);
+  if (!stepProblem.empty())
   {
-    return "PixelStep must be 0 (automatic) or 1 to 64 detector pixels";
+    return stepProblem;
   }
 
   // The volume's corners (cell convention: half a voxel beyond the outermost centres; or at
@@ -158,7 +120,8 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   {
     centre += x / 8.0;
   }
-  if (!NormalisePyramidCamera(P, centre, pyramid.P))
+  pyramid.P = P;
+  if (!NormalizeProjection(pyramid.P, IsMirrored(P, centre)))
   {
     return "the projection matrix is not finite or its left 3x3 block is singular; recover the "
            "camera again";
@@ -207,7 +170,8 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
     const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
     const double footprint = pyramid.FarDepth * std::max(Minv.col(0).norm(), Minv.col(1).norm());
     pixelStep = std::clamp(
-      static_cast<int>(TentSigma * voxel / (AntialiasingWidth * footprint) + 1e-9), 1, 64);
+      static_cast<int>(TentSigma * voxel / (AntialiasingWidth * footprint) + 1e-9), 1,
+      MaximumPixelStep);
   }
   if (pixelStep > 1)
   {

@@ -43,7 +43,7 @@
 #pragma once
 
 #include "afAffineResample.h"
-#include "afProjection.h"
+#include "afPyramidGeometry.h"
 
 #include <functional>
 #include <string>
@@ -77,35 +77,6 @@ struct PyramidParams
   /// mappers). Samples beyond get Fill.
   bool EndAtOuterSamples = false;
 };
-
-/// Where a pyramid lies: pixels [I0, I1] x [J0, J1] of its camera P, N slices from far to near.
-/// With PixelStep s, P's pixel (i, j) is the detector's (s i, s j).
-struct PyramidGeometry
-{
-  Mat34 P = Mat34::Zero(); ///< normalised: unit last-row direction, the volume in front (z > 0)
-  int PixelStep = 1;
-  int Supersampling = 1;  ///< 2: each slice sampled at half-pixel steps, then the pixel tent
-  double PixelTent = 0.0; ///< the tent's outer weight b of [b, 1 - 2b, b] (0 .. 1/4)
-  int I0 = 0, I1 = -1, J0 = 0, J1 = -1;
-  int Slices = 0;
-  double FarDepth = 0.0, NearDepth = 0.0; ///< mm in front of the source
-  double AntialiasingSigma = 0.0;         ///< mm; 0 when no low-pass was needed
-  double FeatherSigma = 0.0;              ///< mm: the Feather's sigma
-  /// The Gaussian the volume is blurred with before the warp, mm (antialiasing and feather).
-  double BlurSigma() const;
-  int Width() const { return I1 - I0 + 1; }
-  int Height() const { return J1 - J0 + 1; }
-  /// Depth of slice k, mm.
-  double Depth(int k) const;
-  /// Depth step between slices (positive), mm.
-  double DepthStep() const;
-  /// The frame (world) point of pyramid sample (i, j) on slice k, i and j detector pixels.
-  Vec3 Point(double i, double j, int k) const;
-};
-
-/// Normalise P for a pyramid: last row's first three entries of unit length, signed so that
-/// `inFront` has positive depth (a mirrored image keeps det < 0). False when P is singular.
-bool NormalisePyramidCamera(const Mat34& P, const Vec3& inFront, Mat34& normalised);
 
 /// Plan the pyramid of `volume` under P. "" or what to fix: a singular or non-finite P, a volume
 /// reaching behind the source, a volume outside the image, too many slices, bad parameters.
