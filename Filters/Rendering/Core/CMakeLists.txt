@@ -4,6 +4,7 @@ angiofusion_add_core(afRendering
   SOURCES
     afPerspectivePyramid.cxx
     afOverCompositing.cxx
+    afMatte.cxx
     afPlainCompositing.cxx
     afRenderingPSF.cxx
     afPsfAnalysis.cxx
@@ -21,4 +22,6 @@ angiofusion_add_core(afRendering
     Testing/TestRenderingPSF.cxx
     Testing/TestPlainCompositing.cxx
     Testing/TestAntialiasing.cxx
-    Testing/TestRayMarching.cxx)
+    Testing/TestRayMarching.cxx
+    Testing/TestMatte.cxx
+    Testing/TestMaterialTables.cxx)

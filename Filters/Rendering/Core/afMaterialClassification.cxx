@@ -59,6 +59,34 @@ bool MaterialTable(std::vector<Material> materials, double minimum, double maxim
   return true;
 }
 
+std::vector<Material> MaterialsFromList(const std::vector<double>& list)
+{
+  std::vector<Material> materials(list.size() / 5);
+  for (std::size_t m = 0; m < materials.size(); ++m)
+  {
+    const double* d = &list[5 * m];
+    materials[m].Value = d[0];
+    for (int k = 0; k < 3; ++k)
+    {
+      materials[m].Colour[k] = static_cast<float>(std::clamp(d[1 + k], 0.0, 1.0));
+    }
+    materials[m].Opacity = static_cast<float>(d[4]);
+  }
+  return materials;
+}
+
+bool MaterialTableOverMaterials(const std::vector<Material>& materials, int entries,
+                                TransferTable& table, std::string& error)
+{
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Material& m : materials)
+  {
+    lo = std::min(lo, m.Value);
+    hi = std::max(hi, m.Value);
+  }
+  return MaterialTable(materials, lo, hi, entries, table, error);
+}
+
 bool MaterialTable2(const std::vector<Material2>& materials, const double minimum[2],
                     const double maximum[2], int entries, TransferTable2& table, std::string& error)
 {
@@ -223,5 +251,41 @@ bool MaterialTable2(const std::vector<Material2>& materials, const double minimu
     }
   }
   return true;
+}
+
+std::vector<Material2> Materials2FromList(const std::vector<double>& list)
+{
+  std::vector<Material2> materials(list.size() / 6);
+  for (std::size_t m = 0; m < materials.size(); ++m)
+  {
+    const double* d = &list[6 * m];
+    materials[m].Value[0] = d[0];
+    materials[m].Value[1] = d[1];
+    for (int k = 0; k < 3; ++k)
+    {
+      materials[m].Colour[k] = static_cast<float>(std::clamp(d[2 + k], 0.0, 1.0));
+    }
+    materials[m].Opacity = static_cast<float>(d[5]);
+  }
+  return materials;
+}
+
+bool MaterialTable2OverData(const std::vector<Material2>& materials, const double dataRange[2][2],
+                            int entries, TransferTable2& table, std::string& error)
+{
+  double lo[2], hi[2];
+  for (int a = 0; a < 2; ++a)
+  {
+    lo[a] = std::numeric_limits<double>::infinity();
+    hi[a] = -lo[a];
+    for (const Material2& m : materials)
+    {
+      lo[a] = std::min(lo[a], m.Value[a]);
+      hi[a] = std::max(hi[a], m.Value[a]);
+    }
+    lo[a] = std::min(lo[a], dataRange[a][0]);
+    hi[a] = std::max(hi[a], dataRange[a][1]);
+  }
+  return MaterialTable2(materials, lo, hi, entries, table, error);
 }
 } // namespace af

@@ -37,6 +37,15 @@ struct Material
 bool MaterialTable(std::vector<Material> materials, double minimum, double maximum, int entries,
                    TransferTable& table, std::string& error);
 
+/// Materials from a flat list of five numbers each, value, red, green, blue, opacity (as a
+/// filter's Materials property holds them): colours clamped to 0..1, a trailing incomplete
+/// material left out.
+std::vector<Material> MaterialsFromList(const std::vector<double>& list);
+
+/// MaterialTable over the materials' own range, from the lowest value to the highest.
+bool MaterialTableOverMaterials(const std::vector<Material>& materials, int entries,
+                                TransferTable& table, std::string& error);
+
 /// A material of a two-variable classification (thesis 4.1.5, "use of several variables": T1- and
 /// T2-weighted MR): its centre in the plane of the two values, colour and opacity.
 struct Material2
@@ -67,4 +76,14 @@ struct TransferTable2
 /// than two materials, two of one centre, or an empty rectangle is an error.
 bool MaterialTable2(const std::vector<Material2>& materials, const double minimum[2],
                     const double maximum[2], int entries, TransferTable2& table, std::string& error);
+
+/// Two-variable materials from a flat list of six numbers each, first value, second value, red,
+/// green, blue, opacity: colours clamped to 0..1, a trailing incomplete material left out.
+std::vector<Material2> Materials2FromList(const std::vector<double>& list);
+
+/// MaterialTable2 over the rectangle that spans the centres and the data of both variables
+/// (dataRange[a] the lowest and highest value of variable a), so that centres sharing one value of
+/// a variable leave the data's range to span.
+bool MaterialTable2OverData(const std::vector<Material2>& materials, const double dataRange[2][2],
+                            int entries, TransferTable2& table, std::string& error);
 } // namespace af

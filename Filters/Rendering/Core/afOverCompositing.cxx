@@ -40,38 +40,6 @@ struct RayGeometry
 /// matters.
 constexpr double MaximumExtinction = 50.0;
 
-/// Standard normal CDF.
-double Phi(double x)
-{
-  return 0.5 * std::erfc(-x / std::sqrt(2.0));
-}
-
-/// The opacity factor of one matte at X (depth ramps are handled apart).
-double MatteFactor(const Matte& m, const Vec3& X)
-{
-  // Signed distance, negative inside.
-  double d = 0.0;
-  switch (m.Kind)
-  {
-    case Matte::Plane:
-      d = m.Normal.dot(X - m.Centre);
-      break;
-    case Matte::Sphere:
-      d = (X - m.Centre).norm() - m.Radius;
-      break;
-    case Matte::Box:
-    {
-      const Vec3 q = (m.Axes * (X - m.Centre)).cwiseAbs() - m.HalfSize;
-      d = q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
-      break;
-    }
-    case Matte::DepthRamp:
-      return 1.0;
-  }
-  const double inside = m.Feather > 0 ? Phi(-d / (m.Feather / 2.3548200450309493)) : (d <= 0 ? 1.0 : 0.0);
-  return m.Inside ? inside : 1.0 - inside;
-}
-
 /// Sample of the pyramid with the index clamped to its extent.
 inline float At(const float* samples, int w, int h, int n, int i, int j, int k)
 {

@@ -43,13 +43,15 @@
  * the mask weigh a segment by the mean of their factors at its two ends; the surface strength and
  * the shading are those of its back sample.
  *
- * Mattes multiply the extinction ("in": inside the shape; "out": outside it), feathered by a
- * Gaussian edge of the given FWHM; a depth ramp multiplies the colour (depth cueing). Every pixel depends
- * only on its own ray, so any split of the rows over threads gives the same image.
+ * Mattes (afMatte.h) multiply the extinction ("in": inside the shape; "out": outside it),
+ * feathered by a Gaussian edge of the given FWHM; a depth ramp multiplies the colour (depth
+ * cueing). Every pixel depends only on its own ray, so any split of the rows over threads gives the
+ * same image.
  */
 #pragma once
 
 #include "afMaterialClassification.h"
+#include "afMatte.h"
 #include "afPerspectivePyramid.h"
 #include "afVolumeGradients.h"
 
@@ -74,26 +76,6 @@ struct CompositeLight
   bool AtViewer = true;         ///< along each ray, towards the source
   Vec3 Direction = Vec3::UnitZ(); ///< frame axes, towards the light (when not at the viewer)
   double Intensity = 1.0;
-};
-
-struct Matte
-{
-  enum Shape
-  {
-    Plane = 0,  ///< inside: Normal . (X - Centre) <= 0
-    Sphere = 1, ///< inside: |X - Centre| <= Radius
-    Box = 2,    ///< inside: |Axes (X - Centre)|_i <= HalfSize_i (Axes' rows the box's unit axes)
-    DepthRamp = 3 ///< colour times 1 - Strength (z - near) / (far - near)
-  };
-  Shape Kind = Plane;
-  bool Inside = true; ///< "in" keeps the inside, "out" the outside
-  Vec3 Centre = Vec3::Zero();
-  Vec3 Normal = Vec3::UnitZ();
-  Vec3 HalfSize = Vec3::Ones();
-  Mat3 Axes = Mat3::Identity(); ///< box only: rows are its axes in frame coordinates (orthonormal)
-  double Radius = 1.0;
-  double Feather = 0.0;  ///< FWHM of the Gaussian edge, mm (0: sharp)
-  double Strength = 0.5; ///< depth ramp only
 };
 
 struct CompositeParams
