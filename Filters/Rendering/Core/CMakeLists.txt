@@ -4,6 +4,7 @@ angiofusion_add_core(afRendering
   SOURCES
     afPerspectivePyramid.cxx
     afOverCompositing.cxx
+    afCompositeRows.cxx
     afMatte.cxx
     afPlainCompositing.cxx
     afRenderingPSF.cxx

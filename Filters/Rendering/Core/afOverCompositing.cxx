@@ -1,67 +1,21 @@
 #include "afOverCompositing.h"
 
+#include "afCompositeRows.h"
 #include "afPlainCompositing.h"
 
 #include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <sstream>
 
 namespace af
 {
 namespace
 {
-/// The pixel-independent parts of the geometry: M^-1, M^T, the source, the depths.
-struct RayGeometry
-{
-  Mat3 Minv, Mt;
-  Vec3 Source;
-  double DepthStep;
-  std::vector<double> Depths;
-
-  explicit RayGeometry(const PyramidGeometry& pyramid)
-  {
-    const Mat3 M = pyramid.P.leftCols<3>();
-    this->Minv = M.inverse();
-    this->Mt = M.transpose();
-    this->Source = -this->Minv * pyramid.P.col(3);
-    this->DepthStep = pyramid.DepthStep();
-    this->Depths.resize(pyramid.Slices);
-    for (int k = 0; k < pyramid.Slices; ++k)
-    {
-      this->Depths[k] = pyramid.Depth(k);
-    }
-  }
-};
-
 /// Extinction of an opaque table entry (opacity 1): exp(-50) is below any transmittance that
 /// matters.
 constexpr double MaximumExtinction = 50.0;
-
-/// Sample of the pyramid with the index clamped to its extent.
-inline float At(const float* samples, int w, int h, int n, int i, int j, int k)
-{
-  i = std::clamp(i, 0, w - 1);
-  j = std::clamp(j, 0, h - 1);
-  k = std::clamp(k, 0, n - 1);
-  return samples[(static_cast<std::size_t>(k) * h + j) * w + i];
-}
-
-/// Gradient in frame mm at pyramid index (ii, jj, k) (ii, jj from the pyramid's corner).
-Vec3 Gradient(const float* samples, const PyramidGeometry& pyramid, const RayGeometry& ray, int ii,
-              int jj, int k)
-{
-  const int w = pyramid.Width(), h = pyramid.Height(), n = pyramid.Slices;
-  const double gi = 0.5 * (At(samples, w, h, n, ii + 1, jj, k) - At(samples, w, h, n, ii - 1, jj, k));
-  const double gj = 0.5 * (At(samples, w, h, n, ii, jj + 1, k) - At(samples, w, h, n, ii, jj - 1, k));
-  const double gk = 0.5 * (At(samples, w, h, n, ii, jj, k + 1) - At(samples, w, h, n, ii, jj, k - 1));
-  const double z = ray.Depths[k];
-  const double u = pyramid.I0 + ii, v = pyramid.J0 + jj;
-  const Vec3 local(gi / z, gj / z, -(u * gi + v * gj) / z - gk / ray.DepthStep);
-  return ray.Mt * local;
-}
 
 /// The common case (one variable, colour or opacity, nothing weighing the samples): single-
 /// precision accumulators and the vector kernel of afPlainCompositing.
@@ -250,7 +204,7 @@ std::string CheckComposite(const CompositeParams& p)
 
 Vec3 PyramidGradient(const float* samples, const PyramidGeometry& pyramid, int ii, int jj, int k)
 {
-  return Gradient(samples, pyramid, RayGeometry(pyramid), ii, jj, k);
+  return PyramidGradient(samples, pyramid, RayGeometry(pyramid), ii, jj, k);
 }
 
 double LargestGradient(const float* samples, const PyramidGeometry& pyramid)
@@ -263,7 +217,7 @@ double LargestGradient(const float* samples, const PyramidGeometry& pyramid)
     {
       for (int ii = 1; ii + 1 < pyramid.Width(); ii += 4)
       {
-        magnitudes.push_back(Gradient(samples, pyramid, ray, ii, jj, k).norm());
+        magnitudes.push_back(PyramidGradient(samples, pyramid, ray, ii, jj, k).norm());
       }
     }
   }
@@ -345,319 +299,17 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
                    const CompositeParams& p, const CompositeTables& tables, double gradientScale,
                    int rowBegin, int rowEnd, float* image)
 {
-  const bool integrated = p.Preintegrated && p.Mode != CompositeMode::Additive;
-  const bool weighted = p.Mask || std::any_of(p.Mattes.begin(), p.Mattes.end(), [](const Matte& m)
-                                              { return m.Kind != Matte::DepthRamp; });
+  if (p.Mode == CompositeMode::Additive)
+  {
+    AdditiveRows(samples, pyramid, p, rowBegin, rowEnd, image);
+    return;
+  }
   if ((p.Mode == CompositeMode::ColourOpacity || p.Mode == CompositeMode::OpacityOnly) &&
-      !integrated && !p.Second && p.Mattes.empty() && !p.Mask)
+      !p.Preintegrated && !p.Second && p.Mattes.empty() && !p.Mask)
   {
     PlainRows(samples, pyramid, p, tables, rowBegin, rowEnd, image);
     return;
   }
-  const RayGeometry ray(pyramid);
-  const int w = pyramid.Width(), h = pyramid.Height(), n = pyramid.Slices;
-  const int components = CompositeComponents(p.Mode);
-  const TransferTable& table = p.Table;
-  const int entries = table.Entries();
-  const double scale =
-    p.Mode == CompositeMode::Additive ? 0.0 : (entries - 1) / (table.Maximum - table.Minimum);
-  const bool needGradient = p.Mode == CompositeMode::Gradient || p.Mode == CompositeMode::Shaded;
-  const TransferTable2& table2 = p.Table2;
-  const int entries2 = table2.Entries;
-  double scale2[2] = { 0.0, 0.0 };
-  for (int a = 0; a < 2 && p.Second; ++a)
-  {
-    scale2[a] = (entries2 - 1) / (table2.Maximum[a] - table2.Minimum[a]);
-  }
-  const std::vector<double>& extinction = tables.Extinction;
-  const std::vector<double>& extinction2 = tables.Extinction2;
-  const std::vector<double>& cumulative = tables.Cumulative;
-  const std::vector<double>& cumulativeColour = tables.CumulativeColour;
-  std::vector<const Matte*> opacityMattes, ramps;
-  for (const Matte& m : p.Mattes)
-  {
-    (m.Kind == Matte::DepthRamp ? ramps : opacityMattes).push_back(&m);
-  }
-
-  // Additive over the volume alone: each slice's map from pyramid pixels to the volume's index.
-  std::vector<Mat4> inside;
-  if (p.Mode == CompositeMode::Additive && p.AdditiveVolume.Dimensions[0] > 0)
-  {
-    inside.resize(n);
-    for (int k = 0; k < n; ++k)
-    {
-      inside[k] = SliceIndexMap(p.AdditiveVolume, pyramid, k);
-    }
-  }
-  std::optional<VolumeGradientField> source;
-  if (needGradient && p.SourceGradient)
-  {
-    source.emplace(p.SourceGradient, p.SourceGrid);
-  }
-  std::vector<Vec3> direction(w);          // ray per unit depth, frame mm
-  std::vector<double> segment(w), exponent(w);
-  std::vector<double> T(w), C(3 * w), A(w), sum(w);
-  // Pre-integration: the front end of each pixel's segment (table index, I, J, matte weight).
-  std::vector<double> frontIndex, frontIntegral, frontColour, frontWeight;
-  if (integrated)
-  {
-    frontIndex.resize(w);
-    frontIntegral.resize(w);
-    frontColour.resize(3 * static_cast<std::size_t>(w));
-    frontWeight.resize(w);
-  }
-  // The mask and matte factor of pixel ii's sample on slice k.
-  const auto weightAt = [&](int ii, int jj, int k)
-  {
-    double weight = 1.0;
-    if (p.Mask)
-    {
-      const double m = std::clamp(
-        static_cast<double>(p.Mask[(static_cast<std::size_t>(k) * h + jj) * w + ii]), 0.0, 1.0);
-      weight *= p.MaskInside ? m : 1.0 - m;
-    }
-    if (!opacityMattes.empty())
-    {
-      const Vec3 X = ray.Source + ray.Depths[k] * direction[ii];
-      for (const Matte* m : opacityMattes)
-      {
-        weight *= MatteFactor(*m, X);
-      }
-    }
-    return weight;
-  };
-  constexpr double Unknown = -1.0; // a front weight not evaluated yet
-  for (int jj = rowBegin; jj < rowEnd; ++jj)
-  {
-    const double v = pyramid.J0 + jj;
-    for (int ii = 0; ii < w; ++ii)
-    {
-      direction[ii] = ray.Minv * Vec3(pyramid.I0 + ii, v, 1.0);
-      segment[ii] = ray.DepthStep * direction[ii].norm();
-      exponent[ii] = segment[ii] / table.UnitDistance;
-      T[ii] = 1.0;
-      A[ii] = sum[ii] = C[3 * ii] = C[3 * ii + 1] = C[3 * ii + 2] = 0.0;
-    }
-    int active = w;
-    // Front to back: k = n - 1 is the nearest slice.
-    for (int k = n - 1; k >= 0 && active > 0; --k)
-    {
-      const float* row = samples + (static_cast<std::size_t>(k) * h + jj) * w;
-      const double z = ray.Depths[k];
-      if (p.Mode == CompositeMode::Additive)
-      {
-        if (!inside.empty())
-        {
-          // Only the samples the warp read from the volume (the index as it computed it).
-          const Mat4& m = inside[k];
-          for (int ii = 0; ii < w; ++ii)
-          {
-            const double x[3] = { (m(0, 3) + jj * m(0, 1)) + ii * m(0, 0),
-                                  (m(1, 3) + jj * m(1, 1)) + ii * m(1, 0),
-                                  (m(2, 3) + jj * m(2, 1)) + ii * m(2, 0) };
-            if (SampleInsideVolume(x, p.AdditiveVolume, p.AdditiveEndsAtOuterSamples))
-            {
-              sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];
-            }
-          }
-          continue;
-        }
-        for (int ii = 0; ii < w; ++ii)
-        {
-          sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];
-        }
-        continue;
-      }
-      double rampFactor = 1.0;
-      for (const Matte* m : ramps)
-      {
-        const double depth = (z - pyramid.NearDepth) / std::max(1e-12, pyramid.FarDepth - pyramid.NearDepth);
-        rampFactor *= std::clamp(1.0 - m->Strength * depth, 0.0, 1.0);
-      }
-      for (int ii = 0; ii < w; ++ii)
-      {
-        if (T[ii] < p.TerminationTransmittance)
-        {
-          continue;
-        }
-        double tau, colour[3];
-        if (p.Second)
-        {
-          // Continuous classification by the pair of values: bilinear in the two-variable table.
-          const float second = p.Second[(static_cast<std::size_t>(k) * h + jj) * w + ii];
-          const double t0 = std::clamp((row[ii] - table2.Minimum[0]) * scale2[0], 0.0, entries2 - 1.0);
-          const double t1 = std::clamp((second - table2.Minimum[1]) * scale2[1], 0.0, entries2 - 1.0);
-          const int e0 = std::min(static_cast<int>(t0), entries2 - 2);
-          const int e1 = std::min(static_cast<int>(t1), entries2 - 2);
-          const double f0 = t0 - e0, f1 = t1 - e1;
-          const std::size_t at = static_cast<std::size_t>(e1) * entries2 + e0;
-          const std::size_t corner[4] = { at, at + 1, at + entries2, at + entries2 + 1 };
-          const double weight[4] = { (1 - f0) * (1 - f1), f0 * (1 - f1), (1 - f0) * f1, f0 * f1 };
-          tau = 0.0;
-          colour[0] = colour[1] = colour[2] = 0.0;
-          for (int q = 0; q < 4; ++q)
-          {
-            tau += weight[q] * extinction2[corner[q]];
-            for (int c = 0; c < 3; ++c)
-            {
-              colour[c] += weight[q] * table2.Colour[3 * corner[q] + c];
-            }
-          }
-          if (!(tau > 0.0))
-          {
-            continue;
-          }
-          if (weighted)
-          {
-            tau *= weightAt(ii, jj, k);
-          }
-        }
-        else if (!integrated)
-        {
-          // Continuous classification.
-          const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
-          const int e = std::min(static_cast<int>(t), entries - 2);
-          const double f = t - e;
-          tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
-          if (!(tau > 0.0))
-          {
-            continue;
-          }
-          for (int c = 0; c < 3; ++c)
-          {
-            colour[c] = (1.0 - f) * table.Colour[3 * e + c] + f * table.Colour[3 * e + 3 + c];
-          }
-          if (weighted)
-          {
-            tau *= weightAt(ii, jj, k);
-          }
-        }
-        else
-        {
-          const double t = std::clamp((row[ii] - table.Minimum) * scale, 0.0, entries - 1.0);
-          const int e = std::min(static_cast<int>(t), entries - 2);
-          const double f = t - e;
-          // The integrals at this (back) end of the segment; the nearest slice only opens one.
-          const double a = extinction[e], b = extinction[e + 1];
-          const double integral = cumulative[e] + f * (a + 0.5 * f * (b - a));
-          double integralColour[3];
-          for (int c = 0; c < 3; ++c)
-          {
-            const double ca = a * table.Colour[3 * e + c], cb = b * table.Colour[3 * e + 3 + c];
-            integralColour[c] = cumulativeColour[3 * e + c] + f * (ca + 0.5 * f * (cb - ca));
-          }
-          const bool first = k == n - 1;
-          const double dt = t - frontIndex[ii], dI = integral - frontIntegral[ii];
-          const double front = frontWeight[ii];
-          double mid[3] = { 0.0, 0.0, 0.0 };
-          if (first)
-          {
-            tau = 0.0;
-          }
-          else if (std::abs(dt) > 1e-3)
-          {
-            tau = dI / dt;
-            for (int c = 0; c < 3; ++c)
-            {
-              // dI and dJ share the sign of dt (tau, c tau >= 0).
-              mid[c] = dI != 0.0 ? std::clamp((integralColour[c] - frontColour[3 * ii + c]) / dI, 0.0, 1.0) : 0.0;
-            }
-          }
-          else
-          {
-            const double tm = 0.5 * (t + frontIndex[ii]);
-            const int em = std::min(static_cast<int>(tm), entries - 2);
-            const double fm = tm - em;
-            tau = (1.0 - fm) * extinction[em] + fm * extinction[em + 1];
-            for (int c = 0; c < 3; ++c)
-            {
-              mid[c] = (1.0 - fm) * table.Colour[3 * em + c] + fm * table.Colour[3 * em + 3 + c];
-            }
-          }
-          frontIndex[ii] = t;
-          frontIntegral[ii] = integral;
-          for (int c = 0; c < 3; ++c)
-          {
-            frontColour[3 * ii + c] = integralColour[c];
-            colour[c] = mid[c];
-          }
-          frontWeight[ii] = Unknown;
-          if (!(tau > 0.0))
-          {
-            continue;
-          }
-          if (weighted)
-          {
-            const double back = weightAt(ii, jj, k);
-            frontWeight[ii] = back;
-            tau *= 0.5 * (back + (front == Unknown ? weightAt(ii, jj, k + 1) : front));
-          }
-        }
-        double shade = rampFactor;
-        if (needGradient)
-        {
-          Vec3 g = source ? source->At(ray.Source + z * direction[ii])
-                          : Gradient(samples, pyramid, ray, ii, jj, k);
-          if (p.Mode == CompositeMode::Shaded)
-          {
-            // The normal of the nearest surface the sample stands for: of the sample and the
-            // front end of its segment (half a slice in front, or the slice in front when
-            // pre-integrated), the stronger gradient. The sample alone may lie inside a thin
-            // opaque layer, where the gradient is weak and turns: its normal swings with where
-            // the surface crosses the slices (dark contour lines).
-            const Vec3 front = source
-              ? source->At(ray.Source + (z - (integrated ? 1.0 : 0.5) * ray.DepthStep) * direction[ii])
-              : Gradient(samples, pyramid, ray, ii, jj, std::min(k + 1, n - 1));
-            g = front.squaredNorm() > g.squaredNorm() ? front : g;
-          }
-          const double magnitude = g.norm();
-          if (p.Mode == CompositeMode::Gradient)
-          {
-            tau *= gradientScale > 0 ? std::min(1.0, magnitude / gradientScale) : 0.0;
-          }
-          else
-          {
-            shade *= Lighting(p, g, direction[ii]);
-          }
-        }
-        if (!(tau > 0.0))
-        {
-          continue;
-        }
-        // Opacity for this segment's length.
-        // Single precision is ample for one segment's opacity (the sums stay double).
-        const double a = 1.0 - std::exp(static_cast<float>(-tau * exponent[ii]));
-        const double weight = T[ii] * a;
-        if (p.Mode != CompositeMode::OpacityOnly)
-        {
-          for (int c = 0; c < 3; ++c)
-          {
-            C[3 * ii + c] += weight * shade * colour[c];
-          }
-        }
-        A[ii] += weight;
-        T[ii] *= 1.0 - a;
-        if (T[ii] < p.TerminationTransmittance)
-        {
-          --active;
-        }
-      }
-    }
-    float* out = image + static_cast<std::size_t>(jj) * w * components;
-    for (int ii = 0; ii < w; ++ii)
-    {
-      if (components == 1)
-      {
-        out[ii] = static_cast<float>(sum[ii]);
-        continue;
-      }
-      const bool grey = p.Mode == CompositeMode::OpacityOnly;
-      for (int c = 0; c < 3; ++c)
-      {
-        out[4 * ii + c] = static_cast<float>(grey ? A[ii] : C[3 * ii + c]);
-      }
-      out[4 * ii + 3] = static_cast<float>(A[ii]);
-    }
-  }
+  OverModeRows(samples, pyramid, p, tables, gradientScale, rowBegin, rowEnd, image);
 }
 } // namespace af

@@ -46,7 +46,7 @@
  * Mattes (afMatte.h) multiply the extinction ("in": inside the shape; "out": outside it),
  * feathered by a Gaussian edge of the given FWHM; a depth ramp multiplies the colour (depth
  * cueing). Every pixel depends only on its own ray, so any split of the rows over threads gives the
- * same image.
+ * same image. CompositeRows's phases by mode are in afCompositeRows.h.
  */
 #pragma once
 
