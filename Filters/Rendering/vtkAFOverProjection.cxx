@@ -1,6 +1,7 @@
 #include "vtkAFOverProjection.h"
 #include "vtkAFPerspectivePyramid.h"
 
+#include "afMatte.h"
 #include "afOverCompositing.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
@@ -21,117 +22,83 @@
 #include <vtkPiecewiseFunction.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
-#include <vtkScalarsToColors.h>
 #include <vtkSMPTools.h>
+#include <vtkScalarsToColors.h>
+#include <vtkSmartPointer.h>
 #include <vtkSphere.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkTimerLog.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 vtkStandardNewMacro(vtkAFOverProjection);
 vtkCxxSetObjectMacro(vtkAFOverProjection, ColorTransferFunction, vtkScalarsToColors);
 vtkCxxSetObjectMacro(vtkAFOverProjection, OpacityTransferFunction, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkAFOverProjection, Matte, vtkImplicitFunction);
 
+/// One rendering: its inputs, read and checked once, and the plain parameters the core composites
+/// them with (the copies hold arrays of other types as float while the rendering runs).
+struct vtkAFOverProjection::Job
+{
+  vtkImageData* Input = nullptr;   ///< the pyramid
+  vtkDataArray* Scalars = nullptr; ///< its array processed
+  af::PyramidGeometry Pyramid;
+  int ImageSize[2] = { 0, 0 }; ///< the detector's, pixels
+  const float* Samples = nullptr;
+  std::vector<float> SamplesCopy, SecondCopy, MaskCopy;
+  af::CompositeParams Params;
+  double GradientScale = 0.0; ///< the one used, units per mm
+};
+
 namespace
 {
-/// A ParaView implicit function as a matte; "" or what to fix.
-std::string MakeMatte(vtkImplicitFunction* function, bool inside, double feather, af::Matte& matte)
+/// A ParaView implicit function's parameters, as the core's matte takes them.
+af::MatteShape ReadMatteShape(vtkImplicitFunction* function)
 {
-  matte.Inside = inside;
-  matte.Feather = feather;
-  if (auto* box = vtkBox::SafeDownCast(function))
-  {
-    // ParaView's Box places [XMin, XMax] by a transform (position, rotation, length): y = A x + b
-    // takes a frame point x into the box's coordinates. Its frame shape is a box when the columns
-    // of A^-1 are orthogonal (a rotation and a scaling); they give its axes and half sizes in mm.
-    double lo[3], hi[3];
-    box->GetXMin(lo);
-    box->GetXMax(hi);
-    af::Mat3 A = af::Mat3::Identity();
-    af::Vec3 b = af::Vec3::Zero();
-    if (function->GetTransform())
-    {
-      auto* transform = vtkLinearTransform::SafeDownCast(function->GetTransform());
-      if (!transform)
-      {
-        return "the matte's implicit function has a non-linear transform";
-      }
-      vtkMatrix4x4* m = transform->GetMatrix();
-      for (int r = 0; r < 3; ++r)
-      {
-        for (int c = 0; c < 3; ++c)
-        {
-          A(r, c) = m->GetElement(r, c);
-        }
-        b(r) = m->GetElement(r, 3);
-      }
-    }
-    const af::Mat3 toFrame = A.inverse();
-    if (!toFrame.allFinite())
-    {
-      return "the box matte's transform is singular (a zero length?)";
-    }
-    for (int i = 0; i < 3; ++i)
-    {
-      for (int j = i + 1; j < 3; ++j)
-      {
-        if (std::abs(toFrame.col(i).dot(toFrame.col(j))) >
-            1e-9 * toFrame.col(i).norm() * toFrame.col(j).norm())
-        {
-          return "the box matte is sheared (its transform is not a rotation and a scaling)";
-        }
-      }
-    }
-    const af::Vec3 centre = 0.5 * (af::Vec3(lo) + af::Vec3(hi)), half = 0.5 * (af::Vec3(hi) - af::Vec3(lo));
-    matte.Kind = af::Matte::Box;
-    matte.Centre = toFrame * (centre - b);
-    for (int i = 0; i < 3; ++i)
-    {
-      matte.Axes.row(i) = toFrame.col(i).normalized().transpose();
-      matte.HalfSize(i) = std::abs(half(i)) * toFrame.col(i).norm();
-    }
-    return "";
-  }
+  af::MatteShape shape;
+  shape.TypeName = function->GetClassName();
   if (auto* transform = vtkLinearTransform::SafeDownCast(function->GetTransform()))
   {
     vtkMatrix4x4* m = transform->GetMatrix();
+    shape.Transform = af::MatteShape::Linear;
     for (int r = 0; r < 4; ++r)
     {
       for (int c = 0; c < 4; ++c)
       {
-        if (std::abs(m->GetElement(r, c) - (r == c ? 1.0 : 0.0)) > 1e-12)
-        {
-          return "the matte's plane or sphere is transformed; give the shape in frame mm "
-                 "directly";
-        }
+        shape.ShapeFromFrame(r, c) = m->GetElement(r, c);
       }
     }
   }
   else if (function->GetTransform())
   {
-    return "the matte's implicit function has a non-linear transform";
+    shape.Transform = af::MatteShape::NonLinear;
   }
-  if (auto* plane = vtkPlane::SafeDownCast(function))
+  if (auto* box = vtkBox::SafeDownCast(function))
   {
-    matte.Kind = af::Matte::Plane;
-    matte.Centre = af::Vec3(plane->GetOrigin());
-    matte.Normal = af::Vec3(plane->GetNormal()).normalized();
-    return "";
+    shape.Type = af::MatteShape::Box;
+    box->GetXMin(shape.Minimum.data());
+    box->GetXMax(shape.Maximum.data());
   }
-  if (auto* sphere = vtkSphere::SafeDownCast(function))
+  else if (auto* plane = vtkPlane::SafeDownCast(function))
   {
-    matte.Kind = af::Matte::Sphere;
-    matte.Centre = af::Vec3(sphere->GetCenter());
-    matte.Radius = sphere->GetRadius();
-    return "";
+    shape.Type = af::MatteShape::Plane;
+    shape.Origin = af::Vec3(plane->GetOrigin());
+    shape.Normal = af::Vec3(plane->GetNormal());
   }
-  return std::string("the matte must be a plane, a sphere or a box (got ") +
-    function->GetClassName() + ")";
+  else if (auto* sphere = vtkSphere::SafeDownCast(function))
+  {
+    shape.Type = af::MatteShape::Sphere;
+    shape.Centre = af::Vec3(sphere->GetCenter());
+    shape.Radius = sphere->GetRadius();
+  }
+  else
+  {
+    shape.Type = af::MatteShape::Other;
+  }
+  return shape;
 }
+
 /// The one-component scalars of the pyramid on `port` as float (in place, or in `copy`), which
 /// must have the input's extent (the same camera and Perspective Pyramid settings); "" or what to
 /// fix.
@@ -155,6 +122,52 @@ std::string SameExtentValues(vtkImageData* input, vtkInformationVector* port, co
       "camera and settings (Perspective Pyramid) and connect it";
   }
   values = afvtk::FloatSamples(scalars, copy);
+  return "";
+}
+
+/// Additive: the grid of the volume the pyramid was warped from, as the pyramid records it
+/// ("VolumeGrid", "VolumeEdges"), so that a radiograph integrates the volume alone and not the fill
+/// the warp wrote around it (a pyramid without it integrates every sample, as before).
+void ReadRadiographVolume(vtkImageData* pyramid, af::CompositeParams& params)
+{
+  const std::vector<double> grid = afvtk::FieldValues(pyramid, "VolumeGrid");
+  const std::vector<double> edges = afvtk::FieldValues(pyramid, "VolumeEdges");
+  if (grid.size() == 18)
+  {
+    af::GridGeometry& g = params.AdditiveVolume;
+    for (int a = 0; a < 3; ++a)
+    {
+      g.Dimensions[a] = static_cast<int>(grid[a]);
+      g.Origin(a) = grid[3 + a];
+      g.Spacing(a) = grid[6 + a];
+    }
+    g.Direction = Eigen::Map<const af::Mat3>(grid.data() + 9); // as the pyramid wrote it
+    params.AdditiveEndsAtOuterSamples = !edges.empty() && edges[0] != 0.0;
+  }
+}
+
+/// "" when `grid` is the grid the pyramid records of its volume ("VolumeGrid"), else what to fix.
+std::string CheckRecordedGrid(vtkImageData* pyramid, const af::GridGeometry& grid)
+{
+  const std::vector<double> recorded = afvtk::FieldValues(pyramid, "VolumeGrid");
+  std::vector<double> actual(grid.Dimensions.begin(), grid.Dimensions.end());
+  actual.insert(actual.end(), grid.Origin.data(), grid.Origin.data() + 3);
+  actual.insert(actual.end(), grid.Spacing.data(), grid.Spacing.data() + 3);
+  actual.insert(actual.end(), grid.Direction.data(), grid.Direction.data() + 9);
+  if (recorded.size() != actual.size())
+  {
+    return "the pyramid does not record the grid of its volume (\"VolumeGrid\"); make it again "
+           "with Perspective Pyramid";
+  }
+  for (std::size_t q = 0; q < actual.size(); ++q)
+  {
+    const double scale = std::max({ 1.0, std::abs(actual[q]), std::abs(recorded[q]) });
+    if (!(std::abs(actual[q] - recorded[q]) <= 1e-9 * scale))
+    {
+      return "the SourceVolume input is not the volume the pyramid was warped from (another grid: "
+             "dimensions, origin, spacing or direction differ); connect that volume";
+    }
+  }
   return "";
 }
 } // namespace
@@ -196,28 +209,14 @@ std::string vtkAFOverProjection::ReadSourceGradients(vtkImageData* pyramid, vtkI
     return "the SourceVolume input has no one-component point scalars; connect the volume the "
            "pyramid was warped from";
   }
-  const std::vector<double> recorded = afvtk::FieldValues(pyramid, "VolumeGrid");
   const af::GridGeometry grid = afvtk::GridOfImage(volume);
-  std::vector<double> actual(grid.Dimensions.begin(), grid.Dimensions.end());
-  actual.insert(actual.end(), grid.Origin.data(), grid.Origin.data() + 3);
-  actual.insert(actual.end(), grid.Spacing.data(), grid.Spacing.data() + 3);
-  actual.insert(actual.end(), grid.Direction.data(), grid.Direction.data() + 9);
-  if (recorded.size() != actual.size())
+  const std::string problem = CheckRecordedGrid(pyramid, grid);
+  if (!problem.empty())
   {
-    return "the pyramid does not record the grid of its volume (\"VolumeGrid\"); make it again "
-           "with Perspective Pyramid";
-  }
-  for (std::size_t q = 0; q < actual.size(); ++q)
-  {
-    const double scale = std::max({ 1.0, std::abs(actual[q]), std::abs(recorded[q]) });
-    if (!(std::abs(actual[q] - recorded[q]) <= 1e-9 * scale))
-    {
-      return "the SourceVolume input is not the volume the pyramid was warped from (another grid: "
-             "dimensions, origin, spacing or direction differ); connect that volume";
-    }
+    return problem;
   }
   // Index-step differences depend on the values and the dimensions only (a volume moved or
-  // shallow-copied keeps them).
+  // shallow-copied keeps them): they are computed again only when those change.
   const vtkMTimeType time = values->GetMTime();
   const std::size_t voxels = static_cast<std::size_t>(volume->GetNumberOfPoints());
   if (this->SourceGradientsArray != values || this->SourceGradientsTime != time ||
@@ -394,53 +393,77 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
 {
   vtkImageData* output = vtkImageData::GetData(outputs, 0);
   output->Initialize();
-  vtkImageData* input = vtkImageData::GetData(inputs[0]);
-  af::PyramidGeometry pyramid;
-  int size[2];
-  std::string problem = afvtk::ReadPyramidGeometry(input, pyramid, size);
+  // Read and check every input and property, then build what classifies and weighs the samples.
+  Job job;
+  std::string problem = this->ReadPyramid(inputs, job);
+  if (problem.empty())
+  {
+    problem = this->ReadCompositing(inputs, job);
+  }
+  if (problem.empty())
+  {
+    problem = this->BuildTables(inputs, job);
+  }
+  if (problem.empty())
+  {
+    problem = this->BuildMattes(inputs, job);
+  }
+  if (problem.empty())
+  {
+    problem = af::CheckComposite(job.Params);
+  }
   if (!problem.empty())
   {
     vtkErrorMacro("Over Projection: " << problem << ".");
     return 0;
   }
-  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputs);
-  if (!scalars)
+  // Composite (an abort leaves the output empty) and record how.
+  vtkSmartPointer<vtkFloatArray> rendering = this->Composite(job, output);
+  if (!rendering)
   {
-    scalars = input->GetPointData()->GetScalars();
+    output->Initialize();
+    return 1;
   }
-  if (!scalars || scalars->GetNumberOfComponents() != 1 ||
-      scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
-  {
-    vtkErrorMacro("Over Projection: the pyramid needs one-component point scalars; choose the "
-                  "warped volume's array.");
-    return 0;
-  }
-  std::vector<float> copy;
-  const float* samples = afvtk::FloatSamples(scalars, copy);
+  output->GetPointData()->SetScalars(rendering);
+  vtkFieldData* fd = output->GetFieldData();
+  fd->PassData(job.Input->GetFieldData());
+  fd->RemoveArray("PixelStep"); // the rendering has every detector pixel
+  afvtk::AddString(fd, "RenderingMode", af::CompositeModeName(job.Params.Mode));
+  afvtk::AddValues(fd, "GradientScale", &job.GradientScale, 1);
+  return 1;
+}
 
-  // The compositing parameters.
-  af::CompositeParams params;
+std::string vtkAFOverProjection::ReadPyramid(vtkInformationVector** inputs, Job& job)
+{
+  job.Input = vtkImageData::GetData(inputs[0]);
+  std::string problem = afvtk::ReadPyramidGeometry(job.Input, job.Pyramid, job.ImageSize);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  job.Scalars = this->GetInputArrayToProcess(0, inputs);
+  if (!job.Scalars)
+  {
+    job.Scalars = job.Input->GetPointData()->GetScalars();
+  }
+  if (!job.Scalars || job.Scalars->GetNumberOfComponents() != 1 ||
+      job.Scalars->GetNumberOfTuples() != job.Input->GetNumberOfPoints())
+  {
+    return "the pyramid needs one-component point scalars; choose the warped volume's array";
+  }
+  job.Samples = afvtk::FloatSamples(job.Scalars, job.SamplesCopy);
+  return "";
+}
+
+std::string vtkAFOverProjection::ReadCompositing(vtkInformationVector** inputs, Job& job)
+{
+  af::CompositeParams& params = job.Params;
   params.Mode = static_cast<af::CompositeMode>(this->Mode);
   params.Preintegrated = this->Preintegrated;
   params.AdditiveOffset = this->AdditiveOffset;
   if (this->Mode == ADDITIVE)
   {
-    // A radiograph integrates the volume alone: the grid the pyramid records says where the warp
-    // wrote its fill (a pyramid without it integrates every sample, as before).
-    const std::vector<double> grid = afvtk::FieldValues(input, "VolumeGrid");
-    const std::vector<double> edges = afvtk::FieldValues(input, "VolumeEdges");
-    if (grid.size() == 18)
-    {
-      af::GridGeometry& g = params.AdditiveVolume;
-      for (int a = 0; a < 3; ++a)
-      {
-        g.Dimensions[a] = static_cast<int>(grid[a]);
-        g.Origin(a) = grid[3 + a];
-        g.Spacing(a) = grid[6 + a];
-      }
-      g.Direction = Eigen::Map<const af::Mat3>(grid.data() + 9); // as the pyramid wrote it
-      params.AdditiveEndsAtOuterSamples = !edges.empty() && edges[0] != 0.0;
-    }
+    ReadRadiographVolume(job.Input, params);
   }
   params.GradientScale = this->GradientScale;
   params.Ambient = this->Ambient;
@@ -461,130 +484,85 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   }
   if ((this->Mode == GRADIENT || this->Mode == SHADED) && inputs[3]->GetNumberOfInformationObjects())
   {
-    problem = this->ReadSourceGradients(input, vtkImageData::GetData(inputs[3]), scalars->GetName(),
-                                        params);
-    if (!problem.empty())
-    {
-      vtkErrorMacro("Over Projection: " << problem << ".");
-      return 0;
-    }
+    return this->ReadSourceGradients(job.Input, vtkImageData::GetData(inputs[3]),
+                                     job.Scalars->GetName(), params);
   }
-  std::vector<float> secondCopy;
-  if (this->Mode != ADDITIVE && this->Classification == TWO_VARIABLE_MATERIALS)
+  return "";
+}
+
+std::string vtkAFOverProjection::BuildTables(vtkInformationVector** inputs, Job& job)
+{
+  if (this->Mode == ADDITIVE)
   {
-    problem = SameExtentValues(input, inputs[2], "SecondVariable", secondCopy, params.Second);
-    if (!problem.empty())
-    {
-      vtkErrorMacro("Over Projection: Classification is Two-Variable Materials but " << problem
-                                                                                    << ".");
-      return 0;
-    }
-    std::vector<af::Material2> materials(this->Materials2.size() / 6);
-    double lo[2] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
-    double hi[2] = { -lo[0], -lo[1] };
-    for (std::size_t m = 0; m < materials.size(); ++m)
-    {
-      const double* d = &this->Materials2[6 * m];
-      for (int a = 0; a < 2; ++a)
-      {
-        materials[m].Value[a] = d[a];
-        lo[a] = std::min(lo[a], d[a]);
-        hi[a] = std::max(hi[a], d[a]);
-      }
-      for (int k = 0; k < 3; ++k)
-      {
-        materials[m].Colour[k] = static_cast<float>(std::clamp(d[2 + k], 0.0, 1.0));
-      }
-      materials[m].Opacity = static_cast<float>(d[5]);
-    }
-    // The table spans the centres and the data of both variables (centres sharing one value of a
-    // variable leave the data's range to span).
-    double range[2][2];
-    scalars->GetRange(range[0], 0);
-    vtkImageData::GetData(inputs[2])->GetPointData()->GetScalars()->GetRange(range[1], 0);
-    for (int a = 0; a < 2; ++a)
-    {
-      lo[a] = std::min(lo[a], range[a][0]);
-      hi[a] = std::max(hi[a], range[a][1]);
-    }
-    std::string error;
-    if (!af::MaterialTable2(materials, lo, hi, std::clamp(this->TableSize, 2, 512), params.Table2,
-                            error))
-    {
-      vtkErrorMacro("Over Projection: " << error << ".");
-      return 0;
-    }
-    params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
+    return "";
   }
-  else if (this->Mode != ADDITIVE && this->Classification == MATERIALS)
+  if (this->Classification == TWO_VARIABLE_MATERIALS)
   {
-    std::vector<af::Material> materials(this->Materials.size() / 5);
-    for (std::size_t m = 0; m < materials.size(); ++m)
-    {
-      const double* d = &this->Materials[5 * m];
-      materials[m].Value = d[0];
-      for (int k = 0; k < 3; ++k)
-      {
-        materials[m].Colour[k] = static_cast<float>(std::clamp(d[1 + k], 0.0, 1.0));
-      }
-      materials[m].Opacity = static_cast<float>(d[4]);
-    }
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const af::Material& m : materials)
-    {
-      lo = std::min(lo, m.Value);
-      hi = std::max(hi, m.Value);
-    }
-    std::string error;
-    if (!af::MaterialTable(materials, lo, hi, this->TableSize, params.Table, error))
-    {
-      vtkErrorMacro("Over Projection: " << error << ".");
-      return 0;
-    }
-    params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
+    return this->BuildTwoVariableTable(inputs, job);
   }
-  else if (this->Mode != ADDITIVE)
+  std::string problem;
+  if (this->Classification == MATERIALS)
   {
-    // The data's range only when no function gives one: over a new pyramid of 64 million
-    // samples it costs more than the compositing.
-    double range[2] = { 0.0, 1.0 };
-    if (!this->ColorTransferFunction && !this->OpacityTransferFunction)
-    {
-      scalars->GetRange(range, 0);
-    }
-    problem = afvtk::MakeTransferTable(this->ColorTransferFunction, this->OpacityTransferFunction, range,
-                        this->TableSize, this->ScalarOpacityUnitDistance, params.Table);
-    if (!problem.empty())
-    {
-      vtkErrorMacro("Over Projection: " << problem << ".");
-      return 0;
-    }
+    af::MaterialTableOverMaterials(af::MaterialsFromList(this->Materials), this->TableSize,
+                                   job.Params.Table, problem);
+    job.Params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
+    return problem;
   }
+  // The data's range only when no function gives one: over a new pyramid of 64 million samples it
+  // costs more than the compositing.
+  double range[2] = { 0.0, 1.0 };
+  if (!this->ColorTransferFunction && !this->OpacityTransferFunction)
+  {
+    job.Scalars->GetRange(range, 0);
+  }
+  return afvtk::MakeTransferTable(this->ColorTransferFunction, this->OpacityTransferFunction, range,
+                                  this->TableSize, this->ScalarOpacityUnitDistance,
+                                  job.Params.Table);
+}
+
+std::string vtkAFOverProjection::BuildTwoVariableTable(vtkInformationVector** inputs, Job& job)
+{
+  std::string problem =
+    SameExtentValues(job.Input, inputs[2], "SecondVariable", job.SecondCopy, job.Params.Second);
+  if (!problem.empty())
+  {
+    return "Classification is Two-Variable Materials but " + problem;
+  }
+  // The table spans the centres and the data of both variables.
+  double range[2][2];
+  job.Scalars->GetRange(range[0], 0);
+  vtkImageData::GetData(inputs[2])->GetPointData()->GetScalars()->GetRange(range[1], 0);
+  af::MaterialTable2OverData(af::Materials2FromList(this->Materials2), range,
+                             std::clamp(this->TableSize, 2, 512), job.Params.Table2, problem);
+  job.Params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
+  return problem;
+}
+
+std::string vtkAFOverProjection::BuildMattes(vtkInformationVector** inputs, Job& job)
+{
+  af::CompositeParams& params = job.Params;
   if (this->MatteMode != NO_MATTE)
   {
     if (!this->Matte)
     {
-      vtkErrorMacro("Over Projection: MatteMode is In or Out but no matte shape is set; choose a "
-                    "plane, a sphere or a box.");
-      return 0;
+      return "MatteMode is In or Out but no matte shape is set; choose a plane, a sphere or a box";
     }
     af::Matte matte;
-    problem = MakeMatte(this->Matte, this->MatteMode == MATTE_IN, this->MatteFeather, matte);
+    const std::string problem = af::MatteFromShape(
+      ReadMatteShape(this->Matte), this->MatteMode == MATTE_IN, this->MatteFeather, matte);
     if (!problem.empty())
     {
-      vtkErrorMacro("Over Projection: " << problem << ".");
-      return 0;
+      return problem;
     }
     params.Mattes.push_back(matte);
   }
-  std::vector<float> maskCopy;
   if (this->MaskMode != NO_MATTE)
   {
-    problem = SameExtentValues(input, inputs[1], "Mask", maskCopy, params.Mask);
+    const std::string problem =
+      SameExtentValues(job.Input, inputs[1], "Mask", job.MaskCopy, params.Mask);
     if (!problem.empty())
     {
-      vtkErrorMacro("Over Projection: MaskMode is In or Out but " << problem << ".");
-      return 0;
+      return "MaskMode is In or Out but " + problem;
     }
     params.MaskInside = this->MaskMode == MATTE_IN;
   }
@@ -595,27 +573,27 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
     ramp.Strength = this->DepthCueing;
     params.Mattes.push_back(ramp);
   }
-  problem = af::CheckComposite(params);
-  if (!problem.empty())
-  {
-    vtkErrorMacro("Over Projection: " << problem << ".");
-    return 0;
-  }
-  const double gradientScale = this->Mode == GRADIENT && !(this->GradientScale > 0)
-    ? 0.5 * af::LargestGradient(samples, pyramid)
-    : this->GradientScale;
+  return "";
+}
 
+vtkSmartPointer<vtkFloatArray> vtkAFOverProjection::Composite(Job& job, vtkImageData* output)
+{
+  const af::PyramidGeometry& pyramid = job.Pyramid;
+  const af::CompositeParams& params = job.Params;
+  job.GradientScale = this->Mode == GRADIENT && !(this->GradientScale > 0)
+    ? 0.5 * af::LargestGradient(job.Samples, pyramid)
+    : this->GradientScale;
   // Composite, rows in parallel (the tables made once for all of them); a coarser pyramid's
   // rendering is then interpolated onto every detector pixel it spans.
   const af::CompositeTables tables = af::PrepareComposite(params);
   const int components = af::CompositeComponents(params.Mode);
   int detector[4];
-  af::DetectorExtent(pyramid, size, detector);
+  af::DetectorExtent(pyramid, job.ImageSize, detector);
   int extent[6] = { detector[0], detector[1], detector[2], detector[3], 0, 0 };
   output->SetExtent(extent);
   output->SetOrigin(0.0, 0.0, 0.0);
   output->SetSpacing(1.0, 1.0, 1.0);
-  vtkNew<vtkFloatArray> rendering;
+  auto rendering = vtkSmartPointer<vtkFloatArray>::New();
   rendering->SetName("Rendering");
   rendering->SetNumberOfComponents(components);
   rendering->SetNumberOfTuples(static_cast<vtkIdType>(detector[1] - detector[0] + 1) *
@@ -626,31 +604,22 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   float* image = coarse ? coarseImage.data() : rendering->GetPointer(0);
   const double compositeShare = coarse ? 0.9 : 1.0;
   vtkTimerLogScope timer("Over Projection: composite");
-  if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, compositeShare,
-                                      [&](vtkIdType begin, vtkIdType end)
-                                      {
-                                        af::CompositeRows(samples, pyramid, params, tables,
-                                                          gradientScale, static_cast<int>(begin),
-                                                          static_cast<int>(end), image);
-                                      }) ||
+  const auto composite = [&](vtkIdType begin, vtkIdType end)
+  {
+    af::CompositeRows(job.Samples, pyramid, params, tables, job.GradientScale,
+                      static_cast<int>(begin), static_cast<int>(end), image);
+  };
+  const auto upsample = [&](vtkIdType begin, vtkIdType end)
+  {
+    af::UpsampleImage(image, pyramid, components, detector, static_cast<int>(begin),
+                      static_cast<int>(end), rendering->GetPointer(0));
+  };
+  if (!afvtk::ParallelForWithProgress(this, pyramid.Height(), 0.0, compositeShare, composite) ||
       (coarse &&
        !afvtk::ParallelForWithProgress(this, detector[3] - detector[2] + 1, compositeShare, 1.0,
-                                       [&](vtkIdType begin, vtkIdType end)
-                                       {
-                                         af::UpsampleImage(image, pyramid, components, detector,
-                                                           static_cast<int>(begin),
-                                                           static_cast<int>(end),
-                                                           rendering->GetPointer(0));
-                                       })))
+                                       upsample)))
   {
-    output->Initialize();
-    return 1;
+    return nullptr;
   }
-  output->GetPointData()->SetScalars(rendering);
-  vtkFieldData* fd = output->GetFieldData();
-  fd->PassData(input->GetFieldData());
-  fd->RemoveArray("PixelStep"); // the rendering has every detector pixel
-  afvtk::AddString(fd, "RenderingMode", af::CompositeModeName(params.Mode));
-  afvtk::AddValues(fd, "GradientScale", &gradientScale, 1);
-  return 1;
+  return rendering;
 }

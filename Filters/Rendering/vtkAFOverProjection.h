@@ -38,6 +38,7 @@
 #include "AngioFusionRenderingModule.h"
 
 #include <vtkImageAlgorithm.h>
+#include <vtkSmartPointer.h>
 
 #include <array>
 #include <string>
@@ -48,6 +49,7 @@ namespace af
 struct CompositeParams;
 }
 
+class vtkFloatArray;
 class vtkImageData;
 class vtkImplicitFunction;
 class vtkPiecewiseFunction;
@@ -220,10 +222,22 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  /// Check port 3's volume against the pyramid and point params at its (cached) gradients; "" or
-  /// what to fix.
+  /// RequestData's phases. Each returns "" or what to fix.
+  struct Job;
+  /// The pyramid's camera and its array processed, as float.
+  std::string ReadPyramid(vtkInformationVector** inputs, Job& job);
+  /// The mode, the radiograph's volume, the lights and the source volume's gradients.
+  std::string ReadCompositing(vtkInformationVector** inputs, Job& job);
+  /// Check port 3's volume against the pyramid and point params at its (cached) gradients.
   std::string ReadSourceGradients(vtkImageData* pyramid, vtkImageData* volume, const char* name,
                                   af::CompositeParams& params);
+  /// The classification table of the transfer functions, the materials or the pairs of values.
+  std::string BuildTables(vtkInformationVector** inputs, Job& job);
+  std::string BuildTwoVariableTable(vtkInformationVector** inputs, Job& job);
+  /// What weighs the samples: the matte, the mask and the depth ramp.
+  std::string BuildMattes(vtkInformationVector** inputs, Job& job);
+  /// The rendering over the detector's pixels, on `output`'s extent; null when aborted.
+  vtkSmartPointer<vtkFloatArray> Composite(Job& job, vtkImageData* output);
 
   int Mode = COLOUR_OPACITY;
   int Classification = TRANSFER_FUNCTIONS;
