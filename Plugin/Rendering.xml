@@ -310,7 +310,7 @@
       <IntVectorProperty name="TableSize" label="Table Size" command="SetTableSize"
                          number_of_elements="1" default_values="1024" panel_visibility="advanced">
         <IntRangeDomain name="range" min="2" max="65536" />
-        <Documentation>Entries of the classification table sampled from the transfer functions.</Documentation>
+        <Documentation>Entries of the classification table sampled from the transfer functions or the materials (2 to 65536). A two-variable table has at most 512 entries a side, 512 x 512 (65536 x 65536 would take 103 GB): a larger Table Size is reduced to 512 for it, with a warning.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="AdditiveOffset" label="Additive Offset" command="SetAdditiveOffset"
                             number_of_elements="1" default_values="0">

@@ -532,8 +532,16 @@ std::string vtkAFOverProjection::BuildTwoVariableTable(vtkInformationVector** in
   double range[2][2];
   job.Scalars->GetRange(range[0], 0);
   vtkImageData::GetData(inputs[2])->GetPointData()->GetScalars()->GetRange(range[1], 0);
-  af::MaterialTable2OverData(af::Materials2FromList(this->Materials2), range,
-                             std::clamp(this->TableSize, 2, 512), job.Params.Table2, problem);
+  const int entries = std::clamp(this->TableSize, 2, af::MaximumTable2Entries);
+  if (entries != this->TableSize)
+  {
+    vtkWarningMacro("Over Projection: TableSize "
+                    << this->TableSize << " is more than a two-variable table's "
+                    << af::MaximumTable2Entries << " entries a side; the two-variable table has "
+                    << entries << " x " << entries << " entries.");
+  }
+  af::MaterialTable2OverData(af::Materials2FromList(this->Materials2), range, entries,
+                             job.Params.Table2, problem);
   job.Params.Table.UnitDistance = this->ScalarOpacityUnitDistance;
   return problem;
 }

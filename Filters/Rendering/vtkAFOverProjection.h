@@ -29,7 +29,8 @@
  *
  * @warning An input without its camera field data (not a Perspective Pyramid), a multi-component
  * array, a transfer function with an empty range, a matte that is not a plane, sphere or box, or
- * nonsense properties are errors with an empty output.
+ * nonsense properties are errors with an empty output. A two-variable table has at most 512
+ * entries a side: a larger TableSize is reduced to 512 for it, with a warning.
  * @sa afOverCompositing.h, vtkAFPerspectivePyramid
  */
 #ifndef vtkAFOverProjection_h
@@ -123,7 +124,9 @@ public:
   ///@}
 
   ///@{
-  /// Entries of the classification table (default 1024).
+  /// Entries of the classification table (default 1024, 2 to 65536). A two-variable table has at
+  /// most af::MaximumTable2Entries (512) entries a side, 512 x 512 (65536 x 65536 would take
+  /// 103 GB): a larger TableSize is reduced to 512 for it, with a warning.
   vtkSetClampMacro(TableSize, int, 2, 65536);
   vtkGetMacro(TableSize, int);
   ///@}

@@ -1,8 +1,9 @@
 """Over Projection on Perspective Pyramid outputs: a single voxel's additive image is centred on P X
 (within 0.05 px); the additive and colour-opacity images of the phantom CT equal an independent
 numpy composite of the pyramid with ParaView's transfer functions; a change of transfer function
-or mode re-renders without warping the volume again; 1 and 2 threads give the same image; bad
-input is refused with a message."""
+or mode re-renders without warping the volume again; 1 and 2 threads give the same image; a
+two-variable table larger than 512 entries a side is reported as reduced; bad input is refused with
+a message."""
 import builtins
 
 import numpy as np
@@ -335,6 +336,21 @@ checks.expect(gap < 2e-3 and i_one[..., 3].max() > 0.3,
 by_two.TwoVariableMaterials = paired + [0.0, 50.0, 0.0, 1.0, 0.0, 0.2]
 i_three, _ = image_of(by_two)
 checks.expect(np.abs(i_three - i_one).max() > 0.05, "a third material in the plane shows in the image")
+# A two-variable table has at most 512 entries a side: a larger TableSize is reduced to 512 for it,
+# the filter says so, and the rendering is the one of TableSize 512; at 512 it says nothing.
+capped = OverProjection(Input=pyramid, SecondVariable=second_pyramid, Mode="Colour Opacity",
+                        Classification="Two-Variable Materials", TwoVariableMaterials=paired, TableSize=4096)
+text = captured_messages(lambda: capped.UpdatePipeline())
+checks.expect("Warning" in text and "TableSize 4096" in text and "512 x 512" in text and "ERROR" not in text,
+              "a TableSize above 512 for two variables is reported as reduced: %r" % text[-300:])
+i_capped, _ = image_of(capped)
+checks.expect(np.array_equal(i_capped, i_two), "the reduced two-variable table is the one of TableSize 512")
+uncapped = OverProjection(Input=pyramid, SecondVariable=second_pyramid, Mode="Colour Opacity",
+                          Classification="Two-Variable Materials", TwoVariableMaterials=paired, TableSize=512)
+text = captured_messages(lambda: uncapped.UpdatePipeline())
+checks.expect("Warning" not in text, "TableSize 512 for two variables is not reported: %r" % text[-300:])
+Delete(capped)
+Delete(uncapped)
 
 # 7. Bad input.
 def fails_with(what, words, **properties):

@@ -77,6 +77,11 @@ struct TransferTable2
 bool MaterialTable2(const std::vector<Material2>& materials, const double minimum[2],
                     const double maximum[2], int entries, TransferTable2& table, std::string& error);
 
+/// The most entries a side a two-variable table is given by the filters: 512^2 entries hold 6 MB
+/// (colour, opacity and the compositing's extinction, 24 bytes an entry); a side of the
+/// one-variable table's limit, 65536, would be 4.3e9 entries, 103 GB.
+constexpr int MaximumTable2Entries = 512;
+
 /// Two-variable materials from a flat list of six numbers each, first value, second value, red,
 /// green, blue, opacity: colours clamped to 0..1, a trailing incomplete material left out.
 std::vector<Material2> Materials2FromList(const std::vector<double>& list);
