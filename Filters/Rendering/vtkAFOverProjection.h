@@ -29,7 +29,8 @@
  *
  * @warning An input without its camera field data (not a Perspective Pyramid), a multi-component
  * array, a transfer function with an empty range, a matte that is not a plane, sphere or box, or
- * nonsense properties are errors with an empty output.
+ * nonsense properties are errors with an empty output. A two-variable table has at most 512
+ * entries a side: min(TableSize, 512).
  * @sa afOverCompositing.h, vtkAFPerspectivePyramid
  */
 #ifndef vtkAFOverProjection_h
@@ -38,6 +39,7 @@
 #include "AngioFusionRenderingModule.h"
 
 #include <vtkImageAlgorithm.h>
+#include <vtkSmartPointer.h>
 
 #include <array>
 #include <string>
@@ -47,7 +49,12 @@ namespace af
 {
 struct CompositeParams;
 }
+namespace afvtk
+{
+struct PyramidRecord;
+}
 
+class vtkFloatArray;
 class vtkImageData;
 class vtkImplicitFunction;
 class vtkPiecewiseFunction;
@@ -121,7 +128,9 @@ public:
   ///@}
 
   ///@{
-  /// Entries of the classification table (default 1024).
+  /// Entries of the classification table (default 1024, 2 to 65536). A two-variable table has at
+  /// most af::MaximumTable2Entries (512) entries a side, 512 x 512 (65536 x 65536 would take
+  /// 103 GB): min(TableSize, 512).
   vtkSetClampMacro(TableSize, int, 2, 65536);
   vtkGetMacro(TableSize, int);
   ///@}
@@ -220,10 +229,22 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  /// Check port 3's volume against the pyramid and point params at its (cached) gradients; "" or
-  /// what to fix.
-  std::string ReadSourceGradients(vtkImageData* pyramid, vtkImageData* volume, const char* name,
-                                  af::CompositeParams& params);
+  /// RequestData's phases. Each returns "" or what to fix.
+  struct Job;
+  /// The pyramid's camera and its array processed, as float.
+  std::string ReadPyramid(vtkInformationVector** inputs, Job& job);
+  /// The mode, the radiograph's volume, the lights and the source volume's gradients.
+  std::string ReadCompositing(vtkInformationVector** inputs, Job& job);
+  /// Check port 3's volume against the pyramid and point params at its (cached) gradients.
+  std::string ReadSourceGradients(const afvtk::PyramidRecord& pyramid, vtkImageData* volume,
+                                  const char* name, af::CompositeParams& params);
+  /// The classification table of the transfer functions, the materials or the pairs of values.
+  std::string BuildTables(vtkInformationVector** inputs, Job& job);
+  std::string BuildTwoVariableTable(vtkInformationVector** inputs, Job& job);
+  /// What weighs the samples: the matte, the mask and the depth ramp.
+  std::string BuildMattes(vtkInformationVector** inputs, Job& job);
+  /// The rendering over the detector's pixels, on `output`'s extent; null when aborted.
+  vtkSmartPointer<vtkFloatArray> Composite(Job& job, vtkImageData* output);
 
   int Mode = COLOUR_OPACITY;
   int Classification = TRANSFER_FUNCTIONS;

@@ -2,7 +2,6 @@
 
 #include "afFieldNames.h"
 #include "vtkAFCommon.h"
-#include "vtkAFPyramidRecord.h"
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -49,17 +48,5 @@ std::string ReadRenderingCamera(vtkDataObject* camera, af::Mat34& P, int size[2]
     size[1] = static_cast<int>(c >= 2 ? imageSize->GetComponent(0, 1) : imageSize->GetComponent(1, 0));
   }
   return "";
-}
-std::string ReadPyramidGeometry(vtkImageData* pyramid, af::PyramidGeometry& geometry, int size[2])
-{
-  PyramidRecord record;
-  const std::string problem = ReadPyramidRecord(pyramid, record);
-  geometry = record.Geometry;
-  if (problem.empty())
-  {
-    size[0] = record.ImageSize[0];
-    size[1] = record.ImageSize[1];
-  }
-  return problem;
 }
 } // namespace afvtk

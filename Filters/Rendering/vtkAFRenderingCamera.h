@@ -1,11 +1,12 @@
 /**
  * @file vtkAFRenderingCamera.h
  * @brief The camera of an angiogram for the rendering filters (its projection matrix and the
- * detector's size in pixels) and the geometry of a perspective pyramid (internal to the module).
+ * detector's size in pixels), internal to the module. A pyramid's own geometry is read with
+ * vtkAFPyramidRecord.h.
  */
 #pragma once
 
-#include "afPerspectivePyramid.h"
+#include "afProjection.h"
 
 #include <string>
 
@@ -19,7 +20,4 @@ namespace afvtk
 /// the field data (Angiogram Camera's outputs); `size` is left as it is when neither is present.
 /// "" or what to fix.
 std::string ReadRenderingCamera(vtkDataObject* camera, af::Mat34& P, int size[2]);
-/// The geometry of a Perspective Pyramid output (its extent and field data "ProjectionMatrix",
-/// "PyramidDepths", "ImageSize"). "" or what to fix.
-std::string ReadPyramidGeometry(vtkImageData* pyramid, af::PyramidGeometry& geometry, int size[2]);
 } // namespace afvtk
