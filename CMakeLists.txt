@@ -28,6 +28,10 @@ find_package(nlohmann_json 3.9 REQUIRED)
 # meet ParaView's MPI HDF5 in one process.
 find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKCommon ITKImageGrid ITKImageFunction ITKSmoothing ITKIOImageBase ITKIOGDCM ITKIONIFTI)
+# The DICOM Archive source: DCMTK's network module (C-ECHO, C-FIND, C-GET) and libcurl (DICOMweb).
+# ITK here links GDCM, not DCMTK, so DCMTK enters the process only through this module.
+find_package(DCMTK 3.6 REQUIRED CONFIG)
+find_package(CURL REQUIRED)
 message(STATUS "AngioFusion: ParaView ${ParaView_VERSION}, ITK ${ITK_VERSION}, Eigen ${Eigen3_VERSION}")
 
 if (BUILD_TESTING)
@@ -40,6 +44,7 @@ add_subdirectory(Filters/Common/Core)
 add_subdirectory(Filters/Phantom/Core)
 add_subdirectory(Readers/MedicalVolume/Core)
 add_subdirectory(Readers/Angiogram/Core)
+add_subdirectory(Readers/Archive/Core)
 add_subdirectory(Filters/Resample/Core)
 add_subdirectory(Filters/Registration/Core)
 add_subdirectory(Filters/Localization/Core)

@@ -11,6 +11,7 @@ set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Resample/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Triangulation/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/Angiogram/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/Archive/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Representations/OverComposite/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
@@ -21,9 +22,11 @@ paraview_add_plugin(AngioFusion
     AngioFusion::FiducialDetection
     AngioFusion::Triangulation AngioFusion::Camera
     AngioFusion::Angiogram AngioFusion::Rendering AngioFusion::OverComposite AngioFusion::Planning
+    AngioFusion::Archive
   MODULE_FILES ${module_files}
   SERVER_MANAGER_XML
     Angiograms.xml
+    Archive.xml
     Filters.xml
     Planning.xml
     Readers.xml
