@@ -15,8 +15,13 @@ packages=(
   libeigen3-dev python3-dev python3-mpi4py libopenmpi-dev libx11-dev libgl-dev zlib1g-dev
   # ITK 5.2 (with GDCM) for the medical readers
   libinsighttoolkit5-dev
+  # the DICOM Archive source: DCMTK's network module (C-ECHO, C-FIND, C-GET) and libcurl (DICOMweb)
+  libdcmtk-dev libcurl4-openssl-dev
   # tests
   libgtest-dev nlohmann-json3-dev python3-numpy python3-nibabel python3-pydicom
+  # a real DICOM server for the archive tests (each test runs its own, as the current user, on
+  # free ports; the package's system service is not used)
+  orthanc orthanc-dicomweb
   # headless rendering
   xvfb xauth libgl1-mesa-dri
 )

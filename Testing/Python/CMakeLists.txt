@@ -46,6 +46,20 @@ angiofusion_python_test(Python.OverCompositeRepresentation test_over_composite_r
 angiofusion_python_test(Python.AngiogramPipeline test_angiogram_pipeline.py)
 angiofusion_python_test(Python.StereoTriangulation test_stereo_triangulation.py)
 angiofusion_python_test(Python.PhantomRendering test_phantom_rendering.py RENDERING)
+# The DICOM Archive against a real Orthanc that each test starts on free ports and stops.
+find_program(ORTHANC_EXECUTABLE Orthanc PATHS /usr/sbin)
+angiofusion_python_test(Python.DICOMArchiveBadInput test_dicom_archive_bad_input.py TIMEOUT 120)
+if (ORTHANC_EXECUTABLE)
+  foreach (transport IN ITEMS DIMSE DICOMweb)
+    add_test(NAME "Python.DICOMArchive${transport}"
+      COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_dicom_archive.py"
+        --plugin "${plugin_file}" --transport "${transport}")
+    set_tests_properties("Python.DICOMArchive${transport}" PROPERTIES TIMEOUT 180 LABELS "pvpython;network")
+  endforeach ()
+else ()
+  message(WARNING "Orthanc not found: the DICOM Archive tests against a server are not built; "
+                  "scripts/install-deps.sh installs orthanc and orthanc-dicomweb")
+endif ()
 angiofusion_python_test(Python.DocumentationExamples test_documentation_examples.py RENDERING)
 
 # Loading through PV_PLUGIN_PATH, as a user who sets it once would.

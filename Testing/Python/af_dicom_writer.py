@@ -8,36 +8,38 @@ from pydicom.dataset import FileDataset, FileMetaDataset
 from pydicom.uid import ExplicitVRLittleEndian, generate_uid
 
 CT_IMAGE_STORAGE = "1.2.840.10008.5.1.4.1.1.2"
+MR_IMAGE_STORAGE = "1.2.840.10008.5.1.4.1.1.4"
 
 
 def write_series(folder, volume_hu, row_direction, column_direction, positions, pixel_spacing,
                  slice_thickness=1.0, series_uid=None, description="synthetic", rescale=(1.0, -1024.0),
-                 prefix="slice"):
-    """Write one CT slice file per entry of `positions` (LPS mm of each slice's first pixel).
+                 prefix="slice", modality="CT", study_uid=None):
+    """Write one CT (or MR) slice file per entry of `positions` (LPS mm of each slice's first pixel).
 
     volume_hu: array (slices, rows, columns) in HU; stored as uint16 with the given rescale
     (slope, intercept). pixel_spacing: (row spacing, column spacing) as DICOM orders them.
     """
     os.makedirs(folder, exist_ok=True)
     series_uid = series_uid or generate_uid()
-    study_uid = generate_uid()
+    study_uid = study_uid or generate_uid()
+    sop_class = MR_IMAGE_STORAGE if modality == "MR" else CT_IMAGE_STORAGE
     frame_uid = generate_uid()
     slope, intercept = rescale
     stored = np.clip(np.round((volume_hu - intercept) / slope), 0, 65535).astype(np.uint16)
     paths = []
     for k, position in enumerate(positions):
         meta = FileMetaDataset()
-        meta.MediaStorageSOPClassUID = CT_IMAGE_STORAGE
+        meta.MediaStorageSOPClassUID = sop_class
         meta.MediaStorageSOPInstanceUID = generate_uid()
         meta.TransferSyntaxUID = ExplicitVRLittleEndian
         path = os.path.join(folder, "%s_%03d.dcm" % (prefix, k))
         ds = FileDataset(path, {}, file_meta=meta, preamble=b"\0" * 128)
-        ds.SOPClassUID = CT_IMAGE_STORAGE
+        ds.SOPClassUID = sop_class
         ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
         ds.StudyInstanceUID = study_uid
         ds.SeriesInstanceUID = series_uid
         ds.FrameOfReferenceUID = frame_uid
-        ds.Modality = "CT"
+        ds.Modality = modality
         ds.SeriesDescription = description
         ds.PatientName = "Phantom^AngioFusion"
         ds.PatientID = "AF0001"
