@@ -43,7 +43,7 @@ void AddParameter(std::string& url, bool& first, const char* key, const std::str
   first = false;
   url += key;
   url += "=";
-  url += UrlEncode(value);
+  url += QidoValueEncode(value);
 }
 } // namespace
 
@@ -278,6 +278,16 @@ std::string UrlEncode(const std::string& text)
       std::snprintf(hex, sizeof hex, "%%%02X", u);
       out += hex;
     }
+  }
+  return out;
+}
+
+std::string QidoValueEncode(const std::string& text)
+{
+  std::string out;
+  for (char c : text)
+  {
+    out += c == '*' || c == '?' || c == '^' ? std::string(1, c) : UrlEncode(std::string(1, c));
   }
   return out;
 }

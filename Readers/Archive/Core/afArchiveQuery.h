@@ -70,6 +70,12 @@ bool MatchesWildcard(const std::string& pattern, const std::string& value);
 /// Percent-encoding of one URL query value or path segment (RFC 3986 unreserved kept).
 std::string UrlEncode(const std::string& text);
 
+/// A QIDO-RS matching value in a URL: as UrlEncode, but the wildcards "*" and "?" and the person
+/// name separator "^" are sent as they are (legal in a query, as the standard's examples write
+/// them), because a server that does not decode them (Orthanc 1.10's DICOMweb plugin) would
+/// otherwise match "%2A" literally.
+std::string QidoValueEncode(const std::string& text);
+
 /// The QIDO-RS URL that searches the studies of a query: base + "/studies?" with the keys.
 std::string QidoStudiesUrl(const std::string& base, const ArchiveQuery& query);
 

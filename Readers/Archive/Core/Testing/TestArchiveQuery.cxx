@@ -99,7 +99,8 @@ TEST(ArchiveQuery, QidoUrlsCarryTheEncodedKeys)
   q.Modality = "CT";
   const std::string url = QidoStudiesUrl("http://127.0.0.1:8042/dicom-web/", q);
   EXPECT_EQ(url.rfind("http://127.0.0.1:8042/dicom-web/studies?", 0), 0u) << url;
-  EXPECT_NE(url.find("PatientName=DOE%5EJ%2A"), std::string::npos) << url;
+  EXPECT_NE(url.find("PatientName=DOE^J*"), std::string::npos) << url;
+  EXPECT_EQ(QidoValueEncode("A B&C=?"), "A%20B%26C%3D?");
   EXPECT_NE(url.find("StudyDate=20200101-"), std::string::npos) << url;
   EXPECT_NE(url.find("ModalitiesInStudy=CT"), std::string::npos) << url;
   EXPECT_EQ(QidoSeriesUrl("http://h/dw", "1.2.3", q).rfind("http://h/dw/studies/1.2.3/series?Modality=CT", 0),
