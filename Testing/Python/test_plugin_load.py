@@ -27,6 +27,12 @@ factory = reader.GetHints().FindNestedElementByName("ReaderFactory") if reader e
 extensions = factory.GetAttribute("extensions").split() if factory else []
 checks.expect({"nii", "nii.gz", "dcm"} <= set(extensions), "File > Open offers the reader for .nii, .nii.gz, .dcm")
 
+archive = servermanager.ProxyManager().GetPrototypeProxy("sources", "DICOMArchive")
+checks.expect(archive is not None, "the sources group holds DICOMArchive")
+hint = archive.GetHints().FindNestedElementByName("ShowInMenu") if archive else None
+checks.expect(hint is not None and hint.GetAttribute("category") == "Stereotaxy", "DICOM Archive is in Stereotaxy")
+checks.expect(archive is not None and archive.GetXMLLabel() == "DICOM Archive", "its label is 'DICOM Archive'")
+
 filters = []
 for name in ("GantryTiltCorrection", "IsotropicResample", "LandmarkRegistration", "ResampleWithTransform",
              "FrameLocalization", "StereoTriangulation", "AngiogramCamera", "AngiogramFiducialDetection"):
@@ -38,7 +44,7 @@ for name in ("GantryTiltCorrection", "IsotropicResample", "LandmarkRegistration"
 
 # Every property a user sees is documented in the GUI.
 undocumented = []
-for proxy in [prototype, reader] + filters:
+for proxy in [prototype, reader] + ([archive] if archive else []) + filters:
     iterator = proxy.NewPropertyIterator()
     iterator.Begin()
     while not iterator.IsAtEnd():
