@@ -48,13 +48,16 @@
         </Documentation>
       </StringVectorProperty>
 
-      <IntVectorProperty name="Port" label="Port" command="SetPort" number_of_elements="1"
+      <IntVectorProperty name="DICOMPort" label="DICOM Port" command="SetPort" number_of_elements="1"
                          default_values="4242">
         <IntRangeDomain name="range" min="1" max="65535" />
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Transport" value="0" />
         </Hints>
-        <Documentation>The DICOM server's TCP port (DIMSE), often 104 or 4242 (default).</Documentation>
+        <Documentation>
+          The DICOM server's TCP port (DIMSE), often 104 or 4242 (default). (Python name
+          DICOMPort: a proxy's own Port attribute is its output port.)
+        </Documentation>
       </IntVectorProperty>
 
       <StringVectorProperty name="CalledAETitle" label="Called AE Title" command="SetCalledAETitle"

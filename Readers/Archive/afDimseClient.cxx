@@ -102,7 +102,7 @@ std::string AssociationError(const ArchiveEndpoint& e, const OFCondition& c)
       detail.find("host") != std::string::npos)
   {
     return "the archive is unreachable at " + e.Host + ":" + std::to_string(e.Port) + " (" +
-           detail + "); check Host and Port and that the DICOM server runs";
+           detail + "); check Host and DICOMPort and that the DICOM server runs";
   }
   return "no association with the archive " + Where(e) + ": " + detail;
 }

@@ -278,7 +278,7 @@ int vtkAFDICOMArchive::RequestInformation(vtkInformation*, vtkInformationVector*
   {
     announceNothing();
     in.Error = endpoint.Transport == af::ArchiveTransport::Dimse
-      ? "no Host; set Host and Port to the DICOM server's (or choose the DICOMweb transport)"
+      ? "no Host; set Host and DICOMPort to the DICOM server's (or choose the DICOMweb transport)"
       : "no DICOMwebURL; set it to the server's DICOMweb root (for Orthanc http://HOST:8042/dicom-web)";
     return 1;
   }
@@ -291,8 +291,8 @@ int vtkAFDICOMArchive::RequestInformation(vtkInformation*, vtkInformationVector*
     }
     if (this->Port < 1 || this->Port > 65535)
     {
-      return fail("Port " + std::to_string(this->Port) + " is outside 1 to 65535; set the DICOM "
-                  "server's port (often 104 or 4242)");
+      return fail("DICOMPort " + std::to_string(this->Port) + " is outside 1 to 65535; set the "
+                  "DICOM server's port (often 104 or 4242)");
     }
     if (!af::CheckAETitle(this->CalledAETitle, "CalledAETitle", error) ||
         !af::CheckAETitle(this->CallingAETitle, "CallingAETitle", error))

@@ -55,7 +55,7 @@ public:
   /// The DICOM server's host name or address (DIMSE). Default empty: nothing is asked until set.
   vtkSetStdStringFromCharMacro(Host);
   const char* GetHost() const { return this->Host.c_str(); }
-  /// Its DICOM port (DIMSE). Default 4242.
+  /// Its DICOM port (DIMSE). Default 4242. (In python DICOMPort: a proxy's Port is its output.)
   vtkSetMacro(Port, int);
   vtkGetMacro(Port, int);
   /// The server's AE title (DIMSE). Default "ORTHANC".

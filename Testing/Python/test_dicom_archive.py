@@ -50,7 +50,7 @@ def archive(cache, **properties):
     if web:
         settings.update(DICOMwebURL=server.dicomweb_url)
     else:
-        settings.update(Host="127.0.0.1", Port=server.dicom_port, CalledAETitle=server.aet,
+        settings.update(Host="127.0.0.1", DICOMPort=server.dicom_port, CalledAETitle=server.aet,
                         CallingAETitle="ANGIOFUSION")
     settings.update(properties)
     return DICOMArchive(**settings)
@@ -198,6 +198,40 @@ direct["XA"].UpdatePipeline()
 same_image(image_of(a), image_of(direct["XA"]), "XA frame 1")
 Delete(a)
 
+# The documentation's archive examples run as written against this server (both transports are
+# up in the DICOMweb run), with its address for theirs and a throw-away user cache.
+if web:
+    import re
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+    os.environ["XDG_CACHE_HOME"] = os.path.join(work, "user_cache")
+    pacs = 'PACS = dict(Host="127.0.0.1", DICOMPort=%d, CalledAETitle="%s", CallingAETitle="ANGIOFUSION")' % (
+        server.dicom_port, server.aet)
+    ran = 0
+    for document in ("Documentation/DICOMArchive.md", "Documentation/UserGuide.md"):
+        with open(os.path.join(root, document)) as f:
+            blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+        for number, code in enumerate(blocks, start=1):
+            if not code.startswith("# needs: a DICOM server"):
+                continue
+            code = code.replace("build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so", args.plugin)
+            code = re.sub(r"^PACS = dict\(.*\)$", pacs, code, flags=re.M)
+            code = re.sub(r'^WEB = ".*"$', 'WEB = "%s"' % server.dicomweb_url, code, flags=re.M)
+            failure = []
+
+            def example():
+                try:
+                    exec(compile(code, "%s, python block %d" % (document, number), "exec"), {"__name__": "__doc__"})
+                except Exception as error:
+                    failure.append(repr(error))
+            messages = captured_messages(example)
+            ran += 1
+            checks.expect(not failure and "ERROR" not in messages, "%s, python block %d runs: %s %s" % (
+                document, number, failure, messages[:400]))
+    checks.expect(ran >= 2, "the archive examples of DICOMArchive.md and UserGuide.md ran (%d)" % ran)
+    for proxy in list(GetSources().values()):
+        if proxy not in direct.values():
+            Delete(proxy)
+
 # A series the reader refuses (a slice missing) is not kept.
 a = archive(cache)
 a.SeriesInstanceUID = series["GAP"]["uid"]
@@ -232,7 +266,7 @@ if not web:
         checks.expect("rejected the association" in messages and "AETitle" in messages,
                       "%s: the rejection names the AE titles: %r" % (keys, messages[:400]))
         Delete(a)
-    wrong = dict(Port=free_port(), Timeout=3.0)
+    wrong = dict(DICOMPort=free_port(), Timeout=3.0)
 else:
     # A wrong path under the right server, and no server at all.
     a = archive(cache)

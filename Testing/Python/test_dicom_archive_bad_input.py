@@ -15,13 +15,13 @@ checks = Checks()
 cache = tempfile.mkdtemp(prefix="af_archive_bad_")
 
 # Every case is refused before anything is sent; the port is one where nothing listens anyway.
-SERVER = dict(Host="127.0.0.1", Port=free_port())
+SERVER = dict(Host="127.0.0.1", DICOMPort=free_port())
 cases = [
-    (dict(Host=""), "no Host; set Host and Port"),
+    (dict(Host=""), "no Host; set Host and DICOMPort"),
     (dict(Transport="DICOMweb"), "no DICOMwebURL"),
     (dict(Host="pacs host"), "is not a host name"),
-    (dict(Port=0), "outside 1 to 65535"),
-    (dict(Port=70000), "outside 1 to 65535"),
+    (dict(DICOMPort=0), "outside 1 to 65535"),
+    (dict(DICOMPort=70000), "outside 1 to 65535"),
     (dict(CalledAETitle=""), "CalledAETitle is empty"),
     (dict(CallingAETitle="A" * 17), "longer than 16"),
     (dict(CallingAETitle="BAD\\AE"), "character an AE title may not"),
@@ -52,7 +52,7 @@ for properties, expected in cases:
     made.clear()
 
 # Nothing listens there: reported as unreachable, within the timeout, for both transports.
-for properties in (dict(Port=free_port()),
+for properties in (dict(DICOMPort=free_port()),
                    dict(Transport="DICOMweb", DICOMwebURL="http://127.0.0.1:%d/dicom-web" % free_port())):
     made = []
 
@@ -61,7 +61,7 @@ for properties in (dict(Port=free_port()),
         made[0].UpdatePipeline()
     t0 = time.time()
     messages = captured_messages(update)
-    checks.expect("unreachable" in messages and ("Port" in messages or "DICOMwebURL" in messages),
+    checks.expect("unreachable" in messages and ("DICOMPort" in messages or "DICOMwebURL" in messages),
                   "%s: unreachable, and what to check: %r" % (properties, messages.strip()[:300]))
     checks.expect(time.time() - t0 < 8.0, "%s: answered in %.1f s" % (properties, time.time() - t0))
     Delete(made[0])
