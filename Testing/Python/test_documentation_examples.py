@@ -1,7 +1,9 @@
 """The pvpython examples in README.md, Documentation/UserGuide.md and the filter pages that show one
 run as written (with the plugin path they use replaced by the built one), and no pipeline object
 reports an error while they run: a filter that fails with vtkErrorMacro raises nothing in Python, so
-every proxy's VTK algorithm and its executive get an ErrorEvent observer when the proxy is made."""
+every proxy's VTK algorithm and its executive get an ErrorEvent observer when the proxy is made.
+A block whose first line is SERVER_MARK needs a DICOM server: it is skipped here and run by the
+DICOM Archive tests against their own Orthanc."""
 import os
 import re
 import sys
@@ -15,6 +17,7 @@ from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
 
 args = parse_args()
 errors = []
+SERVER_MARK = "# needs: a DICOM server"
 
 
 @calldata_type(VTK_STRING)
@@ -53,14 +56,17 @@ simple.Delete(probe)
 errors.clear()
 root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 written_path = "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"
-passed = failed = 0
+passed = failed = skipped = 0
 documents = ["README.md"] + [os.path.join("Documentation", page) for page in
-                             ("UserGuide.md", "FrameLocalization.md", "AngiogramFiducialDetection.md",
+                             ("UserGuide.md", "DICOMArchive.md", "FrameLocalization.md", "AngiogramFiducialDetection.md",
                               "RenderingPSF.md", "Trajectory.md", "StereoCursor.md")]
 for document in documents:
     with open(os.path.join(root, document)) as f:
         blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
     for number, code in enumerate(blocks, start=1):
+        if code.startswith(SERVER_MARK):
+            skipped += 1
+            continue
         code = code.replace(written_path, args.plugin)
         errors.clear()
         try:
@@ -79,5 +85,6 @@ for document in documents:
 
 for view in list(simple.GetViews()):
     simple.Delete(view)
-print("%d passed, %d failed" % (passed, failed))
+print("%d passed, %d failed, %d skipped (they need a DICOM server; the DICOM Archive tests run them)"
+      % (passed, failed, skipped))
 sys.exit(1 if failed or passed == 0 else 0)
