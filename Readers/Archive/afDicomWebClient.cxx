@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -148,8 +149,12 @@ std::string Get(const ArchiveEndpoint& e, const std::string& url, const char* ac
       return "the DICOMweb server is unreachable at " + url + " (" + curl_easy_strerror(code) +
              "); check DICOMwebURL and that the server runs";
     case CURLE_OPERATION_TIMEDOUT:
-      return "the DICOMweb server at " + url + " did not answer within " +
-             std::to_string(timeoutMs / 1000) + " s (Timeout); check the server or raise Timeout";
+    {
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, "%g", e.TimeoutSeconds);
+      return "the DICOMweb server at " + url + " did not answer within " + seconds +
+             " s (Timeout); check DICOMwebURL and the server, or raise Timeout";
+    }
     case CURLE_UNSUPPORTED_PROTOCOL:
     case CURLE_URL_MALFORMAT:
       return "'" + url + "' is not an http:// or https:// URL; set DICOMwebURL";

@@ -13,6 +13,7 @@
 #include <dcmtk/oflog/oflog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -96,10 +97,19 @@ std::string AssociationError(const ArchiveEndpoint& e, const OFCondition& c)
            "); check CalledAETitle (the server's AE title) and CallingAETitle (ours, which the "
            "server must know)";
   }
-  if (detail.find("Connection refused") != std::string::npos ||
-      detail.find("connect") != std::string::npos || detail.find("TCP") != std::string::npos ||
-      detail.find("Timeout") != std::string::npos || detail.find("timeout") != std::string::npos ||
-      detail.find("host") != std::string::npos)
+  std::string lower = detail;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lower.find("timeout") != std::string::npos || lower.find("timed out") != std::string::npos)
+  {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%g", e.TimeoutSeconds);
+    return "the archive at " + e.Host + ":" + std::to_string(e.Port) + " did not answer within " +
+           seconds + " s (Timeout) (" + detail + "); check that Host and DICOMPort are the "
+           "DICOM server's, or raise Timeout";
+  }
+  if (lower.find("refused") != std::string::npos || lower.find("connect") != std::string::npos ||
+      lower.find("tcp") != std::string::npos || lower.find("host") != std::string::npos)
   {
     return "the archive is unreachable at " + e.Host + ":" + std::to_string(e.Port) + " (" +
            detail + "); check Host and DICOMPort and that the DICOM server runs";
@@ -202,6 +212,7 @@ std::string Connect(ArchiveSCU& scu, const ArchiveEndpoint& e, bool withStorage)
   {
     return "DCMTK's data dictionary is not loaded; install libdcmtk17 or set DCMDICTPATH";
   }
+  // DCMTK counts whole seconds.
   const Uint32 timeout = static_cast<Uint32>(std::max(1.0, std::ceil(e.TimeoutSeconds)));
   scu.setAETitle(e.CallingAETitle.c_str());
   scu.setPeerAETitle(e.CalledAETitle.c_str());

@@ -1,6 +1,7 @@
 """A throw-away Orthanc for the DICOM Archive tests: free ports on 127.0.0.1, its own configuration,
 storage and index in a temporary folder, run as the current user, and always stopped (atexit)."""
 import atexit
+import ctypes
 import json
 import os
 import shutil
@@ -16,6 +17,13 @@ DICOMWEB_PLUGIN_CANDIDATES = ("/usr/share/orthanc/plugins/libOrthancDicomWeb.so"
                               "/usr/lib/orthanc/libOrthancDicomWeb.so.1.7")
 CALLING_AET = "ANGIOFUSION"
 SERVER_AET = "AFTESTPACS"
+
+
+def _die_with_parent():
+    """In the child before exec: the kernel sends SIGTERM when the test process dies, so a test
+    that crashes (and never reaches atexit) still leaves no server behind."""
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 def free_port():
@@ -90,7 +98,8 @@ class Orthanc:
     def start(self, timeout=30.0):
         log = open(self.log_path, "ab")
         self.process = subprocess.Popen([ORTHANC, self.config_path], stdout=log, stderr=subprocess.STDOUT,
-                                        cwd=self.folder, start_new_session=True)
+                                        cwd=self.folder, start_new_session=True,
+                                        preexec_fn=_die_with_parent)
         deadline = time.time() + timeout
         while time.time() < deadline:
             if self.process.poll() is not None:

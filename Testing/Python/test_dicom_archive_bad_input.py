@@ -1,7 +1,9 @@
 """The DICOM Archive source refuses every bad setting before it talks to a server, with a message
 that names the property and the fix, an empty output and no crash; an address where nothing
 listens is reported as unreachable within the timeout."""
+import socket
 import tempfile
+import threading
 import time
 
 from af_orthanc import free_port
@@ -66,5 +68,30 @@ for properties in (dict(DICOMPort=free_port()),
     checks.expect(time.time() - t0 < 8.0, "%s: answered in %.1f s" % (properties, time.time() - t0))
     Delete(made[0])
     made.clear()
+
+# A server that accepts the connection and then says nothing: the Timeout ends the wait, and the
+# message says so, for both transports.
+silent = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+silent.bind(("127.0.0.1", 0))
+silent.listen(8)
+held = []
+threading.Thread(target=lambda: [held.append(silent.accept()) for _ in range(8)], daemon=True).start()
+port = silent.getsockname()[1]
+for properties in (dict(DICOMPort=port),
+                   dict(Transport="DICOMweb", DICOMwebURL="http://127.0.0.1:%d/dicom-web" % port)):
+    made = []
+
+    def update():
+        made.append(DICOMArchive(CacheFolder=cache, Timeout=1.5, **dict(SERVER, **properties)))
+        made[0].UpdatePipeline()
+    t0 = time.time()
+    messages = captured_messages(update)
+    elapsed = time.time() - t0
+    checks.expect("Timeout" in messages and "did not answer within" in messages,
+                  "%s: a silent server is reported with the Timeout: %r" % (properties, messages.strip()[:300]))
+    checks.expect(elapsed < 15.0, "%s: given up after %.1f s" % (properties, elapsed))
+    Delete(made[0])
+    made.clear()
+silent.close()
 
 checks.finish()
