@@ -58,6 +58,7 @@ struct ArchiveResult
   std::string Error;       ///< what went wrong and what to fix
   double Seconds = 0.0;    ///< wall time of the exchange
   std::uint64_t Bytes = 0; ///< payload received
+  std::string Modality;    ///< of the retrieved instances, as their files state it
 };
 
 /// C-ECHO (DIMSE) or a QIDO-RS request for no study (DICOMweb): is the server there, does it

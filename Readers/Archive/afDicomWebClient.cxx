@@ -329,6 +329,7 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wanted,
                    " instances without the multipart end; nothing was kept; retrieve again";
   }
   result.Bytes = x.Bytes;
+  result.Modality = modality;
   result.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.Ok = result.Error.empty();
   return result;

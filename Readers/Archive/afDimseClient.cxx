@@ -512,6 +512,7 @@ ArchiveResult DimseRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wante
     }
   }
   result.Bytes = scu.Bytes;
+  result.Modality = scu.Modality;
   result.Seconds = SecondsSince(start);
   result.Ok = result.Error.empty();
   return result;

@@ -82,10 +82,26 @@ std::string Megabytes(double bytes)
   std::snprintf(text, sizeof text, "%.1f MB", bytes / 1e6);
   return text;
 }
+
+/// The properties as the network side takes them, checked.
+struct Settings
+{
+  af::ArchiveEndpoint Endpoint;
+  af::ArchiveQuery Query;
+  std::string CacheRoot;
+  bool ServerNamed = false; ///< false: no Host (DIMSE) or URL (DICOMweb) yet
+};
 } // namespace
 
 struct vtkAFDICOMArchive::Internals
 {
+  enum class Outcome
+  {
+    Done,
+    Canceled,
+    Failed
+  };
+
   std::vector<af::ArchiveSeries> Patients, Studies, Series;
   std::string QueryKey;  ///< the query whose answers the lists hold; empty when none
   int QueriedRefresh = 0;
@@ -97,6 +113,257 @@ struct vtkAFDICOMArchive::Internals
   vtkSmartPointer<vtkImageData> Checked;
   std::string CheckedKey;
   std::string Error; ///< why RequestInformation failed, repeated by RequestData
+
+  /// Every property checked; the first problem in error. A server not yet named is not an
+  /// error here (ServerNamed false, error says what to set).
+  bool ReadSettings(vtkAFDICOMArchive* self, Settings& s, std::string& error)
+  {
+    af::ArchiveEndpoint& e = s.Endpoint;
+    const bool dimse = self->Transport != 1;
+    e.Transport = dimse ? af::ArchiveTransport::Dimse : af::ArchiveTransport::DicomWeb;
+    e.Host = self->Host;
+    e.Port = self->Port;
+    e.CalledAETitle = self->CalledAETitle;
+    e.CallingAETitle = self->CallingAETitle;
+    e.Url = self->DICOMwebURL;
+    e.TimeoutSeconds = self->Timeout;
+    af::ArchiveQuery& q = s.Query;
+    q.PatientID = self->PatientID;
+    q.PatientName = self->PatientName;
+    q.StudyDateFrom = self->StudyDateFrom;
+    q.StudyDateTo = self->StudyDateTo;
+    q.AccessionNumber = self->AccessionNumber;
+    q.Modality = self->Modality;
+    q.StudyInstanceUID = self->StudyInstanceUID;
+    s.CacheRoot = self->CacheFolder.empty() ? DefaultCacheFolder() : self->CacheFolder;
+    s.ServerNamed = dimse ? !e.Host.empty() : !e.Url.empty();
+    if (!s.ServerNamed)
+    {
+      error = dimse ? "no Host; set Host and DICOMPort to the DICOM server's (or choose the "
+                      "DICOMweb transport)"
+                    : "no DICOMwebURL; set it to the server's DICOMweb root (for Orthanc "
+                      "http://HOST:8042/dicom-web)";
+      return true;
+    }
+    if (dimse && e.Host.find_first_of(" \t\r\n/") != std::string::npos)
+    {
+      error = "Host '" + e.Host + "' is not a host name or address; set the DICOM server's Host";
+      return false;
+    }
+    if (dimse && (e.Port < 1 || e.Port > 65535))
+    {
+      error = "DICOMPort " + std::to_string(e.Port) + " is outside 1 to 65535; set the DICOM "
+              "server's port (often 104 or 4242)";
+      return false;
+    }
+    if (dimse && (!af::CheckAETitle(e.CalledAETitle, "CalledAETitle", error) ||
+                  !af::CheckAETitle(e.CallingAETitle, "CallingAETitle", error)))
+    {
+      return false;
+    }
+    if (!dimse && e.Url.rfind("http://", 0) != 0 && e.Url.rfind("https://", 0) != 0)
+    {
+      error = "DICOMwebURL '" + e.Url + "' is not an http:// or https:// URL; set it to the "
+              "server's DICOMweb root (for Orthanc http://HOST:8042/dicom-web)";
+      return false;
+    }
+    if (!(e.TimeoutSeconds > 0.0 && e.TimeoutSeconds <= 3600.0))
+    {
+      error = "Timeout " + std::to_string(e.TimeoutSeconds) + " s is not within (0, 3600]; set "
+              "the seconds to wait for the server";
+      return false;
+    }
+    if (!af::CheckArchiveQuery(q, error))
+    {
+      return false;
+    }
+    if (!self->SeriesInstanceUID.empty() && !af::IsValidUid(self->SeriesInstanceUID))
+    {
+      error = "SeriesInstanceUID '" + self->SeriesInstanceUID + "' is not a UID; choose one "
+              "from the series list";
+      return false;
+    }
+    if (self->Frame < 0)
+    {
+      error = "Frame " + std::to_string(self->Frame) + " is negative; frames count from 0";
+      return false;
+    }
+    return true;
+  }
+
+  /// C-ECHO, then the patients, studies and series that match (unless this very question, to
+  /// this very server, was answered already and Refresh did not change).
+  bool Search(vtkAFDICOMArchive* self, const Settings& s, std::string& error)
+  {
+    const af::ArchiveQuery& q = s.Query;
+    std::ostringstream key;
+    key << self->Transport << '|' << self->Host << '|' << self->Port << '|' << self->CalledAETitle
+        << '|' << self->CallingAETitle << '|' << self->DICOMwebURL << '|' << q.PatientID << '|'
+        << q.PatientName << '|' << q.StudyDateFrom << '|' << q.StudyDateTo << '|'
+        << q.AccessionNumber << '|' << q.Modality << '|' << q.StudyInstanceUID;
+    if (key.str() != this->QueryKey || self->Refresh != this->QueriedRefresh)
+    {
+      this->QueryKey.clear();
+      this->Patients.clear();
+      this->Studies.clear();
+      this->Series.clear();
+      self->ServerStatus.clear();
+      std::string status;
+      const af::ArchiveResult echo = af::EchoArchive(s.Endpoint, status);
+      if (!echo.Ok)
+      {
+        error = echo.Error;
+        return false;
+      }
+      self->ServerStatus = status;
+      const af::ArchiveResult found =
+        af::FindArchiveSeries(s.Endpoint, q, this->Patients, this->Studies, this->Series);
+      if (!found.Ok)
+      {
+        error = found.Error;
+        return false;
+      }
+      this->QueryKey = key.str();
+      this->QueriedRefresh = self->Refresh;
+    }
+    if (this->Series.empty())
+    {
+      error = "no series on the archive matches PatientID '" + q.PatientID + "', PatientName '" +
+              q.PatientName + "', StudyDate '" + q.StudyDateFrom + "' to '" + q.StudyDateTo +
+              "', AccessionNumber '" + q.AccessionNumber + "', Modality '" + q.Modality + "'" +
+              (this->Studies.empty() ? std::string(" (no study matched)")
+                                     : " (" + std::to_string(this->Studies.size()) +
+                                         " studies matched, none with such a series)") +
+              "; widen the query (\"*\" matches any run of characters, empty keys match all)";
+      return false;
+    }
+    return true;
+  }
+
+  /// The listed series that SeriesInstanceUID names.
+  const af::ArchiveSeries* Choose(vtkAFDICOMArchive* self, std::string& error) const
+  {
+    for (const af::ArchiveSeries& s : this->Series)
+    {
+      if (s.SeriesInstanceUID == self->SeriesInstanceUID)
+      {
+        return &s;
+      }
+    }
+    error = "series '" + self->SeriesInstanceUID + "' is not among the " +
+            std::to_string(this->Series.size()) + " series this query found; choose one from "
+            "the series list or widen the query";
+    return nullptr;
+  }
+
+  /// The chosen series complete in the cache: found there, or retrieved into a staging folder,
+  /// read there by its reader, and committed.
+  Outcome Retrieve(vtkAFDICOMArchive* self, const Settings& s, const af::ArchiveSeries& chosen,
+                   af::CachedSeries& cached, std::string& error)
+  {
+    self->RetrievalSeconds = 0.0;
+    self->RetrievedInstances = 0;
+    self->RetrievedBytes = 0.0;
+    if (af::FindCachedSeries(s.CacheRoot, chosen.StudyInstanceUID, chosen.SeriesInstanceUID, cached))
+    {
+      return Outcome::Done;
+    }
+    af::SeriesStaging staging;
+    if (!staging.Begin(s.CacheRoot, chosen.StudyInstanceUID, chosen.SeriesInstanceUID, error))
+    {
+      return Outcome::Failed;
+    }
+    self->SetAbortExecute(0);
+    self->UpdateProgress(0.0);
+    const auto progress = [self](int stored, int expected, std::uint64_t bytes)
+    {
+      const std::string text = "DICOM Archive: " + std::to_string(stored) +
+                               (expected > 0 ? " of " + std::to_string(expected) : std::string()) +
+                               " instances, " + Megabytes(static_cast<double>(bytes));
+      self->SetProgressText(text.c_str());
+      self->UpdateProgress(expected > 0 ? std::min(0.9, 0.9 * stored / expected)
+                                        : 0.9 * stored / (stored + 1.0));
+      return !self->GetAbortExecute();
+    };
+    const af::ArchiveResult got = af::RetrieveArchiveSeries(s.Endpoint, chosen, staging, progress);
+    const int count = static_cast<int>(staging.Instances().size());
+    self->RetrievalSeconds = got.Seconds;
+    self->RetrievedInstances = count;
+    self->RetrievedBytes = static_cast<double>(got.Bytes);
+    self->SetProgressText(nullptr);
+    if (got.Canceled)
+    {
+      error = "retrieval of series '" + chosen.SeriesInstanceUID + "' canceled after " +
+              std::to_string(count) + " instances; nothing was kept in the cache";
+      return Outcome::Canceled;
+    }
+    if (!got.Ok)
+    {
+      error = got.Error;
+      return Outcome::Failed;
+    }
+    if (count == 0)
+    {
+      error = "the archive sent no instance of series '" + chosen.SeriesInstanceUID +
+              "'; check that CallingAETitle '" + s.Endpoint.CallingAETitle + "' may retrieve";
+      return Outcome::Failed;
+    }
+    if (chosen.NumberOfInstances > 0 && count != chosen.NumberOfInstances)
+    {
+      error = "the archive sent " + std::to_string(count) + " of the " +
+              std::to_string(chosen.NumberOfInstances) + " instances it listed for series '" +
+              chosen.SeriesInstanceUID + "'; nothing was kept; retrieve again";
+      return Outcome::Failed;
+    }
+    // The modality the files state, not the one the search answered, picks the reader.
+    const std::string modality = got.Modality.empty() ? chosen.Modality : got.Modality;
+    std::vector<af::CachedInstance> staged = staging.Instances();
+    std::stable_sort(staged.begin(), staged.end(),
+                     [](const af::CachedInstance& a, const af::CachedInstance& b)
+                     { return a.InstanceNumber < b.InstanceNumber; });
+    std::string warnings;
+    vtkSmartPointer<vtkAlgorithm> checker = this->OpenReader(staging.Folder(), staged,
+      chosen.SeriesInstanceUID, modality, self->Frame, true, error, warnings);
+    if (!checker)
+    {
+      error = "the retrieved series '" + chosen.SeriesInstanceUID + "' fails the " +
+              this->ReaderName + "'s checks: " + error + "; it was not kept in the cache";
+      return Outcome::Failed;
+    }
+    if (!staging.Commit(modality, cached, error))
+    {
+      return Outcome::Failed;
+    }
+    this->Checked = vtkSmartPointer<vtkImageData>::New();
+    this->Checked->ShallowCopy(checker->GetOutputDataObject(0));
+    this->CheckedKey = cached.Folder + "|" + std::to_string(self->Frame);
+    self->UpdateProgress(1.0);
+    return Outcome::Done;
+  }
+
+  /// The reader of the cached series, its information updated (kept while folder and frame stay).
+  bool OpenCached(vtkAFDICOMArchive* self, const af::CachedSeries& cached, std::string& error)
+  {
+    const std::string key = cached.Folder + "|" + std::to_string(self->Frame);
+    std::string warnings;
+    if (!this->Reader || key != this->ReaderKey)
+    {
+      this->Reader = this->OpenReader(cached.Folder, cached.Instances, cached.SeriesInstanceUID,
+                                      cached.Modality, self->Frame, false, error, warnings);
+      if (!this->Reader)
+      {
+        error = "the cached series in '" + cached.Folder + "' fails the " + this->ReaderName +
+                "'s checks: " + error + "; delete that folder to retrieve it again";
+        return false;
+      }
+      this->ReaderKey = key;
+    }
+    if (!warnings.empty())
+    {
+      vtkWarningWithObjectMacro(self, "DICOM Archive: " << this->ReaderName << ": " << warnings);
+    }
+    return true;
+  }
 
   /// A reader for a series in folder, its information updated; null and error on failure.
   vtkSmartPointer<vtkAlgorithm> OpenReader(const std::string& folder,
@@ -234,7 +501,6 @@ int vtkAFDICOMArchive::RequestInformation(vtkInformation*, vtkInformationVector*
   Internals& in = *this->Internal;
   vtkInformation* info = outputs->GetInformationObject(0);
   in.Error.clear();
-  const int empty[6] = { 0, -1, 0, -1, 0, -1 };
   const auto announceNothing = [&]()
   {
     in.Reader = nullptr;
@@ -244,6 +510,7 @@ int vtkAFDICOMArchive::RequestInformation(vtkInformation*, vtkInformationVector*
     {
       output->Initialize();
     }
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
     info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
   };
   const auto fail = [&](const std::string& message)
@@ -255,230 +522,55 @@ int vtkAFDICOMArchive::RequestInformation(vtkInformation*, vtkInformationVector*
   };
 
   // Read and check every property before anything goes on the wire.
-  af::ArchiveEndpoint endpoint;
-  endpoint.Transport = this->Transport == 1 ? af::ArchiveTransport::DicomWeb : af::ArchiveTransport::Dimse;
-  endpoint.Host = this->Host;
-  endpoint.Port = this->Port;
-  endpoint.CalledAETitle = this->CalledAETitle;
-  endpoint.CallingAETitle = this->CallingAETitle;
-  endpoint.Url = this->DICOMwebURL;
-  endpoint.TimeoutSeconds = this->Timeout;
-  af::ArchiveQuery query;
-  query.PatientID = this->PatientID;
-  query.PatientName = this->PatientName;
-  query.StudyDateFrom = this->StudyDateFrom;
-  query.StudyDateTo = this->StudyDateTo;
-  query.AccessionNumber = this->AccessionNumber;
-  query.Modality = this->Modality;
-  query.StudyInstanceUID = this->StudyInstanceUID;
+  Settings settings;
   std::string error;
-  // No server named yet (a source just made, in the GUI or pvpython): ask nothing now, and say
-  // what is missing if data is asked for.
-  if (endpoint.Transport == af::ArchiveTransport::Dimse ? this->Host.empty() : this->DICOMwebURL.empty())
-  {
-    announceNothing();
-    in.Error = endpoint.Transport == af::ArchiveTransport::Dimse
-      ? "no Host; set Host and DICOMPort to the DICOM server's (or choose the DICOMweb transport)"
-      : "no DICOMwebURL; set it to the server's DICOMweb root (for Orthanc http://HOST:8042/dicom-web)";
-    return 1;
-  }
-  if (endpoint.Transport == af::ArchiveTransport::Dimse)
-  {
-    if (this->Host.empty() || this->Host.find_first_of(" \t\r\n/") != std::string::npos)
-    {
-      return fail("Host '" + this->Host + "' is not a host name or address; set the DICOM "
-                  "server's Host");
-    }
-    if (this->Port < 1 || this->Port > 65535)
-    {
-      return fail("DICOMPort " + std::to_string(this->Port) + " is outside 1 to 65535; set the "
-                  "DICOM server's port (often 104 or 4242)");
-    }
-    if (!af::CheckAETitle(this->CalledAETitle, "CalledAETitle", error) ||
-        !af::CheckAETitle(this->CallingAETitle, "CallingAETitle", error))
-    {
-      return fail(error);
-    }
-  }
-  else if (this->DICOMwebURL.rfind("http://", 0) != 0 && this->DICOMwebURL.rfind("https://", 0) != 0)
-  {
-    return fail("DICOMwebURL '" + this->DICOMwebURL + "' is not an http:// or https:// URL; set "
-                "it to the server's DICOMweb root (for Orthanc http://HOST:8042/dicom-web)");
-  }
-  if (!(this->Timeout > 0.0 && this->Timeout <= 3600.0))
-  {
-    return fail("Timeout " + std::to_string(this->Timeout) + " s is not within (0, 3600]; set "
-                "the seconds to wait for the server");
-  }
-  if (!af::CheckArchiveQuery(query, error))
+  if (!in.ReadSettings(this, settings, error))
   {
     return fail(error);
   }
-  if (!this->SeriesInstanceUID.empty() && !af::IsValidUid(this->SeriesInstanceUID))
+  if (!settings.ServerNamed)
   {
-    return fail("SeriesInstanceUID '" + this->SeriesInstanceUID + "' is not a UID; choose one "
-                "from the series list");
+    // A source just made (GUI or pvpython) asks nothing; asking for data says what is missing.
+    announceNothing();
+    in.Error = error;
+    return 1;
   }
-  if (this->Frame < 0)
-  {
-    return fail("Frame " + std::to_string(this->Frame) + " is negative; frames count from 0");
-  }
-  const std::string cacheRoot = this->CacheFolder.empty() ? DefaultCacheFolder() : this->CacheFolder;
 
-  // Ask the server: C-ECHO, then the patients, studies and series that match.
-  std::ostringstream key;
-  key << this->Transport << '|' << this->Host << '|' << this->Port << '|' << this->CalledAETitle
-      << '|' << this->CallingAETitle << '|' << this->DICOMwebURL << '|' << query.PatientID << '|'
-      << query.PatientName << '|' << query.StudyDateFrom << '|' << query.StudyDateTo << '|'
-      << query.AccessionNumber << '|' << query.Modality << '|' << query.StudyInstanceUID;
-  if (key.str() != in.QueryKey || this->Refresh != in.QueriedRefresh)
+  // Search, unless the same question was answered already; then the chosen series, if any.
+  if (!in.Search(this, settings, error))
   {
-    in.QueryKey.clear();
-    in.Patients.clear();
-    in.Studies.clear();
-    in.Series.clear();
-    this->ServerStatus.clear();
-    std::string status;
-    af::ArchiveResult echo = af::EchoArchive(endpoint, status);
-    if (!echo.Ok)
-    {
-      return fail(echo.Error);
-    }
-    this->ServerStatus = status;
-    af::ArchiveResult found =
-      af::FindArchiveSeries(endpoint, query, in.Patients, in.Studies, in.Series);
-    if (!found.Ok)
-    {
-      return fail(found.Error);
-    }
-    in.QueryKey = key.str();
-    in.QueriedRefresh = this->Refresh;
-  }
-  if (in.Series.empty())
-  {
-    return fail("no series on the archive matches PatientID '" + query.PatientID +
-                "', PatientName '" + query.PatientName + "', StudyDate '" + query.StudyDateFrom +
-                "' to '" + query.StudyDateTo + "', AccessionNumber '" + query.AccessionNumber +
-                "', Modality '" + query.Modality + "'" +
-                (in.Studies.empty() ? std::string(" (no study matched)")
-                                    : " (" + std::to_string(in.Studies.size()) +
-                                        " studies matched, none with such a series)") +
-                "; widen the query (\"*\" matches any run of characters, empty keys match all)");
+    return fail(error);
   }
   if (this->SeriesInstanceUID.empty())
   {
     announceNothing();
     return 1;
   }
-  const af::ArchiveSeries* chosen = nullptr;
-  for (const af::ArchiveSeries& s : in.Series)
-  {
-    chosen = s.SeriesInstanceUID == this->SeriesInstanceUID ? &s : chosen;
-  }
+  const af::ArchiveSeries* chosen = in.Choose(this, error);
   if (!chosen)
   {
-    return fail("series '" + this->SeriesInstanceUID + "' is not among the " +
-                std::to_string(in.Series.size()) + " series this query found; choose one from "
-                "the series list or widen the query");
+    return fail(error);
   }
 
-  // Retrieve the series once; only a series that the reader accepts enters the cache.
+  // Retrieve it once; only a series that its reader accepts enters the cache.
   af::CachedSeries cached;
-  std::string warnings;
-  if (!af::FindCachedSeries(cacheRoot, chosen->StudyInstanceUID, chosen->SeriesInstanceUID, cached))
+  switch (in.Retrieve(this, settings, *chosen, cached, error))
   {
-    af::SeriesStaging staging;
-    if (!staging.Begin(cacheRoot, chosen->StudyInstanceUID, chosen->SeriesInstanceUID, error))
-    {
+    case Internals::Outcome::Failed:
       return fail(error);
-    }
-    this->SetAbortExecute(0);
-    this->UpdateProgress(0.0);
-    const auto progress = [this](int stored, int expected, std::uint64_t bytes)
-    {
-      const std::string text = "DICOM Archive: " + std::to_string(stored) +
-                               (expected > 0 ? " of " + std::to_string(expected) : std::string()) +
-                               " instances, " + Megabytes(static_cast<double>(bytes));
-      this->SetProgressText(text.c_str());
-      this->UpdateProgress(expected > 0 ? std::min(0.9, 0.9 * stored / expected)
-                                        : 0.9 * stored / (stored + 1.0));
-      return !this->GetAbortExecute();
-    };
-    const af::ArchiveResult got = af::RetrieveArchiveSeries(endpoint, *chosen, staging, progress);
-    this->RetrievalSeconds = got.Seconds;
-    this->RetrievedInstances = static_cast<int>(staging.Instances().size());
-    this->RetrievedBytes = static_cast<double>(got.Bytes);
-    this->SetProgressText(nullptr);
-    if (got.Canceled)
-    {
-      vtkWarningMacro("DICOM Archive: retrieval of series '" << chosen->SeriesInstanceUID
-                      << "' canceled after " << this->RetrievedInstances
-                      << " instances; nothing was kept in the cache");
-      in.Error = "retrieval canceled";
+    case Internals::Outcome::Canceled:
+      vtkWarningMacro("DICOM Archive: " << error);
       announceNothing();
+      in.Error = "retrieval canceled";
       return 1;
-    }
-    if (!got.Ok)
-    {
-      return fail(got.Error);
-    }
-    if (staging.Instances().empty())
-    {
-      return fail("the archive sent no instance of series '" + chosen->SeriesInstanceUID +
-                  "'; check that CallingAETitle '" + this->CallingAETitle + "' may retrieve");
-    }
-    if (chosen->NumberOfInstances > 0 &&
-        static_cast<int>(staging.Instances().size()) != chosen->NumberOfInstances)
-    {
-      return fail("the archive sent " + std::to_string(staging.Instances().size()) + " of the " +
-                  std::to_string(chosen->NumberOfInstances) + " instances it listed for series '" +
-                  chosen->SeriesInstanceUID + "'; nothing was kept; retrieve again");
-    }
-    // The modality the files state, not the one the query answered, picks the reader.
-    std::string modality = chosen->Modality;
-    std::vector<af::CachedInstance> staged = staging.Instances();
-    std::stable_sort(staged.begin(), staged.end(),
-                     [](const af::CachedInstance& a, const af::CachedInstance& b)
-                     { return a.InstanceNumber < b.InstanceNumber; });
-    vtkSmartPointer<vtkAlgorithm> checker = in.OpenReader(staging.Folder(), staged,
-      chosen->SeriesInstanceUID, modality, this->Frame, true, error, warnings);
-    if (!checker)
-    {
-      return fail("the retrieved series '" + chosen->SeriesInstanceUID + "' fails the " +
-                  in.ReaderName + "'s checks: " + error + "; it was not kept in the cache");
-    }
-    if (!staging.Commit(modality, cached, error))
-    {
-      return fail(error);
-    }
-    in.Checked = vtkSmartPointer<vtkImageData>::New();
-    in.Checked->ShallowCopy(checker->GetOutputDataObject(0));
-    in.CheckedKey = cached.Folder + "|" + std::to_string(this->Frame);
-    this->UpdateProgress(1.0);
-  }
-  else
-  {
-    this->RetrievalSeconds = 0.0;
-    this->RetrievedInstances = 0;
-    this->RetrievedBytes = 0.0;
+    case Internals::Outcome::Done:
+      break;
   }
 
   // Read the cached series as the reader of its modality reads it from disk.
-  const std::string readerKey = cached.Folder + "|" + std::to_string(this->Frame);
-  if (!in.Reader || readerKey != in.ReaderKey)
+  if (!in.OpenCached(this, cached, error))
   {
-    in.Reader = in.OpenReader(cached.Folder, cached.Instances, cached.SeriesInstanceUID,
-                              cached.Modality, this->Frame, false, error, warnings);
-    if (!in.Reader)
-    {
-      return fail("the cached series in '" + cached.Folder + "' fails the " + in.ReaderName +
-                  "'s checks: " + error + "; delete that folder to retrieve it again");
-    }
-    in.ReaderKey = readerKey;
-  }
-  if (!warnings.empty())
-  {
-    vtkWarningMacro("DICOM Archive: " << in.ReaderName << ": " << warnings);
+    return fail(error);
   }
   this->CachedSeriesFolder = cached.Folder;
   vtkInformation* from = in.Reader->GetOutputInformation(0);

@@ -128,6 +128,10 @@ checks.expect(any("head CT tilted 15" in d and "(24 images)" in d for d in descr
               "the CT is described with its image count: %s" % descriptions)
 checks.expect(choices[0].startswith("None") and all(c.split()[0] in uids for c in choices[1:]),
               "the GUI's list starts with None, then one line per series, its UID first")
+# The GUI's combo box shows its property's list domain: it holds those lines.
+domain = a.GetProperty("SeriesInstanceUID").SMProperty.GetDomain("list")
+listed = [domain.GetString(i) for i in range(domain.GetNumberOfStrings())]
+checks.expect(listed == choices, "the Series Instance UID list widget offers the series lines: %s" % listed[:2])
 
 # Matching keys: wildcards, date ranges, accession number, modality.
 by = {name: e["uid"] for name, e in series.items()}
