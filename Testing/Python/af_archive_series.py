@@ -1,6 +1,7 @@
 """The series the DICOM Archive tests put on their Orthanc, written with pydicom: a gantry-tilted
 CT and an XA angiogram of one patient's study, an MR of another patient's study, and a CT with a
-missing slice that the Medical Volume Reader must refuse, and a 512 x 512 CT of a third patient."""
+missing slice that the Medical Volume Reader must refuse, and a 512 x 512 CT and an RLE-compressed
+XA of a third patient."""
 import math
 import os
 
@@ -87,4 +88,14 @@ def write_test_studies(folder, ct_slices=24, big_slices=64, seed=7):
     series["BIG"] = dict(paths=paths, folder=os.path.join(folder, "big"),
                          study=str(pydicom.dcmread(paths[0]).StudyInstanceUID),
                          uid=str(pydicom.dcmread(paths[0]).SeriesInstanceUID), **big)
+
+    # An RLE-compressed angiogram in the third patient's study: the server may send it as stored
+    # (WADO-RS) or transcode it for the transfer syntax C-GET negotiated.
+    os.makedirs(os.path.join(folder, "rle"), exist_ok=True)
+    frames = rng.integers(0, 4000, size=(1, 48, 56)).astype(np.uint16)
+    rle = write_projection(os.path.join(folder, "rle", "angio_rle.dcm"), frames, modality="XA",
+                           imager_pixel_spacing=(0.2, 0.2), source_to_detector=1000.0, compress=True)
+    retag([rle], StudyInstanceUID=series["BIG"]["study"], SeriesNumber=8, SeriesDescription="DSA RLE", **big)
+    series["RLE"] = dict(paths=[rle], folder=os.path.join(folder, "rle"), study=series["BIG"]["study"],
+                         uid=str(pydicom.dcmread(rle).SeriesInstanceUID), **big)
     return series

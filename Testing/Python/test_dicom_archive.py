@@ -139,9 +139,9 @@ for keys, expected in (
         (dict(PatientName="DO*"), {"CT", "XA"}),
         (dict(PatientName="?OE^JANE"), {"MR", "GAP"}),
         (dict(PatientID="AF-DOE-1", Modality="CT"), {"CT"}),
-        (dict(Modality="XA"), {"XA"}),
+        (dict(Modality="XA"), {"XA", "RLE"}),
         (dict(StudyDateFrom="20240101"), {"CT", "XA"}),
-        (dict(StudyDateTo="2023-12-31"), {"MR", "GAP", "BIG"}),
+        (dict(StudyDateTo="2023-12-31"), {"MR", "GAP", "BIG", "RLE"}),
         (dict(StudyDateFrom="20230601", StudyDateTo="20230630"), {"MR", "GAP"}),
         (dict(StudyDateFrom="20230101", StudyDateTo="20241231"), {"CT", "XA", "MR", "GAP"}),
         (dict(AccessionNumber="ACC2*"), {"MR", "GAP"}),
@@ -158,7 +158,7 @@ Delete(a)
 
 # Retrieval: the output is what the readers give for the same files on disk.
 direct = {}
-for name in ("CT", "MR", "XA"):
+for name in ("CT", "MR", "XA", "RLE"):
     entry = series[name]
     a = archive(cache)
     progress = []
@@ -171,7 +171,7 @@ for name in ("CT", "MR", "XA"):
     checks.expect(len(progress) >= 2 and max(progress) == 1.0, "%s: progress reported (%d events)" % (name, len(progress)))
     seconds, size = a.GetPropertyValue("RetrievalSeconds"), a.GetPropertyValue("RetrievedBytes")
     print("%s retrieval of %s: %d instances, %.2f MB in %.3f s" % (args.transport, name, instances, size / 1e6, seconds))
-    if name == "XA":
+    if name in ("XA", "RLE"):
         reader = AngiogramReader(FileName=entry["paths"][0])
     else:
         reader = MedicalVolumeReader(FileName=entry["folder"])

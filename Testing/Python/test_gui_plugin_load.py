@@ -1,5 +1,6 @@
 """Run inside the ParaView GUI (paraview --plugins=AngioFusion --script=this): the GUI loaded the
-plugin by name from its search path, and the phantom can be created, shown and rendered there."""
+plugin by name from its search path, and the phantom can be created, shown and rendered there, and
+the DICOM Archive made there."""
 import os
 
 from paraview import servermanager
@@ -19,6 +20,13 @@ if prototype is not None:
     Render()
     checks.append(("the GUI shows the phantom's volume",
                    phantom.GetDataInformation(0).GetNumberOfPoints() == 64 * 64 * 16))
+    # The DICOM Archive's panel (its transport-dependent widgets, the cache folder chooser) is
+    # built when it becomes the active source; with no server named it asks nothing.
+    archive = DICOMArchive()
+    SetActiveSource(archive)
+    archive.UpdatePipelineInformation()
+    checks.append(("the DICOM Archive is made in the GUI and waits for a server",
+                   list(archive.GetPropertyValue("SeriesUIDList")) == ["None"]))
 failed = [name for name, ok in checks if not ok]
 for name, ok in checks:
     print(("ok: " if ok else "FAILED: ") + name)
