@@ -42,7 +42,7 @@ struct ArchiveEndpoint
   int Port = 4242;
   std::string CalledAETitle = "ORTHANC";
   std::string CallingAETitle = "ANGIOFUSION";
-  std::string Url; ///< DICOMweb root, such as http://127.0.0.1:8042/dicom-web
+  std::string Url;              ///< DICOMweb root, such as http://127.0.0.1:8042/dicom-web
   double TimeoutSeconds = 30.0; ///< connecting, and the longest silence while a series arrives
 };
 
@@ -91,7 +91,7 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint&, const ArchiveSeries&, SeriesSt
 
 /// Parse a stored instance file (DCMTK), check it belongs to series, and keep it in staging
 /// under its SOP Instance UID. The file is removed when it does not pass.
-bool AdoptInstanceFile(const std::string& path, const ArchiveSeries& series,
-                       SeriesStaging& staging, std::string& modality, std::string& error);
+bool AdoptInstanceFile(const std::string& path, const ArchiveSeries& series, SeriesStaging& staging,
+                       std::string& modality, std::string& error);
 } // namespace detail
 } // namespace af

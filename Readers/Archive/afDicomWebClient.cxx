@@ -100,8 +100,8 @@ int OnProgress(void* user, curl_off_t, curl_off_t, curl_off_t, curl_off_t)
 }
 
 /// One GET. Returns "" or what went wrong, phrased for the user.
-std::string Get(const ArchiveEndpoint& e, const std::string& url, const char* accept,
-                Exchange& x, bool streaming)
+std::string Get(const ArchiveEndpoint& e, const std::string& url, const char* accept, Exchange& x,
+                bool streaming)
 {
   InitCurlOnce();
   CURL* curl = curl_easy_init();
@@ -147,35 +147,36 @@ std::string Get(const ArchiveEndpoint& e, const std::string& url, const char* ac
     case CURLE_COULDNT_CONNECT:
     case CURLE_COULDNT_RESOLVE_HOST:
       return "the DICOMweb server is unreachable at " + url + " (" + curl_easy_strerror(code) +
-             "); check DICOMwebURL and that the server runs";
+        "); check DICOMwebURL and that the server runs";
     case CURLE_OPERATION_TIMEDOUT:
     {
       char seconds[32];
       std::snprintf(seconds, sizeof seconds, "%g", e.TimeoutSeconds);
       return "the DICOMweb server at " + url + " did not answer within " + seconds +
-             " s (Timeout); check DICOMwebURL and the server, or raise Timeout";
+        " s (Timeout); check DICOMwebURL and the server, or raise Timeout";
     }
     case CURLE_UNSUPPORTED_PROTOCOL:
     case CURLE_URL_MALFORMAT:
       return "'" + url + "' is not an http:// or https:// URL; set DICOMwebURL";
     default:
       return "the transfer from " + url + " broke off (" + curl_easy_strerror(code) +
-             "); nothing was kept; retrieve again when the server is back";
+        "); nothing was kept; retrieve again when the server is back";
   }
   if (x.Status == 401 || x.Status == 403)
   {
     return "the DICOMweb server refused access to " + url + " (HTTP " + std::to_string(x.Status) +
-           "); this source sends no credentials: allow anonymous access or use DIMSE";
+      "); this source sends no credentials: allow anonymous access or use DIMSE";
   }
   if (x.Status == 404)
   {
-    return "no DICOMweb service at " + url + " (HTTP 404); check DICOMwebURL (for Orthanc it "
-           "ends in /dicom-web)";
+    return "no DICOMweb service at " + url +
+      " (HTTP 404); check DICOMwebURL (for Orthanc it "
+      "ends in /dicom-web)";
   }
   if (x.Status != 200 && x.Status != 204 && x.Status != 206)
   {
     return "the DICOMweb server answered HTTP " + std::to_string(x.Status) + " to " + url +
-           (x.Body.empty() ? std::string() : ": " + x.Body.substr(0, 200));
+      (x.Body.empty() ? std::string() : ": " + x.Body.substr(0, 200));
   }
   return std::string();
 }
@@ -189,14 +190,14 @@ ArchiveResult WebEcho(const ArchiveEndpoint& e, std::string& status)
   ArchiveResult result;
   Exchange x;
   // A search that cannot match: the cheapest question every QIDO-RS server answers.
-  result.Error = Get(e, QidoStudiesUrl(e.Url, ArchiveQuery{}) + "&limit=1",
-                     "application/dicom+json", x, false);
+  result.Error =
+    Get(e, QidoStudiesUrl(e.Url, ArchiveQuery{}) + "&limit=1", "application/dicom+json", x, false);
   result.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.Ok = result.Error.empty();
   if (result.Ok)
   {
     status = "DICOMweb server at " + e.Url + " answered QIDO-RS in " +
-             std::to_string(static_cast<int>(result.Seconds * 1000)) + " ms";
+      std::to_string(static_cast<int>(result.Seconds * 1000)) + " ms";
   }
   return result;
 }
@@ -268,8 +269,8 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wanted,
   Exchange x;
   const auto report = [&](std::uint64_t bytes)
   {
-    if (progress && !progress(static_cast<int>(staging.Instances().size()),
-                              wanted.NumberOfInstances, bytes))
+    if (progress &&
+        !progress(static_cast<int>(staging.Instances().size()), wanted.NumberOfInstances, bytes))
     {
       canceled = true;
     }
@@ -285,7 +286,8 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wanted,
       {
         return false;
       }
-      parts.reset(new MultipartReader(boundary,
+      parts.reset(new MultipartReader(
+        boundary,
         [&](const std::string& body)
         {
           {
@@ -298,7 +300,7 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wanted,
             }
           }
           return AdoptInstanceFile(incoming, wanted, staging, modality, partError) &&
-                 report(x.Bytes);
+            report(x.Bytes);
         }));
     }
     if (!parts->Feed(data, size))
@@ -325,8 +327,8 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wanted,
   else if (result.Error.empty() && (!parts || !parts->Finished()))
   {
     result.Error = "the transfer from " + e.Url + " ended after " +
-                   std::to_string(staging.Instances().size()) +
-                   " instances without the multipart end; nothing was kept; retrieve again";
+      std::to_string(staging.Instances().size()) +
+      " instances without the multipart end; nothing was kept; retrieve again";
   }
   result.Bytes = x.Bytes;
   result.Modality = modality;

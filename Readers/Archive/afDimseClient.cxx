@@ -94,8 +94,8 @@ std::string AssociationError(const ArchiveEndpoint& e, const OFCondition& c)
   if (c == DUL_ASSOCIATIONREJECTED)
   {
     return "the archive " + Where(e) + " rejected the association (" + detail +
-           "); check CalledAETitle (the server's AE title) and CallingAETitle (ours, which the "
-           "server must know)";
+      "); check CalledAETitle (the server's AE title) and CallingAETitle (ours, which the "
+      "server must know)";
   }
   std::string lower = detail;
   std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -105,14 +105,15 @@ std::string AssociationError(const ArchiveEndpoint& e, const OFCondition& c)
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%g", e.TimeoutSeconds);
     return "the archive at " + e.Host + ":" + std::to_string(e.Port) + " did not answer within " +
-           seconds + " s (Timeout) (" + detail + "); check that Host and DICOMPort are the "
-           "DICOM server's, or raise Timeout";
+      seconds + " s (Timeout) (" + detail +
+      "); check that Host and DICOMPort are the "
+      "DICOM server's, or raise Timeout";
   }
   if (lower.find("refused") != std::string::npos || lower.find("connect") != std::string::npos ||
       lower.find("tcp") != std::string::npos || lower.find("host") != std::string::npos)
   {
     return "the archive is unreachable at " + e.Host + ":" + std::to_string(e.Port) + " (" +
-           detail + "); check Host and DICOMPort and that the DICOM server runs";
+      detail + "); check Host and DICOMPort and that the DICOM server runs";
   }
   return "no association with the archive " + Where(e) + ": " + detail;
 }
@@ -154,8 +155,8 @@ public:
     const std::string path = this->Staging->InstancePath(sop);
     if (this->StoreError.empty() && path.empty())
     {
-      this->StoreError = "the server sent an instance whose SOPInstanceUID '" + sop +
-                         "' is not a UID";
+      this->StoreError =
+        "the server sent an instance whose SOPInstanceUID '" + sop + "' is not a UID";
     }
     if (this->StoreError.empty())
     {
@@ -197,7 +198,7 @@ public:
     if (response && response->m_status == STATUS_Pending)
     {
       const int total = response->m_numberOfRemainingSubops + response->m_numberOfCompletedSubops +
-                        response->m_numberOfFailedSubops + response->m_numberOfWarningSubops;
+        response->m_numberOfFailedSubops + response->m_numberOfWarningSubops;
       this->Expected = std::max(this->Expected, total);
     }
     return DcmSCU::handleCGETResponse(presID, response, continueSession);
@@ -265,8 +266,8 @@ const char* StatusMeaning(Uint16 status)
 }
 
 /// One C-FIND; each pending answer's identifier goes to found.
-std::string Find(ArchiveSCU& scu, const ArchiveEndpoint& e, const char* model,
-                 DcmDataset& keys, std::vector<std::unique_ptr<DcmDataset>>& found)
+std::string Find(ArchiveSCU& scu, const ArchiveEndpoint& e, const char* model, DcmDataset& keys,
+                 std::vector<std::unique_ptr<DcmDataset>>& found)
 {
   const T_ASC_PresentationContextID id = scu.findPresentationContextID(model, "");
   if (id == 0)
@@ -295,8 +296,8 @@ std::string Find(ArchiveSCU& scu, const ArchiveEndpoint& e, const char* model,
     char hex[8];
     std::snprintf(hex, sizeof hex, "%04X", last);
     return "the archive " + Where(e) + " refused the query (status 0x" + hex + ", " +
-           StatusMeaning(last) +
-           "); check that it lets CallingAETitle '" + e.CallingAETitle + "' query it";
+      StatusMeaning(last) + "); check that it lets CallingAETitle '" + e.CallingAETitle +
+      "' query it";
   }
   return error;
 }
@@ -317,7 +318,8 @@ ArchiveResult DimseEcho(const ArchiveEndpoint& e, std::string& status)
   result.Error = Connect(scu, e, false);
   if (result.Error.empty())
   {
-    const T_ASC_PresentationContextID id = scu.findPresentationContextID(UID_VerificationSOPClass, "");
+    const T_ASC_PresentationContextID id =
+      scu.findPresentationContextID(UID_VerificationSOPClass, "");
     const OFCondition c = id ? scu.sendECHORequest(id) : NET_EC_NoAcceptablePresentationContexts;
     if (c.bad())
     {
@@ -329,7 +331,8 @@ ArchiveResult DimseEcho(const ArchiveEndpoint& e, std::string& status)
   result.Ok = result.Error.empty();
   if (result.Ok)
   {
-    status = Where(e) + " answered C-ECHO in " + std::to_string(static_cast<int>(result.Seconds * 1000)) + " ms";
+    status = Where(e) + " answered C-ECHO in " +
+      std::to_string(static_cast<int>(result.Seconds * 1000)) + " ms";
   }
   return result;
 }
@@ -457,8 +460,10 @@ ArchiveResult DimseRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wante
       scu.findPresentationContextID(UID_GETStudyRootQueryRetrieveInformationModel, "");
     if (id == 0)
     {
-      result.Error = "the archive " + Where(e) + " does not offer C-GET (Study Root); enable "
-                     "C-GET for CallingAETitle '" + e.CallingAETitle + "' on the server";
+      result.Error = "the archive " + Where(e) +
+        " does not offer C-GET (Study Root); enable "
+        "C-GET for CallingAETitle '" +
+        e.CallingAETitle + "' on the server";
     }
     else
     {
@@ -487,17 +492,16 @@ ArchiveResult DimseRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wante
       else if (c.bad())
       {
         result.Error = "the transfer from " + Where(e) + " broke off after " +
-                       std::to_string(staging.Instances().size()) + " instances (" + c.text() +
-                       "); nothing was kept; retrieve again when the server is back";
+          std::to_string(staging.Instances().size()) + " instances (" + c.text() +
+          "); nothing was kept; retrieve again when the server is back";
       }
       else if (last != STATUS_Success)
       {
         char hex[8];
         std::snprintf(hex, sizeof hex, "%04X", last);
-        result.Error = "the archive " + Where(e) + " did not complete the C-GET (status 0x" +
-                       hex + ", " + StatusMeaning(last) + ", " + std::to_string(failed) +
-                       " instances failed); check that it lets '" + e.CallingAETitle +
-                       "' retrieve";
+        result.Error = "the archive " + Where(e) + " did not complete the C-GET (status 0x" + hex +
+          ", " + StatusMeaning(last) + ", " + std::to_string(failed) +
+          " instances failed); check that it lets '" + e.CallingAETitle + "' retrieve";
       }
     }
     // A finished transfer is released; a broken, refused or canceled one is aborted, which
@@ -518,8 +522,8 @@ ArchiveResult DimseRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wante
   return result;
 }
 
-bool AdoptInstanceFile(const std::string& path, const ArchiveSeries& wanted,
-                       SeriesStaging& staging, std::string& modality, std::string& error)
+bool AdoptInstanceFile(const std::string& path, const ArchiveSeries& wanted, SeriesStaging& staging,
+                       std::string& modality, std::string& error)
 {
   QuietDcmtkOnce();
   namespace fs = std::filesystem;
@@ -576,14 +580,15 @@ ArchiveResult FindArchiveSeries(const ArchiveEndpoint& e, const ArchiveQuery& q,
                                 std::vector<ArchiveSeries>& series, int maxStudies)
 {
   return e.Transport == ArchiveTransport::Dimse
-           ? detail::DimseFind(e, q, patients, studies, series, maxStudies)
-           : detail::WebFind(e, q, patients, studies, series, maxStudies);
+    ? detail::DimseFind(e, q, patients, studies, series, maxStudies)
+    : detail::WebFind(e, q, patients, studies, series, maxStudies);
 }
 
 ArchiveResult RetrieveArchiveSeries(const ArchiveEndpoint& e, const ArchiveSeries& series,
                                     SeriesStaging& staging, const RetrieveProgress& progress)
 {
-  return e.Transport == ArchiveTransport::Dimse ? detail::DimseRetrieve(e, series, staging, progress)
-                                                : detail::WebRetrieve(e, series, staging, progress);
+  return e.Transport == ArchiveTransport::Dimse
+    ? detail::DimseRetrieve(e, series, staging, progress)
+    : detail::WebRetrieve(e, series, staging, progress);
 }
 } // namespace af

@@ -103,7 +103,7 @@ struct vtkAFDICOMArchive::Internals
   };
 
   std::vector<af::ArchiveSeries> Patients, Studies, Series;
-  std::string QueryKey;  ///< the query whose answers the lists hold; empty when none
+  std::string QueryKey; ///< the query whose answers the lists hold; empty when none
   int QueriedRefresh = 0;
   vtkSmartPointer<vtkAlgorithm> Reader; ///< reads the chosen, cached series
   std::string ReaderKey;                ///< series folder and frame the reader was set up for
@@ -152,25 +152,29 @@ struct vtkAFDICOMArchive::Internals
     }
     if (dimse && (e.Port < 1 || e.Port > 65535))
     {
-      error = "DICOMPort " + std::to_string(e.Port) + " is outside 1 to 65535; set the DICOM "
-              "server's port (often 104 or 4242)";
+      error = "DICOMPort " + std::to_string(e.Port) +
+        " is outside 1 to 65535; set the DICOM "
+        "server's port (often 104 or 4242)";
       return false;
     }
-    if (dimse && (!af::CheckAETitle(e.CalledAETitle, "CalledAETitle", error) ||
-                  !af::CheckAETitle(e.CallingAETitle, "CallingAETitle", error)))
+    if (dimse &&
+        (!af::CheckAETitle(e.CalledAETitle, "CalledAETitle", error) ||
+         !af::CheckAETitle(e.CallingAETitle, "CallingAETitle", error)))
     {
       return false;
     }
     if (!dimse && e.Url.rfind("http://", 0) != 0 && e.Url.rfind("https://", 0) != 0)
     {
-      error = "DICOMwebURL '" + e.Url + "' is not an http:// or https:// URL; set it to the "
-              "server's DICOMweb root (for Orthanc http://HOST:8042/dicom-web)";
+      error = "DICOMwebURL '" + e.Url +
+        "' is not an http:// or https:// URL; set it to the "
+        "server's DICOMweb root (for Orthanc http://HOST:8042/dicom-web)";
       return false;
     }
     if (!(e.TimeoutSeconds > 0.0 && e.TimeoutSeconds <= 3600.0))
     {
-      error = "Timeout " + std::to_string(e.TimeoutSeconds) + " s is not within (0, 3600]; set "
-              "the seconds to wait for the server";
+      error = "Timeout " + std::to_string(e.TimeoutSeconds) +
+        " s is not within (0, 3600]; set "
+        "the seconds to wait for the server";
       return false;
     }
     if (!af::CheckArchiveQuery(q, error))
@@ -179,8 +183,9 @@ struct vtkAFDICOMArchive::Internals
     }
     if (!self->SeriesInstanceUID.empty() && !af::IsValidUid(self->SeriesInstanceUID))
     {
-      error = "SeriesInstanceUID '" + self->SeriesInstanceUID + "' is not a UID; choose one "
-              "from the series list";
+      error = "SeriesInstanceUID '" + self->SeriesInstanceUID +
+        "' is not a UID; choose one "
+        "from the series list";
       return false;
     }
     if (self->Frame < 0)
@@ -229,12 +234,12 @@ struct vtkAFDICOMArchive::Internals
     if (this->Series.empty())
     {
       error = "no series on the archive matches PatientID '" + q.PatientID + "', PatientName '" +
-              q.PatientName + "', StudyDate '" + q.StudyDateFrom + "' to '" + q.StudyDateTo +
-              "', AccessionNumber '" + q.AccessionNumber + "', Modality '" + q.Modality + "'" +
-              (this->Studies.empty() ? std::string(" (no study matched)")
-                                     : " (" + std::to_string(this->Studies.size()) +
-                                         " studies matched, none with such a series)") +
-              "; widen the query (\"*\" matches any run of characters, empty keys match all)";
+        q.PatientName + "', StudyDate '" + q.StudyDateFrom + "' to '" + q.StudyDateTo +
+        "', AccessionNumber '" + q.AccessionNumber + "', Modality '" + q.Modality + "'" +
+        (this->Studies.empty() ? std::string(" (no study matched)")
+                               : " (" + std::to_string(this->Studies.size()) +
+             " studies matched, none with such a series)") +
+        "; widen the query (\"*\" matches any run of characters, empty keys match all)";
       return false;
     }
     return true;
@@ -251,8 +256,9 @@ struct vtkAFDICOMArchive::Internals
       }
     }
     error = "series '" + self->SeriesInstanceUID + "' is not among the " +
-            std::to_string(this->Series.size()) + " series this query found; choose one from "
-            "the series list or widen the query";
+      std::to_string(this->Series.size()) +
+      " series this query found; choose one from "
+      "the series list or widen the query";
     return nullptr;
   }
 
@@ -264,7 +270,8 @@ struct vtkAFDICOMArchive::Internals
     self->RetrievalSeconds = 0.0;
     self->RetrievedInstances = 0;
     self->RetrievedBytes = 0.0;
-    if (af::FindCachedSeries(s.CacheRoot, chosen.StudyInstanceUID, chosen.SeriesInstanceUID, cached))
+    if (af::FindCachedSeries(s.CacheRoot, chosen.StudyInstanceUID, chosen.SeriesInstanceUID,
+                             cached))
     {
       return Outcome::Done;
     }
@@ -278,8 +285,8 @@ struct vtkAFDICOMArchive::Internals
     const auto progress = [self](int stored, int expected, std::uint64_t bytes)
     {
       const std::string text = "DICOM Archive: " + std::to_string(stored) +
-                               (expected > 0 ? " of " + std::to_string(expected) : std::string()) +
-                               " instances, " + Megabytes(static_cast<double>(bytes));
+        (expected > 0 ? " of " + std::to_string(expected) : std::string()) + " instances, " +
+        Megabytes(static_cast<double>(bytes));
       self->SetProgressText(text.c_str());
       self->UpdateProgress(expected > 0 ? std::min(0.9, 0.9 * stored / expected)
                                         : 0.9 * stored / (stored + 1.0));
@@ -294,7 +301,7 @@ struct vtkAFDICOMArchive::Internals
     if (got.Canceled)
     {
       error = "retrieval of series '" + chosen.SeriesInstanceUID + "' canceled after " +
-              std::to_string(count) + " instances; nothing was kept in the cache";
+        std::to_string(count) + " instances; nothing was kept in the cache";
       return Outcome::Canceled;
     }
     if (!got.Ok)
@@ -305,14 +312,14 @@ struct vtkAFDICOMArchive::Internals
     if (count == 0)
     {
       error = "the archive sent no instance of series '" + chosen.SeriesInstanceUID +
-              "'; check that CallingAETitle '" + s.Endpoint.CallingAETitle + "' may retrieve";
+        "'; check that CallingAETitle '" + s.Endpoint.CallingAETitle + "' may retrieve";
       return Outcome::Failed;
     }
     if (chosen.NumberOfInstances > 0 && count != chosen.NumberOfInstances)
     {
       error = "the archive sent " + std::to_string(count) + " of the " +
-              std::to_string(chosen.NumberOfInstances) + " instances it listed for series '" +
-              chosen.SeriesInstanceUID + "'; nothing was kept; retrieve again";
+        std::to_string(chosen.NumberOfInstances) + " instances it listed for series '" +
+        chosen.SeriesInstanceUID + "'; nothing was kept; retrieve again";
       return Outcome::Failed;
     }
     // The modality the files state, not the one the search answered, picks the reader.
@@ -322,12 +329,13 @@ struct vtkAFDICOMArchive::Internals
                      [](const af::CachedInstance& a, const af::CachedInstance& b)
                      { return a.InstanceNumber < b.InstanceNumber; });
     std::string warnings;
-    vtkSmartPointer<vtkAlgorithm> checker = this->OpenReader(staging.Folder(), staged,
-      chosen.SeriesInstanceUID, modality, self->Frame, true, error, warnings);
+    vtkSmartPointer<vtkAlgorithm> checker =
+      this->OpenReader(staging.Folder(), staged, chosen.SeriesInstanceUID, modality, self->Frame,
+                       true, error, warnings);
     if (!checker)
     {
       error = "the retrieved series '" + chosen.SeriesInstanceUID + "' fails the " +
-              this->ReaderName + "'s checks: " + error + "; it was not kept in the cache";
+        this->ReaderName + "'s checks: " + error + "; it was not kept in the cache";
       return Outcome::Failed;
     }
     if (!staging.Commit(modality, cached, error))
@@ -353,7 +361,7 @@ struct vtkAFDICOMArchive::Internals
       if (!this->Reader)
       {
         error = "the cached series in '" + cached.Folder + "' fails the " + this->ReaderName +
-                "'s checks: " + error + "; delete that folder to retrieve it again";
+          "'s checks: " + error + "; delete that folder to retrieve it again";
         return false;
       }
       this->ReaderKey = key;
@@ -369,9 +377,8 @@ struct vtkAFDICOMArchive::Internals
   vtkSmartPointer<vtkAlgorithm> OpenReader(const std::string& folder,
                                            const std::vector<af::CachedInstance>& instances,
                                            const std::string& seriesUid,
-                                           const std::string& modality, int frame,
-                                           bool readVoxels, std::string& error,
-                                           std::string& warnings)
+                                           const std::string& modality, int frame, bool readVoxels,
+                                           std::string& error, std::string& warnings)
   {
     vtkSmartPointer<vtkAlgorithm> reader;
     MessageCatcher catcher;
@@ -463,7 +470,8 @@ vtkStringArray* vtkAFDICOMArchive::GetSeriesDescriptionList()
 vtkStringArray* vtkAFDICOMArchive::GetSeriesChoiceList()
 {
   this->SeriesChoiceArray->Initialize();
-  this->SeriesChoiceArray->InsertNextValue(std::string(NoSeries) + "  (query only, retrieve nothing)");
+  this->SeriesChoiceArray->InsertNextValue(std::string(NoSeries) +
+                                           "  (query only, retrieve nothing)");
   for (const af::ArchiveSeries& s : this->Internal->Series)
   {
     this->SeriesChoiceArray->InsertNextValue(s.SeriesInstanceUID + "  " + af::DescribeSeries(s));
@@ -476,10 +484,9 @@ vtkStringArray* vtkAFDICOMArchive::GetStudyList()
   this->StudyArray->Initialize();
   for (const af::ArchiveSeries& s : this->Internal->Studies)
   {
-    this->StudyArray->InsertNextValue(s.StudyInstanceUID + "  " + s.StudyDate + "  " +
-                                      s.StudyDescription + "  " + s.PatientName + " [" +
-                                      s.PatientID + "]" +
-                                      (s.AccessionNumber.empty() ? "" : "  acc. " + s.AccessionNumber));
+    this->StudyArray->InsertNextValue(
+      s.StudyInstanceUID + "  " + s.StudyDate + "  " + s.StudyDescription + "  " + s.PatientName +
+      " [" + s.PatientID + "]" + (s.AccessionNumber.empty() ? "" : "  acc. " + s.AccessionNumber));
   }
   return this->StudyArray;
 }
@@ -489,8 +496,9 @@ vtkStringArray* vtkAFDICOMArchive::GetPatientList()
   this->PatientArray->Initialize();
   for (const af::ArchiveSeries& s : this->Internal->Patients)
   {
-    this->PatientArray->InsertNextValue(s.PatientID + "  " + s.PatientName +
-                                        (s.PatientBirthDate.empty() ? "" : "  born " + s.PatientBirthDate));
+    this->PatientArray->InsertNextValue(
+      s.PatientID + "  " + s.PatientName +
+      (s.PatientBirthDate.empty() ? "" : "  born " + s.PatientBirthDate));
   }
   return this->PatientArray;
 }

@@ -122,7 +122,7 @@ bool SeriesStaging::Begin(const std::string& cacheRoot, const std::string& study
   if (ec)
   {
     error = "cannot create the cache folder '" + study.string() + "' (" + ec.message() +
-            "); set CacheFolder to a folder you may write";
+      "); set CacheFolder to a folder you may write";
     return false;
   }
   const fs::path staging = study / (".staging-" + seriesUid + "-" + RandomSuffix());
@@ -214,7 +214,7 @@ bool SeriesStaging::Commit(const std::string& modality, CachedSeries& series, st
   this->Committed = true;
   this->StagingFolder.clear();
   return FindCachedSeries(this->Root, this->StudyUid, this->SeriesUid, series) ||
-         (error = "the series in '" + folder + "' does not read back as complete", false);
+    (error = "the series in '" + folder + "' does not read back as complete", false);
 }
 
 void SeriesStaging::Discard()

@@ -28,9 +28,9 @@ extern const char* const SeriesMarkerName;
 /// One stored instance of a cached series.
 struct CachedInstance
 {
-  std::string FileName;       ///< inside the series folder
+  std::string FileName; ///< inside the series folder
   std::string SopInstanceUID;
-  int InstanceNumber = 0;     ///< (0020,0013), 0 when absent
+  int InstanceNumber = 0; ///< (0020,0013), 0 when absent
   std::uint64_t Bytes = 0;
 };
 

@@ -65,7 +65,7 @@ bool CheckAETitle(const std::string& title, const char* what, std::string& error
     if (c < 0x20 || c > 0x7e || c == '\\')
     {
       error = std::string(what) + " '" + t +
-              "' holds a character an AE title may not (use letters, digits, '_' or '-')";
+        "' holds a character an AE title may not (use letters, digits, '_' or '-')";
       return false;
     }
   }
@@ -130,7 +130,7 @@ bool NormalizeDicomDate(const std::string& text, std::string& date, std::string&
               d = std::stoi(digits.substr(6, 2));
     static const int days[12] = { 31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31 };
     ok = y >= 1800 && m >= 1 && m <= 12 && d >= 1 &&
-         d <= days[m - 1] + (m == 2 && IsLeapYear(y) ? 1 : 0);
+      d <= days[m - 1] + (m == 2 && IsLeapYear(y) ? 1 : 0);
   }
   if (!ok)
   {
@@ -184,7 +184,7 @@ bool CheckMatchingKey(const std::string& value, const char* what, bool allowWild
     if (c == '\\')
     {
       error = std::string(what) + " '" + value +
-              "' holds a backslash; query one value at a time (use * or ? as wildcards)";
+        "' holds a backslash; query one value at a time (use * or ? as wildcards)";
       return false;
     }
     if (u < 0x20 || u == 0x7f)
@@ -344,7 +344,7 @@ std::string DescribeSeries(const ArchiveSeries& s)
   if (s.NumberOfInstances >= 0)
   {
     text += "  (" + std::to_string(s.NumberOfInstances) +
-            (s.NumberOfInstances == 1 ? " image)" : " images)");
+      (s.NumberOfInstances == 1 ? " image)" : " images)");
   }
   text += "  " + s.PatientName + " [" + s.PatientID + "]";
   if (!s.StudyDate.empty())

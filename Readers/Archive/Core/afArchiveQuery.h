@@ -21,12 +21,12 @@ namespace af
 /// The matching keys of one archive query; empty means "any".
 struct ArchiveQuery
 {
-  std::string PatientID;       ///< (0010,0020), wildcards allowed
-  std::string PatientName;     ///< (0010,0010), wildcards allowed ("DOE^J*")
-  std::string StudyDateFrom;   ///< YYYYMMDD or YYYY-MM-DD; empty: no lower bound
-  std::string StudyDateTo;     ///< YYYYMMDD or YYYY-MM-DD; empty: no upper bound
-  std::string AccessionNumber; ///< (0008,0050), wildcards allowed
-  std::string Modality;        ///< (0008,0060) of the series, "CT", "MR", "XA"...; no wildcards
+  std::string PatientID;        ///< (0010,0020), wildcards allowed
+  std::string PatientName;      ///< (0010,0010), wildcards allowed ("DOE^J*")
+  std::string StudyDateFrom;    ///< YYYYMMDD or YYYY-MM-DD; empty: no lower bound
+  std::string StudyDateTo;      ///< YYYYMMDD or YYYY-MM-DD; empty: no upper bound
+  std::string AccessionNumber;  ///< (0008,0050), wildcards allowed
+  std::string Modality;         ///< (0008,0060) of the series, "CT", "MR", "XA"...; no wildcards
   std::string StudyInstanceUID; ///< restrict to one study; empty: every matching study
 };
 

@@ -143,7 +143,7 @@ bool MultipartBoundary(const std::string& contentType, std::string& boundary, st
       at == std::string::npos)
   {
     error = "the DICOMweb server answered '" + contentType +
-            "' instead of multipart/related DICOM; is the URL its WADO-RS root?";
+      "' instead of multipart/related DICOM; is the URL its WADO-RS root?";
     return false;
   }
   std::size_t begin = at + 9, end;

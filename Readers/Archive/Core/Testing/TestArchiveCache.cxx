@@ -16,8 +16,8 @@ struct TempFolder
   TempFolder()
   {
     Path = fs::temp_directory_path() /
-           ("afArchiveCache-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+      ("afArchiveCache-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+       ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(Path);
     fs::create_directories(Path);
   }

@@ -103,7 +103,8 @@ TEST(ArchiveQuery, QidoUrlsCarryTheEncodedKeys)
   EXPECT_EQ(QidoValueEncode("A B&C=?"), "A%20B%26C%3D?");
   EXPECT_NE(url.find("StudyDate=20200101-"), std::string::npos) << url;
   EXPECT_NE(url.find("ModalitiesInStudy=CT"), std::string::npos) << url;
-  EXPECT_EQ(QidoSeriesUrl("http://h/dw", "1.2.3", q).rfind("http://h/dw/studies/1.2.3/series?Modality=CT", 0),
+  EXPECT_EQ(QidoSeriesUrl("http://h/dw", "1.2.3", q)
+              .rfind("http://h/dw/studies/1.2.3/series?Modality=CT", 0),
             0u);
   EXPECT_EQ(WadoSeriesUrl("http://h/dw/", "1.2", "1.3"), "http://h/dw/studies/1.2/series/1.3");
 }

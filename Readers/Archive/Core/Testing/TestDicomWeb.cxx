@@ -42,11 +42,11 @@ TEST(DicomWeb, QidoAnswersBecomeSeriesRecords)
 TEST(DicomWeb, BoundaryIsReadQuotedOrNot)
 {
   std::string b, error;
-  ASSERT_TRUE(MultipartBoundary("multipart/related; type=\"application/dicom\"; boundary=abc123",
-                                b, error));
+  ASSERT_TRUE(
+    MultipartBoundary("multipart/related; type=\"application/dicom\"; boundary=abc123", b, error));
   EXPECT_EQ(b, "abc123");
-  ASSERT_TRUE(MultipartBoundary("multipart/related; boundary=\"x y\"; type=application/dicom", b,
-                                error));
+  ASSERT_TRUE(
+    MultipartBoundary("multipart/related; boundary=\"x y\"; type=application/dicom", b, error));
   EXPECT_EQ(b, "x y");
   EXPECT_FALSE(MultipartBoundary("application/json", b, error));
 }
@@ -54,13 +54,18 @@ TEST(DicomWeb, BoundaryIsReadQuotedOrNot)
 TEST(DicomWeb, MultipartPartsSurviveAnyChunkingAndBinaryBodies)
 {
   std::string body1("DICM\r\n-\0binary", 15), body2 = "second part\r\n--almost";
-  const std::string stream = "preamble\r\n--BND\r\nContent-Type: application/dicom\r\n\r\n" + body1 +
-                             "\r\n--BND\r\nContent-Type: application/dicom\r\n\r\n" + body2 +
-                             "\r\n--BND--\r\nepilogue";
+  const std::string stream = "preamble\r\n--BND\r\nContent-Type: application/dicom\r\n\r\n" +
+    body1 + "\r\n--BND\r\nContent-Type: application/dicom\r\n\r\n" + body2 +
+    "\r\n--BND--\r\nepilogue";
   for (std::size_t chunk : { std::size_t(1), std::size_t(3), std::size_t(7), stream.size() })
   {
     std::vector<std::string> parts;
-    MultipartReader reader("BND", [&](const std::string& p) { parts.push_back(p); return true; });
+    MultipartReader reader("BND",
+                           [&](const std::string& p)
+                           {
+                             parts.push_back(p);
+                             return true;
+                           });
     for (std::size_t i = 0; i < stream.size(); i += chunk)
     {
       ASSERT_TRUE(reader.Feed(stream.data() + i, std::min(chunk, stream.size() - i)))
@@ -76,13 +81,19 @@ TEST(DicomWeb, MultipartPartsSurviveAnyChunkingAndBinaryBodies)
 TEST(DicomWeb, TruncatedOrOversizedStreamsAreNotFinished)
 {
   std::vector<std::string> parts;
-  MultipartReader truncated("B", [&](const std::string& p) { parts.push_back(p); return true; });
+  MultipartReader truncated("B",
+                            [&](const std::string& p)
+                            {
+                              parts.push_back(p);
+                              return true;
+                            });
   const std::string half = "--B\r\n\r\npart one\r\n--B\r\n\r\npart tw";
   ASSERT_TRUE(truncated.Feed(half.data(), half.size()));
   EXPECT_FALSE(truncated.Finished());
   EXPECT_EQ(parts.size(), 1u);
 
-  MultipartReader small("B", [](const std::string&) { return true; }, 16);
+  MultipartReader small(
+    "B", [](const std::string&) { return true; }, 16);
   const std::string big = "--B\r\n\r\n" + std::string(100, 'x');
   EXPECT_FALSE(small.Feed(big.data(), big.size()));
   EXPECT_NE(small.Error().find("larger"), std::string::npos);
