@@ -35,8 +35,8 @@ started = time.time()
 
 series = write_test_studies(os.path.join(work, "files"))
 server = Orthanc(dicomweb=web).start()
-for entry in series.values():
-    for path in entry["paths"]:
+for name, entry in series.items():
+    for path in entry["paths"] if name != "RLE" else []:  # the RLE angiogram arrives later
         server.upload(path)
 print("Orthanc %s up with %d instances after %.1f s" % (
     "with DICOMweb" if web else "(DIMSE)", sum(len(e["paths"]) for e in series.values()), time.time() - started))
@@ -114,6 +114,14 @@ def cache_state(cache, uid):
 # The server answers, and every uploaded series is listed with its patient and study.
 cache = os.path.join(work, "cache")
 a = archive(cache)
+uids, messages = found(a)
+everything_else = {e["uid"] for n, e in series.items() if n != "RLE"}
+checks.expect(uids == everything_else, "the first search lists what the server holds")
+# A series that arrives later shows after Refresh; the same question is not asked again before.
+server.upload(series["RLE"]["paths"][0])
+uids, messages = found(a)
+checks.expect(uids == everything_else, "the same keys give the answers already had")
+a.Refresh = 1
 uids, messages = found(a)
 status = a.GetPropertyValue("ServerStatus")
 checks.expect(("C-ECHO" if not web else "QIDO-RS") in status, "the server status says it answered: %r" % status)
