@@ -6,6 +6,7 @@ gives; it reports progress, honours cancel, leaves no half series in the cache w
 stops mid-transfer or a series fails the reader's checks, and names the fix for a wrong AE title,
 an unreachable server and a query that matches nothing."""
 import argparse
+import atexit
 import glob
 import os
 import shutil
@@ -31,6 +32,7 @@ load_plugin(args.plugin, globals())
 checks = Checks()
 web = args.transport == "DICOMweb"
 work = tempfile.mkdtemp(prefix="af_archive_")
+atexit.register(shutil.rmtree, work, True)  # also when a check raises before the end
 started = time.time()
 
 series = write_test_studies(os.path.join(work, "files"))

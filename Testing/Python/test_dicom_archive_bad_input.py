@@ -1,6 +1,7 @@
 """The DICOM Archive source refuses every bad setting before it talks to a server, with a message
 that names the property and the fix, an empty output and no crash; an address where nothing
 listens is reported as unreachable within the timeout."""
+import shutil
 import socket
 import tempfile
 import threading
@@ -93,5 +94,6 @@ for properties in (dict(DICOMPort=port),
     Delete(made[0])
     made.clear()
 silent.close()
+shutil.rmtree(cache, ignore_errors=True)
 
 checks.finish()
