@@ -523,7 +523,7 @@ int vtkAFDICOMArchive::RequestInformation(vtkInformation*, vtkInformationVector*
   };
   const auto fail = [&](const std::string& message)
   {
-    vtkErrorMacro("DICOM Archive: " << message);
+    vtkAFErrorMacro("DICOM Archive", message);
     in.Error = message;
     announceNothing();
     return 0;
@@ -612,7 +612,7 @@ int vtkAFDICOMArchive::RequestData(vtkInformation*, vtkInformationVector**,
     output->Initialize();
     if (!in.Error.empty() && in.Error != "retrieval canceled")
     {
-      vtkErrorMacro("DICOM Archive: " << in.Error);
+      vtkAFErrorMacro("DICOM Archive", in.Error);
       return 0;
     }
     return 1; // query only, or canceled: an empty image
