@@ -238,6 +238,14 @@ AngiogramMetadataResult ParseAngiogramSidecar(const std::string& text, const std
       "; fix the syntax (an object of keys such as \"pixel_spacing_mm\": [0.3, 0.3])";
     return result;
   }
+  catch (const Json::out_of_range&)
+  {
+    // A number beyond a double's range (1e999): the parser refuses it before any key is read.
+    result.Ok = false;
+    result.Error = Quote(name) + " holds a number too large for a double (such as 1e999); write " +
+      "finite values";
+    return result;
+  }
   try
   {
     if (!root.is_object())

@@ -500,6 +500,13 @@ FiducialSet ParseFiducialMarkupsJson(const std::string& text, const std::string&
     }
     return Failure(set, name, FileError(line, "not valid JSON; fix the syntax"));
   }
+  catch (const Json::out_of_range&)
+  {
+    // A number beyond a double's range (1e999): the parser refuses it before any key is read.
+    return Failure(set, name,
+                   FileError(0, "a number is too large for a double (such as 1e999); write "
+                                "finite coordinates"));
+  }
   try
   {
     if (!root.is_object() || !root.contains("markups") || !root["markups"].is_array() ||

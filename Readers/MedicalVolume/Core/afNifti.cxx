@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <memory>
+#include <new>
 #include <sstream>
 
 namespace af
@@ -231,7 +233,9 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
   const std::int64_t rank = out.Dim[0];
   if (rank < 1 || rank > 7)
   {
-    msg << "dim[0] must be 1..7, got " << rank;
+    error = "'" + path + "': dim[0] must be 1..7, got " + std::to_string(rank) +
+      "; the header is corrupt";
+    return false; // the loops below index dim[] by it
   }
   for (int i = 1; msg.str().empty() && i <= rank; ++i)
   {
@@ -396,60 +400,95 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
       std::to_string(offset);
     return false;
   }
-  std::vector<unsigned char> raw(static_cast<std::size_t>(count * bytes));
-  const std::int64_t got = ReadFully(file.get(), raw.data(), count * bytes);
-  if (got < count * bytes)
+  // An uncompressed file must hold what the header declares before anything is allocated; a
+  // compressed one is read in chunks, so that memory grows only with the data that arrives.
+  const std::int64_t needed = count * bytes;
+  std::error_code sizeError;
+  const bool compressed = gzdirect(file.get()) == 0;
+  const std::uintmax_t fileSize = std::filesystem::file_size(dataPath, sizeError);
+  if (!compressed && !sizeError && static_cast<double>(fileSize) < double(offset) + double(needed))
   {
-    error = "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
-      std::to_string(count * bytes) + " bytes of voxel data, the file holds " + std::to_string(got);
+    error = "'" + dataPath + "' is truncated: its header (dim[1..4] " + std::to_string(h.Dim[1]) +
+      " x " + std::to_string(h.Dim[2]) + " x " + std::to_string(h.Dim[3]) + " x " +
+      std::to_string(h.Dim[4]) + ", datatype " + std::to_string(h.DataType) + ", vox_offset " +
+      std::to_string(h.VoxOffset) + ") declares " + std::to_string(needed) +
+      " bytes for time point " + std::to_string(volume) + " at byte " + std::to_string(offset) +
+      ", the file holds " + std::to_string(fileSize) + " bytes";
     return false;
   }
-  voxels.resize(static_cast<std::size_t>(count));
+  voxels.clear();
+  try
+  {
+    voxels.reserve(static_cast<std::size_t>(count)); // address space only, touched as filled
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "'" + dataPath + "' declares " + std::to_string(count) +
+      " voxels, more than this machine's memory can hold";
+    return false;
+  }
   const bool swap = h.SwapBytes;
-  const auto convert = [&](auto tag)
+  const auto convert = [&](auto tag, const unsigned char* raw, std::int64_t n)
   {
     using T = decltype(tag);
-    for (std::int64_t n = 0; n < count; ++n)
+    for (std::int64_t q = 0; q < n; ++q)
     {
-      voxels[n] =
-        static_cast<float>(Get<T>(raw.data(), static_cast<std::size_t>(n * sizeof(T)), swap));
+      voxels.push_back(
+        static_cast<float>(Get<T>(raw, static_cast<std::size_t>(q * sizeof(T)), swap)));
     }
   };
-  switch (h.DataType)
+  constexpr std::int64_t ChunkVoxels = 1 << 22;
+  std::vector<unsigned char> raw(static_cast<std::size_t>(std::min(count, ChunkVoxels) * bytes));
+  for (std::int64_t done = 0; done < count;)
   {
-    case 2:
-      convert(std::uint8_t{});
-      break;
-    case 256:
-      convert(std::int8_t{});
-      break;
-    case 4:
-      convert(std::int16_t{});
-      break;
-    case 512:
-      convert(std::uint16_t{});
-      break;
-    case 8:
-      convert(std::int32_t{});
-      break;
-    case 768:
-      convert(std::uint32_t{});
-      break;
-    case 16:
-      convert(float{});
-      break;
-    case 64:
-      convert(double{});
-      break;
-    case 1024:
-      convert(std::int64_t{});
-      break;
-    case 1280:
-      convert(std::uint64_t{});
-      break;
-    default:
-      error = "data type " + std::to_string(h.DataType) + " is not supported";
+    const std::int64_t n = std::min(ChunkVoxels, count - done);
+    const std::int64_t got = ReadFully(file.get(), raw.data(), n * bytes);
+    if (got < n * bytes)
+    {
+      error = "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
+        std::to_string(needed) + " bytes of voxel data, the file holds " +
+        std::to_string(done * bytes + std::max<std::int64_t>(got, 0));
+      voxels.clear();
+      voxels.shrink_to_fit();
       return false;
+    }
+    switch (h.DataType)
+    {
+      case 2:
+        convert(std::uint8_t{}, raw.data(), n);
+        break;
+      case 256:
+        convert(std::int8_t{}, raw.data(), n);
+        break;
+      case 4:
+        convert(std::int16_t{}, raw.data(), n);
+        break;
+      case 512:
+        convert(std::uint16_t{}, raw.data(), n);
+        break;
+      case 8:
+        convert(std::int32_t{}, raw.data(), n);
+        break;
+      case 768:
+        convert(std::uint32_t{}, raw.data(), n);
+        break;
+      case 16:
+        convert(float{}, raw.data(), n);
+        break;
+      case 64:
+        convert(double{}, raw.data(), n);
+        break;
+      case 1024:
+        convert(std::int64_t{}, raw.data(), n);
+        break;
+      case 1280:
+        convert(std::uint64_t{}, raw.data(), n);
+        break;
+      default:
+        error = "data type " + std::to_string(h.DataType) + " is not supported";
+        return false;
+    }
+    done += n;
   }
   if (std::isfinite(h.SclSlope) && h.SclSlope != 0.0 && std::isfinite(h.SclInter) &&
       !(h.SclSlope == 1.0 && h.SclInter == 0.0))

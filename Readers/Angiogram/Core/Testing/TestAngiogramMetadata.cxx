@@ -129,6 +129,19 @@ TEST(AngiogramSidecar, RefusesMalformedJsonNamingTheLine)
   EXPECT_NE(r.Error.find("angio.png.json"), std::string::npos) << r.Error;
 }
 
+TEST(AngiogramSidecar, RefusesANumberBeyondADoubleInsteadOfAborting)
+{
+  // The parser throws a range error for 1e999, not a syntax error: it once escaped the reader.
+  for (const char* text : { R"({"source_to_detector_mm": 1e999})", R"({"pixel_spacing_mm": [-1e999, 0.3]})",
+                            R"({"projection_matrix": [[1e400, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1]]})" })
+  {
+    const auto r = Parse(text);
+    ASSERT_FALSE(r.Ok) << text;
+    EXPECT_NE(r.Error.find("too large for a double"), std::string::npos) << r.Error;
+    EXPECT_NE(r.Error.find("angio.png.json"), std::string::npos) << r.Error;
+  }
+}
+
 TEST(AngiogramSidecar, RefusesBadValuesNamingTheKey)
 {
   const std::pair<const char*, const char*> cases[] = {

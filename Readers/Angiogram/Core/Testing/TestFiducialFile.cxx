@@ -240,6 +240,14 @@ TEST(FiducialMarkupsJson, RefusesMalformedFiles)
               "coordinateUnits");
 }
 
+TEST(FiducialMarkupsJson, RefusesANumberBeyondADoubleInsteadOfAborting)
+{
+  ExpectError(ParseFiducialMarkupsJson(
+                R"({"markups": [{"controlPoints": [{"label": "A", "position": [1e999, 2, 3]}]}]})",
+                "m.mrk.json"),
+              "too large for a double");
+}
+
 TEST(FiducialFile, ChoosesTheParserByName)
 {
   EXPECT_EQ(FiducialFormatFromName("a/b.FCSV"), FiducialFormat::Fcsv);

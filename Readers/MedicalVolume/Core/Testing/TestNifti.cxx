@@ -285,4 +285,72 @@ TEST(Nifti, BadFilesFailWithWhatIsWrong)
   fails(text, "not a NIfTI");
   fails(::testing::TempDir() + "missing.nii", "cannot open");
 }
+
+TEST(Nifti, AHostileRankOrADeclaredSizeBeyondTheFileIsRefusedBeforeAnythingIsAllocated)
+{
+  NiftiHeader h;
+  NiftiGeometry g;
+  std::vector<float> v;
+  std::string error;
+  // dim[0] far outside 1..7 (it once indexed dim[] out of bounds).
+  for (const std::int16_t rank : { std::int16_t(-13565), std::int16_t(0), std::int16_t(8),
+                                   std::int16_t(32767) })
+  {
+    Nifti1Writer badRank(2, 2, 2);
+    badRank.Put<std::int16_t>(40, rank);
+    badRank.SetVoxels(Ramp(8));
+    error.clear();
+    EXPECT_FALSE(Read(badRank.Write("rank.nii"), h, g, v, error));
+    EXPECT_NE(error.find("dim[0] must be 1..7, got " + std::to_string(rank)), std::string::npos)
+      << error;
+  }
+  // 16384 x 16384 x 16 int16 voxels (8 GiB) declared by a file of a few kilobytes: refused by
+  // the file's length, not after allocating them.
+  Nifti1Writer liar(16384, 16384, 16);
+  liar.SetVoxels(Ramp(2048));
+  error.clear();
+  ASSERT_TRUE(ReadNiftiHeader(liar.Write("liar.nii"), h, error)) << error;
+  EXPECT_FALSE(ReadNiftiVolume(::testing::TempDir() + "liar.nii", h, 0, v, error));
+  EXPECT_NE(error.find("declares 8589934592 bytes"), std::string::npos) << error;
+  EXPECT_NE(error.find("dim[1..4] 16384 x 16384 x 16 x 1"), std::string::npos) << error;
+  EXPECT_EQ(v.capacity(), 0u);
+  // Compressed, the same lie is found when the data ends, with only what arrived held (or, on a
+  // machine whose memory cannot even be reserved for it, at once).
+  ASSERT_TRUE(ReadNiftiHeader(liar.Write("liar.nii.gz", true), h, error)) << error;
+  EXPECT_FALSE(ReadNiftiVolume(::testing::TempDir() + "liar.nii.gz", h, 0, v, error));
+  EXPECT_TRUE(error.find("truncated") != std::string::npos &&
+                error.find("the file holds 4096") != std::string::npos ||
+              error.find("more than this machine's memory") != std::string::npos)
+    << error;
+  EXPECT_TRUE(v.empty());
+}
+
+TEST(Nifti, AVolumeOfSeveralChunksReadsExactly)
+{
+  // 4.5 million voxels: more than one read chunk of the reader.
+  const int nx = 300, ny = 250, nz = 60;
+  Nifti1Writer big(nx, ny, nz);
+  std::vector<std::int16_t> values(static_cast<std::size_t>(nx) * ny * nz);
+  for (std::size_t n = 0; n < values.size(); ++n)
+  {
+    values[n] = static_cast<std::int16_t>((n * 7919) % 65536 - 32768);
+  }
+  big.SetVoxels(values);
+  for (const bool compress : { false, true })
+  {
+    NiftiHeader h;
+    NiftiGeometry g;
+    std::vector<float> v;
+    std::string error;
+    ASSERT_TRUE(Read(big.Write(compress ? "big.nii.gz" : "big.nii", compress), h, g, v, error))
+      << error;
+    ASSERT_EQ(v.size(), values.size());
+    std::size_t wrong = 0;
+    for (std::size_t n = 0; n < values.size(); ++n)
+    {
+      wrong += v[n] != static_cast<float>(values[n]);
+    }
+    EXPECT_EQ(wrong, 0u);
+  }
+}
 } // namespace af
