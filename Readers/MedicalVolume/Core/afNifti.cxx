@@ -322,7 +322,19 @@ bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& e
     if (h.QFormCode > 0)
     {
       const double b = h.QuaternB, c = h.QuaternC, d = h.QuaternD;
-      const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
+      // (b, c, d) is the vector part of a unit quaternion: beyond unit length (allowing the
+      // header's float rounding) R would not be a rotation and would scale the spacing.
+      const double vectorPart = b * b + c * c + d * d;
+      if (!(vectorPart <= 1.0 + 1e-6))
+      {
+        std::ostringstream msg;
+        msg << "the qform quaternion (quatern_b, c, d) = (" << b << ", " << c << ", " << d
+            << ") has length " << std::sqrt(vectorPart)
+            << ", more than 1: it is not a rotation; fix the header (or set qform_code 0)";
+        error = msg.str();
+        return false;
+      }
+      const double a = std::sqrt(std::max(0.0, 1.0 - vectorPart));
       Mat3 R;
       R << a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
         2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b),
@@ -489,6 +501,16 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
         return false;
     }
     done += n;
+  }
+  if (std::isfinite(h.SclSlope) && h.SclSlope != 0.0 && !std::isfinite(h.SclInter))
+  {
+    // NIfTI scales by a finite, non-zero slope; an intercept that is not a number cannot be left
+    // out without shifting every value.
+    error = "'" + dataPath + "': scl_slope is " + std::to_string(h.SclSlope) + " but scl_inter is " +
+      std::to_string(h.SclInter) + "; the header is corrupt (fix scl_inter, or set scl_slope 0 for "
+      "unscaled values)";
+    voxels.clear();
+    return false;
   }
   if (std::isfinite(h.SclSlope) && h.SclSlope != 0.0 && std::isfinite(h.SclInter) &&
       !(h.SclSlope == 1.0 && h.SclInter == 0.0))

@@ -353,4 +353,44 @@ TEST(Nifti, AVolumeOfSeveralChunksReadsExactly)
     EXPECT_EQ(wrong, 0u);
   }
 }
+
+TEST(Nifti, AQuaternionLongerThanOneOrANanInterceptIsRefusedNotSilentlyUsed)
+{
+  NiftiHeader h;
+  NiftiGeometry g;
+  std::vector<float> v;
+  std::string error;
+  // |(b, c, d)| = 1.5: once read as a "rotation" that scaled the spacing by 2.4.
+  Nifti1Writer longQuaternion(2, 2, 2);
+  longQuaternion.Put<std::int16_t>(252, 1); // qform_code
+  longQuaternion.Put<float>(256, 0.9f);
+  longQuaternion.Put<float>(260, 0.9f);
+  longQuaternion.Put<float>(264, 0.9f);
+  longQuaternion.SetVoxels(Ramp(8));
+  EXPECT_FALSE(Read(longQuaternion.Write("quaternion.nii"), h, g, v, error));
+  EXPECT_NE(error.find("qform quaternion"), std::string::npos) << error;
+  // A unit quaternion in float precision is a rotation.
+  Nifti1Writer unitQuaternion(2, 2, 2);
+  unitQuaternion.Put<std::int16_t>(252, 1);
+  unitQuaternion.Put<float>(264, 1.0f); // 180 degrees about z
+  unitQuaternion.SetVoxels(Ramp(8));
+  error.clear();
+  ASSERT_TRUE(Read(unitQuaternion.Write("unit.nii"), h, g, v, error)) << error;
+
+  Nifti1Writer nanIntercept(2, 2, 2);
+  nanIntercept.Put<float>(112, 2.0f);
+  nanIntercept.Put<float>(116, std::numeric_limits<float>::quiet_NaN());
+  nanIntercept.SetVoxels(Ramp(8));
+  error.clear();
+  EXPECT_FALSE(Read(nanIntercept.Write("naninter.nii"), h, g, v, error));
+  EXPECT_NE(error.find("scl_inter"), std::string::npos) << error;
+  // A NaN or zero slope means "unscaled" in NIfTI, whatever the intercept.
+  Nifti1Writer unscaled(2, 2, 2);
+  unscaled.Put<float>(112, std::numeric_limits<float>::quiet_NaN());
+  unscaled.Put<float>(116, std::numeric_limits<float>::quiet_NaN());
+  unscaled.SetVoxels(Ramp(8));
+  error.clear();
+  ASSERT_TRUE(Read(unscaled.Write("unscaled.nii"), h, g, v, error)) << error;
+  EXPECT_EQ(v[0], -4.0f);
+}
 } // namespace af
