@@ -1,4 +1,7 @@
-"""Measurements on AngioFusion outputs shared by the demo, the pvpython tests and the benchmarks."""
+"""Measurements on AngioFusion outputs, and the test data they are made on, shared by the demo, the
+pvpython tests and the benchmarks: images from numpy arrays (and back), labelled point sets (and
+back), camera tables, rotations. Tests and benchmarks import it from scripts/ (see
+Testing/Python/af_test_support.py)."""
 import math
 import os
 import plistlib
@@ -41,6 +44,89 @@ def source_of(data):
     source = TrivialProducer()
     source.GetClientSideObject().SetOutput(data)
     return source
+
+
+def image_from_array(values, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
+                     name="ImageScalars", dtype=None, dimensions=None):
+    """A vtkImageData with `values` as its point scalars `name`, copied (converted to `dtype` when
+    given): `values` (z, y, x), or (rows, columns) for a one-slice image, or flat with `dimensions`
+    (x, y, z); None gives the grid alone. Origin and spacing in mm; `direction` a 3x3 matrix whose
+    columns are the index axes (None: the identity)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    image = vtkImageData()
+    if dimensions is None:
+        dimensions = tuple(np.shape(values)[::-1]) + (1,) * (3 - np.ndim(values))
+    image.SetDimensions(*dimensions)
+    image.SetSpacing(*spacing)
+    image.SetOrigin(*origin)
+    if direction is not None:
+        image.SetDirectionMatrix(*np.asarray(direction, dtype=float).ravel())
+    if values is not None:
+        array = numpy_to_vtk(np.asarray(values, dtype=dtype).ravel(), deep=True)
+        array.SetName(name)
+        image.GetPointData().SetScalars(array)
+    return image
+
+
+def volume_array(image, name=None):
+    """An image's point array `name` (None: its scalars) as (z, y, x[, components]), not copied."""
+    w, h, s = image.GetDimensions()
+    data = image.GetPointData()
+    values = vtk_to_numpy(data.GetScalars() if name is None else data.GetArray(name))
+    return values.reshape((s, h, w) + values.shape[1:])
+
+
+def sample_positions(image):
+    """Scanner positions (mm) of an image's samples, (z, y, x, 3): origin + D (index * spacing)."""
+    w, h, s = image.GetDimensions()
+    d = image.GetDirectionMatrix()
+    direction = np.array([[d.GetElement(r, c) for c in range(3)] for r in range(3)])
+    k, j, i = np.mgrid[0:s, 0:h, 0:w]
+    return np.array(image.GetOrigin()) + (np.stack([i, j, k], axis=-1) * np.array(image.GetSpacing())) @ direction.T
+
+
+def labelled_points(points, labels=None):
+    """A vtkPolyData of points (double precision) and their "Label" string array, as the filters
+    that pair points by label expect: `points` a {label: (x, y, z)} dict, or positions with
+    `labels` beside them (None: no "Label" array)."""
+    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    if isinstance(points, dict):
+        points, labels = list(points.values()), list(points.keys())
+    poly = vtkPolyData()
+    p = vtkPoints()
+    p.SetDataTypeToDouble()
+    for x in points:
+        p.InsertNextPoint(*x)
+    poly.SetPoints(p)
+    if labels is not None:
+        names = vtkStringArray()
+        names.SetName("Label")
+        for label in labels:
+            names.InsertNextValue(label)
+        poly.GetPointData().AddArray(names)
+    return poly
+
+
+def labelled_point_source(points, labels=None):
+    """labelled_points(points, labels) as a pipeline source (a TrivialProducer)."""
+    return source_of(labelled_points(points, labels))
+
+
+def points_by_label(poly):
+    """{label: (x, y, z) as numpy} of a point set with a "Label" string array."""
+    labels = poly.GetPointData().GetAbstractArray("Label")
+    return {labels.GetValue(i): np.array(poly.GetPoint(i)) for i in range(poly.GetNumberOfPoints())}
+
+
+def rotation_xyz(ax, ay, az):
+    """R = Rz Ry Rx of angles about x, y and z in degrees (the phantom's FrameRotation convention)."""
+    ax, ay, az = [math.radians(a) for a in (ax, ay, az)]
+    rx = np.array([[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]])
+    ry = np.array([[math.cos(ay), 0, math.sin(ay)], [0, 1, 0], [-math.sin(ay), 0, math.cos(ay)]])
+    rz = np.array([[math.cos(az), -math.sin(az), 0], [math.sin(az), math.cos(az), 0], [0, 0, 1]])
+    return rz @ ry @ rx
 
 
 def black_view(width, height=None):
@@ -245,20 +331,12 @@ def insert_rods(values, spacing, scanner_from_frame, localizers, value, samples=
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
-def centred_head_ct_image(dtype=np.float32):
-    """The head CT as a vtkImageData centred on its own origin (array "ImageScalars" of `dtype`),
+def centred_head_ct_image(dtype=np.float32, name="ImageScalars"):
+    """The head CT as a vtkImageData centred on its own origin (point array `name` of `dtype`),
     with its spacing (x, y, z) mm and HU (z, y, x)."""
-    from vtkmodules.util.numpy_support import numpy_to_vtk
-    from vtkmodules.vtkCommonDataModel import vtkImageData
     hu, spacing = head_ct()
-    image = vtkImageData()
-    image.SetDimensions(hu.shape[2], hu.shape[1], hu.shape[0])
-    image.SetSpacing(spacing)
-    image.SetOrigin([-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)])
-    array = numpy_to_vtk(hu.ravel().astype(dtype), deep=1)
-    array.SetName("ImageScalars")
-    image.GetPointData().SetScalars(array)
-    return image, hu, spacing
+    origin = [-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)]
+    return image_from_array(hu, spacing, origin, name=name, dtype=dtype), hu, spacing
 
 
 def head_ct():

@@ -12,11 +12,10 @@ import platform
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from af_measure import (camera_table, field_matrix, head_ct, image_array, image_geometry, pellet_centroid_errors,
-                        pellets_from_truth, pose_error, source_of, write_png)
+from af_measure import (camera_table, centred_head_ct_image, field_matrix, image_array, image_geometry,
+                        pellet_centroid_errors, pellets_from_truth, pose_error, source_of, write_png)
 
 from paraview import servermanager
 from paraview.simple import *
@@ -240,14 +239,7 @@ def angiogram_rendering_demo(output, report):
         rgb_png(os.path.join(output, file), vtk_to_numpy(image.GetPointData().GetArray("Fused")).reshape(h, w, 3), report)
 
     # The real head CT (InVesalius Cranium) from a PA camera like the phantom's.
-    hu, spacing = head_ct()
-    image = vtkImageData()
-    image.SetDimensions(hu.shape[2], hu.shape[1], hu.shape[0])
-    image.SetSpacing(*spacing)
-    image.SetOrigin(*[-(hu.shape[2 - a] - 1) * spacing[a] / 2.0 for a in range(3)])
-    array = numpy_to_vtk(hu.ravel(), deep=1)
-    array.SetName("HU")
-    image.GetPointData().SetScalars(array)
+    image, _, _ = centred_head_ct_image(name="HU")
     head = source_of(image)
     K = np.array([[2500.0, 0, 255.5], [0, 2500.0, 255.5], [0, 0, 1]])
     R = np.array([[-1.0, 0, 0], [0, 0, -1.0], [0, -1.0, 0]])  # source posterior, rows head to feet

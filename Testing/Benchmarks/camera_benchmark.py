@@ -18,12 +18,11 @@ import sys
 import tempfile
 
 import numpy as np
-from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkPolyData
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 from af_measure import best_of, field_matrix, pellets_from_truth  # noqa: E402
+from af_measure import labelled_point_source as point_set, rotation_xyz as rotation  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -54,22 +53,6 @@ held_out = np.array([[10.0, 5.0, -20.0], [-40.0, 30.0, 25.0], [35.0, -50.0, 10.0
 def project(points):
     h = np.c_[points, np.ones(len(points))] @ P.T
     return h[:, :2] / h[:, 2:]
-
-
-def point_set(points, labels):
-    poly = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    a = vtkStringArray()
-    a.SetName("Label")
-    for label, x in zip(labels, points):
-        p.InsertNextPoint(*x)
-        a.InsertNextValue(label)
-    poly.SetPoints(p)
-    poly.GetPointData().AddArray(a)
-    producer = TrivialProducer()
-    producer.GetClientSideObject().SetOutput(poly)
-    return producer
 
 
 rng = np.random.default_rng(7)
@@ -130,14 +113,6 @@ for r in rows:
 
 
 # Model choice on randomised scenes: held-out error of Automatic, Pinhole and Projective.
-def rotation(rx, ry, rz):
-    cx, sx, cy, sy, cz, sz = (f(np.radians(a)) for a in (rx, ry, rz) for f in (np.cos, np.sin))
-    Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-    Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    return Rz @ Ry @ Rx
-
-
 def random_scene(rng, aspect):
     count = int(rng.integers(8, 31))
     noise = rng.uniform(0.1, 1.0)

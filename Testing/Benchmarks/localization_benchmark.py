@@ -11,14 +11,13 @@ import os
 import sys
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkPoints, vtkSMPTools, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPolyData
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkSMPTools, vtkStringArray
 from vtkmodules.vtkCommonTransforms import vtkLandmarkTransform
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import best_of, field_matrix, head_ct, insert_rods, pose_error  # noqa: E402
+from af_measure import best_of, field_matrix, head_ct, image_from_array, insert_rods, labelled_points, pose_error, source_of  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -95,18 +94,12 @@ scanner_from_frame[:3, :3] = rotation
 scanner_from_frame[:3, 3] = centre + [0.7, -0.4, 0.3]
 ct_rods = [l for l in model["localizers"] if "CT" in l["modalities"]]
 insert_rods(values, spacing, scanner_from_frame, ct_rods, 2200.0)
-real = vtkImageData()
-real.SetDimensions(values.shape[2], values.shape[1], values.shape[0])
-real.SetSpacing(*spacing)
-scalars = numpy_to_vtk(values.ravel(), deep=True)
-scalars.SetName("HU")
-real.GetPointData().SetScalars(scalars)
+real = image_from_array(values, spacing, name="HU")
 modality = vtkStringArray()
 modality.SetName("Modality")
 modality.InsertNextValue("CT")
 real.GetFieldData().AddArray(modality)
-producer = TrivialProducer()
-producer.GetClientSideObject().SetOutput(real)
+producer = source_of(real)
 seconds, residual, used, found, f = localize(producer, args.repeats, FrameModel="AngioFusionPhantom")
 report("head CT + phantom rods", real.GetDimensions(), seconds, residual, used, found,
        np.linalg.inv(scanner_from_frame))
@@ -121,19 +114,8 @@ keep = [i for i in range(pairs_source.GetNumberOfPoints()) if rod.GetValue(i) ==
 
 
 def labelled(points):
-    poly = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    labels = vtkStringArray()
-    labels.SetName("Label")
-    for n, i in enumerate(keep):
-        p.InsertNextPoint(*points[i])
-        labels.InsertNextValue("S%04d" % n)
-    poly.SetPoints(p)
-    poly.GetPointData().AddArray(labels)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(poly)
-    return source, p
+    poly = labelled_points([points[i] for i in keep], ["S%04d" % n for n in range(len(keep))])
+    return source_of(poly), poly.GetPoints()
 
 
 moving, moving_points = labelled(scanner)

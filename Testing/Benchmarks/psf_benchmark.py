@@ -21,7 +21,7 @@ import numpy as np
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 
-from af_measure import black_view, source_of  # noqa: E402
+from af_measure import black_view, image_from_array, source_of  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -87,10 +87,9 @@ for label, kernel, aa in SETTINGS:
 # Only") does not (halving the voxel scales its additive image by 0.67), so it is left out. The
 # image is read back in 8 bits. Both PSFs' profiles are made as the filter makes its own (the
 # samples within 1/8 px of the line through P X, in 1/8 px bins) and read by the same function.
-from vtkmodules.vtkCommonDataModel import vtkImageData  # noqa: E402
 from vtkmodules.vtkCommonTransforms import vtkTransform  # noqa: E402
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 SIZE, DISTANCE, BINS, RADIUS = 64, 750.0, 4, 4
 
@@ -141,13 +140,9 @@ def paraview_gpu_psf(rotation, count, seed=1):
     rng = np.random.default_rng(seed)
     R = grid_rotation(rotation)
     n = 9
-    image = vtkImageData()
-    image.SetDimensions(n, n, n)
     values = np.zeros(n ** 3, np.float32)
     values[(4 * n + 4) * n + 4] = 1.0
-    scalars = numpy_to_vtk(values)
-    scalars.SetName("voxel")
-    image.GetPointData().SetScalars(scalars)
+    image = image_from_array(values, name="voxel", dimensions=(n, n, n))
     source = source_of(image)
     view = black_view(SIZE)
     display = Show(source, view)

@@ -14,13 +14,12 @@ import sys
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, view_pixels  # noqa: E402
+from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, image_from_array, view_pixels  # noqa: E402
 from af_measure import source_of as producer  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
@@ -49,17 +48,6 @@ def camera_towards(centre, towards_source, down, distance=750.0, sid=1000.0, pix
 
 def table_camera(P):
     return producer(camera_table(P, (SIZE, SIZE)))
-
-
-def volume_image(values, spacing, origin):
-    image = vtkImageData()
-    image.SetDimensions(values.shape[2], values.shape[1], values.shape[0])
-    image.SetSpacing(*spacing)
-    image.SetOrigin(*origin)
-    a = numpy_to_vtk(values.ravel().astype(np.float32), deep=1)
-    a.SetName("ImageScalars")
-    image.GetPointData().SetScalars(a)
-    return image
 
 
 def tables(ctf, otf, lo, hi, n):
@@ -217,7 +205,7 @@ def error(image, ref):
 
 
 def run_case(name, values, spacing, origin, P, K, R, C, lo, hi):
-    volume_source = producer(volume_image(values, spacing, origin))
+    volume_source = producer(image_from_array(values, spacing, origin, dtype=np.float32))
     ctf = GetColorTransferFunction("ImageScalars")
     ctf.ApplyPreset("Black-Body Radiation", True)
     ctf.RescaleTransferFunction(lo, hi)

@@ -14,14 +14,15 @@ import os
 import sys
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
 from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkCommonMath import vtkMatrix4x4
 from vtkmodules.vtkImagingCore import vtkImageBSplineCoefficients, vtkImageBSplineInterpolator, vtkImageReslice
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
-from af_measure import best_of, head_ct  # noqa: E402
+from af_measure import best_of, head_ct, image_from_array, rotation_xyz, volume_array  # noqa: E402
+from af_measure import sample_positions as points_of  # noqa: E402
 
 from paraview.simple import *
 
@@ -30,23 +31,8 @@ TRANSFORM_KERNELS = ["Nearest", "Linear", "Cubic B-Spline", "Catmull-Rom"]
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
-def image(values, spacing, direction=np.eye(3), origin=(0.0, 0.0, 0.0)):
-    img = vtkImageData()
-    img.SetDimensions(values.shape[2], values.shape[1], values.shape[0])
-    img.SetSpacing(*spacing)
-    img.SetOrigin(*origin)
-    img.SetDirectionMatrix(*np.asarray(direction).ravel())
-    array = numpy_to_vtk(values.ravel(), deep=True)
-    array.SetName("Intensity")
-    img.GetPointData().SetScalars(array)
-    return img
-
-
-def points_of(img):
-    w, h, s = img.GetDimensions()
-    d = np.array([[img.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
-    k, j, i = np.mgrid[0:s, 0:h, 0:w]
-    return np.array(img.GetOrigin()) + (np.stack([i, j, k], axis=-1) * np.array(img.GetSpacing())) @ d.T
+def image(values, spacing, direction=None):
+    return image_from_array(values, spacing, direction=direction, name="Intensity")
 
 
 def field(p):
@@ -56,8 +42,7 @@ def field(p):
 
 
 def error(img, margin):
-    w, h, s = img.GetDimensions()
-    values = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(s, h, w)
+    values = volume_array(img)
     e = np.abs(values - field(points_of(img)))[margin:-margin, margin:-margin, margin:-margin]
     return e.max(), math.sqrt((e ** 2).mean())
 
@@ -102,20 +87,11 @@ def reslice(source_image, reference, mode, repeats, axes=None):
     return seconds, copy
 
 
-def rotation_xyz(ax, ay, az):
-    """R = Rz Ry Rx, degrees."""
-    ax, ay, az = [math.radians(a) for a in (ax, ay, az)]
-    rx = np.array([[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]])
-    ry = np.array([[math.cos(ay), 0, math.sin(ay)], [0, 1, 0], [-math.sin(ay), 0, math.cos(ay)]])
-    rz = np.array([[math.cos(az), -math.sin(az), 0], [math.sin(az), math.cos(az), 0], [0, 0, 1]])
-    return rz @ ry @ rx
-
-
 def mapped_error(img, moving_from_fixed, margin):
     """Max and RMS |resampled - field(MovingFromFixed x)| where x maps at least `margin` voxels
     inside the (same, axis-aligned) grid."""
     w, h, s = img.GetDimensions()
-    values = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(s, h, w)
+    values = volume_array(img)
     mapped = points_of(img) @ moving_from_fixed[:3, :3].T + moving_from_fixed[:3, 3]
     index = (mapped - np.array(img.GetOrigin())) / np.array(img.GetSpacing())
     keep = np.all((index >= margin) & (index <= np.array([w, h, s]) - 1 - margin), axis=-1)

@@ -7,6 +7,7 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 
 from af_measure import field_matrix as matrix  # noqa: E402  (re-exported for the tests)
+from af_measure import labelled_point_source  # noqa: E402,F401  (re-exported for the tests)
 from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 
 
@@ -60,24 +61,3 @@ def captured_messages(action):
         vtkOutputWindow.SetInstance(original)
         original.UnRegister(None)
     return window.GetOutput()
-
-
-def labelled_point_source(points):
-    """A TrivialProducer of a vtkPolyData with one point per {label: (x, y, z)} entry and its
-    "Label" string array, as the filters that pair points by label expect."""
-    from paraview.simple import TrivialProducer
-    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    poly = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    labels = vtkStringArray()
-    labels.SetName("Label")
-    for label, x in points.items():
-        p.InsertNextPoint(*x)
-        labels.InsertNextValue(label)
-    poly.SetPoints(p)
-    poly.GetPointData().AddArray(labels)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(poly)
-    return source

@@ -12,7 +12,7 @@ import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import field_matrix
+from af_measure import field_matrix, points_by_label
 
 from paraview import servermanager
 from paraview.simple import *
@@ -77,8 +77,7 @@ for port, name in enumerate(VIEWS, start=1):
     # against where the angiogram shows it (the true projection).
     P_true = field_matrix(servermanager.Fetch(phantom, idx=port).GetFieldData(), "ProjectionMatrix", 3, 4)
     project = lambda M, X: (lambda h: h[:2] / h[2])(M @ np.r_[X, 1.0])
-    model = {pellets.GetPointData().GetAbstractArray("Label").GetValue(i): np.array(pellets.GetPoint(i))
-             for i in range(pellets.GetNumberOfPoints())}
+    model = points_by_label(pellets)
     offsets = [np.linalg.norm(project(P_hat, X) - project(P_true, X)) for X in list(joints.values()) + list(model.values())]
     print("%s: %d joints and pellets, largest |P_hat X - P X| %.3f px" % (name, len(offsets), builtins.max(offsets)))
     checks.expect(builtins.max(offsets) < 0.25, "%s: every joint and pellet lands within 0.25 px of the angiogram's (%.3f)"

@@ -4,10 +4,10 @@ or nonsensical input with a message."""
 import math
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_measure import image_from_array, source_of  # noqa: E402
 
 from paraview import servermanager
 from paraview.simple import *
@@ -32,17 +32,7 @@ def field(points):
 
 
 def make_image(dims, origin, spacing, direction, values):
-    image = vtkImageData()
-    image.SetDimensions(*dims)
-    image.SetOrigin(*origin)
-    image.SetSpacing(*spacing)
-    image.SetDirectionMatrix(*direction.ravel())
-    array = numpy_to_vtk(values.ravel().astype(np.float32), deep=True)
-    array.SetName("Intensity")
-    image.GetPointData().SetScalars(array)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(image)
-    return source
+    return source_of(image_from_array(values, spacing, origin, direction, "Intensity", np.float32, dims))
 
 
 k, j, i = np.mgrid[0:dims[2], 0:dims[1], 0:dims[0]]

@@ -1,14 +1,12 @@
 """Landmark Registration pairs labelled points, recovers a known transform, maps targets with their
 predicted error, agrees with VTK's vtkLandmarkTransform on noisy pairs, and refuses bad input."""
-import math
-
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonTransforms import vtkLandmarkTransform
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_measure import labelled_point_source as point_set, rotation_xyz as rotation  # noqa: E402
 
 from paraview import servermanager
 from paraview.simple import *
@@ -16,32 +14,6 @@ from paraview.simple import *
 args = parse_args()
 load_plugin(args.plugin, globals())
 checks = Checks()
-
-
-def point_set(points, labels=None):
-    poly = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    for x in points:
-        p.InsertNextPoint(*x)
-    poly.SetPoints(p)
-    if labels is not None:
-        a = vtkStringArray()
-        a.SetName("Label")
-        for label in labels:
-            a.InsertNextValue(label)
-        poly.GetPointData().AddArray(a)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(poly)
-    return source
-
-
-def rotation(ax, ay, az):
-    ax, ay, az = [math.radians(a) for a in (ax, ay, az)]
-    rx = np.array([[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]])
-    ry = np.array([[math.cos(ay), 0, math.sin(ay)], [0, 1, 0], [-math.sin(ay), 0, math.cos(ay)]])
-    rz = np.array([[math.cos(az), -math.sin(az), 0], [math.sin(az), math.cos(az), 0], [0, 0, 1]])
-    return rz @ ry @ rx
 
 
 rng = np.random.default_rng(5)

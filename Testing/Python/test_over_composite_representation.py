@@ -13,7 +13,7 @@ import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import black_view, camera_table, source_of, view_pixels
+from af_measure import black_view, camera_table, image_from_array, source_of, view_pixels
 
 from paraview import servermanager
 from paraview.simple import *
@@ -278,17 +278,10 @@ checks.expect("perspective" in text, "a parallel camera: the message says so (%r
 
 # A volume with a non-finite spacing, in the view's own camera: a message that says what to fix,
 # nothing drawn, no crash.
-from vtkmodules.util.numpy_support import numpy_to_vtk  # noqa: E402
-from vtkmodules.vtkCommonDataModel import vtkImageData  # noqa: E402
-
 view.CameraParallelProjection = 0
 Hide(ct, view)
-broken = vtkImageData()
-broken.SetDimensions(20, 20, 20)
-broken.SetSpacing(1.0, float("nan"), 1.0)
-values = numpy_to_vtk(np.linspace(0.0, 1.0, 8000).astype(np.float32), deep=1)
-values.SetName("Intensity")
-broken.GetPointData().SetScalars(values)
+broken = image_from_array(np.linspace(0.0, 1.0, 8000).astype(np.float32), (1.0, float("nan"), 1.0),
+                          name="Intensity", dimensions=(20, 20, 20))
 shown = Show(source_of(broken), view)
 shown.SetRepresentationType("Over Composite")
 ColorBy(shown, ("POINTS", "Intensity"))

@@ -7,11 +7,10 @@ import builtins
 
 import numpy as np
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import camera_table, field_matrix, source_of as producer
+from af_measure import camera_table, field_matrix, image_from_array, source_of as producer
 
 from paraview import servermanager
 from paraview.simple import *
@@ -37,15 +36,9 @@ phantom = StereotacticPhantom(Modality="CT", NumberOfSlices=40, SliceSpacing=3.0
 P = field_matrix(servermanager.Fetch(phantom, idx=1).GetFieldData(), "ProjectionMatrix", 3, 4)
 
 # 1. One voxel of 1 near the frame centre: the additive image's centroid is P X of its centre.
-voxel = vtkImageData()
-voxel.SetDimensions(21, 21, 21)
-voxel.SetSpacing(1.0, 1.0, 1.0)
-voxel.SetOrigin(-10.3, -9.7, -10.1)
 values = np.zeros(21 ** 3, dtype=np.float32)
 values[13 * 441 + 8 * 21 + 11] = 1.0
-array = numpy_to_vtk(values, deep=1)
-array.SetName("Voxel")
-voxel.GetPointData().SetScalars(array)
+voxel = image_from_array(values, (1.0, 1.0, 1.0), (-10.3, -9.7, -10.1), name="Voxel", dimensions=(21, 21, 21))
 centre = np.array([-10.3 + 11, -9.7 + 8, -10.1 + 13])
 pyramid = PerspectivePyramid(Input=producer(voxel), Camera=table_camera(P), Interpolation="Cubic B-Spline",
                              SliceSpacing=0.25, FillWithMinimum=1)

@@ -6,11 +6,10 @@ handled; bad input is refused with a message."""
 import math
 
 import numpy as np
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkStringArray
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import field_matrix
+from af_measure import field_matrix, labelled_points, source_of
 
 from paraview import servermanager
 from paraview.simple import *
@@ -70,17 +69,7 @@ def project(P, X):
 
 def view_points(name, P, pixels, matrix=True, labelled=True):
     """A TrivialProducer of 2D points (u, v, 0) with "Label", ProjectionMatrix and ViewName."""
-    poly = vtkPolyData()
-    points = vtkPoints()
-    points.SetDataTypeToDouble()
-    labels = vtkStringArray()
-    labels.SetName("Label")
-    for label, (u, v) in pixels.items():
-        points.InsertNextPoint(u, v, 0.0)
-        labels.InsertNextValue(label)
-    poly.SetPoints(points)
-    if labelled:
-        poly.GetPointData().AddArray(labels)
+    poly = labelled_points([(u, v, 0.0) for u, v in pixels.values()], list(pixels) if labelled else None)
     if matrix:
         array = vtkDoubleArray()
         array.SetName("ProjectionMatrix")
@@ -91,9 +80,7 @@ def view_points(name, P, pixels, matrix=True, labelled=True):
     name_array.SetName("ViewName")
     name_array.InsertNextValue(name)
     poly.GetFieldData().AddArray(name_array)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(poly)
-    return source
+    return source_of(poly)
 
 
 def triangulate(cameras, points, names, rng=None, drop=None, **properties):

@@ -7,11 +7,9 @@ import builtins
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkPolyData
-from vtkmodules.vtkCommonCore import vtkPoints
 
 from af_test_support import Checks, captured_messages, load_plugin, parse_args
-from af_measure import field_matrix, source_of
+from af_measure import field_matrix, labelled_point_source
 
 from paraview import servermanager
 from paraview.simple import *
@@ -123,18 +121,7 @@ print("clearance from the label volume: %.3f mm (truth %.3f)" % (sv["Clearance, 
 checks.near(sv["Clearance, path axis to vessel wall (mm)"], expected, 1.0, "clearance from the vessel label volume (1x1x2 mm voxels)")
 
 # The entry and target as labelled points.
-points = vtkPoints()
-points.InsertNextPoint(*target)
-points.InsertNextPoint(*entry)
-poly = vtkPolyData()
-poly.SetPoints(points)
-from vtkmodules.vtkCommonCore import vtkStringArray
-labels = vtkStringArray()
-labels.SetName("Label")
-labels.InsertNextValue("Target")
-labels.InsertNextValue("Entry")
-poly.GetPointData().AddArray(labels)
-labelled = Trajectory(Points=source_of(poly), Vessels=OutputPort(phantom, 5))
+labelled = Trajectory(Points=labelled_point_source({"Target": target, "Entry": entry}), Vessels=OutputPort(phantom, 5))
 checks.near(summary(labelled)["Clearance, path axis to vessel wall (mm)"], expected, 0.1,
             "entry and target from labelled points")
 

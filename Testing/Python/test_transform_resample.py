@@ -3,18 +3,19 @@ analytic field on oblique grids far from the origin, overlays two phantom scans 
 in different frame poses (CT on CT, MR on CT) from their true FrameFromScanner, takes the
 Landmark Registration's table on port 2, is timed and compared against vtkImageReslice in the
 same run, and refuses bad input with a message and an empty output."""
-import math
 
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPolyData, vtkTable
+from vtkmodules.vtkCommonCore import vtkDoubleArray
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkTable
 from vtkmodules.vtkCommonTransforms import vtkTransform
 from vtkmodules.vtkImagingCore import (vtkImageBSplineCoefficients, vtkImageBSplineInterpolator,
                                        vtkImageReslice)
 
 from af_test_support import Checks, captured_messages, load_plugin, matrix, parse_args
-from af_measure import best_of  # noqa: E402  (scripts/ is on the path once af_test_support is loaded)
+from af_measure import best_of, image_from_array, labelled_point_source  # noqa: E402  (scripts/ is on the path once af_test_support is loaded)
+from af_measure import rotation_xyz as rotation, sample_positions as grid_points, source_of as producer  # noqa: E402
+from af_measure import volume_array as scalars  # noqa: E402
 
 from paraview import servermanager
 from paraview.simple import *
@@ -24,53 +25,14 @@ load_plugin(args.plugin, globals())
 checks = Checks()
 
 
-def rotation(ax, ay, az):
-    """R = Rz Ry Rx, degrees (the phantom's FrameRotation convention)."""
-    ax, ay, az = [math.radians(a) for a in (ax, ay, az)]
-    rx = np.array([[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]])
-    ry = np.array([[math.cos(ay), 0, math.sin(ay)], [0, 1, 0], [-math.sin(ay), 0, math.cos(ay)]])
-    rz = np.array([[math.cos(az), -math.sin(az), 0], [math.sin(az), math.cos(az), 0], [0, 0, 1]])
-    return rz @ ry @ rx
-
-
 def rigid(R, t):
     m = np.eye(4)
     m[:3, :3], m[:3, 3] = R, t
     return m
 
 
-def producer(data):
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(data)
-    return source
-
-
-def make_image(dims, origin, spacing, direction, values=None, name="Intensity"):
-    image = vtkImageData()
-    image.SetDimensions(*dims)
-    image.SetOrigin(*origin)
-    image.SetSpacing(*spacing)
-    image.SetDirectionMatrix(*np.asarray(direction).ravel())
-    if values is not None:
-        array = numpy_to_vtk(np.ascontiguousarray(values, dtype=np.float32).ravel(), deep=True)
-        array.SetName(name)
-        image.GetPointData().SetScalars(array)
-    return image
-
-
-def grid_points(image):
-    """Physical positions (mm) of an image's samples, shape (nz, ny, nx, 3)."""
-    nx, ny, nz = image.GetDimensions()
-    D = np.array([[image.GetDirectionMatrix().GetElement(r, c) for c in range(3)] for r in range(3)])
-    k, j, i = np.mgrid[0:nz, 0:ny, 0:nx]
-    index = np.stack([i, j, k], axis=-1) * np.array(image.GetSpacing())
-    return np.array(image.GetOrigin()) + index @ D.T
-
-
-def scalars(image, name=None):
-    nx, ny, nz = image.GetDimensions()
-    array = image.GetPointData().GetArray(name) if name else image.GetPointData().GetScalars()
-    return vtk_to_numpy(array).reshape(nz, ny, nx)
+def make_image(dims, origin, spacing, direction, values=None):
+    return image_from_array(values, spacing, origin, direction, "Intensity", np.float32, dims)
 
 
 def apply(m, points):
@@ -291,16 +253,9 @@ checks.expect(agreement > 0.96, "labels agree in %.2f%% of the head" % (100 * ag
 
 def pellet_points(volume_proxy):
     table = servermanager.Fetch(volume_proxy, idx=5)
-    poly, points, labels = vtkPolyData(), vtkPoints(), vtkStringArray()
-    points.SetDataTypeToDouble()
-    labels.SetName("Label")
-    for row in range(table.GetNumberOfRows()):
-        if table.GetColumnByName("Kind").GetValue(row) == "Pellet":
-            points.InsertNextPoint(*[table.GetColumnByName(c).GetValue(row) for c in ("ScannerX", "ScannerY", "ScannerZ")])
-            labels.InsertNextValue(table.GetColumnByName("Label").GetValue(row))
-    poly.SetPoints(points)
-    poly.GetPointData().AddArray(labels)
-    return producer(poly)
+    rows = [row for row in range(table.GetNumberOfRows()) if table.GetColumnByName("Kind").GetValue(row) == "Pellet"]
+    return labelled_point_source([[table.GetColumnByName(c).GetValue(row) for c in ("ScannerX", "ScannerY", "ScannerZ")]
+                                  for row in rows], [table.GetColumnByName("Label").GetValue(row) for row in rows])
 
 
 registration = LandmarkRegistration(Input=pellet_points(ct_moving), Fixed=pellet_points(ct_fixed))
