@@ -40,6 +40,17 @@ class Checks:
         self.expect(abs(value - expected) <= tolerance,
                     "%s: %r differs from %r by more than %g" % (message, value, expected, tolerance))
 
+    def refused(self, read, cases):
+        """For each (path, expected text) of `cases`, read(path) -> (proxy, output, messages) reports
+        an error that contains the text and gives an empty output; the proxy is deleted."""
+        from paraview.simple import Delete
+        for path, expected in cases:
+            reader, data, messages = read(path)
+            name = os.path.basename(path)
+            self.expect(expected in messages, "%s: the error says %r; got %r" % (name, expected, messages[:300]))
+            self.expect(data.GetNumberOfPoints() == 0, "%s: no output" % name)
+            Delete(reader)
+
     def finish(self):
         # Views still alive when the interpreter exits break the GLX teardown under Xvfb.
         from paraview import simple
@@ -61,3 +72,32 @@ def captured_messages(action):
         vtkOutputWindow.SetInstance(original)
         original.UnRegister(None)
     return window.GetOutput()
+
+
+def made_with_messages(create, **properties):
+    """(proxy, its output fetched, what VTK printed meanwhile) of create(**properties) updated:
+    a reader's output and its errors for one file."""
+    from paraview import servermanager
+    made = []
+
+    def create_and_update():
+        made.append(create(**properties))
+        made[0].UpdatePipeline()
+    messages = captured_messages(create_and_update)
+    return made[0], servermanager.Fetch(made[0]), messages
+
+
+def undocumented_properties(proxies):
+    """The names of the properties a user sees (panel visibility not "never") that have no
+    documentation for the GUI, over all `proxies`."""
+    undocumented = []
+    for proxy in proxies:
+        iterator = proxy.NewPropertyIterator()
+        iterator.Begin()
+        while not iterator.IsAtEnd():
+            prop = iterator.GetProperty()
+            doc = prop.GetDocumentation()
+            if prop.GetPanelVisibility() != "never" and (doc is None or not doc.GetDescription().strip()):
+                undocumented.append(iterator.GetKey())
+            iterator.Next()
+    return undocumented

@@ -15,7 +15,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_dicom_writer import write_projection
 from af_image_writer import png_chunk, write_png, write_tiff
-from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_test_support import Checks, load_plugin, made_with_messages, parse_args
 
 from paraview import servermanager
 from paraview.simple import *
@@ -29,13 +29,7 @@ BRIGHT = (37, 11)  # (u, v): column 37, row 11 of the stored image
 
 
 def read(path, **properties):
-    made = []
-
-    def create_and_update():
-        made.append(AngiogramReader(FileName=path, **properties))
-        made[0].UpdatePipeline()
-    messages = captured_messages(create_and_update)
-    return made[0], servermanager.Fetch(made[0]), messages
+    return made_with_messages(AngiogramReader, FileName=path, **properties)
 
 
 def pixels(image):

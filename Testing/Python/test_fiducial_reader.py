@@ -9,7 +9,7 @@ import tempfile
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_test_support import Checks, load_plugin, made_with_messages, parse_args
 
 from paraview import servermanager
 from paraview.simple import *
@@ -58,13 +58,7 @@ def csv(points, header="label,x,y,z"):
 
 
 def read(path, **properties):
-    made = []
-
-    def create_and_update():
-        made.append(FiducialReader(FileName=path, **properties))
-        made[0].UpdatePipeline()
-    messages = captured_messages(create_and_update)
-    return made[0], servermanager.Fetch(made[0]), messages
+    return made_with_messages(FiducialReader, FileName=path, **properties)
 
 
 def contents(data):
@@ -150,11 +144,7 @@ cases = [
     (write("points.vtk", "not a fiducial file"), "name it .csv, .fcsv or .mrk.json"),
     (os.path.join(work, "absent.fcsv"), "does not exist"),
 ]
-for path, expected in cases:
-    reader, data, messages = read(path)
-    checks.expect(expected in messages, "%s: the error says %r; got %r" % (os.path.basename(path), expected, messages[:300]))
-    checks.expect(data.GetNumberOfPoints() == 0, "%s: no output" % os.path.basename(path))
-    Delete(reader)
+checks.refused(read, cases)
 
 shutil.rmtree(work, ignore_errors=True)
 checks.finish()

@@ -12,7 +12,7 @@ import numpy as np
 import pydicom
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from af_test_support import Checks, captured_messages, load_plugin, parse_args
+from af_test_support import Checks, captured_messages, load_plugin, made_with_messages, parse_args
 from af_dicom_writer import write_series
 
 from paraview import servermanager
@@ -28,14 +28,7 @@ PYDICOM = os.path.join(os.path.dirname(pydicom.__file__), "data", "test_files")
 
 
 def read(path, **properties):
-    made = []
-
-    def create_and_update():
-        made.append(MedicalVolumeReader(FileName=path, **properties))
-        made[0].UpdatePipeline()
-    messages = captured_messages(create_and_update)
-    image = servermanager.Fetch(made[0])
-    return made[0], image, messages
+    return made_with_messages(MedicalVolumeReader, FileName=path, **properties)
 
 
 def geometry(image):
@@ -194,11 +187,7 @@ cases = [
 ]
 os.makedirs(os.path.join(bad, "empty"))
 cases.append((os.path.join(bad, "empty"), "no DICOM image series"))
-for path, expected in cases:
-    reader, image, messages = read(path)
-    checks.expect(expected in messages, "%s: the error says %r; got %r" % (os.path.basename(path), expected, messages[:300]))
-    checks.expect(image.GetNumberOfPoints() == 0, "%s: no output" % os.path.basename(path))
-    Delete(reader)
+checks.refused(read, cases)
 
 shutil.rmtree(work, ignore_errors=True)
 checks.finish()

@@ -1,6 +1,6 @@
 """The plugin loads in pvpython, its proxies sit in the Stereotaxy category with documented
 properties, and the Python trace records them."""
-from af_test_support import Checks, load_plugin, parse_args
+from af_test_support import Checks, load_plugin, parse_args, undocumented_properties
 
 from paraview import servermanager, smtrace
 from paraview.simple import *
@@ -37,16 +37,7 @@ for name in ("GantryTiltCorrection", "IsotropicResample", "LandmarkRegistration"
     filters += [proxy] if proxy else []
 
 # Every property a user sees is documented in the GUI.
-undocumented = []
-for proxy in [prototype, reader] + filters:
-    iterator = proxy.NewPropertyIterator()
-    iterator.Begin()
-    while not iterator.IsAtEnd():
-        prop = iterator.GetProperty()
-        doc = prop.GetDocumentation()
-        if prop.GetPanelVisibility() != "never" and (doc is None or not doc.GetDescription().strip()):
-            undocumented.append(iterator.GetKey())
-        iterator.Next()
+undocumented = undocumented_properties([prototype, reader] + filters)
 checks.expect(not undocumented, "undocumented properties: %s" % undocumented)
 
 # The trace records the source and a changed property, so a GUI session can be replayed.

@@ -12,7 +12,7 @@ from vtkmodules.vtkCommonTransforms import vtkTransform
 from vtkmodules.vtkImagingCore import (vtkImageBSplineCoefficients, vtkImageBSplineInterpolator,
                                        vtkImageReslice)
 
-from af_test_support import Checks, captured_messages, load_plugin, matrix, parse_args
+from af_test_support import Checks, captured_messages, load_plugin, matrix, parse_args, undocumented_properties
 from af_measure import best_of, image_from_array, labelled_point_source  # noqa: E402  (scripts/ is on the path once af_test_support is loaded)
 from af_measure import rotation_xyz as rotation, sample_positions as grid_points, source_of as producer  # noqa: E402
 from af_measure import volume_array as scalars  # noqa: E402
@@ -306,15 +306,7 @@ prototype = servermanager.ProxyManager().GetPrototypeProxy("filters", "ResampleW
 menu = prototype.GetHints().FindNestedElementByName("ShowInMenu")
 checks.expect(menu is not None and menu.GetAttribute("category") == "Stereotaxy", "the filter is in Stereotaxy")
 checks.expect(prototype.GetXMLLabel() == "Resample With Transform", "its label is 'Resample With Transform'")
-undocumented = []
-iterator = prototype.NewPropertyIterator()
-iterator.Begin()
-while not iterator.IsAtEnd():
-    prop = iterator.GetProperty()
-    doc = prop.GetDocumentation()
-    if prop.GetPanelVisibility() != "never" and (doc is None or not doc.GetDescription().strip()):
-        undocumented.append(iterator.GetKey())
-    iterator.Next()
+undocumented = undocumented_properties([prototype])
 checks.expect(not undocumented, "undocumented properties: %s" % undocumented)
 smtrace.start_trace()
 traced = ResampleWithTransform(Input=moving_source, Reference=reference_source, Kernel="Catmull-Rom")
