@@ -329,6 +329,29 @@ def insert_rods(values, spacing, scanner_from_frame, localizers, value, samples=
 
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+PLUGIN = os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so")
+
+
+def benchmark_parser(render_help, plugin_required=False):
+    """An argument parser with the options every benchmark takes (./run bench passes both):
+    --plugin, the AngioFusion.so to load (by default the one built in build/, unless
+    `plugin_required`), and --render, a flag whose meaning there `render_help` says."""
+    import argparse
+    parser = argparse.ArgumentParser()
+    if plugin_required:
+        parser.add_argument("--plugin", required=True)
+    else:
+        parser.add_argument("--plugin", default=PLUGIN)
+    parser.add_argument("--render", action="store_true", help=render_help)
+    return parser
+
+
+def parse_and_load_plugin(parser, namespace):
+    """The parsed arguments, with AngioFusion loaded from --plugin into `namespace` (globals())."""
+    from paraview.simple import LoadPlugin
+    args = parser.parse_args()
+    LoadPlugin(args.plugin, remote=False, ns=namespace)
+    return args
 
 
 def centred_head_ct_image(dtype=np.float32, name="ImageScalars"):

@@ -10,7 +10,6 @@ A second table fits randomised C-arm scenes (8-30 markers on two plates, 0.1-1 p
 wide cones, nearly flat plates; square pixels, and a detector with pixels 4% taller) with Automatic,
 Pinhole and Projective, and prints each one's mean held-out error over the true model's.
 """
-import argparse
 import json
 import os
 import subprocess
@@ -21,19 +20,17 @@ import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, field_matrix, pellets_from_truth  # noqa: E402
 from af_measure import labelled_point_source as point_set, rotation_xyz as rotation  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("accepted for ./run bench; nothing here renders")
 parser.add_argument("--trials", type=int, default=100)
 parser.add_argument("--scenes", type=int, default=200, help="randomised C-arm scenes for the model-choice table")
-parser.add_argument("--render", action="store_true", help="accepted for ./run bench; nothing here renders")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 
 phantom = StereotacticPhantom(Modality="CT", SliceDimensions=[64, 64], NumberOfSlices=8)
 image = servermanager.Fetch(phantom, idx=1)

@@ -4,7 +4,6 @@ point-pair fit of the same sections timed beside VTK's vtkLandmarkTransform in t
 
 Run: pvpython Testing/Benchmarks/localization_benchmark.py [--repeats N]   (or ./run bench)
 """
-import argparse
 import json
 import math
 import os
@@ -17,17 +16,15 @@ from vtkmodules.vtkCommonTransforms import vtkLandmarkTransform
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, field_matrix, head_ct, image_from_array, insert_rods, labelled_points, pose_error, source_of  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("accepted for ./run bench; nothing here renders")
 parser.add_argument("--repeats", type=int, default=3)
-parser.add_argument("--render", action="store_true", help="accepted for ./run bench; nothing here renders")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 
 
 def localize(source, repeats, threads=2, **props):

@@ -9,7 +9,6 @@ run, for the warp's samples per second.
 
 Run: pvpython Testing/Benchmarks/new_view_benchmark.py [--repeats N]   (or ./run bench)
 """
-import argparse
 import os
 import sys
 import time
@@ -24,17 +23,15 @@ from vtkmodules.vtkImagingCore import vtkImageReslice
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, c_arm_camera, camera_table, centred_head_ct_image, field_matrix, source_of  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("(accepted for ./run bench)")
 parser.add_argument("--repeats", type=int, default=3)
-parser.add_argument("--render", action="store_true", help="(accepted for ./run bench)")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 SIZE = 512
 
 image, hu, spacing = centred_head_ct_image(np.int16)

@@ -10,7 +10,6 @@ compare with; the ratio column compares each setting with the default one, and t
 the phantom beside ParaView's own volume rendering of the same volume (the CPU ray caster at
 512 x 512), the step every later benchmark will be measured against.
 """
-import argparse
 import math
 import os
 import sys
@@ -21,6 +20,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, pellet_centroid_errors, pellets_from_truth
 
 from paraview import servermanager
@@ -38,12 +38,9 @@ def array(data, name):
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--plugin", required=True)
+    parser = benchmark_parser("also time ParaView's ray caster (needs a display)", plugin_required=True)
     parser.add_argument("--repeats", type=int, default=2)
-    parser.add_argument("--render", action="store_true", help="also time ParaView's ray caster (needs a display)")
-    args = parser.parse_args()
-    LoadPlugin(args.plugin, remote=False, ns=globals())
+    args = parse_and_load_plugin(parser, globals())
     print("threads: %d (%s backend)" % (vtkSMPTools.GetEstimatedNumberOfThreads(), vtkSMPTools.GetBackend()))
 
     # Angiograms.

@@ -11,7 +11,6 @@ alike: ParaView has no PSF measurement of its own.
 
 Run: pvpython Testing/Benchmarks/psf_benchmark.py   (or ./run bench)
 """
-import argparse
 import os
 import sys
 import time
@@ -21,17 +20,15 @@ import numpy as np
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import black_view, image_from_array, source_of  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
-parser.add_argument("--render", action="store_true", help="accepted for ./run bench; nothing here renders")
+parser = benchmark_parser("accepted for ./run bench; nothing here renders")
 parser.add_argument("--voxels", type=int, default=200)
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 
 
 def summary(proxy):

@@ -7,7 +7,6 @@ file). Prints time (best of N), the error against the reference, and the peak me
 Run: scripts/with-xvfb pvpython Testing/Benchmarks/rendering_benchmark.py
      [--repeats N] [--reference-samples 8] [--reference-cache DIR] [--render]   (or ./run bench)
 """
-import argparse
 import os
 import resource
 import sys
@@ -19,20 +18,18 @@ from vtkmodules.vtkCommonCore import vtkSMPTools
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, image_from_array, view_pixels  # noqa: E402
 from af_measure import source_of as producer  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("also time ParaView's mappers (needs a display)")
 parser.add_argument("--repeats", type=int, default=3)
 parser.add_argument("--reference-samples", type=int, default=8, help="reference samples per voxel along a ray")
-parser.add_argument("--render", action="store_true", help="also time ParaView's mappers (needs a display)")
 parser.add_argument("--reference-cache", help="keep the references here and reuse them (they take minutes)")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 SIZE = 512
 UNIT = 1.0  # mm: the opacity unit distance, ours and ParaView's
 

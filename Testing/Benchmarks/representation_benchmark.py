@@ -10,7 +10,6 @@ ParaView does while the camera is dragged), and the image's difference from Para
 Run: scripts/with-xvfb pvpython Testing/Benchmarks/representation_benchmark.py [--views N]
      (or ./run bench)
 """
-import argparse
 import os
 import sys
 import time
@@ -19,17 +18,15 @@ import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import black_view, centred_head_ct_image, source_of, view_pixels, write_png  # noqa: E402
 
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("(accepted for ./run bench; this benchmark always renders)")
 parser.add_argument("--views", type=int, default=6, help="camera positions of the orbit")
-parser.add_argument("--render", action="store_true", help="(accepted for ./run bench; this benchmark always renders)")
 parser.add_argument("--images", help="write each setting's first view here as PNG (to judge slice rings by eye)")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 SIZE = 512
 
 image, hu, spacing = centred_head_ct_image()

@@ -8,7 +8,6 @@ Time: the InVesalius head CT (256 x 256 x 108, 0.957 x 0.957 x 1.5 mm), best of 
 Error: a band-limited analytic field sampled on exactly the same grid (the CT has no ground truth),
 max and RMS |resampled - analytic| away from the borders, the field's amplitude being 1.
 """
-import argparse
 import math
 import os
 import sys
@@ -21,6 +20,7 @@ from vtkmodules.vtkCommonMath import vtkMatrix4x4
 from vtkmodules.vtkImagingCore import vtkImageBSplineCoefficients, vtkImageBSplineInterpolator, vtkImageReslice
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, head_ct, image_from_array, rotation_xyz, volume_array  # noqa: E402
 from af_measure import sample_positions as points_of  # noqa: E402
 
@@ -47,20 +47,26 @@ def error(img, margin):
     return e.max(), math.sqrt((e ** 2).mean())
 
 
+def timed_copy(first, last, repeats):
+    """(best wall time over `repeats` runs of `first` marked modified and `last` updated, a copy of
+    last's output image)."""
+    def once():
+        first.Modified()
+        last.Update()
+        return last.GetOutputDataObject(0)
+    seconds, out = best_of(once, repeats)
+    copy = vtkImageData()
+    copy.DeepCopy(out)
+    return seconds, copy
+
+
 def run_filter(proxy_factory, source_image, repeats, **props):
     producer = TrivialProducer()
     producer.GetClientSideObject().SetOutput(source_image)
     f = proxy_factory(Input=producer, **props)
 
     algorithm = f.GetClientSideObject()
-
-    def once():
-        algorithm.Modified()
-        algorithm.Update()
-        return algorithm.GetOutputDataObject(0)
-    seconds, out = best_of(once, repeats)
-    copy = vtkImageData()
-    copy.DeepCopy(out)
+    seconds, copy = timed_copy(algorithm, algorithm, repeats)
     Delete(f)
     Delete(producer)
     return seconds, copy
@@ -76,15 +82,7 @@ def reslice(source_image, reference, mode, repeats, axes=None):
         r.SetResliceAxes(axes)
     r.SetInterpolationMode(mode)
     r.SetBackgroundLevel(-1024)
-
-    def once():
-        r.Modified()
-        r.Update()
-        return r.GetOutput()
-    seconds, out = best_of(once, repeats)
-    copy = vtkImageData()
-    copy.DeepCopy(out)
-    return seconds, copy
+    return timed_copy(r, r, repeats)
 
 
 def mapped_error(img, moving_from_fixed, margin):
@@ -113,15 +111,7 @@ def bspline_reslice(source_image, axes, repeats):
     r.SetResliceAxes(axes)
     r.SetInterpolator(interpolator)
     r.SetBackgroundLevel(-1024)
-
-    def once():
-        coefficients.Modified()
-        r.Update()
-        return r.GetOutput()
-    seconds, out = best_of(once, repeats)
-    copy = vtkImageData()
-    copy.DeepCopy(out)
-    return seconds, copy
+    return timed_copy(coefficients, r, repeats)
 
 
 def table(title, rows):
@@ -132,12 +122,9 @@ def table(title, rows):
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--plugin", required=True)
+    parser = benchmark_parser("ignored (no rendering here)", plugin_required=True)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--render", action="store_true", help="ignored (no rendering here)")
-    args = parser.parse_args()
-    LoadPlugin(args.plugin, remote=False, ns=globals())
+    args = parse_and_load_plugin(parser, globals())
     print("threads: %d (%s backend)" % (vtkSMPTools.GetEstimatedNumberOfThreads(), vtkSMPTools.GetBackend()))
     hu, spacing = head_ct()
     shape = hu.shape
