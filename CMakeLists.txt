@@ -55,6 +55,8 @@ endfunction ()
 # VTK-free cores (namespace af). They come first so the plugin's modules and the tests can link them.
 add_subdirectory(Filters/Common/Core)
 add_subdirectory(Filters/Phantom/Core)
+# Readers/Common: the readers' shared DICOM core (afDicom) and their shared ITK bridge (afDicomItk).
+add_subdirectory(Readers/Common)
 add_subdirectory(Readers/MedicalVolume/Core)
 add_subdirectory(Readers/Angiogram/Core)
 add_subdirectory(Filters/Resample/Core)

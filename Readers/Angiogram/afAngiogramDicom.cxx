@@ -1,14 +1,12 @@
 #include "afAngiogramDicom.h"
 
 #include "afDicomScan.h"
+#include "afDicomTag.h"
 
 #include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
-#include <itkMetaDataObject.h>
 
 #include <algorithm>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <new>
 #include <sstream>
@@ -17,27 +15,6 @@ namespace af
 {
 namespace
 {
-std::string Tag(const itk::MetaDataDictionary& dictionary, const char* key)
-{
-  std::string value;
-  itk::ExposeMetaData<std::string>(dictionary, key, value);
-  // DICOM pads strings with spaces (and UIDs with a NUL).
-  while (!value.empty() && (value.back() == ' ' || value.back() == '\0'))
-  {
-    value.pop_back();
-  }
-  const std::size_t first = value.find_first_not_of(' ');
-  return first == std::string::npos ? std::string() : value.substr(first);
-}
-
-double TagNumber(const itk::MetaDataDictionary& dictionary, const char* key, double fallback)
-{
-  std::istringstream in(Tag(dictionary, key));
-  double value = fallback;
-  in >> value;
-  return in.fail() ? fallback : value;
-}
-
 /// GDCM prints its warnings and errors to std::cerr; keep them for our messages instead, for as
 /// long as this lives (then GDCM prints to std::cerr again, its default).
 class GdcmMessages
@@ -105,13 +82,6 @@ bool IsProjectionRadiograph(const std::string& sopClassUid, const std::string& m
     }
   }
   return false;
-}
-
-bool LooksLikeDicomFile(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  char magic[132] = {};
-  return in.read(magic, 132) && std::memcmp(magic + 128, "DICM", 4) == 0;
 }
 
 bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, std::string& error)
@@ -194,7 +164,7 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
   if (!h.Compressed)
   {
     const double pixels = double(h.Columns) * h.Rows * h.Frames;
-    const double needed = pixels * TagNumber(d, "0028|0100", 16.0) / 8.0;
+    const double needed = pixels * DicomTagNumber(d, "0028|0100", 16.0) / 8.0;
     if (available + 1 < needed)
     {
       std::ostringstream msg;
@@ -207,19 +177,19 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
   using Component = itk::IOComponentEnum;
   const Component type = io->GetComponentType();
   h.FitsUnsigned16 = type == Component::UCHAR || type == Component::USHORT;
-  h.Modality = Tag(d, "0008|0060");
-  h.SopClassUid = Tag(d, "0008|0016");
-  h.PhotometricInterpretation = Tag(d, "0028|0004");
+  h.Modality = DicomTag(d, "0008|0060");
+  h.SopClassUid = DicomTag(d, "0008|0016");
+  h.PhotometricInterpretation = DicomTag(d, "0028|0004");
   DicomAngiogramTags& t = h.Tags;
-  t.ImagerPixelSpacing = Tag(d, "0018|1164");
-  t.PixelSpacing = Tag(d, "0028|0030");
-  t.SourceToDetector = Tag(d, "0018|1110");
-  t.SourceToPatient = Tag(d, "0018|1111");
-  t.PrimaryAngle = Tag(d, "0018|1510");
-  t.SecondaryAngle = Tag(d, "0018|1511");
+  t.ImagerPixelSpacing = DicomTag(d, "0018|1164");
+  t.PixelSpacing = DicomTag(d, "0028|0030");
+  t.SourceToDetector = DicomTag(d, "0018|1110");
+  t.SourceToPatient = DicomTag(d, "0018|1111");
+  t.PrimaryAngle = DicomTag(d, "0018|1510");
+  t.SecondaryAngle = DicomTag(d, "0018|1511");
   t.Modality = h.Modality;
-  t.ViewPosition = Tag(d, "0018|5101");
-  if (h.Frames > 1 && (!Tag(d, "0018|1520").empty() || !Tag(d, "0018|1521").empty()))
+  t.ViewPosition = DicomTag(d, "0018|5101");
+  if (h.Frames > 1 && (!DicomTag(d, "0018|1520").empty() || !DicomTag(d, "0018|1521").empty()))
   {
     h.Warnings.push_back(name +
                          " changes its positioner angles from frame to frame (0018,1520/1521);"

@@ -2,10 +2,12 @@
  * @file afAngiogramDicom.h
  * @brief The ITK/GDCM side of reading a projection radiograph (XA, RF, CR, DX): header and frames.
  *
- * A file reaches GDCM only after AngioFusion's own header scan (afDicomScan.h) has read it up to
- * the pixel data and, for uncompressed data, found every pixel in the file: Debian's GDCM asserts
- * (aborts the process) on some malformed files. Kept free of Eigen on purpose: ITK 5.2 bundles its
- * own Eigen, which must not meet the system Eigen in one translation unit.
+ * A bridge file: it includes ITK and GDCM for vtkAFAngiogramReader, which does not. A file
+ * reaches GDCM only after AngioFusion's own header scan (Readers/Common/Core/afDicomScan.h, shared
+ * with the Medical Volume Reader) has read it up to the pixel data and, for uncompressed data,
+ * found every pixel in the file: Debian's GDCM asserts (aborts the process) on some malformed
+ * files. Kept free of Eigen on purpose: ITK 5.2 bundles its own Eigen, which must not meet the
+ * system Eigen in one translation unit.
  */
 #pragma once
 
@@ -25,9 +27,6 @@ struct AngiogramDicomHeader
   DicomAngiogramTags Tags;
   std::vector<std::string> Warnings; ///< what the reader cannot honour (per-frame angles, ...)
 };
-
-/// True when the file starts like a DICOM Part 10 file ("DICM" at byte 128).
-bool LooksLikeDicomFile(const std::string& path);
 
 /// True for the SOP classes this reader accepts (XA, XRF, CR, DX, secondary capture, and their
 /// enhanced and multi-frame variants); by modality (XA, RF, CR, DX) when the class is not given.

@@ -4,5 +4,6 @@ vtk_module_add_module(AngioFusion::MedicalVolume
   CLASSES vtkAFMedicalVolumeReader
   PRIVATE_HEADERS afDicomFiles.h afDicomSeries.h
   SOURCES afDicomFiles.cxx afDicomSeries.cxx)
-vtk_module_link(AngioFusion::MedicalVolume PRIVATE afMedicalVolume ${ITK_LIBRARIES})
+# afDicomItk (Readers/Common/) brings the DICOM header scan and the tag helper both readers share.
+vtk_module_link(AngioFusion::MedicalVolume PRIVATE afMedicalVolume afDicomItk ${ITK_LIBRARIES})
 vtk_module_include(AngioFusion::MedicalVolume PRIVATE ${ITK_INCLUDE_DIRS})

@@ -1,41 +1,18 @@
 #include "afDicomFiles.h"
 
 #include "afDicomScan.h"
+#include "afDicomTag.h"
 
 #include <itkGDCMImageIO.h>
 #include <itkImage.h>
 #include <itkImageFileReader.h>
-#include <itkMetaDataObject.h>
 
-#include <cstdint>
-#include <cstring>
-#include <fstream>
 #include <sstream>
 
 namespace af
 {
 namespace
 {
-std::string Tag(const itk::MetaDataDictionary& dictionary, const char* key)
-{
-  std::string value;
-  itk::ExposeMetaData<std::string>(dictionary, key, value);
-  // DICOM pads strings with spaces.
-  while (!value.empty() && (value.back() == ' ' || value.back() == '\0'))
-  {
-    value.pop_back();
-  }
-  return value;
-}
-
-double TagNumber(const itk::MetaDataDictionary& dictionary, const char* key, double fallback)
-{
-  std::istringstream in(Tag(dictionary, key));
-  double value = fallback;
-  in >> value;
-  return in.fail() ? fallback : value;
-}
-
 bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::string& error)
 {
   io = itk::GDCMImageIO::New();
@@ -73,7 +50,8 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
     {
       pixels *= io->GetDimensions(i);
     }
-    const double needed = pixels * TagNumber(io->GetMetaDataDictionary(), "0028|0100", 16.0) / 8.0;
+    const double needed =
+      pixels * DicomTagNumber(io->GetMetaDataDictionary(), "0028|0100", 16.0) / 8.0;
     if (available + 1 < needed)
     {
       std::ostringstream msg;
@@ -86,13 +64,6 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
   return true;
 }
 } // namespace
-
-bool LooksLikeDicom(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  char magic[132] = {};
-  return in.read(magic, 132) && std::memcmp(magic + 128, "DICM", 4) == 0;
-}
 
 bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
                      std::string& error)
@@ -122,7 +93,8 @@ bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& h, std::strin
   const auto& d = io->GetMetaDataDictionary();
   h = DicomFileHeader();
   h.File = file;
-  h.HasPositionAndOrientation = !Tag(d, "0020|0032").empty() && !Tag(d, "0020|0037").empty();
+  h.HasPositionAndOrientation =
+    !DicomTag(d, "0020|0032").empty() && !DicomTag(d, "0020|0037").empty();
   const unsigned int axes = std::min(3u, io->GetNumberOfDimensions());
   for (unsigned int i = 0; i < axes; ++i)
   {
@@ -135,12 +107,12 @@ bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& h, std::strin
       h.Direction[r][i] = axis[r];
     }
   }
-  h.SliceThickness = TagNumber(d, "0018|0050", 0.0);
-  h.Modality = Tag(d, "0008|0060");
-  h.SeriesDescription = Tag(d, "0008|103e");
-  h.SeriesInstanceUid = Tag(d, "0020|000e");
-  h.RescaleSlope = TagNumber(d, "0028|1053", 1.0);
-  h.RescaleIntercept = TagNumber(d, "0028|1052", 0.0);
+  h.SliceThickness = DicomTagNumber(d, "0018|0050", 0.0);
+  h.Modality = DicomTag(d, "0008|0060");
+  h.SeriesDescription = DicomTag(d, "0008|103e");
+  h.SeriesInstanceUid = DicomTag(d, "0020|000e");
+  h.RescaleSlope = DicomTagNumber(d, "0028|1053", 1.0);
+  h.RescaleIntercept = DicomTagNumber(d, "0028|1052", 0.0);
   return true;
 }
 

@@ -2,6 +2,9 @@
  * @file afDicomFiles.h
  * @brief The ITK/GDCM side of DICOM reading: series listing, per-file headers, pixel decoding.
  *
+ * A bridge file: it includes ITK and GDCM for vtkAFMedicalVolumeReader, which does not. The
+ * header scan and the "DICM" check it relies on are afDicom's (Readers/Common/Core/afDicomScan.h).
+ *
  * Kept free of Eigen on purpose: ITK 5.2 bundles its own Eigen, which must not meet the system
  * Eigen the rest of AngioFusion uses in one translation unit.
  */
@@ -46,7 +49,4 @@ bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& header, std::
 bool ReadDicomPixels(const std::vector<std::string>& files, std::size_t pixelsPerFrame,
                      std::vector<float>& voxels, std::string& error,
                      const std::function<bool(double)>& progress);
-
-/// True when the file starts like a DICOM Part 10 file ("DICM" at byte 128).
-bool LooksLikeDicom(const std::string& path);
 } // namespace af

@@ -1,5 +1,6 @@
 #include "vtkAFMedicalVolumeReader.h"
 
+#include "afDicomScan.h"
 #include "afDicomSeries.h"
 #include "afNifti.h"
 #include "vtkAFCommon.h"

@@ -163,6 +163,31 @@ TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
   EXPECT_FALSE(ScanDicomFile(::testing::TempDir() + "no_such.dcm", e, error));
 }
 
+TEST(DicomScan, TrimmingDropsPaddingAndLeadingSpacesButKeepsInnerOnes)
+{
+  EXPECT_EQ(TrimDicomText("CT "), "CT");
+  EXPECT_EQ(TrimDicomText(std::string("1.2.840.10008.5.1.4.1.1.12.1\0", 29)),
+            "1.2.840.10008.5.1.4.1.1.12.1");
+  EXPECT_EQ(TrimDicomText(" MONOCHROME1 "), "MONOCHROME1");
+  EXPECT_EQ(TrimDicomText("  head and neck  "), "head and neck");
+  EXPECT_EQ(TrimDicomText("0.2\\0.2 "), "0.2\\0.2");
+  EXPECT_EQ(TrimDicomText(std::string(" \0 ", 3)), "");
+  EXPECT_EQ(TrimDicomText("    "), "");
+  EXPECT_EQ(TrimDicomText(""), "");
+}
+
+TEST(DicomScan, OnlyFilesWithThePart10PreambleLookLikeDicom)
+{
+  EXPECT_TRUE(LooksLikeDicom(Image().Write("looks_ok.dcm")));
+  const std::string text = ::testing::TempDir() + "looks_text.dcm";
+  std::ofstream(text) << std::string(300, 'x');
+  EXPECT_FALSE(LooksLikeDicom(text));
+  const std::string shortFile = ::testing::TempDir() + "looks_short.dcm";
+  std::ofstream(shortFile) << "DICM";
+  EXPECT_FALSE(LooksLikeDicom(shortFile));
+  EXPECT_FALSE(LooksLikeDicom(::testing::TempDir() + "no_such.dcm"));
+}
+
 TEST(DicomScan, FolderGroupsImagesBySeries)
 {
   const std::string folder = ::testing::TempDir() + "scan_folder";

@@ -1,12 +1,15 @@
 /**
  * @file afDicomScan.h
- * @brief A small, defensive DICOM header scanner for listing a folder's series.
+ * @brief A small, defensive DICOM header scanner for listing a folder's series, and the DICOM
+ * string rule both readers share.
  *
  * Listing a folder must survive whatever else lies in it, so the scan does not hand every file to
  * a full DICOM toolkit: it reads a Part 10 file's meta group and data set up to the pixel data
  * (explicit or implicit VR, little or big endian, nested sequences of defined or undefined length),
  * with every length checked against the file, and keeps the few attributes that place an image.
  * Files it cannot read (no "DICM" preamble, deflated, truncated headers) are skipped, not fatal.
+ * The Medical Volume Reader lists folders with it; both it and the Angiogram Reader scan a file
+ * with it before GDCM sees the file (Debian's GDCM aborts the process on some malformed files).
  */
 #pragma once
 
@@ -16,6 +19,17 @@
 
 namespace af
 {
+/// A DICOM string value without its padding: trailing spaces and NULs (values are padded to an
+/// even length, UIDs with a NUL), and leading spaces. The one trimming rule of AngioFusion's
+/// readers, for the header scan and for the values ITK gives (afDicomTag.h). It suits every
+/// attribute they read: AE, CS, DS, IS, LO, SH and UI values, whose leading spaces DICOM (PS3.5
+/// 6.2) calls insignificant. Do not use it for ST, LT or UT text, whose leading spaces are
+/// significant.
+std::string TrimDicomText(std::string value);
+
+/// True when the file starts like a DICOM Part 10 file ("DICM" at byte 128).
+bool LooksLikeDicom(const std::string& path);
+
 struct DicomScanEntry
 {
   std::string File;

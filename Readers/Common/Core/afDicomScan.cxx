@@ -39,17 +39,7 @@ public:
   }
   std::string Text(std::size_t pos, std::size_t n) const
   {
-    std::string s(reinterpret_cast<const char*>(Bytes.data() + pos), n);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\0'))
-    {
-      s.pop_back();
-    }
-    std::size_t start = 0;
-    while (start < s.size() && s[start] == ' ')
-    {
-      ++start;
-    }
-    return s.substr(start);
+    return TrimDicomText(std::string(reinterpret_cast<const char*>(Bytes.data() + pos), n));
   }
 
 private:
@@ -253,6 +243,22 @@ struct Parser
   }
 };
 } // namespace
+
+std::string TrimDicomText(std::string value)
+{
+  while (!value.empty() && (value.back() == ' ' || value.back() == '\0'))
+  {
+    value.pop_back();
+  }
+  return value.substr(std::min(value.find_first_not_of(' '), value.size()));
+}
+
+bool LooksLikeDicom(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  char magic[132] = {};
+  return in.read(magic, 132) && std::memcmp(magic + 128, "DICM", 4) == 0;
+}
 
 bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error)
 {
