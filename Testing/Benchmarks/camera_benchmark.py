@@ -10,7 +10,6 @@ A second table fits randomised C-arm scenes (8-30 markers on two plates, 0.1-1 p
 wide cones, nearly flat plates; square pixels, and a detector with pixels 4% taller) with Automatic,
 Pinhole and Projective, and prints each one's mean held-out error over the true model's.
 """
-import argparse
 import json
 import os
 import subprocess
@@ -18,23 +17,20 @@ import sys
 import tempfile
 
 import numpy as np
-from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkPolyData
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
 from af_measure import best_of, field_matrix, pellets_from_truth  # noqa: E402
+from af_measure import labelled_point_source as point_set, rotation_xyz as rotation  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("accepted for ./run bench; nothing here renders")
 parser.add_argument("--trials", type=int, default=100)
 parser.add_argument("--scenes", type=int, default=200, help="randomised C-arm scenes for the model-choice table")
-parser.add_argument("--render", action="store_true", help="accepted for ./run bench; nothing here renders")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 
 phantom = StereotacticPhantom(Modality="CT", SliceDimensions=[64, 64], NumberOfSlices=8)
 image = servermanager.Fetch(phantom, idx=1)
@@ -54,22 +50,6 @@ held_out = np.array([[10.0, 5.0, -20.0], [-40.0, 30.0, 25.0], [35.0, -50.0, 10.0
 def project(points):
     h = np.c_[points, np.ones(len(points))] @ P.T
     return h[:, :2] / h[:, 2:]
-
-
-def point_set(points, labels):
-    poly = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    a = vtkStringArray()
-    a.SetName("Label")
-    for label, x in zip(labels, points):
-        p.InsertNextPoint(*x)
-        a.InsertNextValue(label)
-    poly.SetPoints(p)
-    poly.GetPointData().AddArray(a)
-    producer = TrivialProducer()
-    producer.GetClientSideObject().SetOutput(poly)
-    return producer
 
 
 rng = np.random.default_rng(7)
@@ -130,14 +110,6 @@ for r in rows:
 
 
 # Model choice on randomised scenes: held-out error of Automatic, Pinhole and Projective.
-def rotation(rx, ry, rz):
-    cx, sx, cy, sy, cz, sz = (f(np.radians(a)) for a in (rx, ry, rz) for f in (np.cos, np.sin))
-    Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-    Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    return Rz @ Ry @ Rx
-
-
 def random_scene(rng, aspect):
     count = int(rng.integers(8, 31))
     noise = rng.uniform(0.1, 1.0)

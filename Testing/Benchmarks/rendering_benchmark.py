@@ -7,33 +7,29 @@ file). Prints time (best of N), the error against the reference, and the peak me
 Run: scripts/with-xvfb pvpython Testing/Benchmarks/rendering_benchmark.py
      [--repeats N] [--reference-samples 8] [--reference-cache DIR] [--render]   (or ./run bench)
 """
-import argparse
 import os
 import resource
 import sys
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, view_pixels  # noqa: E402
+from af_measure import benchmark_parser, parse_and_load_plugin  # noqa: E402
+from af_measure import best_of, black_view, c_arm_camera, camera_table, head_ct, image_from_array, view_pixels  # noqa: E402
 from af_measure import source_of as producer  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", default=os.path.join(ROOT, "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"))
+parser = benchmark_parser("also time ParaView's mappers (needs a display)")
 parser.add_argument("--repeats", type=int, default=3)
 parser.add_argument("--reference-samples", type=int, default=8, help="reference samples per voxel along a ray")
-parser.add_argument("--render", action="store_true", help="also time ParaView's mappers (needs a display)")
 parser.add_argument("--reference-cache", help="keep the references here and reuse them (they take minutes)")
-args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
+args = parse_and_load_plugin(parser, globals())
 SIZE = 512
 UNIT = 1.0  # mm: the opacity unit distance, ours and ParaView's
 
@@ -49,17 +45,6 @@ def camera_towards(centre, towards_source, down, distance=750.0, sid=1000.0, pix
 
 def table_camera(P):
     return producer(camera_table(P, (SIZE, SIZE)))
-
-
-def volume_image(values, spacing, origin):
-    image = vtkImageData()
-    image.SetDimensions(values.shape[2], values.shape[1], values.shape[0])
-    image.SetSpacing(*spacing)
-    image.SetOrigin(*origin)
-    a = numpy_to_vtk(values.ravel().astype(np.float32), deep=1)
-    a.SetName("ImageScalars")
-    image.GetPointData().SetScalars(a)
-    return image
 
 
 def tables(ctf, otf, lo, hi, n):
@@ -217,7 +202,7 @@ def error(image, ref):
 
 
 def run_case(name, values, spacing, origin, P, K, R, C, lo, hi):
-    volume_source = producer(volume_image(values, spacing, origin))
+    volume_source = producer(image_from_array(values, spacing, origin, dtype=np.float32))
     ctf = GetColorTransferFunction("ImageScalars")
     ctf.ApplyPreset("Black-Body Radiation", True)
     ctf.RescaleTransferFunction(lo, hi)

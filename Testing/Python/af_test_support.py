@@ -7,6 +7,7 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 
 from af_measure import field_matrix as matrix  # noqa: E402  (re-exported for the tests)
+from af_measure import labelled_point_source  # noqa: E402,F401  (re-exported for the tests)
 from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 
 
@@ -39,6 +40,17 @@ class Checks:
         self.expect(abs(value - expected) <= tolerance,
                     "%s: %r differs from %r by more than %g" % (message, value, expected, tolerance))
 
+    def refused(self, read, cases):
+        """For each (path, expected text) of `cases`, read(path) -> (proxy, output, messages) reports
+        an error that contains the text and gives an empty output; the proxy is deleted."""
+        from paraview.simple import Delete
+        for path, expected in cases:
+            reader, data, messages = read(path)
+            name = os.path.basename(path)
+            self.expect(expected in messages, "%s: the error says %r; got %r" % (name, expected, messages[:300]))
+            self.expect(data.GetNumberOfPoints() == 0, "%s: no output" % name)
+            Delete(reader)
+
     def finish(self):
         # Views still alive when the interpreter exits break the GLX teardown under Xvfb.
         from paraview import simple
@@ -62,22 +74,30 @@ def captured_messages(action):
     return window.GetOutput()
 
 
-def labelled_point_source(points):
-    """A TrivialProducer of a vtkPolyData with one point per {label: (x, y, z)} entry and its
-    "Label" string array, as the filters that pair points by label expect."""
-    from paraview.simple import TrivialProducer
-    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    poly = vtkPolyData()
-    p = vtkPoints()
-    p.SetDataTypeToDouble()
-    labels = vtkStringArray()
-    labels.SetName("Label")
-    for label, x in points.items():
-        p.InsertNextPoint(*x)
-        labels.InsertNextValue(label)
-    poly.SetPoints(p)
-    poly.GetPointData().AddArray(labels)
-    source = TrivialProducer()
-    source.GetClientSideObject().SetOutput(poly)
-    return source
+def made_with_messages(create, **properties):
+    """(proxy, its output fetched, what VTK printed meanwhile) of create(**properties) updated:
+    a reader's output and its errors for one file."""
+    from paraview import servermanager
+    made = []
+
+    def create_and_update():
+        made.append(create(**properties))
+        made[0].UpdatePipeline()
+    messages = captured_messages(create_and_update)
+    return made[0], servermanager.Fetch(made[0]), messages
+
+
+def undocumented_properties(proxies):
+    """The names of the properties a user sees (panel visibility not "never") that have no
+    documentation for the GUI, over all `proxies`."""
+    undocumented = []
+    for proxy in proxies:
+        iterator = proxy.NewPropertyIterator()
+        iterator.Begin()
+        while not iterator.IsAtEnd():
+            prop = iterator.GetProperty()
+            doc = prop.GetDocumentation()
+            if prop.GetPanelVisibility() != "never" and (doc is None or not doc.GetDescription().strip()):
+                undocumented.append(iterator.GetKey())
+            iterator.Next()
+    return undocumented
