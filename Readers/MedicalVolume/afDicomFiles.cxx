@@ -7,7 +7,11 @@
 #include <itkImage.h>
 #include <itkImageFileReader.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
+#include <vector>
 
 namespace af
 {
@@ -63,6 +67,74 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
   }
   return true;
 }
+
+/// The numbers of a decimal-string attribute (backslash-separated); false when the attribute is
+/// present but a value is not a finite number. `values` is empty when it is absent.
+bool DecimalValues(const itk::MetaDataDictionary& d, const char* key, std::vector<double>& values)
+{
+  values.clear();
+  const std::string text = DicomTag(d, key);
+  std::size_t start = 0;
+  while (!text.empty() && start <= text.size())
+  {
+    const std::size_t end = std::min(text.find('\\', start), text.size());
+    const std::string item = TrimDicomText(text.substr(start, end - start));
+    char* stop = nullptr;
+    const double value = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || !std::isfinite(value))
+    {
+      return false;
+    }
+    values.push_back(value);
+    start = end + 1;
+  }
+  return true;
+}
+
+/// What is wrong with the attributes that place and scale a CT or MR slice, which ITK would
+/// otherwise replace silently (a spacing of 1 mm, an identity orientation, a slope of 1): "" when
+/// they are sound.
+std::string CheckPlacingAttributes(const itk::MetaDataDictionary& d, const std::string& file)
+{
+  const std::string where = " in '" + file + "'";
+  std::vector<double> v;
+  if (!DecimalValues(d, "0028|0030", v) || v.size() != 2 || !(v[0] > 0) || !(v[1] > 0))
+  {
+    return v.empty() && DicomTag(d, "0028|0030").empty()
+      ? "PixelSpacing (0028,0030) is missing" + where + ": the pixel size is unknown"
+      : "PixelSpacing (0028,0030) '" + DicomTag(d, "0028|0030") + "'" + where +
+        " is not two positive numbers (mm)";
+  }
+  const std::string orientation = DicomTag(d, "0020|0037");
+  if (!orientation.empty())
+  {
+    if (!DecimalValues(d, "0020|0037", v) || v.size() != 6)
+    {
+      return "ImageOrientationPatient (0020,0037) '" + orientation + "'" + where +
+        " is not six numbers";
+    }
+    const double rowNorm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double columnNorm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+    const double dot = v[0] * v[3] + v[1] * v[4] + v[2] * v[5];
+    if (std::abs(rowNorm - 1.0) > 1e-3 || std::abs(columnNorm - 1.0) > 1e-3 ||
+        std::abs(dot) > 1e-3)
+    {
+      return "ImageOrientationPatient (0020,0037) '" + orientation + "'" + where +
+        " is not two orthogonal unit vectors (row and column directions)";
+    }
+  }
+  if (!DecimalValues(d, "0028|1053", v) || (!v.empty() && (v.size() != 1 || v[0] == 0.0)))
+  {
+    return "RescaleSlope (0028,1053) '" + DicomTag(d, "0028|1053") + "'" + where +
+      " is not a finite, non-zero number: the stored values cannot be scaled";
+  }
+  if (!DecimalValues(d, "0028|1052", v) || v.size() > 1)
+  {
+    return "RescaleIntercept (0028,1052) '" + DicomTag(d, "0028|1052") + "'" + where +
+      " is not a finite number: the stored values cannot be scaled";
+  }
+  return "";
+}
 } // namespace
 
 bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
@@ -91,6 +163,12 @@ bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& h, std::strin
     return false;
   }
   const auto& d = io->GetMetaDataDictionary();
+  const std::string attributeProblem = CheckPlacingAttributes(d, file);
+  if (!attributeProblem.empty())
+  {
+    error = attributeProblem + "; fix the header or leave the file out of the series";
+    return false;
+  }
   h = DicomFileHeader();
   h.File = file;
   h.HasPositionAndOrientation =

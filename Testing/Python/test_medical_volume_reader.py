@@ -187,6 +187,30 @@ cases = [
 ]
 os.makedirs(os.path.join(bad, "empty"))
 cases.append((os.path.join(bad, "empty"), "no DICOM image series"))
+# Attributes ITK would silently replace (a spacing of 1 mm, an identity orientation, a slope of
+# 1, an intercept of 0): each is refused, naming the attribute.
+hostile = {
+    "slope_zero": ("RescaleSlope", "0", "RescaleSlope"),
+    "slope_nan": ("RescaleSlope", "NaN", "RescaleSlope"),
+    "intercept_nan": ("RescaleIntercept", "NaN", "RescaleIntercept"),
+    "spacing_zero": ("PixelSpacing", ["0", "0"], "PixelSpacing"),
+    "spacing_nan": ("PixelSpacing", ["NaN", "1"], "PixelSpacing"),
+    "spacing_missing": ("PixelSpacing", None, "PixelSpacing (0028,0030) is missing"),
+    "orientation_zero": ("ImageOrientationPatient", ["0"] * 6, "ImageOrientationPatient"),
+    "orientation_parallel": ("ImageOrientationPatient", ["1", "0", "0", "1", "0", "0"], "orthogonal unit"),
+    "orientation_nan": ("ImageOrientationPatient", ["NaN", "0", "0", "0", "1", "0"], "ImageOrientationPatient"),
+}
+for name, (keyword, value, expected) in hostile.items():
+    series = write_series(os.path.join(bad, name), volume[:3], [1, 0, 0], [0, 1, 0],
+                          [[0, 0, 2.0 * k] for k in range(3)], (1, 1))
+    for path in series:
+        ds = pydicom.dcmread(path)
+        if value is None:
+            delattr(ds, keyword)
+        else:
+            ds.data_element(keyword).value = value
+        ds.save_as(path)
+    cases.append((series[0], expected))
 checks.refused(read, cases)
 
 shutil.rmtree(work, ignore_errors=True)
