@@ -2,7 +2,10 @@
 
 #include "afAffineResample.h"
 #include "afFrameAcceptance.h"
+#include "afFrameGrid.h"
 #include "afFrameLocalization.h"
+#include "afLocalizationInputs.h"
+#include "afLocalizationReport.h"
 #include "afRodDetection.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
@@ -27,12 +30,24 @@
 #include <vtkStringArray.h>
 #include <vtkTable.h>
 
-#include <algorithm>
 #include <cmath>
-#include <map>
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFFrameLocalization);
+
+/// Every property and input of one run, read and checked once (ReadParams).
+struct vtkAFFrameLocalizationParams
+{
+  vtkImageData* Image = nullptr;
+  afvtk::VolumeInput Volume;
+  af::SliceStack Stack; ///< the volume's slices, scanner mm
+  af::FrameModel Model;
+  std::string Modality; ///< "CT" or "MR"
+  af::ModalityLocalizers Localizers;
+  double Threshold = 0.0;        ///< image units: the property, or the histogram's
+  std::string ThresholdRule;     ///< how the threshold was chosen, in words
+  std::vector<af::Vec3> Picked; ///< the picked rod sections, scanner mm (empty: detect them)
+};
 
 namespace
 {
@@ -45,26 +60,28 @@ std::string StringField(vtkDataObject* data, const char* name)
   return a && a->GetNumberOfValues() > 0 ? a->GetValue(0) : std::string();
 }
 
-/// The grid of frame axes that covers the model's localizers with a 10 mm margin.
-af::GridGeometry FrameAxesGrid(const af::FrameModel& model, double voxel)
+/// The frame model a FrameModel property names ("Automatic": the volume's field data).
+bool ReadModel(const std::string& name, const std::string& file, vtkDataObject* image,
+               af::FrameModel& model, std::string& error)
 {
-  af::Vec3 lo = af::Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const af::FrameLocalizer& l : model.Localizers)
+  if (name == "Automatic")
   {
-    for (const af::FrameRod& rod : l.Rods)
+    const std::string json = StringField(image, "FrameModel");
+    if (json.empty())
     {
-      lo = lo.cwiseMin(rod.Start).cwiseMin(rod.End);
-      hi = hi.cwiseMax(rod.Start).cwiseMax(rod.End);
+      error = "the volume names no frame model (field data \"FrameModel\"); choose the frame "
+              "model by name or from a file";
+      return false;
     }
+    if (!af::ParseFrameModel(json, model, error))
+    {
+      error = "the volume's frame model is invalid: " + error;
+      return false;
+    }
+    return true;
   }
-  af::GridGeometry grid;
-  grid.Spacing = af::Vec3::Constant(voxel);
-  grid.Origin = lo - af::Vec3::Constant(10.0);
-  for (int a = 0; a < 3; ++a)
-  {
-    grid.Dimensions[a] = static_cast<int>(std::ceil((hi[a] - lo[a] + 20.0) / voxel)) + 1;
-  }
-  return grid;
+  return name == "File" ? af::ReadFrameModelFile(file, model, error)
+                        : af::GetEmbeddedFrameModel(name, model, error);
 }
 
 void AddSummary(vtkFieldData* fd, const af::FrameLocalizationResult& r, const std::string& modality,
@@ -98,6 +115,108 @@ void AddSummary(vtkFieldData* fd, const af::FrameLocalizationResult& r, const st
     warnings += (warnings.empty() ? "" : "\n") + w;
   }
   afvtk::AddString(fd, "LocalizationWarnings", warnings);
+}
+
+/// Port 1: every section at its frame position, with what the localisation says of it.
+void WriteSections(const std::vector<af::RodPoint>& points, const af::FrameModel& model,
+                   const std::vector<af::SectionReport>& reports, vtkPolyData* sectionsOut)
+{
+  vtkNew<vtkPoints> framePoints;
+  framePoints->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkStringArray> labels, localizers, rods, excluded;
+  excluded->SetName("Excluded");
+  labels->SetName("Label");
+  localizers->SetName("Localizer");
+  rods->SetName("Rod");
+  vtkNew<vtkIntArray> sliceIds, used, assigned;
+  sliceIds->SetName("Slice");
+  used->SetName("Used");
+  assigned->SetName("Assigned");
+  vtkNew<vtkDoubleArray> scannerPositions, modelPositions, residuals;
+  scannerPositions->SetName("ScannerPosition");
+  scannerPositions->SetNumberOfComponents(3);
+  modelPositions->SetName("ModelPosition");
+  modelPositions->SetNumberOfComponents(3);
+  residuals->SetName("Residual");
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    const af::SectionReport& r = reports[i];
+    verts->InsertNextCell(1);
+    verts->InsertCellPoint(framePoints->InsertNextPoint(r.Frame.data()));
+    const bool isAssigned = r.Localizer >= 0;
+    const std::string name = isAssigned ? model.Localizers[r.Localizer].Name : "";
+    const std::string rod = isAssigned ? RodNames[r.Rod] : "";
+    labels->InsertNextValue(isAssigned ? name + "/" + rod : "");
+    localizers->InsertNextValue(name);
+    rods->InsertNextValue(rod);
+    sliceIds->InsertNextValue(points[i].Slice);
+    used->InsertNextValue(r.Used ? 1 : 0);
+    excluded->InsertNextValue(r.Excluded);
+    assigned->InsertNextValue(isAssigned ? 1 : 0);
+    scannerPositions->InsertNextTuple(points[i].Scanner.data());
+    modelPositions->InsertNextTuple(r.Model.data());
+    residuals->InsertNextValue(r.Residual);
+  }
+  sectionsOut->SetPoints(framePoints);
+  sectionsOut->SetVerts(verts);
+  vtkPointData* pd = sectionsOut->GetPointData();
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
+         labels, localizers, rods, sliceIds, used, excluded, assigned, scannerPositions,
+         modelPositions, residuals })
+  {
+    pd->AddArray(a);
+  }
+}
+
+/// Port 2: one row per slice holding sections, with the slice's own fit.
+void WriteSlices(const af::FrameLocalizationResult& result, vtkTable* slicesOut)
+{
+  vtkNew<vtkIntArray> sliceColumn, sectionColumn, usedColumn, hasColumn;
+  sliceColumn->SetName("Slice");
+  sectionColumn->SetName("Sections");
+  usedColumn->SetName("Used");
+  hasColumn->SetName("HasTransform");
+  vtkNew<vtkDoubleArray> rmsColumn, mmColumn, degColumn, translationColumn, matrixColumn;
+  rmsColumn->SetName("RMSResidual");
+  mmColumn->SetName("DeviationMm");
+  degColumn->SetName("DeviationDegrees");
+  translationColumn->SetName("Translation");
+  translationColumn->SetNumberOfComponents(3);
+  matrixColumn->SetName("FrameFromScanner");
+  matrixColumn->SetNumberOfComponents(16);
+  vtkNew<vtkIntArray> offRodColumn;
+  offRodColumn->SetName("OffRod");
+  const std::vector<int> offRod = af::OffRodPerSlice(result);
+  for (std::size_t row = 0; row < result.Slices.size(); ++row)
+  {
+    const af::SliceLocalization& s = result.Slices[row];
+    offRodColumn->InsertNextValue(offRod[row]);
+    sliceColumn->InsertNextValue(s.Slice);
+    sectionColumn->InsertNextValue(s.Sections);
+    usedColumn->InsertNextValue(s.Used);
+    hasColumn->InsertNextValue(s.HasTransform ? 1 : 0);
+    rmsColumn->InsertNextValue(s.Rms);
+    mmColumn->InsertNextValue(s.DeviationMm);
+    degColumn->InsertNextValue(s.DeviationDegrees);
+    const af::Vec3 t = s.FrameFromScanner.topRightCorner<3, 1>();
+    const double nan = std::nan("");
+    const double tuple[3] = { s.HasTransform ? t.x() : nan, s.HasTransform ? t.y() : nan,
+                              s.HasTransform ? t.z() : nan };
+    translationColumn->InsertNextTuple(tuple);
+    double m[16];
+    for (int r = 0; r < 16; ++r)
+    {
+      m[r] = s.HasTransform ? s.FrameFromScanner(r / 4, r % 4) : nan;
+    }
+    matrixColumn->InsertNextTuple(m);
+  }
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
+         sliceColumn, sectionColumn, usedColumn, offRodColumn, rmsColumn, hasColumn, mmColumn,
+         degColumn, translationColumn, matrixColumn })
+  {
+    slicesOut->AddColumn(a);
+  }
 }
 } // namespace
 
@@ -160,10 +279,10 @@ int vtkAFFrameLocalization::RequestInformation(vtkInformation*, vtkInformationVe
     const bool named = this->FrameModel == "File"
       ? af::ReadFrameModelFile(this->FrameModelFile, model, error)
       : af::GetEmbeddedFrameModel(this->FrameModel, model, error);
-    const double voxel = this->OutputSpacing > 0 ? this->OutputSpacing : grid.Spacing.minCoeff();
+    const double voxel = af::FrameAxesVoxel(this->OutputSpacing, grid.Spacing);
     if (named && !model.Localizers.empty() && std::isfinite(voxel) && voxel > 0)
     {
-      const af::GridGeometry frame = FrameAxesGrid(model, voxel);
+      const af::GridGeometry frame = af::FrameAxesGrid(model, voxel);
       afvtk::AnnounceVolume(out, frame.Dimensions.data(), frame.Origin, frame.Spacing,
                             frame.Direction);
       return 1;
@@ -191,415 +310,42 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
   slicesOut->Initialize();
   this->LocalizationInfo.clear();
 
-  // Check the properties.
-  if (!(this->OutlierFactor > 0) || !(this->CollinearityTolerance > 0) ||
-      !(this->MaxObliquity > 0 && this->MaxObliquity < 80) || !std::isfinite(this->Threshold) ||
-      !(this->OutputSpacing >= 0 && std::isfinite(this->OutputSpacing)))
-  {
-    vtkErrorMacro("Frame Localization: OutlierFactor and CollinearityTolerance must be positive, "
-                  "MaxObliquity between 0 and 80 degrees, Threshold finite and OutputSpacing 0 "
-                  "(automatic) or positive.");
-    return 0;
-  }
-
-  // Read the volume.
-  vtkImageData* image = vtkImageData::GetData(inputs[0]);
-  afvtk::VolumeInput volume;
-  std::string error = afvtk::ReadVolumeInput(image, nullptr, volume);
-  if (!error.empty())
-  {
-    vtkAFErrorMacro("Frame Localization", error);
-    return 0;
-  }
-  const int* dims = volume.Dimensions;
-  const af::Mat3 scannerFromIndex = volume.Direction * volume.Spacing.asDiagonal();
-  if (!scannerFromIndex.allFinite() || std::abs(scannerFromIndex.determinant()) < 1e-12)
-  {
-    vtkErrorMacro("Frame Localization: the volume's direction matrix is singular or not finite; "
-                  "fix the volume's geometry.");
-    return 0;
-  }
-
-  // The frame model.
-  af::FrameModel model;
-  if (this->FrameModel == "Automatic")
-  {
-    const std::string json = StringField(image, "FrameModel");
-    if (json.empty())
-    {
-      vtkErrorMacro("Frame Localization: the volume names no frame model (field data "
-                    "\"FrameModel\"); choose the frame model by name or from a file.");
-      return 0;
-    }
-    if (!af::ParseFrameModel(json, model, error))
-    {
-      vtkErrorMacro("Frame Localization: the volume's frame model is invalid: " << error << ".");
-      return 0;
-    }
-  }
-  else if (this->FrameModel == "File")
-  {
-    if (!af::ReadFrameModelFile(this->FrameModelFile, model, error))
-    {
-      vtkAFErrorMacro("Frame Localization", error);
-      return 0;
-    }
-  }
-  else if (!af::GetEmbeddedFrameModel(this->FrameModel, model, error))
-  {
-    vtkAFErrorMacro("Frame Localization", error);
-    return 0;
-  }
-
-  // The modality, its localizers and the threshold.
-  std::string modality = this->Modality == CT ? "CT" : this->Modality == MR ? "MR" : "";
-  if (modality.empty())
-  {
-    modality = StringField(image, "Modality");
-    if (modality.empty())
-    {
-      modality = volume.Minimum < -500.0 ? "CT" : "MR";
-    }
-    if (modality != "CT" && modality != "MR")
-    {
-      vtkErrorMacro("Frame Localization: the volume's modality is \""
-                    << modality << "\"; rods are found in CT or MR: set Modality.");
-      return 0;
-    }
-  }
-  af::FrameLocalizationParams params;
-  double rodDiameter = 0.0, rodAngle = 0.0;
-  for (std::size_t i = 0; i < model.Localizers.size(); ++i)
-  {
-    const af::FrameLocalizer& l = model.Localizers[i];
-    if (!l.UsedBy(modality))
-    {
-      continue;
-    }
-    params.Localizers.push_back(static_cast<int>(i));
-    rodDiameter = std::max(rodDiameter, l.RodDiameter);
-    const af::Vec3 up = (l.Rods[0].End - l.Rods[0].Start).normalized();
-    const af::Vec3 diagonal = (l.Rods[1].End - l.Rods[1].Start).normalized();
-    rodAngle =
-      std::max(rodAngle, af::Degrees(std::acos(std::min(1.0, std::abs(up.dot(diagonal))))));
-  }
-  if (params.Localizers.empty())
-  {
-    vtkErrorMacro("Frame Localization: frame model \""
-                  << model.Name << "\" has no N-localizer for " << modality
-                  << "; choose the frame model that was imaged.");
-    return 0;
-  }
-  double threshold = this->Threshold;
-  std::string rule = "set by the user";
-  const std::size_t count = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-  if (this->AutomaticThreshold &&
-      !af::AutomaticRodThreshold(volume.Data, count, modality, threshold, rule))
-  {
-    vtkErrorMacro("Frame Localization: the volume has a single value; there are no rods to find.");
-    return 0;
-  }
-
-  // Rod sections: picked on port 1, or found slice by slice.
+  // Read and check every property and input, find the rod sections, locate the frame.
+  vtkAFFrameLocalizationParams p;
   std::vector<af::RodPoint> points;
-  const af::Mat3 indexFromScanner = scannerFromIndex.inverse();
-  vtkPointSet* picked = vtkPointSet::GetData(inputs[1]);
-  const bool usePicked = picked && picked->GetNumberOfPoints() > 0;
-  if (usePicked)
-  {
-    for (vtkIdType i = 0; i < picked->GetNumberOfPoints(); ++i)
-    {
-      double x[3];
-      picked->GetPoint(i, x);
-      const af::Vec3 index = indexFromScanner * (af::Vec3(x) - volume.Origin);
-      const double k = std::round(index.z());
-      if (!index.allFinite() || std::abs(index.z() - k) > 0.25 || k < 0 || k >= dims[2])
-      {
-        vtkErrorMacro("Frame Localization: picked point "
-                      << i << " lies at slice index " << index.z()
-                      << ", not on a slice of the volume; pick the rod sections on "
-                         "the volume's slices.");
-        return 0;
-      }
-      points.push_back({ static_cast<int>(k), af::Vec3(x) });
-    }
-  }
-  else
-  {
-    af::RodDetectionParams detection;
-    detection.Threshold = threshold;
-    detection.RodDiameter = rodDiameter;
-    // The most oblique rod, tilted by up to MaxObliquity more, through one slice spacing.
-    const double steepest = af::Radians(std::min(80.0, rodAngle + this->MaxObliquity));
-    const double sliceStep =
-      std::abs((scannerFromIndex.col(2))
-                 .dot(scannerFromIndex.col(0).cross(scannerFromIndex.col(1)).normalized()));
-    detection.MaxLength = rodDiameter / std::cos(steepest) + sliceStep * std::tan(steepest);
-    const std::size_t sliceSize = static_cast<std::size_t>(dims[0]) * dims[1];
-    std::vector<std::vector<af::RodSection>> found(dims[2]);
-    const bool finished = afvtk::ParallelForWithProgress(
-      this, dims[2], 0.0, 0.8,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        for (vtkIdType k = begin; k < end; ++k)
-        {
-          const af::SliceImage slice{ volume.Data + k * sliceSize, dims[0], dims[1],
-                                      volume.Spacing.x(), volume.Spacing.y() };
-          found[k] = af::DetectRodSections(slice, detection);
-        }
-      });
-    if (!finished)
-    {
-      return 1;
-    }
-    for (int k = 0; k < dims[2]; ++k)
-    {
-      for (const af::RodSection& s : found[k])
-      {
-        points.push_back({ k, volume.Origin + scannerFromIndex * af::Vec3(s.I, s.J, k) });
-      }
-    }
-    if (points.empty())
-    {
-      vtkErrorMacro("Frame Localization: no rod sections found in any slice at threshold "
-                    << threshold << " (" << rule
-                    << "); check the modality and the threshold, "
-                       "and that the localizer rods are inside the volume.");
-      return 0;
-    }
-  }
-
-  // Locate the frame.
-  params.Model = static_cast<af::TransformModel>(this->TransformModel);
-  params.RejectOutliers = this->RejectOutliers;
-  params.OutlierFactor = this->OutlierFactor;
-  params.CollinearityTolerance = this->CollinearityTolerance;
-  params.MaxObliquityDegrees = this->MaxObliquity;
-  params.SliceSpacing = scannerFromIndex.col(2).norm();
-  // LPS scanner coordinates are patient coordinates: the frame's nominal orientation applies.
-  params.HasNominal = af::NominalFrameFromPatient(model, params.NominalFrameFromScanner);
-  params.HasStack = true;
-  params.RequireEverySlice = !usePicked;
-  params.Stack.Origin = volume.Origin;
-  params.Stack.ScannerFromIndex = scannerFromIndex;
-  params.Stack.Dimensions = { dims[0], dims[1], dims[2] };
   af::FrameLocalizationResult result;
-  if (!af::LocalizeFrame(points, model, params, result, error))
+  bool aborted = false;
+  std::string problem = this->ReadParams(inputs, p);
+  if (problem.empty())
   {
-    // The same sections may fit another shipped frame: name it.
-    const std::string better = af::SuggestFrameModel(points, modality, model.Name, params);
-    if (!better.empty())
-    {
-      error +=
-        "; this looks like " + af::FrameModelPhrase(better) + ": set FrameModel to " + better;
-    }
-    vtkAFErrorMacro("Frame Localization", error);
+    problem = this->FindSections(p, points, aborted);
+  }
+  if (problem.empty() && !aborted)
+  {
+    problem = this->Localize(p, points, result);
+  }
+  if (aborted)
+  {
+    return 1;
+  }
+  if (!problem.empty())
+  {
+    vtkAFErrorMacro("Frame Localization", problem);
     return 0;
   }
-  for (const std::string& w : result.Warnings)
-  {
-    vtkAFWarningMacro("Frame Localization", w);
-  }
-  const af::Mat4& frameFromScanner = result.FrameFromScanner;
   this->UpdateProgress(0.85);
 
-  // Port 0: the volume in frame coordinates.
-  if (this->OutputGeometry == REWRITE_GEOMETRY)
+  // Write the outputs: the volume, its sections, its slices, and the fit on each.
+  this->WriteVolume(p, result, volumeOut, aborted);
+  if (aborted)
   {
-    volumeOut->ShallowCopy(image);
-    const af::Mat3 frameFromIndex = frameFromScanner.topLeftCorner<3, 3>() * scannerFromIndex;
-    af::Vec3 spacing;
-    af::Mat3 direction;
-    for (int c = 0; c < 3; ++c)
-    {
-      spacing[c] = frameFromIndex.col(c).norm();
-      direction.col(c) = frameFromIndex.col(c) / spacing[c];
-    }
-    afvtk::SetImageGeometry(volumeOut, dims, af::TransformPoint(frameFromScanner, volume.Origin),
-                            spacing, direction);
+    volumeOut->Initialize();
+    return 1;
   }
-  else
-  {
-    const double voxel = this->OutputSpacing > 0 ? this->OutputSpacing : volume.Spacing.minCoeff();
-    const af::GridGeometry grid = FrameAxesGrid(model, voxel);
-    const std::size_t n =
-      static_cast<std::size_t>(grid.Dimensions[0]) * grid.Dimensions[1] * grid.Dimensions[2];
-    std::vector<float> coefficients(volume.Data, volume.Data + count);
-    int inDims[3] = { dims[0], dims[1], dims[2] };
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      const auto items = static_cast<vtkIdType>(af::PrefilterWorkItems(inDims, axis));
-      if (!afvtk::ParallelForWithProgress(this, items, 0.85, 0.85,
-                                          [&](vtkIdType b, vtkIdType e) {
-                                            af::BSplinePrefilterAxis(coefficients.data(), inDims,
-                                                                     axis, b, e);
-                                          }))
-      {
-        volumeOut->Initialize();
-        return 1;
-      }
-    }
-    vtkNew<vtkFloatArray> scalars;
-    scalars->SetName(volume.ArrayName.c_str());
-    scalars->SetNumberOfValues(static_cast<vtkIdType>(n));
-    const af::Mat4 scannerFromFrame = frameFromScanner.inverse();
-    const af::GridGeometry inputGrid = afvtk::GridOf(volume);
-    if (!afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(n), 0.85, 0.95,
-                                        [&](vtkIdType b, vtkIdType e)
-                                        {
-                                          af::ResampleAffine(coefficients.data(), inputGrid, grid,
-                                                             scannerFromFrame,
-                                                             af::Kernel::CubicBSpline,
-                                                             static_cast<float>(volume.Minimum), b,
-                                                             e, scalars->GetPointer(0));
-                                        }))
-    {
-      volumeOut->Initialize();
-      return 1;
-    }
-    afvtk::SetImageGeometry(volumeOut, grid.Dimensions.data(), grid.Origin, grid.Spacing,
-                            grid.Direction);
-    volumeOut->GetPointData()->SetScalars(scalars);
-    volumeOut->GetFieldData()->ShallowCopy(image->GetFieldData());
-  }
-
-  // Port 1: every section at its frame position.
-  vtkNew<vtkPoints> framePoints;
-  framePoints->SetDataTypeToDouble();
-  vtkNew<vtkCellArray> verts;
-  vtkNew<vtkStringArray> labels, localizers, rods, excluded;
-  excluded->SetName("Excluded");
-  labels->SetName("Label");
-  localizers->SetName("Localizer");
-  rods->SetName("Rod");
-  vtkNew<vtkIntArray> sliceIds, used, assigned;
-  sliceIds->SetName("Slice");
-  used->SetName("Used");
-  assigned->SetName("Assigned");
-  vtkNew<vtkDoubleArray> scannerPositions, modelPositions, residuals;
-  scannerPositions->SetName("ScannerPosition");
-  scannerPositions->SetNumberOfComponents(3);
-  modelPositions->SetName("ModelPosition");
-  modelPositions->SetNumberOfComponents(3);
-  residuals->SetName("Residual");
-  std::vector<double> pointResidual(points.size(), std::nan(""));
-  std::vector<int> pointUsed(points.size(), 0);
-  std::vector<std::string> pointExcluded(points.size());
-  std::vector<af::Vec3> pointModel(points.size(), af::Vec3::Constant(std::nan("")));
-  for (const af::NSection& s : result.Sections)
-  {
-    const af::FrameLocalizer& l = model.Localizers[s.Localizer];
-    const double gate = 0.5 * l.RodDiameter + this->CollinearityTolerance;
-    std::ostringstream why;
-    why.setf(std::ios::fixed);
-    why.precision(2);
-    if (s.OffRod)
-    {
-      why << "off its rod: a parallel-rod section " << s.RodDistance
-          << " mm from its rod, more than " << gate << " mm (radius + collinearity tolerance)";
-    }
-    else if (s.Outlier)
-    {
-      why << "outlier: diagonal residual " << s.Residual << " mm";
-    }
-    for (int r = 0; r < 3; ++r)
-    {
-      pointUsed[s.Points[r]] = s.Used ? 1 : 0;
-      pointExcluded[s.Points[r]] = why.str();
-      if (r == 1)
-      {
-        pointResidual[s.Points[r]] = s.Residual;
-        pointModel[s.Points[r]] = s.Frame;
-        continue;
-      }
-      // A parallel-rod section: its model position is the nearest point of its rod.
-      const af::Vec3 p = af::TransformPoint(frameFromScanner, points[s.Points[r]].Scanner);
-      const af::Vec3 u = (l.Rods[r].End - l.Rods[r].Start).normalized();
-      const af::Vec3 d = p - l.Rods[r].Start;
-      pointResidual[s.Points[r]] = (d - d.dot(u) * u).norm();
-      pointModel[s.Points[r]] = l.Rods[r].Start + d.dot(u) * u;
-    }
-  }
-  for (std::size_t i = 0; i < points.size(); ++i)
-  {
-    const af::Vec3 p = af::TransformPoint(frameFromScanner, points[i].Scanner);
-    verts->InsertNextCell(1);
-    verts->InsertCellPoint(framePoints->InsertNextPoint(p.data()));
-    const int l = result.PointLocalizer[i];
-    const std::string name = l >= 0 ? model.Localizers[l].Name : "";
-    const std::string rod = l >= 0 ? RodNames[result.PointRod[i]] : "";
-    labels->InsertNextValue(l >= 0 ? name + "/" + rod : "");
-    localizers->InsertNextValue(name);
-    rods->InsertNextValue(rod);
-    sliceIds->InsertNextValue(points[i].Slice);
-    used->InsertNextValue(pointUsed[i]);
-    excluded->InsertNextValue(l >= 0 ? pointExcluded[i] : "not assigned to a localizer");
-    assigned->InsertNextValue(l >= 0 ? 1 : 0);
-    scannerPositions->InsertNextTuple(points[i].Scanner.data());
-    modelPositions->InsertNextTuple(pointModel[i].data());
-    residuals->InsertNextValue(pointResidual[i]);
-  }
-  sectionsOut->SetPoints(framePoints);
-  sectionsOut->SetVerts(verts);
-  vtkPointData* pd = sectionsOut->GetPointData();
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-         labels, localizers, rods, sliceIds, used, excluded, assigned, scannerPositions,
-         modelPositions, residuals })
-  {
-    pd->AddArray(a);
-  }
-
-  // Port 2: the slices.
-  vtkNew<vtkIntArray> sliceColumn, sectionColumn, usedColumn, hasColumn;
-  sliceColumn->SetName("Slice");
-  sectionColumn->SetName("Sections");
-  usedColumn->SetName("Used");
-  hasColumn->SetName("HasTransform");
-  vtkNew<vtkDoubleArray> rmsColumn, mmColumn, degColumn, translationColumn, matrixColumn;
-  rmsColumn->SetName("RMSResidual");
-  mmColumn->SetName("DeviationMm");
-  degColumn->SetName("DeviationDegrees");
-  translationColumn->SetName("Translation");
-  translationColumn->SetNumberOfComponents(3);
-  matrixColumn->SetName("FrameFromScanner");
-  matrixColumn->SetNumberOfComponents(16);
-  vtkNew<vtkIntArray> offRodColumn;
-  offRodColumn->SetName("OffRod");
-  std::map<int, int> offRodBySlice;
-  for (const af::NSection& s : result.Sections)
-  {
-    offRodBySlice[s.Slice] += s.OffRod ? 1 : 0;
-  }
-  for (const af::SliceLocalization& s : result.Slices)
-  {
-    offRodColumn->InsertNextValue(offRodBySlice[s.Slice]);
-    sliceColumn->InsertNextValue(s.Slice);
-    sectionColumn->InsertNextValue(s.Sections);
-    usedColumn->InsertNextValue(s.Used);
-    hasColumn->InsertNextValue(s.HasTransform ? 1 : 0);
-    rmsColumn->InsertNextValue(s.Rms);
-    mmColumn->InsertNextValue(s.DeviationMm);
-    degColumn->InsertNextValue(s.DeviationDegrees);
-    const af::Vec3 t = s.FrameFromScanner.topRightCorner<3, 1>();
-    const double nan = std::nan("");
-    const double tuple[3] = { s.HasTransform ? t.x() : nan, s.HasTransform ? t.y() : nan,
-                              s.HasTransform ? t.z() : nan };
-    translationColumn->InsertNextTuple(tuple);
-    double m[16];
-    for (int r = 0; r < 16; ++r)
-    {
-      m[r] = s.HasTransform ? s.FrameFromScanner(r / 4, r % 4) : nan;
-    }
-    matrixColumn->InsertNextTuple(m);
-  }
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-         sliceColumn, sectionColumn, usedColumn, offRodColumn, rmsColumn, hasColumn, mmColumn,
-         degColumn, translationColumn, matrixColumn })
-  {
-    slicesOut->AddColumn(a);
-  }
-
-  // The transform and residuals on every output.
+  WriteSections(points, p.Model,
+                af::ReportSections(points, p.Model, result, this->CollinearityTolerance),
+                sectionsOut);
+  WriteSlices(result, slicesOut);
   for (vtkDataObject* out :
        std::initializer_list<vtkDataObject*>{ volumeOut, sectionsOut, slicesOut })
   {
@@ -607,36 +353,216 @@ int vtkAFFrameLocalization::RequestData(vtkInformation*, vtkInformationVector** 
     {
       out->GetFieldData()->Initialize();
     }
-    AddSummary(out->GetFieldData(), result, modality, threshold, model, this->TransformModel);
+    AddSummary(out->GetFieldData(), result, p.Modality, p.Threshold, p.Model,
+               this->TransformModel);
+  }
+  this->LocalizationInfo =
+    af::LocalizationSummary(p.Model, p.Modality, { !p.Picked.empty(), p.Threshold, p.ThresholdRule },
+                            p.Localizers.Localizers, result, this->TransformModel == RIGID);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+std::string vtkAFFrameLocalization::ReadParams(vtkInformationVector** inputs,
+                                               vtkAFFrameLocalizationParams& p) const
+{
+  // The properties.
+  if (!(this->OutlierFactor > 0) || !(this->CollinearityTolerance > 0) ||
+      !(this->MaxObliquity > 0 && this->MaxObliquity < 80) || !std::isfinite(this->Threshold) ||
+      !(this->OutputSpacing >= 0 && std::isfinite(this->OutputSpacing)))
+  {
+    return "OutlierFactor and CollinearityTolerance must be positive, MaxObliquity between 0 and "
+           "80 degrees, Threshold finite and OutputSpacing 0 (automatic) or positive";
   }
 
-  // The summary for the GUI.
-  std::ostringstream info;
-  info.setf(std::ios::fixed);
-  info.precision(3);
-  info << "Frame \"" << model.Name << "\", " << modality << ", "
-       << (usePicked ? "picked sections"
-                     : "threshold " + std::to_string(threshold) + " (" + rule + ")")
-       << "\n"
-       << result.SectionsUsed << " N sections used in " << result.SlicesUsed << " slices ("
-       << result.Outliers << " outliers, " << result.OffRod << " off their rods):";
-  for (int l : params.Localizers)
+  // The volume and its slices.
+  p.Image = vtkImageData::GetData(inputs[0]);
+  std::string error = afvtk::ReadVolumeInput(p.Image, nullptr, p.Volume);
+  if (!error.empty())
   {
-    info << " " << model.Localizers[l].Name << " " << result.SectionsPerLocalizer[l] << "/"
-         << result.ExpectedPerLocalizer[l];
+    return error;
   }
-  info << " (sections found / slices that clearly cut the localizer)";
-  info << "\nresidual RMS " << result.RmsResidual << " mm (max " << result.MaxResidual
-       << "), parallel rods " << result.RodRms << " mm";
-  if (this->TransformModel != RIGID)
+  const int* dims = p.Volume.Dimensions;
+  p.Stack.Origin = p.Volume.Origin;
+  p.Stack.ScannerFromIndex = p.Volume.Direction * p.Volume.Spacing.asDiagonal();
+  p.Stack.Dimensions = { dims[0], dims[1], dims[2] };
+  if (!p.Stack.ScannerFromIndex.allFinite() ||
+      std::abs(p.Stack.ScannerFromIndex.determinant()) < 1e-12)
   {
-    info << ", scale " << result.Scale;
+    return "the volume's direction matrix is singular or not finite; fix the volume's geometry";
+  }
+
+  // The frame model, the modality and the localizers it images.
+  if (!ReadModel(this->FrameModel, this->FrameModelFile, p.Image, p.Model, error))
+  {
+    return error;
+  }
+  p.Modality = af::ResolveModality(this->Modality == CT ? "CT" : this->Modality == MR ? "MR" : "",
+                                   StringField(p.Image, "Modality"), p.Volume.Minimum, error);
+  if (p.Modality.empty())
+  {
+    return error;
+  }
+  p.Localizers = af::LocalizersFor(p.Model, p.Modality);
+  if (p.Localizers.Localizers.empty())
+  {
+    return "frame model \"" + p.Model.Name + "\" has no N-localizer for " + p.Modality +
+      "; choose the frame model that was imaged";
+  }
+
+  // The threshold: the property, or the histogram's for the modality.
+  p.Threshold = this->Threshold;
+  p.ThresholdRule = "set by the user";
+  const std::size_t count = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  if (this->AutomaticThreshold &&
+      !af::AutomaticRodThreshold(p.Volume.Data, count, p.Modality, p.Threshold, p.ThresholdRule))
+  {
+    return "the volume has a single value; there are no rods to find";
+  }
+
+  // The picked rod sections, if any.
+  if (vtkPointSet* picked = vtkPointSet::GetData(inputs[1]))
+  {
+    for (vtkIdType i = 0; i < picked->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      picked->GetPoint(i, x);
+      p.Picked.emplace_back(x);
+    }
+  }
+  return "";
+}
+
+std::string vtkAFFrameLocalization::FindSections(const vtkAFFrameLocalizationParams& p,
+                                                 std::vector<af::RodPoint>& points, bool& aborted)
+{
+  if (!p.Picked.empty())
+  {
+    return af::SnapPickedSections(p.Picked, p.Stack, points);
+  }
+  af::RodDetectionParams detection;
+  detection.Threshold = p.Threshold;
+  detection.RodDiameter = p.Localizers.RodDiameter;
+  detection.MaxLength = af::MaxRodSectionLength(p.Localizers.RodDiameter,
+                                                p.Localizers.RodAngleDegrees, this->MaxObliquity,
+                                                p.Stack.ScannerFromIndex);
+  const int* dims = p.Volume.Dimensions;
+  const std::size_t sliceSize = static_cast<std::size_t>(dims[0]) * dims[1];
+  std::vector<std::vector<af::RodSection>> found(dims[2]);
+  aborted = !afvtk::ParallelForWithProgress(
+    this, dims[2], 0.0, 0.8,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType k = begin; k < end; ++k)
+      {
+        const af::SliceImage slice{ p.Volume.Data + k * sliceSize, dims[0], dims[1],
+                                    p.Volume.Spacing.x(), p.Volume.Spacing.y() };
+        found[k] = af::DetectRodSections(slice, detection);
+      }
+    });
+  if (aborted)
+  {
+    return "";
+  }
+  points = af::RodPointsOfSlices(found, p.Stack);
+  if (points.empty())
+  {
+    std::ostringstream problem;
+    problem << "no rod sections found in any slice at threshold " << p.Threshold << " ("
+            << p.ThresholdRule
+            << "); check the modality and the threshold, and that the localizer rods are inside "
+               "the volume";
+    return problem.str();
+  }
+  return "";
+}
+
+std::string vtkAFFrameLocalization::Localize(const vtkAFFrameLocalizationParams& p,
+                                             const std::vector<af::RodPoint>& points,
+                                             af::FrameLocalizationResult& result)
+{
+  af::FrameLocalizationParams params;
+  params.Localizers = p.Localizers.Localizers;
+  params.Model = static_cast<af::TransformModel>(this->TransformModel);
+  params.RejectOutliers = this->RejectOutliers;
+  params.OutlierFactor = this->OutlierFactor;
+  params.CollinearityTolerance = this->CollinearityTolerance;
+  params.MaxObliquityDegrees = this->MaxObliquity;
+  params.SliceSpacing = p.Stack.ScannerFromIndex.col(2).norm();
+  // LPS scanner coordinates are patient coordinates: the frame's nominal orientation applies.
+  params.HasNominal = af::NominalFrameFromPatient(p.Model, params.NominalFrameFromScanner);
+  params.HasStack = true;
+  params.RequireEverySlice = p.Picked.empty();
+  params.Stack = p.Stack;
+  std::string error;
+  if (!af::LocalizeFrame(points, p.Model, params, result, error))
+  {
+    // The same sections may fit another shipped frame: name it.
+    const std::string better = af::SuggestFrameModel(points, p.Modality, p.Model.Name, params);
+    if (!better.empty())
+    {
+      error +=
+        "; this looks like " + af::FrameModelPhrase(better) + ": set FrameModel to " + better;
+    }
+    return error;
   }
   for (const std::string& w : result.Warnings)
   {
-    info << "\nwarning: " << w;
+    vtkAFWarningMacro("Frame Localization", w);
   }
-  this->LocalizationInfo = info.str();
-  this->UpdateProgress(1.0);
-  return 1;
+  return "";
+}
+
+void vtkAFFrameLocalization::WriteVolume(const vtkAFFrameLocalizationParams& p,
+                                         const af::FrameLocalizationResult& result,
+                                         vtkImageData* volumeOut, bool& aborted)
+{
+  const af::GridGeometry scannerGrid = afvtk::GridOf(p.Volume);
+  if (this->OutputGeometry == REWRITE_GEOMETRY)
+  {
+    // The same samples; the fit moves the grid.
+    volumeOut->ShallowCopy(p.Image);
+    const af::GridGeometry frame = af::FrameGridOf(scannerGrid, result.FrameFromScanner);
+    afvtk::SetImageGeometry(volumeOut, frame.Dimensions.data(), frame.Origin, frame.Spacing,
+                            frame.Direction);
+    return;
+  }
+  // Resample onto the frame-axes grid: cubic B-spline coefficients, then one value per voxel.
+  const af::GridGeometry grid =
+    af::FrameAxesGrid(p.Model, af::FrameAxesVoxel(this->OutputSpacing, p.Volume.Spacing));
+  std::vector<float> coefficients(p.Volume.Data, p.Volume.Data + scannerGrid.Count());
+  int inDims[3] = { scannerGrid.Dimensions[0], scannerGrid.Dimensions[1],
+                    scannerGrid.Dimensions[2] };
+  for (int axis = 0; axis < 3 && !aborted; ++axis)
+  {
+    const auto items = static_cast<vtkIdType>(af::PrefilterWorkItems(inDims, axis));
+    aborted = !afvtk::ParallelForWithProgress(
+      this, items, 0.85, 0.85,
+      [&](vtkIdType b, vtkIdType e)
+      { af::BSplinePrefilterAxis(coefficients.data(), inDims, axis, b, e); });
+  }
+  if (aborted)
+  {
+    return;
+  }
+  vtkNew<vtkFloatArray> scalars;
+  scalars->SetName(p.Volume.ArrayName.c_str());
+  scalars->SetNumberOfValues(static_cast<vtkIdType>(grid.Count()));
+  const af::Mat4 scannerFromFrame = result.FrameFromScanner.inverse();
+  aborted = !afvtk::ParallelForWithProgress(
+    this, static_cast<vtkIdType>(grid.Count()), 0.85, 0.95,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      af::ResampleAffine(coefficients.data(), scannerGrid, grid, scannerFromFrame,
+                         af::Kernel::CubicBSpline, static_cast<float>(p.Volume.Minimum), b, e,
+                         scalars->GetPointer(0));
+    });
+  if (aborted)
+  {
+    return;
+  }
+  afvtk::SetImageGeometry(volumeOut, grid.Dimensions.data(), grid.Origin, grid.Spacing,
+                          grid.Direction);
+  volumeOut->GetPointData()->SetScalars(scalars);
+  volumeOut->GetFieldData()->ShallowCopy(p.Image->GetFieldData());
 }

@@ -39,7 +39,8 @@
  * @warning ParaView's own slice and volume views draw an image along its grid axes; the rewritten
  * direction is honoured by AngioFusion's filters. Pick "Resample To Frame Axes" to see frame axes
  * in ParaView's views.
- * @sa afFrameLocalization.h, afRodDetection.h, vtkAFLandmarkRegistration
+ * @sa afFrameLocalization.h, afRodDetection.h, afLocalizationInputs.h, afFrameGrid.h,
+ * afLocalizationReport.h, vtkAFLandmarkRegistration
  */
 #ifndef vtkAFFrameLocalization_h
 #define vtkAFFrameLocalization_h
@@ -49,6 +50,15 @@
 #include "vtkAFAlgorithm.h"
 
 #include <string>
+#include <vector>
+
+namespace af
+{
+struct FrameLocalizationResult;
+struct RodPoint;
+}
+struct vtkAFFrameLocalizationParams;
+class vtkImageData;
 
 class ANGIOFUSIONLOCALIZATION_EXPORT vtkAFFrameLocalization : public vtkAFAlgorithm
 {
@@ -174,6 +184,19 @@ protected:
   std::string LocalizationInfo;
 
 private:
+  ///@{
+  /// RequestData's phases: read and check every property and input once, find the rod sections
+  /// (picked or detected), locate the frame, write the volume in frame coordinates. Each returns
+  /// "" or what to fix; FindSections and WriteVolume set `aborted` when the user stopped them.
+  std::string ReadParams(vtkInformationVector** inputs, vtkAFFrameLocalizationParams& p) const;
+  std::string FindSections(const vtkAFFrameLocalizationParams& p,
+                           std::vector<af::RodPoint>& points, bool& aborted);
+  std::string Localize(const vtkAFFrameLocalizationParams& p,
+                       const std::vector<af::RodPoint>& points, af::FrameLocalizationResult& result);
+  void WriteVolume(const vtkAFFrameLocalizationParams& p, const af::FrameLocalizationResult& result,
+                   vtkImageData* volumeOut, bool& aborted);
+  ///@}
+
   vtkAFFrameLocalization(const vtkAFFrameLocalization&) = delete;
   void operator=(const vtkAFFrameLocalization&) = delete;
 };
