@@ -3,6 +3,6 @@
 # of the same name is in Core/.
 vtk_module_add_module(AngioFusion::Common
   CLASSES vtkAFAlgorithm
-  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx
-  HEADERS vtkAFCommon.h vtkAFImageInput.h)
+  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx vtkAFPipelineKeys.cxx
+  HEADERS vtkAFCommon.h vtkAFImageInput.h vtkAFPipelineKeys.h)
 vtk_module_link(AngioFusion::Common PUBLIC afCommon)

@@ -9,6 +9,7 @@
 #include "afRodDetection.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
+#include "vtkAFPipelineKeys.h"
 
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
@@ -18,6 +19,7 @@
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkInformationStringKey.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
@@ -266,6 +268,7 @@ int vtkAFFrameLocalization::RequestInformation(vtkInformation*, vtkInformationVe
 {
   vtkInformation* in = inputs[0]->GetInformationObject(0);
   vtkInformation* out = outputs->GetInformationObject(0);
+  out->Remove(vtkAFPipelineKeys::GEOMETRY_FROM_DATA());
   af::GridGeometry grid;
   if (!afvtk::GridFromInformation(in, grid))
   {
@@ -273,22 +276,49 @@ int vtkAFFrameLocalization::RequestInformation(vtkInformation*, vtkInformationVe
   }
   if (this->OutputGeometry == RESAMPLE_TO_FRAME_AXES)
   {
-    // The frame-axes grid depends on the model only, so it is known before the data.
+    // The frame-axes grid depends on the model only, so it is known before the data: the named
+    // model, or the one the input announces it will carry ("Automatic"). A model that cannot be
+    // read is reported by RequestData, with an empty output.
     af::FrameModel model;
     std::string error;
-    const bool named = this->FrameModel == "File"
-      ? af::ReadFrameModelFile(this->FrameModelFile, model, error)
-      : af::GetEmbeddedFrameModel(this->FrameModel, model, error);
+    const char* announced = vtkAFPipelineKeys::Announcing(in, vtkAFPipelineKeys::FRAME_MODEL())
+                              ->Get(vtkAFPipelineKeys::FRAME_MODEL());
+    const bool automatic = this->FrameModel == "Automatic";
+    const bool known = automatic
+      ? announced && af::ParseFrameModel(announced, model, error)
+      : ReadModel(this->FrameModel, this->FrameModelFile, nullptr, model, error);
     const double voxel = af::FrameAxesVoxel(this->OutputSpacing, grid.Spacing);
-    if (named && !model.Localizers.empty() && std::isfinite(voxel) && voxel > 0)
+    if (known && !model.Localizers.empty() && std::isfinite(voxel) && voxel > 0)
     {
       const af::GridGeometry frame = af::FrameAxesGrid(model, voxel);
       afvtk::AnnounceVolume(out, frame.Dimensions.data(), frame.Origin, frame.Spacing,
                             frame.Direction);
       return 1;
     }
+    // An automatic model that the input does not announce comes with the data: so does the grid.
+    afvtk::SetGridInformation(out, grid);
+    if (automatic && !announced)
+    {
+      out->Set(vtkAFPipelineKeys::GEOMETRY_FROM_DATA(), 1);
+    }
+    return 1;
   }
-  afvtk::SetGridInformation(out, grid);
+  // Rewritten geometry: the input's samples, so its extent; but the origin, spacing and direction
+  // follow the frameFromScanner fitted to the data, unknown until RequestData has run. Announce
+  // the extent only, and say that the rest comes with the data (as vtkResampleToImage announces
+  // only the extent when its bounds come from its input's data).
+  const int extent[6] = { 0, grid.Dimensions[0] - 1, 0, grid.Dimensions[1] - 1,
+                          0, grid.Dimensions[2] - 1 };
+  out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  out->Remove(vtkDataObject::ORIGIN());
+  out->Remove(vtkDataObject::SPACING());
+  out->Remove(vtkDataObject::DIRECTION());
+  out->Set(vtkAFPipelineKeys::GEOMETRY_FROM_DATA(), 1);
+  // The input's own samples, so its scalars' type.
+  if (in->Has(vtkDataObject::POINT_DATA_VECTOR()))
+  {
+    out->CopyEntry(in, vtkDataObject::POINT_DATA_VECTOR(), 1);
+  }
   return 1;
 }
 

@@ -36,6 +36,10 @@
  * RMSResidual, MaxResidual, RodRMSResidual (mm), SlicesUsed, SectionsUsed, Outliers, OffRod, Scale,
  * Threshold, Modality, FrameModelName, TransformModel, and LocalizationWarnings.
  *
+ * Announced before the data (RequestInformation): the frame-axes grid whole (it follows from the
+ * model); for the rewritten geometry the extent only, with vtkAFPipelineKeys::GEOMETRY_FROM_DATA,
+ * since its origin, spacing and direction follow the fit.
+ *
  * @warning ParaView's own slice and volume views draw an image along its grid axes; the rewritten
  * direction is honoured by AngioFusion's filters. Pick "Resample To Frame Axes" to see frame axes
  * in ParaView's views.

@@ -4,6 +4,7 @@
 #include "afPhantomScene.h"
 #include "afPhantomVolume.h"
 #include "vtkAFCommon.h"
+#include "vtkAFPipelineKeys.h"
 
 #include <vtkDataObject.h>
 #include <vtkDemandDrivenPipeline.h>
@@ -12,6 +13,7 @@
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkInformationStringKey.h>
 #include <vtkInformationVector.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
@@ -424,6 +426,8 @@ int vtkAFStereotacticPhantom::RequestInformation(vtkInformation*, vtkInformation
     {
       outputs->GetInformationObject(port)->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(),
                                                empty, 6);
+      outputs->GetInformationObject(port)->Remove(vtkAFPipelineKeys::PROJECTION_MATRIX());
+      outputs->GetInformationObject(port)->Remove(vtkAFPipelineKeys::FRAME_MODEL());
     }
     return 1;
   }
@@ -432,6 +436,8 @@ int vtkAFStereotacticPhantom::RequestInformation(vtkInformation*, vtkInformation
   vtkInformation* info = outputs->GetInformationObject(VolumePort);
   const af::VolumeGeometry g = af::MakeVolumeGeometry(params.Acquisition);
   afvtk::AnnounceVolume(info, g.Dimensions.data(), g.Origin, g.Spacing, g.Direction);
+  // The frame model its field data will name: Frame Localization's frame-axes grid follows from it.
+  info->Set(vtkAFPipelineKeys::FRAME_MODEL(), params.Frame.Json.c_str());
 
   // The angiograms: point (u, v) is pixel (column, row).
   const int width = params.Angiography.ImageDimensions[0];
@@ -439,6 +445,9 @@ int vtkAFStereotacticPhantom::RequestInformation(vtkInformation*, vtkInformation
   const int imageExtent[6] = { 0, width - 1, 0, height - 1, 0, 0 };
   const double unitSpacing[3] = { 1.0, 1.0, 1.0 };
   const double zeroOrigin[3] = { 0.0, 0.0, 0.0 };
+  // Their cameras follow from the properties: announce them, so that a filter downstream (the
+  // Perspective Pyramid) plans its output without running the phantom.
+  const std::vector<af::AngiogramView> views = af::MakeStereoViews(params.Angiography);
   for (int port = FirstAngiogramPort; port < TruthPort; ++port)
   {
     vtkInformation* imageInfo = outputs->GetInformationObject(port);
@@ -447,6 +456,14 @@ int vtkAFStereotacticPhantom::RequestInformation(vtkInformation*, vtkInformation
     imageInfo->Set(vtkDataObject::SPACING(), unitSpacing, 3);
     imageInfo->Set(vtkDataObject::ORIGIN(), zeroOrigin, 3);
     vtkDataObject::SetPointDataActiveScalarInfo(imageInfo, VTK_FLOAT, 1);
+    if (this->GenerateAngiograms)
+    {
+      vtkAFPipelineKeys::AnnounceProjection(imageInfo, views[port - FirstAngiogramPort].P);
+    }
+    else
+    {
+      imageInfo->Remove(vtkAFPipelineKeys::PROJECTION_MATRIX());
+    }
   }
   return 1;
 }

@@ -4,6 +4,7 @@
 #include "afPerspectivePyramid.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
+#include "vtkAFPipelineKeys.h"
 #include "vtkAFRenderingCamera.h"
 
 #include <vtkAlgorithmOutput.h>
@@ -51,6 +52,93 @@ std::string ReadCamera(vtkDataObject* camera, const int imageSize[2], af::Mat34&
            "camera that carries it (Angiogram Camera with its angiogram, or the angiogram)";
   }
   return "";
+}
+
+/// What the inputs announce of what the pyramid's extent depends on.
+enum class AnnouncedInput
+{
+  All,          ///< the volume's grid and the camera are announced: plan from them
+  OnlyWithData, ///< the volume's grid or the camera is only known from the data
+  Nothing       ///< an input is missing or empty: nothing to plan (RequestData reports it)
+};
+
+/// The volume's grid, the camera's P and the image size (ImageSize when set, else the camera's
+/// extent) from the inputs' pipeline information alone.
+AnnouncedInput ReadAnnouncedInputs(vtkInformationVector** inputs, const int imageSize[2],
+                                   af::GridGeometry& grid, af::Mat34& P, int size[2])
+{
+  vtkInformation* volume = inputs[0]->GetInformationObject(0);
+  vtkInformation* camera =
+    inputs[1]->GetNumberOfInformationObjects() ? inputs[1]->GetInformationObject(0) : nullptr;
+  if (!volume || !camera)
+  {
+    return AnnouncedInput::Nothing; // RequestData says what to connect
+  }
+  // The volume: its announced grid, unless its origin, spacing and direction come with its data
+  // (a volume localised with rewritten geometry, or derived from one).
+  if (volume->Has(vtkAFPipelineKeys::GEOMETRY_FROM_DATA()) ||
+      !volume->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return AnnouncedInput::OnlyWithData;
+  }
+  if (!afvtk::GridFromInformation(volume, grid))
+  {
+    return AnnouncedInput::Nothing; // an empty volume: RequestData reports it
+  }
+  // The camera: its announced P (the phantom's angiograms), and the image's size from its extent
+  // unless ImageSize is set. A camera fitted to data (Angiogram Camera's table) announces none.
+  size[0] = size[1] = 0;
+  if (!vtkAFPipelineKeys::AnnouncedProjection(camera, P))
+  {
+    return AnnouncedInput::OnlyWithData;
+  }
+  if (imageSize[0] != 0 || imageSize[1] != 0)
+  {
+    size[0] = imageSize[0];
+    size[1] = imageSize[1];
+  }
+  else if (camera->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    int extent[6];
+    camera->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+    size[0] = extent[1] - extent[0] + 1;
+    size[1] = extent[3] - extent[2] + 1;
+  }
+  return size[0] >= 1 && size[1] >= 1 ? AnnouncedInput::All : AnnouncedInput::Nothing;
+}
+
+/// The same from the inputs' data, brought up to date for it (see the comment inside).
+bool ReadUpstreamData(vtkAlgorithm* pyramid, const int imageSize[2], af::GridGeometry& grid,
+                      af::Mat34& P, int size[2])
+{
+  // What cannot be announced before the data exists: a volume whose geometry follows a fit to its
+  // own data (Frame Localization's rewritten geometry: frameFromScanner is fitted in its
+  // RequestData), and a camera whose P follows a fit to data (Angiogram Camera fits P to the
+  // markers found in the angiogram) or is only held as data (a table in a TrivialProducer). The
+  // pyramid's extent is a function of both, so for these inputs the only exact announcement is
+  // the one made from their data: bring them up to date here. This is the one place where a
+  // filter updates its upstream pipeline from RequestInformation; it ends when every such
+  // producer can announce its result before it executes, which for a fit it cannot.
+  vtkDataObject* data[2] = { nullptr, nullptr };
+  for (int port = 0; port < 2; ++port)
+  {
+    vtkAlgorithmOutput* connection =
+      pyramid->GetNumberOfInputConnections(port) ? pyramid->GetInputConnection(port, 0) : nullptr;
+    if (!connection)
+    {
+      return false;
+    }
+    connection->GetProducer()->Update(connection->GetIndex());
+    data[port] = connection->GetProducer()->GetOutputDataObject(connection->GetIndex());
+  }
+  auto* volume = vtkImageData::SafeDownCast(data[0]);
+  if (!volume || volume->GetNumberOfPoints() == 0 ||
+      !ReadCamera(data[1], imageSize, P, size).empty())
+  {
+    return false;
+  }
+  grid = afvtk::GridOfImage(volume);
+  return true;
 }
 } // namespace
 
@@ -102,45 +190,40 @@ int vtkAFPerspectivePyramid::FillInputPortInformation(int port, vtkInformation* 
   return 1;
 }
 
-int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationVector**,
+int vtkAFPerspectivePyramid::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
                                                 vtkInformationVector* outputs)
 {
-  // The extent depends on the camera's data and on the volume's true geometry (a localised
-  // volume learns its frame geometry only when it executes): bring both up to date now, so that
-  // the announced extent is the one RequestData makes. A plan that fails here is reported by
-  // RequestData.
+  // The extent depends on the volume's grid and on the camera. Both are read from what the inputs
+  // announce; a plan that fails here is reported by RequestData.
   vtkInformation* out = outputs->GetInformationObject(0);
   out->Set(vtkDataObject::ORIGIN(), 0.0, 0.0, 0.0);
   out->Set(vtkDataObject::SPACING(), 1.0, 1.0, 1.0);
-  vtkDataObject* data[2] = { nullptr, nullptr };
-  for (int port = 0; port < 2; ++port)
-  {
-    vtkAlgorithmOutput* connection =
-      this->GetNumberOfInputConnections(port) ? this->GetInputConnection(port, 0) : nullptr;
-    if (!connection)
-    {
-      return 1;
-    }
-    connection->GetProducer()->Update(connection->GetIndex());
-    data[port] = connection->GetProducer()->GetOutputDataObject(connection->GetIndex());
-  }
-  auto* volume = vtkImageData::SafeDownCast(data[0]);
+  out->Remove(vtkAFPipelineKeys::GEOMETRY_FROM_DATA()); // this announcement is exact
+  af::GridGeometry grid;
   af::Mat34 P;
   af::PyramidParams params;
-  if (!volume || volume->GetNumberOfPoints() == 0 ||
-      !ReadCamera(data[1], this->ImageSize, P, params.ImageSize).empty())
+  const AnnouncedInput announced =
+    ReadAnnouncedInputs(inputs, this->ImageSize, grid, P, params.ImageSize);
+  if (announced == AnnouncedInput::Nothing)
+  {
+    return 1;
+  }
+  if (announced == AnnouncedInput::OnlyWithData &&
+      !ReadUpstreamData(this, this->ImageSize, grid, P, params.ImageSize))
   {
     return 1;
   }
   this->FillParams(params);
   af::PyramidGeometry pyramid;
-  if (!af::PlanPyramid(afvtk::GridOfImage(volume), P, params, pyramid).empty())
+  if (!af::PlanPyramid(grid, P, params, pyramid).empty())
   {
     return 1;
   }
   const int whole[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
   out->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
   out->Set(vtkDataObject::SPACING(), pyramid.PixelStep, pyramid.PixelStep, 1.0);
+  const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }; // pixel columns, rows, slices
+  out->Set(vtkDataObject::DIRECTION(), identity, 9);
   out->Set(IMAGE_SIZE(), params.ImageSize, 2);
   vtkDataObject::SetPointDataActiveScalarInfo(out, VTK_FLOAT, 1);
   return 1;

@@ -21,6 +21,12 @@
  * "PyramidInterpolation", "PixelStep", "SourcePosition" and the camera's "ViewName" when it has
  * one. "ProjectionMatrix" is the detector's camera whatever the PixelStep.
  *
+ * The extent is announced from the inputs' pipeline information when they announce the volume's
+ * grid and the camera (vtkAFPipelineKeys::PROJECTION_MATRIX, as the Stereotactic Phantom's
+ * angiograms do); a volume whose geometry comes with its data (Frame Localization's rewritten
+ * geometry) or a camera known only as data (Angiogram Camera's fitted table) is brought up to date
+ * to learn it.
+ *
  * @warning No camera, a camera without a projection matrix, an unknown image size, a volume
  * reaching behind the source or projecting outside the image, a non-finite or non-positive
  * spacing, or a pyramid too large for memory is an error with an empty output.

@@ -1,0 +1,100 @@
+#include "vtkAFPipelineKeys.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkExecutive.h>
+#include <vtkInformation.h>
+#include <vtkInformationExecutivePortKey.h>
+#include <vtkInformationDoubleVectorKey.h>
+#include <vtkInformationIntegerKey.h>
+#include <vtkInformationStringKey.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+namespace
+{
+/// An integer key that filters downstream inherit in REQUEST_INFORMATION, as VTK's meta-data
+/// keys do: an image derived from one whose geometry comes with its data (a programmable filter
+/// on a localised volume) has its geometry from data too, until a filter announces its own.
+class GeometryFromDataKey : public vtkInformationIntegerKey
+{
+public:
+  GeometryFromDataKey(const char* name, const char* location)
+    : vtkInformationIntegerKey(name, location)
+  {
+  }
+  void CopyDefaultInformation(vtkInformation* request, vtkInformation* from,
+                              vtkInformation* to) override
+  {
+    if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_INFORMATION()))
+    {
+      this->ShallowCopy(from, to);
+    }
+  }
+};
+
+auto* const ProjectionMatrixKey =
+  new vtkInformationDoubleVectorKey("PROJECTION_MATRIX", "vtkAFPipelineKeys", 12);
+auto* const FrameModelKey = new vtkInformationStringKey("FRAME_MODEL", "vtkAFPipelineKeys");
+auto* const GeometryFromData = new GeometryFromDataKey("GEOMETRY_FROM_DATA", "vtkAFPipelineKeys");
+} // namespace
+
+vtkInformationDoubleVectorKey* vtkAFPipelineKeys::PROJECTION_MATRIX()
+{
+  return ProjectionMatrixKey;
+}
+
+vtkInformationStringKey* vtkAFPipelineKeys::FRAME_MODEL()
+{
+  return FrameModelKey;
+}
+
+vtkInformationIntegerKey* vtkAFPipelineKeys::GEOMETRY_FROM_DATA()
+{
+  return GeometryFromData;
+}
+
+vtkInformation* vtkAFPipelineKeys::Announcing(vtkInformation* info, vtkInformationKey* key)
+{
+  vtkInformation* at = info;
+  for (int hop = 0; at && hop < 4; ++hop)
+  {
+    if (at->Has(key))
+    {
+      return at;
+    }
+    vtkExecutive* executive = vtkExecutive::PRODUCER()->GetExecutive(at);
+    vtkAlgorithm* producer = executive ? executive->GetAlgorithm() : nullptr;
+    if (!producer || !producer->IsA("vtkPVPostFilter") ||
+        producer->GetNumberOfInputConnections(0) < 1)
+    {
+      break;
+    }
+    at = producer->GetInputInformation(0, 0);
+  }
+  return info;
+}
+
+void vtkAFPipelineKeys::AnnounceProjection(vtkInformation* info, const af::Mat34& P)
+{
+  double values[12];
+  for (int i = 0; i < 12; ++i)
+  {
+    values[i] = P(i / 4, i % 4);
+  }
+  info->Set(PROJECTION_MATRIX(), values, 12);
+}
+
+bool vtkAFPipelineKeys::AnnouncedProjection(vtkInformation* info, af::Mat34& P)
+{
+  info = Announcing(info, PROJECTION_MATRIX());
+  if (!info || !info->Has(PROJECTION_MATRIX()) || info->Length(PROJECTION_MATRIX()) != 12)
+  {
+    return false;
+  }
+  const double* values = info->Get(PROJECTION_MATRIX());
+  for (int i = 0; i < 12; ++i)
+  {
+    P(i / 4, i % 4) = values[i];
+  }
+  af::Mat34 check = P; // checked only: a mirrored image's P keeps its sign
+  return af::NormalizeProjection(check);
+}
