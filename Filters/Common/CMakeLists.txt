@@ -1,8 +1,8 @@
 # AngioFusion::Common: VTK-side helpers every AngioFusion module uses (threading backend, progress
-# over parallel chunks, field-data conventions, volume inputs and their grids). The VTK-free core
-# of the same name is in Core/.
+# over parallel chunks, field-data conventions, volume inputs and their grids, the pipeline's
+# information keys, the pyramid record). The VTK-free core of the same name is in Core/.
 vtk_module_add_module(AngioFusion::Common
   CLASSES vtkAFAlgorithm
-  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx vtkAFPyramidRecord.cxx
-  HEADERS vtkAFCommon.h vtkAFImageInput.h vtkAFPyramidRecord.h)
+  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx vtkAFPipelineKeys.cxx vtkAFPyramidRecord.cxx
+  HEADERS vtkAFCommon.h vtkAFImageInput.h vtkAFPipelineKeys.h vtkAFPyramidRecord.h)
 vtk_module_link(AngioFusion::Common PUBLIC afCommon)
