@@ -19,6 +19,16 @@ namespace
 {
 bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::string& error)
 {
+  // AngioFusion's own header scan first: a file it refuses as hostile (sequences nested deeper
+  // than any image needs) would overflow GDCM's recursive reader and kill the process.
+  DicomScanEntry scan;
+  std::string scanError;
+  const bool scanned = ScanDicomFile(file, scan, scanError);
+  if (!scanned && scan.Refused)
+  {
+    error = scanError;
+    return false;
+  }
   io = itk::GDCMImageIO::New();
   if (!io->CanReadFile(file.c_str()))
   {
@@ -44,9 +54,7 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
   }
   // Uncompressed pixel data must be complete; GDCM would otherwise decode a short file silently.
   // The header scan knows where the pixel data starts.
-  DicomScanEntry scan;
-  std::string scanError;
-  if (ScanDicomFile(file, scan, scanError) && scan.HasPixelData && !scan.PixelDataEncapsulated)
+  if (scanned && scan.HasPixelData && !scan.PixelDataEncapsulated)
   {
     const double available = static_cast<double>(scan.FileSize - scan.PixelDataOffset);
     double pixels = 1.0;

@@ -211,6 +211,23 @@ for name, (keyword, value, expected) in hostile.items():
             ds.data_element(keyword).value = value
         ds.save_as(path)
     cases.append((series[0], expected))
+# A slice whose sequences nest 100,000 deep (GDCM's recursive reader overflows its stack on it):
+# the header scan refuses it before GDCM sees it.
+def element(group, number, vr, value):
+    value += b" " * (len(value) % 2)
+    return struct.pack("<HH", group, number) + vr + struct.pack("<H", len(value)) + value
+
+
+nested_folder = os.path.join(bad, "nested")
+os.makedirs(nested_folder)
+nested = bytearray(128) + b"DICM" + element(0x0002, 0x0010, b"UI", b"1.2.840.10008.1.2.1")
+nested += element(0x0008, 0x0016, b"UI", b"1.2.840.10008.5.1.4.1.1.2") + element(0x0008, 0x0060, b"CS", b"CT")
+opening = struct.pack("<HH", 0x0008, 0x1140) + b"SQ" + struct.pack("<HIHHI", 0, 0xFFFFFFFF, 0xFFFE, 0xE000, 0xFFFFFFFF)
+nested += opening * 100000 + struct.pack("<HHIHHI", 0xFFFE, 0xE00D, 0, 0xFFFE, 0xE0DD, 0) * 100000
+nested += struct.pack("<HH", 0x7FE0, 0x0010) + b"OW" + struct.pack("<HI", 0, 2) + bytes(2)
+with open(os.path.join(nested_folder, "nested.dcm"), "wb") as f:
+    f.write(bytes(nested))
+cases.append((os.path.join(nested_folder, "nested.dcm"), "nests sequences more than 16 deep"))
 checks.refused(read, cases)
 
 shutil.rmtree(work, ignore_errors=True)

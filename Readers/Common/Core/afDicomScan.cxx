@@ -84,6 +84,14 @@ struct Parser
   bool Big = false;
   DicomScanEntry& Entry;
   int Elements = 0;
+  std::string Refusal; ///< why the data set is refused though well-formed so far ("" none)
+
+  /// Real data sets nest sequences a few levels deep and hold a few thousand elements before the
+  /// pixel data; beyond these a file is hostile (GDCM's recursive reader overflows its stack on
+  /// sequences nested 100,000 deep).
+  static constexpr int MaximumSequenceDepth = 16;
+  static constexpr int MaximumDepth = 2 * MaximumSequenceDepth; ///< a sequence and its item each
+  static constexpr int MaximumElements = 200000;
 
   // Parse elements from pos until end (or a sequence/item delimiter when end is npos); returns the
   // position after them, or npos on malformed data. Only depth 0 records attributes.
@@ -91,7 +99,15 @@ struct Parser
   {
     while (pos < end && !stop)
     {
-      if (++Elements > 200000 || depth > 16 || !R.Has(pos, 8))
+      if (depth > MaximumDepth || ++Elements > MaximumElements)
+      {
+        Refusal = depth > MaximumDepth
+          ? "nests sequences more than " + std::to_string(MaximumSequenceDepth) + " deep"
+          : "holds more than " + std::to_string(MaximumElements) +
+            " elements before its pixel data";
+        return std::string::npos;
+      }
+      if (!R.Has(pos, 8))
       {
         return end == std::string::npos ? std::string::npos : pos;
       }
@@ -321,7 +337,10 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
   bool stop = false;
   if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
   {
-    error = "'" + path + "' has a malformed or truncated data set";
+    entry.Refused = !parser.Refusal.empty();
+    error = "'" + path + "' " +
+      (parser.Refusal.empty() ? "has a malformed or truncated data set"
+                              : parser.Refusal + ", which no image needs; it is not read");
     return false;
   }
   return true;

@@ -42,6 +42,9 @@ struct DicomScanEntry
   bool HasPosition = false;
   std::array<double, 3> Position{ 0, 0, 0 };
   std::array<double, 6> Orientation{ 0, 0, 0, 0, 0, 0 };
+  /// Refused as hostile though well-formed so far (sequences nested more than 16 deep, more than
+  /// 200,000 elements before the pixel data): no toolkit should be handed the file.
+  bool Refused = false;
 };
 
 /// Scan one file's header. False (with the reason) when it is not a readable Part 10 file.

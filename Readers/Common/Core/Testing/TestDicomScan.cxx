@@ -125,6 +125,45 @@ DicomBytes Image()
   }
   return d;
 }
+/// An image whose first attribute is a sequence nested `depth` levels deep (undefined lengths).
+DicomBytes NestedImage(int depth)
+{
+  DicomBytes d;
+  d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  d.Short(0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.2");
+  for (int level = 0; level < depth; ++level)
+  {
+    d.U16(0x0008);
+    d.U16(0x1140);
+    d.Bytes.push_back('S');
+    d.Bytes.push_back('Q');
+    d.U16(0);
+    d.U32(0xFFFFFFFFu);
+    d.U16(0xFFFE);
+    d.U16(0xE000);
+    d.U32(0xFFFFFFFFu);
+  }
+  for (int level = 0; level < depth; ++level)
+  {
+    d.U16(0xFFFE);
+    d.U16(0xE00D);
+    d.U32(0);
+    d.U16(0xFFFE);
+    d.U16(0xE0DD);
+    d.U32(0);
+  }
+  d.Short(0x0020, 0x000E, "UI", "1.2.3.4.5");
+  d.UShort(0x0028, 0x0010, 2);
+  d.UShort(0x0028, 0x0011, 3);
+  d.U16(0x7FE0);
+  d.U16(0x0010);
+  d.Bytes.push_back('O');
+  d.Bytes.push_back('W');
+  d.U16(0);
+  d.U32(12);
+  d.Bytes.insert(d.Bytes.end(), 12, 0);
+  return d;
+}
 } // namespace
 
 TEST(DicomScan, ReadsThePlacingAttributesPastNestedSequences)
@@ -144,6 +183,22 @@ TEST(DicomScan, ReadsThePlacingAttributesPastNestedSequences)
   // The 12 bytes of native pixel data end the file.
   EXPECT_FALSE(e.PixelDataEncapsulated);
   EXPECT_EQ(e.FileSize - e.PixelDataOffset, 12u);
+}
+
+TEST(DicomScan, SequencesNestedBeyondAnyImagesNeedAreRefusedBeforeGdcmSeesThem)
+{
+  DicomScanEntry e;
+  std::string error;
+  ASSERT_TRUE(ScanDicomFile(NestedImage(16).Write("scan_nested16.dcm"), e, error)) << error;
+  EXPECT_EQ(e.SeriesInstanceUid, "1.2.3.4.5");
+  EXPECT_TRUE(e.HasPixelData);
+  for (const int depth : { 17, 100000 })
+  {
+    error.clear();
+    EXPECT_FALSE(ScanDicomFile(NestedImage(depth).Write("scan_nested.dcm"), e, error)) << depth;
+    EXPECT_NE(error.find("nests sequences more than 16 deep"), std::string::npos) << error;
+    EXPECT_TRUE(e.Refused);
+  }
 }
 
 TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
