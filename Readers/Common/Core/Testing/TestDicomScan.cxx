@@ -90,6 +90,19 @@ struct DicomBytes
     U16(0xE0DD);
     U32(0);
   }
+  /// Rows 2, Columns 3 and their 12 bytes of native OW pixel data, which end the file.
+  void SmallPixelData()
+  {
+    UShort(0x0028, 0x0010, 2);
+    UShort(0x0028, 0x0011, 3);
+    U16(0x7FE0);
+    U16(0x0010);
+    Bytes.push_back('O');
+    Bytes.push_back('W');
+    U16(0);
+    U32(12);
+    Bytes.insert(Bytes.end(), 12, 0);
+  }
   std::string Write(const std::string& name, std::size_t cut = 0) const
   {
     const std::string path = ::testing::TempDir() + name;
@@ -111,18 +124,7 @@ DicomBytes Image()
   d.Short(0x0020, 0x000E, "UI", "1.2.3.4.5");
   d.Short(0x0020, 0x0032, "DS", "-120.5\\-99\\12.25");
   d.Short(0x0020, 0x0037, "DS", "1\\0\\0\\0\\0.9063\\0.4226");
-  d.UShort(0x0028, 0x0010, 2);
-  d.UShort(0x0028, 0x0011, 3);
-  d.U16(0x7FE0);
-  d.U16(0x0010);
-  d.Bytes.push_back('O');
-  d.Bytes.push_back('W');
-  d.U16(0);
-  d.U32(12);
-  for (int i = 0; i < 12; ++i)
-  {
-    d.Bytes.push_back(0);
-  }
+  d.SmallPixelData();
   return d;
 }
 /// An image whose first attribute is a sequence nested `depth` levels deep (undefined lengths).
@@ -153,15 +155,7 @@ DicomBytes NestedImage(int depth)
     d.U32(0);
   }
   d.Short(0x0020, 0x000E, "UI", "1.2.3.4.5");
-  d.UShort(0x0028, 0x0010, 2);
-  d.UShort(0x0028, 0x0011, 3);
-  d.U16(0x7FE0);
-  d.U16(0x0010);
-  d.Bytes.push_back('O');
-  d.Bytes.push_back('W');
-  d.U16(0);
-  d.U32(12);
-  d.Bytes.insert(d.Bytes.end(), 12, 0);
+  d.SmallPixelData();
   return d;
 }
 } // namespace
