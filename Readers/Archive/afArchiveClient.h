@@ -21,6 +21,7 @@
 #include "afArchiveCache.h"
 #include "afArchiveQuery.h"
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -78,6 +79,22 @@ ArchiveResult RetrieveArchiveSeries(const ArchiveEndpoint& endpoint, const Archi
 
 namespace detail
 {
+using Clock = std::chrono::steady_clock;
+
+/// Close a transport call begun at `start`: its duration, and success when no error was said.
+inline void Finish(ArchiveResult& result, Clock::time_point start)
+{
+  result.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.Ok = result.Error.empty();
+}
+
+/// "<who> answered <service> in N ms", the status line of a successful echo.
+inline std::string Answered(const std::string& who, const char* service, double seconds)
+{
+  return who + " answered " + service + " in " + std::to_string(static_cast<int>(seconds * 1000)) +
+    " ms";
+}
+
 ArchiveResult DimseEcho(const ArchiveEndpoint&, std::string& status);
 ArchiveResult DimseFind(const ArchiveEndpoint&, const ArchiveQuery&, std::vector<ArchiveSeries>&,
                         std::vector<ArchiveSeries>&, std::vector<ArchiveSeries>&, int);

@@ -17,7 +17,7 @@ namespace af
 {
 namespace
 {
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
 
 void InitCurlOnce()
 {
@@ -192,12 +192,10 @@ ArchiveResult WebEcho(const ArchiveEndpoint& e, std::string& status)
   // A search that cannot match: the cheapest question every QIDO-RS server answers.
   result.Error =
     Get(e, QidoStudiesUrl(e.Url, ArchiveQuery{}) + "&limit=1", "application/dicom+json", x, false);
-  result.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  result.Ok = result.Error.empty();
+  Finish(result, start);
   if (result.Ok)
   {
-    status = "DICOMweb server at " + e.Url + " answered QIDO-RS in " +
-      std::to_string(static_cast<int>(result.Seconds * 1000)) + " ms";
+    status = Answered("DICOMweb server at " + e.Url, "QIDO-RS", result.Seconds);
   }
   return result;
 }
@@ -251,8 +249,7 @@ ArchiveResult WebFind(const ArchiveEndpoint& e, const ArchiveQuery& q,
       }
     }
   }
-  result.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  result.Ok = result.Error.empty();
+  Finish(result, start);
   return result;
 }
 
@@ -332,8 +329,7 @@ ArchiveResult WebRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wanted,
   }
   result.Bytes = x.Bytes;
   result.Modality = modality;
-  result.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  result.Ok = result.Error.empty();
+  Finish(result, start);
   return result;
 }
 } // namespace detail

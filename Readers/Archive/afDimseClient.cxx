@@ -25,12 +25,7 @@ namespace af
 {
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using detail::Clock;
 
 // DCMTK logs to stderr by default; our errors carry what matters.
 void QuietDcmtkOnce()
@@ -327,12 +322,10 @@ ArchiveResult DimseEcho(const ArchiveEndpoint& e, std::string& status)
     }
     scu.releaseAssociation();
   }
-  result.Seconds = SecondsSince(start);
-  result.Ok = result.Error.empty();
+  detail::Finish(result, start);
   if (result.Ok)
   {
-    status = Where(e) + " answered C-ECHO in " +
-      std::to_string(static_cast<int>(result.Seconds * 1000)) + " ms";
+    status = detail::Answered(Where(e), "C-ECHO", result.Seconds);
   }
   return result;
 }
@@ -438,8 +431,7 @@ ArchiveResult DimseFind(const ArchiveEndpoint& e, const ArchiveQuery& q,
   {
     scu.releaseAssociation();
   }
-  result.Seconds = SecondsSince(start);
-  result.Ok = result.Error.empty();
+  detail::Finish(result, start);
   return result;
 }
 
@@ -517,8 +509,7 @@ ArchiveResult DimseRetrieve(const ArchiveEndpoint& e, const ArchiveSeries& wante
   }
   result.Bytes = scu.Bytes;
   result.Modality = scu.Modality;
-  result.Seconds = SecondsSince(start);
-  result.Ok = result.Error.empty();
+  detail::Finish(result, start);
   return result;
 }
 
