@@ -22,6 +22,8 @@ packages=(
   # a real DICOM server for the archive tests (each test runs its own, as the current user, on
   # free ports; the package's system service is not used)
   orthanc orthanc-dicomweb
+  # MPI runs of pvbatch and pvserver (the distributed tests), and image comparison in them
+  openmpi-bin python3-pil
   # headless rendering
   xvfb xauth libgl1-mesa-dri
 )

@@ -3,6 +3,6 @@
 # information keys, the pyramid record). The VTK-free core of the same name is in Core/.
 vtk_module_add_module(AngioFusion::Common
   CLASSES vtkAFAlgorithm
-  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx vtkAFPipelineKeys.cxx vtkAFPyramidRecord.cxx
-  HEADERS vtkAFCommon.h vtkAFImageInput.h vtkAFPipelineKeys.h vtkAFPyramidRecord.h)
+  SOURCES vtkAFCommon.cxx vtkAFImageInput.cxx vtkAFPieces.cxx vtkAFPipelineKeys.cxx vtkAFPyramidRecord.cxx
+  HEADERS vtkAFCommon.h vtkAFImageInput.h vtkAFPieces.h vtkAFPipelineKeys.h vtkAFPyramidRecord.h)
 vtk_module_link(AngioFusion::Common PUBLIC afCommon)

@@ -1,11 +1,20 @@
 #include "vtkAFAlgorithm.h"
 
+#include "vtkAFPieces.h"
+
 #include <vtkDemandDrivenPipeline.h>
 #include <vtkInformation.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 vtkTypeBool vtkAFAlgorithm::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                            vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Dispatch(request, inputs, outputs); });
+}
+
+int vtkAFAlgorithm::Dispatch(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs)
 {
   if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
   {

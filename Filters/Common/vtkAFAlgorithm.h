@@ -7,7 +7,8 @@
  * It routes the pipeline's requests to three overridable steps, as VTK's typed bases do:
  * RequestInformation (announce the geometry the outputs will have), RequestUpdateExtent (ask the
  * inputs for what RequestData needs) and RequestData. Each returns 1 on success and, by default,
- * does nothing.
+ * does nothing. On ParaView's pieces (MPI ranks) they run for the first piece only: the others
+ * hold empty outputs (see vtkAFPieces.h).
  *
  * @sa vtkAFCommon.h for the error sentence every AngioFusion message uses (vtkAFErrorMacro).
  */
@@ -44,6 +45,9 @@ protected:
   }
 
 private:
+  int Dispatch(vtkInformation* request, vtkInformationVector** inputs,
+               vtkInformationVector* outputs);
+
   vtkAFAlgorithm(const vtkAFAlgorithm&) = delete;
   void operator=(const vtkAFAlgorithm&) = delete;
 };

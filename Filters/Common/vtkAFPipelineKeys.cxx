@@ -3,8 +3,8 @@
 #include <vtkAlgorithm.h>
 #include <vtkExecutive.h>
 #include <vtkInformation.h>
-#include <vtkInformationExecutivePortKey.h>
 #include <vtkInformationDoubleVectorKey.h>
+#include <vtkInformationExecutivePortKey.h>
 #include <vtkInformationIntegerKey.h>
 #include <vtkInformationStringKey.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
@@ -35,6 +35,8 @@ auto* const ProjectionMatrixKey =
   new vtkInformationDoubleVectorKey("PROJECTION_MATRIX", "vtkAFPipelineKeys", 12);
 auto* const FrameModelKey = new vtkInformationStringKey("FRAME_MODEL", "vtkAFPipelineKeys");
 auto* const GeometryFromData = new GeometryFromDataKey("GEOMETRY_FROM_DATA", "vtkAFPipelineKeys");
+auto* const WholeOnFirstPiece =
+  new vtkInformationIntegerKey("WHOLE_ON_FIRST_PIECE", "vtkAFPipelineKeys");
 } // namespace
 
 vtkInformationDoubleVectorKey* vtkAFPipelineKeys::PROJECTION_MATRIX()
@@ -50,6 +52,11 @@ vtkInformationStringKey* vtkAFPipelineKeys::FRAME_MODEL()
 vtkInformationIntegerKey* vtkAFPipelineKeys::GEOMETRY_FROM_DATA()
 {
   return GeometryFromData;
+}
+
+vtkInformationIntegerKey* vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE()
+{
+  return WholeOnFirstPiece;
 }
 
 vtkInformation* vtkAFPipelineKeys::Announcing(vtkInformation* info, vtkInformationKey* key)

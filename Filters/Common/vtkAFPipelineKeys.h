@@ -14,8 +14,10 @@
  *   "Automatic" model announces its frame-axes grid before the volume exists.
  * - GEOMETRY_FROM_DATA (integer 1): the output image's WHOLE_EXTENT is announced, but its origin,
  *   spacing and direction follow from the data (Frame Localization's rewritten geometry follows
- *   the fitted frameFromScanner) and are therefore not announced; filters downstream inherit it, as vtkResampleToImage announces
- *   only the extent when its bounds come from its input's data.
+ *   the fitted frameFromScanner) and are therefore not announced; filters downstream inherit it, as
+ * vtkResampleToImage announces only the extent when its bounds come from its input's data.
+ * - WHOLE_ON_FIRST_PIECE (integer 1): the output is computed whole on the first of ParaView's
+ *   pieces and is empty on the others, however many pieces are asked (vtkAFPieces.h).
  *
  * @sa vtkAFFrameLocalization, vtkAFPerspectivePyramid, vtkAFStereotacticPhantom
  */
@@ -38,6 +40,9 @@ public:
   static vtkInformationDoubleVectorKey* PROJECTION_MATRIX();
   static vtkInformationStringKey* FRAME_MODEL();
   static vtkInformationIntegerKey* GEOMETRY_FROM_DATA();
+  /// Set by every AngioFusion output: it computes everything on the first piece whatever the
+  /// number of pieces asked (vtkAFPieces.h).
+  static vtkInformationIntegerKey* WHOLE_ON_FIRST_PIECE();
 
   /// The information that announces `key` for the data arriving on `info` (an input's): `info`
   /// itself, or, past ParaView's vtkPVPostFilter, its input's. ParaView puts that filter after a
@@ -48,8 +53,9 @@ public:
   /// Announce a camera on an output's information (PROJECTION_MATRIX).
   static void AnnounceProjection(vtkInformation* info, const af::Mat34& P);
 
-  /// The camera announced for the data on `info` (Announcing), checked as ReadProjectionMatrix checks a camera's data
-  /// (finite, left 3x3 block of full rank); false when none or a bad one is announced.
+  /// The camera announced for the data on `info` (Announcing), checked as ReadProjectionMatrix
+  /// checks a camera's data (finite, left 3x3 block of full rank); false when none or a bad one is
+  /// announced.
   static bool AnnouncedProjection(vtkInformation* info, af::Mat34& P);
 };
 

@@ -4,6 +4,7 @@
 #include "afFieldNames.h"
 #include "vtkAFAngiogramPixels.h"
 #include "vtkAFCommon.h"
+#include "vtkAFPieces.h"
 
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
@@ -26,6 +27,13 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFAngiogramFiducialDetection);
+
+vtkTypeBool vtkAFAngiogramFiducialDetection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {

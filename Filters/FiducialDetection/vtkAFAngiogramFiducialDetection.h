@@ -51,6 +51,10 @@ class ANGIOFUSIONFIDUCIALDETECTION_EXPORT vtkAFAngiogramFiducialDetection
 public:
   static vtkAFAngiogramFiducialDetection* New();
   vtkTypeMacro(vtkAFAngiogramFiducialDetection, vtkPolyDataAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum PolarityType

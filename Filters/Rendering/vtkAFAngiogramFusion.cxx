@@ -2,6 +2,7 @@
 
 #include "afFusion.h"
 #include "vtkAFCommon.h"
+#include "vtkAFPieces.h"
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -18,6 +19,13 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFAngiogramFusion);
+
+vtkTypeBool vtkAFAngiogramFusion::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {

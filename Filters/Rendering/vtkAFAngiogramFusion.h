@@ -44,6 +44,10 @@ class ANGIOFUSIONRENDERING_EXPORT vtkAFAngiogramFusion : public vtkImageAlgorith
 public:
   static vtkAFAngiogramFusion* New();
   vtkTypeMacro(vtkAFAngiogramFusion, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum FusionType

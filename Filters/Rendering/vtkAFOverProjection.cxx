@@ -8,6 +8,7 @@
 #include "vtkAFImageInput.h"
 #include "vtkAFPyramidRecord.h"
 #include "vtkAFTransferTable.h"
+#include "vtkAFPieces.h"
 
 #include <vtkBox.h>
 #include <vtkDataArray.h>
@@ -34,6 +35,13 @@
 #include <cmath>
 
 vtkStandardNewMacro(vtkAFOverProjection);
+
+vtkTypeBool vtkAFOverProjection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 vtkCxxSetObjectMacro(vtkAFOverProjection, ColorTransferFunction, vtkScalarsToColors);
 vtkCxxSetObjectMacro(vtkAFOverProjection, OpacityTransferFunction, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkAFOverProjection, Matte, vtkImplicitFunction);

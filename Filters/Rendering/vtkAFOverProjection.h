@@ -65,6 +65,10 @@ class ANGIOFUSIONRENDERING_EXPORT vtkAFOverProjection : public vtkImageAlgorithm
 public:
   static vtkAFOverProjection* New();
   vtkTypeMacro(vtkAFOverProjection, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
   vtkMTimeType GetMTime() override;
 

@@ -8,6 +8,7 @@
 #include "vtkAFPipelineKeys.h"
 #include "vtkAFPyramidRecord.h"
 #include "vtkAFRenderingCamera.h"
+#include "vtkAFPieces.h"
 
 #include <vtkAlgorithmOutput.h>
 #include <vtkDataArray.h>
@@ -28,6 +29,13 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFPerspectivePyramid);
+
+vtkTypeBool vtkAFPerspectivePyramid::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 vtkInformationKeyRestrictedMacro(vtkAFPerspectivePyramid, IMAGE_SIZE, IntegerVector, 2);
 
 namespace
@@ -121,6 +129,12 @@ bool ReadUpstreamData(vtkAlgorithm* pyramid, const int imageSize[2], af::GridGeo
   // the one made from their data: bring them up to date here. This is the one place where a
   // filter updates its upstream pipeline from RequestInformation; it ends when every such
   // producer can announce its result before it executes, which for a fit it cannot.
+  // Only the first of ParaView's MPI ranks computes (vtkAFPieces.h): the others announce nothing
+  // rather than compute their inputs whole.
+  if (!afvtk::OnFirstRank())
+  {
+    return false;
+  }
   vtkDataObject* data[2] = { nullptr, nullptr };
   for (int port = 0; port < 2; ++port)
   {
@@ -130,7 +144,7 @@ bool ReadUpstreamData(vtkAlgorithm* pyramid, const int imageSize[2], af::GridGeo
     {
       return false;
     }
-    connection->GetProducer()->Update(connection->GetIndex());
+    afvtk::UpdateAsFirstPiece(connection);
     data[port] = connection->GetProducer()->GetOutputDataObject(connection->GetIndex());
   }
   auto* volume = vtkImageData::SafeDownCast(data[0]);

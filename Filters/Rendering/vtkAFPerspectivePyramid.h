@@ -58,6 +58,10 @@ class ANGIOFUSIONRENDERING_EXPORT vtkAFPerspectivePyramid : public vtkImageAlgor
 public:
   static vtkAFPerspectivePyramid* New();
   vtkTypeMacro(vtkAFPerspectivePyramid, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Output information: the detector's width and height in pixels, so that a filter downstream

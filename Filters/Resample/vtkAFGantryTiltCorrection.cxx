@@ -3,6 +3,7 @@
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
 #include "afVolumeResampling.h"
+#include "vtkAFPieces.h"
 
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
@@ -14,6 +15,13 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 vtkStandardNewMacro(vtkAFGantryTiltCorrection);
+
+vtkTypeBool vtkAFGantryTiltCorrection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {

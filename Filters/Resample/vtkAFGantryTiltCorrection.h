@@ -24,6 +24,10 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFGantryTiltCorrection : public vtkImageAlgo
 public:
   static vtkAFGantryTiltCorrection* New();
   vtkTypeMacro(vtkAFGantryTiltCorrection, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum InterpolationType

@@ -3,6 +3,7 @@
 #include "afAffineResample.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
+#include "vtkAFPieces.h"
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -20,6 +21,13 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFTransformResample);
+
+vtkTypeBool vtkAFTransformResample::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {

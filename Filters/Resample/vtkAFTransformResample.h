@@ -37,6 +37,10 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFTransformResample : public vtkImageAlgorit
 public:
   static vtkAFTransformResample* New();
   vtkTypeMacro(vtkAFTransformResample, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Interpolation kernels; the values are af::Kernel's.

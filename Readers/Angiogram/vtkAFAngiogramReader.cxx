@@ -6,6 +6,7 @@
 #include "afFieldNames.h"
 #include "afPngCheck.h"
 #include "vtkAFCommon.h"
+#include "vtkAFPieces.h"
 
 #include <vtkCommand.h>
 #include <vtkDataObject.h>
@@ -32,6 +33,13 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFAngiogramReader);
+
+vtkTypeBool vtkAFAngiogramReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {

@@ -43,6 +43,10 @@ class ANGIOFUSIONANGIOGRAM_EXPORT vtkAFAngiogramReader : public vtkImageAlgorith
 public:
   static vtkAFAngiogramReader* New();
   vtkTypeMacro(vtkAFAngiogramReader, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

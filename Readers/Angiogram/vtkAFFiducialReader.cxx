@@ -2,6 +2,7 @@
 
 #include "afFiducialFile.h"
 #include "vtkAFCommon.h"
+#include "vtkAFPieces.h"
 
 #include <vtkCellArray.h>
 #include <vtkFieldData.h>
@@ -16,6 +17,13 @@
 #include <vtksys/SystemTools.hxx>
 
 vtkStandardNewMacro(vtkAFFiducialReader);
+
+vtkTypeBool vtkAFFiducialReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 vtkAFFiducialReader::vtkAFFiducialReader()
 {

@@ -31,6 +31,10 @@ class ANGIOFUSIONANGIOGRAM_EXPORT vtkAFFiducialReader : public vtkPolyDataAlgori
 public:
   static vtkAFFiducialReader* New();
   vtkTypeMacro(vtkAFFiducialReader, vtkPolyDataAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

@@ -4,6 +4,7 @@
 #include "vtkAFAngiogramReader.h"
 #include "vtkAFCommon.h"
 #include "vtkAFMedicalVolumeReader.h"
+#include "vtkAFPieces.h"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
@@ -24,6 +25,13 @@
 #include <sstream>
 
 vtkStandardNewMacro(vtkAFDICOMArchive);
+
+vtkTypeBool vtkAFDICOMArchive::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {

@@ -43,6 +43,10 @@ class ANGIOFUSIONARCHIVE_EXPORT vtkAFDICOMArchive : public vtkImageAlgorithm
 public:
   static vtkAFDICOMArchive* New();
   vtkTypeMacro(vtkAFDICOMArchive, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

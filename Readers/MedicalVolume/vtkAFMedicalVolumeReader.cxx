@@ -4,6 +4,7 @@
 #include "afDicomSeries.h"
 #include "afNifti.h"
 #include "vtkAFCommon.h"
+#include "vtkAFPieces.h"
 
 #include <vtkDataObject.h>
 #include <vtkFieldData.h>
@@ -22,6 +23,13 @@
 #include <cstring>
 
 vtkStandardNewMacro(vtkAFMedicalVolumeReader);
+
+vtkTypeBool vtkAFMedicalVolumeReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                                    vtkInformationVector* outputs)
+{
+  return afvtk::ProcessInPieces(this, request, inputs, outputs,
+                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 struct vtkAFMedicalVolumeReader::Internals
 {

@@ -38,6 +38,10 @@ class ANGIOFUSIONMEDICALVOLUME_EXPORT vtkAFMedicalVolumeReader : public vtkImage
 public:
   static vtkAFMedicalVolumeReader* New();
   vtkTypeMacro(vtkAFMedicalVolumeReader, vtkImageAlgorithm);
+  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
+  /// (vtkAFPieces.h).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

@@ -61,6 +61,18 @@ else ()
   message(WARNING "Orthanc not found: the DICOM Archive tests against a server are not built; "
                   "scripts/install-deps.sh installs orthanc and orthanc-dicomweb")
 endif ()
+# The same pipeline on 1 and 2 MPI ranks of pvbatch (mpiexec from openmpi-bin): outputs and
+# screenshots identical, the second rank holding nothing.
+find_program(MPIEXEC_PROGRAM mpiexec)
+if (MPIEXEC_PROGRAM)
+  add_test(NAME Python.MPIRanksGiveTheSameResults
+    COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
+      --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.MPIRanks"
+      --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz")
+  set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT 600 LABELS "pvpython;mpi")
+else ()
+  message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
+endif ()
 angiofusion_python_test(Python.DocumentationExamples test_documentation_examples.py RENDERING)
 
 # Loading through PV_PLUGIN_PATH, as a user who sets it once would.

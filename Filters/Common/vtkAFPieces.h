@@ -1,0 +1,59 @@
+/**
+ * @file vtkAFPieces.h
+ * @brief How every AngioFusion algorithm runs on ParaView's pieces (MPI ranks of pvbatch or
+ * pvserver): the first piece computes the whole result from the whole inputs, every other piece
+ * holds empty outputs and computes nothing.
+ *
+ * This is ParaView's own convention for a reader or filter that does not split its work (its
+ * non-parallel readers produce everything on the first rank): the rendering composites each
+ * rank's part, so a result held whole by every rank would be drawn once per rank, and a filter
+ * that wrote its piece into a whole-sized output would leave holes. The first piece asks each
+ * input for all of its data: the whole extent of an image, and of any producer but AngioFusion's
+ * own the first of one piece, so that a ParaView filter upstream that splits its work computes it
+ * whole on the first rank.
+ *
+ * Each AngioFusion algorithm routes its requests through ProcessInPieces (vtkAFAlgorithm does it
+ * for its subclasses); its own RequestInformation, RequestUpdateExtent and RequestData see only
+ * the first piece.
+ *
+ * @warning A point set or table input that a ParaView filter upstream splits between ranks
+ * (ParaView's redistribution) reaches AngioFusion with its first piece only: give such inputs from
+ * a producer that does not split them (a reader, AngioFusion's own filters).
+ */
+#pragma once
+
+#include "AngioFusionCommonModule.h"
+
+#include <functional>
+
+class vtkAlgorithm;
+class vtkAlgorithmOutput;
+class vtkInformation;
+class vtkInformationVector;
+
+namespace afvtk
+{
+/// Answer one pipeline request of `algorithm` for the piece its first output is asked for:
+/// `process` (the algorithm's own handling of the request) runs for the first piece; for the
+/// others the outputs are emptied and the inputs asked for nothing they need to compute. Every
+/// output announces that it handles piece requests, so that the executive passes them on.
+ANGIOFUSIONCOMMON_EXPORT int ProcessInPieces(vtkAlgorithm* algorithm, vtkInformation* request,
+                                             vtkInformationVector** inputs,
+                                             vtkInformationVector* outputs,
+                                             const std::function<int()>& process);
+
+/// Whether this process computes AngioFusion's results: the first of ParaView's MPI ranks, or the
+/// only process. For a request that is made before any piece is asked (RequestInformation that
+/// must read data).
+ANGIOFUSIONCOMMON_EXPORT bool OnFirstRank();
+
+/// Bring a producer's output up to date as the first piece asks its inputs (its whole extent, the
+/// first of as many pieces as there are ranks), so that it is not executed again when the pipeline
+/// then asks for it. For a filter that must read an input's data before its own request.
+ANGIOFUSIONCOMMON_EXPORT void UpdateAsFirstPiece(vtkAlgorithmOutput* connection);
+
+/// The piece (0 ..) a request asks of the output port it comes from, and of how many; 0 of 1 when
+/// none was asked.
+ANGIOFUSIONCOMMON_EXPORT int RequestedPiece(vtkInformation* request, vtkInformationVector* outputs,
+                                            int* pieces = nullptr);
+} // namespace afvtk

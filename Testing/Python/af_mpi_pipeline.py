@@ -1,0 +1,120 @@
+"""One AngioFusion pipeline run by pvbatch on however many MPI ranks it was started with: the
+phantom's CT localised, its angiogram's pellets found and its camera recovered, the CT warped into
+that camera's pyramid and rendered (Colour Opacity and Additive); a gantry-tilted phantom corrected
+and made isotropic; a real MRI read and made isotropic; ParaView's own Wavelet (which splits by
+pieces) made isotropic; the localised CT shown as "Over Composite" and as ParaView's "Volume".
+
+Every output port of the first rank (where AngioFusion computes everything; pvbatch runs this
+script there) and the size of the second rank's (which must hold nothing) go into
+<output>/data.npz; the screenshots go to <output>/*.png;
+test_mpi_ranks.py compares the runs."""
+import argparse
+import os
+import sys
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+import paraview.simple
+from paraview import servermanager
+from paraview.simple import *
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--plugin", required=True)
+parser.add_argument("--output", required=True)
+parser.add_argument("--mri", required=True)
+args = parser.parse_args()
+LoadPlugin(args.plugin, remote=False, ns=globals())
+ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+os.makedirs(args.output, exist_ok=True)
+
+phantom = StereotacticPhantom(Modality="CT")
+localized = FrameLocalization(Input=OutputPort(phantom, 0))
+detection = AngiogramFiducialDetection(Input=OutputPort(phantom, 1))
+camera = AngiogramCamera(Input=OutputPort(detection, 2), Markers=OutputPort(detection, 1),
+                         Angiogram=OutputPort(phantom, 1))
+pyramid = PerspectivePyramid(Input=localized, Camera=camera, SliceSpacing=2.0)
+colour = OverProjection(Input=pyramid)
+radiograph = OverProjection(Input=pyramid, Mode="Additive", AdditiveOffset=1000.0)
+tilted = StereotacticPhantom(Modality="CT", GantryTilt=12.0, SliceDimensions=[128, 128], NumberOfSlices=40,
+                             PixelSpacing=[1.6, 1.6], SliceSpacing=4.0, GenerateAngiograms=0)
+corrected = GantryTiltCorrection(Input=OutputPort(tilted, 0))
+cubic = IsotropicResample(Input=corrected)
+mri = IsotropicResample(Input=MedicalVolumeReader(FileName=args.mri), VoxelSize=2.0)
+wavelet = IsotropicResample(Input=Wavelet(WholeExtent=[-20, 20, -20, 20, -10, 10]))
+stages = {"phantom": phantom, "localized": localized, "detection": detection, "camera": camera,
+          "pyramid": pyramid, "colour": colour, "radiograph": radiograph, "corrected": corrected,
+          "cubic": cubic, "mri": mri, "wavelet": wavelet}
+
+
+def arrays(data, prefix, out):
+    """Every array of a fetched data object, and its shape, under `prefix`."""
+    out[prefix + "/class"] = np.array(data.GetClassName())
+    if data.IsA("vtkImageData"):
+        out[prefix + "/extent"] = np.array(data.GetExtent())
+        out[prefix + "/origin"] = np.array(data.GetOrigin())
+        out[prefix + "/spacing"] = np.array(data.GetSpacing())
+    if data.IsA("vtkPointSet"):
+        points = data.GetPoints()
+        out[prefix + "/points"] = vtk_to_numpy(points.GetData()) if points else np.zeros((0, 3))
+    groups = [("field", data.GetFieldData())]
+    if data.IsA("vtkDataSet"):
+        groups += [("point", data.GetPointData()), ("cell", data.GetCellData())]
+    if data.IsA("vtkTable"):
+        groups.append(("row", data.GetRowData()))
+    for group, attributes in groups:
+        for a in range(attributes.GetNumberOfArrays()):
+            array = attributes.GetArray(a)
+            if array is not None:  # numeric arrays; string arrays are compared by the field data's numbers
+                out["%s/%s/%s" % (prefix, group, array.GetName())] = vtk_to_numpy(array).copy()
+
+
+def size_on_second_rank(proxy, port):
+    """How many points (or rows) the second rank holds of an output: counted there, and only the
+    count brought to this rank (fetching a large output itself costs more than computing it)."""
+    count = ProgrammableFilter(Input=OutputPort(proxy, port), OutputDataSetType="vtkTable", Script="""
+from vtkmodules.vtkCommonCore import vtkIdTypeArray
+data = self.GetInputDataObject(0, 0)
+size = vtkIdTypeArray(); size.SetName("Size")
+size.InsertNextValue(data.GetNumberOfPoints() if data.IsA("vtkDataSet") else data.GetNumberOfRows())
+self.GetOutput().AddColumn(size)""")
+    size = servermanager.Fetch(count, 1).GetColumnByName("Size").GetValue(0)
+    Delete(count)
+    return size
+
+
+data = {}
+for name, proxy in stages.items():
+    ports = proxy.SMProxy.GetNumberOfOutputPorts()
+    for port in range(ports):
+        # pvbatch runs this script on the first rank: its objects are that rank's.
+        proxy.UpdatePipeline()
+        arrays(proxy.GetClientSideObject().GetOutputDataObject(port), "%s/%d/first" % (name, port), data)
+        if ranks > 1:
+            data["%s/%d/second/size" % (name, port)] = np.array(size_on_second_rank(proxy, port))
+np.savez_compressed(os.path.join(args.output, "data.npz"), **data)
+
+# The localised CT as "Over Composite" and as ParaView's own "Volume", same maps and camera.
+paraview.simple._DisableFirstRenderCameraReset()
+view = CreateRenderView(ViewSize=[400, 400], OrientationAxesVisibility=0, Background=[0.1, 0.1, 0.1])
+view.UseColorPaletteForBackground = 0
+lut = GetColorTransferFunction("Intensity")
+lut.ApplyPreset("Black-Body Radiation", True)
+lut.RescaleTransferFunction(-1000.0, 2000.0)
+opacity = GetOpacityTransferFunction("Intensity")
+opacity.Points = [-1000.0, 0.0, 0.5, 0.0, 300.0, 0.01, 0.5, 0.0, 2000.0, 0.3, 0.5, 0.0]
+for representation in ("Over Composite", "Volume"):
+    display = Show(localized, view)
+    display.SetRepresentationType(representation)
+    ColorBy(display, ("POINTS", "Intensity"))
+    display.LookupTable, display.ScalarOpacityFunction = lut, opacity
+    view.CameraPosition = [420.0, -560.0, 300.0]
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraViewUp = [0.0, 0.0, 1.0]
+    view.CameraViewAngle = 30.0
+    Render(view)
+    SaveScreenshot(os.path.join(args.output, representation.replace(" ", "") + ".png"), view,
+                   ImageResolution=[400, 400])
+    Hide(localized, view)
+Delete(view)
+print("AngioFusion pipeline on %d rank(s): %d arrays written" % (ranks, len(data)))
