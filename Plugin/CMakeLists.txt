@@ -16,6 +16,7 @@ set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
 paraview_add_plugin(AngioFusion
+  REQUIRED_ON_SERVER REQUIRED_ON_CLIENT
   VERSION "${PROJECT_VERSION}"
   MODULES AngioFusion::Common AngioFusion::Phantom AngioFusion::MedicalVolume
     AngioFusion::Registration AngioFusion::Resample AngioFusion::Localization

@@ -1,11 +1,11 @@
 #include "vtkAFOverCompositeRepresentation.h"
 
+#include "vtkAFCommon.h"
 #include "vtkAFMarchedView.h"
 #include "vtkAFOverProjection.h"
 #include "vtkAFPerspectivePyramid.h"
 #include "vtkAFPyramidRecord.h"
 #include "vtkAFTransferTable.h"
-#include "vtkAFCommon.h"
 
 #include "afDetectorCamera.h"
 #include "afFieldNames.h"
@@ -14,14 +14,14 @@
 #include <vtkAlgorithmOutput.h>
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
-#include <vtkDoubleArray.h>
-#include <vtkFloatArray.h>
-#include <vtkFieldData.h>
-#include <vtkMatrix4x4.h>
-#include <vtkTable.h>
+#include <vtkCommand.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkMatrix4x4.h>
 #include <vtkObjectFactory.h>
 #include <vtkPVLODVolume.h>
 #include <vtkPVRenderView.h>
@@ -31,8 +31,9 @@
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
-#include <vtkSMPTools.h>
 #include <vtkRenderer.h>
+#include <vtkSMPTools.h>
+#include <vtkTable.h>
 #include <vtkTexture.h>
 #include <vtkTimerLog.h>
 #include <vtkUnsignedCharArray.h>
@@ -170,8 +171,20 @@ bool vtkAFOverCompositeRepresentation::AddToView(vtkView* view)
     return false;
   }
   renderView->GetRenderer()->AddActor(this->ImageActor);
+  // After ParaView's own observers (its camera synchronisation between client and server).
+  this->RenderObserver = renderView->GetRenderer()->AddObserver(
+    vtkCommand::StartEvent, this, &vtkAFOverCompositeRepresentation::RenderStarted, -1.0f);
   this->Actor->SetVisibility(0);
   return true;
+}
+
+void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject*, unsigned long, void*)
+{
+  if (this->FreeCameraVolume && this->FreeCameraView && this->GetVisibility())
+  {
+    this->UpdateFreeCamera(this->FreeCameraVolume, this->FreeCameraView,
+                           this->FreeCameraInteractive);
+  }
 }
 
 bool vtkAFOverCompositeRepresentation::RemoveFromView(vtkView* view)
@@ -179,7 +192,9 @@ bool vtkAFOverCompositeRepresentation::RemoveFromView(vtkView* view)
   if (vtkPVRenderView* renderView = vtkPVRenderView::SafeDownCast(view))
   {
     renderView->GetRenderer()->RemoveActor(this->ImageActor);
+    renderView->GetRenderer()->RemoveObserver(this->RenderObserver);
   }
+  this->FreeCameraVolume = nullptr;
   return this->Superclass::RemoveFromView(view);
 }
 
@@ -199,8 +214,9 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
     if (producer && view)
     {
       producer->GetProducer()->Update(producer->GetIndex());
-      auto* data =
-        vtkImageData::SafeDownCast(producer->GetProducer()->GetOutputDataObject(producer->GetIndex()));
+      auto* data = vtkImageData::SafeDownCast(
+        producer->GetProducer()->GetOutputDataObject(producer->GetIndex()));
+      this->FreeCameraVolume = nullptr;
       if (!data || data->GetNumberOfPoints() == 0)
       {
         this->ImageActor->SetVisibility(0);
@@ -216,7 +232,10 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
         // still render asks for far less than one frame a second.
         const bool interactive = inInfo->Has(vtkPVRenderView::USE_LOD()) ||
           view->GetRenderWindow()->GetDesiredUpdateRate() >= 1.0;
-        this->UpdateFreeCamera(data, view, interactive);
+        // Drawn when the render starts, in the camera being drawn.
+        this->FreeCameraVolume = data;
+        this->FreeCameraView = view;
+        this->FreeCameraInteractive = interactive;
       }
     }
   }
@@ -240,7 +259,8 @@ bool vtkAFOverCompositeRepresentation::UpdateTexels()
   return true;
 }
 
-void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int components, int w, int h)
+void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int components, int w,
+                                                   int h)
 {
   // Straight alpha for the blend with what lies behind (the angiogram): colour = C / A.
   const vtkIdType n = static_cast<vtkIdType>(w) * h;
@@ -255,7 +275,8 @@ void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int c
   bytes->SetNumberOfComponents(4);
   bytes->SetNumberOfTuples(n);
   unsigned char* out = bytes->GetPointer(0);
-  const auto byte = [](double x) { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
+  const auto byte = [](double x)
+  { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
   vtkSMPTools::For(0, n,
                    [&](vtkIdType begin, vtkIdType end)
                    {
@@ -368,7 +389,8 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   // of the image on screen.
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
   // What ParaView's drawing of the last frame took (the rest of a frame besides ours).
-  const int step = this->FreeCameraPixelStep(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
+  const int step =
+    this->FreeCameraPixelStep(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
   double key[15];
   std::copy(row, row + 12, key);
   key[12] = static_cast<double>(volume->GetMTime());
@@ -418,7 +440,8 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   this->PlaceInView(row, record.Geometry.NearDepth, pixels);
 }
 
-int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive, double drawSeconds) const
+int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive,
+                                                          double drawSeconds) const
 {
   const int still = this->PixelStep;
   if (!interactive)
@@ -460,7 +483,8 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   {
     vtkDataArray* scalars = volume->GetPointData()->GetScalars();
     double range[2] = { 0.0, 1.0 };
-    if (scalars && !this->Property->GetRGBTransferFunction(0) && !this->Property->GetScalarOpacity(0))
+    if (scalars && !this->Property->GetRGBTransferFunction(0) &&
+        !this->Property->GetScalarOpacity(0))
     {
       scalars->GetRange(range, 0); // only when no function gives the table its range
     }
@@ -510,7 +534,8 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   return true;
 }
 
-void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double z, const int extent[4])
+void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double z,
+                                                   const int extent[4])
 {
   // The rectangle at the pyramid's near depth whose corners project onto the pixels' edges.
   af::Mat34 normalised;

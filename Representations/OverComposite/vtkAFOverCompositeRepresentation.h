@@ -38,6 +38,8 @@
 
 #include <vtkImageVolumeRepresentation.h>
 #include <vtkNew.h>
+#include <vtkSmartPointer.h>
+#include <vtkWeakPointer.h>
 
 #include <memory>
 
@@ -140,6 +142,10 @@ private:
   /// Warp an ordinary volume into the view camera's pyramid when the camera, the viewport or the
   /// data changed, composite it and place the rectangle at its near depth.
   void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view, bool interactive);
+  /// At the start of each render of the view's renderer, when its camera is the one being drawn
+  /// (a pvserver or an MPI rank receives the client's camera only then): the free-camera view of
+  /// the volume that the last render request delivered.
+  void RenderStarted(vtkObject*, unsigned long, void*);
   /// The fused path for the view camera P (row-major); false when its settings need the pyramid.
   bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step,
                        bool interactive);
@@ -167,8 +173,8 @@ private:
   int LastPixelStep = 0;
   double FullFrameSeconds = 0.0; ///< the last fused render's time scaled to every pixel's ray
   vtkNew<vtkAFOverProjection> Compositor;
-  vtkNew<vtkImageData> Input;   // the delivered pyramid, shallow-copied
-  vtkNew<vtkImageData> Texels;  // straight-alpha RGBA bytes of the composite
+  vtkNew<vtkImageData> Input;  // the delivered pyramid, shallow-copied
+  vtkNew<vtkImageData> Texels; // straight-alpha RGBA bytes of the composite
   vtkNew<vtkPlaneSource> Plane;
   vtkNew<vtkPolyDataMapper> PlaneMapper;
   vtkNew<vtkTexture> Texture;
@@ -178,6 +184,10 @@ private:
   vtkNew<vtkTable> ViewCamera;
   double WarpedCamera[15] = { 0 }; // P (12), the volume's MTime, the pixel step, interactive
   std::unique_ptr<afvtk::MarchedView> Marched;
+  vtkSmartPointer<vtkImageData> FreeCameraVolume; // what RenderStarted draws; null: nothing
+  vtkWeakPointer<vtkPVRenderView> FreeCameraView;
+  bool FreeCameraInteractive = false;
+  unsigned long RenderObserver = 0;
   vtkNew<vtkImageData> MarchedComposite; // the fused path's image, for GetComposite
 };
 

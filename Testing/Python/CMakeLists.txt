@@ -70,6 +70,13 @@ if (MPIEXEC_PROGRAM)
       --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.MPIRanks"
       --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz")
   set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT 600 LABELS "pvpython;mpi")
+  # The same pipeline through a pvpython client of a pvserver on 127.0.0.1 that loaded the plugin
+  # at start-up (the test starts it on a free port and it exits with its client).
+  add_test(NAME Python.ClientServerGivesTheSameResults
+    COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
+      --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.ClientServer"
+      --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" --client-server)
+  set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT 600 LABELS "pvpython;mpi")
 else ()
   message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
 endif ()

@@ -23,9 +23,19 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
 parser.add_argument("--output", required=True)
 parser.add_argument("--mri", required=True)
+parser.add_argument("--connect", type=int, help="the port of a pvserver on 127.0.0.1 to run the pipeline on")
 args = parser.parse_args()
-LoadPlugin(args.plugin, remote=False, ns=globals())
-ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+if args.connect:
+    # The server loaded the plugin at start-up; the client needs it too (its representations).
+    Connect("127.0.0.1", args.connect)
+    LoadPlugin(args.plugin, remote=False, ns=globals())
+    plugins = servermanager.vtkSMProxyManager.GetProxyManager().GetPluginManager()
+    if not plugins.FulfillPluginRequirements(servermanager.ActiveConnection.Session, True):
+        sys.exit("the plugin's requirements on client and server are not met")
+    ranks = 1
+else:
+    LoadPlugin(args.plugin, remote=False, ns=globals())
+    ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
 os.makedirs(args.output, exist_ok=True)
 
 phantom = StereotacticPhantom(Modality="CT")
@@ -87,6 +97,11 @@ data = {}
 for name, proxy in stages.items():
     ports = proxy.SMProxy.GetNumberOfOutputPorts()
     for port in range(ports):
+        if args.connect:
+            # The data lives on the server; the pyramid (260 MB) is compared through its renderings.
+            if name != "pyramid":
+                arrays(servermanager.Fetch(proxy, 0, idx=port), "%s/%d/first" % (name, port), data)
+            continue
         # pvbatch runs this script on the first rank: its objects are that rank's.
         proxy.UpdatePipeline()
         arrays(proxy.GetClientSideObject().GetOutputDataObject(port), "%s/%d/first" % (name, port), data)
@@ -103,15 +118,15 @@ lut.ApplyPreset("Black-Body Radiation", True)
 lut.RescaleTransferFunction(-1000.0, 2000.0)
 opacity = GetOpacityTransferFunction("Intensity")
 opacity.Points = [-1000.0, 0.0, 0.5, 0.0, 300.0, 0.01, 0.5, 0.0, 2000.0, 0.3, 0.5, 0.0]
+view.CameraPosition = [420.0, -560.0, 300.0]  # before anything shows: every render uses it
+view.CameraFocalPoint = [0.0, 0.0, 0.0]
+view.CameraViewUp = [0.0, 0.0, 1.0]
+view.CameraViewAngle = 30.0
 for representation in ("Over Composite", "Volume"):
     display = Show(localized, view)
     display.SetRepresentationType(representation)
     ColorBy(display, ("POINTS", "Intensity"))
     display.LookupTable, display.ScalarOpacityFunction = lut, opacity
-    view.CameraPosition = [420.0, -560.0, 300.0]
-    view.CameraFocalPoint = [0.0, 0.0, 0.0]
-    view.CameraViewUp = [0.0, 0.0, 1.0]
-    view.CameraViewAngle = 30.0
     Render(view)
     SaveScreenshot(os.path.join(args.output, representation.replace(" ", "") + ".png"), view,
                    ImageResolution=[400, 400])

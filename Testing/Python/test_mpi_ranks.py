@@ -1,5 +1,6 @@
 """The same AngioFusion pipeline (af_mpi_pipeline.py) run by `mpiexec -n 1 pvbatch` and
-`mpiexec -n 2 pvbatch`: every output port identical (within 1e-5 of its values' scale), held
+`mpiexec -n 2 pvbatch` (or, with --client-server, by a pvpython client of a pvserver on 127.0.0.1
+that loaded the plugin at start-up, the client loading it too): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
 held by both would be drawn twice), and the screenshots of "Over Composite" and of ParaView's
 "Volume" identical within one grey level. Run under Xvfb."""
@@ -17,6 +18,8 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
 parser.add_argument("--output", required=True)
 parser.add_argument("--mri", required=True)
+parser.add_argument("--client-server", action="store_true",
+                    help="compare a pvserver on 127.0.0.1 (plugin loaded at its start-up) with the built-in session")
 args = parser.parse_args()
 worker = os.path.join(os.path.dirname(os.path.abspath(__file__)), "af_mpi_pipeline.py")
 if not os.path.exists(args.mri):
@@ -56,12 +59,61 @@ def run(ranks):
     return out
 
 
-one, two = run(1), run(2)
+def free_port():
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def run_client_server():
+    """The pipeline through a client connected to a pvserver that loaded the plugin at start-up."""
+    out = os.path.join(args.output, "client-server")
+    shutil.rmtree(out, ignore_errors=True)
+    port = free_port()
+    environment = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
+    environment["PV_PLUGIN_PATH"] = os.path.dirname(os.path.abspath(args.plugin))
+    server = subprocess.Popen(["pvserver", "--server-port=%d" % port, "--disable-further-connections"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=environment)
+    try:
+        for _ in range(100):  # until it listens (at most 20 s)
+            time.sleep(0.2)
+            import socket
+            with socket.socket() as probe:
+                if probe.connect_ex(("127.0.0.1", port)) == 0:
+                    break
+        environment.pop("PV_PLUGIN_PATH")
+        start = time.time()
+        result = subprocess.run(["pvpython", worker, "--plugin", args.plugin, "--output", out, "--mri", args.mri,
+                                 "--connect", str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True, timeout=400, env=environment)
+        print("client-server: exit %d in %.1f s" % (result.returncode, time.time() - start))
+        errors = [line for line in result.stdout.splitlines() if "ERROR" in line or "Traceback" in line]
+        expect(result.returncode == 0 and not errors, "client-server: the pipeline runs without an error (exit %d): %s"
+               % (result.returncode, "\n".join(errors[:5]) or result.stdout[-2000:]))
+    finally:
+        try:
+            server.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
+    return out
+
+
+other = "through pvserver" if args.client_server else "on 2 ranks"
+if args.client_server:
+    one, two = run(1), run_client_server()
+else:
+    one, two = run(1), run(2)
 if failures:
     sys.exit("%d failed: the pipeline did not run" % len(failures))
 a, b = np.load(os.path.join(one, "data.npz")), np.load(os.path.join(two, "data.npz"))
 first = sorted(k for k in a.files)
-expect(first == sorted(k for k in b.files if "/second/" not in k),
+if args.client_server:
+    # What the client fetches: no pyramid (it is compared through its renderings), and the origin
+    # as ParaView's data transfer rounds it (the grid is compared by extent and spacing).
+    first = [k for k in first if not k.startswith("pyramid/") and not k.endswith("/origin")]
+expect(first == sorted(k for k in b.files if "/second/" not in k and not (args.client_server and k.endswith("/origin"))),
        "the same arrays on 1 and 2 ranks: %s" % sorted(set(first) ^ set(k for k in b.files if "/second/" not in k)))
 compared = 0
 for key in first:
@@ -74,11 +126,11 @@ for key in first:
             x.size == 0 or float(np.nanmax(np.abs(x.astype(np.float64) - y), initial=0.0)) <= 1e-5 * scale)
     else:
         same = x.shape == y.shape and np.array_equal(x, y)
-    expect(same, "%s: the same on 2 ranks as on 1 (shapes %s, %s)" % (key, x.shape, y.shape))
+    expect(same, "%s: the same %s as on 1 rank (shapes %s, %s)" % (key, other, x.shape, y.shape))
     compared += 1
 ports = [k for k in b.files if k.endswith("/second/size")]
 held = [k for k in ports if int(b[k]) != 0]
-expect(ports and not held, "the second rank holds nothing of %d output ports (it holds %s)" % (len(ports), held))
+expect(args.client_server or ports and not held, "the second rank holds nothing of %d output ports (it holds %s)" % (len(ports), held))
 print("%d arrays compared; %d output ports empty on the second rank" % (compared, len(ports) - len(held)))
 
 for name in ("OverComposite", "Volume"):
@@ -87,17 +139,17 @@ for name in ("OverComposite", "Volume"):
     d = np.abs(x - y).max(axis=-1) if x.shape == y.shape else np.full(x.shape[:2], 255)
     lit = float(np.mean(x.max(axis=-1) > 40))
     differing = float(np.mean(d > 1))
-    print("%s: %.0f %% of the pixels lit; 1 to 2 ranks: largest difference %d/255, %.2f %% of the pixels "
+    print("%s: %.0f %% of the pixels lit; against the first run: largest difference %d/255, %.2f %% of the pixels "
           "more than 1/255 apart" % (name, 100 * lit, int(d.max()), 100 * differing))
     expect(lit > 0.05, "%s: the volume shows (%.3f of the pixels lit)" % (name, lit))
     if name == "OverComposite":
-        expect(int(d.max()) <= 1, "%s: the same screenshot on 2 ranks as on 1 (largest difference %d/255)"
-               % (name, int(d.max())))
+        expect(int(d.max()) <= 1, "%s: the same screenshot %s as on 1 rank (largest difference %d/255)"
+               % (name, other, int(d.max())))
     else:
         # ParaView's own mapper differs between 1 and 2 ranks along the thin rods' edges (its
         # parallel compositing); a volume drawn by both ranks differs over the whole volume.
-        expect(differing < 0.02, "%s: the same screenshot on 2 ranks as on 1 but for edges (%.3f of the "
-               "pixels differ)" % (name, differing))
+        expect(differing < 0.02, "%s: the same screenshot %s as on 1 rank but for edges (%.3f of the "
+               "pixels differ)" % (name, other, differing))
 
 print("%d failed" % len(failures))
 sys.exit(1 if failures else 0)
