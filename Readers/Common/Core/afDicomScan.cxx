@@ -174,6 +174,7 @@ struct Parser
         Entry.HasPixelData = true;
         Entry.PixelDataEncapsulated = length == 0xFFFFFFFFu;
         Entry.PixelDataOffset = pos;
+        Entry.PixelDataLength = Entry.PixelDataEncapsulated ? 0 : length;
         stop = true;
         return pos;
       }
@@ -286,12 +287,21 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
     error = "cannot open '" + path + "'";
     return false;
   }
-  entry.FileSize = static_cast<unsigned long long>(in.tellg());
+  const auto fileSize = static_cast<unsigned long long>(in.tellg());
   in.seekg(0);
   // Headers are small; 4 MiB is more than any real one needs before the pixel data.
   std::vector<unsigned char> bytes(4 << 20);
   in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return ScanDicomBytes(std::move(bytes), fileSize, path, entry, error);
+}
+
+bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+                    const std::string& path, DicomScanEntry& entry, std::string& error)
+{
+  entry = DicomScanEntry();
+  entry.File = path;
+  entry.FileSize = std::max<unsigned long long>(fileSize, bytes.size());
   const Reader r(std::move(bytes));
   if (!r.Has(0, 132) || r.Text(128, 4) != "DICM")
   {
@@ -341,6 +351,18 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
     error = "'" + path + "' " +
       (parser.Refusal.empty() ? "has a malformed or truncated data set"
                               : parser.Refusal + ", which no image needs; it is not read");
+    return false;
+  }
+  // A toolkit allocates what PixelData declares before it reads it (GDCM: 4 GiB, several times, for
+  // a length of 0xFFFFFFF0), so a length the file cannot hold is refused here.
+  if (entry.HasPixelData && !entry.PixelDataEncapsulated &&
+      entry.PixelDataLength > entry.FileSize - std::min(entry.FileSize, entry.PixelDataOffset))
+  {
+    entry.Refused = true;
+    error = "'" + path + "': its PixelData (7FE0,0010) declares " +
+      std::to_string(entry.PixelDataLength) + " bytes at byte " +
+      std::to_string(entry.PixelDataOffset) + ", beyond the end of the file (" +
+      std::to_string(entry.FileSize) + " bytes); the file is truncated or corrupt and is not read";
     return false;
   }
   return true;

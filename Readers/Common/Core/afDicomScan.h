@@ -38,6 +38,7 @@ struct DicomScanEntry
   bool HasPixelData = false;
   bool PixelDataEncapsulated = false;     ///< compressed: undefined length, in fragments
   unsigned long long PixelDataOffset = 0; ///< byte where the pixel data value starts
+  unsigned long long PixelDataLength = 0; ///< bytes the pixel data declares (0 when encapsulated)
   unsigned long long FileSize = 0;        ///< bytes
   bool HasPosition = false;
   std::array<double, 3> Position{ 0, 0, 0 };
@@ -47,8 +48,15 @@ struct DicomScanEntry
   bool Refused = false;
 };
 
-/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file.
+/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file, or
+/// when its pixel data declares more bytes than the file holds.
 bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error);
+
+/// Scan a header held in memory: `bytes` are the file's first bytes (the whole file, or at least
+/// everything before the pixel data), `fileSize` the whole file's length in bytes, `name` the name
+/// used in messages and kept in entry.File. ScanDicomFile reads a file's first 4 MiB and calls it.
+bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+                    const std::string& name, DicomScanEntry& entry, std::string& error);
 
 struct DicomSeriesSummary
 {

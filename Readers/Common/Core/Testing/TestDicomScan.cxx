@@ -195,6 +195,31 @@ TEST(DicomScan, SequencesNestedBeyondAnyImagesNeedAreRefusedBeforeGdcmSeesThem)
   }
 }
 
+TEST(DicomScan, PixelDataLongerThanTheFileIsRefusedNamingTheField)
+{
+  // The 12 bytes of pixel data end the file; their length field is the 4 bytes before them.
+  DicomBytes image = Image();
+  const std::size_t lengthAt = image.Bytes.size() - 12 - 4;
+  for (int i = 0; i < 4; ++i)
+  {
+    image.Bytes[lengthAt + i] = static_cast<unsigned char>((0xFFFFFFF0u >> (8 * i)) & 0xFF);
+  }
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_FALSE(ScanDicomFile(image.Write("scan_huge_pixels.dcm"), e, error));
+  EXPECT_TRUE(e.Refused);
+  EXPECT_NE(error.find("PixelData (7FE0,0010) declares 4294967280 bytes"), std::string::npos)
+    << error;
+  EXPECT_NE(error.find("beyond the end of the file"), std::string::npos) << error;
+  // One byte more than the file holds is refused too; exactly what it holds is read.
+  DicomBytes exact = Image();
+  ASSERT_TRUE(ScanDicomBytes(exact.Bytes, exact.Bytes.size(), "exact", e, error)) << error;
+  EXPECT_EQ(e.PixelDataLength, 12u);
+  exact.Bytes[lengthAt] = 13;
+  EXPECT_FALSE(ScanDicomBytes(exact.Bytes, exact.Bytes.size(), "one more", e, error));
+  EXPECT_NE(error.find("declares 13 bytes"), std::string::npos) << error;
+}
+
 TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
 {
   const DicomBytes image = Image();
