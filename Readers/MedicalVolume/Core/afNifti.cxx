@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <new>
 #include <sstream>
@@ -45,6 +46,22 @@ std::int64_t ReadFully(gzFile file, void* buffer, std::int64_t bytes)
   return done;
 }
 
+// Why a read ended early: "" at the end of the data, else zlib's complaint about corrupt
+// compressed data (a damaged .nii.gz is not a short file).
+std::string CompressionError(gzFile file)
+{
+  int code = Z_OK;
+  const char* message = gzerror(file, &code);
+  if (code == Z_OK || code == Z_STREAM_END || code == Z_BUF_ERROR)
+  {
+    return "";
+  }
+  return message && *message ? message : "zlib error " + std::to_string(code);
+}
+
+/// Beyond 2^53 bytes no file exists; below it, offsets plus the data's size fit in 64 bits.
+constexpr double MaximumVoxOffset = 9007199254740992.0;
+
 template <class T>
 T Get(const unsigned char* bytes, std::size_t offset, bool swap)
 {
@@ -65,7 +82,7 @@ bool EndsWith(const std::string& s, const std::string& suffix)
     s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out)
+void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out, std::string& problem)
 {
   out.Version = 1;
   for (int i = 0; i < 8; ++i)
@@ -75,7 +92,18 @@ void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out)
   }
   out.DataType = Get<std::int16_t>(h, 70, swap);
   out.BitPix = Get<std::int16_t>(h, 72, swap);
-  out.VoxOffset = static_cast<std::int64_t>(Get<float>(h, 108, swap));
+  // vox_offset is a float in NIfTI-1: converted only once it is known to be a byte offset.
+  const float voxOffset = Get<float>(h, 108, swap);
+  if (!(std::abs(voxOffset) < MaximumVoxOffset))
+  {
+    std::ostringstream msg;
+    msg << "vox_offset is " << voxOffset << ", not a byte offset; the header is corrupt";
+    problem = msg.str();
+  }
+  else
+  {
+    out.VoxOffset = static_cast<std::int64_t>(voxOffset);
+  }
   out.SclSlope = Get<float>(h, 112, swap);
   out.SclInter = Get<float>(h, 116, swap);
   out.XYZTUnits = h[123];
@@ -97,7 +125,7 @@ void ParseVersion1(const unsigned char* h, bool swap, NiftiHeader& out)
   out.SingleFile = std::memcmp(h + 344, "n+1", 4) == 0;
 }
 
-void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out)
+void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out, std::string& problem)
 {
   out.Version = 2;
   out.DataType = Get<std::int16_t>(h, 12, swap);
@@ -108,6 +136,10 @@ void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out)
     out.PixDim[i] = Get<double>(h, 104 + 8 * i, swap);
   }
   out.VoxOffset = Get<std::int64_t>(h, 168, swap);
+  if (!(std::abs(static_cast<double>(out.VoxOffset)) < MaximumVoxOffset))
+  {
+    problem = "vox_offset is " + std::to_string(out.VoxOffset) + ", beyond any file; the header is corrupt";
+  }
   out.SclSlope = Get<double>(h, 176, swap);
   out.SclInter = Get<double>(h, 184, swap);
   out.Description.assign(reinterpret_cast<const char*>(h + 240),
@@ -195,7 +227,21 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
     return false;
   }
   unsigned char h[540] = {};
-  const std::int64_t got = ReadFully(file.get(), h, 348);
+  const std::int64_t got = ReadFully(file.get(), h, 540);
+  const std::string compression = CompressionError(file.get());
+  if (got < 540 && !compression.empty())
+  {
+    error = "'" + path + "' is compressed (gzip) but its compressed data is corrupt (" +
+      compression + ", after " + std::to_string(got) +
+      " bytes); the file is damaged, copy or export it again";
+    return false;
+  }
+  return ParseNiftiHeader(h, static_cast<std::size_t>(got), path, header, error, maxBytes);
+}
+
+bool ParseNiftiHeader(const unsigned char* h, std::size_t got, const std::string& path,
+                      NiftiHeader& header, std::string& error, double maxBytes)
+{
   if (got < 348)
   {
     error =
@@ -208,24 +254,31 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
   const bool swap = size != 348 && size != 540;
   const std::int32_t sizeofHdr = swap ? swapped : size;
   out.SwapBytes = swap;
+  std::string problem;
   if (sizeofHdr == 348 &&
       (std::memcmp(h + 344, "n+1", 4) == 0 || std::memcmp(h + 344, "ni1", 4) == 0))
   {
-    ParseVersion1(h, swap, out);
+    ParseVersion1(h, swap, out, problem);
   }
   else if (sizeofHdr == 540 &&
            (std::memcmp(h + 4, "n+2", 4) == 0 || std::memcmp(h + 4, "ni2", 4) == 0))
   {
-    if (ReadFully(file.get(), h + 348, 540 - 348) < 540 - 348)
+    if (got < 540)
     {
-      error = "'" + path + "' is too short for a NIfTI-2 header";
+      error = "'" + path + "' is too short for a NIfTI-2 header (" + std::to_string(got) +
+        " of 540 bytes)";
       return false;
     }
-    ParseVersion2(h, swap, out);
+    ParseVersion2(h, swap, out, problem);
   }
   else
   {
     error = "'" + path + "' is not a NIfTI-1 or NIfTI-2 file (no NIfTI magic in its header)";
+    return false;
+  }
+  if (!problem.empty())
+  {
+    error = "'" + path + "': " + problem;
     return false;
   }
 
@@ -242,6 +295,14 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
     if (out.Dim[i] < 1)
     {
       msg << "dim[" << i << "] must be positive, got " << out.Dim[i];
+    }
+  }
+  for (int i = 1; msg.str().empty() && i <= rank; ++i)
+  {
+    if (out.Dim[i] > std::numeric_limits<int>::max())
+    {
+      msg << "dim[" << i << "] is " << out.Dim[i] << ", more than "
+          << std::numeric_limits<int>::max() << " entries along one axis";
     }
   }
   for (int i = rank + 1; i < 8; ++i)
@@ -457,9 +518,14 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
     const std::int64_t got = ReadFully(file.get(), raw.data(), n * bytes);
     if (got < n * bytes)
     {
-      error = "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
-        std::to_string(needed) + " bytes of voxel data, the file holds " +
-        std::to_string(done * bytes + std::max<std::int64_t>(got, 0));
+      const std::string compression = CompressionError(file.get());
+      const std::string held = std::to_string(done * bytes + std::max<std::int64_t>(got, 0));
+      error = compression.empty()
+        ? "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
+          std::to_string(needed) + " bytes of voxel data, the file holds " + held
+        : "'" + dataPath + "' is compressed (gzip) but its compressed data is corrupt (" +
+          compression + ", after " + held + " bytes of voxel data); the file is damaged, copy "
+          "or export it again";
       voxels.clear();
       voxels.shrink_to_fit();
       return false;

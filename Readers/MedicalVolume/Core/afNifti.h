@@ -13,6 +13,7 @@
 #include "afRigidTransform.h"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ struct NiftiGeometry
 /// data type, or dimensions that would need more than maxBytes.
 bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& error,
                      double maxBytes = 32.0 * 1024 * 1024 * 1024);
+
+/// Parse and check a header held in memory: the first `size` bytes of the (decompressed) file,
+/// `name` naming it in messages. ReadNiftiHeader reads the first 540 bytes and calls it.
+bool ParseNiftiHeader(const unsigned char* bytes, std::size_t size, const std::string& name,
+                      NiftiHeader& header, std::string& error,
+                      double maxBytes = 32.0 * 1024 * 1024 * 1024);
 
 /// The geometry the header describes, or false with a message (non-finite or degenerate affine).
 bool ComputeNiftiGeometry(const NiftiHeader& header, NiftiGeometry& geometry, std::string& error);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -393,4 +394,58 @@ TEST(Nifti, AQuaternionLongerThanOneOrANanInterceptIsRefusedNotSilentlyUsed)
   ASSERT_TRUE(Read(unscaled.Write("unscaled.nii"), h, g, v, error)) << error;
   EXPECT_EQ(v[0], -4.0f);
 }
+TEST(Nifti, ANanOrHugeVoxOffsetIsNamedAsItIsNotAsAWrappedInteger)
+{
+  for (const float offset : { std::numeric_limits<float>::quiet_NaN(), 1e30f,
+                              -std::numeric_limits<float>::infinity() })
+  {
+    Nifti1Writer w(2, 2, 2);
+    w.Put<float>(108, offset);
+    w.SetVoxels(Ramp(8));
+    NiftiHeader h;
+    std::string error;
+    EXPECT_FALSE(ReadNiftiHeader(w.Write("vox_offset.nii"), h, error)) << offset;
+    EXPECT_NE(error.find("vox_offset is "), std::string::npos) << error;
+    EXPECT_NE(error.find("the header is corrupt"), std::string::npos) << error;
+    EXPECT_EQ(error.find("-9223372036854775808"), std::string::npos) << error;
+  }
+}
+
+TEST(Nifti, ACorruptCompressedFileIsToldSoNotThatItIsTooShort)
+{
+  Nifti1Writer w(8, 8, 8);
+  w.SetVoxels(Ramp(512));
+  const std::string path = w.Write("corrupt.nii.gz", true);
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 40u);
+  // Scramble the deflate stream after gzip's 10-byte header.
+  for (std::size_t i = 12; i < bytes.size() - 8; ++i)
+  {
+    bytes[i] = static_cast<char>(bytes[i] ^ 0x5A);
+  }
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<long>(bytes.size()));
+  NiftiHeader h;
+  std::string error;
+  EXPECT_FALSE(ReadNiftiHeader(path, h, error));
+  EXPECT_NE(error.find("compressed data is corrupt"), std::string::npos) << error;
+  EXPECT_EQ(error.find("too short"), std::string::npos) << error;
+}
+
+TEST(Nifti, AHeaderInMemoryParsesAsTheSameFileDoes)
+{
+  Nifti1Writer w(4, 3, 2);
+  NiftiHeader fromFile, fromBytes;
+  std::string error;
+  ASSERT_TRUE(ReadNiftiHeader(w.Write("memory.nii"), fromFile, error)) << error;
+  ASSERT_TRUE(ParseNiftiHeader(w.Header, sizeof(w.Header), "memory", fromBytes, error)) << error;
+  EXPECT_EQ(fromBytes.Dim, fromFile.Dim);
+  EXPECT_EQ(fromBytes.VoxOffset, 352);
+  EXPECT_FALSE(ParseNiftiHeader(w.Header, 347, "short", fromBytes, error));
+  EXPECT_NE(error.find("347 of 348 bytes"), std::string::npos) << error;
+}
+
 } // namespace af
