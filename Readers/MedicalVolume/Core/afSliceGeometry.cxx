@@ -1,6 +1,7 @@
 #include "afSliceGeometry.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -14,6 +15,63 @@ std::string Describe(const SliceHeader& s)
   out << "'" << s.File << "' (position " << s.Position.x() << ", " << s.Position.y() << ", "
       << s.Position.z() << ")";
   return out.str();
+}
+double Median(std::vector<double> values)
+{
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+/// The slices of one series lie on one line of steps: each slice's position, less its distance
+/// along the normal times the median step, is the same point of the image plane (the first
+/// slice's offset in a tilted stack, the same as the others'). A slice more than a pixel away
+/// from the others' point (x = 1e308, say) is refused: stacking it in line would hide it.
+bool CheckInPlaneOffsets(const std::vector<SliceHeader>& slices, const Vec3& normal,
+                         std::string& error)
+{
+  const std::size_t n = slices.size();
+  std::array<std::vector<double>, 3> stepComponents;
+  for (std::size_t k = 0; k + 1 < n; ++k)
+  {
+    const Vec3 d = slices[k + 1].Position - slices[k].Position;
+    for (int c = 0; c < 3; ++c)
+    {
+      stepComponents[c].push_back(d[c]);
+    }
+  }
+  const Vec3 step(Median(stepComponents[0]), Median(stepComponents[1]),
+                  Median(stepComponents[2]));
+  const double along = normal.dot(step);
+  std::vector<Vec3> offsets;
+  std::array<std::vector<double>, 3> offsetComponents;
+  for (const SliceHeader& s : slices)
+  {
+    offsets.push_back(s.Position - (normal.dot(s.Position) / along) * step);
+    for (int c = 0; c < 3; ++c)
+    {
+      offsetComponents[c].push_back(offsets.back()[c]);
+    }
+  }
+  const Vec3 typical(Median(offsetComponents[0]), Median(offsetComponents[1]),
+                     Median(offsetComponents[2]));
+  const double pixel = std::min(slices.front().ColumnSpacing, slices.front().RowSpacing);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const double off = (offsets[k] - typical).norm();
+    if (!(off <= pixel))
+    {
+      std::ostringstream msg;
+      msg << Describe(slices[k]) << " lies " << off
+          << " mm within the image plane from where the series' other slices place it (more "
+             "than a pixel, "
+          << pixel
+          << " mm): its ImagePositionPatient is inconsistent with the series; remove the slice "
+             "or choose one series";
+      error = msg.str();
+      return false;
+    }
+  }
+  return true;
 }
 } // namespace
 
@@ -40,6 +98,19 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
   }
   const Vec3 row = first.RowDirection.normalized();
   const Vec3 column = first.ColumnDirection.normalized();
+  // Parallel (or nearly parallel) directions span no plane: there would be no normal to sort by.
+  if (!(std::abs(row.dot(column)) < 1e-3))
+  {
+    error = Describe(first) + " has an ImageOrientationPatient whose row and column directions "
+                              "are not perpendicular; the header is corrupt";
+    return false;
+  }
+  if (first.Columns < 1 || first.Rows < 1)
+  {
+    error = Describe(first) + " is " + std::to_string(first.Columns) + " x " +
+      std::to_string(first.Rows) + " pixels; an image slice has at least one of each";
+    return false;
+  }
   const Vec3 normal = row.cross(column).normalized();
   for (const SliceHeader& s : slices)
   {
@@ -80,8 +151,17 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
 
   if (n == 1)
   {
-    const double thickness = first.SliceThickness > 0 ? first.SliceThickness : 1.0;
-    g.Step = normal * thickness;
+    // One slice has no step; its SliceThickness stands in, 1 mm when it is absent or unusable.
+    const bool usable = std::isfinite(first.SliceThickness) && first.SliceThickness >= 1e-6 &&
+      first.SliceThickness <= 1e6;
+    if (!usable && first.SliceThickness != 0.0)
+    {
+      std::ostringstream msg;
+      msg << Describe(first) << " has a SliceThickness of " << first.SliceThickness
+          << " mm, which cannot be a thickness; the single slice is given 1 mm";
+      g.Warnings.push_back(msg.str());
+    }
+    g.Step = normal * (usable ? first.SliceThickness : 1.0);
   }
   else
   {
@@ -117,6 +197,10 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
             << " is " << steps[k] << " mm, not " << median << " mm; the grid uses the mean step";
         g.Warnings.push_back(msg.str());
       }
+    }
+    if (!CheckInPlaneOffsets(slices, normal, error))
+    {
+      return false;
     }
     g.Step = (slices.back().Position - slices.front().Position) / (n - 1);
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 namespace af
@@ -128,4 +129,62 @@ TEST(SliceGeometry, SingleSliceUsesItsThicknessAlongTheNormal)
   ASSERT_TRUE(ComputeStackGeometry(slices, g, error)) << error;
   EXPECT_DOUBLE_EQ(g.Spacing[2], 5.0);
 }
+TEST(SliceGeometry, ASliceOutOfLineWithTheSeriesIsRefusedNotStackedInLine)
+{
+  for (const double x : { 1e308, 5.0, -1e308 })
+  {
+    for (const double tilt : { 0.0, 15.0 })
+    {
+      std::vector<SliceHeader> slices = Stack(8, tilt, 2.0);
+      slices[5].Position.x() = x;
+      StackGeometry g;
+      std::string error;
+      EXPECT_FALSE(ComputeStackGeometry(slices, g, error)) << x << " " << tilt;
+      EXPECT_NE(error.find("'slice5.dcm'"), std::string::npos) << error;
+      EXPECT_NE(error.find("within the image plane"), std::string::npos) << error;
+    }
+  }
+  // The first slice out of line is named too, not its neighbour; less than a pixel is read.
+  std::vector<SliceHeader> first = Stack(8, 15.0, 2.0);
+  first[0].Position.x() += 40.0;
+  StackGeometry g;
+  std::string error;
+  EXPECT_FALSE(ComputeStackGeometry(first, g, error));
+  EXPECT_NE(error.find("'slice0.dcm'"), std::string::npos) << error;
+  std::vector<SliceHeader> jitter = Stack(8, 15.0, 2.0);
+  jitter[3].Position.x() += 0.3;
+  EXPECT_TRUE(ComputeStackGeometry(jitter, g, error)) << error;
+}
+
+TEST(SliceGeometry, ParallelDirectionsEmptySlicesAndUnusableThicknessesAreCaught)
+{
+  StackGeometry g;
+  std::string error;
+  std::vector<SliceHeader> parallel = Stack(3, 0.0, 2.0);
+  for (SliceHeader& s : parallel)
+  {
+    s.ColumnDirection = Vec3(1, 1e-5, 0);
+  }
+  EXPECT_FALSE(ComputeStackGeometry(parallel, g, error));
+  EXPECT_NE(error.find("not perpendicular"), std::string::npos) << error;
+
+  std::vector<SliceHeader> empty = Stack(3, 0.0, 2.0);
+  for (SliceHeader& s : empty)
+  {
+    s.Columns = 0;
+  }
+  EXPECT_FALSE(ComputeStackGeometry(empty, g, error));
+  EXPECT_NE(error.find("0 x 480 pixels"), std::string::npos) << error;
+
+  for (const double thickness : { 1e-320, std::numeric_limits<double>::infinity(), 1e300 })
+  {
+    std::vector<SliceHeader> one = Stack(1, 0.0, 1.0);
+    one[0].SliceThickness = thickness;
+    ASSERT_TRUE(ComputeStackGeometry(one, g, error)) << error;
+    EXPECT_DOUBLE_EQ(g.Spacing[2], 1.0) << thickness;
+    ASSERT_EQ(g.Warnings.size(), 1u) << thickness;
+    EXPECT_NE(g.Warnings[0].find("given 1 mm"), std::string::npos) << g.Warnings[0];
+  }
+}
+
 } // namespace af
