@@ -16,6 +16,15 @@ std::string Describe(const SliceHeader& s)
       << s.Position.z() << ")";
   return out.str();
 }
+constexpr double MaximumCoordinate = 1e7; ///< mm
+
+/// v / |v| without overflow for any finite v (its components near the largest double, too).
+Vec3 Unit(const Vec3& v)
+{
+  const double largest = v.cwiseAbs().maxCoeff();
+  return largest > 0 && std::isfinite(largest) ? Vec3((v / largest).normalized()) : Vec3::Zero();
+}
+
 double Median(std::vector<double> values)
 {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
@@ -96,8 +105,8 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
     error = Describe(first) + " has a zero, negative or missing PixelSpacing";
     return false;
   }
-  const Vec3 row = first.RowDirection.normalized();
-  const Vec3 column = first.ColumnDirection.normalized();
+  const Vec3 row = Unit(first.RowDirection);
+  const Vec3 column = Unit(first.ColumnDirection);
   // Parallel (or nearly parallel) directions span no plane: there would be no normal to sort by.
   if (!(std::abs(row.dot(column)) < 1e-3))
   {
@@ -111,11 +120,22 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
       std::to_string(first.Rows) + " pixels; an image slice has at least one of each";
     return false;
   }
-  const Vec3 normal = row.cross(column).normalized();
+  const Vec3 normal = Unit(row.cross(column));
   for (const SliceHeader& s : slices)
   {
-    if (!s.Position.allFinite() || (s.RowDirection.normalized() - row).norm() > 1e-4 ||
-        (s.ColumnDirection.normalized() - column).norm() > 1e-4)
+    // Beyond 10 km no scanner places a slice, and below it differences of positions cannot
+    // overflow.
+    if (!(s.Position.cwiseAbs().maxCoeff() <= MaximumCoordinate))
+    {
+      std::ostringstream msg;
+      msg << Describe(s) << " has an ImagePositionPatient more than " << MaximumCoordinate
+          << " mm from the origin, which no scanner gives; the header is corrupt (remove the "
+             "slice)";
+      error = msg.str();
+      return false;
+    }
+    if (!s.Position.allFinite() || (Unit(s.RowDirection) - row).norm() > 1e-4 ||
+        (Unit(s.ColumnDirection) - column).norm() > 1e-4)
     {
       error = Describe(s) + " is oriented differently from " + Describe(first) +
         ": the folder mixes series; choose one series";

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -141,7 +142,10 @@ TEST(SliceGeometry, ASliceOutOfLineWithTheSeriesIsRefusedNotStackedInLine)
       std::string error;
       EXPECT_FALSE(ComputeStackGeometry(slices, g, error)) << x << " " << tilt;
       EXPECT_NE(error.find("'slice5.dcm'"), std::string::npos) << error;
-      EXPECT_NE(error.find("within the image plane"), std::string::npos) << error;
+      EXPECT_NE(error.find(std::abs(x) > 1e7 ? "more than 1e+07 mm from the origin"
+                                              : "within the image plane"),
+                std::string::npos)
+        << error;
     }
   }
   // The first slice out of line is named too, not its neighbour; less than a pixel is read.
@@ -167,6 +171,15 @@ TEST(SliceGeometry, ParallelDirectionsEmptySlicesAndUnusableThicknessesAreCaught
   }
   EXPECT_FALSE(ComputeStackGeometry(parallel, g, error));
   EXPECT_NE(error.find("not perpendicular"), std::string::npos) << error;
+
+  // Directions whose squared length overflows are still directions, not zero vectors.
+  std::vector<SliceHeader> huge = Stack(1, 0.0, 1.0);
+  huge[0].RowDirection = Vec3(-9.5e307, 311.0, 173.0);
+  huge[0].ColumnDirection = Vec3(452.0, 1.7e308, 1e-300);
+  ASSERT_TRUE(ComputeStackGeometry(huge, g, error)) << error;
+  EXPECT_TRUE(g.Direction.isApprox(Mat3(Vec3(-1, 1, -1).asDiagonal()), 1e-9))
+    << g.Direction;
+  EXPECT_DOUBLE_EQ(g.Spacing[2], 1.0);
 
   std::vector<SliceHeader> empty = Stack(3, 0.0, 2.0);
   for (SliceHeader& s : empty)
