@@ -19,6 +19,9 @@ packages=(
   libdcmtk-dev libcurl4-openssl-dev
   # tests
   libgtest-dev nlohmann-json3-dev python3-numpy python3-nibabel python3-pydicom
+  # the parsers' fuzz harnesses (Testing/Fuzz): clang with libFuzzer's runtime
+  # (libclang_rt.fuzzer-x86_64.a is in libclang-rt-14-dev) and llvm-symbolizer for the reports
+  clang-14 libclang-rt-14-dev llvm-14
   # a real DICOM server for the archive tests (each test runs its own, as the current user, on
   # free ports; the package's system service is not used)
   orthanc orthanc-dicomweb
