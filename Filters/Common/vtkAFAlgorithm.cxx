@@ -1,5 +1,7 @@
 #include "vtkAFAlgorithm.h"
 
+#include "vtkAFCommon.h"
+
 #include <vtkDemandDrivenPipeline.h>
 #include <vtkInformation.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
@@ -7,17 +9,22 @@
 vtkTypeBool vtkAFAlgorithm::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                            vtkInformationVector* outputs)
 {
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
-  {
-    return this->RequestInformation(request, inputs, outputs);
-  }
-  if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()))
-  {
-    return this->RequestUpdateExtent(request, inputs, outputs);
-  }
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
-  {
-    return this->RequestData(request, inputs, outputs);
-  }
-  return this->Superclass::ProcessRequest(request, inputs, outputs);
+  return afvtk::GuardRequest(
+    this, outputs,
+    [&]() -> vtkTypeBool
+    {
+      if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
+      {
+        return this->RequestInformation(request, inputs, outputs);
+      }
+      if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()))
+      {
+        return this->RequestUpdateExtent(request, inputs, outputs);
+      }
+      if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA()))
+      {
+        return this->RequestData(request, inputs, outputs);
+      }
+      return this->Superclass::ProcessRequest(request, inputs, outputs);
+    });
 }

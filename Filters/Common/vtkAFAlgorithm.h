@@ -7,7 +7,8 @@
  * It routes the pipeline's requests to three overridable steps, as VTK's typed bases do:
  * RequestInformation (announce the geometry the outputs will have), RequestUpdateExtent (ask the
  * inputs for what RequestData needs) and RequestData. Each returns 1 on success and, by default,
- * does nothing.
+ * does nothing. No exception leaves ProcessRequest: an allocation that fails (std::bad_alloc) or
+ * any other std::exception becomes an error and empty outputs (afvtk::GuardRequest).
  *
  * @sa vtkAFCommon.h for the error sentence every AngioFusion message uses (vtkAFErrorMacro).
  */

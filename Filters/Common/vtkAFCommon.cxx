@@ -18,8 +18,11 @@
 #include <vtkTable.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
+#include <exception>
 #include <mutex>
+#include <new>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -244,5 +247,59 @@ std::string Sentence(const char* label, const std::string& problem)
     sentence += '.';
   }
   return sentence;
+}
+std::string LabelOfClass(const char* className)
+{
+  std::string name = className ? className : "";
+  if (name.rfind("vtkAF", 0) == 0)
+  {
+    name = name.substr(5);
+  }
+  std::string label;
+  for (std::size_t i = 0; i < name.size(); ++i)
+  {
+    const bool upper = std::isupper(static_cast<unsigned char>(name[i])) != 0;
+    const bool afterLower = i > 0 && std::islower(static_cast<unsigned char>(name[i - 1])) != 0;
+    const bool endsAcronym = i > 0 && std::isupper(static_cast<unsigned char>(name[i - 1])) &&
+      i + 1 < name.size() && std::islower(static_cast<unsigned char>(name[i + 1]));
+    if (upper && (afterLower || endsAcronym))
+    {
+      label += ' ';
+    }
+    label += name[i];
+  }
+  return label;
+}
+
+vtkTypeBool GuardRequest(vtkAlgorithm* algorithm, vtkInformationVector* outputs,
+                         const std::function<vtkTypeBool()>& request)
+{
+  std::string problem;
+  try
+  {
+    return request();
+  }
+  catch (const std::bad_alloc&)
+  {
+    problem = "there is not enough memory for this request (an allocation failed); reduce the "
+              "output's size (a coarser spacing, a smaller region, fewer pixels or slices) or "
+              "check that the input's header declares the size it holds";
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("the request failed: ") + e.what() +
+      "; check the inputs and settings, nothing was produced";
+  }
+  const std::string label = LabelOfClass(algorithm->GetClassName());
+  vtkErrorWithObjectMacro(algorithm, << Sentence(label.c_str(), problem));
+  // What a failed request leaves behind must not look like a result.
+  for (int i = 0; outputs && i < outputs->GetNumberOfInformationObjects(); ++i)
+  {
+    if (vtkDataObject* output = vtkDataObject::GetData(outputs, i))
+    {
+      output->Initialize();
+    }
+  }
+  return 0;
 }
 } // namespace afvtk

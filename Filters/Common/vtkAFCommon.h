@@ -81,6 +81,18 @@ ANGIOFUSIONCOMMON_EXPORT std::string ReadLabelledPoints(vtkPointSet* set, const 
 /// unless `problem` ends a sentence already). `label` is the proxy's name in the GUI ("Over
 /// Projection"), so that a message in ParaView's output window says which filter wrote it.
 ANGIOFUSIONCOMMON_EXPORT std::string Sentence(const char* label, const std::string& problem);
+/// The GUI name of an AngioFusion class, from its class name: "vtkAFOverProjection" -> "Over
+/// Projection", "vtkAFDICOMArchive" -> "DICOM Archive" (the labels of Plugin/*.xml).
+ANGIOFUSIONCOMMON_EXPORT std::string LabelOfClass(const char* className);
+
+/// One pipeline request of `algorithm` (`request` runs it: the superclass's ProcessRequest, or the
+/// class's own steps), with no exception let through to VTK and ParaView, whose session it would
+/// end: an allocation that cannot be had (std::bad_alloc, a size a file or a setting asked for)
+/// and any other std::exception become an error naming the algorithm, through the algorithm's
+/// vtkErrorMacro, every output is emptied (Initialize) and the request fails (0).
+ANGIOFUSIONCOMMON_EXPORT vtkTypeBool GuardRequest(vtkAlgorithm* algorithm,
+                                                  vtkInformationVector* outputs,
+                                                  const std::function<vtkTypeBool()>& request);
 } // namespace afvtk
 
 /// vtkErrorMacro / vtkWarningMacro with afvtk::Sentence(label, problem).

@@ -442,3 +442,11 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
   this->UpdateProgress(1.0);
   return 1;
 }
+
+vtkTypeBool vtkAFAngiogramFiducialDetection::ProcessRequest(vtkInformation* request,
+                                                            vtkInformationVector** inputs,
+                                                            vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

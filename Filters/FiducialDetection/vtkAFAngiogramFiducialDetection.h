@@ -51,6 +51,10 @@ class ANGIOFUSIONFIDUCIALDETECTION_EXPORT vtkAFAngiogramFiducialDetection
 public:
   static vtkAFAngiogramFiducialDetection* New();
   vtkTypeMacro(vtkAFAngiogramFiducialDetection, vtkPolyDataAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum PolarityType

@@ -278,3 +278,11 @@ int vtkAFAngiogramFusion::RequestData(vtkInformation*, vtkInformationVector** in
   afvtk::AddString(fd, "StereoMode", StereoName(this->StereoMode));
   return 1;
 }
+
+vtkTypeBool vtkAFAngiogramFusion::ProcessRequest(vtkInformation* request,
+                                                 vtkInformationVector** inputs,
+                                                 vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

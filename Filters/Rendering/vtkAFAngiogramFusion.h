@@ -44,6 +44,10 @@ class ANGIOFUSIONRENDERING_EXPORT vtkAFAngiogramFusion : public vtkImageAlgorith
 public:
   static vtkAFAngiogramFusion* New();
   vtkTypeMacro(vtkAFAngiogramFusion, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum FusionType

@@ -613,3 +613,11 @@ vtkSmartPointer<vtkFloatArray> vtkAFOverProjection::Composite(Job& job, vtkImage
   }
   return rendering;
 }
+
+vtkTypeBool vtkAFOverProjection::ProcessRequest(vtkInformation* request,
+                                                vtkInformationVector** inputs,
+                                                vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

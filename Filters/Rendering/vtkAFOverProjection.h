@@ -65,6 +65,10 @@ class ANGIOFUSIONRENDERING_EXPORT vtkAFOverProjection : public vtkImageAlgorithm
 public:
   static vtkAFOverProjection* New();
   vtkTypeMacro(vtkAFOverProjection, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
   vtkMTimeType GetMTime() override;
 

@@ -448,3 +448,11 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   afvtk::WritePyramidRecord(record, output);
   return 1;
 }
+
+vtkTypeBool vtkAFPerspectivePyramid::ProcessRequest(vtkInformation* request,
+                                                    vtkInformationVector** inputs,
+                                                    vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

@@ -58,6 +58,10 @@ class ANGIOFUSIONRENDERING_EXPORT vtkAFPerspectivePyramid : public vtkImageAlgor
 public:
   static vtkAFPerspectivePyramid* New();
   vtkTypeMacro(vtkAFPerspectivePyramid, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Output information: the detector's width and height in pixels, so that a filter downstream

@@ -143,3 +143,11 @@ void vtkAFGantryTiltCorrection::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n";
   os << indent << "FillValue: " << this->FillValue << "\n";
 }
+
+vtkTypeBool vtkAFGantryTiltCorrection::ProcessRequest(vtkInformation* request,
+                                                      vtkInformationVector** inputs,
+                                                      vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

@@ -24,6 +24,10 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFGantryTiltCorrection : public vtkImageAlgo
 public:
   static vtkAFGantryTiltCorrection* New();
   vtkTypeMacro(vtkAFGantryTiltCorrection, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum InterpolationType

@@ -195,3 +195,11 @@ void vtkAFIsotropicResample::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Interpolation: " << this->Interpolation << "\n";
   os << indent << "AntiAlias: " << this->AntiAlias << "\n";
 }
+
+vtkTypeBool vtkAFIsotropicResample::ProcessRequest(vtkInformation* request,
+                                                   vtkInformationVector** inputs,
+                                                   vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

@@ -24,6 +24,10 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFIsotropicResample : public vtkImageAlgorit
 public:
   static vtkAFIsotropicResample* New();
   vtkTypeMacro(vtkAFIsotropicResample, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

@@ -313,3 +313,11 @@ void vtkAFTransformResample::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n";
   os << indent << "OutsideValue: " << this->OutsideValue << "\n";
 }
+
+vtkTypeBool vtkAFTransformResample::ProcessRequest(vtkInformation* request,
+                                                   vtkInformationVector** inputs,
+                                                   vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

@@ -37,6 +37,10 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFTransformResample : public vtkImageAlgorit
 public:
   static vtkAFTransformResample* New();
   vtkTypeMacro(vtkAFTransformResample, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Interpolation kernels; the values are af::Kernel's.

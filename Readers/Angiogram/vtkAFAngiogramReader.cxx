@@ -490,3 +490,11 @@ void vtkAFAngiogramReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Frame: " << this->Frame << "\n";
   os << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n";
 }
+
+vtkTypeBool vtkAFAngiogramReader::ProcessRequest(vtkInformation* request,
+                                                 vtkInformationVector** inputs,
+                                                 vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

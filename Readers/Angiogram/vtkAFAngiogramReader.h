@@ -43,6 +43,10 @@ class ANGIOFUSIONANGIOGRAM_EXPORT vtkAFAngiogramReader : public vtkImageAlgorith
 public:
   static vtkAFAngiogramReader* New();
   vtkTypeMacro(vtkAFAngiogramReader, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

@@ -98,3 +98,11 @@ void vtkAFFiducialReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FileName: " << this->FileName << "\n";
   os << indent << "ConvertToLPS: " << this->ConvertToLPS << "\n";
 }
+
+vtkTypeBool vtkAFFiducialReader::ProcessRequest(vtkInformation* request,
+                                                vtkInformationVector** inputs,
+                                                vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

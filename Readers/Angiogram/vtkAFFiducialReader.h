@@ -31,6 +31,10 @@ class ANGIOFUSIONANGIOGRAM_EXPORT vtkAFFiducialReader : public vtkPolyDataAlgori
 public:
   static vtkAFFiducialReader* New();
   vtkTypeMacro(vtkAFFiducialReader, vtkPolyDataAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

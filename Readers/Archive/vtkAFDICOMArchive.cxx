@@ -649,3 +649,11 @@ void vtkAFDICOMArchive::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SeriesInstanceUID: " << this->SeriesInstanceUID << "\n";
   os << indent << "Timeout: " << this->Timeout << "\n";
 }
+
+vtkTypeBool vtkAFDICOMArchive::ProcessRequest(vtkInformation* request,
+                                              vtkInformationVector** inputs,
+                                              vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

@@ -43,6 +43,10 @@ class ANGIOFUSIONARCHIVE_EXPORT vtkAFDICOMArchive : public vtkImageAlgorithm
 public:
   static vtkAFDICOMArchive* New();
   vtkTypeMacro(vtkAFDICOMArchive, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

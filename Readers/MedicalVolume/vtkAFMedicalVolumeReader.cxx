@@ -381,3 +381,11 @@ void vtkAFMedicalVolumeReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SliceStep: " << this->SliceStep[0] << " " << this->SliceStep[1] << " "
      << this->SliceStep[2] << "\n";
 }
+
+vtkTypeBool vtkAFMedicalVolumeReader::ProcessRequest(vtkInformation* request,
+                                                     vtkInformationVector** inputs,
+                                                     vtkInformationVector* outputs)
+{
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}

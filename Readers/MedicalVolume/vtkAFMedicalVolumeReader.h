@@ -38,6 +38,10 @@ class ANGIOFUSIONMEDICALVOLUME_EXPORT vtkAFMedicalVolumeReader : public vtkImage
 public:
   static vtkAFMedicalVolumeReader* New();
   vtkTypeMacro(vtkAFMedicalVolumeReader, vtkImageAlgorithm);
+  /// The pipeline's requests, as the superclass handles them; an exception in one (an allocation
+  /// that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
+                             vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{

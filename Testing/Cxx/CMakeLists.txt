@@ -1,10 +1,13 @@
 # VTK-level tests: the plugin's classes driven through the VTK pipeline, without ParaView.
 add_executable(AngioFusionVTKTests
   TestPyramidRecord.cxx
+  TestRequestGuard.cxx
   TestStereotacticPhantom.cxx)
 target_link_libraries(AngioFusionVTKTests PRIVATE
   AngioFusion::Common
   AngioFusion::Phantom
+  AngioFusion::Resample
+  AngioFusion::Angiogram
   VTK::CommonCore
   VTK::CommonDataModel
   VTK::CommonExecutionModel

@@ -82,10 +82,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   FuzzedDataProvider in(data + 1, size - 1);
   af::DicomAngiogramTags tags;
-  for (std::string* field :
-       { &tags.ImagerPixelSpacing, &tags.PixelSpacing, &tags.SourceToDetector,
-         &tags.SourceToPatient, &tags.PrimaryAngle, &tags.SecondaryAngle, &tags.Modality,
-         &tags.ViewPosition })
+  for (std::string* field : { &tags.ImagerPixelSpacing, &tags.PixelSpacing, &tags.SourceToDetector,
+                              &tags.SourceToPatient, &tags.PrimaryAngle, &tags.SecondaryAngle,
+                              &tags.Modality, &tags.ViewPosition })
   {
     *field = in.ConsumeRandomLengthString(64);
   }

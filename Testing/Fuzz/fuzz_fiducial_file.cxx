@@ -46,8 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!std::isfinite(f.Position[0]) || !std::isfinite(f.Position[1]) ||
         !std::isfinite(f.Position[2]) || !labels.insert(f.Label).second)
     {
-      std::fprintf(stderr, "an accepted point '%s' is not finite or not unique\n",
-                   f.Label.c_str());
+      std::fprintf(stderr, "an accepted point '%s' is not finite or not unique\n", f.Label.c_str());
       std::abort();
     }
   }

@@ -53,9 +53,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (af::ReadNiftiVolume(path, header, volume, voxels, error) &&
         static_cast<std::int64_t>(voxels.size()) != header.Dim[1] * header.Dim[2] * header.Dim[3])
     {
-      std::fprintf(stderr, "a volume read gives %zu voxels for %lld x %lld x %lld\n",
-                   voxels.size(), static_cast<long long>(header.Dim[1]),
-                   static_cast<long long>(header.Dim[2]), static_cast<long long>(header.Dim[3]));
+      std::fprintf(stderr, "a volume read gives %zu voxels for %lld x %lld x %lld\n", voxels.size(),
+                   static_cast<long long>(header.Dim[1]), static_cast<long long>(header.Dim[2]),
+                   static_cast<long long>(header.Dim[3]));
       std::abort();
     }
   }

@@ -89,17 +89,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const bool finite = g.Origin.allFinite() && g.Spacing.allFinite() && g.Direction.allFinite() &&
     g.Step.allFinite() && std::isfinite(g.TiltDegrees) && (g.Spacing.array() > 0).all();
-  if (!finite || g.Dimensions[0] < 1 || g.Dimensions[1] < 1 || g.Dimensions[2] != count || static_cast<int>(g.Files.size()) != count)
+  if (!finite || g.Dimensions[0] < 1 || g.Dimensions[1] < 1 || g.Dimensions[2] != count ||
+      static_cast<int>(g.Files.size()) != count)
   {
-    std::fprintf(stderr, "an accepted stack of %d slices has a degenerate grid: spacing %g %g %g, "
-                 "step %g %g %g\n", count, g.Spacing[0], g.Spacing[1], g.Spacing[2], g.Step[0],
-                 g.Step[1], g.Step[2]);
+    std::fprintf(stderr,
+                 "an accepted stack of %d slices has a degenerate grid: spacing %g %g %g, "
+                 "step %g %g %g\n",
+                 count, g.Spacing[0], g.Spacing[1], g.Spacing[2], g.Step[0], g.Step[1], g.Step[2]);
     for (const af::SliceHeader& s : slices)
     {
-      std::fprintf(stderr, "  position %.17g %.17g %.17g row %.17g %.17g %.17g column %.17g %.17g "
-                   "%.17g thickness %.17g\n", s.Position[0], s.Position[1], s.Position[2],
-                   s.RowDirection[0], s.RowDirection[1], s.RowDirection[2], s.ColumnDirection[0],
-                   s.ColumnDirection[1], s.ColumnDirection[2], s.SliceThickness);
+      std::fprintf(stderr,
+                   "  position %.17g %.17g %.17g row %.17g %.17g %.17g column %.17g %.17g "
+                   "%.17g thickness %.17g\n",
+                   s.Position[0], s.Position[1], s.Position[2], s.RowDirection[0],
+                   s.RowDirection[1], s.RowDirection[2], s.ColumnDirection[0], s.ColumnDirection[1],
+                   s.ColumnDirection[2], s.SliceThickness);
     }
     std::abort();
   }

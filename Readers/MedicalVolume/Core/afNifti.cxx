@@ -138,7 +138,8 @@ void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out, std::str
   out.VoxOffset = Get<std::int64_t>(h, 168, swap);
   if (!(std::abs(static_cast<double>(out.VoxOffset)) < MaximumVoxOffset))
   {
-    problem = "vox_offset is " + std::to_string(out.VoxOffset) + ", beyond any file; the header is corrupt";
+    problem =
+      "vox_offset is " + std::to_string(out.VoxOffset) + ", beyond any file; the header is corrupt";
   }
   out.SclSlope = Get<double>(h, 176, swap);
   out.SclInter = Get<double>(h, 184, swap);
@@ -524,7 +525,8 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
         ? "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
           std::to_string(needed) + " bytes of voxel data, the file holds " + held
         : "'" + dataPath + "' is compressed (gzip) but its compressed data is corrupt (" +
-          compression + ", after " + held + " bytes of voxel data); the file is damaged, copy "
+          compression + ", after " + held +
+          " bytes of voxel data); the file is damaged, copy "
           "or export it again";
       voxels.clear();
       voxels.shrink_to_fit();

@@ -48,8 +48,7 @@ bool CheckInPlaneOffsets(const std::vector<SliceHeader>& slices, const Vec3& nor
       stepComponents[c].push_back(d[c]);
     }
   }
-  const Vec3 step(Median(stepComponents[0]), Median(stepComponents[1]),
-                  Median(stepComponents[2]));
+  const Vec3 step(Median(stepComponents[0]), Median(stepComponents[1]), Median(stepComponents[2]));
   const double along = normal.dot(step);
   std::vector<Vec3> offsets;
   std::array<std::vector<double>, 3> offsetComponents;
@@ -110,8 +109,9 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
   // Parallel (or nearly parallel) directions span no plane: there would be no normal to sort by.
   if (!(std::abs(row.dot(column)) < 1e-3))
   {
-    error = Describe(first) + " has an ImageOrientationPatient whose row and column directions "
-                              "are not perpendicular; the header is corrupt";
+    error = Describe(first) +
+      " has an ImageOrientationPatient whose row and column directions "
+      "are not perpendicular; the header is corrupt";
     return false;
   }
   if (first.Columns < 1 || first.Rows < 1)

@@ -396,8 +396,8 @@ TEST(Nifti, AQuaternionLongerThanOneOrANanInterceptIsRefusedNotSilentlyUsed)
 }
 TEST(Nifti, ANanOrHugeVoxOffsetIsNamedAsItIsNotAsAWrappedInteger)
 {
-  for (const float offset : { std::numeric_limits<float>::quiet_NaN(), 1e30f,
-                              -std::numeric_limits<float>::infinity() })
+  for (const float offset :
+       { std::numeric_limits<float>::quiet_NaN(), 1e30f, -std::numeric_limits<float>::infinity() })
   {
     Nifti1Writer w(2, 2, 2);
     w.Put<float>(108, offset);

@@ -143,7 +143,7 @@ TEST(SliceGeometry, ASliceOutOfLineWithTheSeriesIsRefusedNotStackedInLine)
       EXPECT_FALSE(ComputeStackGeometry(slices, g, error)) << x << " " << tilt;
       EXPECT_NE(error.find("'slice5.dcm'"), std::string::npos) << error;
       EXPECT_NE(error.find(std::abs(x) > 1e7 ? "more than 1e+07 mm from the origin"
-                                              : "within the image plane"),
+                                             : "within the image plane"),
                 std::string::npos)
         << error;
     }
@@ -177,8 +177,7 @@ TEST(SliceGeometry, ParallelDirectionsEmptySlicesAndUnusableThicknessesAreCaught
   huge[0].RowDirection = Vec3(-9.5e307, 311.0, 173.0);
   huge[0].ColumnDirection = Vec3(452.0, 1.7e308, 1e-300);
   ASSERT_TRUE(ComputeStackGeometry(huge, g, error)) << error;
-  EXPECT_TRUE(g.Direction.isApprox(Mat3(Vec3(-1, 1, -1).asDiagonal()), 1e-9))
-    << g.Direction;
+  EXPECT_TRUE(g.Direction.isApprox(Mat3(Vec3(-1, 1, -1).asDiagonal()), 1e-9)) << g.Direction;
   EXPECT_DOUBLE_EQ(g.Spacing[2], 1.0);
 
   std::vector<SliceHeader> empty = Stack(3, 0.0, 2.0);
