@@ -1,10 +1,12 @@
 #include "afDicomScan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <dirent.h>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <sys/stat.h>
@@ -75,6 +77,14 @@ std::vector<double> Numbers(const std::string& text)
     }
   }
   return values;
+}
+
+/// An integer string's value, or `fallback` when it is beyond int (a cast would be undefined).
+int ToInt(double value, int fallback)
+{
+  return value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max()
+    ? static_cast<int>(value)
+    : fallback;
 }
 
 struct Parser
@@ -220,7 +230,7 @@ struct Parser
       case 0x00200013u:
       {
         const std::vector<double> v = Numbers(R.Text(pos, length));
-        Entry.InstanceNumber = v.empty() ? 0 : static_cast<int>(v[0]);
+        Entry.InstanceNumber = v.empty() ? 0 : ToInt(v[0], 0);
         break;
       }
       case 0x00200032u:
@@ -245,9 +255,15 @@ struct Parser
       case 0x00280008u:
       {
         const std::vector<double> v = Numbers(R.Text(pos, length));
-        Entry.Frames = v.empty() ? 1 : static_cast<int>(v[0]);
+        Entry.Frames = v.empty() ? 1 : ToInt(v[0], 1);
         break;
       }
+      case 0x00280002u:
+        Entry.SamplesPerPixel = length >= 2 ? R.U16(pos, Big) : 1;
+        break;
+      case 0x00280100u:
+        Entry.BitsAllocated = length >= 2 ? R.U16(pos, Big) : 0;
+        break;
       case 0x00280010u:
         Entry.Rows = length >= 2 ? R.U16(pos, Big) : 0;
         break;
@@ -365,10 +381,36 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
       std::to_string(entry.FileSize) + " bytes); the file is truncated or corrupt and is not read";
     return false;
   }
+  // Native pixel data is exactly what the image attributes describe (plus one byte of padding
+  // to an even length); any other length would be decoded as the wrong pixels.
+  if (entry.HasPixelData && !entry.PixelDataEncapsulated && entry.Rows > 0 &&
+      entry.Columns > 0 && entry.BitsAllocated > 0)
+  {
+    const double frames = std::max(entry.Frames, 1);
+    const double expected = std::ceil(double(entry.Rows) * entry.Columns * frames *
+                                      std::max(entry.SamplesPerPixel, 1) * entry.BitsAllocated /
+                                      8.0);
+    const double declared = static_cast<double>(entry.PixelDataLength);
+    if (declared < expected || declared > expected + 1)
+    {
+      std::ostringstream msg;
+      msg << "'" << path << "': its PixelData (7FE0,0010) holds " << entry.PixelDataLength
+          << " bytes, but Rows x Columns x NumberOfFrames x SamplesPerPixel x BitsAllocated / 8 = "
+          << entry.Rows << " x " << entry.Columns << " x " << frames << " x "
+          << std::max(entry.SamplesPerPixel, 1) << " x " << entry.BitsAllocated << " / 8 = "
+          << expected << " bytes: BitsAllocated (0028,0100) or the image size does not match "
+          << "the pixel data, which would be read as the wrong pixels; fix the header or export "
+             "the image again";
+      entry.Refused = true;
+      error = msg.str();
+      return false;
+    }
+  }
   return true;
 }
 
-std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder)
+std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder,
+                                                std::vector<std::string>* skipped)
 {
   std::vector<std::string> names;
   if (DIR* dir = opendir(folder.c_str()))
@@ -396,8 +438,15 @@ std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder)
   {
     DicomScanEntry entry;
     std::string error;
-    if (!ScanDicomFile(path, entry, error) || !entry.HasPixelData || entry.Rows < 1 ||
-        entry.Columns < 1)
+    if (!ScanDicomFile(path, entry, error))
+    {
+      if (skipped && LooksLikeDicom(path))
+      {
+        skipped->push_back(error);
+      }
+      continue;
+    }
+    if (!entry.HasPixelData || entry.Rows < 1 || entry.Columns < 1)
     {
       continue;
     }

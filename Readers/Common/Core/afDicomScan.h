@@ -35,6 +35,8 @@ struct DicomScanEntry
   std::string File;
   std::string SeriesInstanceUid, Modality, SeriesDescription, SopClassUid;
   int Rows = 0, Columns = 0, Frames = 1, InstanceNumber = 0;
+  int BitsAllocated = 0;   ///< (0028,0100), 0 when absent
+  int SamplesPerPixel = 1; ///< (0028,0002)
   bool HasPixelData = false;
   bool PixelDataEncapsulated = false;     ///< compressed: undefined length, in fragments
   unsigned long long PixelDataOffset = 0; ///< byte where the pixel data value starts
@@ -48,8 +50,10 @@ struct DicomScanEntry
   bool Refused = false;
 };
 
-/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file, or
-/// when its pixel data declares more bytes than the file holds.
+/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file, when
+/// its pixel data declares more bytes than the file holds, or when native (uncompressed) pixel
+/// data is not the length Rows x Columns x NumberOfFrames x SamplesPerPixel x BitsAllocated / 8
+/// says (BitsAllocated 8 over 16-bit data, say); Refused is set for these last two.
 bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error);
 
 /// Scan a header held in memory: `bytes` are the file's first bytes (the whole file, or at least
@@ -66,6 +70,9 @@ struct DicomSeriesSummary
 };
 
 /// Scan a folder (not its subfolders): image files grouped by SeriesInstanceUID, in the order of
-/// their first file's name. Non-image objects and unreadable files are left out.
-std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder);
+/// their first file's name. Non-image objects and unreadable files are left out; `skipped` (when
+/// given) gets the scan's message for each file that starts as DICOM ("DICM" at byte 128) but was
+/// left out as malformed or refused, so that a reader can say why a series lacks a slice.
+std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder,
+                                                std::vector<std::string>* skipped = nullptr);
 } // namespace af

@@ -220,6 +220,53 @@ TEST(DicomScan, PixelDataLongerThanTheFileIsRefusedNamingTheField)
   EXPECT_NE(error.find("declares 13 bytes"), std::string::npos) << error;
 }
 
+TEST(DicomScan, PixelDataOfTheWrongLengthForTheImageIsRefused)
+{
+  // 2 x 3 pixels of BitsAllocated 8 need 6 bytes; the 12 bytes there are 16-bit data.
+  DicomBytes eight;
+  eight.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  eight.Short(0x0008, 0x0060, "CS", "XA");
+  eight.UShort(0x0028, 0x0100, 8);
+  eight.SmallPixelData();
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_FALSE(ScanDicomBytes(eight.Bytes, eight.Bytes.size(), "eight.dcm", e, error));
+  EXPECT_TRUE(e.Refused);
+  EXPECT_NE(error.find("holds 12 bytes"), std::string::npos) << error;
+  EXPECT_NE(error.find("2 x 3 x 1 x 1 x 8 / 8 = 6 bytes"), std::string::npos) << error;
+  EXPECT_NE(error.find("BitsAllocated (0028,0100)"), std::string::npos) << error;
+  // BitsAllocated 16 matches, and so does 32-bit data declared as such on fewer frames.
+  DicomBytes sixteen;
+  sixteen.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  sixteen.UShort(0x0028, 0x0100, 16);
+  sixteen.SmallPixelData();
+  EXPECT_TRUE(ScanDicomBytes(sixteen.Bytes, sixteen.Bytes.size(), "sixteen.dcm", e, error))
+    << error;
+  EXPECT_EQ(e.BitsAllocated, 16);
+  // Too short for what the header says is refused too (three frames declared).
+  DicomBytes frames;
+  frames.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  frames.Short(0x0028, 0x0008, "IS", "3");
+  frames.UShort(0x0028, 0x0100, 16);
+  frames.SmallPixelData();
+  EXPECT_FALSE(ScanDicomBytes(frames.Bytes, frames.Bytes.size(), "frames.dcm", e, error));
+  EXPECT_NE(error.find("= 36 bytes"), std::string::npos) << error;
+}
+
+TEST(DicomScan, IntegerStringsBeyondIntAreNotCastBlindly)
+{
+  DicomBytes d;
+  d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  d.Short(0x0020, 0x0013, "IS", "1e300");
+  d.Short(0x0028, 0x0008, "IS", "-3e40");
+  d.SmallPixelData();
+  DicomScanEntry e;
+  std::string error;
+  ASSERT_TRUE(ScanDicomBytes(d.Bytes, d.Bytes.size(), "big.dcm", e, error)) << error;
+  EXPECT_EQ(e.InstanceNumber, 0);
+  EXPECT_EQ(e.Frames, 1);
+}
+
 TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
 {
   const DicomBytes image = Image();
@@ -276,5 +323,22 @@ TEST(DicomScan, FolderGroupsImagesBySeries)
   EXPECT_EQ(series[0].Uid, "1.2.3.4.5");
   EXPECT_EQ(series[0].Files.size(), 2u);
   EXPECT_NE(series[0].Description.find("2 files"), std::string::npos);
+}
+TEST(DicomScan, AFolderSaysWhichDicomFilesItLeftOutAndWhy)
+{
+  const std::string folder = ::testing::TempDir() + "scan_skipped";
+  std::string mkdir = "mkdir -p '" + folder + "'";
+  ASSERT_EQ(std::system(mkdir.c_str()), 0);
+  DicomBytes a = Image();
+  a.Write("scan_skipped/a.dcm");
+  a.Write("scan_skipped/c.dcm", 10); // ten bytes short: its pixel data runs past the end
+  std::ofstream(folder + "/notes.txt") << "not DICOM";
+  std::vector<std::string> skipped;
+  const std::vector<DicomSeriesSummary> series = ScanDicomFolder(folder, &skipped);
+  ASSERT_EQ(series.size(), 1u);
+  EXPECT_EQ(series[0].Files.size(), 1u);
+  ASSERT_EQ(skipped.size(), 1u) << "only the DICOM file is reported, not the notes";
+  EXPECT_NE(skipped[0].find("c.dcm"), std::string::npos) << skipped[0];
+  EXPECT_NE(skipped[0].find("beyond the end of the file"), std::string::npos) << skipped[0];
 }
 } // namespace af
