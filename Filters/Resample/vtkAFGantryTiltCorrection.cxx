@@ -75,6 +75,10 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
+    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure.
+    vtkAFWarningMacro("Gantry Tilt Correction",
+                      "the input volume is empty (no voxels), so the output is empty "
+                      "too; check the reader or filter upstream");
     return 1;
   }
   if (this->Interpolation < NEAREST || this->Interpolation > WINDOWED_SINC)

@@ -88,6 +88,10 @@ int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** 
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
+    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure.
+    vtkAFWarningMacro("Isotropic Resample",
+                      "the input volume is empty (no voxels), so the output is empty "
+                      "too; check the reader or filter upstream");
     return 1;
   }
   if (this->Interpolation < 0 || this->Interpolation > 4)

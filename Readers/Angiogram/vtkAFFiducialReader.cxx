@@ -51,6 +51,11 @@ int vtkAFFiducialReader::RequestData(vtkInformation*, vtkInformationVector**,
   {
     return fail("no FileName; choose a .csv, .fcsv or .mrk.json file");
   }
+  if (vtksys::SystemTools::FileIsDirectory(this->FileName))
+  {
+    return fail("'" + this->FileName +
+                "' is a folder; choose a .csv, .fcsv or .mrk.json file inside it");
+  }
   if (!vtksys::SystemTools::FileExists(this->FileName, true))
   {
     return fail("'" + this->FileName + "' does not exist");

@@ -32,8 +32,23 @@ bool OpenHeader(const std::string& file, itk::GDCMImageIO::Pointer& io, std::str
   io = itk::GDCMImageIO::New();
   if (!io->CanReadFile(file.c_str()))
   {
-    error = "'" + file +
-      "' is not a DICOM image GDCM can read (plans, structure sets and reports hold no pixels)";
+    if (!LooksLikeDicom(file))
+    {
+      error = "'" + file +
+        "' is not a DICOM file (no 'DICM' at byte 128, and GDCM cannot read it as a bare data "
+        "set); choose a DICOM image, a folder of them or a NIfTI file";
+    }
+    else if (scanned && !scan.HasPixelData)
+    {
+      error = "'" + file +
+        "' is not a DICOM image: it holds no pixel data (plans, structure sets and reports hold "
+        "none); choose an image";
+    }
+    else
+    {
+      error = "'" + file + "' is not a DICOM image GDCM can read" +
+        (scanned ? std::string() : " (" + scanError + ")");
+    }
     return false;
   }
   io->SetFileName(file);
@@ -113,6 +128,12 @@ std::string CheckPlacingAttributes(const itk::MetaDataDictionary& d, const std::
       : "PixelSpacing (0028,0030) '" + DicomTag(d, "0028|0030") + "'" + where +
         " is not two positive numbers (mm)";
   }
+  const std::string position = DicomTag(d, "0020|0032");
+  if (!position.empty() && (!DecimalValues(d, "0020|0032", v) || v.size() != 3))
+  {
+    return "ImagePositionPatient (0020,0032) '" + position + "'" + where +
+      " is not three finite numbers (mm): the slice cannot be placed";
+  }
   const std::string orientation = DicomTag(d, "0020|0037");
   if (!orientation.empty())
   {
@@ -146,18 +167,26 @@ std::string CheckPlacingAttributes(const itk::MetaDataDictionary& d, const std::
 } // namespace
 
 bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
-                     std::string& error)
+                     std::string& error, std::vector<std::string>* skipped)
 {
   // The folder is listed by AngioFusion's own header scan, which skips what it cannot read; GDCM
   // only ever sees the files of the series that is read.
   series.clear();
-  for (const DicomSeriesSummary& s : ScanDicomFolder(folder))
+  std::vector<std::string> left;
+  for (const DicomSeriesSummary& s : ScanDicomFolder(folder, &left))
   {
     series.push_back(DicomSeriesInfo{ s.Uid, s.Description, s.Files });
   }
+  if (skipped)
+  {
+    *skipped = left;
+  }
   if (series.empty())
   {
-    error = "'" + folder + "' holds no DICOM image series";
+    error = "'" + folder + "' holds no DICOM image series" +
+      (left.empty() ? std::string()
+                    : " it can read (" + std::to_string(left.size()) +
+           " DICOM file(s) were left out as damaged; the first: " + left.front() + ")");
     return false;
   }
   return true;

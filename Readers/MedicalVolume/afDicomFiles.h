@@ -37,9 +37,10 @@ struct DicomFileHeader
   double RescaleSlope = 1.0, RescaleIntercept = 0.0;
 };
 
-/// The image series in a folder (none, with a message, is a failure).
+/// The image series in a folder (none, with a message, is a failure). `skipped` gets a message
+/// for each DICOM file of the folder that was left out as malformed or refused.
 bool ListDicomSeries(const std::string& folder, std::vector<DicomSeriesInfo>& series,
-                     std::string& error);
+                     std::string& error, std::vector<std::string>* skipped = nullptr);
 
 /// One file's header; fails when it is not a single-component DICOM image.
 bool ReadDicomFileHeader(const std::string& file, DicomFileHeader& header, std::string& error);

@@ -205,7 +205,8 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
     const std::string folder =
       isFolder ? this->FileName : vtksys::SystemTools::GetFilenamePath(this->FileName);
     std::vector<af::DicomSeriesInfo> series;
-    if (!af::ListDicomSeries(folder.empty() ? "." : folder, series, error))
+    std::vector<std::string> skipped;
+    if (!af::ListDicomSeries(folder.empty() ? "." : folder, series, error, &skipped))
     {
       // A named file says best what is wrong with it.
       af::DicomFileHeader header;
@@ -260,9 +261,22 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
                             << chosen->Description << "'. Set SeriesUID to choose another.");
       }
     }
+    // A damaged file the listing left out may be a slice of this series: say so, rather than let
+    // the gap it leaves speak for it.
+    std::string leftOut;
+    if (!skipped.empty())
+    {
+      leftOut = std::to_string(skipped.size()) + " DICOM file(s) of '" + folder +
+        "' were left out as damaged: " + skipped.front() +
+        (skipped.size() > 1 ? " (and " + std::to_string(skipped.size() - 1) + " more)" : "");
+    }
     if (!af::ReadDicomGeometry(chosen->Files, in.Dicom, error))
     {
-      return fail(error);
+      return fail(leftOut.empty() ? error : error + "; " + leftOut);
+    }
+    if (!leftOut.empty())
+    {
+      vtkWarningMacro("Medical Volume Reader: " << leftOut);
     }
     for (const std::string& w : in.Dicom.Geometry.Warnings)
     {

@@ -119,7 +119,8 @@ struct Parser
       }
       if (!R.Has(pos, 8))
       {
-        return end == std::string::npos ? std::string::npos : pos;
+        // Fewer than an element header's 8 bytes left: the data set is cut inside an element.
+        return std::string::npos;
       }
       const std::uint16_t group = R.U16(pos, Big), element = R.U16(pos + 2, Big);
       const std::uint32_t tag = std::uint32_t(group) << 16 | element;

@@ -332,13 +332,20 @@ TEST(DicomScan, AFolderSaysWhichDicomFilesItLeftOutAndWhy)
   DicomBytes a = Image();
   a.Write("scan_skipped/a.dcm");
   a.Write("scan_skipped/c.dcm", 10); // ten bytes short: its pixel data runs past the end
+  // Cut inside the Rows element's header: 3 of its 8 bytes are there.
+  const DicomBytes cut = Image();
+  std::vector<unsigned char> head(cut.Bytes.begin(), cut.Bytes.end() - 12 - 12 - 10 - 10 + 3);
+  std::ofstream(folder + "/d.dcm", std::ios::binary)
+    .write(reinterpret_cast<const char*>(head.data()), static_cast<std::streamsize>(head.size()));
   std::ofstream(folder + "/notes.txt") << "not DICOM";
   std::vector<std::string> skipped;
   const std::vector<DicomSeriesSummary> series = ScanDicomFolder(folder, &skipped);
   ASSERT_EQ(series.size(), 1u);
   EXPECT_EQ(series[0].Files.size(), 1u);
-  ASSERT_EQ(skipped.size(), 1u) << "only the DICOM file is reported, not the notes";
+  ASSERT_EQ(skipped.size(), 2u) << "only the DICOM files are reported, not the notes";
   EXPECT_NE(skipped[0].find("c.dcm"), std::string::npos) << skipped[0];
   EXPECT_NE(skipped[0].find("beyond the end of the file"), std::string::npos) << skipped[0];
+  EXPECT_NE(skipped[1].find("d.dcm"), std::string::npos) << skipped[1];
+  EXPECT_NE(skipped[1].find("malformed or truncated data set"), std::string::npos) << skipped[1];
 }
 } // namespace af

@@ -1,0 +1,178 @@
+"""Hostile files and degenerate inputs, each made here from a valid file: the readers refuse them
+with a message that names the field at fault (not a crash, not a wrong volume, not a misleading
+reason), and the filters say when their input is empty."""
+import gzip
+import os
+import shutil
+import struct
+import tempfile
+import time
+
+import nibabel
+import numpy as np
+import pydicom
+
+from af_dicom_writer import write_projection, write_series
+from af_test_support import Checks, captured_messages, load_plugin, made_with_messages, parse_args
+
+from paraview.simple import *
+
+args = parse_args()
+load_plugin(args.plugin, globals())
+checks = Checks()
+work = tempfile.mkdtemp(prefix="af_hostile_")
+
+
+def volume_reader(path):
+    return made_with_messages(MedicalVolumeReader, FileName=path)
+
+
+def angiogram_reader(path):
+    return made_with_messages(AngiogramReader, FileName=path)
+
+
+def series(name, count=5):
+    """A valid CT series of `count` 4 x 3 slices 2 mm apart in its own folder."""
+    volume = np.arange(count * 12, dtype=float).reshape(count, 3, 4) * 10.0
+    return write_series(os.path.join(work, name), volume, [1, 0, 0], [0, 1, 0],
+                        [[-10.0, -20.0, 2.0 * k] for k in range(count)], (0.5, 0.5))
+
+
+def pixel_data_length_at(data):
+    """Byte offset of the 32-bit length of the top-level PixelData (explicit VR, OW/OB)."""
+    at = data.rindex(b"\xe0\x7f\x10\x00")
+    return at + 8
+
+
+def patch(path, offset, value):
+    with open(path, "r+b") as f:
+        f.seek(offset)
+        f.write(value)
+
+
+# 1. A slice whose PixelData declares 0xFFFFFFF0 bytes: refused by AngioFusion's own scan, before
+#    GDCM would allocate 4 GiB for it, and named as the reason the series lacks a slice.
+files = series("huge_pixel_data")
+with open(files[2], "rb") as f:
+    at = pixel_data_length_at(f.read())
+patch(files[2], at, struct.pack("<I", 0xFFFFFFF0))
+start = time.time()
+reader, image, messages = volume_reader(os.path.dirname(files[2]))
+checks.expect(time.time() - start < 30, "the 0xFFFFFFF0 slice is refused at once (%.0f s)" % (time.time() - start))
+checks.expect("PixelData (7FE0,0010) declares 4294967280 bytes" in messages,
+              "the folder's error names the slice's PixelData length: %r" % messages[:600])
+checks.expect("left out as damaged" in messages, "the gap is explained by the slice left out: %r" % messages[:600])
+checks.expect(image.GetNumberOfPoints() == 0, "no volume from a series with a hostile slice")
+Delete(reader)
+reader, image, messages = volume_reader(files[2])
+checks.expect("beyond the end of the file" in messages, "the slice itself is refused: %r" % messages[:400])
+Delete(reader)
+
+# 2. One slice of a series at x = 1e308, and one shifted 5 mm in its plane: refused, not stacked
+#    in line with the others.
+for x, expected in ((1e308, "more than 1e+07 mm from the origin"), (-5.0, "within the image plane")):
+    files = series("position_%g" % x)
+    ds = pydicom.dcmread(files[3])
+    ds.ImagePositionPatient = [x, -20.0, 6.0]
+    ds.save_as(files[3])
+    reader, image, messages = volume_reader(os.path.dirname(files[3]))
+    checks.expect(expected in messages and os.path.basename(files[3]) in messages,
+                  "x = %g: the error names slice 3 (%r): %r" % (x, expected, messages[:500]))
+    checks.expect(image.GetNumberOfPoints() == 0, "x = %g: no volume" % x)
+    Delete(reader)
+
+# 3. An ImagePositionPatient that is not numbers: named as such, not blamed on missing slices.
+files = series("position_text")
+with open(files[1], "rb") as f:
+    data = f.read()
+tag = data.index(b"\x20\x00\x32\x00DS")
+length = struct.unpack("<H", data[tag + 6:tag + 8])[0]
+patch(files[1], tag + 8, b"x" * length)
+reader, image, messages = volume_reader(os.path.dirname(files[1]))
+checks.expect("ImagePositionPatient (0020,0032)" in messages and "not three finite numbers" in messages,
+              "an unparseable position is named: %r" % messages[:500])
+checks.expect("missing" not in messages, "and not blamed on missing slices: %r" % messages[:500])
+Delete(reader)
+
+# 4. A slice cut in the middle of its header, inside a series: the gap names it.
+files = series("cut_header")
+with open(files[2], "rb") as f:
+    data = f.read()
+with open(files[2], "wb") as f:
+    f.write(data[:data.index(b"\x28\x00\x10\x00") + 3])
+reader, image, messages = volume_reader(os.path.dirname(files[2]))
+checks.expect("malformed or truncated data set" in messages and os.path.basename(files[2]) in messages,
+              "the damaged slice is named beside the gap: %r" % messages[:600])
+Delete(reader)
+
+# 5. A file of zeros is not DICOM (not a plan or a report).
+zeros = os.path.join(work, "zeros", "zeros.dcm")
+os.makedirs(os.path.dirname(zeros))
+with open(zeros, "wb") as f:
+    f.write(bytes(4096))
+reader, image, messages = volume_reader(zeros)
+checks.expect("is not a DICOM file" in messages and "plans" not in messages,
+              "a file of zeros is told it is not DICOM: %r" % messages[:400])
+Delete(reader)
+
+# 6. NIfTI: a NaN vox_offset is printed as NaN; a corrupt .nii.gz is corrupt, not short.
+nifti = os.path.join(work, "valid.nii")
+nibabel.save(nibabel.Nifti1Image(np.arange(24, dtype=np.int16).reshape(4, 3, 2), np.eye(4)), nifti)
+with open(nifti, "rb") as f:
+    header = bytearray(f.read())
+nan_offset = os.path.join(work, "nan_offset.nii")
+with open(nan_offset, "wb") as f:
+    f.write(header[:108] + struct.pack("<f", float("nan")) + header[112:])
+reader, image, messages = volume_reader(nan_offset)
+checks.expect("vox_offset is nan" in messages and "-9223372036854775808" not in messages,
+              "a NaN vox_offset is named: %r" % messages[:400])
+Delete(reader)
+compressed = gzip.compress(bytes(header))
+corrupt = os.path.join(work, "corrupt.nii.gz")
+with open(corrupt, "wb") as f:
+    f.write(compressed[:12] + bytes(b ^ 0x5A for b in compressed[12:-8]) + compressed[-8:])
+reader, image, messages = volume_reader(corrupt)
+checks.expect("compressed data is corrupt" in messages and "too short" not in messages,
+              "a corrupt .nii.gz is told so: %r" % messages[:400])
+Delete(reader)
+
+# 7. Angiograms: BitsAllocated 8 over 16-bit data, and a PixelData length of 0xFFFFFFF0.
+xa = write_projection(os.path.join(work, "xa16.dcm"), np.arange(48, dtype=np.uint16).reshape(6, 8) * 100,
+                      imager_pixel_spacing=(0.3, 0.3))
+ds = pydicom.dcmread(xa)
+ds.BitsAllocated, ds.BitsStored, ds.HighBit = 8, 8, 7
+eight = os.path.join(work, "xa_bits8.dcm")
+ds.save_as(eight)
+reader, image, messages = angiogram_reader(eight)
+checks.expect("BitsAllocated (0028,0100) or the image size does not match the pixel data" in messages,
+              "8 bits allocated over 16-bit data is refused: %r" % messages[:500])
+checks.expect(image.GetNumberOfPoints() == 0, "no angiogram from it")
+Delete(reader)
+huge = os.path.join(work, "xa_huge.dcm")
+shutil.copy(xa, huge)
+with open(huge, "rb") as f:
+    at = pixel_data_length_at(f.read())
+patch(huge, at, struct.pack("<I", 0xFFFFFFF0))
+reader, image, messages = angiogram_reader(huge)
+checks.expect("declares 4294967280 bytes" in messages, "the XA's PixelData length is named: %r" % messages[:400])
+Delete(reader)
+reader, image, messages = angiogram_reader(xa)
+checks.expect(image.GetNumberOfPoints() == 48 and "rror" not in messages, "the valid XA still reads: %r" % messages[:300])
+Delete(reader)
+
+# 8. A folder given to the Fiducial Reader is a folder.
+reader, points, messages = made_with_messages(FiducialReader, FileName=work)
+checks.expect("is a folder" in messages and "does not exist" not in messages,
+              "a folder is told it is a folder: %r" % messages[:300])
+Delete(reader)
+
+# 9. Isotropic Resample and Gantry Tilt Correction on an empty volume: empty, and said.
+empty = ProgrammableSource(OutputDataSetType="vtkImageData", Script="")
+for name, make in (("Isotropic Resample", IsotropicResample), ("Gantry Tilt Correction", GantryTiltCorrection)):
+    made = []
+    messages = captured_messages(lambda: (made.append(make(Input=empty)), made[0].UpdatePipeline()))
+    checks.expect("%s: the input volume is empty" % name in messages, "%s warns on an empty input: %r" % (name, messages[:300]))
+    Delete(made[0])
+
+shutil.rmtree(work, ignore_errors=True)
+checks.finish()
