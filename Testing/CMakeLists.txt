@@ -18,7 +18,7 @@ if (ANGIOFUSION_CLANGXX)
     COMMAND "${fuzz_script}" --build-dir "${CMAKE_BINARY_DIR}/fuzz" --build-only)
   set_tests_properties(Fuzz.Build PROPERTIES FIXTURES_SETUP fuzz TIMEOUT 900 LABELS "fuzz")
   foreach (harness IN ITEMS nifti_header nifti_file dicom_scan slice_geometry angiogram_metadata
-                            png_check fiducial_file frame_model)
+                            png_check tiff_check fiducial_file frame_model)
     add_test(NAME "Fuzz.${harness}"
       COMMAND "${fuzz_script}" --build-dir "${CMAKE_BINARY_DIR}/fuzz" --no-build --time 10
         "${harness}")

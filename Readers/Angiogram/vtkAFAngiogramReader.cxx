@@ -5,6 +5,7 @@
 #include "afDicomScan.h"
 #include "afFieldNames.h"
 #include "afPngCheck.h"
+#include "afTiffCheck.h"
 #include "vtkAFCommon.h"
 
 #include <vtkCommand.h>
@@ -236,6 +237,12 @@ int vtkAFAngiogramReader::RequestInformation(vtkInformation*, vtkInformationVect
       }
       else
       {
+        // libtiff turns what it cannot decode into RGBA: hand it only pages it decodes.
+        af::TiffHeader tiffHeader;
+        if (!af::CheckTiffFile(file, tiffHeader, error, MaximumDecodedBytes))
+        {
+          return fail(error);
+        }
         auto tiff = vtkSmartPointer<vtkTIFFReader>::New();
         // Rows in the order they are stored: row 0 of the file is v = 0.
         tiff->SetOrientationType(1);

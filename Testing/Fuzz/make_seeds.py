@@ -4,7 +4,7 @@ assembled byte by byte here (standard library only), plus the frame models the p
 
 Usage: make_seeds.py OUTPUT_FOLDER; writes OUTPUT_FOLDER/<harness>/<seed>, one folder per
 harness of Testing/Fuzz (nifti_header, nifti_file, dicom_scan, slice_geometry,
-angiogram_metadata, png_check, fiducial_file, frame_model). Idempotent: the same files each run.
+angiogram_metadata, png_check, tiff_check, fiducial_file, frame_model). Idempotent: the same files each run.
 """
 import gzip
 import json
@@ -251,6 +251,36 @@ write("png_check", "rgba16.png", png(2, 2, 16, 6))
 write("png_check", "indexed4.png", png(5, 4, 4, 3, palette=bytes(range(48))))
 write("png_check", "grey_alpha8_interlaced.png", png(10, 9, 8, 4, interlace=1))
 write("png_check", "grey8_interlaced.png", png(3, 2, 8, 0, interlace=1))
+
+# TIFF ---------------------------------------------------------------------------------------
+def tiff(pages, bits=16, endian="<", compression=1, tiled=False):
+    """Classic TIFF, one strip (or one tile) per page of 4 x 3 pixels, the pixels first."""
+    width, height = 4, 3
+    size = width * height * bits // 8
+    out = bytearray(b"II*\0" if endian == "<" else b"MM\0*") + struct.pack(endian + "I", 0)
+    link = 4
+    for p in range(pages):
+        data_at = len(out)
+        out += bytes((p * 17 + n) % 256 for n in range(size))
+        layout = [(322, 3, 1, width), (323, 3, 1, height), (324, 4, 1, data_at), (325, 4, 1, size)] \
+            if tiled else [(273, 4, 1, data_at), (278, 4, 1, height), (279, 4, 1, size)]
+        entries = sorted([(256, 3, 1, width), (257, 3, 1, height), (258, 3, 1, bits),
+                          (259, 3, 1, compression), (262, 3, 1, 1), (277, 3, 1, 1), (284, 3, 1, 1),
+                          (339, 3, 1, 3 if bits == 32 else 1)] + layout)
+        struct.pack_into(endian + "I", out, link, len(out))
+        out += struct.pack(endian + "H", len(entries))
+        for tag, kind, count, value in entries:
+            packed = struct.pack(endian + "HH", value, 0) if kind == 3 else struct.pack(endian + "I", value)
+            out += struct.pack(endian + "HHI", tag, kind, count) + packed
+        link = len(out)
+        out += struct.pack(endian + "I", 0)
+    return bytes(out)
+
+
+write("tiff_check", "grey16.tif", tiff(1))
+write("tiff_check", "grey8_3pages.tif", tiff(3, bits=8))
+write("tiff_check", "float32_be.tif", tiff(1, bits=32, endian=">"))
+write("tiff_check", "lzw_tiled.tif", tiff(2, compression=5, tiled=True))
 
 # Fiducial files: first byte 0 CSV, 1 .fcsv, 2 .mrk.json.
 write("fiducial_file", "header.csv", "\0label,x,y,z\nA,1,2,3\nB,-4.5,5e1,6\n")

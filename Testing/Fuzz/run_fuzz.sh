@@ -30,8 +30,8 @@ while [ $# -gt 0 ]; do
     *) harnesses+=("$1"); shift ;;
   esac
 done
-all=(nifti_header nifti_file dicom_scan slice_geometry angiogram_metadata png_check fiducial_file
-  frame_model)
+all=(nifti_header nifti_file dicom_scan slice_geometry angiogram_metadata png_check tiff_check
+  fiducial_file frame_model)
 if [ ${#harnesses[@]} -eq 0 ]; then harnesses=("${all[@]}"); fi
 
 if [ "$build" = 1 ]; then

@@ -13,6 +13,7 @@ import numpy as np
 import pydicom
 
 from af_dicom_writer import write_projection, write_series
+from af_image_writer import write_tiff
 from af_test_support import Checks, captured_messages, load_plugin, made_with_messages, parse_args
 
 from paraview.simple import *
@@ -158,6 +159,17 @@ checks.expect("declares 4294967280 bytes" in messages, "the XA's PixelData lengt
 Delete(reader)
 reader, image, messages = angiogram_reader(xa)
 checks.expect(image.GetNumberOfPoints() == 48 and "rror" not in messages, "the valid XA still reads: %r" % messages[:300])
+Delete(reader)
+
+# A TIFF whose compression libtiff cannot decode is told so, not that it is a colour image.
+tiff = os.path.join(work, "odd_compression.tif")
+write_tiff(tiff, np.arange(48, dtype=np.uint16).reshape(6, 8))
+with open(tiff, "rb") as f:
+    data = f.read()
+patch(tiff, data.index(struct.pack("<HHI", 259, 3, 1)) + 8, struct.pack("<H", 9999))
+reader, image, messages = angiogram_reader(tiff)
+checks.expect("TIFF compression 9999" in messages and "colour" not in messages,
+              "an unknown TIFF compression is named: %r" % messages[:400])
 Delete(reader)
 
 # 8. A folder given to the Fiducial Reader is a folder.
