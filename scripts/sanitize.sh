@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # AngioFusion under AddressSanitizer and UndefinedBehaviorSanitizer (GCC's, as the normal build):
 #   scripts/sanitize.sh [BUILD_DIR] [--no-python]        (./run sanitize calls it)
-# Builds the whole project in BUILD_DIR (default build/asan, -O1 with assertions on), then runs
+# Builds the whole project in BUILD_DIR (default build/asan, -O1 with assertions on; with
+# --no-python only the test programs the first step runs), then runs
 #   1. the core GoogleTests and the VTK-level tests (every test without a label), leaks checked;
 #   2. the pvpython tests (label pvpython, not the network ones), with the sanitizer runtimes
 #      preloaded into Debian's uninstrumented pvpython and leak checking off (Python and ParaView
@@ -22,19 +23,28 @@ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON 
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
-cmake --build "$dir" --parallel "$jobs"
+if [ "$python" = 1 ]; then
+  cmake --build "$dir" --parallel "$jobs"
+else
+  # Only what the native tests need: the cores' test programs and the VTK-level tests.
+  targets=$(ninja -C "$dir" -t targets all | sed -n 's/^\([A-Za-z]*Tests\): phony$/\1/p')
+  # shellcheck disable=SC2086
+  cmake --build "$dir" --parallel "$jobs" --target $targets
+fi
 built=$(date +%s)
 
 status=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+# allocator_may_return_null: an allocation too large for memory throws std::bad_alloc (which the
+# request guard turns into an error) rather than ending the process, as without ASan.
+ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:strict_string_checks=1 \
   ctest --test-dir "$dir" --output-on-failure -j "$jobs" -LE "pvpython|gui|network|layout" || status=1
 native=$(date +%s)
 
 if [ "$python" = 1 ]; then
   # The sanitizer runtimes must come first in a process whose executable is not instrumented.
   runtimes="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)"
-  LD_PRELOAD="$runtimes" ASAN_OPTIONS=detect_leaks=0:verify_asan_link_order=0 \
+  LD_PRELOAD="$runtimes" ASAN_OPTIONS=detect_leaks=0:verify_asan_link_order=0:allocator_may_return_null=1 \
     ctest --test-dir "$dir" --output-on-failure -j "$jobs" -L pvpython -LE network || status=1
 fi
 done=$(date +%s)
