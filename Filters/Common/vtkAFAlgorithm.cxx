@@ -9,8 +9,8 @@
 vtkTypeBool vtkAFAlgorithm::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                            vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Dispatch(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Dispatch(request, inputs, outputs); });
 }
 
 int vtkAFAlgorithm::Dispatch(vtkInformation* request, vtkInformationVector** inputs,

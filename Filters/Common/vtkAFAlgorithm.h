@@ -8,7 +8,9 @@
  * RequestInformation (announce the geometry the outputs will have), RequestUpdateExtent (ask the
  * inputs for what RequestData needs) and RequestData. Each returns 1 on success and, by default,
  * does nothing. On ParaView's pieces (MPI ranks) they run for the first piece only: the others
- * hold empty outputs (see vtkAFPieces.h).
+ * hold empty outputs (see vtkAFPieces.h). No exception leaves ProcessRequest: an allocation that
+ * fails (std::bad_alloc) or any other std::exception becomes an error and empty outputs
+ * (afvtk::GuardRequest).
  *
  * @sa vtkAFCommon.h for the error sentence every AngioFusion message uses (vtkAFErrorMacro).
  */

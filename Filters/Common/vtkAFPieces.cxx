@@ -1,14 +1,15 @@
 #include "vtkAFPieces.h"
 
+#include "vtkAFCommon.h"
 #include "vtkAFPipelineKeys.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
 #include <vtkDataObject.h>
 #include <vtkDemandDrivenPipeline.h>
-#include <vtkInformationIntegerKey.h>
 #include <vtkExecutive.h>
 #include <vtkInformation.h>
+#include <vtkInformationIntegerKey.h>
 #include <vtkInformationVector.h>
 #include <vtkMultiProcessController.h>
 #include <vtkNew.h>
@@ -148,5 +149,13 @@ int ProcessInPieces(vtkAlgorithm* algorithm, vtkInformation* request, vtkInforma
     return 1;
   }
   return process();
+}
+
+int ProcessRequest(vtkAlgorithm* algorithm, vtkInformation* request, vtkInformationVector** inputs,
+                   vtkInformationVector* outputs, const std::function<int()>& process)
+{
+  return GuardRequest(algorithm, outputs,
+                      [&]() -> vtkTypeBool
+                      { return ProcessInPieces(algorithm, request, inputs, outputs, process); });
 }
 } // namespace afvtk

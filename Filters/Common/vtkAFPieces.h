@@ -12,7 +12,7 @@
  * own the first of one piece, so that a ParaView filter upstream that splits its work computes it
  * whole on the first rank.
  *
- * Each AngioFusion algorithm routes its requests through ProcessInPieces (vtkAFAlgorithm does it
+ * Each AngioFusion algorithm routes its requests through ProcessRequest (vtkAFAlgorithm does it
  * for its subclasses); its own RequestInformation, RequestUpdateExtent and RequestData see only
  * the first piece.
  *
@@ -41,6 +41,14 @@ ANGIOFUSIONCOMMON_EXPORT int ProcessInPieces(vtkAlgorithm* algorithm, vtkInforma
                                              vtkInformationVector** inputs,
                                              vtkInformationVector* outputs,
                                              const std::function<int()>& process);
+
+/// Every AngioFusion algorithm's ProcessRequest: `process` (the superclass's handling of the
+/// request, or the class's own steps) for the pieces it computes (ProcessInPieces), with no
+/// exception let through to VTK and ParaView (GuardRequest, vtkAFCommon.h).
+ANGIOFUSIONCOMMON_EXPORT int ProcessRequest(vtkAlgorithm* algorithm, vtkInformation* request,
+                                            vtkInformationVector** inputs,
+                                            vtkInformationVector* outputs,
+                                            const std::function<int()>& process);
 
 /// Whether this process computes AngioFusion's results: the first of ParaView's MPI ranks, or the
 /// only process. For a request that is made before any piece is asked (RequestInformation that

@@ -31,8 +31,8 @@ vtkStandardNewMacro(vtkAFAngiogramFiducialDetection);
 vtkTypeBool vtkAFAngiogramFiducialDetection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -450,3 +450,4 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
   this->UpdateProgress(1.0);
   return 1;
 }
+

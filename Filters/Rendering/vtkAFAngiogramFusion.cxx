@@ -23,8 +23,8 @@ vtkStandardNewMacro(vtkAFAngiogramFusion);
 vtkTypeBool vtkAFAngiogramFusion::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -286,3 +286,4 @@ int vtkAFAngiogramFusion::RequestData(vtkInformation*, vtkInformationVector** in
   afvtk::AddString(fd, "StereoMode", StereoName(this->StereoMode));
   return 1;
 }
+

@@ -39,8 +39,8 @@ vtkStandardNewMacro(vtkAFOverProjection);
 vtkTypeBool vtkAFOverProjection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 vtkCxxSetObjectMacro(vtkAFOverProjection, ColorTransferFunction, vtkScalarsToColors);
 vtkCxxSetObjectMacro(vtkAFOverProjection, OpacityTransferFunction, vtkPiecewiseFunction);
@@ -621,3 +621,4 @@ vtkSmartPointer<vtkFloatArray> vtkAFOverProjection::Composite(Job& job, vtkImage
   }
   return rendering;
 }
+

@@ -33,8 +33,8 @@ vtkStandardNewMacro(vtkAFPerspectivePyramid);
 vtkTypeBool vtkAFPerspectivePyramid::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 vtkInformationKeyRestrictedMacro(vtkAFPerspectivePyramid, IMAGE_SIZE, IntegerVector, 2);
 
@@ -462,3 +462,4 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
   afvtk::WritePyramidRecord(record, output);
   return 1;
 }
+

@@ -19,8 +19,8 @@ vtkStandardNewMacro(vtkAFGantryTiltCorrection);
 vtkTypeBool vtkAFGantryTiltCorrection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -83,6 +83,10 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
+    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure.
+    vtkAFWarningMacro("Gantry Tilt Correction",
+                      "the input volume is empty (no voxels), so the output is empty "
+                      "too; check the reader or filter upstream");
     return 1;
   }
   if (this->Interpolation < NEAREST || this->Interpolation > WINDOWED_SINC)
@@ -151,3 +155,4 @@ void vtkAFGantryTiltCorrection::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n";
   os << indent << "FillValue: " << this->FillValue << "\n";
 }
+

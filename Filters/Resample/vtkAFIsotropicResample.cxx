@@ -22,8 +22,8 @@ vtkStandardNewMacro(vtkAFIsotropicResample);
 vtkTypeBool vtkAFIsotropicResample::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -96,6 +96,10 @@ int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** 
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
+    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure.
+    vtkAFWarningMacro("Isotropic Resample",
+                      "the input volume is empty (no voxels), so the output is empty "
+                      "too; check the reader or filter upstream");
     return 1;
   }
   if (this->Interpolation < 0 || this->Interpolation > 4)
@@ -203,3 +207,4 @@ void vtkAFIsotropicResample::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Interpolation: " << this->Interpolation << "\n";
   os << indent << "AntiAlias: " << this->AntiAlias << "\n";
 }
+

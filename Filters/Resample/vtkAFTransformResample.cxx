@@ -25,8 +25,8 @@ vtkStandardNewMacro(vtkAFTransformResample);
 vtkTypeBool vtkAFTransformResample::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -321,3 +321,4 @@ void vtkAFTransformResample::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FillWithMinimum: " << this->FillWithMinimum << "\n";
   os << indent << "OutsideValue: " << this->OutsideValue << "\n";
 }
+

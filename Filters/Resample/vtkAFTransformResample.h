@@ -37,8 +37,9 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFTransformResample : public vtkImageAlgorit
 public:
   static vtkAFTransformResample* New();
   vtkTypeMacro(vtkAFTransformResample, vtkImageAlgorithm);
-  /// Runs on the first of ParaView's pieces (MPI ranks) only; the others hold empty outputs
-  /// (vtkAFPieces.h).
+  /// The pipeline's requests, as the superclass handles them, for the first of ParaView's pieces
+  /// (MPI ranks) only, the others holding empty outputs (vtkAFPieces.h); an exception in one (an
+  /// allocation that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
   vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                              vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;

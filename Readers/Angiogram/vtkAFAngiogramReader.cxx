@@ -5,6 +5,7 @@
 #include "afDicomScan.h"
 #include "afFieldNames.h"
 #include "afPngCheck.h"
+#include "afTiffCheck.h"
 #include "vtkAFCommon.h"
 #include "vtkAFPieces.h"
 
@@ -37,8 +38,8 @@ vtkStandardNewMacro(vtkAFAngiogramReader);
 vtkTypeBool vtkAFAngiogramReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -244,6 +245,12 @@ int vtkAFAngiogramReader::RequestInformation(vtkInformation*, vtkInformationVect
       }
       else
       {
+        // libtiff turns what it cannot decode into RGBA: hand it only pages it decodes.
+        af::TiffHeader tiffHeader;
+        if (!af::CheckTiffFile(file, tiffHeader, error, MaximumDecodedBytes))
+        {
+          return fail(error);
+        }
         auto tiff = vtkSmartPointer<vtkTIFFReader>::New();
         // Rows in the order they are stored: row 0 of the file is v = 0.
         tiff->SetOrientationType(1);
@@ -498,3 +505,4 @@ void vtkAFAngiogramReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Frame: " << this->Frame << "\n";
   os << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n";
 }
+

@@ -21,8 +21,8 @@ vtkStandardNewMacro(vtkAFFiducialReader);
 vtkTypeBool vtkAFFiducialReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 vtkAFFiducialReader::vtkAFFiducialReader()
@@ -58,6 +58,11 @@ int vtkAFFiducialReader::RequestData(vtkInformation*, vtkInformationVector**,
   if (this->FileName.empty())
   {
     return fail("no FileName; choose a .csv, .fcsv or .mrk.json file");
+  }
+  if (vtksys::SystemTools::FileIsDirectory(this->FileName))
+  {
+    return fail("'" + this->FileName +
+                "' is a folder; choose a .csv, .fcsv or .mrk.json file inside it");
   }
   if (!vtksys::SystemTools::FileExists(this->FileName, true))
   {
@@ -106,3 +111,4 @@ void vtkAFFiducialReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FileName: " << this->FileName << "\n";
   os << indent << "ConvertToLPS: " << this->ConvertToLPS << "\n";
 }
+

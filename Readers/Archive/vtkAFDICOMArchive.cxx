@@ -29,8 +29,8 @@ vtkStandardNewMacro(vtkAFDICOMArchive);
 vtkTypeBool vtkAFDICOMArchive::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                                     vtkInformationVector* outputs)
 {
-  return afvtk::ProcessInPieces(this, request, inputs, outputs,
-                                [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+  return afvtk::ProcessRequest(this, request, inputs, outputs,
+                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 namespace
@@ -657,3 +657,4 @@ void vtkAFDICOMArchive::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SeriesInstanceUID: " << this->SeriesInstanceUID << "\n";
   os << indent << "Timeout: " << this->Timeout << "\n";
 }
+

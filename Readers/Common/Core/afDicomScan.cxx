@@ -1,10 +1,12 @@
 #include "afDicomScan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <dirent.h>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <sys/stat.h>
@@ -77,6 +79,14 @@ std::vector<double> Numbers(const std::string& text)
   return values;
 }
 
+/// An integer string's value, or `fallback` when it is beyond int (a cast would be undefined).
+int ToInt(double value, int fallback)
+{
+  return value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max()
+    ? static_cast<int>(value)
+    : fallback;
+}
+
 struct Parser
 {
   const Reader& R;
@@ -109,7 +119,8 @@ struct Parser
       }
       if (!R.Has(pos, 8))
       {
-        return end == std::string::npos ? std::string::npos : pos;
+        // Fewer than an element header's 8 bytes left: the data set is cut inside an element.
+        return std::string::npos;
       }
       const std::uint16_t group = R.U16(pos, Big), element = R.U16(pos + 2, Big);
       const std::uint32_t tag = std::uint32_t(group) << 16 | element;
@@ -174,6 +185,7 @@ struct Parser
         Entry.HasPixelData = true;
         Entry.PixelDataEncapsulated = length == 0xFFFFFFFFu;
         Entry.PixelDataOffset = pos;
+        Entry.PixelDataLength = Entry.PixelDataEncapsulated ? 0 : length;
         stop = true;
         return pos;
       }
@@ -219,7 +231,7 @@ struct Parser
       case 0x00200013u:
       {
         const std::vector<double> v = Numbers(R.Text(pos, length));
-        Entry.InstanceNumber = v.empty() ? 0 : static_cast<int>(v[0]);
+        Entry.InstanceNumber = v.empty() ? 0 : ToInt(v[0], 0);
         break;
       }
       case 0x00200032u:
@@ -244,9 +256,15 @@ struct Parser
       case 0x00280008u:
       {
         const std::vector<double> v = Numbers(R.Text(pos, length));
-        Entry.Frames = v.empty() ? 1 : static_cast<int>(v[0]);
+        Entry.Frames = v.empty() ? 1 : ToInt(v[0], 1);
         break;
       }
+      case 0x00280002u:
+        Entry.SamplesPerPixel = length >= 2 ? R.U16(pos, Big) : 1;
+        break;
+      case 0x00280100u:
+        Entry.BitsAllocated = length >= 2 ? R.U16(pos, Big) : 0;
+        break;
       case 0x00280010u:
         Entry.Rows = length >= 2 ? R.U16(pos, Big) : 0;
         break;
@@ -286,12 +304,21 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
     error = "cannot open '" + path + "'";
     return false;
   }
-  entry.FileSize = static_cast<unsigned long long>(in.tellg());
+  const auto fileSize = static_cast<unsigned long long>(in.tellg());
   in.seekg(0);
   // Headers are small; 4 MiB is more than any real one needs before the pixel data.
   std::vector<unsigned char> bytes(4 << 20);
   in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return ScanDicomBytes(std::move(bytes), fileSize, path, entry, error);
+}
+
+bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+                    const std::string& path, DicomScanEntry& entry, std::string& error)
+{
+  entry = DicomScanEntry();
+  entry.File = path;
+  entry.FileSize = std::max<unsigned long long>(fileSize, bytes.size());
   const Reader r(std::move(bytes));
   if (!r.Has(0, 132) || r.Text(128, 4) != "DICM")
   {
@@ -343,10 +370,48 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
                               : parser.Refusal + ", which no image needs; it is not read");
     return false;
   }
+  // A toolkit allocates what PixelData declares before it reads it (GDCM: 4 GiB, several times, for
+  // a length of 0xFFFFFFF0), so a length the file cannot hold is refused here.
+  if (entry.HasPixelData && !entry.PixelDataEncapsulated &&
+      entry.PixelDataLength > entry.FileSize - std::min(entry.FileSize, entry.PixelDataOffset))
+  {
+    entry.Refused = true;
+    error = "'" + path + "': its PixelData (7FE0,0010) declares " +
+      std::to_string(entry.PixelDataLength) + " bytes at byte " +
+      std::to_string(entry.PixelDataOffset) + ", beyond the end of the file (" +
+      std::to_string(entry.FileSize) + " bytes); the file is truncated or corrupt and is not read";
+    return false;
+  }
+  // Native pixel data is exactly what the image attributes describe (plus one byte of padding
+  // to an even length); any other length would be decoded as the wrong pixels.
+  if (entry.HasPixelData && !entry.PixelDataEncapsulated && entry.Rows > 0 &&
+      entry.Columns > 0 && entry.BitsAllocated > 0)
+  {
+    const double frames = std::max(entry.Frames, 1);
+    const double expected = std::ceil(double(entry.Rows) * entry.Columns * frames *
+                                      std::max(entry.SamplesPerPixel, 1) * entry.BitsAllocated /
+                                      8.0);
+    const double declared = static_cast<double>(entry.PixelDataLength);
+    if (declared < expected || declared > expected + 1)
+    {
+      std::ostringstream msg;
+      msg << "'" << path << "': its PixelData (7FE0,0010) holds " << entry.PixelDataLength
+          << " bytes, but Rows x Columns x NumberOfFrames x SamplesPerPixel x BitsAllocated / 8 = "
+          << entry.Rows << " x " << entry.Columns << " x " << frames << " x "
+          << std::max(entry.SamplesPerPixel, 1) << " x " << entry.BitsAllocated << " / 8 = "
+          << expected << " bytes: BitsAllocated (0028,0100) or the image size does not match "
+          << "the pixel data, which would be read as the wrong pixels; fix the header or export "
+             "the image again";
+      entry.Refused = true;
+      error = msg.str();
+      return false;
+    }
+  }
   return true;
 }
 
-std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder)
+std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder,
+                                                std::vector<std::string>* skipped)
 {
   std::vector<std::string> names;
   if (DIR* dir = opendir(folder.c_str()))
@@ -374,8 +439,15 @@ std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder)
   {
     DicomScanEntry entry;
     std::string error;
-    if (!ScanDicomFile(path, entry, error) || !entry.HasPixelData || entry.Rows < 1 ||
-        entry.Columns < 1)
+    if (!ScanDicomFile(path, entry, error))
+    {
+      if (skipped && LooksLikeDicom(path))
+      {
+        skipped->push_back(error);
+      }
+      continue;
+    }
+    if (!entry.HasPixelData || entry.Rows < 1 || entry.Columns < 1)
     {
       continue;
     }

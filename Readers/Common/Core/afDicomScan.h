@@ -35,9 +35,12 @@ struct DicomScanEntry
   std::string File;
   std::string SeriesInstanceUid, Modality, SeriesDescription, SopClassUid;
   int Rows = 0, Columns = 0, Frames = 1, InstanceNumber = 0;
+  int BitsAllocated = 0;   ///< (0028,0100), 0 when absent
+  int SamplesPerPixel = 1; ///< (0028,0002)
   bool HasPixelData = false;
   bool PixelDataEncapsulated = false;     ///< compressed: undefined length, in fragments
   unsigned long long PixelDataOffset = 0; ///< byte where the pixel data value starts
+  unsigned long long PixelDataLength = 0; ///< bytes the pixel data declares (0 when encapsulated)
   unsigned long long FileSize = 0;        ///< bytes
   bool HasPosition = false;
   std::array<double, 3> Position{ 0, 0, 0 };
@@ -47,8 +50,17 @@ struct DicomScanEntry
   bool Refused = false;
 };
 
-/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file.
+/// Scan one file's header. False (with the reason) when it is not a readable Part 10 file, when
+/// its pixel data declares more bytes than the file holds, or when native (uncompressed) pixel
+/// data is not the length Rows x Columns x NumberOfFrames x SamplesPerPixel x BitsAllocated / 8
+/// says (BitsAllocated 8 over 16-bit data, say); Refused is set for these last two.
 bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error);
+
+/// Scan a header held in memory: `bytes` are the file's first bytes (the whole file, or at least
+/// everything before the pixel data), `fileSize` the whole file's length in bytes, `name` the name
+/// used in messages and kept in entry.File. ScanDicomFile reads a file's first 4 MiB and calls it.
+bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+                    const std::string& name, DicomScanEntry& entry, std::string& error);
 
 struct DicomSeriesSummary
 {
@@ -58,6 +70,9 @@ struct DicomSeriesSummary
 };
 
 /// Scan a folder (not its subfolders): image files grouped by SeriesInstanceUID, in the order of
-/// their first file's name. Non-image objects and unreadable files are left out.
-std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder);
+/// their first file's name. Non-image objects and unreadable files are left out; `skipped` (when
+/// given) gets the scan's message for each file that starts as DICOM ("DICM" at byte 128) but was
+/// left out as malformed or refused, so that a reader can say why a series lacks a slice.
+std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder,
+                                                std::vector<std::string>* skipped = nullptr);
 } // namespace af
