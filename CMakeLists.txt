@@ -71,6 +71,7 @@ add_subdirectory(Filters/Triangulation/Core)
 add_subdirectory(Filters/Camera/Core)
 add_subdirectory(Filters/FiducialDetection/Core)
 add_subdirectory(Filters/Rendering/Core)
+add_subdirectory(Representations/OverComposite/Core)
 add_subdirectory(Filters/Planning/Core)
 
 paraview_plugin_scan(

@@ -1,22 +1,27 @@
 #include "vtkAFMarchedView.h"
 
 #include "vtkAFImageInput.h"
+#include "vtkAFPyramidRecord.h"
 
+#include "afBrickMap.h"
 #include "afVolumeGradients.h"
 
 #include <vtkDataArray.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkSMPTools.h>
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 
 namespace afvtk
 {
-bool MarchedView::PrepareVolume(vtkImageData* volume)
+bool MarchedView::PrepareVolume(vtkImageData* volume, vtkDataArray* scalars)
 {
-  this->Message = this->Input.Read(volume, nullptr);
+  this->Message = this->Input.Read(volume, scalars);
   if (!this->Message.empty())
   {
     this->Voxels = nullptr;
@@ -34,12 +39,13 @@ bool MarchedView::PrepareVolume(vtkImageData* volume)
   return true;
 }
 
-MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& P,
-                                         const Settings& s)
+MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* scalars,
+                                         const af::Mat34& P, const Settings& s)
 {
   const auto start = std::chrono::steady_clock::now();
   this->Message.clear();
-  if (!this->PrepareVolume(volume))
+  this->Part = af::NearClipPart::Nothing;
+  if (!this->PrepareVolume(volume, scalars))
   {
     return Outcome::Failed;
   }
@@ -52,10 +58,18 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
   params.Antialiasing = s.Antialiasing;
   params.PixelStep = s.PixelStep;
   params.Fill = this->Minimum;
-  this->Message = af::PlanPyramid(this->Grid, P, params, this->Geometry);
+  this->Params = params;
+  // What lies in front of the view's near clipping plane: all of it, or the part the plane cuts.
+  this->Message =
+    af::PlanNearClippedPyramid(this->Grid, P, params, s.NearDepth, this->Geometry, this->Part);
   if (!this->Message.empty())
   {
+    this->Part = af::NearClipPart::Nothing;
     return Outcome::Failed;
+  }
+  if (this->Part == af::NearClipPart::Nothing)
+  {
+    return Outcome::Nothing;
   }
   // A radiograph integrates the volume alone (as Over Projection does it on the warped pyramid);
   // Shaded takes the volume's own gradients (as Over Projection's SourceVolume gives them).
@@ -129,5 +143,53 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, const af::Mat34& 
   this->SampleCount = static_cast<double>(samples.load());
   this->Elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Outcome::Rendered;
+}
+} // namespace afvtk
+
+namespace afvtk
+{
+bool MarchedView::Warp(vtkImageData* output)
+{
+  output->Initialize();
+  if (this->Part == af::NearClipPart::Nothing || !this->Voxels)
+  {
+    return false;
+  }
+  const af::PyramidGeometry& pyramid = this->Geometry;
+  // The samples the kernel reads: the voxels, or their blurred copy (a feather).
+  const std::vector<float> prepared = af::PreparePyramidInput(
+    this->Voxels, this->Grid, pyramid, this->Params,
+    [](std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
+    {
+      vtkSMPTools::For(0, static_cast<vtkIdType>(count), [&](vtkIdType begin, vtkIdType end)
+                       { work(static_cast<std::size_t>(begin), static_cast<std::size_t>(end)); });
+    });
+  const float* samples = prepared.empty() ? this->Voxels : prepared.data();
+  const af::BrickMap* bricks = prepared.empty() && !this->Bricks.Voxels.empty() ? &this->Bricks : nullptr;
+  vtkNew<vtkFloatArray> values;
+  values->SetName(this->Input.Volume().ArrayName.c_str());
+  values->SetNumberOfTuples(static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() *
+                            pyramid.Slices);
+  float* result = values->GetPointer(0);
+  vtkSMPTools::For(0, pyramid.Slices,
+                   [&](vtkIdType begin, vtkIdType end)
+                   {
+                     af::ResamplePyramidSlices(samples, this->Grid, pyramid, this->Params,
+                                               static_cast<int>(begin), static_cast<int>(end),
+                                               result, bricks);
+                   });
+  output->SetExtent(pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1);
+  output->SetOrigin(0.0, 0.0, 0.0);
+  output->SetSpacing(pyramid.PixelStep, pyramid.PixelStep, 1.0);
+  output->GetPointData()->SetScalars(values);
+  PyramidRecord record;
+  record.Geometry = pyramid;
+  record.ImageSize = { this->Params.ImageSize[0], this->Params.ImageSize[1] };
+  record.Interpolation = af::KernelName(this->Params.Interpolation);
+  record.HasVolume = true;
+  record.Volume = this->Grid;
+  record.VolumeEndsAtOuterSamples = this->Params.EndAtOuterSamples;
+  WritePyramidRecord(record, output);
+  return true;
 }
 } // namespace afvtk

@@ -8,9 +8,14 @@
  * It renders what Perspective Pyramid followed by Over Projection render on the same settings
  * (linear kernel, the volume's minimum outside), without a materialised pyramid, whenever
  * af::CheckMarch allows; otherwise Render() says so and the representation warps the pyramid.
+ *
+ * The camera may stand beside or inside the volume: the pyramid then runs from the view's near
+ * clipping plane (afNearClip.h), and where its settings need the pyramid itself, Warp()
+ * materialises that cut pyramid (Perspective Pyramid refuses a volume reaching behind the camera).
  */
 #pragma once
 
+#include "afNearClip.h"
 #include "afRayMarching.h"
 #include "vtkAFImageInput.h"
 
@@ -32,18 +37,27 @@ public:
     int ImageSize[2] = { 0, 0 }; ///< the view's pixels
     int PixelStep = 1;           ///< view pixels per ray (0 automatic)
     af::Antialias Antialiasing = af::Antialias::Supersampled;
+    double NearDepth = 0.0;      ///< the view's near clipping plane, mm in front of the camera (> 0)
     af::CompositeParams Composite; ///< its table already made
   };
   enum class Outcome
   {
     Rendered,
     NeedsPyramid, ///< the settings need the materialised pyramid (Why() says which)
-    Failed        ///< bad input or camera (Why() says what to fix)
+    Failed,       ///< bad input or camera (Why() says what to fix)
+    Nothing       ///< nothing of the volume lies in front of the near plane and in the view
   };
 
-  /// Render `volume` (its active scalars) under P. The image covers DetectorExtent() of the
-  /// planned pyramid: premultiplied RGBA, or one value a pixel for Additive.
-  Outcome Render(vtkImageData* volume, const af::Mat34& P, const Settings& settings);
+  /// Render `scalars` of `volume` (its active scalars when null) under P. The image covers
+  /// DetectorExtent() of the planned pyramid: premultiplied RGBA, or one value a pixel for
+  /// Additive.
+  Outcome Render(vtkImageData* volume, vtkDataArray* scalars, const af::Mat34& P,
+                 const Settings& settings);
+  /// After Render() said NeedsPyramid: the planned pyramid's samples and record, as Perspective
+  /// Pyramid writes them, into `pyramid` (for Over Projection). False when nothing was planned.
+  bool Warp(vtkImageData* pyramid);
+  /// Whether the last plan was cut by the near plane (the camera beside or inside the volume).
+  bool Cut() const { return this->Part == af::NearClipPart::Cut; }
 
   const std::string& Why() const { return this->Message; }
   const af::PyramidGeometry& Pyramid() const { return this->Geometry; }
@@ -55,11 +69,14 @@ public:
   double Seconds() const { return this->Elapsed; }
 
 private:
-  /// The volume as float and its brick map, made again only when the volume changed.
-  bool PrepareVolume(vtkImageData* volume);
+  /// The volume (`scalars`, else its active scalars) as float and its brick map, made again only
+  /// when the volume changed.
+  bool PrepareVolume(vtkImageData* volume, vtkDataArray* scalars);
 
   std::string Message;
   af::PyramidGeometry Geometry;
+  af::PyramidParams Params; ///< the last plan's
+  af::NearClipPart Part = af::NearClipPart::Nothing;
   std::vector<float> Pixels, Coarse;
   int DetectorPixels[4] = { 0, -1, 0, -1 };
   double RayCount = 0, SampleCount = 0, Elapsed = 0;

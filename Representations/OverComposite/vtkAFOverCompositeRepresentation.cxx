@@ -41,6 +41,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 vtkStandardNewMacro(vtkAFOverCompositeRepresentation);
 
@@ -201,6 +202,10 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
       producer->GetProducer()->Update(producer->GetIndex());
       auto* data =
         vtkImageData::SafeDownCast(producer->GetProducer()->GetOutputDataObject(producer->GetIndex()));
+      if (data && data->GetNumberOfPoints() > 0)
+      {
+        data = this->ChooseScalars(data);
+      }
       if (!data || data->GetNumberOfPoints() == 0)
       {
         this->ImageActor->SetVisibility(0);
@@ -221,6 +226,130 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
     }
   }
   return 1;
+}
+
+vtkImageData* vtkAFOverCompositeRepresentation::ChooseScalars(vtkImageData* data)
+{
+  // The colour array (ParaView's ColorArrayName), as the Volume representation composites it.
+  const char* name = nullptr;
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  if (info && info->Has(vtkDataObject::FIELD_NAME()))
+  {
+    name = info->Get(vtkDataObject::FIELD_NAME());
+  }
+  const bool chosen = name && name[0] != 0;
+  vtkDataArray* scalars = chosen ? data->GetPointData()->GetArray(name) : nullptr;
+  std::string notice;
+  const bool defaults = !scalars;
+  if (defaults != this->DefaultMaps)
+  {
+    this->DefaultMaps = defaults;
+    this->ChoiceTime.Modified();
+  }
+  if (!scalars)
+  {
+    // Solid Color (no array), or an array the compositing cannot take: the active point scalars
+    // (else the first point array) with grey and opacity ramps over their range.
+    scalars = data->GetPointData()->GetScalars();
+    for (int a = 0; !scalars && a < data->GetPointData()->GetNumberOfArrays(); ++a)
+    {
+      scalars = data->GetPointData()->GetArray(a);
+    }
+    if (!scalars)
+    {
+      this->Notify("Over Composite: the volume has no point array to composite, so nothing is "
+                   "drawn; give it point scalars (Cell Data to Point Data) or show it as Outline",
+                   true);
+      return nullptr;
+    }
+    std::ostringstream why;
+    why << "Over Composite: "
+        << (chosen ? std::string("\"") + name + "\" is not a point array of the volume"
+                   : std::string("no array is chosen to colour by (Solid Color)"))
+        << "; compositing \"" << (scalars->GetName() ? scalars->GetName() : "") << "\" with grey "
+        << "and opacity ramps over its range instead; colour by a point array to composite it "
+           "with its colour and opacity maps";
+    notice = why.str();
+  }
+  this->Notify(notice, false);
+
+  // The chosen array as the active scalars of a shallow copy, made again only when the data or the
+  // choice changed (so that the composite's cached times hold).
+  const bool same = this->ShownFrom == data && this->ShownTime == data->GetMTime() &&
+    this->ShownScalars == scalars;
+  if (!same)
+  {
+    this->Shown->ShallowCopy(data);
+    this->Shown->GetPointData()->SetActiveScalars(scalars->GetName());
+    if (this->Shown->GetPointData()->GetScalars() != scalars)
+    {
+      this->Shown->GetPointData()->SetScalars(scalars); // an unnamed array
+    }
+    this->ShownFrom = data;
+    this->ShownTime = data->GetMTime();
+    this->ShownScalars = scalars;
+    this->ChoiceTime.Modified();
+    if (this->DefaultMaps)
+    {
+      // Black to white and transparent to opaque over the array's range (ParaView's own default
+      // opacity map for a volume).
+      double range[2];
+      scalars->GetRange(range, 0);
+      if (!(range[1] > range[0]))
+      {
+        range[1] = range[0] + 1.0;
+      }
+      this->DefaultColours->RemoveAllPoints();
+      this->DefaultColours->AddRGBPoint(range[0], 0.0, 0.0, 0.0);
+      this->DefaultColours->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
+      this->DefaultOpacity->RemoveAllPoints();
+      this->DefaultOpacity->AddPoint(range[0], 0.0);
+      this->DefaultOpacity->AddPoint(range[1], 1.0);
+    }
+  }
+  return this->Shown;
+}
+
+void vtkAFOverCompositeRepresentation::Notify(const std::string& notice, bool error)
+{
+  // Once per new notice, not at every render.
+  if (notice == this->Notice)
+  {
+    return;
+  }
+  this->Notice = notice;
+  if (notice.empty())
+  {
+    return;
+  }
+  if (error)
+  {
+    vtkErrorMacro(<< notice << ".");
+  }
+  else
+  {
+    vtkWarningMacro(<< notice << ".");
+  }
+}
+
+vtkMTimeType vtkAFOverCompositeRepresentation::MapsTime() const
+{
+  vtkMTimeType time = this->ChoiceTime.GetMTime();
+  if (this->DefaultMaps)
+  {
+    time = std::max({ time, this->DefaultColours->GetMTime(), this->DefaultOpacity->GetMTime() });
+  }
+  return time;
+}
+
+vtkColorTransferFunction* vtkAFOverCompositeRepresentation::Colours()
+{
+  return this->DefaultMaps ? this->DefaultColours.Get() : this->Property->GetRGBTransferFunction(0);
+}
+
+vtkPiecewiseFunction* vtkAFOverCompositeRepresentation::Opacity()
+{
+  return this->DefaultMaps ? this->DefaultOpacity.Get() : this->Property->GetScalarOpacity(0);
 }
 
 bool vtkAFOverCompositeRepresentation::UpdateTexels()
@@ -289,8 +418,8 @@ bool vtkAFOverCompositeRepresentation::Composite(vtkImageData* pyramid, vtkImage
   c->SetInputData(3, volume); // the volume's own gradients for shading, when it is at hand
   c->SetMode(this->CompositeMode);
   c->SetPreintegrated(this->Preintegrated);
-  c->SetColorTransferFunction(this->Property->GetRGBTransferFunction(0));
-  c->SetOpacityTransferFunction(this->Property->GetScalarOpacity(0));
+  c->SetColorTransferFunction(this->Colours());
+  c->SetOpacityTransferFunction(this->Opacity());
   c->SetScalarOpacityUnitDistance(this->Property->GetScalarOpacityUnitDistance(0));
   c->SetAmbient(this->Property->GetAmbient(0));
   c->SetDiffuse(this->Property->GetDiffuse(0));
@@ -303,8 +432,8 @@ bool vtkAFOverCompositeRepresentation::Composite(vtkImageData* pyramid, vtkImage
 void vtkAFOverCompositeRepresentation::UpdateComposite(vtkImageData* pyramid)
 {
   // Recomposite only when the data, the transfer functions, the lighting or the mode changed.
-  const vtkMTimeType changed =
-    std::max({ pyramid->GetMTime(), this->Property->GetMTime(), this->GetMTime() });
+  const vtkMTimeType changed = std::max({ pyramid->GetMTime(), this->Property->GetMTime(),
+                                          this->GetMTime(), this->MapsTime() });
   if (changed <= this->CompositeTime)
   {
     return;
@@ -363,27 +492,48 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   {
     row[i] = P(i / 4, i % 4);
   }
+  const double nearDepth = NearDepthOf(camera, volume);
 
   // Nothing to do when the camera, the data, the pixel step and the rendering settings are those
   // of the image on screen.
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
   // What ParaView's drawing of the last frame took (the rest of a frame besides ours).
   const int step = this->FreeCameraPixelStep(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
-  double key[15];
+  double key[16];
   std::copy(row, row + 12, key);
   key[12] = static_cast<double>(volume->GetMTime());
   key[13] = step;
   key[14] = coarse ? 1.0 : 0.0;
-  const vtkMTimeType changed = std::max(this->Property->GetMTime(), this->GetMTime());
-  if (std::equal(key, key + 15, this->WarpedCamera) && changed <= this->CompositeTime)
+  key[15] = nearDepth;
+  const vtkMTimeType changed =
+    std::max({ this->Property->GetMTime(), this->GetMTime(), this->MapsTime() });
+  if (std::equal(key, key + 16, this->WarpedCamera) && changed <= this->CompositeTime)
   {
     return;
   }
-  std::copy(key, key + 15, this->WarpedCamera);
+  std::copy(key, key + 16, this->WarpedCamera);
   this->CompositeTime = std::max(changed, volume->GetMTime());
   this->LastPixelStep = step;
-  if (this->MarchFreeCamera(volume, row, W, H, step, coarse))
+  if (this->MarchFreeCamera(volume, row, W, H, step, nearDepth, coarse))
   {
+    return;
+  }
+  this->Input->ShallowCopy(volume);
+  if (this->Marched->Cut())
+  {
+    // The camera beside or inside the volume, with settings that need the pyramid: the part in
+    // front of the near plane, warped here (Perspective Pyramid takes only a volume wholly in
+    // front of its camera).
+    this->LastPath = 0;
+    if (!this->Marched->Warp(this->CutPyramid) || !this->Composite(this->CutPyramid, this->Input))
+    {
+      this->ImageActor->SetVisibility(0);
+      return;
+    }
+    int extent[6];
+    this->Compositor->GetOutput()->GetExtent(extent);
+    const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
+    this->PlaceInView(row, this->Marched->Pyramid().NearDepth, pixels);
     return;
   }
 
@@ -398,7 +548,6 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   imageSize->InsertNextTuple2(W, H);
   this->ViewCamera->AddColumn(matrix);
   this->ViewCamera->AddColumn(imageSize);
-  this->Input->ShallowCopy(volume);
   this->Warp->SetPixelStep(step);
   this->Warp->SetInputData(0, this->Input);
   this->Warp->SetInputData(1, this->ViewCamera);
@@ -407,7 +556,7 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   this->LastPath = 0;
   if (pyramid->GetNumberOfPoints() == 0 || !this->Composite(pyramid, this->Input))
   {
-    this->ImageActor->SetVisibility(0); // the warp said why (the volume behind the camera, ...)
+    this->ImageActor->SetVisibility(0); // the warp said why
     return;
   }
   int extent[6];
@@ -438,13 +587,14 @@ int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive, doub
 
 bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
                                                        int width, int height, int step,
-                                                       bool interactive)
+                                                       double nearDepth, bool interactive)
 {
   const auto start = std::chrono::steady_clock::now();
   afvtk::MarchedView::Settings settings;
   settings.ImageSize[0] = width;
   settings.ImageSize[1] = height;
   settings.PixelStep = step;
+  settings.NearDepth = nearDepth;
   // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
   settings.Antialiasing =
     interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->Antialiasing);
@@ -458,18 +608,16 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   p.SpecularPower = this->Property->GetSpecularPower(0);
   if (p.Mode != af::CompositeMode::Additive)
   {
-    vtkDataArray* scalars = volume->GetPointData()->GetScalars();
-    double range[2] = { 0.0, 1.0 };
-    if (scalars && !this->Property->GetRGBTransferFunction(0) && !this->Property->GetScalarOpacity(0))
-    {
-      scalars->GetRange(range, 0); // only when no function gives the table its range
-    }
+    const double range[2] = { 0.0, 1.0 }; // the functions give the table its range
     const std::string problem = afvtk::MakeTransferTable(
-      this->Property->GetRGBTransferFunction(0), this->Property->GetScalarOpacity(0), range,
-      this->Compositor->GetTableSize(), this->Property->GetScalarOpacityUnitDistance(0), p.Table);
+      this->Colours(), this->Opacity(), range, this->Compositor->GetTableSize(),
+      this->Property->GetScalarOpacityUnitDistance(0), p.Table);
     if (!problem.empty())
     {
-      return false; // Over Projection on the warped pyramid says it
+      vtkErrorMacro("Over Composite: " << problem << ".");
+      this->ImageActor->SetVisibility(0);
+      this->LastPath = 1;
+      return true;
     }
   }
   af::Mat34 P;
@@ -480,12 +628,17 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   afvtk::MarchedView::Outcome outcome;
   {
     vtkTimerLogScope timer("Over Composite: march the rays");
-    outcome = this->Marched->Render(volume, P, settings);
+    outcome = this->Marched->Render(volume, nullptr, P, settings);
   }
   switch (outcome)
   {
     case afvtk::MarchedView::Outcome::NeedsPyramid:
       return false;
+    case afvtk::MarchedView::Outcome::Nothing:
+      // The volume behind the near plane or out of the view, as a flight past it leaves it.
+      this->ImageActor->SetVisibility(0);
+      this->LastPath = 1;
+      return true;
     case afvtk::MarchedView::Outcome::Failed:
       vtkErrorMacro("Over Composite: " << this->Marched->Why() << ".");
       this->ImageActor->SetVisibility(0);
@@ -508,6 +661,27 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   this->FullFrameSeconds =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * s * s;
   return true;
+}
+
+double vtkAFOverCompositeRepresentation::NearDepthOf(vtkCamera* camera, vtkImageData* volume)
+{
+  // ParaView resets the clipping range to the visible bounds before this request: the part of the
+  // volume beyond its near plane is drawn, on a rectangle just beyond that plane (inside the range
+  // OpenGL keeps).
+  double range[2];
+  camera->GetClippingRange(range);
+  const double nearDepth = 1.01 * range[0];
+  if (nearDepth > 0 && std::isfinite(nearDepth) && nearDepth < range[1])
+  {
+    return nearDepth;
+  }
+  // No usable range (a camera never reset): a thousandth of the volume's diagonal.
+  double bounds[6];
+  volume->GetBounds(bounds);
+  const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+                                    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+                                    (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  return std::max(1e-3 * diagonal, 1e-3);
 }
 
 void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double z, const int extent[4])

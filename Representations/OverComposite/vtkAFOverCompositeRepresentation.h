@@ -27,6 +27,12 @@
  * dragged) take a coarser pixel step chosen to meet InteractiveFrameBudget; still renders are
  * full quality.
  *
+ * The camera may stand beside or inside the volume: the part in front of the view's near
+ * clipping plane is composited (afNearClip.h), and a volume behind the camera or out of the view
+ * draws nothing. The colour array is the array composited; with none (Solid Color) or one that is
+ * not a point array, the active point scalars are, with grey and opacity ramps over their range
+ * and a warning that says so once.
+ *
  * @warning The view must use a perspective camera for ordinary volumes (parallel projection gets a
  * message). Compositing runs on the render process on the delivered data.
  * @sa vtkAFOverProjection, vtkAFPerspectivePyramid
@@ -39,10 +45,17 @@
 #include <vtkImageVolumeRepresentation.h>
 #include <vtkNew.h>
 
+#include <vtkColorTransferFunction.h>
+#include <vtkPiecewiseFunction.h>
+
 #include <memory>
+#include <string>
 
 class vtkActor;
 class vtkAFOverProjection;
+class vtkCamera;
+class vtkDataArray;
+class vtkDataObject;
 class vtkAFPerspectivePyramid;
 class vtkPVRenderView;
 class vtkTable;
@@ -140,9 +153,26 @@ private:
   /// Warp an ordinary volume into the view camera's pyramid when the camera, the viewport or the
   /// data changed, composite it and place the rectangle at its near depth.
   void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view, bool interactive);
-  /// The fused path for the view camera P (row-major); false when its settings need the pyramid.
+  /// The fused path for the view camera P (row-major) and the part of the volume beyond
+  /// nearDepth (mm); false when its settings need the pyramid.
   bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step,
-                       bool interactive);
+                       double nearDepth, bool interactive);
+  /// The depth (mm) from which the view's camera sees the volume: just beyond its near clipping
+  /// plane.
+  static double NearDepthOf(vtkCamera* camera, vtkImageData* volume);
+  /// The delivered data with the array to composite as its active scalars: the colour array, or
+  /// with none (Solid Color) or one that is not a point array, the active point scalars with grey
+  /// and opacity ramps over their range (a warning says so, once). Null, with an error once, when
+  /// the data has no point array.
+  vtkImageData* ChooseScalars(vtkImageData* data);
+  /// Print a warning (or error) once: nothing while the notice stays the same.
+  void Notify(const std::string& notice, bool error);
+  /// The colour and opacity maps the composite uses: the view's, or the ramps ChooseScalars made.
+  vtkColorTransferFunction* Colours();
+  vtkPiecewiseFunction* Opacity();
+  /// When the maps last changed beyond the volume property's own time (a new default ramp, a
+  /// switch between the view's maps and the ramps).
+  vtkMTimeType MapsTime() const;
   /// The pixel step of a free-camera render: CompositePixelStep, or for an interactive render
   /// (within a frame budget) the coarser step the budget less ParaView's drawing needs.
   int FreeCameraPixelStep(bool interactive, double drawSeconds) const;
@@ -176,7 +206,18 @@ private:
   vtkMTimeType CompositeTime = 0;
   vtkNew<vtkAFPerspectivePyramid> Warp;
   vtkNew<vtkTable> ViewCamera;
-  double WarpedCamera[15] = { 0 }; // P (12), the volume's MTime, the pixel step, interactive
+  double WarpedCamera[16] = { 0 }; // P (12), the volume's MTime, the pixel step, interactive, near
+  vtkNew<vtkImageData> CutPyramid;  // a pyramid cut by the near plane, when its settings need it
+  // The delivered data as composited (ChooseScalars), and what it was made from.
+  vtkNew<vtkImageData> Shown;
+  vtkDataObject* ShownFrom = nullptr;
+  vtkMTimeType ShownTime = 0;
+  vtkDataArray* ShownScalars = nullptr;
+  bool DefaultMaps = false;
+  vtkTimeStamp ChoiceTime;
+  vtkNew<vtkColorTransferFunction> DefaultColours;
+  vtkNew<vtkPiecewiseFunction> DefaultOpacity;
+  std::string Notice; // the last warning or error ChooseScalars gave
   std::unique_ptr<afvtk::MarchedView> Marched;
   vtkNew<vtkImageData> MarchedComposite; // the fused path's image, for GetComposite
 };

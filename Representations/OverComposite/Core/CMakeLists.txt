@@ -1,0 +1,6 @@
+# afOverComposite: the "Over Composite" representation's own geometry (the pyramid of what a view
+# camera sees in front of its near clipping plane).
+angiofusion_add_core(afOverComposite
+  SOURCES afNearClip.cxx
+  PUBLIC afRendering
+  TESTS Testing/TestNearClip.cxx)

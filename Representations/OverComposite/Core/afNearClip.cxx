@@ -1,0 +1,167 @@
+#include "afNearClip.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+namespace af
+{
+namespace
+{
+/// The eight corners of the volume's box: its cells' outer faces, or its outer sample centres.
+std::vector<Vec3> BoxCorners(const GridGeometry& volume, bool endAtOuterSamples)
+{
+  const double border = endAtOuterSamples ? 0.0 : 0.5;
+  std::vector<Vec3> corners;
+  for (int c = 0; c < 8; ++c)
+  {
+    Vec3 index;
+    for (int a = 0; a < 3; ++a)
+    {
+      index(a) = (c >> a & 1) ? volume.Dimensions[a] - 1 + border : -border;
+    }
+    corners.push_back(volume.Origin + volume.Direction * volume.Spacing.cwiseProduct(index));
+  }
+  return corners;
+}
+
+/// The vertices of the box cut by the plane depth = nearDepth: the corners in front of it and
+/// the crossings of the edges (corners c and c ^ bit) that pass through it.
+std::vector<Vec3> CutVertices(const std::vector<Vec3>& corners, const std::vector<double>& depths,
+                              double nearDepth)
+{
+  std::vector<Vec3> vertices;
+  for (int c = 0; c < 8; ++c)
+  {
+    if (depths[c] >= nearDepth)
+    {
+      vertices.push_back(corners[c]);
+    }
+    for (int bit = 1; bit < 8; bit <<= 1)
+    {
+      const int d = c ^ bit;
+      if (d > c && (depths[c] < nearDepth) != (depths[d] < nearDepth))
+      {
+        const double t = (nearDepth - depths[c]) / (depths[d] - depths[c]);
+        vertices.push_back(corners[c] + t * (corners[d] - corners[c]));
+      }
+    }
+  }
+  return vertices;
+}
+} // namespace
+
+std::string PlanNearClippedPyramid(const GridGeometry& volume, const Mat34& P,
+                                   const PyramidParams& params, double nearDepth,
+                                   PyramidGeometry& pyramid, NearClipPart& part)
+{
+  pyramid = PyramidGeometry();
+  part = NearClipPart::Nothing;
+  const std::string gridProblem = CheckGrid(volume, "the volume");
+  if (!gridProblem.empty())
+  {
+    return gridProblem;
+  }
+  std::ostringstream msg;
+  const int W = params.ImageSize[0], H = params.ImageSize[1];
+  if (W < 1 || H < 1)
+  {
+    msg << "the image size must be positive (got " << W << " x " << H << ")";
+    return msg.str();
+  }
+  if (!(nearDepth > 0) || !std::isfinite(nearDepth))
+  {
+    msg << "the near clipping depth must be a positive number of mm (got " << nearDepth
+        << "); reset the view's camera";
+    return msg.str();
+  }
+  if (!(params.SliceSpacing >= 0) || !std::isfinite(params.SliceSpacing))
+  {
+    return "SliceSpacing must be 0 (the volume's smallest spacing) or a positive number of mm";
+  }
+  const std::string stepProblem = CheckPixelStep(params.PixelStep, true);
+  if (!stepProblem.empty())
+  {
+    return stepProblem;
+  }
+  Mat34 camera = P;
+  if (!NormalizeProjection(camera, false))
+  {
+    return "the view's camera is not finite or its left 3x3 block is singular; reset the camera";
+  }
+
+  // What lies in front of the plane, and where it projects.
+  const std::vector<Vec3> corners = BoxCorners(volume, params.EndAtOuterSamples);
+  std::vector<double> depths;
+  for (const Vec3& x : corners)
+  {
+    depths.push_back(ProjectiveDepth(camera, x));
+  }
+  const std::vector<Vec3> vertices = CutVertices(corners, depths, nearDepth);
+  if (vertices.empty())
+  {
+    return ""; // the volume lies wholly behind the near plane
+  }
+  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+  for (const Vec3& x : vertices)
+  {
+    const Vec3 h = camera * x.homogeneous();
+    umin = std::min(umin, h(0) / h(2));
+    umax = std::max(umax, h(0) / h(2));
+    vmin = std::min(vmin, h(1) / h(2));
+    vmax = std::max(vmax, h(1) / h(2));
+  }
+  const int i0 = std::max(0, static_cast<int>(std::floor(umin)));
+  const int i1 = std::min(W - 1, static_cast<int>(std::ceil(umax)));
+  const int j0 = std::max(0, static_cast<int>(std::floor(vmin)));
+  const int j1 = std::min(H - 1, static_cast<int>(std::ceil(vmax)));
+  if (i0 > i1 || j0 > j1)
+  {
+    return ""; // in front of the camera but outside the image
+  }
+  const double nearest = *std::min_element(depths.begin(), depths.end());
+  const double farthest = *std::max_element(depths.begin(), depths.end());
+  if (nearest >= nearDepth)
+  {
+    part = NearClipPart::Whole;
+    return PlanPyramid(volume, P, params, pyramid);
+  }
+
+  // The cut pyramid: from the plane to the farthest corner, over the cut part's pixels.
+  part = NearClipPart::Cut;
+  pyramid.P = camera;
+  pyramid.NearDepth = nearDepth;
+  pyramid.FarDepth = std::max(farthest, nearDepth);
+  pyramid.I0 = i0;
+  pyramid.I1 = i1;
+  pyramid.J0 = j0;
+  pyramid.J1 = j1;
+  const int s = std::max(1, params.PixelStep);
+  if (s > 1)
+  {
+    // The camera of every s-th pixel, as af::PlanPyramid steps it: u' = u / s.
+    pyramid.P.topRows<2>() /= s;
+    pyramid.I0 = static_cast<int>(std::floor(i0 / static_cast<double>(s)));
+    pyramid.J0 = static_cast<int>(std::floor(j0 / static_cast<double>(s)));
+    pyramid.I1 = static_cast<int>(std::ceil(i1 / static_cast<double>(s)));
+    pyramid.J1 = static_cast<int>(std::ceil(j1 / static_cast<double>(s)));
+  }
+  pyramid.PixelStep = s;
+  const double step = params.SliceSpacing > 0 ? params.SliceSpacing : volume.Spacing.minCoeff();
+  const double slices = std::ceil((pyramid.FarDepth - pyramid.NearDepth) / step - 1e-9) + 1.0;
+  if (slices > params.MaximumSlices ||
+      slices * pyramid.Width() * pyramid.Height() > 2147483647.0)
+  {
+    msg << "the pyramid in front of the camera would need " << slices << " slices of "
+        << pyramid.Width() << " x " << pyramid.Height() << " pixels; raise the pixel step";
+    part = NearClipPart::Nothing;
+    pyramid = PyramidGeometry();
+    return msg.str();
+  }
+  pyramid.Slices = std::max(2, static_cast<int>(slices));
+  pyramid.FeatherSigma = params.Feather > 0 ? params.Feather / 2.3548200450309493 : 0.0;
+  return "";
+}
+} // namespace af
