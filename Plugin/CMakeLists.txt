@@ -15,6 +15,15 @@ set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Representations/OverComposite/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
+# Sources > Stereotaxy lists the readers through their twins without a ReaderFactory hint (see
+# Readers.xml): the same definitions, their names without the "AF" prefix.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/Readers.xml" reader_definitions)
+string(REGEX REPLACE "<ReaderFactory[^>]*/>" "" reader_menus "${reader_definitions}")
+string(REGEX REPLACE "<SourceProxy name=\"AF([A-Za-z]+Reader)\"" "<SourceProxy name=\"\\1\""
+  reader_menus "${reader_menus}")
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/ReaderMenus.xml" CONTENT "${reader_menus}" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS Readers.xml)
+
 paraview_add_plugin(AngioFusion
   VERSION "${PROJECT_VERSION}"
   MODULES AngioFusion::Common AngioFusion::Phantom AngioFusion::MedicalVolume
@@ -30,6 +39,7 @@ paraview_add_plugin(AngioFusion
     Filters.xml
     Planning.xml
     Readers.xml
+    "${CMAKE_CURRENT_BINARY_DIR}/ReaderMenus.xml"
     Rendering.xml
     Representations.xml
     Sources.xml)

@@ -1,6 +1,14 @@
 <ServerManagerConfiguration>
+  <!-- The readers File > Open offers. ParaView 5.11 takes the first reader of a file's extension
+       whose CanReadFile says yes, in the order of the proxies' names (vtkSMReaderFactory), and
+       preselects it when several can: the "AF" prefix puts these ahead of ParaView's own DICOM,
+       PNG and TIFF readers, and each reader's CanReadFile declines what it should leave to them.
+       ParaView's menus leave out every proxy with a ReaderFactory hint (pqProxyGroupMenuManager),
+       so Plugin/CMakeLists.txt makes ReaderMenus.xml from this file: each reader again without
+       that hint, under its name without the prefix (the name of earlier versions' state files),
+       listed in Sources > Stereotaxy. -->
   <ProxyGroup name="sources">
-    <SourceProxy name="MedicalVolumeReader"
+    <SourceProxy name="AFMedicalVolumeReader"
                  class="vtkAFMedicalVolumeReader"
                  label="Medical Volume Reader">
       <Documentation
@@ -79,7 +87,7 @@
       </Hints>
     </SourceProxy>
 
-    <SourceProxy name="AngiogramReader"
+    <SourceProxy name="AFAngiogramReader"
                  class="vtkAFAngiogramReader"
                  label="Angiogram Reader">
       <Documentation
@@ -152,7 +160,7 @@
       </Hints>
     </SourceProxy>
 
-    <SourceProxy name="FiducialReader"
+    <SourceProxy name="AFFiducialReader"
                  class="vtkAFFiducialReader"
                  label="Fiducial Reader">
       <Documentation

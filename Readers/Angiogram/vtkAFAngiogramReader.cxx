@@ -5,6 +5,7 @@
 #include "afDicomScan.h"
 #include "afFieldNames.h"
 #include "afPngCheck.h"
+#include "afRasterKind.h"
 #include "vtkAFCommon.h"
 
 #include <vtkCommand.h>
@@ -133,7 +134,23 @@ int vtkAFAngiogramReader::CanReadFile(const char* name)
   {
     case FileKind::Png:
     case FileKind::Tiff:
-      return 1;
+    {
+      // File > Open asks every reader of the extension and takes the first that says yes: claim
+      // only a greyscale image with an angiogram's sidecar, so that photos and screenshots still
+      // open with ParaView's own image readers (pick this reader by name for any other).
+      if (af::ReadRasterKind(name) != af::RasterKind::Greyscale)
+      {
+        return 0;
+      }
+      for (const std::string& candidate : af::AngiogramSidecarCandidates(name))
+      {
+        if (vtksys::SystemTools::FileExists(candidate, true))
+        {
+          return 1;
+        }
+      }
+      return 0;
+    }
     case FileKind::Dicom:
     {
       af::DicomScanEntry scan;

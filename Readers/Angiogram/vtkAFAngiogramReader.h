@@ -70,7 +70,9 @@ public:
   vtkGetVector2Macro(FrameRange, int);
   ///@}
 
-  /// 1 for a DICOM projection radiograph (XA, RF, CR, DX), a PNG or a TIFF; else 0.
+  /// 1 for a DICOM projection radiograph (XA, RF, CR, DX), or a greyscale PNG or TIFF (by its
+  /// header) with a JSON sidecar beside it; else 0, so that File > Open leaves colour and ordinary
+  /// images to ParaView's readers.
   int CanReadFile(const char* name);
 
 protected:

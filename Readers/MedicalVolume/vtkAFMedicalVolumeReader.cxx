@@ -132,7 +132,23 @@ int vtkAFMedicalVolumeReader::CanReadFile(const char* name)
   }
   af::NiftiHeader header;
   std::string error;
-  return af::ReadNiftiHeader(name, header, error) || af::LooksLikeDicom(name) ? 1 : 0;
+  if (af::ReadNiftiHeader(name, header, error))
+  {
+    return 1;
+  }
+  if (!af::LooksLikeDicom(name))
+  {
+    return 0;
+  }
+  // A projection radiograph (an angiogram) is the Angiogram Reader's, not a slice of a series;
+  // a file the scan refuses is ours, so that the reader's message says what is wrong with it.
+  af::DicomScanEntry scan;
+  if (!af::ScanDicomFile(name, scan, error))
+  {
+    return 1;
+  }
+  const std::string& modality = scan.Modality;
+  return modality == "XA" || modality == "RF" || modality == "CR" || modality == "DX" ? 0 : 1;
 }
 
 int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformationVector**,

@@ -70,7 +70,8 @@ public:
   vtkGetVector3Macro(SliceStep, double);
   ///@}
 
-  /// 1 for files this reader can open (NIfTI magic or a DICOM preamble), else 0.
+  /// 1 for files this reader can open (NIfTI magic or a DICOM preamble), else 0; 0 for a DICOM
+  /// projection radiograph (modality XA, RF, CR or DX), which is the Angiogram Reader's.
   int CanReadFile(const char* name);
 
 protected:

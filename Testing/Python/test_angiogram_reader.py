@@ -355,28 +355,35 @@ checks.expect(image.GetNumberOfPoints() > 0 and field(image, "PixelSpacing") == 
 checks.expect("is used instead" in messages, "and says so (%r)" % messages[:200])
 Delete(reader)
 
-# File > Open asks the reader: it claims projection radiographs, PNG and TIFF, not a CT slice.
+# File > Open asks the reader: it claims projection radiographs, and greyscale PNG and TIFF with a
+# sidecar (an angiogram's), not a CT slice nor an image without a sidecar (ParaView's readers read
+# those; test_readers_by_file_type.py has the colour cases).
 factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()
 
 
 def offered(path):
     readers = factory.GetPossibleReaders(path, servermanager.ActiveConnection.Session)
-    return "AngiogramReader" in [readers.GetString(i) for i in range(readers.GetLength())]
+    return "AFAngiogramReader" in [readers.GetString(i) for i in range(readers.GetLength())]
 
 
-checks.expect(offered(xa) and offered(png) and offered(multipage), "File > Open offers the reader for XA, PNG, TIFF")
+checks.expect(offered(xa) and offered(png) and offered(tiff),
+              "File > Open offers the reader for XA, and for a greyscale PNG and TIFF with a sidecar")
+checks.expect(not offered(multipage), "File > Open leaves a TIFF without a sidecar to ParaView's readers")
 checks.expect(not offered(os.path.join(PYDICOM, "CT_small.dcm")), "File > Open does not offer it for a CT slice")
 
-# The proxy: File > Open offers it, it sits in Stereotaxy, every visible property is documented.
+# The proxies: File > Open's reader (AF...) and its twin in Sources > Stereotaxy (ParaView 5.11's
+# menus leave out readers); every visible property is documented.
 for name, extensions in (("AngiogramReader", {"dcm", "png", "tif", "tiff"}), ("FiducialReader", {"csv", "fcsv", "mrk.json"})):
+    reader_prototype = servermanager.ProxyManager().GetPrototypeProxy("sources", "AF" + name)
     prototype = servermanager.ProxyManager().GetPrototypeProxy("sources", name)
-    checks.expect(prototype is not None, "the sources group holds %s" % name)
-    hints = prototype.GetHints()
-    factory = hints.FindNestedElementByName("ReaderFactory")
+    checks.expect(reader_prototype is not None and prototype is not None, "the sources group holds AF%s and %s" % (name, name))
+    factory = reader_prototype.GetHints().FindNestedElementByName("ReaderFactory")
     checks.expect(factory is not None and extensions <= set(factory.GetAttribute("extensions").split()),
                   "%s: File > Open offers it for %s" % (name, sorted(extensions)))
+    hints = prototype.GetHints()
     menu = hints.FindNestedElementByName("ShowInMenu")
-    checks.expect(menu is not None and menu.GetAttribute("category") == "Stereotaxy", "%s: in Stereotaxy" % name)
+    checks.expect(menu is not None and menu.GetAttribute("category") == "Stereotaxy"
+                  and hints.FindNestedElementByName("ReaderFactory") is None, "%s: in Sources > Stereotaxy" % name)
     iterator = prototype.NewPropertyIterator()
     iterator.Begin()
     while not iterator.IsAtEnd():

@@ -105,7 +105,7 @@ for name, (path, stored, fmt) in files.items():
 
 # File > Open picks the reader for a .fcsv.
 opened = OpenDataFile(files["RAS fcsv"][0])
-checks.expect(opened is not None and opened.GetXMLName() == "FiducialReader", "File > Open reads .fcsv with it")
+checks.expect(opened is not None and opened.GetXMLLabel() == "Fiducial Reader", "File > Open reads .fcsv with it")
 Delete(opened)
 
 # A file without labels gets F-1, F-2, ...; the points register to their LPS twins with zero error.

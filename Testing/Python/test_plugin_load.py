@@ -21,11 +21,19 @@ checks.expect(prototype.GetXMLLabel() == "Stereotactic Phantom", "its label is '
 checks.expect(prototype.GetNumberOfOutputPorts() == 6, "it has six output ports: volume, four angiograms, truth")
 checks.expect([prototype.GetOutputPortName(i) for i in range(6)] == ["Volume", "PA_Left", "PA_Right", "LAT_Left", "LAT_Right", "Truth"], "its ports are named")
 
-reader = servermanager.ProxyManager().GetPrototypeProxy("sources", "MedicalVolumeReader")
-checks.expect(reader is not None, "the sources group holds MedicalVolumeReader")
+# File > Open's reader, and its twin for Sources > Stereotaxy (ParaView 5.11's menus leave out
+# readers), which also keeps earlier state files loading under the old name.
+reader = servermanager.ProxyManager().GetPrototypeProxy("sources", "AFMedicalVolumeReader")
+checks.expect(reader is not None, "the sources group holds AFMedicalVolumeReader")
 factory = reader.GetHints().FindNestedElementByName("ReaderFactory") if reader else None
 extensions = factory.GetAttribute("extensions").split() if factory else []
 checks.expect({"nii", "nii.gz", "dcm"} <= set(extensions), "File > Open offers the reader for .nii, .nii.gz, .dcm")
+twin = servermanager.ProxyManager().GetPrototypeProxy("sources", "MedicalVolumeReader")
+twin_hints = twin.GetHints() if twin else None
+checks.expect(twin is not None and twin_hints.FindNestedElementByName("ReaderFactory") is None
+              and twin_hints.FindNestedElementByName("ShowInMenu").GetAttribute("category") == "Stereotaxy"
+              and twin.GetXMLLabel() == "Medical Volume Reader",
+              "MedicalVolumeReader, without a ReaderFactory hint, is in Sources > Stereotaxy")
 
 archive = servermanager.ProxyManager().GetPrototypeProxy("sources", "DICOMArchive")
 checks.expect(archive is not None, "the sources group holds DICOMArchive")
@@ -43,7 +51,7 @@ for name in ("GantryTiltCorrection", "IsotropicResample", "LandmarkRegistration"
     filters += [proxy] if proxy else []
 
 # Every property a user sees is documented in the GUI.
-undocumented = undocumented_properties([prototype, reader] + ([archive] if archive else []) + filters)
+undocumented = undocumented_properties([prototype, reader] + ([twin] if twin else []) + ([archive] if archive else []) + filters)
 checks.expect(not undocumented, "undocumented properties: %s" % undocumented)
 
 # The trace records the source and a changed property, so a GUI session can be replayed.
