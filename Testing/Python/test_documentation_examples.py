@@ -1,9 +1,10 @@
-"""The pvpython examples in README.md, Documentation/UserGuide.md and the filter pages that show one
-run as written (with the plugin path they use replaced by the built one), and no pipeline object
-reports an error while they run: a filter that fails with vtkErrorMacro raises nothing in Python, so
+"""The pvpython examples in README.md and every page of Documentation/ run as written (with the
+plugin path they use replaced by the built one), and no pipeline object reports an error while
+they run: a filter that fails with vtkErrorMacro raises nothing in Python, so
 every proxy's VTK algorithm and its executive get an ErrorEvent observer when the proxy is made.
 A block whose first line is SERVER_MARK needs a DICOM server: it is skipped here and run by the
-DICOM Archive tests against their own Orthanc."""
+DICOM Archive tests against their own Orthanc. Every page of one of the plugin's proxies (named by
+its label) must show at least one example."""
 import os
 import re
 import sys
@@ -57,12 +58,37 @@ errors.clear()
 root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 written_path = "build/lib/paraview-5.11/plugins/AngioFusion/AngioFusion.so"
 passed = failed = skipped = 0
-documents = ["README.md"] + [os.path.join("Documentation", page) for page in
-                             ("UserGuide.md", "DICOMArchive.md", "FrameLocalization.md", "AngiogramFiducialDetection.md",
-                              "RenderingPSF.md", "Trajectory.md", "StereoCursor.md")]
-for document in documents:
+pages = sorted(page for page in os.listdir(os.path.join(root, "Documentation")) if page.endswith(".md"))
+documents = ["README.md"] + [os.path.join("Documentation", page) for page in pages]
+
+
+def python_blocks(document):
     with open(os.path.join(root, document)) as f:
-        blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+        return re.findall(r"```python\n(.*?)```", f.read(), re.S)
+
+
+# Every proxy of the plugin that has a page (Documentation/<its label without spaces>.md) shows a
+# runnable example there: its label is found from the plugin's own definitions, not from a list here.
+definitions = servermanager.ProxyManager().GetProxyDefinitionManager()
+documented = set()
+for group in ("sources", "filters"):
+    iterator = definitions.NewSingleGroupIterator(group)
+    iterator.GoToFirstItem()
+    while not iterator.IsDoneWithTraversal():
+        prototype = servermanager.ProxyManager().GetPrototypeProxy(group, iterator.GetProxyName())
+        if prototype is not None and prototype.GetXMLLabel():
+            page = prototype.GetXMLLabel().replace(" ", "") + ".md"
+            if page in pages:
+                documented.add(page)
+        iterator.GoToNextItem()
+without_example = sorted(page for page in documented if not python_blocks(os.path.join("Documentation", page)))
+print("%d proxy pages found; without a pvpython example: %s" % (len(documented), without_example or "none"))
+if len(documented) < 10:
+    print("FAILED: only %d proxy pages were found from the plugin's labels; the page lookup is broken"
+          % len(documented))
+    sys.exit(1)
+for document in documents:
+    blocks = python_blocks(document)
     for number, code in enumerate(blocks, start=1):
         if code.startswith(SERVER_MARK):
             skipped += 1
@@ -85,6 +111,9 @@ for document in documents:
 
 for view in list(simple.GetViews()):
     simple.Delete(view)
+for page in without_example:
+    failed += 1
+    print("FAILED: Documentation/%s documents a proxy but shows no pvpython example" % page)
 print("%d passed, %d failed, %d skipped (they need a DICOM server; the DICOM Archive tests run them)"
       % (passed, failed, skipped))
 sys.exit(1 if failed or passed == 0 else 0)
