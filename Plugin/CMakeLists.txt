@@ -33,6 +33,7 @@ paraview_add_plugin(AngioFusion
     AngioFusion::Angiogram AngioFusion::Rendering AngioFusion::OverComposite AngioFusion::Planning
     AngioFusion::Archive
   MODULE_FILES ${module_files}
+  SOURCES vtkAFDisplayDefaults.cxx
   SERVER_MANAGER_XML
     Angiograms.xml
     Archive.xml
@@ -42,4 +43,7 @@ paraview_add_plugin(AngioFusion
     "${CMAKE_CURRENT_BINARY_DIR}/ReaderMenus.xml"
     Rendering.xml
     Representations.xml
-    Sources.xml)
+    Sources.xml
+    Views.xml)
+# vtkAFDisplayDefaults.cxx registers colour-map defaults in ParaView's settings.
+target_link_libraries(AngioFusion PRIVATE ParaView::RemotingServerManager)

@@ -157,6 +157,8 @@
         <ReaderFactory extensions="dcm png tif tiff"
                        file_description="Angiogram (DICOM XA/RF/CR/DX, PNG, TIFF)" />
         <ShowInMenu category="Stereotaxy" />
+        <View type="AngiogramView" />
+        <RepresentationType view="AngiogramView" type="Slice" />
       </Hints>
     </SourceProxy>
 

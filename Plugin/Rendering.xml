@@ -406,6 +406,9 @@
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Stereotaxy" />
+        <!-- An image in the angiogram's pixels: shown in a view of its own. -->
+        <View type="AngiogramView" port="0" />
+        <RepresentationType view="AngiogramView" type="Slice" port="0" />
       </Hints>
     </SourceProxy>
     <SourceProxy name="AngiogramFusion" class="vtkAFAngiogramFusion" label="Angiogram Fusion">
@@ -493,6 +496,9 @@
       </DoubleVectorProperty>
       <Hints>
         <ShowInMenu category="Stereotaxy" />
+        <!-- An image in the angiogram's pixels: shown in a view of its own. -->
+        <View type="AngiogramView" port="0" />
+        <RepresentationType view="AngiogramView" type="Slice" port="0" />
       </Hints>
     </SourceProxy>
     <SourceProxy name="RenderingPSF" class="vtkAFRenderingPSF" label="Rendering PSF">

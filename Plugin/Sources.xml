@@ -211,6 +211,18 @@
 
       <Hints>
         <ShowInMenu category="Stereotaxy" />
+        <!-- After Apply: the volume as a volume in the 3D view, each angiogram as an image in a
+             view of its own, the truth table only when asked for. -->
+        <RepresentationType view="RenderView" type="Volume" port="0" />
+        <View type="AngiogramView" port="1" />
+        <View type="AngiogramView" port="2" />
+        <View type="AngiogramView" port="3" />
+        <View type="AngiogramView" port="4" />
+        <RepresentationType view="AngiogramView" type="Slice" port="1" />
+        <RepresentationType view="AngiogramView" type="Slice" port="2" />
+        <RepresentationType view="AngiogramView" type="Slice" port="3" />
+        <RepresentationType view="AngiogramView" type="Slice" port="4" />
+        <View type="None" port="5" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -1,0 +1,26 @@
+// The colour maps ParaView gives AngioFusion's arrays when it first colours by them, registered
+// when the plugin loads: greyscale for the volumes' and the Angiogram Reader's "Intensity"
+// (stored values, bright where they are high: bone in a CT, as the scanner shows it), and
+// ParaView's "X Ray" preset for the phantom's angiograms, whose values are line integrals
+// (attenuation): dark where they are high, vessels dark on a light field as on film.
+//
+// ParaView 5.11 looks up ".standard_presets.<array name>" in its settings when it makes an array's
+// colour map (vtkSMTransferFunctionManager); it registers its own ("vtkBlockColors", ...) the same
+// way, at priority 0. A user's own settings (Save as Default in the colour map editor) have a
+// higher priority and win.
+#include <vtkSMSettings.h>
+
+namespace
+{
+struct DisplayDefaults
+{
+  DisplayDefaults()
+  {
+    vtkSMSettings::GetInstance()->AddCollectionFromString(
+      R"({ "standard_presets": { "Intensity": "Grayscale", "Unsubtracted": "X Ray",
+           "Subtracted": "X Ray", "Markers": "X Ray" } })",
+      0.0);
+  }
+};
+const DisplayDefaults Registered;
+} // namespace
