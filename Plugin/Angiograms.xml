@@ -186,7 +186,7 @@
       <OutputPort name="Pellets" index="1" />
       <OutputPort name="Model Pellets" index="2" />
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>
 
@@ -399,7 +399,7 @@
       <OutputPort name="Geometry" index="1" />
       <OutputPort name="Residuals" index="2" />
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -100,7 +100,7 @@
         <Documentation>The value of samples no slice covers, when Fill With Minimum is off.</Documentation>
       </DoubleVectorProperty>
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>
 
@@ -534,7 +534,7 @@
       <OutputPort name="Rod Sections" index="1" />
       <OutputPort name="Slices" index="2" />
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>
 

@@ -141,7 +141,7 @@
         <Documentation>A pyramid needing more slices is refused (memory guard).</Documentation>
       </IntVectorProperty>
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>
     <SourceProxy name="OverProjection" class="vtkAFOverProjection" label="Over Projection">
@@ -405,7 +405,7 @@
         </Documentation>
       </IntVectorProperty>
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
         <!-- An image in the angiogram's pixels: shown in a view of its own. -->
         <View type="AngiogramView" port="0" />
         <RepresentationType view="AngiogramView" type="Slice" port="0" />
@@ -495,7 +495,7 @@
         <Documentation>Vessels In Colour: the vessels' colour.</Documentation>
       </DoubleVectorProperty>
       <Hints>
-        <ShowInMenu category="Stereotaxy" />
+        <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
         <!-- An image in the angiogram's pixels: shown in a view of its own. -->
         <View type="AngiogramView" port="0" />
         <RepresentationType view="AngiogramView" type="Slice" port="0" />

@@ -87,6 +87,8 @@ if len(documented) < 10:
     print("FAILED: only %d proxy pages were found from the plugin's labels; the page lookup is broken"
           % len(documented))
     sys.exit(1)
+# The examples are written to run from the repository's root (scripts/ on a relative path).
+os.chdir(root)
 for document in documents:
     blocks = python_blocks(document)
     for number, code in enumerate(blocks, start=1):
