@@ -159,6 +159,7 @@
         <ShowInMenu category="Stereotaxy" />
         <View type="AngiogramView" />
         <RepresentationType view="AngiogramView" type="Slice" />
+        <PipelineIcon name="GEOMETRY" />
       </Hints>
     </SourceProxy>
 

@@ -409,6 +409,7 @@
         <!-- An image in the angiogram's pixels: shown in a view of its own. -->
         <View type="AngiogramView" port="0" />
         <RepresentationType view="AngiogramView" type="Slice" port="0" />
+        <PipelineIcon name="GEOMETRY" port="0" />
       </Hints>
     </SourceProxy>
     <SourceProxy name="AngiogramFusion" class="vtkAFAngiogramFusion" label="Angiogram Fusion">
@@ -499,6 +500,7 @@
         <!-- An image in the angiogram's pixels: shown in a view of its own. -->
         <View type="AngiogramView" port="0" />
         <RepresentationType view="AngiogramView" type="Slice" port="0" />
+        <PipelineIcon name="GEOMETRY" port="0" />
       </Hints>
     </SourceProxy>
     <SourceProxy name="RenderingPSF" class="vtkAFRenderingPSF" label="Rendering PSF">

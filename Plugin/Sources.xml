@@ -223,6 +223,13 @@
         <RepresentationType view="AngiogramView" type="Slice" port="3" />
         <RepresentationType view="AngiogramView" type="Slice" port="4" />
         <View type="None" port="5" />
+        <!-- The pipeline browser's icons: its own 3D-view and spreadsheet icons (it looks one up by
+             the hinted view's name otherwise, and has none for an Angiogram View). -->
+        <PipelineIcon name="GEOMETRY" port="1" />
+        <PipelineIcon name="GEOMETRY" port="2" />
+        <PipelineIcon name="GEOMETRY" port="3" />
+        <PipelineIcon name="GEOMETRY" port="4" />
+        <PipelineIcon name="SpreadSheetView" port="5" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -66,6 +66,7 @@ def stereotaxy_workflow(ct, angiograms, frame_model="AngioFusionPhantom", modali
         steps["views"] = []
         for angiogram, pyramid in zip(angiograms, steps["pyramid"]):
             view = simple.CreateView("AngiogramView")
+            simple.AssignViewToLayout(view)  # the GUI draws only views in a layout
             view.ViewSize = list(view_size)
             image = simple.Show(angiogram, view)
             image.SetRepresentationType("Slice")

@@ -81,3 +81,13 @@ add_test(NAME GUI.PluginLoadsInParaView
     "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
     "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_plugin_load.py")
 set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT 180 LABELS "gui")
+
+# The workflow built in the GUI (its own proxies, Apply's way of showing) against pvbatch's images
+# of the same script.
+add_test(NAME GUI.WorkflowInParaViewMatchesPvbatch
+  COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
+    "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
+    "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_workflow.py")
+set_tests_properties(GUI.WorkflowInParaViewMatchesPvbatch PROPERTIES
+  ENVIRONMENT "AF_PLUGIN=$<TARGET_FILE:AngioFusion>;AF_SOURCE=${PROJECT_SOURCE_DIR};AF_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/GUI.Workflow;AF_PVBATCH=${PVBATCH_EXECUTABLE}"
+  TIMEOUT 400 LABELS "gui")
