@@ -16,9 +16,12 @@ set(module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/../Readers/MedicalVolume/vtk.module")
 
 # Sources > Stereotaxy lists the readers through their twins without a ReaderFactory hint (see
-# Readers.xml): the same definitions, their names without the "AF" prefix.
+# Readers.xml): the same definitions, their names without the "AF" prefix, or with "FromMenu"
+# appended where there is no prefix.
 file(READ "${CMAKE_CURRENT_SOURCE_DIR}/Readers.xml" reader_definitions)
 string(REGEX REPLACE "<ReaderFactory[^>]*/>" "" reader_menus "${reader_definitions}")
+string(REGEX REPLACE "<SourceProxy name=\"([B-Z][A-Za-z]*Reader|A[a-z][A-Za-z]*Reader)\""
+  "<SourceProxy name=\"\\1FromMenu\"" reader_menus "${reader_menus}")
 string(REGEX REPLACE "<SourceProxy name=\"AF([A-Za-z]+Reader)\"" "<SourceProxy name=\"\\1\""
   reader_menus "${reader_menus}")
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/ReaderMenus.xml" CONTENT "${reader_menus}" @ONLY)

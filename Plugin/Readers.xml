@@ -1,12 +1,14 @@
 <ServerManagerConfiguration>
   <!-- The readers File > Open offers. ParaView 5.11 takes the first reader of a file's extension
        whose CanReadFile says yes, in the order of the proxies' names (vtkSMReaderFactory), and
-       preselects it when several can: the "AF" prefix puts these ahead of ParaView's own DICOM,
-       PNG and TIFF readers, and each reader's CanReadFile declines what it should leave to them.
-       ParaView's menus leave out every proxy with a ReaderFactory hint (pqProxyGroupMenuManager),
-       so Plugin/CMakeLists.txt makes ReaderMenus.xml from this file: each reader again without
-       that hint, under its name without the prefix (the name of earlier versions' state files),
-       listed in Sources > Stereotaxy. -->
+       preselects it when several can: the "AF" prefix puts the volume and angiogram readers ahead
+       of ParaView's own DICOM, PNG and TIFF readers, and each one's CanReadFile declines what it
+       should leave to them. The Fiducial Reader keeps its name, behind ParaView's CSV reader, so
+       that an ordinary .csv still opens as a table. ParaView's menus leave out every proxy with a
+       ReaderFactory hint (pqProxyGroupMenuManager), so Plugin/CMakeLists.txt makes
+       ReaderMenus.xml from this file: each reader again without that hint, listed in Sources >
+       Stereotaxy, under its name without the prefix (the name of earlier versions' state files),
+       or, for a reader without the prefix, under its name with "FromMenu" appended. -->
   <ProxyGroup name="sources">
     <SourceProxy name="AFMedicalVolumeReader"
                  class="vtkAFMedicalVolumeReader"
@@ -163,7 +165,7 @@
       </Hints>
     </SourceProxy>
 
-    <SourceProxy name="AFFiducialReader"
+    <SourceProxy name="FiducialReader"
                  class="vtkAFFiducialReader"
                  label="Fiducial Reader">
       <Documentation

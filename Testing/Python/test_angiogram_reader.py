@@ -371,12 +371,14 @@ checks.expect(offered(xa) and offered(png) and offered(tiff),
 checks.expect(not offered(multipage), "File > Open leaves a TIFF without a sidecar to ParaView's readers")
 checks.expect(not offered(os.path.join(PYDICOM, "CT_small.dcm")), "File > Open does not offer it for a CT slice")
 
-# The proxies: File > Open's reader (AF...) and its twin in Sources > Stereotaxy (ParaView 5.11's
-# menus leave out readers); every visible property is documented.
-for name, extensions in (("AngiogramReader", {"dcm", "png", "tif", "tiff"}), ("FiducialReader", {"csv", "fcsv", "mrk.json"})):
-    reader_prototype = servermanager.ProxyManager().GetPrototypeProxy("sources", "AF" + name)
+# The proxies: File > Open's reader and its twin in Sources > Stereotaxy (ParaView 5.11's menus leave
+# out readers); every visible property is documented.
+for reader_name, name, extensions in (("AFAngiogramReader", "AngiogramReader", {"dcm", "png", "tif", "tiff"}),
+                                      ("FiducialReader", "FiducialReaderFromMenu", {"csv", "fcsv", "mrk.json"})):
+    reader_prototype = servermanager.ProxyManager().GetPrototypeProxy("sources", reader_name)
     prototype = servermanager.ProxyManager().GetPrototypeProxy("sources", name)
-    checks.expect(reader_prototype is not None and prototype is not None, "the sources group holds AF%s and %s" % (name, name))
+    checks.expect(reader_prototype is not None and prototype is not None,
+                  "the sources group holds %s and %s" % (reader_name, name))
     factory = reader_prototype.GetHints().FindNestedElementByName("ReaderFactory")
     checks.expect(factory is not None and extensions <= set(factory.GetAttribute("extensions").split()),
                   "%s: File > Open offers it for %s" % (name, sorted(extensions)))

@@ -2,7 +2,8 @@
 factory (what File > Open and OpenDataFile ask) picks the Medical Volume Reader for a CT series
 file, ahead of ParaView's DICOM readers, and it reads the whole series; the Angiogram Reader for an
 XA file and for a greyscale PNG or TIFF with its JSON sidecar; ParaView's own PNG and TIFF readers
-for a colour PNG, a colour TIFF and a greyscale PNG without a sidecar. The files are written by
+for a colour PNG, a colour TIFF and a greyscale PNG without a sidecar; the Fiducial Reader for a
+3D Slicer .fcsv and ParaView's CSV reader for a plain .csv table. The files are written by
 pydicom and by VTK's own image writers, not by anything of the plugin. The readers are also in
 Sources > Stereotaxy: the menu rule of ParaView 5.11 (pqProxyGroupMenuManager: proxies with a
 ShowInMenu hint and without a ReaderFactory hint) lists them.
@@ -27,6 +28,12 @@ args = parse_args()
 load_plugin(args.plugin, globals())
 checks = Checks()
 work = tempfile.mkdtemp(prefix="af_readers_")
+with open(os.path.join(work, "points.fcsv"), "w") as f:
+    f.write("# Markups fiducial file version = 4.11\n# CoordinateSystem = LPS\n"
+            "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n"
+            "1,1.0,2.0,3.0,0,0,0,1,1,1,0,F-1,,\n")
+with open(os.path.join(work, "table.csv"), "w") as f:
+    f.write("time,pressure,flow\n0,1.5,2.5\n1,1.6,2.4\n")
 session = servermanager.ActiveConnection.Session
 factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()
 factory.UpdateAvailableReaders()
@@ -58,6 +65,8 @@ def sidecar(path):
 
 
 PARAVIEW = "ParaView's own"
+fcsv = os.path.join(work, "points.fcsv")
+table_csv = os.path.join(work, "table.csv")
 rng = np.random.default_rng(5)
 grey = rng.integers(0, 255, size=(40, 60)).astype(np.uint8)
 colour = rng.integers(0, 255, size=(40, 60, 3)).astype(np.uint8)
@@ -81,6 +90,7 @@ files = {
                                            PARAVIEW),
     "a greyscale PNG without a sidecar": (write_with(vtkPNGWriter(), os.path.join(work, "scan.png"), grey), PARAVIEW),
     "an ordinary (colour) TIFF": (write_with(vtkTIFFWriter(), os.path.join(work, "photo.tif"), colour), PARAVIEW),
+    "a 3D Slicer .fcsv": (fcsv, "FiducialReader"),
 }
 
 
@@ -99,6 +109,11 @@ for what, (path, expected) in files.items():
                       "%s: no reader of the plugin claims it (%s)" % (what, offered(path)))
     print("%-36s -> %s" % (what, name))
     checks.expect(name == expected and name is not None, "%s: File > Open picks %s (got %s)" % (what, expected, name))
+
+found = factory.CanReadFile(table_csv, session)
+name = factory.GetReaderName() if found else None
+print("%-36s -> %s" % ("a plain .csv table", name))
+checks.expect(name == "CSVReader", "a plain .csv table: File > Open picks ParaView's CSV reader (got %s)" % name)
 
 # Where several readers can read a file, the GUI asks and preselects the first it lists.
 readers = factory.GetReaders(ct_files[3], session)
