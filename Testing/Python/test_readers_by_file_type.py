@@ -161,12 +161,13 @@ while not iterator.IsDoneWithTraversal():
 print("Sources > Stereotaxy:", sorted(menu))
 checks.expect({"Medical Volume Reader", "Angiogram Reader", "Fiducial Reader", "Stereotactic Phantom"} <= set(menu),
               "Sources > Stereotaxy lists the three readers and the phantom (%s)" % sorted(menu))
-# The menu's Medical Volume Reader reads the series as File > Open's does.
-menu_reader = MedicalVolumeReader(FileName=ct_files[0])
-menu_reader.UpdatePipeline()
-extent = menu_reader.GetDataInformation().GetExtent()
+# The menu's Medical Volume Reader (the twin the menu makes) reads the series as File > Open's does.
+twin = servermanager.ProxyManager().NewProxy("sources", "MedicalVolumeReader")
+twin.GetProperty("FileName").SetElement(0, ct_files[0])
+twin.UpdateVTKObjects()
+twin.UpdatePipeline()
+extent = twin.GetDataInformation().GetExtent()
 checks.expect(extent[5] - extent[4] + 1 == 7, "Sources > Stereotaxy > Medical Volume Reader reads the series")
-Delete(menu_reader)
 
 shutil.rmtree(work, ignore_errors=True)
 checks.finish()
