@@ -1,6 +1,16 @@
 <ServerManagerConfiguration>
+  <!-- The readers File > Open offers. ParaView 5.11 takes the first reader of a file's extension
+       whose CanReadFile says yes, in the order of the proxies' names (vtkSMReaderFactory), and
+       preselects it when several can: the "AF" prefix puts the volume and angiogram readers ahead
+       of ParaView's own DICOM, PNG and TIFF readers, and each one's CanReadFile declines what it
+       should leave to them. The Fiducial Reader keeps its name, behind ParaView's CSV reader, so
+       that an ordinary .csv still opens as a table. ParaView's menus leave out every proxy with a
+       ReaderFactory hint (pqProxyGroupMenuManager), so Plugin/CMakeLists.txt makes
+       ReaderMenus.xml from this file: each reader again without that hint, listed in Sources >
+       Stereotaxy, under its name without the prefix (the name of earlier versions' state files),
+       or, for a reader without the prefix, under its name with "FromMenu" appended. -->
   <ProxyGroup name="sources">
-    <SourceProxy name="MedicalVolumeReader"
+    <SourceProxy name="AFMedicalVolumeReader"
                  class="vtkAFMedicalVolumeReader"
                  label="Medical Volume Reader">
       <Documentation
@@ -79,7 +89,7 @@
       </Hints>
     </SourceProxy>
 
-    <SourceProxy name="AngiogramReader"
+    <SourceProxy name="AFAngiogramReader"
                  class="vtkAFAngiogramReader"
                  label="Angiogram Reader">
       <Documentation
@@ -149,6 +159,9 @@
         <ReaderFactory extensions="dcm png tif tiff"
                        file_description="Angiogram (DICOM XA/RF/CR/DX, PNG, TIFF)" />
         <ShowInMenu category="Stereotaxy" />
+        <View type="AngiogramView" />
+        <RepresentationType view="AngiogramView" type="Slice" />
+        <PipelineIcon name="GEOMETRY" />
       </Hints>
     </SourceProxy>
 

@@ -27,6 +27,9 @@ angiofusion_python_test(Python.MedicalVolumeReader test_medical_volume_reader.py
 angiofusion_python_test(Python.AngiogramReader test_angiogram_reader.py)
 angiofusion_python_test(Python.FiducialReader test_fiducial_reader.py)
 angiofusion_python_test(Python.HostileFiles test_hostile_files.py)
+angiofusion_python_test(Python.FileOpenPicksTheReaderEachFileTypeNeeds test_readers_by_file_type.py)
+angiofusion_python_test(Python.StatesKeepTheReadersAndTheirViewsAcrossVersions test_reader_state_round_trip.py RENDERING)
+angiofusion_python_test(Python.TracesOfTheFileOpenReadersReplayIdentically test_reader_trace_round_trip.py RENDERING)
 angiofusion_python_test(Python.RealVolumes test_real_volumes.py)
 angiofusion_python_test(Python.GantryTiltCorrection test_gantry_tilt_correction.py)
 angiofusion_python_test(Python.IsotropicResample test_isotropic_resample.py)
@@ -45,6 +48,9 @@ angiofusion_python_test(Python.AngiogramFiducialDetection test_angiogram_fiducia
 angiofusion_python_test(Python.AngiogramCamera test_angiogram_camera.py)
 angiofusion_python_test(Python.AngiogramViewCamera test_angiogram_view_camera.py RENDERING)
 angiofusion_python_test(Python.OverCompositeRepresentation test_over_composite_representation.py RENDERING)
+angiofusion_python_test(Python.OverCompositeNeverDrawsAnOpaqueSquareOrAnError test_over_composite_first_view.py RENDERING)
+angiofusion_python_test(Python.ApplyShowsVolumesAsVolumesAndEachAngiogramInItsOwnView test_display_after_apply.py RENDERING)
+angiofusion_python_test(Python.StereotaxyWorkflowRegistersEachAngiogramWithItsRendering test_stereotaxy_workflow.py RENDERING)
 angiofusion_python_test(Python.AngiogramPipeline test_angiogram_pipeline.py)
 angiofusion_python_test(Python.StereoTriangulation test_stereo_triangulation.py)
 angiofusion_python_test(Python.PhantomRendering test_phantom_rendering.py RENDERING)
@@ -97,3 +103,13 @@ add_test(NAME GUI.PluginLoadsInParaView
     "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
     "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_plugin_load.py")
 set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT 180 LABELS "gui")
+
+# The workflow built in the GUI (its own proxies, Apply's way of showing) against pvbatch's images
+# of the same script.
+add_test(NAME GUI.WorkflowInParaViewMatchesPvbatch
+  COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
+    "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
+    "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_workflow.py")
+set_tests_properties(GUI.WorkflowInParaViewMatchesPvbatch PROPERTIES
+  ENVIRONMENT "AF_PLUGIN=$<TARGET_FILE:AngioFusion>;AF_SOURCE=${PROJECT_SOURCE_DIR};AF_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/GUI.Workflow;AF_PVBATCH=${PVBATCH_EXECUTABLE}"
+  TIMEOUT 400 LABELS "gui")
