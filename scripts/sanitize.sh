@@ -3,7 +3,8 @@
 #   scripts/sanitize.sh [BUILD_DIR] [--no-python]        (./run sanitize calls it)
 # Builds the whole project in BUILD_DIR (default build/asan, -O1 with assertions on; with
 # --no-python only the test programs the first step runs), then runs
-#   1. the core GoogleTests and the VTK-level tests (every test without a label), leaks checked;
+#   1. the core GoogleTests and the VTK-level tests (every test without a label; the fuzz
+#      harnesses have their own sanitizers), leaks checked;
 #   2. the pvpython tests (label pvpython, not the network ones), with the sanitizer runtimes
 #      preloaded into Debian's uninstrumented pvpython and leak checking off (Python and ParaView
 #      hold their objects to the end of the process).
@@ -38,7 +39,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # allocator_may_return_null: an allocation too large for memory throws std::bad_alloc (which the
 # request guard turns into an error) rather than ending the process, as without ASan.
 ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1:strict_string_checks=1 \
-  ctest --test-dir "$dir" --output-on-failure -j "$jobs" -LE "pvpython|gui|network|layout" || status=1
+  ctest --test-dir "$dir" --output-on-failure -j "$jobs" -LE "pvpython|gui|network|layout|fuzz" || status=1
 native=$(date +%s)
 
 if [ "$python" = 1 ]; then
