@@ -27,6 +27,14 @@ def write_png(path, pixels):
                 + png_chunk(b"IEND", b""))
 
 
+def write_angiogram_png(path, pixels, pixel_spacing_mm=(0.3, 0.3)):
+    """A greyscale angiogram as the Angiogram Reader takes it: the PNG and its JSON sidecar."""
+    import json
+    write_png(path, pixels)
+    with open(path + ".json", "w") as f:
+        json.dump({"pixel_spacing_mm": list(pixel_spacing_mm)}, f)
+
+
 def write_tiff(path, pages, orientation=None):
     """pages: one 2-D array (rows, columns) or a list of them, all uint8, uint16 or float32; each is one
     page (image file directory), uncompressed, little endian. orientation: the Orientation tag (274)

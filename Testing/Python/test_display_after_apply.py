@@ -16,10 +16,8 @@ import shutil
 import tempfile
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk
-from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.vtkIOImage import vtkPNGWriter
 
+from af_image_writer import write_angiogram_png
 from af_test_support import Checks, load_plugin, parse_args
 
 from paraview import servermanager
@@ -99,16 +97,8 @@ checks.expect(shown_in[5] is None and not views_of_type("SpreadSheetView"), "the
 
 # The Angiogram Reader's image and Over Projection's rendering: views of their own.
 work = tempfile.mkdtemp(prefix="af_display_")
-image = vtkImageData()
-image.SetDimensions(64, 48, 1)
-image.GetPointData().SetScalars(numpy_to_vtk(np.random.default_rng(2).integers(0, 255, 64 * 48).astype(np.uint8)))
 png = os.path.join(work, "angio.png")
-writer = vtkPNGWriter()
-writer.SetFileName(png)
-writer.SetInputData(image)
-writer.Write()
-with open(png + ".json", "w") as f:
-    json.dump({"pixel_spacing_mm": [0.3, 0.3]}, f)
+write_angiogram_png(png, np.random.default_rng(2).integers(0, 255, (48, 64)).astype(np.uint8))
 reader = OpenDataFile(png)
 reader.UpdatePipeline()
 view = controller.ShowInPreferredView(reader.SMProxy, 0, render_view.SMProxy)

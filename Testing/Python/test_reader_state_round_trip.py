@@ -15,11 +15,10 @@ import sys
 import tempfile
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.vtkIOImage import vtkPNGWriter
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_dicom_writer import write_series
+from af_image_writer import write_angiogram_png
 from af_test_support import Checks, load_plugin
 
 from paraview import servermanager
@@ -57,16 +56,8 @@ work = tempfile.mkdtemp(prefix="af_state_")
 rng = np.random.default_rng(4)
 series = write_series(os.path.join(work, "ct"), rng.normal(40.0, 20.0, size=(6, 20, 16)), [1, 0, 0], [0, 1, 0],
                       [[0.0, 0.0, 2.0 * k] for k in range(6)], (0.9, 0.8))
-image = vtkImageData()
-image.SetDimensions(40, 30, 1)
-image.GetPointData().SetScalars(numpy_to_vtk(rng.integers(0, 255, 40 * 30).astype(np.uint8)))
 png = os.path.join(work, "angio.png")
-writer = vtkPNGWriter()
-writer.SetFileName(png)
-writer.SetInputData(image)
-writer.Write()
-with open(png + ".json", "w") as f:
-    json.dump({"pixel_spacing_mm": [0.3, 0.3]}, f)
+write_angiogram_png(png, rng.integers(0, 255, (30, 40)).astype(np.uint8))
 
 # The readers File > Open makes (its reader factory's choice), registered as the GUI registers them.
 factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()

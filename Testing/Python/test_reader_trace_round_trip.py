@@ -15,11 +15,10 @@ import sys
 import tempfile
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.vtkIOImage import vtkPNGWriter
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_dicom_writer import write_series
+from af_image_writer import write_angiogram_png
 from af_test_support import Checks, load_plugin, parse_args
 
 from paraview import servermanager, smtrace
@@ -51,16 +50,8 @@ work = tempfile.mkdtemp(prefix="af_trace_")
 rng = np.random.default_rng(8)
 series = write_series(os.path.join(work, "ct"), rng.normal(40.0, 20.0, size=(5, 18, 14)), [1, 0, 0], [0, 1, 0],
                       [[0.0, 0.0, 2.0 * k] for k in range(5)], (0.9, 0.8))
-image = vtkImageData()
-image.SetDimensions(32, 24, 1)
-image.GetPointData().SetScalars(numpy_to_vtk(rng.integers(0, 255, 32 * 24).astype(np.uint8)))
 png = os.path.join(work, "angio.png")
-writer = vtkPNGWriter()
-writer.SetFileName(png)
-writer.SetInputData(image)
-writer.Write()
-with open(png + ".json", "w") as f:
-    json.dump({"pixel_spacing_mm": [0.3, 0.3]}, f)
+write_angiogram_png(png, rng.integers(0, 255, (24, 32)).astype(np.uint8))
 
 factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()
 factory.UpdateAvailableReaders()
