@@ -84,4 +84,19 @@ bool SameGrid(const GridGeometry& a, const GridGeometry& b)
   }
   return true;
 }
+std::vector<Vec3> BoxCorners(const GridGeometry& grid, bool endAtOuterSamples)
+{
+  const double border = endAtOuterSamples ? 0.0 : 0.5;
+  std::vector<Vec3> corners;
+  for (int c = 0; c < 8; ++c)
+  {
+    Vec3 index;
+    for (int a = 0; a < 3; ++a)
+    {
+      index(a) = (c >> a & 1) ? grid.Dimensions[a] - 1 + border : -border;
+    }
+    corners.push_back(grid.Origin + grid.Direction * grid.Spacing.cwiseProduct(index));
+  }
+  return corners;
+}
 } // namespace af

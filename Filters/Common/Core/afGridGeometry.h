@@ -41,6 +41,10 @@ struct GridGeometry
 /// spacing, a finite origin, a finite direction with |det| >= 1e-6. `what` names the grid.
 std::string CheckGrid(const GridGeometry& grid, const std::string& what);
 
+/// The eight corners of the grid's box, mm: its cells' outer faces (half a voxel beyond the
+/// outermost sample centres), or those centres when endAtOuterSamples.
+std::vector<Vec3> BoxCorners(const GridGeometry& grid, bool endAtOuterSamples);
+
 /// The grid's 18-number record (see the file comment).
 std::vector<double> GridRecord(const GridGeometry& grid);
 

@@ -104,17 +104,7 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
 
   // The volume's corners (cell convention: half a voxel beyond the outermost centres; or at
   // those centres).
-  const double border = params.EndAtOuterSamples ? 0.0 : 0.5;
-  std::vector<Vec3> corners;
-  for (int c = 0; c < 8; ++c)
-  {
-    Vec3 index;
-    for (int a = 0; a < 3; ++a)
-    {
-      index(a) = (c >> a & 1) ? volume.Dimensions[a] - 1 + border : -border;
-    }
-    corners.push_back(volume.Origin + volume.Direction * volume.Spacing.cwiseProduct(index));
-  }
+  const std::vector<Vec3> corners = BoxCorners(volume, params.EndAtOuterSamples);
   Vec3 centre = Vec3::Zero();
   for (const Vec3& x : corners)
   {

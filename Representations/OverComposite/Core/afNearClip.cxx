@@ -10,23 +10,6 @@ namespace af
 {
 namespace
 {
-/// The eight corners of the volume's box: its cells' outer faces, or its outer sample centres.
-std::vector<Vec3> BoxCorners(const GridGeometry& volume, bool endAtOuterSamples)
-{
-  const double border = endAtOuterSamples ? 0.0 : 0.5;
-  std::vector<Vec3> corners;
-  for (int c = 0; c < 8; ++c)
-  {
-    Vec3 index;
-    for (int a = 0; a < 3; ++a)
-    {
-      index(a) = (c >> a & 1) ? volume.Dimensions[a] - 1 + border : -border;
-    }
-    corners.push_back(volume.Origin + volume.Direction * volume.Spacing.cwiseProduct(index));
-  }
-  return corners;
-}
-
 /// The vertices of the box cut by the plane depth = nearDepth: the corners in front of it and
 /// the crossings of the edges (corners c and c ^ bit) that pass through it.
 std::vector<Vec3> CutVertices(const std::vector<Vec3>& corners, const std::vector<double>& depths,
