@@ -18,6 +18,7 @@
 #include <vtkTable.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cstdlib>
 #include <exception>
@@ -70,6 +71,46 @@ struct SelectBackendOnLoad
 } selectBackendOnLoad;
 } // namespace
 
+void ParallelFor(vtkIdType begin, vtkIdType end, vtkIdType grain,
+                 const std::function<void(vtkIdType, vtkIdType)>& work)
+{
+  std::exception_ptr first;
+  std::atomic<bool> failed{ false };
+  std::mutex guard;
+  const auto chunk = [&](vtkIdType b, vtkIdType e)
+  {
+    if (failed.load(std::memory_order_relaxed))
+    {
+      return; // an earlier chunk failed: what is left would be thrown away
+    }
+    try
+    {
+      work(b, e);
+    }
+    catch (...)
+    {
+      const std::lock_guard<std::mutex> lock(guard);
+      if (!first)
+      {
+        first = std::current_exception();
+      }
+      failed = true;
+    }
+  };
+  if (grain > 0)
+  {
+    vtkSMPTools::For(begin, end, grain, chunk);
+  }
+  else
+  {
+    vtkSMPTools::For(begin, end, chunk);
+  }
+  if (first)
+  {
+    std::rethrow_exception(first);
+  }
+}
+
 bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double progressStart,
                              double progressEnd,
                              const std::function<void(vtkIdType, vtkIdType)>& work)
@@ -82,7 +123,7 @@ bool ParallelForWithProgress(vtkAlgorithm* algorithm, vtkIdType count, double pr
   for (vtkIdType begin = 0; begin < count; begin += chunk)
   {
     const vtkIdType end = std::min(count, begin + chunk);
-    vtkSMPTools::For(begin, end, 1, [&](vtkIdType b, vtkIdType e) { work(b, e); });
+    ParallelFor(begin, end, 1, work);
     if (algorithm)
     {
       algorithm->UpdateProgress(progressStart +
@@ -271,6 +312,30 @@ std::string LabelOfClass(const char* className)
   return label;
 }
 
+std::string ProblemOfCurrentException()
+{
+  try
+  {
+    throw;
+  }
+  catch (const std::bad_alloc&)
+  {
+    return "there is not enough memory for this request (an allocation failed); reduce the "
+           "output's size (a coarser spacing, a smaller region, fewer pixels or slices) or "
+           "check that the input's header declares the size it holds";
+  }
+  catch (const std::exception& e)
+  {
+    return std::string("the request failed: ") + e.what() +
+      "; check the inputs and settings, nothing was produced";
+  }
+  catch (...)
+  {
+    return "the request failed with an unknown exception; check the inputs and settings, nothing "
+           "was produced";
+  }
+}
+
 vtkTypeBool GuardRequest(vtkAlgorithm* algorithm, vtkInformationVector* outputs,
                          const std::function<vtkTypeBool()>& request)
 {
@@ -279,16 +344,9 @@ vtkTypeBool GuardRequest(vtkAlgorithm* algorithm, vtkInformationVector* outputs,
   {
     return request();
   }
-  catch (const std::bad_alloc&)
+  catch (...)
   {
-    problem = "there is not enough memory for this request (an allocation failed); reduce the "
-              "output's size (a coarser spacing, a smaller region, fewer pixels or slices) or "
-              "check that the input's header declares the size it holds";
-  }
-  catch (const std::exception& e)
-  {
-    problem = std::string("the request failed: ") + e.what() +
-      "; check the inputs and settings, nothing was produced";
+    problem = ProblemOfCurrentException();
   }
   const std::string label = LabelOfClass(algorithm->GetClassName());
   vtkErrorWithObjectMacro(algorithm, << Sentence(label.c_str(), problem));

@@ -38,7 +38,20 @@ ANGIOFUSIONCOMMON_EXPORT vtkFloatArray* NewLargeFloatArray(vtkIdType count);
 /// Select the STDThread backend once, unless VTK_SMP_BACKEND_IN_USE names another.
 ANGIOFUSIONCOMMON_EXPORT void UseThreadedBackend();
 
-/// Run work(begin, end) over [0, count) with vtkSMPTools in chunks, reporting progress from
+/// vtkSMPTools::For(begin, end, grain, work) with no exception lost: an exception thrown by work
+/// in any thread (std::bad_alloc, say) stops the chunks not yet started and is thrown again on the
+/// calling thread once every thread has finished, where the request guard (GuardRequest) reports
+/// it. vtkSMPTools itself would end the process (std::terminate) for one thrown in a worker thread.
+/// grain 0: vtkSMPTools' own choice.
+ANGIOFUSIONCOMMON_EXPORT void ParallelFor(vtkIdType begin, vtkIdType end, vtkIdType grain,
+                                          const std::function<void(vtkIdType, vtkIdType)>& work);
+inline void ParallelFor(vtkIdType begin, vtkIdType end,
+                        const std::function<void(vtkIdType, vtkIdType)>& work)
+{
+  ParallelFor(begin, end, 0, work);
+}
+
+/// Run work(begin, end) over [0, count) with ParallelFor in chunks, reporting progress from
 /// progressStart to progressEnd between chunks. Returns false if the user aborted.
 ANGIOFUSIONCOMMON_EXPORT bool ParallelForWithProgress(
   vtkAlgorithm* algorithm, vtkIdType count, double progressStart, double progressEnd,
@@ -84,6 +97,10 @@ ANGIOFUSIONCOMMON_EXPORT std::string Sentence(const char* label, const std::stri
 /// The GUI name of an AngioFusion class, from its class name: "vtkAFOverProjection" -> "Over
 /// Projection", "vtkAFDICOMArchive" -> "DICOM Archive" (the labels of Plugin/*.xml).
 ANGIOFUSIONCOMMON_EXPORT std::string LabelOfClass(const char* className);
+
+/// What to tell the user of the exception being handled (call it inside a catch block): an
+/// allocation that failed, or a std::exception's message, with what to do.
+ANGIOFUSIONCOMMON_EXPORT std::string ProblemOfCurrentException();
 
 /// One pipeline request of `algorithm` (`request` runs it: the superclass's ProcessRequest, or the
 /// class's own steps), with no exception let through to VTK and ParaView, whose session it would

@@ -24,7 +24,6 @@
 #include <vtkPiecewiseFunction.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
-#include <vtkSMPTools.h>
 #include <vtkScalarsToColors.h>
 #include <vtkSmartPointer.h>
 #include <vtkSphere.h>
@@ -219,8 +218,10 @@ std::string vtkAFOverProjection::ReadSourceGradients(const afvtk::PyramidRecord&
     const float* v = afvtk::FloatSamples(values, copy);
     this->SourceGradients.resize(3 * voxels);
     float* out = this->SourceGradients.data();
-    vtkSMPTools::For(0, grid.Dimensions[2], [&](vtkIdType begin, vtkIdType end)
-                     { af::VolumeGradients(v, grid, static_cast<int>(begin), static_cast<int>(end), out); });
+    afvtk::ParallelFor(
+      0, grid.Dimensions[2],
+      [&](vtkIdType begin, vtkIdType end)
+      { af::VolumeGradients(v, grid, static_cast<int>(begin), static_cast<int>(end), out); });
     this->SourceGradientsArray = values;
     this->SourceGradientsTime = time;
     this->SourceGradientsDimensions = grid.Dimensions;

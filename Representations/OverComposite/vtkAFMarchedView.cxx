@@ -1,5 +1,6 @@
 #include "vtkAFMarchedView.h"
 
+#include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
 #include "vtkAFPyramidRecord.h"
 
@@ -11,7 +12,6 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkSMPTools.h>
 
 #include <atomic>
 #include <chrono>
@@ -79,12 +79,12 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
     if (this->Gradients.empty())
     {
       this->Gradients.resize(3 * af::VoxelCount(this->Grid));
-      vtkSMPTools::For(0, this->Grid.Dimensions[2],
-                       [&](vtkIdType begin, vtkIdType end)
-                       {
-                         af::VolumeGradients(this->Voxels, this->Grid, static_cast<int>(begin),
-                                             static_cast<int>(end), this->Gradients.data());
-                       });
+      afvtk::ParallelFor(0, this->Grid.Dimensions[2],
+                         [&](vtkIdType begin, vtkIdType end)
+                         {
+                           af::VolumeGradients(this->Voxels, this->Grid, static_cast<int>(begin),
+                                               static_cast<int>(end), this->Gradients.data());
+                         });
     }
     if (this->Bricks.Gradients.empty())
     {
@@ -119,11 +119,11 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
   rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
   std::atomic<std::size_t> samples{ 0 };
-  vtkSMPTools::For(0, pyramid.Height(), 4,
-                   [&](vtkIdType begin, vtkIdType end) {
-                     samples +=
-                       march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
-                   });
+  afvtk::ParallelFor(0, pyramid.Height(), 4,
+                     [&](vtkIdType begin, vtkIdType end) {
+                       samples +=
+                         march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
+                     });
 
   // Onto every view pixel the rays span.
   af::DetectorExtent(pyramid, s.ImageSize, this->DetectorPixels);
@@ -131,13 +131,13 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   if (coarse)
   {
     this->Pixels.resize(static_cast<std::size_t>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * components);
-    vtkSMPTools::For(0, e[3] - e[2] + 1,
-                     [&](vtkIdType begin, vtkIdType end)
-                     {
-                       af::UpsampleImage(this->Coarse.data(), pyramid, components, e,
-                                         static_cast<int>(begin), static_cast<int>(end),
-                                         this->Pixels.data());
-                     });
+    afvtk::ParallelFor(0, e[3] - e[2] + 1,
+                       [&](vtkIdType begin, vtkIdType end)
+                       {
+                         af::UpsampleImage(this->Coarse.data(), pyramid, components, e,
+                                           static_cast<int>(begin), static_cast<int>(end),
+                                           this->Pixels.data());
+                       });
   }
   this->RayCount = static_cast<double>(pyramid.Width()) * pyramid.Height();
   this->SampleCount = static_cast<double>(samples.load());
@@ -161,8 +161,9 @@ bool MarchedView::Warp(vtkImageData* output)
     this->Voxels, this->Grid, pyramid, this->Params,
     [](std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
     {
-      vtkSMPTools::For(0, static_cast<vtkIdType>(count), [&](vtkIdType begin, vtkIdType end)
-                       { work(static_cast<std::size_t>(begin), static_cast<std::size_t>(end)); });
+      afvtk::ParallelFor(0, static_cast<vtkIdType>(count),
+                         [&](vtkIdType begin, vtkIdType end)
+                         { work(static_cast<std::size_t>(begin), static_cast<std::size_t>(end)); });
     });
   const float* samples = prepared.empty() ? this->Voxels : prepared.data();
   const af::BrickMap* bricks = prepared.empty() && !this->Bricks.Voxels.empty() ? &this->Bricks : nullptr;
@@ -171,13 +172,13 @@ bool MarchedView::Warp(vtkImageData* output)
   values->SetNumberOfTuples(static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() *
                             pyramid.Slices);
   float* result = values->GetPointer(0);
-  vtkSMPTools::For(0, pyramid.Slices,
-                   [&](vtkIdType begin, vtkIdType end)
-                   {
-                     af::ResamplePyramidSlices(samples, this->Grid, pyramid, this->Params,
-                                               static_cast<int>(begin), static_cast<int>(end),
-                                               result, bricks);
-                   });
+  afvtk::ParallelFor(0, pyramid.Slices,
+                     [&](vtkIdType begin, vtkIdType end)
+                     {
+                       af::ResamplePyramidSlices(samples, this->Grid, pyramid, this->Params,
+                                                 static_cast<int>(begin), static_cast<int>(end),
+                                                 result, bricks);
+                     });
   output->SetExtent(pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1);
   output->SetOrigin(0.0, 0.0, 0.0);
   output->SetSpacing(pyramid.PixelStep, pyramid.PixelStep, 1.0);

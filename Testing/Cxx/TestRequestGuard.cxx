@@ -20,9 +20,13 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <mutex>
 #include <new>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace
 {
@@ -45,13 +49,17 @@ void Throw(Failure failure)
   }
 }
 
-// A point source that makes its points, then fails as a large allocation would.
+// A point source that makes its points, then fails as a large allocation would: on the calling
+// thread, or in one item of a parallel loop (on whichever thread runs it).
 class ThrowingSource : public vtkAFAlgorithm
 {
 public:
   static ThrowingSource* New() { VTK_STANDARD_NEW_BODY(ThrowingSource); }
   vtkTypeMacro(ThrowingSource, vtkAFAlgorithm);
   Failure When = Failure::Memory;
+  vtkIdType FailingItem = -1; ///< >= 0: fail in this item of a 4096-item afvtk::ParallelFor
+  bool WithProgress = false;  ///< run that loop as afvtk::ParallelForWithProgress
+  std::set<std::thread::id> Threads;
 
 protected:
   ThrowingSource()
@@ -80,7 +88,32 @@ protected:
     vtkNew<vtkPoints> points;
     points->InsertNextPoint(1, 2, 3);
     output->SetPoints(points);
-    Throw(this->When);
+    if (this->FailingItem < 0)
+    {
+      Throw(this->When);
+      return 1;
+    }
+    std::mutex guard;
+    const auto work = [&](vtkIdType begin, vtkIdType end)
+    {
+      {
+        const std::lock_guard<std::mutex> lock(guard);
+        this->Threads.insert(std::this_thread::get_id());
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(20)); // let every thread take items
+      if (begin <= this->FailingItem && this->FailingItem < end)
+      {
+        Throw(this->When);
+      }
+    };
+    if (this->WithProgress)
+    {
+      afvtk::ParallelForWithProgress(this, 4096, 0.0, 1.0, work);
+    }
+    else
+    {
+      afvtk::ParallelFor(0, 4096, 1, work);
+    }
     return 1;
   }
 
@@ -182,6 +215,35 @@ TEST(RequestGuard, AFailedAllocationInAnAlgorithmIsAnErrorAndAnEmptyOutput)
   // Without a failure the same source makes its point.
   vtkNew<ThrowingSource> fine;
   fine->When = Failure::None;
+  fine->Update();
+  EXPECT_EQ(vtkPolyData::SafeDownCast(fine->GetOutputDataObject(0))->GetNumberOfPoints(), 1);
+}
+
+TEST(RequestGuard, AnExceptionInAnyThreadOfAParallelLoopIsAnErrorNotAnEndOfTheProcess)
+{
+  // vtkSMPTools ends the process for an exception thrown in one of its worker threads; the
+  // project's loops hand it to the calling thread, where the guard reports it.
+  for (const bool withProgress : { false, true })
+  {
+    for (const vtkIdType item : { vtkIdType(0), vtkIdType(2049), vtkIdType(4095) })
+    {
+      vtkNew<ThrowingSource> source;
+      source->FailingItem = item;
+      source->WithProgress = withProgress;
+      Errors errors(source);
+      source->Update();
+      EXPECT_EQ(vtkPolyData::SafeDownCast(source->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
+      EXPECT_NE(errors.Text.find("not enough memory"), std::string::npos) << errors.Text;
+      if (std::thread::hardware_concurrency() > 1 && item == 4095)
+      {
+        EXPECT_GT(source->Threads.size(), 1u) << "the loop ran on worker threads";
+      }
+    }
+  }
+  // Without a failure the loop runs every item and the source makes its point.
+  vtkNew<ThrowingSource> fine;
+  fine->When = Failure::None;
+  fine->FailingItem = 7;
   fine->Update();
   EXPECT_EQ(vtkPolyData::SafeDownCast(fine->GetOutputDataObject(0))->GetNumberOfPoints(), 1);
 }
