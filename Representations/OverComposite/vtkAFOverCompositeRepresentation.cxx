@@ -32,7 +32,6 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkSMPTools.h>
 #include <vtkTable.h>
 #include <vtkTexture.h>
 #include <vtkTimerLog.h>
@@ -179,12 +178,22 @@ bool vtkAFOverCompositeRepresentation::AddToView(vtkView* view)
   return true;
 }
 
-void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject*, unsigned long, void*)
+void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject* caller, unsigned long, void*)
 {
+  if (!this->FreeCameraVolume && this->CompositeDrawn && this->GetVisibility())
+  {
+    // In the camera being drawn (synchronised from the client by now).
+    auto* renderer = vtkRenderer::SafeDownCast(caller);
+    this->PlaceComposite(renderer ? renderer->GetActiveCamera() : nullptr);
+  }
   if (this->FreeCameraVolume && this->FreeCameraView && this->GetVisibility())
   {
-    this->UpdateFreeCamera(this->FreeCameraVolume, this->FreeCameraView,
-                           this->FreeCameraInteractive);
+    this->Guarded(
+      [this]
+      {
+        this->UpdateFreeCamera(this->FreeCameraVolume, this->FreeCameraView,
+                               this->FreeCameraInteractive);
+      });
   }
 }
 
@@ -228,7 +237,7 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
       }
       else if (data->GetFieldData()->GetArray(af::field::PyramidDepths))
       {
-        this->UpdateComposite(data);
+        this->Guarded([this, data] { this->UpdateComposite(data); });
       }
       else
       {
@@ -329,6 +338,21 @@ vtkImageData* vtkAFOverCompositeRepresentation::ChooseScalars(vtkImageData* data
   return this->Shown;
 }
 
+void vtkAFOverCompositeRepresentation::Guarded(const std::function<void()>& step)
+{
+  try
+  {
+    step();
+  }
+  catch (...)
+  {
+    this->ImageActor->SetVisibility(0);
+    this->CompositeTime = 0; // nothing valid is held: the next render composites again
+    this->CompositeDrawn = false;
+    this->Notify("Over Composite: " + afvtk::ProblemOfCurrentException(), true);
+  }
+}
+
 void vtkAFOverCompositeRepresentation::Notify(const std::string& notice, bool error)
 {
   // Once per new notice, not at every render.
@@ -406,27 +430,27 @@ void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int c
   unsigned char* out = bytes->GetPointer(0);
   const auto byte = [](double x)
   { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
-  vtkSMPTools::For(0, n,
-                   [&](vtkIdType begin, vtkIdType end)
-                   {
-                     for (vtkIdType i = begin; i < end; ++i)
+  afvtk::ParallelFor(0, n,
+                     [&](vtkIdType begin, vtkIdType end)
                      {
-                       unsigned char* texel = out + 4 * i;
-                       if (grey)
+                       for (vtkIdType i = begin; i < end; ++i)
                        {
-                         texel[0] = texel[1] = texel[2] = 255;
-                         texel[3] = byte(rendering[i] * scale);
-                         continue;
+                         unsigned char* texel = out + 4 * i;
+                         if (grey)
+                         {
+                           texel[0] = texel[1] = texel[2] = 255;
+                           texel[3] = byte(rendering[i] * scale);
+                           continue;
+                         }
+                         const float* rgba = rendering + 4 * i;
+                         const double a = rgba[3];
+                         for (int k = 0; k < 3; ++k)
+                         {
+                           texel[k] = byte(a > 0 ? rgba[k] / a : 0.0);
+                         }
+                         texel[3] = byte(a);
                        }
-                       const float* rgba = rendering + 4 * i;
-                       const double a = rgba[3];
-                       for (int k = 0; k < 3; ++k)
-                       {
-                         texel[k] = byte(a > 0 ? rgba[k] / a : 0.0);
-                       }
-                       texel[3] = byte(a);
-                     }
-                   });
+                     });
   this->Texels->SetDimensions(w, h, 1);
   this->Texels->GetPointData()->SetScalars(bytes);
   this->Texture->Modified();
@@ -461,18 +485,20 @@ void vtkAFOverCompositeRepresentation::UpdateComposite(vtkImageData* pyramid)
   }
   this->CompositeTime = changed;
   this->Input->ShallowCopy(pyramid);
-  if (!this->Composite(this->Input))
-  {
-    return;
-  }
+  this->CompositeDrawn = this->Composite(this->Input);
+  this->ImageActor->SetVisibility(this->Visible && this->CompositeDrawn ? 1 : 0);
+}
+
+void vtkAFOverCompositeRepresentation::PlaceComposite(vtkCamera* camera)
+{
   int extent[6];
   this->Compositor->GetOutput()->GetExtent(extent);
-  // One texel per pixel: the rectangle spans the pixels' edges.
-  const double z = this->ImageOffset;
+  // One texel per pixel: the rectangle spans the pixels' edges, on the camera's side of z = 0.
+  const bool fromBelow = camera && camera->GetDirectionOfProjection()[2] > 0.0;
+  const double z = fromBelow ? -this->ImageOffset : this->ImageOffset;
   this->Plane->SetOrigin(extent[0] - 0.5, extent[2] - 0.5, z);
   this->Plane->SetPoint1(extent[1] + 0.5, extent[2] - 0.5, z);
   this->Plane->SetPoint2(extent[0] - 0.5, extent[3] + 0.5, z);
-  this->ImageActor->SetVisibility(this->Visible ? 1 : 0);
 }
 
 void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view,

@@ -50,6 +50,7 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkPiecewiseFunction.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -149,9 +150,12 @@ private:
   vtkAFOverCompositeRepresentation(const vtkAFOverCompositeRepresentation&) = delete;
   void operator=(const vtkAFOverCompositeRepresentation&) = delete;
 
-  /// Composite the delivered pyramid when it or a rendering parameter changed; place the drawn
-  /// rectangle in the pixel plane.
+  /// Composite the delivered pyramid when it or a rendering parameter changed.
   void UpdateComposite(vtkImageData* pyramid);
+  /// Place the drawn composite over the pixels' plane z = 0, ImageOffset in front of it as
+  /// `camera` looks at it (from -z in the Angiogram View, where the first stored row is at the
+  /// top; from +z in a plain render view).
+  void PlaceComposite(vtkCamera* camera);
   /// Warp an ordinary volume into the view camera's pyramid when the camera, the viewport or the
   /// data changed, composite it and place the rectangle at its near depth.
   void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view, bool interactive);
@@ -171,6 +175,10 @@ private:
   /// and opacity ramps over their range (a warning says so, once). Null, with an error once, when
   /// the data has no point array.
   vtkImageData* ChooseScalars(vtkImageData* data);
+  /// Run one compositing step with no exception let through to ParaView (whose session it would
+  /// end): an allocation that failed, or any other exception, becomes an error and nothing is
+  /// drawn.
+  void Guarded(const std::function<void()>& step);
   /// Print a warning (or error) once: nothing while the notice stays the same.
   void Notify(const std::string& notice, bool error);
   /// The colour and opacity maps the composite uses: the view's, or the ramps ChooseScalars made.
@@ -210,6 +218,7 @@ private:
   vtkNew<vtkTexture> Texture;
   vtkNew<vtkActor> ImageActor;
   vtkMTimeType CompositeTime = 0;
+  bool CompositeDrawn = false; ///< a pyramid's composite is held, to place at each render
   vtkNew<vtkAFPerspectivePyramid> Warp;
   vtkNew<vtkTable> ViewCamera;
   double WarpedCamera[16] = { 0 }; // P (12), the volume's MTime, the pixel step, interactive, near

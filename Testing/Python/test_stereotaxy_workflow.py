@@ -5,7 +5,7 @@ recovered from the angiogram's pellets projects the pellets where the phantom's 
 projection matrix puts them; the fusion is the pair side by side; and each Angiogram View shows the
 angiogram under its pyramid's Over Composite exactly as the rendering composited over the
 angiogram's X Ray grey (computed here in numpy from Over Projection's premultiplied RGBA and the
-angiogram's values), at one screen pixel per angiogram pixel. Every step is on the GUI's
+angiogram's values), at one screen pixel per angiogram pixel, from +z and from -z. Every step is on the GUI's
 Stereotaxy toolbar.
 """
 import os
@@ -108,6 +108,19 @@ print("Angiogram View vs the rendering over the angiogram: median %.4f, 99th per
       % (np.median(difference), np.percentile(difference, 99), difference.max()))
 checks.expect(np.percentile(difference, 99) < 4.0 / 255.0 and difference.max() < 0.25,
               "the view shows the Over Composite over the angiogram (99th percentile %.4f, worst %.4f)"
+              % (np.percentile(difference, 99), difference.max()))
+
+# Seen from -z with v down (the GUI's "-Z" view direction: the first stored row at the top), the
+# composite is still drawn in front of the angiogram: the same picture, upside down.
+view.CameraPosition = [255.5, 255.5, -1000.0]
+view.CameraViewUp = [0.0, -1.0, 0.0]
+Render(view)
+below = view_pixels(view)[::-1, :, :3] / 255.0  # rows = v again
+difference = np.abs(below[inner] - expected[inner]).max(axis=2)
+print("Angiogram View from -z vs the rendering over the angiogram: 99th percentile %.4f, largest %.4f"
+      % (np.percentile(difference, 99), difference.max()))
+checks.expect(np.percentile(difference, 99) < 4.0 / 255.0 and difference.max() < 0.25,
+              "from -z the view shows the Over Composite over the angiogram too (99th percentile %.4f, worst %.4f)"
               % (np.percentile(difference, 99), difference.max()))
 
 # The GUI's Stereotaxy toolbar: ParaView 5.11 makes one for a filters category when a proxy of it
