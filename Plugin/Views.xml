@@ -25,6 +25,13 @@
         <Documentation>How the mouse moves the camera: 2D (the default here: pan and zoom over the
         image, parallel projection), 3D or Selection.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="CameraParallelProjection" command="SetParallelProjection"
+                         default_values="1" ignore_synchronization="1" number_of_elements="1"
+                         override="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Parallel projection (on by default here, as the 2D interaction mode draws an
+        image; kept in saved states, so that a reloaded view shows the image as it was).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="OrientationAxesVisibility" command="SetOrientationAxesVisibility"
                          default_values="0" number_of_elements="1" override="1">
         <BooleanDomain name="bool" />
