@@ -422,7 +422,7 @@
         subtracted vessels laid over it in a colour. With two views (left and right, in that order
         on both inputs) the stereo mode puts them side by side, cross-eyed (right first) or in a
         red-cyan anaglyph. The output is RGB: float "Fused" and unsigned char "FusedRGB" (shown in
-        true colour with Map Scalars off, and what image writers save).
+        true colour after Apply, in an Angiogram View of its own, and what image writers save).
       </Documentation>
       <InputProperty name="Input" command="AddInputConnection" clean_command="RemoveAllAngiograms"
                      multiple_input="1">
@@ -500,6 +500,8 @@
         <!-- An image in the angiogram's pixels: shown in a view of its own. -->
         <View type="AngiogramView" port="0" />
         <RepresentationType view="AngiogramView" type="Slice" port="0" />
+        <!-- Its active scalars are its colours: shown in true colour (Map Scalars off). -->
+        <Representation view="AngiogramView" type="AFTrueColourImageRepresentation" port="0" />
         <PipelineIcon name="GEOMETRY" port="0" />
       </Hints>
     </SourceProxy>

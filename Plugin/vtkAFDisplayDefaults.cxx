@@ -8,6 +8,11 @@
 // colour map (vtkSMTransferFunctionManager); it registers its own ("vtkBlockColors", ...) the same
 // way, at priority 0. A user's own settings (Save as Default in the colour map editor) have a
 // higher priority and win.
+//
+// Angiogram Fusion's output is a colour image (unsigned char RGB, its active scalars); it is shown
+// with a representation of its own name (AFTrueColourImageRepresentation, ParaView's image
+// representation) whose Map Scalars is off by default, so that it shows in its own colours rather
+// than through a colour map of their magnitude. Its Slice type comes from the fusion's hints.
 #include <vtkSMSettings.h>
 
 namespace
@@ -18,7 +23,8 @@ struct DisplayDefaults
   {
     vtkSMSettings::GetInstance()->AddCollectionFromString(
       R"({ "standard_presets": { "Intensity": "Grayscale", "Unsubtracted": "X Ray",
-           "Subtracted": "X Ray", "Markers": "X Ray" } })",
+           "Subtracted": "X Ray", "Markers": "X Ray" },
+         "representations": { "AFTrueColourImageRepresentation": { "MapScalars": 0 } } })",
       0.0);
   }
 };

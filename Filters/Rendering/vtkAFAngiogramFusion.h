@@ -22,7 +22,7 @@
  *
  * Output: a 2D vtkImageData on the angiogram's pixel grid (twice as wide side by side), point
  * arrays "Fused" (float RGB, 0..1) and "FusedRGB" (unsigned char, the active scalars: shown in
- * true colour with Map Scalars off, and what image writers store). Field data: the first
+ * true colour after Apply (Map Scalars off by default), and what image writers store). Field data: the first
  * angiogram's, plus "FusionMode" and "StereoMode".
  *
  * @warning A rendering that does not fit its angiogram's pixel grid, unequal numbers of angiograms

@@ -5,7 +5,8 @@ hints. The phantom's volume is a volume in the 3D view; each of its four angiogr
 a view of its own (an "Angiogram View": a render view in 2D mode without orientation axes),
 coloured with ParaView's "X Ray" preset (light where the line integral is low, dark where it is
 high); the truth table is not shown (no spreadsheet opens). The Angiogram Reader's image and Over
-Projection's rendering go to views of their own too; the volumes' and the reader's "Intensity" get
+Projection's rendering go to views of their own too, and Angiogram Fusion's colour image shows in
+its own colours (Map Scalars off) in one; the volumes' and the reader's "Intensity" get
 ParaView's "Grayscale" preset. The presets are checked against ParaView's own preset definitions.
 paraview.simple's Show() into a given view takes the representation hints (not the view hints,
 which only the GUI's Apply and ShowInPreferredView follow).
@@ -19,6 +20,7 @@ import numpy as np
 
 from af_image_writer import write_angiogram_png
 from af_test_support import Checks, load_plugin, parse_args
+from af_measure import view_pixels  # noqa: E402 (af_test_support puts scripts/ on the path)
 
 from paraview import servermanager
 from paraview.simple import *
@@ -119,6 +121,38 @@ view = controller.ShowInPreferredView(rendering.SMProxy, 0, render_view.SMProxy)
 checks.expect(view is not None and view.GetXMLName() == "AngiogramView"
               and view.GetGlobalID() not in {v.GetGlobalID() for v in angiogram_views},
               "Over Projection's rendering: an Angiogram View of its own")
+
+# Angiogram Fusion's colour image: an Angiogram View of its own, in its own colours (Map Scalars
+# off), the screen pixels those of "FusedRGB".
+fusion = AngiogramFusion(Input=OutputPort(scan, 1), Rendering=rendering)
+fusion.UpdatePipeline()
+view = servermanager._getPyProxy(controller.ShowInPreferredView(fusion.SMProxy, 0, render_view.SMProxy))
+display = GetDisplayProperties(fusion, view) if view else None
+checks.expect(view is not None and view.GetXMLName() == "AngiogramView" and display.Representation == "Slice"
+              and display.ColorArrayName[1] == "FusedRGB" and display.MapScalars == 0,
+              "the fusion: an Angiogram View, Slice, FusedRGB with Map Scalars off (%s)"
+              % (display and (display.Representation, display.ColorArrayName[1], display.MapScalars),))
+if view is not None:
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    view.ViewSize = [512, 512]
+    Render(view)  # the first render resets the camera: place it after
+    view.CameraParallelProjection = 1
+    view.CameraPosition, view.CameraFocalPoint = [255.5, 255.5, 1000.0], [255.5, 255.5, 0.0]
+    view.CameraViewUp, view.CameraParallelScale = [0.0, 1.0, 0.0], 256.0
+    Render(view)
+    shown = view_pixels(view)[:, :, :3].astype(float)
+    colours = vtk_to_numpy(servermanager.Fetch(fusion).GetPointData().GetArray("FusedRGB")).reshape(512, 512, 3)
+    inner = (slice(2, -2), slice(2, -2))
+    difference = np.abs(shown[inner] - colours[inner]).max(axis=2)
+    print("fusion view against FusedRGB: median %g, 99th percentile %g, worst %g of 255"
+          % (np.median(difference), np.percentile(difference, 99), difference.max()))
+    # (A few pixels at sharp edges take the neighbouring texel.)
+    checks.expect(np.percentile(difference, 99) <= 2,
+                  "the fusion view shows the fused colours pixel for pixel (99th percentile %g of 255)"
+                  % np.percentile(difference, 99))
+# The representation's defaults leave every other image mapped through its colour map.
+checks.expect(Show(OutputPort(phantom, 1), CreateView("AngiogramView")).MapScalars == 1,
+              "an angiogram keeps Map Scalars on")
 
 # paraview.simple's Show into a view: the representation hint (the volume as a Volume).
 other = CreateRenderView()
