@@ -113,3 +113,20 @@ add_test(NAME GUI.WorkflowInParaViewMatchesPvbatch
 set_tests_properties(GUI.WorkflowInParaViewMatchesPvbatch PROPERTIES
   ENVIRONMENT "AF_PLUGIN=$<TARGET_FILE:AngioFusion>;AF_SOURCE=${PROJECT_SOURCE_DIR};AF_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/GUI.Workflow;AF_PVBATCH=${PVBATCH_EXECUTABLE}"
   TIMEOUT 400 LABELS "gui")
+
+# The workflow built through the GUI's menus, Properties panel and input dialog, played by ParaView's
+# own test player, with the Python trace recorded from the Tools menu; then its outputs and views
+# against pvbatch's replays of that trace and of the GUI's saved state (test_gui_menus.py).
+set(menus_output "${CMAKE_CURRENT_BINARY_DIR}/GUI.Menus")
+# (The trace is saved into the folder from the GUI's file dialog, which needs it to exist: a fresh,
+# empty one for each run.)
+add_test(NAME GUI.MenusOutputFolder
+  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\"" sh "${menus_output}")
+set_tests_properties(GUI.MenusOutputFolder PROPERTIES FIXTURES_SETUP gui_menus LABELS "gui")
+add_test(NAME GUI.MenusBuildTheWorkflowAsItsTraceAndStateReplay
+  COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
+    "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
+    "--test-script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_menus.xml" "--test-directory=${menus_output}" --exit)
+set_tests_properties(GUI.MenusBuildTheWorkflowAsItsTraceAndStateReplay PROPERTIES
+  ENVIRONMENT "AF_PLUGIN=$<TARGET_FILE:AngioFusion>;AF_SOURCE=${PROJECT_SOURCE_DIR};AF_OUTPUT=${menus_output};AF_PVBATCH=${PVBATCH_EXECUTABLE}"
+  TIMEOUT 500 LABELS "gui" FIXTURES_REQUIRED gui_menus)
