@@ -261,6 +261,8 @@
       </DoubleVectorProperty>
 
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>

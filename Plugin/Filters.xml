@@ -100,6 +100,8 @@
         <Documentation>The value of samples no slice covers, when Fill With Minimum is off.</Documentation>
       </DoubleVectorProperty>
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
         <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>
@@ -159,6 +161,8 @@
         <Documentation>Low-pass axes that are downsampled, so that they do not alias.</Documentation>
       </IntVectorProperty>
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
@@ -222,6 +226,8 @@
       <OutputPort name="Registration" index="0" />
       <OutputPort name="Targets" index="1" />
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="1" />
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
@@ -353,6 +359,8 @@
         </Documentation>
       </DoubleVectorProperty>
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
         <ShowInMenu category="Stereotaxy" />
       </Hints>
     </SourceProxy>
@@ -534,6 +542,9 @@
       <OutputPort name="Rod Sections" index="1" />
       <OutputPort name="Slices" index="2" />
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
+        <View type="RenderView" port="1" />
         <ShowInMenu category="Stereotaxy" show_in_toolbar="1" />
       </Hints>
     </SourceProxy>

@@ -83,6 +83,8 @@
       </DoubleVectorProperty>
 
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
         <ReaderFactory extensions="nii nii.gz hdr dcm"
                        file_description="Medical Volume (NIfTI, DICOM series)" />
         <ShowInMenu category="Stereotaxy" />
@@ -198,6 +200,8 @@
       </IntVectorProperty>
 
       <Hints>
+        <!-- A volume (or points) in mm: a 3D view, never over an image in pixels. -->
+        <View type="RenderView" port="0" />
         <ReaderFactory extensions="csv fcsv mrk.json"
                        file_description="Fiducials (CSV, 3D Slicer markups)" />
         <ShowInMenu category="Stereotaxy" />

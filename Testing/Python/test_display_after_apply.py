@@ -122,6 +122,19 @@ checks.expect(view is not None and view.GetXMLName() == "AngiogramView"
               and view.GetGlobalID() not in {v.GetGlobalID() for v in angiogram_views},
               "Over Projection's rendering: an Angiogram View of its own")
 
+# A volume made while an Angiogram View is the active view (as after Apply on the phantom): a 3D
+# view, never over the angiogram's pixels.
+for make in (lambda: GantryTiltCorrection(Input=OutputPort(scan, 0)), lambda: ct):
+    volume = make()
+    volume.UpdatePipeline()
+    shown = controller.ShowInPreferredView(volume.SMProxy, 0, angiogram_views[0])
+    checks.expect(shown is not None and shown.GetXMLName() == "RenderView",
+                  "%s's volume with an Angiogram View active: a render view (%s)"
+                  % (volume.GetXMLName(), shown and shown.GetXMLName()))
+    in_angiogram_view = servermanager.GetRepresentation(volume, servermanager._getPyProxy(angiogram_views[0]))
+    checks.expect(not in_angiogram_view or not in_angiogram_view.Visibility,
+                  "%s's volume is not drawn over the angiogram" % volume.GetXMLName())
+
 # Angiogram Fusion's colour image: an Angiogram View of its own, in its own colours (Map Scalars
 # off), the screen pixels those of "FusedRGB".
 fusion = AngiogramFusion(Input=OutputPort(scan, 1), Rendering=rendering)

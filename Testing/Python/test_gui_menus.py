@@ -221,6 +221,12 @@ def compare():
             checks.append(("the %s's %s is the GUI's (RMS %.5f < 0.002, worst %.4f < 0.05)"
                            % (what, key, rms, worst), same and rms < 0.002 and worst < 0.05))
     checks.append(("the GUI shows the workflow in several views (%s)" % sorted(views), len(views) >= 3))
+    # What Apply showed: no view mixes a volume in mm with an image in pixels.
+    millimetres = {"StereotacticPhantom1.0", "GantryTiltCorrection1.0", "FrameLocalization1.0", "FrameLocalization1.1"}
+    for key in views:
+        shown = set(key.split("_", 1)[1].split("+"))
+        mixed = shown & millimetres and shown - millimetres
+        checks.append(("%s does not mix millimetres and pixels" % key, not mixed))
     return checks
 
 
