@@ -110,7 +110,8 @@ checks.expect(np.percentile(difference, 99) < 4.0 / 255.0 and difference.max() <
               "the view shows the Over Composite over the angiogram (99th percentile %.4f, worst %.4f)"
               % (np.percentile(difference, 99), difference.max()))
 
-# Seen from -z with v down (the GUI's "-Z" view direction: the first stored row at the top), the
+# Seen from -z with v down (the GUI's "+Z" view direction turned by 180 degrees: the first stored row
+# at the top, as a DICOM viewer shows it), the
 # composite is still drawn in front of the angiogram: the same picture, upside down.
 view.CameraPosition = [255.5, 255.5, -1000.0]
 view.CameraViewUp = [0.0, -1.0, 0.0]
