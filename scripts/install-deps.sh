@@ -31,9 +31,9 @@ packages=(
   xvfb xauth libgl1-mesa-dri
 )
 # `install-deps.sh --bench`: also what the benchmarks compare against (OpenCV's camera calibration,
-# run in Debian's python3; never a plugin dependency).
+# run in Debian's python3, and plastimatch's DRR; never a plugin dependency).
 if [ "${1:-}" = "--bench" ]; then
-  packages+=(python3-opencv)
+  packages+=(python3-opencv plastimatch)
 fi
 
 missing=()
