@@ -152,6 +152,7 @@ SETTINGS = [
     ("ours, 2 mm slices, antialiasing off", dict(SliceSpacing=2.0, Antialiasing="Off")),
     ("ours, tricubic", dict(Interpolation="Cubic B-Spline")),
     ("ours, pixel step 2", dict(PixelStep=2)),
+    ("ours, pixel step automatic (0)", dict(PixelStep=0)),
 ]
 for name, properties in SETTINGS:
     table.GetColumnByName("ProjectionMatrix").SetTuple(0, list(P.ravel()))
