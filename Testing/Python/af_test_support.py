@@ -1,4 +1,5 @@
-"""Shared helpers for AngioFusion's pvpython tests: arguments, plugin loading, checks, error capture."""
+"""Shared helpers for AngioFusion's pvpython tests: arguments, plugin loading, checks, error capture,
+PNG reading, and the verdict of a test run inside the ParaView GUI."""
 import argparse
 import os
 import sys
@@ -101,3 +102,37 @@ def undocumented_properties(proxies):
                 undocumented.append(iterator.GetKey())
             iterator.Next()
     return undocumented
+
+
+def read_png(path):
+    """A PNG's pixels as uint8 (rows, columns, channels), the first row the image's bottom (as VTK
+    reads it; [::-1] gives the rows from the top, as the screen shows them)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    image = reader.GetOutput()
+    w, h, _ = image.GetDimensions()
+    return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)
+
+
+def end_gui_test(compare, output):
+    """Run compare() (a list of (name, ok)) inside the ParaView GUI and leave the GUI with its verdict:
+    written to the process's stderr (the GUI's Python prints to its own window) and to
+    output/verdict.txt, exit code 1 if a check failed or compare() raised. The GUI would wait for
+    its user, so it leaves at once (os._exit)."""
+    import traceback
+    try:
+        checks = compare()
+    except Exception:
+        traceback.print_exc(file=sys.__stderr__)
+        checks = [("the script ran to its end", False)]
+    failed = [name for name, ok in checks if not ok]
+    verdict = "".join(("ok: " if ok else "FAILED: ") + name + "\n" for name, ok in checks)
+    verdict += "%d passed, %d failed\n" % (len(checks) - len(failed), len(failed))
+    sys.__stderr__.write(verdict)
+    sys.__stderr__.flush()
+    with open(os.path.join(output, "verdict.txt"), "w") as f:
+        f.write(verdict)
+    os._exit(1 if failed else 0)

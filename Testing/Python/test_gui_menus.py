@@ -14,16 +14,18 @@ import json
 import os
 import subprocess
 import sys
-import traceback
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from paraview import servermanager
-from paraview import simple
-
 output = os.environ["AF_OUTPUT"]
 script = os.path.join(os.environ["AF_SOURCE"], "Testing", "Python", "test_gui_menus.py")
+sys.path.insert(0, os.path.dirname(script))  # (the GUI's shell runs this file with no __file__)
+
+import af_test_support  # noqa: E402
+from af_test_support import end_gui_test  # noqa: E402
+from paraview import servermanager  # noqa: E402
+from paraview import simple  # noqa: E402
 SIZE = [400, 300]
 STEPS = ("StereotacticPhantom", "GantryTiltCorrection", "FrameLocalization", "AngiogramFiducialDetection",
          "AngiogramCamera", "PerspectivePyramid", "OverProjection", "AngiogramFusion")
@@ -119,13 +121,7 @@ def save(prefix):
 
 
 def read_png(path):
-    from vtkmodules.vtkIOImage import vtkPNGReader
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    image = reader.GetOutput()
-    w, h, _ = image.GetDimensions()
-    return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3] / 255.0
+    return af_test_support.read_png(path)[:, :, :3] / 255.0
 
 
 def differences(a, b, path=""):
@@ -230,16 +226,4 @@ def compare():
     return checks
 
 
-try:
-    checks = compare()
-except Exception:
-    traceback.print_exc(file=sys.__stderr__)
-    checks = [("the script ran to its end", False)]
-failed = [name for name, ok in checks if not ok]
-verdict = "".join(("ok: " if ok else "FAILED: ") + name + "\n" for name, ok in checks)
-verdict += "%d passed, %d failed\n" % (len(checks) - len(failed), len(failed))
-sys.__stderr__.write(verdict)
-sys.__stderr__.flush()
-with open(os.path.join(output, "verdict.txt"), "w") as f:
-    f.write(verdict)
-os._exit(1 if failed else 0)
+end_gui_test(compare, output)

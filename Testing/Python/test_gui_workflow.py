@@ -9,13 +9,16 @@ folder for the images). Run by pvbatch it only writes its images."""
 import os
 import subprocess
 import sys
-import traceback
 
 import numpy as np
 
 source = os.environ["AF_SOURCE"]
 script = os.path.join(source, "Testing", "Python", "test_gui_workflow.py")
 sys.path.insert(0, os.path.join(source, "scripts"))
+sys.path.insert(0, os.path.join(source, "Testing", "Python"))
+
+import af_test_support  # noqa: E402
+from af_test_support import end_gui_test  # noqa: E402
 
 from paraview import servermanager  # noqa: E402
 from paraview.simple import *  # noqa: E402
@@ -71,14 +74,7 @@ def build_and_save(prefix):
 
 
 def read_png(path):
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkIOImage import vtkPNGReader
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    image = reader.GetOutput()
-    w, h, _ = image.GetDimensions()
-    return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3] / 255.0
+    return af_test_support.read_png(path)[:, :, :3] / 255.0
 
 
 if BATCH:
@@ -114,18 +110,4 @@ def compare():
     return checks
 
 
-try:
-    checks = compare()
-except Exception:
-    traceback.print_exc()
-    checks = [("the script ran to its end", False)]
-failed = [name for name, ok in checks if not ok]
-verdict = "".join(("ok: " if ok else "FAILED: ") + name + "\n" for name, ok in checks)
-verdict += "%d passed, %d failed\n" % (len(checks) - len(failed), len(failed))
-# The GUI's Python prints to its own output window: the verdict goes to the process's stderr too.
-sys.__stderr__.write(verdict)
-sys.__stderr__.flush()
-with open(os.path.join(output, "verdict.txt"), "w") as f:
-    f.write(verdict)
-# The GUI would wait for its user; leave now with the verdict.
-os._exit(1 if failed else 0)
+end_gui_test(compare, output)

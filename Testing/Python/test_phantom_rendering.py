@@ -5,8 +5,8 @@ import os
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOImage import vtkPNGReader
 
+import af_test_support
 from af_test_support import Checks, load_plugin, matrix, parse_args
 
 from paraview import servermanager
@@ -19,13 +19,7 @@ os.makedirs(args.output, exist_ok=True)
 
 
 def read_png(path):
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    image = reader.GetOutput()
-    w, h, _ = image.GetDimensions()
-    pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)
-    return pixels[::-1]  # rows from the top, as the screen shows them
+    return af_test_support.read_png(path)[::-1]  # rows from the top, as the screen shows them
 
 
 phantom = StereotacticPhantom(GenerateAngiograms=1, AngiogramDimensions=[256, 256],
