@@ -4,7 +4,6 @@ import math
 import os
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import af_test_support
 from af_test_support import Checks, load_plugin, matrix, parse_args
