@@ -57,7 +57,7 @@
       <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
                             number_of_elements="1" default_values="50">
         <DoubleRangeDomain name="range" min="0" max="1000" />
-        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms, ParaView's drawing of the frame included. Such a render is marched without antialiasing at the pixel step that the last marched frame's cost and the last drawing's time say fits (at least Composite Pixel Step); still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
+        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms, ParaView's drawing of the frame included. Such a render is marched without antialiasing at the finest pixel step (at least Composite Pixel Step) that, with slices up to twice as far apart, the last marched frame's cost and the last drawing's time say fits, and at the slice spacing that then just fits; still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="LastRenderPath" command="GetLastRenderPath" information_only="1"
                          number_of_elements="1" default_values="-1" panel_visibility="never">
@@ -69,6 +69,11 @@
         <SimpleIntInformationHelper />
         <Documentation>The pixel step of the last view in the view's own camera (coarser during interaction).</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="LastSliceFactor" command="GetLastSliceFactor" information_only="1"
+                            number_of_elements="1" default_values="1" panel_visibility="never">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The slice spacing of the last view in the view's own camera over the volume's smallest spacing: 1 for a still render, up to 2 during interaction.</Documentation>
+      </DoubleVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -91,6 +96,7 @@
             <Property name="InteractiveFrameBudget" />
             <Property name="LastRenderPath" />
             <Property name="LastPixelStep" />
+            <Property name="LastSliceFactor" />
           </PropertyGroup>
         </ExposedProperties>
       </SubProxy>

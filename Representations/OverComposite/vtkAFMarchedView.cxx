@@ -39,6 +39,25 @@ bool MarchedView::PrepareVolume(vtkImageData* volume, vtkDataArray* scalars)
   return true;
 }
 
+void MarchedView::SpreadOntoPixels()
+{
+  if (this->Spread)
+  {
+    return;
+  }
+  const int* e = this->DetectorPixels;
+  const int components = this->Components;
+  this->Pixels.resize(static_cast<std::size_t>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * components);
+  afvtk::ParallelFor(0, e[3] - e[2] + 1,
+                     [&](vtkIdType begin, vtkIdType end)
+                     {
+                       af::UpsampleImage(this->Coarse.data(), this->Geometry, components, e,
+                                         static_cast<int>(begin), static_cast<int>(end),
+                                         this->Pixels.data());
+                     });
+  this->Spread = true;
+}
+
 MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* scalars,
                                          const af::Mat34& P, const Settings& s)
 {
@@ -57,6 +76,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   params.Interpolation = af::Kernel::Linear;
   params.Antialiasing = s.Antialiasing;
   params.PixelStep = s.PixelStep;
+  params.SliceSpacing = s.SliceSpacing;
   params.Fill = this->Minimum;
   this->Params = params;
   // What lies in front of the view's near clipping plane: all of it, or the part the plane cuts.
@@ -124,20 +144,16 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
                        samples +=
                          march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
                      });
+  this->RaysElapsed =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Onto every view pixel the rays span.
+  // Onto every view pixel the rays span (now, or when asked).
   af::DetectorExtent(pyramid, s.ImageSize, this->DetectorPixels);
-  const int* e = this->DetectorPixels;
-  if (coarse)
+  this->Components = components;
+  this->Spread = !coarse;
+  if (coarse && s.SpreadOntoPixels)
   {
-    this->Pixels.resize(static_cast<std::size_t>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * components);
-    afvtk::ParallelFor(0, e[3] - e[2] + 1,
-                       [&](vtkIdType begin, vtkIdType end)
-                       {
-                         af::UpsampleImage(this->Coarse.data(), pyramid, components, e,
-                                           static_cast<int>(begin), static_cast<int>(end),
-                                           this->Pixels.data());
-                       });
+    this->SpreadOntoPixels();
   }
   this->RayCount = static_cast<double>(pyramid.Width()) * pyramid.Height();
   this->SampleCount = static_cast<double>(samples.load());

@@ -36,6 +36,10 @@ public:
   {
     int ImageSize[2] = { 0, 0 }; ///< the view's pixels
     int PixelStep = 1;           ///< view pixels per ray (0 automatic)
+    double SliceSpacing = 0.0; ///< mm between the rays' samples (0: the volume's smallest spacing)
+    /// At a pixel step: spread the rays onto every view pixel (bilinearly) at once; false leaves
+    /// that to SpreadOntoPixels() (an interactive frame drawn from its rays by the texture).
+    bool SpreadOntoPixels = true;
     af::Antialias Antialiasing = af::Antialias::Supersampled;
     double NearDepth = 0.0;      ///< the view's near clipping plane, mm in front of the camera (> 0)
     af::CompositeParams Composite; ///< its table already made
@@ -61,12 +65,22 @@ public:
 
   const std::string& Why() const { return this->Message; }
   const af::PyramidGeometry& Pyramid() const { return this->Geometry; }
+  /// The image over every pixel of Extent() (call SpreadOntoPixels() first after a render that
+  /// left it to later); the rays themselves, one per PixelStep-th pixel of Pyramid(), in rows.
   const std::vector<float>& Image() const { return this->Pixels; }
+  const std::vector<float>& RayImage() const
+  {
+    return this->Spread && this->Geometry.PixelStep <= 1 ? this->Pixels : this->Coarse;
+  }
+  /// Spread the last rendering's rays onto every view pixel, if that is not done yet.
+  void SpreadOntoPixels();
   const int* Extent() const { return this->DetectorPixels; }
-  /// Rays and samples of the last rendering, and its time in seconds.
+  /// Rays and samples of the last rendering, its time in seconds, and the part of it up to the
+  /// rays' end (before they are spread onto every view pixel: what scales with their number).
   double Rays() const { return this->RayCount; }
   double Samples() const { return this->SampleCount; }
   double Seconds() const { return this->Elapsed; }
+  double RaysSeconds() const { return this->RaysElapsed; }
 
 private:
   /// The volume (`scalars`, else its active scalars) as float and its brick map, made again only
@@ -78,8 +92,10 @@ private:
   af::PyramidParams Params; ///< the last plan's
   af::NearClipPart Part = af::NearClipPart::Nothing;
   std::vector<float> Pixels, Coarse;
+  int Components = 1;
+  bool Spread = true; ///< Pixels holds the last rendering
   int DetectorPixels[4] = { 0, -1, 0, -1 };
-  double RayCount = 0, SampleCount = 0, Elapsed = 0;
+  double RayCount = 0, SampleCount = 0, Elapsed = 0, RaysElapsed = 0;
   // The volume read once, and what is made of it.
   VolumeInputCache Input;
   const float* Voxels = nullptr;

@@ -39,6 +39,7 @@
 #include <vtkVolumeProperty.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -139,6 +140,7 @@ vtkImageData* vtkAFOverCompositeRepresentation::GetComposite()
     return this->Compositor->GetOutput();
   }
   // The fused path's last image, as Over Projection writes it.
+  this->Marched->SpreadOntoPixels();
   const int* e = this->Marched->Extent();
   const std::vector<float>& image = this->Marched->Image();
   const std::size_t pixels = static_cast<std::size_t>(e[1] - e[0] + 1) * (e[3] - e[2] + 1);
@@ -545,12 +547,14 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   // of the image on screen.
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
   // What ParaView's drawing of the last frame took (the rest of a frame besides ours).
-  const int step = this->FreeCameraPixelStep(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
+  const FreeCameraSampling sampling =
+    this->ChooseFreeCameraSampling(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
+  const int step = sampling.PixelStep;
   double key[16];
   std::copy(row, row + 12, key);
   key[12] = static_cast<double>(volume->GetMTime());
   key[13] = step;
-  key[14] = coarse ? 1.0 : 0.0;
+  key[14] = coarse ? sampling.SliceFactor : 0.0;
   key[15] = nearDepth;
   const vtkMTimeType changed =
     std::max({ this->Property->GetMTime(), this->GetMTime(), this->MapsTime() });
@@ -561,7 +565,8 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   std::copy(key, key + 16, this->WarpedCamera);
   this->CompositeTime = std::max(changed, volume->GetMTime());
   this->LastPixelStep = step;
-  if (this->MarchFreeCamera(volume, row, W, H, step, nearDepth, coarse))
+  this->LastSliceFactor = 1.0; // the warp below samples at the volume's spacing
+  if (this->MarchFreeCamera(volume, row, W, H, sampling, nearDepth, coarse))
   {
     return;
   }
@@ -580,7 +585,8 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
     int extent[6];
     this->Compositor->GetOutput()->GetExtent(extent);
     const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
-    this->PlaceInView(row, this->Marched->Pyramid().NearDepth, pixels);
+    this->PlaceInView(row, this->Marched->Pyramid().NearDepth, PixelEdges(pixels).data());
+    this->Texture->InterpolateOff();
     return;
   }
 
@@ -611,37 +617,55 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   afvtk::PyramidRecord record;
   afvtk::ReadPyramidRecord(pyramid, record); // the warp's own output: it reads
   const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
-  this->PlaceInView(row, record.Geometry.NearDepth, pixels);
+  this->PlaceInView(row, record.Geometry.NearDepth, PixelEdges(pixels).data());
+  this->Texture->InterpolateOff();
 }
 
-int vtkAFOverCompositeRepresentation::FreeCameraPixelStep(bool interactive,
-                                                          double drawSeconds) const
+vtkAFOverCompositeRepresentation::FreeCameraSampling
+vtkAFOverCompositeRepresentation::ChooseFreeCameraSampling(bool interactive,
+                                                           double drawSeconds) const
 {
-  const int still = this->PixelStep;
+  FreeCameraSampling sampling;
+  sampling.PixelStep = this->PixelStep;
   if (!interactive)
   {
-    return still;
+    return sampling;
   }
-  // The fused path's cost is about proportional to its rays, s^2 fewer at pixel step s; it gets
-  // the budget less ParaView's own drawing (at least a quarter of it). Before anything was
-  // measured, a step of 4 (16 times fewer rays).
+  // The rays' cost is about proportional to their samples: s^2 fewer rays at pixel step s, f times
+  // fewer slices at f times their spacing. They get the budget less ParaView's own drawing (the
+  // last render's time less ours inside it) and less what does not scale with them (spreading
+  // them onto every pixel, the texels), at least a quarter of it. Before anything was measured, a
+  // step of 4 (16 times fewer rays).
   const double budget = 1e-3 * this->InteractiveFrameBudget;
-  const double ours = std::max(0.25 * budget, budget - std::max(0.0, drawSeconds));
-  const int needed = this->FullFrameSeconds > 0
-    ? static_cast<int>(std::ceil(std::sqrt(this->FullFrameSeconds / ours)))
-    : 4;
-  return std::clamp(std::max(needed, still), 1, 16);
+  const double draw = std::max(0.0, drawSeconds - this->OwnFrameSeconds);
+  const double ours = std::max(0.25 * budget, budget - draw - this->FixedFrameSeconds);
+  const double reduction = this->FullFrameSeconds > 0 ? this->FullFrameSeconds / ours : 16.0;
+  // The finest step that meets the budget with slices up to twice as far apart (the pixel step
+  // blurs the whole image, coarser slices only its finest depth detail); then the slice factor
+  // that just meets it.
+  const double fMax = MaximumInteractiveSliceFactor;
+  const int step = static_cast<int>(std::ceil(std::sqrt(reduction / fMax) - 1e-9));
+  sampling.PixelStep = std::clamp(std::max(step, this->PixelStep), 1, 16);
+  const double s = sampling.PixelStep;
+  sampling.SliceFactor = std::clamp(reduction / (s * s), 1.0, fMax);
+  return sampling;
 }
 
 bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
-                                                       int width, int height, int step,
+                                                       int width, int height,
+                                                       const FreeCameraSampling& sampling,
                                                        double nearDepth, bool interactive)
 {
   const auto start = std::chrono::steady_clock::now();
   afvtk::MarchedView::Settings settings;
   settings.ImageSize[0] = width;
   settings.ImageSize[1] = height;
-  settings.PixelStep = step;
+  settings.PixelStep = sampling.PixelStep;
+  settings.SpreadOntoPixels = !(interactive && sampling.PixelStep > 1);
+  const double* spacing = volume->GetSpacing();
+  settings.SliceSpacing = sampling.SliceFactor > 1.0 ? sampling.SliceFactor *
+      std::min({ std::abs(spacing[0]), std::abs(spacing[1]), std::abs(spacing[2]) })
+                                                     : 0.0;
   settings.NearDepth = nearDepth;
   // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
   settings.Antialiasing =
@@ -698,16 +722,37 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   this->LastPath = 1;
   const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
 
-  // Its texels (GetComposite makes the image as Over Projection writes it, only when asked).
-  const int* e = this->Marched->Extent();
-  this->WriteTexels(this->Marched->Image().data(), af::CompositeComponents(p.Mode), e[1] - e[0] + 1,
-                    e[3] - e[2] + 1);
-  this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), e);
-  // What this view would cost with every pixel's ray (rays, and so time, scale with 1 / s^2):
-  // what the interactive step is chosen by.
+  // Its texels (GetComposite makes the image as Over Projection writes it, only when asked). An
+  // interactive frame at a pixel step draws its rays as they are, one texel each, and the texture
+  // interpolates them onto the screen; a still frame draws every pixel's value.
+  const int components = af::CompositeComponents(p.Mode);
+  const bool asRays = !settings.SpreadOntoPixels;
+  if (asRays)
+  {
+    const double s = pyramid.PixelStep;
+    this->WriteTexels(this->Marched->RayImage().data(), components, pyramid.Width(),
+                      pyramid.Height());
+    const double edges[4] = { (pyramid.I0 - 0.5) * s, (pyramid.I1 + 0.5) * s,
+                              (pyramid.J0 - 0.5) * s, (pyramid.J1 + 0.5) * s };
+    this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), edges);
+  }
+  else
+  {
+    const int* e = this->Marched->Extent();
+    this->WriteTexels(this->Marched->Image().data(), components, e[1] - e[0] + 1, e[3] - e[2] + 1);
+    this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), PixelEdges(e).data());
+  }
+  this->Texture->SetInterpolate(asRays ? 1 : 0);
+  // What this view would cost with every pixel's ray and every slice (the time scales with
+  // 1 / s^2 and 1 / f): what the interactive sampling is chosen by.
   const double s = pyramid.PixelStep;
-  this->FullFrameSeconds =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * s * s;
+  const double own =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double rays = std::min(own, this->Marched->RaysSeconds());
+  this->FullFrameSeconds = rays * s * s * sampling.SliceFactor;
+  this->FixedFrameSeconds = own - rays;
+  this->OwnFrameSeconds = own;
+  this->LastSliceFactor = sampling.SliceFactor;
   return true;
 }
 
@@ -732,9 +777,15 @@ double vtkAFOverCompositeRepresentation::NearDepthOf(vtkCamera* camera, vtkImage
   return std::max(1e-3 * diagonal, 1e-3);
 }
 
-void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double z, const int extent[4])
+std::array<double, 4> vtkAFOverCompositeRepresentation::PixelEdges(const int extent[4])
 {
-  // The rectangle at the pyramid's near depth whose corners project onto the pixels' edges.
+  return { extent[0] - 0.5, extent[1] + 0.5, extent[2] - 0.5, extent[3] + 0.5 };
+}
+
+void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double z,
+                                                   const double edges[4])
+{
+  // The rectangle at depth z whose corners project onto the edges (u left, right, v top, bottom).
   af::Mat34 normalised;
   for (int i = 0; i < 12; ++i)
   {
@@ -744,9 +795,9 @@ void vtkAFOverCompositeRepresentation::PlaceInView(const double row[12], double 
   const af::Mat3 Minv = normalised.leftCols<3>().inverse();
   const auto corner = [&](double u, double v)
   { return af::Vec3(Minv * (z * af::Vec3(u, v, 1.0) - normalised.col(3))); };
-  af::Vec3 o = corner(extent[0] - 0.5, extent[2] - 0.5);
-  af::Vec3 p1 = corner(extent[1] + 0.5, extent[2] - 0.5);
-  af::Vec3 p2 = corner(extent[0] - 0.5, extent[3] + 0.5);
+  af::Vec3 o = corner(edges[0], edges[2]);
+  af::Vec3 p1 = corner(edges[1], edges[2]);
+  af::Vec3 p2 = corner(edges[0], edges[3]);
   this->Plane->SetOrigin(o.data());
   this->Plane->SetPoint1(p1.data());
   this->Plane->SetPoint2(p2.data());

@@ -24,8 +24,8 @@
  * pre-integration) the camera's pyramid rays are marched through the volume instead (the fused
  * path, vtkAFMarchedView.h): the same image, with empty bricks, the air around the volume and the
  * rays behind opaque material skipped. Interactive renders (ParaView's, while the camera is being
- * dragged) take a coarser pixel step chosen to meet InteractiveFrameBudget; still renders are
- * full quality.
+ * dragged) take the finest pixel step that, with slices up to twice as far apart, meets
+ * InteractiveFrameBudget; still renders are full quality.
  *
  * The camera may stand beside or inside the volume: the part in front of the view's near
  * clipping plane is composited (afNearClip.h), and a volume behind the camera or out of the view
@@ -50,6 +50,7 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkPiecewiseFunction.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -135,9 +136,11 @@ public:
   vtkImageData* GetComposite();
 
   /// How the last free-camera view was made: 1 by ray marching (the fused path), 0 by warping
-  /// the pyramid, -1 none yet; and the pixel step it used (for tests and benchmarks).
+  /// the pyramid, -1 none yet; the pixel step it used, and its slice spacing over the volume's
+  /// smallest spacing (1 for a still render; for tests and benchmarks).
   int GetLastRenderPath() const { return this->LastPath; }
   int GetLastPixelStep() const { return this->LastPixelStep; }
+  double GetLastSliceFactor() const { return this->LastSliceFactor; }
 
 protected:
   vtkAFOverCompositeRepresentation();
@@ -163,10 +166,17 @@ private:
   /// (a pvserver or an MPI rank receives the client's camera only then): the free-camera view of
   /// the volume that the last render request delivered.
   void RenderStarted(vtkObject*, unsigned long, void*);
+  /// How a free-camera render samples the view: its pixel step, and its slice spacing as a
+  /// factor of the volume's smallest spacing.
+  struct FreeCameraSampling
+  {
+    int PixelStep = 1;
+    double SliceFactor = 1.0;
+  };
   /// The fused path for the view camera P (row-major) and the part of the volume beyond
-  /// nearDepth (mm); false when its settings need the pyramid.
-  bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height, int step,
-                       double nearDepth, bool interactive);
+  /// nearDepth (mm), sampled as `sampling` says; false when its settings need the pyramid.
+  bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height,
+                       const FreeCameraSampling& sampling, double nearDepth, bool interactive);
   /// The depth (mm) from which the view's camera sees the volume: just beyond its near clipping
   /// plane.
   static double NearDepthOf(vtkCamera* camera, vtkImageData* volume);
@@ -187,9 +197,12 @@ private:
   /// When the maps last changed beyond the volume property's own time (a new default ramp, a
   /// switch between the view's maps and the ramps).
   vtkMTimeType MapsTime() const;
-  /// The pixel step of a free-camera render: CompositePixelStep, or for an interactive render
-  /// (within a frame budget) the coarser step the budget less ParaView's drawing needs.
-  int FreeCameraPixelStep(bool interactive, double drawSeconds) const;
+  /// A still render: CompositePixelStep and the volume's spacing. An interactive one (within a
+  /// frame budget): the finest pixel step (at least CompositePixelStep) that meets the budget less
+  /// ParaView's drawing with slices at most MaximumInteractiveSliceFactor times as far apart, and
+  /// the slice factor that then just meets it (the cost scales with rays and slices).
+  FreeCameraSampling ChooseFreeCameraSampling(bool interactive, double drawSeconds) const;
+  static constexpr double MaximumInteractiveSliceFactor = 2.0;
   /// Composite a pyramid with this representation's maps, lighting and mode into the texels;
   /// volume (its source, when at hand) gives the Shaded mode its gradients.
   bool Composite(vtkImageData* pyramid, vtkImageData* volume = nullptr);
@@ -197,8 +210,12 @@ private:
   bool UpdateTexels();
   /// Straight-alpha texels of a w x h image of premultiplied RGBA (or grey) floats.
   void WriteTexels(const float* rendering, int components, int w, int h);
-  /// The drawn rectangle at depth z of the view camera P (row-major), over the pixel extent.
-  void PlaceInView(const double P[12], double z, const int extent[4]);
+  /// The drawn rectangle at depth z of the view camera P (row-major) between the pixel edges
+  /// (u left, right, v top, bottom).
+  void PlaceInView(const double P[12], double z, const double edges[4]);
+  /// The edges of a pixel extent (first and last column, first and last row): half a pixel
+  /// beyond the outer pixels' centres.
+  static std::array<double, 4> PixelEdges(const int extent[4]);
 
   int CompositeMode = 2;
   double ImageOffset = 0.5;
@@ -209,7 +226,11 @@ private:
   bool Visible = true;
   int LastPath = -1;
   int LastPixelStep = 0;
-  double FullFrameSeconds = 0.0; ///< the last fused render's time scaled to every pixel's ray
+  double LastSliceFactor = 1.0;
+  double FullFrameSeconds =
+    0.0; ///< the last fused render's rays' time scaled to every ray and slice
+  double FixedFrameSeconds = 0.0; ///< the rest of its time (onto every pixel, the texels)
+  double OwnFrameSeconds = 0.0;   ///< its whole time, spent inside ParaView's render of the frame
   vtkNew<vtkAFOverProjection> Compositor;
   vtkNew<vtkImageData> Input;  // the delivered pyramid, shallow-copied
   vtkNew<vtkImageData> Texels; // straight-alpha RGBA bytes of the composite

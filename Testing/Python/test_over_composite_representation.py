@@ -172,6 +172,19 @@ checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and difference.max() <
 
 # That view was made by the fused path (its rays marched through the volume, no pyramid); a mode
 # that needs gradients warps the pyramid instead.
+def shown_now(view):
+    """The window's pixels as the last render left them (0..1): no render of its own."""
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(view.GetRenderWindow())
+    grab.ShouldRerenderOff()
+    grab.ReadFrontBufferOn()
+    grab.Update()
+    shot = grab.GetOutput()
+    w, h, _ = shot.GetDimensions()
+    return vtk_to_numpy(shot.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3] / 255.0
+
+
 class LastRender:
     """The representation's information properties: how its last free-camera view was made."""
 
@@ -182,6 +195,10 @@ class LastRender:
     def GetLastPixelStep(self):
         plain.UpdatePropertyInformation()
         return plain.GetPropertyValue("LastPixelStep")
+
+    def GetLastSliceFactor(self):
+        plain.UpdatePropertyInformation()
+        return plain.GetPropertyValue("LastSliceFactor")
 
 
 over = LastRender()
@@ -194,17 +211,43 @@ checks.expect(over.GetLastRenderPath() == 1 and over.GetLastPixelStep() == 1,
 plain.InteractiveFrameBudget = 1.0  # far below any real cost: the coarsest step needed
 view.CameraPosition = [181.0, 640.0, 150.0]
 view.InteractiveRender()
-interactive_step = over.GetLastPixelStep()
+interactive_step, interactive_slices = over.GetLastPixelStep(), over.GetLastSliceFactor()
+preview = shown_now(view)
 view.StillRender()
-still_step = over.GetLastPixelStep()
-print("interactive render at pixel step %d, still render at %d" % (interactive_step, still_step))
+still_step, still_slices = over.GetLastPixelStep(), over.GetLastSliceFactor()
+final = shown_now(view)
+# The interactive frame draws its rays as texels the texture interpolates: the same picture, coarse,
+# in the same place (blurred to the ray spacing, the still frame matches it best unshifted).
+def blurred(image, width=16):
+    kernel = np.ones(width) / width
+    grey = image.mean(axis=2)
+    grey = np.apply_along_axis(lambda line: np.convolve(line, kernel, "same"), 0, grey)
+    return np.apply_along_axis(lambda line: np.convolve(line, kernel, "same"), 1, grey)
+
+
+a, b = blurred(preview), blurred(final)
+inner = (slice(20, -20), slice(20, -20))
+offsets = [(dx, dy) for dx in range(-12, 13) for dy in range(-12, 13)]
+misfit = [np.abs(a[inner] - np.roll(np.roll(b, dx, 1), dy, 0)[inner]).mean() for dx, dy in offsets]
+best = offsets[int(np.argmin(misfit))]
+print("interactive preview against the still frame: best fit shifted by %s px, mean difference %.4f"
+      % (best, min(misfit)))
+checks.expect(max(abs(best[0]), abs(best[1])) <= 1 and min(misfit) < 0.03,
+              "the interactive preview is the still frame, coarser, in place (best shift %s px, mean difference %.4f)"
+              % (best, min(misfit)))
+print("interactive render at pixel step %d, slices %.2f times apart; still render at %d, %.2f"
+      % (interactive_step, interactive_slices, still_step, still_slices))
 checks.expect(interactive_step > 1 and still_step == 1,
               "an interactive render is coarser (step %d), the still one full (step %d)"
               % (interactive_step, still_step))
+checks.expect(interactive_slices == 2.0 and still_slices == 1.0,
+              "an interactive render far over its budget takes slices twice as far apart (%.2f), the still "
+              "one the volume's spacing (%.2f)" % (interactive_slices, still_slices))
 plain.InteractiveFrameBudget = 0.0
 view.CameraPosition = [180.0, 640.0, 150.0]
 view.InteractiveRender()
-checks.expect(over.GetLastPixelStep() == 1, "a budget of 0 keeps interactive frames at full quality")
+checks.expect(over.GetLastPixelStep() == 1 and over.GetLastSliceFactor() == 1.0,
+              "a budget of 0 keeps interactive frames at full quality")
 plain.InteractiveFrameBudget = 50.0
 
 # A composite pixel step warps every second view pixel's ray: the screen is then Over Projection of
