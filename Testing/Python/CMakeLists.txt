@@ -7,6 +7,15 @@ set(plugin_file "$<TARGET_FILE:AngioFusion>")
 # Each rendering test gets its own X server, which picks a display no other server holds.
 set(with_xvfb "${PROJECT_SOURCE_DIR}/scripts/with-xvfb")
 
+# A slower build (the sanitizers' -O1 with their checks: scripts/sanitize.sh sets 8) runs the same
+# tests with every time limit multiplied.
+set(ANGIOFUSION_TEST_TIMEOUT_FACTOR 1 CACHE STRING
+  "Multiplies the time limit of every pvpython, MPI and GUI test (a sanitizer build runs slower)")
+function (angiofusion_timeout variable seconds)
+  math(EXPR scaled "${seconds} * ${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
+  set(${variable} "${scaled}" PARENT_SCOPE)
+endfunction ()
+
 function (angiofusion_python_test name script)
   cmake_parse_arguments(arg "RENDERING" "TIMEOUT" "" ${ARGN})
   set(command "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${script}" --plugin "${plugin_file}")
@@ -17,6 +26,7 @@ function (angiofusion_python_test name script)
   if (NOT arg_TIMEOUT)
     set(arg_TIMEOUT 300)
   endif ()
+  angiofusion_timeout(arg_TIMEOUT ${arg_TIMEOUT})
   set_tests_properties("${name}" PROPERTIES TIMEOUT "${arg_TIMEOUT}" LABELS "pvpython")
 endfunction ()
 
@@ -62,7 +72,8 @@ if (ORTHANC_EXECUTABLE)
     add_test(NAME "Python.DICOMArchive${transport}"
       COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_dicom_archive.py"
         --plugin "${plugin_file}" --transport "${transport}")
-    set_tests_properties("Python.DICOMArchive${transport}" PROPERTIES TIMEOUT 180 LABELS "pvpython;network")
+    angiofusion_timeout(archive_timeout 180)
+    set_tests_properties("Python.DICOMArchive${transport}" PROPERTIES TIMEOUT ${archive_timeout} LABELS "pvpython;network")
   endforeach ()
 else ()
   message(WARNING "Orthanc not found: the DICOM Archive tests against a server are not built; "
@@ -76,14 +87,16 @@ if (MPIEXEC_PROGRAM)
     COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
       --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.MPIRanks"
       --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz")
-  set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT 600 LABELS "pvpython;mpi")
+  angiofusion_timeout(mpi_timeout 600)
+  set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT ${mpi_timeout} LABELS "pvpython;mpi")
   # The same pipeline through a pvpython client of a pvserver on 127.0.0.1 that loaded the plugin
   # at start-up (the test starts it on a free port and it exits with its client).
   add_test(NAME Python.ClientServerGivesTheSameResults
     COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
       --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.ClientServer"
       --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" --client-server)
-  set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT 600 LABELS "pvpython;mpi")
+  angiofusion_timeout(client_server_timeout 600)
+  set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi")
 else ()
   message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
 endif ()
@@ -92,8 +105,9 @@ angiofusion_python_test(Python.DocumentationExamples test_documentation_examples
 # Loading through PV_PLUGIN_PATH, as a user who sets it once would.
 add_test(NAME Python.PluginLoadsFromSearchPath
   COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_plugin_search_path.py")
+angiofusion_timeout(search_path_timeout 120)
 set_tests_properties(Python.PluginLoadsFromSearchPath PROPERTIES
-  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:AngioFusion>" TIMEOUT 120 LABELS "pvpython")
+  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:AngioFusion>" TIMEOUT ${search_path_timeout} LABELS "pvpython")
 
 # The ParaView GUI loads the plugin by name from its search path (as Tools > Manage Plugins does)
 # and shows the phantom; --dr keeps the user's settings (and their plugin list) out of it.
@@ -102,7 +116,8 @@ add_test(NAME GUI.PluginLoadsInParaView
   COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
     "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
     "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_plugin_load.py")
-set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT 180 LABELS "gui")
+angiofusion_timeout(gui_load_timeout 180)
+set_tests_properties(GUI.PluginLoadsInParaView PROPERTIES TIMEOUT ${gui_load_timeout} LABELS "gui")
 
 # The workflow built in the GUI (its own proxies, Apply's way of showing) against pvbatch's images
 # of the same script.
@@ -110,9 +125,10 @@ add_test(NAME GUI.WorkflowInParaViewMatchesPvbatch
   COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
     "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
     "--script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_workflow.py")
+angiofusion_timeout(gui_workflow_timeout 400)
 set_tests_properties(GUI.WorkflowInParaViewMatchesPvbatch PROPERTIES
   ENVIRONMENT "AF_PLUGIN=$<TARGET_FILE:AngioFusion>;AF_SOURCE=${PROJECT_SOURCE_DIR};AF_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/GUI.Workflow;AF_PVBATCH=${PVBATCH_EXECUTABLE}"
-  TIMEOUT 400 LABELS "gui")
+  TIMEOUT ${gui_workflow_timeout} LABELS "gui")
 
 # The workflow built through the GUI's menus, Properties panel and input dialog, played by ParaView's
 # own test player, with the Python trace recorded from the Tools menu; then its outputs and views
@@ -127,6 +143,7 @@ add_test(NAME GUI.MenusBuildTheWorkflowAsItsTraceAndStateReplay
   COMMAND "${with_xvfb}" "${PARAVIEW_GUI_EXECUTABLE}" --dr
     "--plugin-search-paths=$<TARGET_FILE_DIR:AngioFusion>" --plugins=AngioFusion
     "--test-script=${CMAKE_CURRENT_SOURCE_DIR}/test_gui_menus.xml" "--test-directory=${menus_output}" --exit)
+angiofusion_timeout(gui_menus_timeout 500)
 set_tests_properties(GUI.MenusBuildTheWorkflowAsItsTraceAndStateReplay PROPERTIES
   ENVIRONMENT "AF_PLUGIN=$<TARGET_FILE:AngioFusion>;AF_SOURCE=${PROJECT_SOURCE_DIR};AF_OUTPUT=${menus_output};AF_PVBATCH=${PVBATCH_EXECUTABLE}"
-  TIMEOUT 500 LABELS "gui" FIXTURES_REQUIRED gui_menus)
+  TIMEOUT ${gui_menus_timeout} LABELS "gui" FIXTURES_REQUIRED gui_menus)
