@@ -149,6 +149,7 @@ SETTINGS = [
     ("ours, defaults", {}),
     ("ours, antialiasing off", dict(Antialiasing="Off")),
     ("ours, 0.5 mm slices", dict(SliceSpacing=0.5)),
+    ("ours, 2 mm slices", dict(SliceSpacing=2.0)),
     ("ours, 2 mm slices, antialiasing off", dict(SliceSpacing=2.0, Antialiasing="Off")),
     ("ours, tricubic", dict(Interpolation="Cubic B-Spline")),
     ("ours, pixel step 2", dict(PixelStep=2)),
