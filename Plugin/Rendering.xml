@@ -409,6 +409,8 @@
         <!-- An image in the angiogram's pixels: shown in a view of its own. -->
         <View type="AngiogramView" port="0" />
         <RepresentationType view="AngiogramView" type="Slice" port="0" />
+        <!-- Its active scalars (RenderingRGBA) are its colours: shown in true colour. -->
+        <Representation view="AngiogramView" type="AFTrueColourImageRepresentation" port="0" />
         <PipelineIcon name="GEOMETRY" port="0" />
       </Hints>
     </SourceProxy>

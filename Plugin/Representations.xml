@@ -1,13 +1,13 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="representations">
     <!-- ParaView's image representation under a name of its own, so that a colour image (Angiogram
-         Fusion's) gets its own defaults (Plugin/vtkAFDisplayDefaults.cxx: Map Scalars off, shown
+         Fusion's, Over Projection's) gets its own defaults (Plugin/vtkAFDisplayDefaults.cxx: Map Scalars off, shown
          in true colour) without changing those of every other image. -->
     <PVRepresentationProxy name="AFTrueColourImageRepresentation" class="vtkPVCompositeRepresentation"
                            processes="client|renderserver|dataserver"
                            base_proxygroup="representations" base_proxyname="UniformGridRepresentation">
       <Documentation>
-        An image whose active scalars are its colours (unsigned char RGB): ParaView's image
+        An image whose active scalars are its colours (unsigned char RGB or RGBA): ParaView's image
         representation with Map Scalars off, so that the pixels show in their own colours.
       </Documentation>
     </PVRepresentationProxy>

@@ -9,7 +9,8 @@
 // way, at priority 0. A user's own settings (Save as Default in the colour map editor) have a
 // higher priority and win.
 //
-// Angiogram Fusion's output is a colour image (unsigned char RGB, its active scalars); it is shown
+// Angiogram Fusion's and Over Projection's outputs are colour images (unsigned char RGB, and
+// straight-alpha RGBA, their active scalars); they are shown
 // with a representation of its own name (AFTrueColourImageRepresentation, ParaView's image
 // representation) whose Map Scalars is off by default, so that it shows in its own colours rather
 // than through a colour map of their magnitude. Its Slice type comes from the fusion's hints.

@@ -12,7 +12,9 @@
  * rendered at its own pixels and interpolated bilinearly onto every detector pixel from s i0 to
  * s i1, s j0 to s j1), point array "Rendering": float
  * premultiplied RGBA for the modes Opacity Only, Colour Opacity, Gradient and Shaded, one component
- * for Additive (the line integral of the scalar plus AdditiveOffset, units times mm). Field data:
+ * for Additive (the line integral of the scalar plus AdditiveOffset, units times mm); and, as
+ * the active scalars, "RenderingRGBA": the same as straight-alpha RGBA bytes (C / A, A; Additive
+ * white with the integral over its largest value as alpha), what a view draws. Field data:
  * the input's camera entries, "RenderingMode" and "GradientScale" (the one used).
  *
  * Classification uses ParaView's colour and opacity transfer functions (SetColorTransferFunction,

@@ -395,9 +395,10 @@ vtkPiecewiseFunction* vtkAFOverCompositeRepresentation::Opacity()
 
 bool vtkAFOverCompositeRepresentation::UpdateTexels()
 {
+  // Over Projection's own straight-alpha bytes of its rendering are the texels.
   vtkImageData* composite = this->Compositor->GetOutput();
-  auto* rendering = vtkFloatArray::SafeDownCast(composite->GetPointData()->GetArray("Rendering"));
-  if (!rendering)
+  vtkDataArray* bytes = composite->GetPointData()->GetArray("RenderingRGBA");
+  if (!bytes)
   {
     // Over Projection said why (a bad transfer function, ...).
     this->ImageActor->SetVisibility(0);
@@ -405,8 +406,9 @@ bool vtkAFOverCompositeRepresentation::UpdateTexels()
   }
   int extent[6];
   composite->GetExtent(extent);
-  this->WriteTexels(rendering->GetPointer(0), rendering->GetNumberOfComponents(),
-                    extent[1] - extent[0] + 1, extent[3] - extent[2] + 1);
+  this->Texels->SetDimensions(extent[1] - extent[0] + 1, extent[3] - extent[2] + 1, 1);
+  this->Texels->GetPointData()->SetScalars(bytes);
+  this->Texture->Modified();
   return true;
 }
 
@@ -426,28 +428,12 @@ void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int c
   bytes->SetNumberOfComponents(4);
   bytes->SetNumberOfTuples(n);
   unsigned char* out = bytes->GetPointer(0);
-  const auto byte = [](double x)
-  { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
   afvtk::ParallelFor(0, n,
                      [&](vtkIdType begin, vtkIdType end)
                      {
-                       for (vtkIdType i = begin; i < end; ++i)
-                       {
-                         unsigned char* texel = out + 4 * i;
-                         if (grey)
-                         {
-                           texel[0] = texel[1] = texel[2] = 255;
-                           texel[3] = byte(rendering[i] * scale);
-                           continue;
-                         }
-                         const float* rgba = rendering + 4 * i;
-                         const double a = rgba[3];
-                         for (int k = 0; k < 3; ++k)
-                         {
-                           texel[k] = byte(a > 0 ? rgba[k] / a : 0.0);
-                         }
-                         texel[3] = byte(a);
-                       }
+                       af::StraightAlphaBytes(rendering, components, scale,
+                                              static_cast<std::size_t>(begin),
+                                              static_cast<std::size_t>(end), out);
                      });
   this->Texels->SetDimensions(w, h, 1);
   this->Texels->GetPointData()->SetScalars(bytes);

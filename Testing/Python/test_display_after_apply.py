@@ -17,6 +17,7 @@ import shutil
 import tempfile
 
 import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from af_image_writer import write_angiogram_png
 from af_test_support import Checks, load_plugin, parse_args
@@ -121,6 +122,31 @@ view = controller.ShowInPreferredView(rendering.SMProxy, 0, render_view.SMProxy)
 checks.expect(view is not None and view.GetXMLName() == "AngiogramView"
               and view.GetGlobalID() not in {v.GetGlobalID() for v in angiogram_views},
               "Over Projection's rendering: an Angiogram View of its own")
+# In its own colours: on a black background the screen shows the premultiplied rendering.
+view = servermanager._getPyProxy(view)
+display = GetDisplayProperties(rendering, view)
+checks.expect(display.ColorArrayName[1] == "RenderingRGBA" and display.MapScalars == 0,
+              "the rendering's colours are shown as they are (%s, Map Scalars %d)"
+              % (display.ColorArrayName[1], display.MapScalars))
+view.ViewSize = [512, 512]
+view.UseColorPaletteForBackground = 0
+view.Background = [0.0, 0.0, 0.0]
+Render(view)
+view.CameraParallelProjection = 1
+view.CameraPosition, view.CameraFocalPoint = [255.5, 255.5, 1000.0], [255.5, 255.5, 0.0]
+view.CameraViewUp, view.CameraParallelScale = [0.0, 1.0, 0.0], 256.0
+Render(view)
+out = servermanager.Fetch(rendering)
+e = out.GetExtent()
+premultiplied = np.zeros((512, 512, 3))
+premultiplied[e[2]:e[3] + 1, e[0]:e[1] + 1] = vtk_to_numpy(out.GetPointData().GetArray("Rendering")).reshape(
+    e[3] - e[2] + 1, e[1] - e[0] + 1, 4)[:, :, :3]
+difference = np.abs(view_pixels(view)[:, :, :3] / 255.0 - premultiplied)[2:-2, 2:-2].max(axis=2)
+print("Over Projection's view against its premultiplied rendering: median %.4f, 99th percentile %.4f"
+      % (np.median(difference), np.percentile(difference, 99)))
+checks.expect(np.percentile(difference, 99) <= 2.0 / 255.0,
+              "the view shows Over Projection's rendering over black as composited (99th percentile %.4f)"
+              % np.percentile(difference, 99))
 
 # A volume made while an Angiogram View is the active view (as after Apply on the phantom): a 3D
 # view, never over the angiogram's pixels.
@@ -146,7 +172,6 @@ checks.expect(view is not None and view.GetXMLName() == "AngiogramView" and disp
               "the fusion: an Angiogram View, Slice, FusedRGB with Map Scalars off (%s)"
               % (display and (display.Representation, display.ColorArrayName[1], display.MapScalars),))
 if view is not None:
-    from vtkmodules.util.numpy_support import vtk_to_numpy
     view.ViewSize = [512, 512]
     Render(view)  # the first render resets the camera: place it after
     view.CameraParallelProjection = 1

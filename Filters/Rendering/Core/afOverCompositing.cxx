@@ -312,4 +312,28 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
   }
   OverModeRows(samples, pyramid, p, tables, gradientScale, rowBegin, rowEnd, image);
 }
+
+void StraightAlphaBytes(const float* rendering, int components, float greyScale,
+                        std::size_t begin, std::size_t end, unsigned char* out)
+{
+  const auto byte = [](double x)
+  { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
+  for (std::size_t i = begin; i < end; ++i)
+  {
+    unsigned char* texel = out + 4 * i;
+    if (components == 1)
+    {
+      texel[0] = texel[1] = texel[2] = 255;
+      texel[3] = byte(rendering[i] * greyScale);
+      continue;
+    }
+    const float* rgba = rendering + 4 * i;
+    const double a = rgba[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      texel[k] = byte(a > 0 ? rgba[k] / a : 0.0);
+    }
+    texel[3] = byte(a);
+  }
+}
 } // namespace af

@@ -55,6 +55,7 @@
 #include "afPerspectivePyramid.h"
 #include "afVolumeGradients.h"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -158,4 +159,11 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
 void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
                    const CompositeParams& params, double gradientScale, int rowBegin, int rowEnd,
                    float* image);
+
+/// Pixels [begin, end) of a rendering as straight-alpha RGBA bytes, what a display blends over
+/// what lies behind it: premultiplied RGBA (4 components) becomes colour C / A and alpha A; one
+/// component (Additive) becomes white with alpha value * greyScale (1 / the largest value: the
+/// line integral windowed to its range). `out` holds 4 bytes a pixel.
+void StraightAlphaBytes(const float* rendering, int components, float greyScale,
+                        std::size_t begin, std::size_t end, unsigned char* out);
 } // namespace af
