@@ -18,7 +18,9 @@ jobs=$(nproc 2>/dev/null || echo 2)
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1"
 
 start=$(date +%s)
+# The sanitized build runs the pvpython tests 10 to 50 times slower: their time limits times 8.
 cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DBUILD_TESTING=ON \
+  -DANGIOFUSION_TEST_TIMEOUT_FACTOR=8 \
   -DCMAKE_C_FLAGS_RELEASE="-O1" -DCMAKE_CXX_FLAGS_RELEASE="-O1" \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
