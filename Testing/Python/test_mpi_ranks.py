@@ -76,7 +76,7 @@ def run_client_server():
     server = subprocess.Popen(["pvserver", "--server-port=%d" % port, "--disable-further-connections"],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=environment)
     try:
-        for _ in range(100):  # until it listens (at most 20 s)
+        for _ in range(600):  # until it listens (at most 120 s: a sanitizer build starts slowly)
             time.sleep(0.2)
             import socket
             with socket.socket() as probe:
