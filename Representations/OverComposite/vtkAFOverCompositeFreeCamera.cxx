@@ -83,8 +83,17 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   // of the image on screen.
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
   // What ParaView's drawing of the last frame took (the rest of a frame besides ours).
-  const FreeCameraSampling sampling =
-    this->ChooseFreeCameraSampling(coarse, view->GetRenderer()->GetLastRenderTimeInSeconds());
+  const double lastFrame = view->GetRenderer()->GetLastRenderTimeInSeconds();
+  if (coarse && this->LastFrameInteractive && this->InteractiveFrameBudget > 0 && lastFrame > 0)
+  {
+    // What the cost model misses (the rays do not scale exactly with their number and samples):
+    // the last interactive frame's time over the budget corrects the next one's sampling.
+    this->InteractivePressure = std::clamp(
+      this->InteractivePressure * std::sqrt(lastFrame / (1e-3 * this->InteractiveFrameBudget)),
+      0.25, 8.0);
+  }
+  this->LastFrameInteractive = coarse;
+  const FreeCameraSampling sampling = this->ChooseFreeCameraSampling(coarse, lastFrame);
   const int step = sampling.PixelStep;
   double key[16];
   std::copy(row, row + 12, key);
@@ -175,7 +184,8 @@ vtkAFOverCompositeRepresentation::ChooseFreeCameraSampling(bool interactive,
   const double budget = 1e-3 * this->InteractiveFrameBudget;
   const double draw = std::max(0.0, drawSeconds - this->OwnFrameSeconds);
   const double ours = std::max(0.25 * budget, budget - draw - this->FixedFrameSeconds);
-  const double reduction = this->FullFrameSeconds > 0 ? this->FullFrameSeconds / ours : 16.0;
+  const double reduction =
+    this->FullFrameSeconds > 0 ? this->InteractivePressure * this->FullFrameSeconds / ours : 16.0;
   // The finest step that meets the budget with slices up to twice as far apart (the pixel step
   // blurs the whole image, coarser slices only its finest depth detail); then the slice factor
   // that just meets it.

@@ -231,6 +231,8 @@ private:
     0.0; ///< the last fused render's rays' time scaled to every ray and slice
   double FixedFrameSeconds = 0.0; ///< the rest of its time (onto every pixel, the texels)
   double OwnFrameSeconds = 0.0;   ///< its whole time, spent inside ParaView's render of the frame
+  double InteractivePressure = 1.0; ///< the cost model's correction from the interactive frames' times
+  bool LastFrameInteractive = false;
   vtkNew<vtkAFOverProjection> Compositor;
   vtkNew<vtkImageData> Input;  // the delivered pyramid, shallow-copied
   vtkNew<vtkImageData> Texels; // straight-alpha RGBA bytes of the composite
