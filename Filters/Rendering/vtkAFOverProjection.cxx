@@ -63,33 +63,6 @@ struct vtkAFOverProjection::Job
 
 namespace
 {
-/// The rendering as straight-alpha RGBA bytes "RenderingRGBA" (af::StraightAlphaBytes; Additive
-/// windowed to its largest value).
-vtkSmartPointer<vtkUnsignedCharArray> DisplayBytes(vtkFloatArray* rendering)
-{
-  const int components = rendering->GetNumberOfComponents();
-  const vtkIdType n = rendering->GetNumberOfTuples();
-  const float* values = rendering->GetPointer(0);
-  float scale = 1.0f;
-  if (components == 1 && n > 0)
-  {
-    const float top = *std::max_element(values, values + n);
-    scale = top > 0 ? 1.0f / top : 1.0f;
-  }
-  auto bytes = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  bytes->SetName("RenderingRGBA");
-  bytes->SetNumberOfComponents(4);
-  bytes->SetNumberOfTuples(n);
-  unsigned char* out = bytes->GetPointer(0);
-  afvtk::ParallelFor(0, n,
-                     [&](vtkIdType begin, vtkIdType end)
-                     {
-                       af::StraightAlphaBytes(values, components, scale,
-                                              static_cast<std::size_t>(begin),
-                                              static_cast<std::size_t>(end), out);
-                     });
-  return bytes;
-}
 /// A ParaView implicit function's parameters, as the core's matte takes them.
 af::MatteShape ReadMatteShape(vtkImplicitFunction* function)
 {
@@ -257,6 +230,31 @@ std::string vtkAFOverProjection::ReadSourceGradients(const afvtk::PyramidRecord&
   params.SourceGradient = this->SourceGradients.data();
   params.SourceGrid = grid;
   return "";
+}
+
+vtkSmartPointer<vtkUnsignedCharArray> vtkAFOverProjection::DisplayBytes(const float* rendering,
+                                                                        int components,
+                                                                        vtkIdType count)
+{
+  float scale = 1.0f;
+  if (components == 1 && count > 0)
+  {
+    const float top = *std::max_element(rendering, rendering + count);
+    scale = top > 0 ? 1.0f / top : 1.0f;
+  }
+  auto bytes = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  bytes->SetName("RenderingRGBA");
+  bytes->SetNumberOfComponents(4);
+  bytes->SetNumberOfTuples(count);
+  unsigned char* out = bytes->GetPointer(0);
+  afvtk::ParallelFor(0, count,
+                     [&](vtkIdType begin, vtkIdType end)
+                     {
+                       af::StraightAlphaBytes(rendering, components, scale,
+                                              static_cast<std::size_t>(begin),
+                                              static_cast<std::size_t>(end), out);
+                     });
+  return bytes;
 }
 
 vtkAFOverProjection::~vtkAFOverProjection()
@@ -449,7 +447,8 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   // What a view shows: the rendering as straight-alpha RGBA bytes (the active scalars, drawn in
   // their own colours, over what lies behind), beside the float "Rendering" the filters read.
   output->GetPointData()->AddArray(rendering);
-  output->GetPointData()->SetScalars(DisplayBytes(rendering));
+  output->GetPointData()->SetScalars(DisplayBytes(
+    rendering->GetPointer(0), rendering->GetNumberOfComponents(), rendering->GetNumberOfTuples()));
   vtkFieldData* fd = output->GetFieldData();
   fd->PassData(job.Input->GetFieldData());
   fd->RemoveArray(af::field::PixelStep); // the rendering has every detector pixel

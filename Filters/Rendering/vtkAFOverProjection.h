@@ -61,12 +61,18 @@ class vtkImageData;
 class vtkImplicitFunction;
 class vtkPiecewiseFunction;
 class vtkScalarsToColors;
+class vtkUnsignedCharArray;
 
 class ANGIOFUSIONRENDERING_EXPORT vtkAFOverProjection : public vtkImageAlgorithm
 {
 public:
   static vtkAFOverProjection* New();
   vtkTypeMacro(vtkAFOverProjection, vtkImageAlgorithm);
+  /// A rendering's `count` pixels of `components` floats each (as "Rendering" holds them) as
+  /// straight-alpha RGBA bytes, named "RenderingRGBA": what a view draws over what lies behind
+  /// it (af::StraightAlphaBytes; Additive windowed to its largest value).
+  static vtkSmartPointer<vtkUnsignedCharArray> DisplayBytes(const float* rendering, int components,
+                                                            vtkIdType count);
   /// The pipeline's requests, as the superclass handles them, for the first of ParaView's pieces
   /// (MPI ranks) only, the others holding empty outputs (vtkAFPieces.h); an exception in one (an
   /// allocation that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).

@@ -416,25 +416,8 @@ void vtkAFOverCompositeRepresentation::WriteTexels(const float* rendering, int c
                                                    int h)
 {
   // Straight alpha for the blend with what lies behind (the angiogram): colour = C / A.
-  const vtkIdType n = static_cast<vtkIdType>(w) * h;
-  const bool grey = components == 1;
-  float scale = 1.0f;
-  if (grey)
-  {
-    const float top = n > 0 ? *std::max_element(rendering, rendering + n) : 0.0f;
-    scale = top > 0 ? 1.0f / top : 1.0f;
-  }
-  vtkNew<vtkUnsignedCharArray> bytes;
-  bytes->SetNumberOfComponents(4);
-  bytes->SetNumberOfTuples(n);
-  unsigned char* out = bytes->GetPointer(0);
-  afvtk::ParallelFor(0, n,
-                     [&](vtkIdType begin, vtkIdType end)
-                     {
-                       af::StraightAlphaBytes(rendering, components, scale,
-                                              static_cast<std::size_t>(begin),
-                                              static_cast<std::size_t>(end), out);
-                     });
+  vtkSmartPointer<vtkUnsignedCharArray> bytes =
+    vtkAFOverProjection::DisplayBytes(rendering, components, static_cast<vtkIdType>(w) * h);
   this->Texels->SetDimensions(w, h, 1);
   this->Texels->GetPointData()->SetScalars(bytes);
   this->Texture->Modified();
