@@ -82,9 +82,9 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   // Nothing to do when the camera, the data, the pixel step and the rendering settings are those
   // of the image on screen.
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
-  // What ParaView's drawing of the last frame took (the rest of a frame besides ours).
+  // The renderer's whole last render: ours inside it, and ParaView's drawing.
   const double lastFrame = view->GetRenderer()->GetLastRenderTimeInSeconds();
-  if (coarse && this->LastFrameInteractive && this->InteractiveFrameBudget > 0 && lastFrame > 0)
+  if (coarse && this->LastFrameInteractive && lastFrame > 0)
   {
     // What the cost model misses (the rays do not scale exactly with their number and samples):
     // the last interactive frame's time over the budget corrects the next one's sampling.
