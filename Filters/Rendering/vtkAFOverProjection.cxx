@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 vtkStandardNewMacro(vtkAFOverProjection);
 
@@ -436,6 +437,19 @@ int vtkAFOverProjection::RequestData(vtkInformation*, vtkInformationVector** inp
   {
     vtkErrorMacro("Over Projection: " << problem << ".");
     return 0;
+  }
+  // A radiograph integrates along the rays: a low-pass of the volume before the warp (the
+  // pyramid's antialiasing for slices coarser than the voxels) only blurs it, laterally too (at
+  // 2 mm slices on the head CT: 3.3 times the error of antialiasing off, Benchmarks.md).
+  const double sigma = job.Pyramid.AntialiasingSigma;
+  if (job.Params.Mode == af::CompositeMode::Additive && job.Record.HasVolume &&
+      sigma > 0.25 * job.Record.Volume.Spacing.minCoeff())
+  {
+    std::ostringstream why;
+    why << "the pyramid's antialiasing blurred the volume by " << sigma
+        << " mm before the warp, which only loses accuracy in an Additive line integral; set the "
+           "Perspective Pyramid's Antialiasing to Off for radiographs";
+    vtkAFWarningMacro("Over Projection", why.str());
   }
   // Composite (an abort leaves the output empty) and record how.
   vtkSmartPointer<vtkFloatArray> rendering = this->Composite(job, output);

@@ -69,8 +69,21 @@ otf.Points = [-200.0, 0.0, 0.5, 0.0, 300.0, 0.01, 0.5, 0.0, 2000.0, 0.2, 0.5, 0.
 additive = OverProjection(Input=pyramid, Mode="Additive", AdditiveOffset=1000.0)
 colour = OverProjection(Input=pyramid, Mode="Colour Opacity", ColorTransferFunction=ctf,
                         OpacityTransferFunction=otf, TableSize=4096)
+sigma = vtk_to_numpy(pyr.GetFieldData().GetArray("AntialiasingSigma"))[0]
+text = captured_messages(lambda: additive.UpdatePipeline())
 add_image, _ = image_of(additive)
 col_image, _ = image_of(colour)
+# A radiograph of a pyramid whose antialiasing blurred the volume (2 mm slices over 1 mm voxels):
+# told to turn it off, as it only loses accuracy there (Benchmarks.md); the same pyramid without
+# antialiasing, or composited over, is not.
+print("2 mm slices: the pyramid's antialiasing sigma %.3f mm" % sigma)
+checks.expect(sigma > 0.25 and "Antialiasing to Off for radiographs" in text,
+              "Additive over a low-passed pyramid warns to turn its antialiasing off (%s)" % text[:300])
+sharp = PerspectivePyramid(Input=localized, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, Antialiasing="Off")
+quiet = captured_messages(lambda: OverProjection(Input=sharp, Mode="Additive", AdditiveOffset=1000.0).UpdatePipeline())
+quiet += captured_messages(lambda: colour.UpdatePipeline())
+checks.expect("Antialiasing to Off" not in quiet,
+              "no such warning without the low-pass or for an over mode (%s)" % quiet[:300])
 c_obj, o_obj = ctf.GetClientSideObject(), otf.GetClientSideObject()
 rng = np.random.default_rng(2)
 worst_add, worst_col = 0.0, 0.0
