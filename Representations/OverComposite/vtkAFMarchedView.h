@@ -70,7 +70,7 @@ public:
   const std::vector<float>& Image() const { return this->Pixels; }
   const std::vector<float>& RayImage() const
   {
-    return this->Spread && this->Geometry.PixelStep <= 1 ? this->Pixels : this->Coarse;
+    return this->Geometry.PixelStep > 1 ? this->Coarse : this->Pixels; // (one ray a pixel at step 1)
   }
   /// Spread the last rendering's rays onto every view pixel, if that is not done yet.
   void SpreadOntoPixels();
