@@ -80,7 +80,8 @@ else ()
                   "scripts/install-deps.sh installs orthanc and orthanc-dicomweb")
 endif ()
 # The same pipeline on 1 and 2 MPI ranks of pvbatch (mpiexec from openmpi-bin): outputs and
-# screenshots identical, the second rank holding nothing.
+# screenshots identical, the second rank holding nothing. The factor reaches the scripts too: they
+# bound the processes they start.
 find_program(MPIEXEC_PROGRAM mpiexec)
 if (MPIEXEC_PROGRAM)
   add_test(NAME Python.MPIRanksGiveTheSameResults
@@ -88,7 +89,8 @@ if (MPIEXEC_PROGRAM)
       --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.MPIRanks"
       --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz")
   angiofusion_timeout(mpi_timeout 600)
-  set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT ${mpi_timeout} LABELS "pvpython;mpi")
+  set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT ${mpi_timeout} LABELS "pvpython;mpi"
+    ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
   # The same pipeline through a pvpython client of a pvserver on 127.0.0.1 that loaded the plugin
   # at start-up (the test starts it on a free port and it exits with its client).
   add_test(NAME Python.ClientServerGivesTheSameResults
@@ -96,7 +98,8 @@ if (MPIEXEC_PROGRAM)
       --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.ClientServer"
       --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" --client-server)
   angiofusion_timeout(client_server_timeout 600)
-  set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi")
+  set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi"
+    ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
 else ()
   message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
 endif ()

@@ -9,6 +9,7 @@ import os
 import shutil
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -29,6 +30,9 @@ if not mpiexec:
     sys.exit("mpiexec is missing: scripts/install-deps.sh installs openmpi-bin")
 
 failures = []
+# A sanitizer build runs every process many times slower (scripts/sanitize.sh sets the factor).
+factor = float(os.environ.get("ANGIOFUSION_TEST_TIMEOUT_FACTOR", "1") or "1")
+limit = 400 * factor
 
 
 def expect(condition, message):
@@ -49,7 +53,7 @@ def run(ranks):
     # pvpython is itself an MPI singleton: its OpenMPI variables would make mpiexec's ranks join it.
     environment = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
     environment["OMPI_MCA_mpi_yield_when_idle"] = "1"
-    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=400,
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=limit,
                             env=environment)
     print("%d rank(s): exit %d in %.1f s" % (ranks, result.returncode, time.time() - start))
     errors = [line for line in result.stdout.splitlines() if "ERROR" in line or "Traceback" in line]
@@ -75,25 +79,38 @@ def run_client_server():
     environment["PV_PLUGIN_PATH"] = os.path.dirname(os.path.abspath(args.plugin))
     server = subprocess.Popen(["pvserver", "--server-port=%d" % port, "--disable-further-connections"],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=environment)
+    # The server says when it listens. Probing its port instead would be its one connection: with
+    # --disable-further-connections a probe that came first leaves the real client nothing.
+    server_lines, listening = [], threading.Event()
+
+    def drain():
+        for line in server.stdout:
+            server_lines.append(line)
+            if "Accepting connection" in line:
+                listening.set()
+        listening.set()  # it exited: nothing more to wait for
+
+    threading.Thread(target=drain, daemon=True).start()
     try:
-        for _ in range(600):  # until it listens (at most 120 s: a sanitizer build starts slowly)
-            time.sleep(0.2)
-            import socket
-            with socket.socket() as probe:
-                if probe.connect_ex(("127.0.0.1", port)) == 0:
-                    break
+        if not listening.wait(timeout=120 * factor) or server.poll() is not None:
+            expect(False, "client-server: pvserver did not listen on port %d (exit %s):\n%s"
+                   % (port, server.poll(), "".join(server_lines)[-4000:]))
+            return out
         environment.pop("PV_PLUGIN_PATH")
         start = time.time()
         result = subprocess.run(["pvpython", worker, "--plugin", args.plugin, "--output", out, "--mri", args.mri,
                                  "--connect", str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                text=True, timeout=400, env=environment)
+                                text=True, timeout=limit, env=environment)
         print("client-server: exit %d in %.1f s" % (result.returncode, time.time() - start))
         errors = [line for line in result.stdout.splitlines() if "ERROR" in line or "Traceback" in line]
-        expect(result.returncode == 0 and not errors, "client-server: the pipeline runs without an error (exit %d): %s"
-               % (result.returncode, "\n".join(errors[:5]) or result.stdout[-2000:]))
+        # On failure the client's whole output (a traceback's last line says what went wrong) and
+        # the server's.
+        expect(result.returncode == 0 and not errors,
+               "client-server: the pipeline runs without an error (exit %d):\n%s\n--- pvserver:\n%s"
+               % (result.returncode, result.stdout[-6000:], "".join(server_lines)[-3000:]))
     finally:
         try:
-            server.wait(timeout=30)
+            server.wait(timeout=30 * factor)
         except subprocess.TimeoutExpired:
             server.kill()
             server.wait()
