@@ -56,6 +56,7 @@ private:
   // The row's rays (per unit depth, frame mm), segments and accumulators; pre-integration: the
   // front end of each pixel's segment (table index, I, J, matte weight).
   std::vector<Vec3> Direction;
+  std::vector<RayLighting> Lighting; ///< Shaded: each ray's, made once per row
   std::vector<double> Segment, Exponent, T, C, A;
   std::vector<double> FrontIndex, FrontIntegral, FrontColour, FrontWeight;
   int Active = 0;                         ///< pixels of the row not terminated yet
@@ -95,6 +96,10 @@ OverRows::OverRows(const float* samples, const PyramidGeometry& pyramid, const C
     this->Source.emplace(p.SourceGradient, p.SourceGrid);
   }
   this->Direction.resize(this->W);
+  if (p.Mode == CompositeMode::Shaded)
+  {
+    this->Lighting.resize(this->W);
+  }
   for (std::vector<double>* buffer : { &this->Segment, &this->Exponent, &this->T, &this->A })
   {
     buffer->resize(this->W);
@@ -137,6 +142,10 @@ void OverRows::StartRow(int jj)
     this->Direction[ii] = this->Ray.Minv * Vec3(this->Pyramid.I0 + ii, v, 1.0);
     this->Segment[ii] = this->Ray.DepthStep * this->Direction[ii].norm();
     this->Exponent[ii] = this->Segment[ii] / this->P.Table.UnitDistance;
+    if (!this->Lighting.empty())
+    {
+      PrepareLighting(this->P, this->Direction[ii], this->Lighting[ii]);
+    }
     this->T[ii] = 1.0;
     this->A[ii] = this->C[3 * ii] = this->C[3 * ii + 1] = this->C[3 * ii + 2] = 0.0;
   }
@@ -352,7 +361,7 @@ void OverRows::Shade(int ii, int jj, int k, double& tau, double& shade) const
       : PyramidGradient(this->Samples, this->Pyramid, this->Ray, ii, jj,
                         std::min(k + 1, this->N - 1));
     g = front.squaredNorm() > g.squaredNorm() ? front : g;
-    shade *= Lighting(this->P, g, this->Direction[ii]);
+    shade *= af::Lighting(this->P, g, this->Lighting[ii]);
     return;
   }
   const double magnitude = g.norm();

@@ -115,10 +115,24 @@ struct CompositeParams
 };
 
 
+/// Shaded: what the lighting of a ray's samples shares, made once per ray: the unit vector towards
+/// the viewer and, for each light, the unit vectors towards it and halfway to the viewer.
+struct RayLighting
+{
+  Vec3 View = Vec3::Zero();
+  std::vector<Vec3> Towards, Half; ///< one each per light of CompositeParams::Lights
+};
+
+/// The lighting of a ray of direction `direction` (frame mm); `out` keeps its vectors' capacity.
+void PrepareLighting(const CompositeParams& params, const Vec3& direction, RayLighting& out);
+
 /// Shaded: the light a sample with gradient g (frame mm) on a ray of direction `direction` receives,
 /// ambient + for each light diffuse |N.L| + specular |N.H|^n (N = g / |g|, two-sided; the light at
 /// the viewer along -direction); ambient + diffuse where g is zero (no surface).
 double Lighting(const CompositeParams& params, const Vec3& g, const Vec3& direction);
+/// The same light, with the ray's lighting prepared (PrepareLighting of its direction): the same
+/// value to the last bit.
+double Lighting(const CompositeParams& params, const Vec3& g, const RayLighting& ray);
 
 /// "" when the parameters can be used, else what to fix (empty or unequal table arrays, a
 /// non-finite or empty range, opacities outside 0..1, no light for Shaded, a bad matte).
