@@ -15,6 +15,7 @@ angiofusion_add_core(afRendering
     afRayMarching.cxx
     afBrickMap.cxx
     afShading.cxx
+    afShadedLanes.cxx
   PUBLIC afResample afCommon
   TESTS
     Testing/TestPerspectivePyramid.cxx

@@ -93,6 +93,23 @@ float InterpolateBricked(const BrickMap& bricks, const int f[3], const double x[
   return nearer + tz * (farther - nearer);
 }
 
+void InterpolateBrickedGradient(const BrickMap& bricks, const int f[3], const double x[3],
+                                double out[3])
+{
+  const double tx = x[0] - f[0], ty = x[1] - f[1], tz = x[2] - f[2];
+  constexpr std::size_t sy = 3 * BrickMap::Stored, sz = sy * BrickMap::Stored;
+  const float* p = bricks.Gradients.data() + 3 * bricks.At(f);
+  for (int c = 0; c < 3; ++c)
+  {
+    const double a = p[c] + tx * (p[3 + c] - p[c]);
+    const double b = p[sy + c] + tx * (p[sy + 3 + c] - p[sy + c]);
+    const double d = p[sz + c] + tx * (p[sz + 3 + c] - p[sz + c]);
+    const double e = p[sz + sy + c] + tx * (p[sz + sy + 3 + c] - p[sz + sy + c]);
+    const double nearer = a + ty * (b - a), farther = d + ty * (e - d);
+    out[c] = nearer + tz * (farther - nearer);
+  }
+}
+
 bool BrickedVectorKernel(const BrickMap& bricks)
 {
 #ifdef AF_BRICK_AVX2
@@ -215,7 +232,9 @@ void AddBrickedGradients(BrickMap& map, const float* gradient, const GridGeometr
   const int n[3] = { volume.Dimensions[0], volume.Dimensions[1], volume.Dimensions[2] };
   constexpr int S = BrickMap::Stored;
   const std::size_t count = static_cast<std::size_t>(map.Bricks[0]) * map.Bricks[1] * map.Bricks[2];
-  map.Gradients.resize(3 * count * S * S * S);
+  // One float more: the Shaded kernel (afShadedLanes) reads four floats for a tap's three
+  // components.
+  map.Gradients.assign(3 * count * S * S * S + 1, 0.0f);
   float* out = map.Gradients.data();
   for (int bz = 0; bz < map.Bricks[2]; ++bz)
     for (int by = 0; by < map.Bricks[1]; ++by)

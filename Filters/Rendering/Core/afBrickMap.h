@@ -71,4 +71,9 @@ void InterpolateBricked8(const BrickMap& bricks, const double row[3], const doub
 /// from.
 void AddBrickedGradients(BrickMap& map, const float* gradient, const GridGeometry& volume);
 
+/// The gradient (per index step, as stored) of an interior sample at continuous index x (its
+/// floors f, all in [0, n - 2]) from the bricked gradients, trilinear in double: out[0 .. 2].
+void InterpolateBrickedGradient(const BrickMap& bricks, const int f[3], const double x[3],
+                                double out[3]);
+
 } // namespace af

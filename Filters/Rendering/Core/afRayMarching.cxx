@@ -69,6 +69,7 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     this->Maps[k] = SliceIndexMap(volume, pyramid, k);
   }
   this->Minv = pyramid.P.leftCols<3>().inverse();
+  this->Source = -this->Minv * pyramid.P.col(3);
   this->Vector = BrickedVectorKernel(bricks);
   this->Empty.assign(bricks.Minimum.size(), 0);
   if (p.Mode == CompositeMode::Additive)
@@ -82,6 +83,23 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     this->GradientFromIndex =
       (p.SourceGrid.Spacing.cwiseInverse().asDiagonal() * p.SourceGrid.Direction.inverse())
         .transpose();
+    ShadedLighting& l = this->LanesLighting;
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        l.Matrix[3 * r + c] = static_cast<float>(this->GradientFromIndex(r, c));
+      }
+    }
+    l.Ambient = static_cast<float>(p.Ambient);
+    l.Diffuse = static_cast<float>(p.Diffuse);
+    l.Specular = static_cast<float>(p.Specular);
+    l.SpecularPower = p.SpecularPower;
+    for (const CompositeLight& light : p.Lights)
+    {
+      l.Intensity.push_back(static_cast<float>(light.Intensity));
+    }
+    this->LanesVector = this->Vector && ShadedLanesVector(bricks);
   }
   this->Packed = tables.Packed.data();
   this->Entries = table.Entries();
@@ -125,6 +143,7 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
 void RayMarch::UseVectorKernel(bool on)
 {
   this->Vector = on && BrickedVectorKernel(this->Bricks);
+  this->LanesVector = this->Vector && ShadedLanesVector(this->Bricks);
 }
 
 double RayMarch::EmptyBrickShare() const
@@ -316,7 +335,7 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
   }
 }
 
-Vec3 RayMarch::GradientAt(const double x[3], const Vec3& X) const
+Vec3 RayMarch::GradientAt(const double x[3], double z, const Vec3& direction) const
 {
   const GridGeometry& g = this->Volume;
   const bool bricked = !this->Bricks.Gradients.empty() && x[0] >= 0.0 && x[1] >= 0.0 &&
@@ -324,31 +343,23 @@ Vec3 RayMarch::GradientAt(const double x[3], const Vec3& X) const
     x[2] < g.Dimensions[2] - 1;
   if (!bricked)
   {
-    return this->Gradients->At(X);
+    return this->Gradients->At(this->Source + z * direction);
   }
   // Trilinear in double, as the field interpolates (the choice between the sample's and the
   // front's gradient must not flip on rounding).
   const int f[3] = { static_cast<int>(x[0]), static_cast<int>(x[1]), static_cast<int>(x[2]) };
-  const double tx = x[0] - f[0], ty = x[1] - f[1], tz = x[2] - f[2];
-  constexpr std::size_t sy = 3 * BrickMap::Stored, sz = sy * BrickMap::Stored;
-  const float* p = this->Bricks.Gradients.data() + 3 * this->Bricks.At(f);
   double index[3];
-  for (int c = 0; c < 3; ++c)
-  {
-    const double a = p[c] + tx * (p[3 + c] - p[c]);
-    const double b = p[sy + c] + tx * (p[sy + 3 + c] - p[sy + c]);
-    const double d = p[sz + c] + tx * (p[sz + 3 + c] - p[sz + c]);
-    const double e = p[sz + sy + c] + tx * (p[sz + sy + 3 + c] - p[sz + sy + c]);
-    const double nearer = a + ty * (b - a), farther = d + ty * (e - d);
-    index[c] = nearer + tz * (farther - nearer);
-  }
+  InterpolateBrickedGradient(this->Bricks, f, x, index);
   return this->GradientFromIndex * Vec3(index[0], index[1], index[2]);
 }
 
-int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, float* live,
-                         double* T, double* C, double* A) const
+int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values,
+                         const Scratch& rays, float* live, double* T, double* C, double* A) const
 {
-  // The general compositing's Shaded arithmetic (afOverCompositing.cxx), sample by sample.
+  // The general compositing's Shaded arithmetic (afCompositeRows.cxx), eight neighbouring rays at
+  // a time: their light in single precision from the bricked gradients (ShadeLanes), in double
+  // from the gradient field where a sample lies at the volume's edge or the two gradients of a
+  // sample are too close to call in single precision.
   const PyramidGeometry& pyramid = this->Pyramid;
   const CompositeParams& p = this->Composite;
   const TransferTable& table = p.Table;
@@ -356,57 +367,102 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
   const int entries = table.Entries(), tw = i1 - i0;
   const double scale = (entries - 1) / (table.Maximum - table.Minimum);
   const double z = pyramid.Depth(k), step = pyramid.DepthStep();
-  const Vec3 source = -this->Minv * pyramid.P.col(3);
+  const Mat4& m = this->Maps[k];
+  const GridGeometry& g = this->Volume;
+  const bool bricks = !this->Bricks.Gradients.empty();
+  const auto interior = [&](const double x[3])
+  {
+    return bricks && x[0] >= 0.0 && x[1] >= 0.0 && x[2] >= 0.0 && x[0] < g.Dimensions[0] - 1 &&
+      x[1] < g.Dimensions[1] - 1 && x[2] < g.Dimensions[2] - 1;
+  };
+  constexpr int Width = ShadedLanes::Width;
+  ShadedLanes lanes;
+  lanes.Stride = rays.Direction.size();
   int terminated = 0;
   for (int jj = j0; jj < j1; ++jj)
   {
-    for (int ii = i0; ii < i1; ++ii)
+    const double row[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1),
+                            m(2, 3) + jj * m(2, 1) };
+    for (int g0 = i0; g0 < i1; g0 += Width)
     {
-      const int at = (jj - j0) * tw + ii - i0;
-      if (!(live[at] > 0.0f))
+      const int first = (jj - j0) * tw + g0 - i0;
+      lanes.Lanes = std::min(Width, i1 - g0);
+      // Which lanes add to their pixel, their table entries, and where their gradients lie.
+      int e[Width];
+      double f[Width], tau[Width];
+      bool shade[Width];
+      bool* fast = lanes.Fast;
+      bool any = false, anyFast = false;
+      for (int q = 0; q < lanes.Lanes; ++q)
+      {
+        const int at = first + q;
+        shade[q] = fast[q] = false;
+        if (!(live[at] > 0.0f))
+        {
+          continue;
+        }
+        const double t = std::clamp((values[at] - table.Minimum) * scale, 0.0, entries - 1.0);
+        e[q] = std::min(static_cast<int>(t), entries - 2);
+        f[q] = t - e[q];
+        tau[q] = (1.0 - f[q]) * extinction[e[q]] + f[q] * extinction[e[q] + 1];
+        if (!(tau[q] > 0.0))
+        {
+          continue;
+        }
+        shade[q] = any = true;
+        // The sample and its segment's front end, half a slice nearer: the index is affine along
+        // the ray, so the front's is half a slice's index step nearer.
+        const std::array<double, 3>& front = rays.Front[at];
+        double* x = lanes.Point[q][0];
+        double* xf = lanes.Point[q][1];
+        for (int a = 0; a < 3; ++a)
+        {
+          x[a] = row[a] + (g0 + q) * m(a, 0);
+          xf[a] = x[a] + front[a];
+        }
+        fast[q] = interior(x) && interior(xf);
+        anyFast = anyFast || fast[q];
+      }
+      if (!any)
       {
         continue;
       }
-      const double t = std::clamp((values[at] - table.Minimum) * scale, 0.0, entries - 1.0);
-      const int e = std::min(static_cast<int>(t), entries - 2);
-      const double f = t - e;
-      const double tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
-      if (!(tau > 0.0))
+      if (anyFast)
       {
-        continue;
+        lanes.Lit = rays.Lit.data() + first;
+        ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
       }
-      const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
-      // The stronger gradient of the sample and of its segment's front end (half a slice nearer):
-      // the index is affine along the ray, so the front's is half a slice's index step nearer.
-      const Mat4& m = this->Maps[k];
-      const Mat4& nearest = this->Maps[pyramid.Slices - 1];
-      const Mat4& farthest = this->Maps[0];
-      double x[3], xf[3];
-      for (int a = 0; a < 3; ++a)
+      for (int q = 0; q < lanes.Lanes; ++q)
       {
-        x[a] = (m(a, 3) + jj * m(a, 1)) + ii * m(a, 0);
-        const double xn = (nearest(a, 3) + jj * nearest(a, 1)) + ii * nearest(a, 0);
-        const double xo = (farthest(a, 3) + jj * farthest(a, 1)) + ii * farthest(a, 0);
-        xf[a] = x[a] + 0.5 * (xn - xo) / (pyramid.Slices - 1);
-      }
-      Vec3 g = this->GradientAt(x, source + z * direction);
-      const Vec3 front = this->GradientAt(xf, source + (z - 0.5 * step) * direction);
-      g = front.squaredNorm() > g.squaredNorm() ? front : g;
-      const double light = Lighting(p, g, direction);
-      const double segment = step * direction.norm() / table.UnitDistance;
-      const double a = 1.0 - std::exp(static_cast<float>(-tau * segment));
-      const double weight = T[at] * a;
-      for (int c = 0; c < 3; ++c)
-      {
-        const double colour = (1.0 - f) * table.Colour[3 * e + c] + f * table.Colour[3 * e + 3 + c];
-        C[3 * at + c] += weight * light * colour;
-      }
-      A[at] += weight;
-      T[at] *= 1.0 - a;
-      if (T[at] < p.TerminationTransmittance)
-      {
-        live[at] = 0.0f;
-        ++terminated;
+        if (!shade[q])
+        {
+          continue;
+        }
+        const int at = first + q;
+        double light = lanes.Light[q];
+        if (!fast[q] || lanes.Tie[q])
+        {
+          const Vec3& direction = rays.Direction[at];
+          Vec3 gradient = this->GradientAt(lanes.Point[q][0], z, direction);
+          const Vec3 atFront = this->GradientAt(lanes.Point[q][1], z - 0.5 * step, direction);
+          gradient = atFront.squaredNorm() > gradient.squaredNorm() ? atFront : gradient;
+          light = Lighting(p, gradient, rays.Lighting[at]);
+        }
+        const double a = 1.0 - std::exp(static_cast<float>(-tau[q] * rays.Segment[at]));
+        const double weight = T[at] * a;
+        for (int c = 0; c < 3; ++c)
+        {
+          const double colour =
+            (1.0 - f[q]) * table.Colour[3 * e[q] + c] + f[q] * table.Colour[3 * e[q] + 3 + c];
+          C[3 * at + c] += weight * light * colour;
+        }
+        A[at] += weight;
+        T[at] *= 1.0 - a;
+        if (T[at] < p.TerminationTransmittance)
+        {
+          live[at] = 0.0f;
+          ++terminated;
+        }
       }
     }
   }
@@ -414,9 +470,10 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
 }
 
 template <bool Shaded>
-void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, float* image,
+void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* image,
                     std::size_t& samples) const
 {
+  std::vector<float>& row = scratch.Row;
   const PyramidGeometry& pyramid = this->Pyramid;
   const CompositeParams& p = this->Composite;
   const GridGeometry& g = this->Volume;
@@ -439,6 +496,37 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
     shadedA[TileWidth * TileHeight];
   if (Shaded)
   {
+    // Each ray's constants: direction, segment, lighting, and the index step to its segments'
+    // front ends (half the index step between the nearest and the farthest slice per slice).
+    const Mat4& nearest = this->Maps[n - 1];
+    const Mat4& farthest = this->Maps[0];
+    for (int jj = j0; jj < j1; ++jj)
+    {
+      for (int ii = i0; ii < i1; ++ii)
+      {
+        const int at = (jj - j0) * tw + ii - i0;
+        const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
+        scratch.Direction[at] = direction;
+        scratch.Segment[at] = pyramid.DepthStep() * direction.norm() / p.Table.UnitDistance;
+        RayLighting& lighting = scratch.Lighting[at];
+        PrepareLighting(p, direction, lighting);
+        const std::size_t stride = scratch.Direction.size();
+        for (std::size_t l = 0; l < lighting.Towards.size(); ++l)
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            scratch.Lit[(6 * l + c) * stride + at] = static_cast<float>(lighting.Towards[l](c));
+            scratch.Lit[(6 * l + 3 + c) * stride + at] = static_cast<float>(lighting.Half[l](c));
+          }
+        }
+        for (int a = 0; a < 3; ++a)
+        {
+          const double xn = (nearest(a, 3) + jj * nearest(a, 1)) + ii * nearest(a, 0);
+          const double xo = (farthest(a, 3) + jj * farthest(a, 1)) + ii * farthest(a, 0);
+          scratch.Front[at][a] = 0.5 * (xn - xo) / (n - 1);
+        }
+      }
+    }
     std::fill(shadedT, shadedT + count, 1.0);
     std::fill(shadedC, shadedC + 3 * count, 0.0);
     std::fill(shadedA, shadedA + count, 0.0);
@@ -491,7 +579,8 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
     }
     if (Shaded)
     {
-      active -= this->ShadeSlice(i0, i1, j0, j1, k, values, T, shadedT, shadedC, shadedA);
+      active -=
+        this->ShadeSlice(i0, i1, j0, j1, k, values, scratch, T, shadedT, shadedC, shadedA);
       continue;
     }
     for (int r = 0; r < th; ++r)
@@ -535,7 +624,8 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, flo
 std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 {
   const int w = this->Pyramid.Width();
-  std::vector<float> row(static_cast<std::size_t>(w));
+  Scratch scratch;
+  scratch.Row.resize(static_cast<std::size_t>(w));
   std::size_t samples = 0;
   if (this->Composite.Mode == CompositeMode::Additive)
   {
@@ -543,10 +633,19 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
     {
       for (int ii = 0; ii < w; ++ii)
       {
-        this->Ray(ii, jj, row, image + static_cast<std::size_t>(jj) * w + ii, samples);
+        this->Ray(ii, jj, scratch.Row, image + static_cast<std::size_t>(jj) * w + ii, samples);
       }
     }
     return samples;
+  }
+  if (this->Composite.Mode == CompositeMode::Shaded)
+  {
+    constexpr std::size_t rays = TileWidth * TileHeight;
+    scratch.Direction.resize(rays);
+    scratch.Front.resize(rays);
+    scratch.Lighting.resize(rays);
+    scratch.Segment.resize(rays);
+    scratch.Lit.resize(6 * this->Composite.Lights.size() * rays);
   }
   // Tiles of neighbouring rays march together: their samples on a slice share cache lines and
   // bricks, and the plain kernel composites a tile row at once.
@@ -557,12 +656,12 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
       if (this->Composite.Mode == CompositeMode::Shaded)
       {
         this->Tile<true>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight),
-                         row, image, samples);
+                         scratch, image, samples);
       }
       else
       {
         this->Tile<false>(i0, std::min(w, i0 + TileWidth), j0, std::min(rowEnd, j0 + TileHeight),
-                          row, image, samples);
+                          scratch, image, samples);
       }
     }
   }

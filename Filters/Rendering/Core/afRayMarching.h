@@ -34,6 +34,7 @@
 #include "afBrickMap.h"
 #include "afOverCompositing.h"
 #include "afPlainCompositing.h"
+#include "afShadedLanes.h"
 
 #include <array>
 #include <optional>
@@ -89,19 +90,32 @@ private:
                        float* values, std::size_t& samples) const;
   void BorderSamples(int i0, int i1, int j0, int j1, int k, const float* T, float termination,
                      std::vector<float>& row, float* values, std::size_t& samples) const;
+  /// What a thread's tiles reuse: a slice row for the general resampler at the volume's border,
+  /// and for Shaded each ray's constants.
+  struct Scratch
+  {
+    std::vector<float> Row;
+    std::vector<Vec3> Direction;          ///< per unit depth, frame mm
+    std::vector<std::array<double, 3>> Front; ///< index step from a sample to its segment's front
+    std::vector<RayLighting> Lighting;
+    std::vector<double> Segment; ///< in units of the table's unit distance
+    /// The rays' light vectors in single precision, as ShadedLanes::Lit reads them (stride: the
+    /// tile's rays).
+    std::vector<float> Lit;
+  };
   /// One ray of the Additive mode (every slice counts).
   void Ray(int i, int j, std::vector<float>& row, float* out, std::size_t& samples) const;
   /// Pixels [i0, i1) x [j0, j1) (at most TileWidth x TileHeight) marched together, slice by slice,
   /// with the plain kernel: a slice is skipped for the whole tile where its samples all lie outside
   /// the volume (the fill transparent) or in empty bricks, and the tile stops once every ray has.
   template <bool Shaded>
-  void Tile(int i0, int i1, int j0, int j1, std::vector<float>& row, float* image,
+  void Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* image,
             std::size_t& samples) const;
   /// Shaded: composite a tile's samples on slice k (`values`) with the general compositing's
-  /// arithmetic (double accumulators T, C, A; `live` is 1 while a ray has not terminated).
-  /// Returns how many rays terminated.
-  int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, float* live, double* T,
-                 double* C, double* A) const;
+  /// arithmetic (double accumulators T, C, A; `live` is 1 while a ray has not terminated), the
+  /// rays' constants in `rays`. Returns how many rays terminated.
+  int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, const Scratch& rays,
+                 float* live, double* T, double* C, double* A) const;
   static constexpr int TileWidth = 16, TileHeight = 8;
 
   const float* Voxels;
@@ -113,9 +127,13 @@ private:
   const CompositeTables& Tables;
   std::optional<VolumeGradientField> Gradients; ///< Shaded: the volume's own gradients
   Mat3 GradientFromIndex;                       ///< A^T, A the volume's index-from-physical map
-  /// The gradient (frame mm) at continuous index x: from the bricked gradients where x is
-  /// interior and they are there, else the field's own interpolation at X.
-  Vec3 GradientAt(const double x[3], const Vec3& X) const;
+  ShadedLighting LanesLighting; ///< Shaded: GradientFromIndex and the lights in single precision
+  bool LanesVector = false;     ///< Shaded: eight samples' light at once by the AVX2 kernel
+  Vec3 Source; ///< the X-ray source (frame mm)
+  /// The gradient (frame mm) at continuous index x, depth z along the ray of `direction`: from the
+  /// bricked gradients where x is interior and they are there, else the field's own interpolation
+  /// at the point.
+  Vec3 GradientAt(const double x[3], double z, const Vec3& direction) const;
   std::vector<Mat4> Maps; ///< SliceIndexMap of each slice
   Mat3 Minv;
   // The plain kernel's table and where its extinction is zero.

@@ -232,6 +232,17 @@ TEST(RayMarching, GivesTheSameImageWithTheVectorAndTheScalarKernel)
     const std::vector<float> scalar = March(head, pyramid, pp, p, 3, nullptr, false);
     EXPECT_EQ(LargestDifference(vector, scalar), 0.0) << af::CompositeModeName(mode);
   }
+  // Shaded, its gradients read from the bricks by the vector kernel or the scalar one.
+  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
+  af::CompositeParams p = CtParams(af::CompositeMode::Shaded);
+  p.SourceGradient = gradients.data();
+  p.SourceGrid = head.Grid;
+  p.Specular = 0.4;
+  const std::vector<float> vector = March(head, pyramid, pp, p, 3, nullptr, true, &gradients);
+  const std::vector<float> scalar = March(head, pyramid, pp, p, 3, nullptr, false, &gradients);
+  EXPECT_EQ(LargestDifference(vector, scalar), 0.0) << "Shaded";
+  EXPECT_GT(*std::max_element(vector.begin(), vector.end()), 0.3f);
 }
 
 TEST(RayMarching, SkipsNothingItShouldNotWhenTheTableHasATransparentGap)
@@ -330,6 +341,158 @@ TEST(BrickMap, HoldsTheRangeAndTheValuesOfEveryTapItsSamplesRead)
       EXPECT_EQ(map.Voxels[map.At(f) + (c & 1) + S * (c >> 1 & 1) + S * S * (c >> 2 & 1)], v);
     }
   }
+}
+
+TEST(BrickMap, GradientsFromTheBricksAreTheFieldsTrilinearGradients)
+{
+  // At random interior points, up to the last cell of every axis: the bricked gradient is the
+  // trilinear interpolation of the stored gradients, computed here from the volume's own layout.
+  const Head head = MakeHead(13);
+  af::BrickMap map = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
+  af::AddBrickedGradients(map, gradients.data(), head.Grid);
+  const auto& n = head.Grid.Dimensions;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 4000; ++trial)
+  {
+    double x[3];
+    int f[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      // Every tenth point in the last cell along this axis.
+      x[a] = trial % 10 == a ? n[a] - 2 + 0.999 * unit(rng) : (n[a] - 1) * unit(rng) * 0.9999;
+      f[a] = static_cast<int>(x[a]);
+    }
+    double scalar[3];
+    af::InterpolateBrickedGradient(map, f, x, scalar);
+    for (int c = 0; c < 3; ++c)
+    {
+      double expected = 0.0, largest = 0.0;
+      for (int corner = 0; corner < 8; ++corner)
+      {
+        double weight = 1.0;
+        int v[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          const int up = corner >> a & 1;
+          v[a] = f[a] + up;
+          weight *= up ? x[a] - f[a] : 1.0 - (x[a] - f[a]);
+        }
+        const float tap =
+          gradients[3 * ((static_cast<std::size_t>(v[2]) * n[1] + v[1]) * n[0] + v[0]) + c];
+        expected += weight * tap;
+        largest = std::max(largest, std::abs(static_cast<double>(tap)));
+      }
+      // The kernel differences neighbouring taps in single precision.
+      EXPECT_NEAR(scalar[c], expected, 1e-6 * (1.0 + largest));
+    }
+  }
+}
+
+TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
+{
+  // Random samples of the head on a turned grid, lit by a light at the viewer and one from the
+  // side with a specular term: the single-precision light is the double-precision one (the
+  // stronger of the two gradients, then Lighting) within a few parts in 10^6, except where the
+  // lanes say the choice was too close to call; the AVX2 kernel gives the scalar one's bits.
+  const Head head = MakeHead(14, Vec3(800.0, -300.0, 1200.0));
+  af::BrickMap map = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
+  af::AddBrickedGradients(map, gradients.data(), head.Grid);
+  af::CompositeParams p = CtParams(af::CompositeMode::Shaded);
+  p.Specular = 0.3;
+  af::CompositeLight side;
+  side.AtViewer = false;
+  side.Direction = Vec3(1, -2, 0.5);
+  side.Intensity = 0.6;
+  p.Lights.push_back(side);
+  const af::Mat3 fromIndex =
+    (head.Grid.Spacing.cwiseInverse().asDiagonal() * head.Grid.Direction.inverse()).transpose();
+  af::ShadedLighting lighting;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      lighting.Matrix[3 * r + c] = static_cast<float>(fromIndex(r, c));
+  lighting.Ambient = static_cast<float>(p.Ambient);
+  lighting.Diffuse = static_cast<float>(p.Diffuse);
+  lighting.Specular = static_cast<float>(p.Specular);
+  lighting.SpecularPower = p.SpecularPower;
+  for (const af::CompositeLight& l : p.Lights)
+    lighting.Intensity.push_back(static_cast<float>(l.Intensity));
+
+  constexpr int W = af::ShadedLanes::Width;
+  const auto& n = head.Grid.Dimensions;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<float> lit(6 * p.Lights.size() * W);
+  int compared = 0, ties = 0;
+  for (int group = 0; group < 400; ++group)
+  {
+    af::ShadedLanes lanes, scalar;
+    std::vector<af::RayLighting> rays(W);
+    for (int q = 0; q < W; ++q)
+    {
+      const Vec3 direction(unit(rng) - 0.5, unit(rng) - 0.5, 1.0 + unit(rng));
+      af::PrepareLighting(p, direction, rays[q]);
+      for (std::size_t l = 0; l < p.Lights.size(); ++l)
+        for (int c = 0; c < 3; ++c)
+        {
+          lit[(6 * l + c) * W + q] = static_cast<float>(rays[q].Towards[l](c));
+          lit[(6 * l + 3 + c) * W + q] = static_cast<float>(rays[q].Half[l](c));
+        }
+      for (int a = 0; a < 3; ++a)
+      {
+        lanes.Point[q][0][a] = 1.0 + (n[a] - 3.0) * unit(rng);
+        // Every fifth group's front end is the sample itself: equal strengths, a tie.
+        lanes.Point[q][1][a] =
+          group % 5 == 0 ? lanes.Point[q][0][a] : lanes.Point[q][0][a] + 0.6 * (unit(rng) - 0.5);
+      }
+      lanes.Fast[q] = q != 5 || group % 2 == 0; // some lanes are not shaded here
+    }
+    lanes.Lit = lit.data();
+    lanes.Stride = W;
+    scalar = lanes;
+    af::ShadeLanes(map, lighting, lanes, af::ShadedLanesVector(map));
+    af::ShadeLanes(map, lighting, scalar, false);
+    for (int q = 0; q < W; ++q)
+    {
+      if (!lanes.Fast[q])
+        continue;
+      EXPECT_EQ(lanes.Light[q], scalar.Light[q]);
+      EXPECT_EQ(lanes.Tie[q], scalar.Tie[q]);
+      // The front end at the sample: a tie, unless both gradients are zero (the air around the
+      // head is uniform here), which is no tie.
+      const double* x = lanes.Point[q][0];
+      const int f0[3] = { int(x[0]), int(x[1]), int(x[2]) };
+      double at[3];
+      af::InterpolateBrickedGradient(map, f0, x, at);
+      const bool zero = at[0] == 0.0 && at[1] == 0.0 && at[2] == 0.0;
+      if (group % 5 == 0)
+        EXPECT_EQ(lanes.Tie[q], !zero);
+      if (lanes.Tie[q])
+      {
+        ++ties;
+        continue;
+      }
+      Vec3 g[2];
+      for (int s = 0; s < 2; ++s)
+      {
+        const double* x = lanes.Point[q][s];
+        const int f[3] = { int(x[0]), int(x[1]), int(x[2]) };
+        double index[3];
+        af::InterpolateBrickedGradient(map, f, x, index);
+        g[s] = fromIndex * Vec3(index[0], index[1], index[2]);
+      }
+      const Vec3 stronger = g[1].squaredNorm() > g[0].squaredNorm() ? g[1] : g[0];
+      const double expected = af::Lighting(p, stronger, rays[q]);
+      EXPECT_NEAR(lanes.Light[q], expected, 5e-6 * expected);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1500);
+  EXPECT_GT(ties, 200);
 }
 
 TEST(BrickMap, TheWarpReadsTheSameSamplesFromTheBricks)

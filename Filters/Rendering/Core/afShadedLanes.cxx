@@ -1,0 +1,300 @@
+#include "afShadedLanes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define AF_SHADED_AVX2 1
+#include <immintrin.h>
+#endif
+
+namespace af
+{
+namespace
+{
+/// A gradient's taps: the next voxel along x, y, z is 3, Sy, Sz floats further.
+constexpr std::size_t Sy = 3 * BrickMap::Stored, Sz = Sy * BrickMap::Stored;
+/// Strengths (squared norms) closer than this, relative, may be ordered differently in double.
+constexpr float TieTolerance = 1e-4f;
+
+/// The physical gradient at one point's taps, trilinear (InterpolateBricked's order of sums), then
+/// the matrix; and its strength.
+void PhysicalGradient(const float* gradients, const float m[9], std::size_t base, const float t[3],
+                      float g[3], float& strength)
+{
+  float index[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    const float* p = gradients + base + c;
+    const float a = p[0] + t[0] * (p[3] - p[0]);
+    const float b = p[Sy] + t[0] * (p[Sy + 3] - p[Sy]);
+    const float d = p[Sz] + t[0] * (p[Sz + 3] - p[Sz]);
+    const float e = p[Sz + Sy] + t[0] * (p[Sz + Sy + 3] - p[Sz + Sy]);
+    const float nearer = a + t[1] * (b - a), farther = d + t[1] * (e - d);
+    index[c] = nearer + t[2] * (farther - nearer);
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    g[r] = (m[3 * r] * index[0] + m[3 * r + 1] * index[1]) + m[3 * r + 2] * index[2];
+  }
+  strength = (g[0] * g[0] + g[1] * g[1]) + g[2] * g[2];
+}
+
+/// Which of the two is stronger, and whether that is too close to call (std::max's NaN rules). Two
+/// zero gradients (a uniform region) are no tie: either gives no surface.
+bool Choose(const float strength[2], int& chosen)
+{
+  chosen = strength[1] > strength[0] ? 1 : 0;
+  const float larger = std::max(strength[0], strength[1]);
+  return std::abs(strength[1] - strength[0]) <= TieTolerance * larger && larger > 0.0f;
+}
+
+/// Where lane q's two points read their gradients (3 BrickMap::At of their floors) and their
+/// index fractions.
+inline void Taps(const BrickMap& bricks, const ShadedLanes& lanes, int q, std::size_t base[2],
+                 float t[2][3])
+{
+  for (int s = 0; s < 2; ++s)
+  {
+    const double* x = lanes.Point[q][s];
+    const int floors[3] = { static_cast<int>(x[0]), static_cast<int>(x[1]),
+                            static_cast<int>(x[2]) };
+    base[s] = 3 * bricks.At(floors);
+    for (int a = 0; a < 3; ++a)
+    {
+      t[s][a] = static_cast<float>(x[a] - floors[a]);
+    }
+  }
+}
+
+void ScalarLanes(const BrickMap& bricks, const ShadedLighting& l, ShadedLanes& lanes)
+{
+  float gradient[3][ShadedLanes::Width], strength[ShadedLanes::Width];
+  for (int q = 0; q < lanes.Lanes; ++q)
+  {
+    strength[q] = 0.0f; // lanes not Fast: no surface
+    gradient[0][q] = gradient[1][q] = gradient[2][q] = 0.0f;
+    lanes.Tie[q] = false;
+    if (!lanes.Fast[q])
+    {
+      continue;
+    }
+    std::size_t base[2];
+    float t[2][3], g[2][3], strengths[2];
+    Taps(bricks, lanes, q, base, t);
+    for (int s = 0; s < 2; ++s)
+    {
+      PhysicalGradient(bricks.Gradients.data(), l.Matrix, base[s], t[s], g[s], strengths[s]);
+    }
+    int chosen = 0;
+    lanes.Tie[q] = Choose(strengths, chosen);
+    for (int c = 0; c < 3; ++c)
+    {
+      gradient[c][q] = g[chosen][c];
+    }
+    strength[q] = strengths[chosen];
+  }
+  for (int q = 0; q < lanes.Lanes; ++q)
+  {
+    const float magnitude = std::sqrt(strength[q]);
+    if (!(magnitude > 0.0f))
+    {
+      lanes.Light[q] = l.Ambient + l.Diffuse; // no surface: lit as if facing the light
+      continue;
+    }
+    const float normal[3] = { gradient[0][q] / magnitude, gradient[1][q] / magnitude,
+                              gradient[2][q] / magnitude };
+    const std::size_t stride = lanes.Stride;
+    float light = l.Ambient;
+    for (std::size_t i = 0; i < l.Intensity.size(); ++i)
+    {
+      const float* L = lanes.Lit + 6 * i * stride + q;
+      const float* H = L + 3 * stride;
+      float term =
+        l.Diffuse * std::abs((normal[0] * L[0] + normal[1] * L[stride]) + normal[2] * L[2 * stride]);
+      if (l.Specular > 0.0f)
+      {
+        const float h =
+          std::abs((normal[0] * H[0] + normal[1] * H[stride]) + normal[2] * H[2 * stride]);
+        term = term +
+          l.Specular * static_cast<float>(std::pow(static_cast<double>(h), l.SpecularPower));
+      }
+      light = light + l.Intensity[i] * term;
+    }
+    lanes.Light[q] = light;
+  }
+}
+
+#ifdef AF_SHADED_AVX2
+/// lo + t (hi - lo), as the scalar code computes it.
+__attribute__((target("avx2"))) inline __m256 Lerp(__m256 lo, __m256 hi, __m256 t)
+{
+  return _mm256_add_ps(lo, _mm256_mul_ps(t, _mm256_sub_ps(hi, lo)));
+}
+
+/// Row o of both points' taps lerped along x: the sample's three components in the low half, the
+/// front's in the high half (lane 3 of each half is the next voxel's, unused).
+__attribute__((target("avx2"))) inline __m256 Row(const float* p0, const float* p1, std::size_t o,
+                                                  __m256 tx)
+{
+  return Lerp(_mm256_loadu2_m128(p1 + o, p0 + o), _mm256_loadu2_m128(p1 + o + 3, p0 + o + 3), tx);
+}
+
+__attribute__((target("avx2"))) inline __m256 Halves(float low, float high)
+{
+  return _mm256_setr_m128(_mm_set1_ps(low), _mm_set1_ps(high));
+}
+
+/// The stronger of the two points' gradients (lanes 0 to 2) and its strength (lane 3), by Choose's
+/// rule; returns the tie.
+__attribute__((target("avx2"))) inline bool VectorPair(const float* gradients, const float m[9],
+                                                       const std::size_t base[2],
+                                                       const float t[2][3],
+                                                       __m128& chosenAndStrength)
+{
+  const float* p0 = gradients + base[0];
+  const float* p1 = gradients + base[1];
+  const __m256 tx = Halves(t[0][0], t[1][0]);
+  const __m256 ty = Halves(t[0][1], t[1][1]);
+  const __m256 tz = Halves(t[0][2], t[1][2]);
+  const __m256 a = Row(p0, p1, 0, tx), b = Row(p0, p1, Sy, tx);
+  const __m256 d = Row(p0, p1, Sz, tx), e = Row(p0, p1, Sz + Sy, tx);
+  const __m256 index = Lerp(Lerp(a, b, ty), Lerp(d, e, ty), tz);
+  // Row r of the matrix times the index gradient, in the scalar code's order: column c holds
+  // m[3 r + c] in lane r.
+  __m256 column[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    const __m128 half = _mm_setr_ps(m[c], m[3 + c], m[6 + c], 0.0f);
+    column[c] = _mm256_setr_m128(half, half);
+  }
+  const __m256 physical = _mm256_add_ps(
+    _mm256_add_ps(_mm256_mul_ps(column[0], _mm256_permute_ps(index, 0x00)),
+                  _mm256_mul_ps(column[1], _mm256_permute_ps(index, 0x55))),
+    _mm256_mul_ps(column[2], _mm256_permute_ps(index, 0xAA)));
+  const __m256 square = _mm256_mul_ps(physical, physical);
+  const __m256 sum =
+    _mm256_add_ps(_mm256_add_ps(square, _mm256_permute_ps(square, 0x55)),
+                  _mm256_permute_ps(square, 0xAA));
+  // Choose without a branch (which is stronger is a coin toss to a predictor): the halves' first
+  // lanes hold the two strengths, Choose's comparisons made on them broadcast.
+  const __m128 s0 = _mm_permute_ps(_mm256_castps256_ps128(sum), 0x00);
+  const __m128 s1 = _mm_permute_ps(_mm256_extractf128_ps(sum, 1), 0x00);
+  const __m128 front = _mm_cmpgt_ps(s1, s0);
+  const __m128 chosen = _mm_blendv_ps(_mm256_castps256_ps128(physical),
+                                      _mm256_extractf128_ps(physical, 1), front);
+  const __m128 larger = _mm_blendv_ps(s0, s1, _mm_cmplt_ps(s0, s1));
+  const __m128 difference = _mm_andnot_ps(_mm_set1_ps(-0.0f), _mm_sub_ps(s1, s0));
+  const int tie =
+    _mm_movemask_ps(_mm_and_ps(
+      _mm_cmple_ps(difference, _mm_mul_ps(_mm_set1_ps(TieTolerance), larger)),
+      _mm_cmpgt_ps(larger, _mm_setzero_ps()))) &
+    1;
+  // The strength in lane 3 (the next voxel's, unused).
+  chosenAndStrength = _mm_blend_ps(chosen, _mm_blendv_ps(s0, s1, front), 0x8);
+  return tie != 0;
+}
+
+/// (a0 b0 + a1 b1) + a2 b2, as the scalar code sums it.
+__attribute__((target("avx2"))) inline __m256 Dot(const __m256 a[3], const float* b,
+                                                  std::size_t stride)
+{
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], _mm256_loadu_ps(b)),
+                                     _mm256_mul_ps(a[1], _mm256_loadu_ps(b + stride))),
+                       _mm256_mul_ps(a[2], _mm256_loadu_ps(b + 2 * stride)));
+}
+
+__attribute__((target("avx2"))) inline __m256 Abs(__m256 v)
+{
+  return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), v);
+}
+
+__attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const ShadedLighting& l,
+                                                 ShadedLanes& lanes)
+{
+  __m128 v[ShadedLanes::Width];
+  for (int q = 0; q < ShadedLanes::Width; ++q)
+  {
+    v[q] = _mm_setzero_ps(); // lanes not Fast: no surface
+    lanes.Tie[q] = false;
+    if (lanes.Fast[q])
+    {
+      std::size_t base[2];
+      float t[2][3];
+      Taps(bricks, lanes, q, base, t);
+      lanes.Tie[q] = VectorPair(bricks.Gradients.data(), l.Matrix, base, t, v[q]);
+    }
+  }
+  // Transposed in registers (x, y, z, strength of lanes 0 .. 7): stored lane by lane and loaded
+  // eight at once, each load would wait on its stores.
+  const __m256 r0 = _mm256_setr_m128(v[0], v[4]), r1 = _mm256_setr_m128(v[1], v[5]);
+  const __m256 r2 = _mm256_setr_m128(v[2], v[6]), r3 = _mm256_setr_m128(v[3], v[7]);
+  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
+  const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
+  const __m256 gradient[3] = { _mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE),
+                               _mm256_shuffle_ps(t1, t3, 0x44) };
+  const __m256 magnitude = _mm256_sqrt_ps(_mm256_shuffle_ps(t1, t3, 0xEE));
+  __m256 normal[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    normal[c] = _mm256_div_ps(gradient[c], magnitude);
+  }
+  __m256 light = _mm256_set1_ps(l.Ambient);
+  const std::size_t stride = lanes.Stride;
+  for (std::size_t i = 0; i < l.Intensity.size(); ++i)
+  {
+    const float* L = lanes.Lit + 6 * i * stride;
+    __m256 term = _mm256_mul_ps(_mm256_set1_ps(l.Diffuse), Abs(Dot(normal, L, stride)));
+    if (l.Specular > 0.0f)
+    {
+      alignas(32) float h[8];
+      _mm256_store_ps(h, Abs(Dot(normal, L + 3 * stride, stride)));
+      for (float& v : h)
+      {
+        v = static_cast<float>(std::pow(static_cast<double>(v), l.SpecularPower));
+      }
+      term = _mm256_add_ps(term, _mm256_mul_ps(_mm256_set1_ps(l.Specular), _mm256_load_ps(h)));
+    }
+    light = _mm256_add_ps(light, _mm256_mul_ps(_mm256_set1_ps(l.Intensity[i]), term));
+  }
+  // No surface (a zero or NaN strength): lit as if facing the light.
+  const __m256 lit = _mm256_cmp_ps(magnitude, _mm256_setzero_ps(), _CMP_GT_OQ);
+  light = _mm256_blendv_ps(_mm256_set1_ps(l.Ambient + l.Diffuse), light, lit);
+  _mm256_storeu_ps(lanes.Light, light);
+}
+
+bool DetectAvx2()
+{
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
+} // namespace
+
+bool ShadedLanesVector(const BrickMap& bricks)
+{
+#ifdef AF_SHADED_AVX2
+  static const bool supported = DetectAvx2();
+  return supported && !bricks.Gradients.empty() &&
+    static_cast<double>(bricks.Gradients.size()) < 2.0e9;
+#else
+  (void)bricks;
+  return false;
+#endif
+}
+
+void ShadeLanes(const BrickMap& bricks, const ShadedLighting& lighting, ShadedLanes& lanes,
+                bool vector)
+{
+#ifdef AF_SHADED_AVX2
+  if (vector && lanes.Lanes == ShadedLanes::Width)
+  {
+    VectorLanes(bricks, lighting, lanes);
+    return;
+  }
+#else
+  (void)vector;
+#endif
+  ScalarLanes(bricks, lighting, lanes);
+}
+} // namespace af
