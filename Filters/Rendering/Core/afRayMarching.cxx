@@ -99,6 +99,10 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
     {
       l.Intensity.push_back(static_cast<float>(light.Intensity));
     }
+    for (int a = 0; a < 3; ++a)
+    {
+      l.Limit[a] = volume.Dimensions[a] - 1;
+    }
     this->LanesVector = this->Vector && ShadedLanesVector(bricks);
   }
   this->Packed = tables.Packed.data();
@@ -368,35 +372,36 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
   const double scale = (entries - 1) / (table.Maximum - table.Minimum);
   const double z = pyramid.Depth(k), step = pyramid.DepthStep();
   const Mat4& m = this->Maps[k];
-  const GridGeometry& g = this->Volume;
-  const bool bricks = !this->Bricks.Gradients.empty();
-  const auto interior = [&](const double x[3])
-  {
-    return bricks && x[0] >= 0.0 && x[1] >= 0.0 && x[2] >= 0.0 && x[0] < g.Dimensions[0] - 1 &&
-      x[1] < g.Dimensions[1] - 1 && x[2] < g.Dimensions[2] - 1;
-  };
   constexpr int Width = ShadedLanes::Width;
   ShadedLanes lanes;
   lanes.Stride = rays.Direction.size();
+  lanes.Step[0] = m(0, 0);
+  lanes.Step[1] = m(1, 0);
+  lanes.Step[2] = m(2, 0);
+  const bool bricked = !this->Bricks.Gradients.empty();
   int terminated = 0;
   for (int jj = j0; jj < j1; ++jj)
   {
-    const double row[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1),
-                            m(2, 3) + jj * m(2, 1) };
+    for (int a = 0; a < 3; ++a)
+    {
+      lanes.Row[a] = m(a, 3) + jj * m(a, 1);
+    }
     for (int g0 = i0; g0 < i1; g0 += Width)
     {
       const int first = (jj - j0) * tw + g0 - i0;
       lanes.Lanes = std::min(Width, i1 - g0);
-      // Which lanes add to their pixel, their table entries, and where their gradients lie.
+      lanes.Pixel = g0;
+      lanes.Front = rays.Front.data() + first;
+      lanes.Lit = rays.Lit.data() + first;
+      // Which lanes add to their pixel, and their table entries.
       int e[Width];
       double f[Width], tau[Width];
-      bool shade[Width];
-      bool* fast = lanes.Fast;
-      bool any = false, anyFast = false;
+      bool* shade = lanes.Shade;
+      bool any = false;
       for (int q = 0; q < lanes.Lanes; ++q)
       {
         const int at = first + q;
-        shade[q] = fast[q] = false;
+        shade[q] = lanes.Fast[q] = false;
         if (!(live[at] > 0.0f))
         {
           continue;
@@ -405,32 +410,30 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
         e[q] = std::min(static_cast<int>(t), entries - 2);
         f[q] = t - e[q];
         tau[q] = (1.0 - f[q]) * extinction[e[q]] + f[q] * extinction[e[q] + 1];
-        if (!(tau[q] > 0.0))
-        {
-          continue;
-        }
-        shade[q] = any = true;
-        // The sample and its segment's front end, half a slice nearer: the index is affine along
-        // the ray, so the front's is half a slice's index step nearer.
-        const std::array<double, 3>& front = rays.Front[at];
-        double* x = lanes.Point[q][0];
-        double* xf = lanes.Point[q][1];
-        for (int a = 0; a < 3; ++a)
-        {
-          x[a] = row[a] + (g0 + q) * m(a, 0);
-          xf[a] = x[a] + front[a];
-        }
-        fast[q] = interior(x) && interior(xf);
-        anyFast = anyFast || fast[q];
+        shade[q] = tau[q] > 0.0;
+        any = any || shade[q];
       }
       if (!any)
       {
         continue;
       }
-      if (anyFast)
+      // The light of each lane from the bricked gradients at its sample and its segment's front
+      // end, half a slice nearer (the index is affine along the ray, so the front's index is
+      // half a slice's index step nearer).
+      if (bricked)
       {
-        lanes.Lit = rays.Lit.data() + first;
         ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
+      }
+      else
+      {
+        for (int q = 0; q < lanes.Lanes; ++q)
+        {
+          for (int a = 0; a < 3; ++a)
+          {
+            lanes.Point[q][0][a] = lanes.Row[a] + (g0 + q) * lanes.Step[a];
+            lanes.Point[q][1][a] = lanes.Point[q][0][a] + lanes.Front[a * lanes.Stride + q];
+          }
+        }
       }
       for (int q = 0; q < lanes.Lanes; ++q)
       {
@@ -440,7 +443,7 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
         }
         const int at = first + q;
         double light = lanes.Light[q];
-        if (!fast[q] || lanes.Tie[q])
+        if (!lanes.Fast[q] || lanes.Tie[q])
         {
           const Vec3& direction = rays.Direction[at];
           Vec3 gradient = this->GradientAt(lanes.Point[q][0], z, direction);
@@ -523,7 +526,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
         {
           const double xn = (nearest(a, 3) + jj * nearest(a, 1)) + ii * nearest(a, 0);
           const double xo = (farthest(a, 3) + jj * farthest(a, 1)) + ii * farthest(a, 0);
-          scratch.Front[at][a] = 0.5 * (xn - xo) / (n - 1);
+          scratch.Front[a * stride + at] = 0.5 * (xn - xo) / (n - 1);
         }
       }
     }
@@ -642,7 +645,7 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
   {
     constexpr std::size_t rays = TileWidth * TileHeight;
     scratch.Direction.resize(rays);
-    scratch.Front.resize(rays);
+    scratch.Front.resize(3 * rays);
     scratch.Lighting.resize(rays);
     scratch.Segment.resize(rays);
     scratch.Lit.resize(6 * this->Composite.Lights.size() * rays);

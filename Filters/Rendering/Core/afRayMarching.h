@@ -96,7 +96,9 @@ private:
   {
     std::vector<float> Row;
     std::vector<Vec3> Direction;          ///< per unit depth, frame mm
-    std::vector<std::array<double, 3>> Front; ///< index step from a sample to its segment's front
+    /// The index step from a sample to its segment's front end, planar (axis a of ray r at
+    /// a Direction.size() + r).
+    std::vector<double> Front;
     std::vector<RayLighting> Lighting;
     std::vector<double> Segment; ///< in units of the table's unit distance
     /// The rays' light vectors in single precision, as ShadedLanes::Lit reads them (stride: the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define AF_SHADED_AVX2 1
@@ -49,6 +50,22 @@ bool Choose(const float strength[2], int& chosen)
   return std::abs(strength[1] - strength[0]) <= TieTolerance * larger && larger > 0.0f;
 }
 
+/// Lane q's two points (as ShadedLanes defines them) into lanes.Point; whether both lie inside
+/// the bricked gradients.
+inline bool Points(const ShadedLighting& l, ShadedLanes& lanes, int q)
+{
+  bool inside = true;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double x = lanes.Row[a] + (lanes.Pixel + q) * lanes.Step[a];
+    const double xf = x + lanes.Front[a * lanes.Stride + q];
+    lanes.Point[q][0][a] = x;
+    lanes.Point[q][1][a] = xf;
+    inside = inside && x >= 0.0 && x < l.Limit[a] && xf >= 0.0 && xf < l.Limit[a];
+  }
+  return inside;
+}
+
 /// Where lane q's two points read their gradients (3 BrickMap::At of their floors) and their
 /// index fractions.
 inline void Taps(const BrickMap& bricks, const ShadedLanes& lanes, int q, std::size_t base[2],
@@ -75,6 +92,7 @@ void ScalarLanes(const BrickMap& bricks, const ShadedLighting& l, ShadedLanes& l
     strength[q] = 0.0f; // lanes not Fast: no surface
     gradient[0][q] = gradient[1][q] = gradient[2][q] = 0.0f;
     lanes.Tie[q] = false;
+    lanes.Fast[q] = lanes.Shade[q] && Points(l, lanes, q);
     if (!lanes.Fast[q])
     {
       continue;
@@ -195,6 +213,66 @@ __attribute__((target("avx2"))) inline bool VectorPair(const float* gradients, c
   return tie != 0;
 }
 
+/// The eight lanes' points into lanes.Point, their taps' offsets (3 BrickMap::At, 32 bits) and
+/// fractions, as Points and Taps compute them; returns the mask of lanes whose two points both lie
+/// inside the bricked gradients (the others' offsets are not to be used).
+__attribute__((target("avx2"))) int VectorTaps(const BrickMap& bricks, const ShadedLighting& l,
+                                               ShadedLanes& lanes,
+                                               std::int32_t base[2][ShadedLanes::Width],
+                                               float t[2][3][ShadedLanes::Width])
+{
+  constexpr int S = BrickMap::Stored;
+  int inside = 0xFF;
+  for (int s = 0; s < 2; ++s)
+  {
+    __m128i floors[3][2];
+    for (int h = 0; h < 2; ++h)
+    {
+      const int p = lanes.Pixel + 4 * h;
+      const __m256d pixels = _mm256_setr_pd(p, p + 1, p + 2, p + 3);
+      for (int a = 0; a < 3; ++a)
+      {
+        __m256d x = _mm256_add_pd(_mm256_set1_pd(lanes.Row[a]),
+                                  _mm256_mul_pd(pixels, _mm256_set1_pd(lanes.Step[a])));
+        if (s == 1)
+        {
+          x = _mm256_add_pd(x, _mm256_loadu_pd(lanes.Front + a * lanes.Stride + 4 * h));
+        }
+        alignas(32) double points[4];
+        _mm256_store_pd(points, x);
+        for (int q = 0; q < 4; ++q)
+        {
+          lanes.Point[4 * h + q][s][a] = points[q];
+        }
+        const __m256d in = _mm256_and_pd(_mm256_cmp_pd(x, _mm256_setzero_pd(), _CMP_GE_OQ),
+                                         _mm256_cmp_pd(x, _mm256_set1_pd(l.Limit[a]), _CMP_LT_OQ));
+        inside &= _mm256_movemask_pd(in) << (4 * h) | (h == 0 ? 0xF0 : 0x0F);
+        floors[a][h] = _mm256_cvttpd_epi32(x);
+        _mm_store_ps(t[s][a] + 4 * h,
+                     _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(floors[a][h]))));
+      }
+    }
+    // BrickMap::At for each lane, times 3.
+    const __m256i f[3] = { _mm256_setr_m128i(floors[0][0], floors[0][1]),
+                           _mm256_setr_m128i(floors[1][0], floors[1][1]),
+                           _mm256_setr_m128i(floors[2][0], floors[2][1]) };
+    const __m256i local = _mm256_set1_epi32(BrickMap::Size - 1);
+    __m256i brick = _mm256_srli_epi32(f[2], BrickMap::Shift);
+    brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[1])),
+                             _mm256_srli_epi32(f[1], BrickMap::Shift));
+    brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[0])),
+                             _mm256_srli_epi32(f[0], BrickMap::Shift));
+    __m256i at = _mm256_mullo_epi32(brick, _mm256_set1_epi32(S * S * S));
+    at = _mm256_add_epi32(at, _mm256_and_si256(f[0], local));
+    at = _mm256_add_epi32(at, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
+    at = _mm256_add_epi32(
+      at, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(base[s]),
+                       _mm256_mullo_epi32(at, _mm256_set1_epi32(3)));
+  }
+  return inside;
+}
+
 /// (a0 b0 + a1 b1) + a2 b2, as the scalar code sums it.
 __attribute__((target("avx2"))) inline __m256 Dot(const __m256 a[3], const float* b,
                                                   std::size_t stride)
@@ -212,17 +290,22 @@ __attribute__((target("avx2"))) inline __m256 Abs(__m256 v)
 __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const ShadedLighting& l,
                                                  ShadedLanes& lanes)
 {
+  alignas(32) std::int32_t base[2][ShadedLanes::Width];
+  alignas(32) float t[2][3][ShadedLanes::Width];
+  const int inside = VectorTaps(bricks, l, lanes, base, t);
   __m128 v[ShadedLanes::Width];
   for (int q = 0; q < ShadedLanes::Width; ++q)
   {
     v[q] = _mm_setzero_ps(); // lanes not Fast: no surface
     lanes.Tie[q] = false;
+    lanes.Fast[q] = lanes.Shade[q] && (inside >> q & 1);
     if (lanes.Fast[q])
     {
-      std::size_t base[2];
-      float t[2][3];
-      Taps(bricks, lanes, q, base, t);
-      lanes.Tie[q] = VectorPair(bricks.Gradients.data(), l.Matrix, base, t, v[q]);
+      const std::size_t pair[2] = { static_cast<std::size_t>(base[0][q]),
+                                    static_cast<std::size_t>(base[1][q]) };
+      const float fractions[2][3] = { { t[0][0][q], t[0][1][q], t[0][2][q] },
+                                      { t[1][0][q], t[1][1][q], t[1][2][q] } };
+      lanes.Tie[q] = VectorPair(bricks.Gradients.data(), l.Matrix, pair, fractions, v[q]);
     }
   }
   // Transposed in registers (x, y, z, strength of lanes 0 .. 7): stored lane by lane and loaded

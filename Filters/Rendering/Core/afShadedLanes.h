@@ -31,24 +31,32 @@ struct ShadedLighting
   float Ambient = 0.25f, Diffuse = 0.75f, Specular = 0.0f;
   double SpecularPower = 20.0;
   std::vector<float> Intensity; ///< per light
+  /// The volume's dimensions less one: a point reads the bricked gradients where every index lies
+  /// in [0, Limit).
+  double Limit[3] = { 0, 0, 0 };
 };
 
-/// Up to eight samples of neighbouring rays: where their gradients are read, and their light.
+/// Up to eight samples of neighbouring rays on one slice row, and their light.
 struct ShadedLanes
 {
   static constexpr int Width = 8;
   int Lanes = Width; ///< lanes in use, the first ones
-  /// Per lane: whether to shade it here (its sample and front end both inside the bricks'
-  /// gradients, index floors in [0, n - 2]), and the continuous indices of the sample (0) and of
-  /// its segment's front end (1).
-  bool Fast[Width];
-  double Point[Width][2][3];
+  /// Lane q's sample lies at continuous index Row + (Pixel + q) Step, its segment's front end
+  /// Front further (axis a of lane q at Front[a Stride + q]).
+  double Row[3] = { 0, 0, 0 }, Step[3] = { 0, 0, 0 };
+  int Pixel = 0;
+  const double* Front = nullptr;
+  bool Shade[Width]; ///< the lanes to light
   /// The rays' unit vectors towards each light (L) and halfway to the viewer (H), planar: component
   /// c of light l's L for lane q at Lit[(6 l + c) Stride + q], its H at Lit[(6 l + 3 + c) Stride + q].
   const float* Lit = nullptr;
   std::size_t Stride = 0;
-  /// Out, for the Fast lanes: the light; and whether the two gradients' strengths (squared norms)
-  /// agree within 1e-4 (relative), where double precision may choose the other one.
+  /// Out, for each lane to light: its sample's and front end's continuous indices; whether both
+  /// lie inside the bricked gradients (Fast); and for those the light, and whether the two
+  /// gradients' strengths (squared norms) agree within 1e-4 (relative), where double precision
+  /// may choose the other one (Tie). The caller lights the others in double.
+  double Point[Width][2][3];
+  bool Fast[Width];
   float Light[Width];
   bool Tie[Width];
 };
@@ -57,10 +65,11 @@ struct ShadedLanes
 /// offsets fit 32 bits).
 bool ShadedLanesVector(const BrickMap& bricks);
 
-/// The light of each Fast lane: the stronger of the gradients (frame mm) at its sample and at its
-/// front end, trilinear from the bricked gradients (BrickMap::Gradients); then ambient + for each
-/// light diffuse |N.L| + specular |N.H|^n. By AVX2 when `vector` (ShadedLanesVector), else
-/// scalar: the same light to the last bit.
+/// Each lane's points, and the light of the Fast ones: the stronger of the gradients (frame mm) at
+/// its sample and at its front end, trilinear from the bricked gradients (BrickMap::Gradients,
+/// which must be there); then ambient + for each light diffuse |N.L| + specular |N.H|^n. By AVX2
+/// when `vector` (ShadedLanesVector) and all eight lanes are in use, else scalar: the same points,
+/// lanes and light to the last bit.
 void ShadeLanes(const BrickMap& bricks, const ShadedLighting& lighting, ShadedLanes& lanes,
                 bool vector);
 } // namespace af

@@ -424,13 +424,24 @@ TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
 
   constexpr int W = af::ShadedLanes::Width;
   const auto& n = head.Grid.Dimensions;
+  for (int a = 0; a < 3; ++a)
+    lighting.Limit[a] = n[a] - 1;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<float> lit(6 * p.Lights.size() * W);
-  int compared = 0, ties = 0;
+  std::vector<double> front(3 * W);
+  int compared = 0, ties = 0, outside = 0;
   for (int group = 0; group < 400; ++group)
   {
     af::ShadedLanes lanes, scalar;
+    // Eight samples along a slice row, somewhere in the volume (now and then partly beyond it).
+    lanes.Pixel = static_cast<int>(100 * unit(rng));
+    for (int a = 0; a < 3; ++a)
+    {
+      lanes.Step[a] = 0.8 * (unit(rng) - 0.5);
+      lanes.Row[a] = 2.0 + (n[a] - 4.0) * unit(rng) - lanes.Pixel * lanes.Step[a] +
+        (group % 7 == 0 ? 0.4 * n[a] : 0.0);
+    }
     std::vector<af::RayLighting> rays(W);
     for (int q = 0; q < W; ++q)
     {
@@ -442,20 +453,36 @@ TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
           lit[(6 * l + c) * W + q] = static_cast<float>(rays[q].Towards[l](c));
           lit[(6 * l + 3 + c) * W + q] = static_cast<float>(rays[q].Half[l](c));
         }
+      // Every fifth group's front end is the sample itself: equal strengths, a tie.
       for (int a = 0; a < 3; ++a)
-      {
-        lanes.Point[q][0][a] = 1.0 + (n[a] - 3.0) * unit(rng);
-        // Every fifth group's front end is the sample itself: equal strengths, a tie.
-        lanes.Point[q][1][a] =
-          group % 5 == 0 ? lanes.Point[q][0][a] : lanes.Point[q][0][a] + 0.6 * (unit(rng) - 0.5);
-      }
-      lanes.Fast[q] = q != 5 || group % 2 == 0; // some lanes are not shaded here
+        front[a * W + q] = group % 5 == 0 ? 0.0 : 0.6 * (unit(rng) - 0.5);
+      lanes.Shade[q] = q != 5 || group % 2 == 0; // some lanes are not lit
     }
+    lanes.Front = front.data();
     lanes.Lit = lit.data();
     lanes.Stride = W;
     scalar = lanes;
     af::ShadeLanes(map, lighting, lanes, af::ShadedLanesVector(map));
     af::ShadeLanes(map, lighting, scalar, false);
+    for (int q = 0; q < W; ++q)
+    {
+      if (!lanes.Shade[q])
+        continue;
+      // The points the caller composites, and whether they read the bricks.
+      bool inside = true;
+      for (int s = 0; s < 2; ++s)
+        for (int a = 0; a < 3; ++a)
+        {
+          const double x = lanes.Row[a] + (lanes.Pixel + q) * lanes.Step[a] +
+            (s == 1 ? front[a * W + q] : 0.0);
+          EXPECT_EQ(lanes.Point[q][s][a], x);
+          EXPECT_EQ(scalar.Point[q][s][a], x);
+          inside = inside && x >= 0.0 && x < n[a] - 1;
+        }
+      EXPECT_EQ(lanes.Fast[q], inside);
+      EXPECT_EQ(scalar.Fast[q], inside);
+      outside += inside ? 0 : 1;
+    }
     for (int q = 0; q < W; ++q)
     {
       if (!lanes.Fast[q])
@@ -479,10 +506,10 @@ TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
       Vec3 g[2];
       for (int s = 0; s < 2; ++s)
       {
-        const double* x = lanes.Point[q][s];
-        const int f[3] = { int(x[0]), int(x[1]), int(x[2]) };
+        const double* point = lanes.Point[q][s];
+        const int f[3] = { int(point[0]), int(point[1]), int(point[2]) };
         double index[3];
-        af::InterpolateBrickedGradient(map, f, x, index);
+        af::InterpolateBrickedGradient(map, f, point, index);
         g[s] = fromIndex * Vec3(index[0], index[1], index[2]);
       }
       const Vec3 stronger = g[1].squaredNorm() > g[0].squaredNorm() ? g[1] : g[0];
@@ -491,8 +518,9 @@ TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
       ++compared;
     }
   }
-  EXPECT_GT(compared, 1500);
+  EXPECT_GT(compared, 1000);
   EXPECT_GT(ties, 200);
+  EXPECT_GT(outside, 20);
 }
 
 TEST(BrickMap, TheWarpReadsTheSameSamplesFromTheBricks)
