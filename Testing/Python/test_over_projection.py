@@ -358,7 +358,29 @@ checks.expect("Warning" not in text, "the default TableSize for two variables is
 Delete(capped)
 Delete(uncapped)
 
-# 7. Bad input.
+# 7. Voxels with no value (NaN, as a file's blank or a filter's undefined value): every mode and
+# classification renders them as the table's lowest value, never an index off the table (the
+# general compositing's classification took a NaN as an index: the core test of the same case,
+# OverCompositing.SamplesWithNoValue..., crashed on it).
+holed = derived_volume("values = np.where(np.linalg.norm(X - np.array([10.0, 0.0, 5.0]), axis=-1) < 15.0, "
+                       "np.nan, first)", name="ImageScalars")
+holed_pyramid = PerspectivePyramid(Input=holed, Camera=OutputPort(phantom, 1), SliceSpacing=2.0)
+holed_settings = [("Colour Opacity", {}), ("Colour Opacity", {"Preintegrated": 1}), ("Shaded", {}),
+                  ("Gradient", {}), ("Colour Opacity", {"Classification": "Two-Variable Materials",
+                                                       "SecondVariable": holed_pyramid,
+                                                       "TwoVariableMaterials": paired})]
+for mode, extra in holed_settings:
+    f = OverProjection(Input=holed_pyramid, Mode=mode, ColorTransferFunction=ctf, OpacityTransferFunction=otf, **extra)
+    text = captured_messages(lambda: f.UpdatePipeline())
+    img, _ = image_of(f)
+    lit = float(np.mean(img[..., 3] > 0.01))
+    print("NaN voxels, %s %s: finite %s, %.0f %% of pixels drawn" % (mode, sorted(extra), np.isfinite(img).all(), 100 * lit))
+    checks.expect("ERROR" not in text and np.isfinite(img).all() and lit > 0.1,
+                  "NaN voxels render in %s %s (%s)" % (mode, sorted(extra), text[-200:]))
+    Delete(f)
+
+
+# 8. Bad input.
 def fails_with(what, words, **properties):
     f = OverProjection(**properties)
     text = captured_messages(lambda: f.UpdatePipeline())

@@ -211,9 +211,8 @@ bool OverRows::ClassifyPair(const float* row, int ii, int jj, int k, double& tau
   const TransferTable2& table2 = this->P.Table2;
   const int entries2 = this->Entries2;
   const float second = this->P.Second[(static_cast<std::size_t>(k) * this->H + jj) * this->W + ii];
-  const double t0 =
-    std::clamp((row[ii] - table2.Minimum[0]) * this->Scale2[0], 0.0, entries2 - 1.0);
-  const double t1 = std::clamp((second - table2.Minimum[1]) * this->Scale2[1], 0.0, entries2 - 1.0);
+  const double t0 = TableCoordinate(row[ii], table2.Minimum[0], this->Scale2[0], entries2);
+  const double t1 = TableCoordinate(second, table2.Minimum[1], this->Scale2[1], entries2);
   const int e0 = std::min(static_cast<int>(t0), entries2 - 2);
   const int e1 = std::min(static_cast<int>(t1), entries2 - 2);
   const double f0 = t0 - e0, f1 = t1 - e1;
@@ -238,7 +237,7 @@ bool OverRows::ClassifySample(float value, double& tau, double colour[3]) const
 {
   const TransferTable& table = this->P.Table;
   const std::vector<double>& extinction = this->Tables.Extinction;
-  const double t = std::clamp((value - table.Minimum) * this->Scale, 0.0, this->Entries - 1.0);
+  const double t = TableCoordinate(value, table.Minimum, this->Scale, this->Entries);
   const int e = std::min(static_cast<int>(t), this->Entries - 2);
   const double f = t - e;
   tau = (1.0 - f) * extinction[e] + f * extinction[e + 1];
@@ -257,7 +256,7 @@ bool OverRows::ClassifySegment(const float* row, int ii, int jj, int k, double& 
   const TransferTable& table = this->P.Table;
   const std::vector<double>& extinction = this->Tables.Extinction;
   const int entries = this->Entries;
-  const double t = std::clamp((row[ii] - table.Minimum) * this->Scale, 0.0, entries - 1.0);
+  const double t = TableCoordinate(row[ii], table.Minimum, this->Scale, entries);
   const int e = std::min(static_cast<int>(t), entries - 2);
   const double f = t - e;
   // The integrals at this (back) end of the segment.

@@ -115,6 +115,16 @@ struct CompositeParams
 };
 
 
+/// The continuous coordinate of a value in a table of `entries` entries from `minimum`, `scale`
+/// entries a unit: clamped to [0, entries - 1], and 0 for NaN (a sample with no value takes the
+/// lowest entry, as the plain kernel's index does), so that it always names an entry.
+inline double TableCoordinate(double value, double minimum, double scale, int entries)
+{
+  const double t = (value - minimum) * scale;
+  const double last = entries - 1.0;
+  return t > 0.0 ? (t < last ? t : last) : 0.0;
+}
+
 /// Shaded: what the lighting of a ray's samples shares, made once per ray: the unit vector towards
 /// the viewer and, for each light, the unit vectors towards it and halfway to the viewer.
 struct RayLighting

@@ -406,7 +406,7 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
         {
           continue;
         }
-        const double t = std::clamp((values[at] - table.Minimum) * scale, 0.0, entries - 1.0);
+        const double t = TableCoordinate(values[at], table.Minimum, scale, entries);
         e[q] = std::min(static_cast<int>(t), entries - 2);
         f[q] = t - e[q];
         tau[q] = (1.0 - f[q]) * extinction[e[q]] + f[q] * extinction[e[q] + 1];
