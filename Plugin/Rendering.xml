@@ -89,7 +89,8 @@
           filtered with the pixel tent; the PSF stays within 1.3 px FWHM and a single voxel's
           centroid within 0.09 px of P X. Gaussian: the volume is low-passed to a blur of 0.7
           footprints once a footprint passes 0.58 voxels; centroids within 0.04 px, PSF 1.6 px.
-          Either way a slice step longer than a voxel is low-passed along the rays.
+          Neither low-passes along the rays: with slices farther apart than a voxel that only made
+          the image less accurate.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="PixelStep" label="Pixel Step" command="SetPixelStep"

@@ -114,8 +114,7 @@ public:
 
   ///@{
   /// How pixels coarse against the voxels are kept from aliasing (afPerspectivePyramid.h):
-  /// SUPERSAMPLED (default), GAUSSIAN or ANTIALIASING_OFF. A slice step longer than a voxel is
-  /// low-passed along the rays either way.
+  /// SUPERSAMPLED (default), GAUSSIAN or ANTIALIASING_OFF. Neither low-passes along the rays.
   vtkSetClampMacro(Antialiasing, int, ANTIALIASING_OFF, SUPERSAMPLED);
   vtkGetMacro(Antialiasing, int);
   ///@}

@@ -73,15 +73,27 @@ sigma = vtk_to_numpy(pyr.GetFieldData().GetArray("AntialiasingSigma"))[0]
 text = captured_messages(lambda: additive.UpdatePipeline())
 add_image, _ = image_of(additive)
 col_image, _ = image_of(colour)
-# A radiograph of a pyramid whose antialiasing blurred the volume (2 mm slices over 1 mm voxels):
-# told to turn it off, as it only loses accuracy there (Benchmarks.md); the same pyramid without
-# antialiasing, or composited over, is not.
+# Slices farther apart than a voxel (2 mm over 1 mm) are not low-passed along the rays: that made
+# every mode less accurate (Benchmarks.md). So the default pyramid here is sharp, and its
+# radiograph says nothing.
 print("2 mm slices: the pyramid's antialiasing sigma %.3f mm" % sigma)
-checks.expect(sigma > 0.25 and "Antialiasing to Off for radiographs" in text,
+checks.expect(sigma == 0.0 and "Antialiasing to Off" not in text,
+              "2 mm slices are not low-passed along the rays (sigma %.3f; %s)" % (sigma, text[:300]))
+# A radiograph of a pyramid whose antialiasing blurred the volume (Gaussian antialiasing, every
+# fourth pixel: footprints coarse against the voxels): told to turn it off, as it only loses
+# accuracy there; the same pyramid composited over, or a sharp one, is not.
+blurred = PerspectivePyramid(Input=localized, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, PixelStep=4,
+                             Antialiasing="Gaussian")
+blurred.UpdatePipeline()
+blur = vtk_to_numpy(servermanager.Fetch(blurred).GetFieldData().GetArray("AntialiasingSigma"))[0]
+text = captured_messages(lambda: OverProjection(Input=blurred, Mode="Additive", AdditiveOffset=1000.0).UpdatePipeline())
+print("Gaussian antialiasing at pixel step 4: sigma %.3f mm" % blur)
+checks.expect(blur > 0.25 and "Antialiasing to Off for radiographs" in text,
               "Additive over a low-passed pyramid warns to turn its antialiasing off (%s)" % text[:300])
 sharp = PerspectivePyramid(Input=localized, Camera=OutputPort(phantom, 1), SliceSpacing=2.0, Antialiasing="Off")
 quiet = captured_messages(lambda: OverProjection(Input=sharp, Mode="Additive", AdditiveOffset=1000.0).UpdatePipeline())
-quiet += captured_messages(lambda: colour.UpdatePipeline())
+quiet += captured_messages(lambda: OverProjection(Input=blurred, Mode="Colour Opacity", ColorTransferFunction=ctf,
+                                                  OpacityTransferFunction=otf).UpdatePipeline())
 checks.expect("Antialiasing to Off" not in quiet,
               "no such warning without the low-pass or for an over mode (%s)" % quiet[:300])
 c_obj, o_obj = ctf.GetClientSideObject(), otf.GetClientSideObject()
@@ -295,9 +307,10 @@ gap = np.abs(b_mask - b_matte).max(axis=2)
 print("box mask vs ParaView Box matte: RMS %.4f, 99th percentile %.4f, largest %.4f; unmasked differs by %.3f"
       % (np.sqrt((gap ** 2).mean()), np.percentile(gap, 99), gap.max(), np.abs(unmasked - b_matte).max()))
 # At the turned box's edges and corners the voxelised label mask and the analytic box differ by a
-# large part of the feather's step (0.31 measured at the worst pixel), so the RMS is the contract
-# there; the worst-pixel bound still catches a box moved or turned by a voxel's worth.
-checks.expect(np.sqrt((gap ** 2).mean()) < 0.01 and gap.max() < 0.5 and np.abs(unmasked - b_matte).max() > 0.2,
+# large part of the feather's step (0.45 measured at the worst pixel, RMS 0.012, over the 2 mm
+# slices of a pyramid that is not low-passed along its rays), so the RMS is the contract there;
+# the worst-pixel bound still catches a box moved or turned by a voxel's worth.
+checks.expect(np.sqrt((gap ** 2).mean()) < 0.015 and gap.max() < 0.5 and np.abs(unmasked - b_matte).max() > 0.2,
               "a turned box matte keeps what the same box as a label mask keeps (RMS %.4f, worst %.4f)"
               % (np.sqrt((gap ** 2).mean()), gap.max()))
 
@@ -334,8 +347,9 @@ i_two, _ = image_of(by_two)
 gap = np.abs(i_one - i_two).max()
 print("two variables paired along the second vs one variable: largest difference %.2e" % gap)
 # The two tables sample the same mixture over different ranges (512 entries a side over the data's
-# range, 512 over the materials'): they differ by their interpolation, within 2e-3.
-checks.expect(gap < 2e-3 and i_one[..., 3].max() > 0.3,
+# range, 512 over the materials'): they differ by their interpolation, within 4e-3 (2.9e-3 measured
+# on the sharp 2 mm pyramid; below 2e-3 on the one that was low-passed along its rays).
+checks.expect(gap < 4e-3 and i_one[..., 3].max() > 0.3,
               "two-variable materials that only the first separates render as the one-variable ones (%.2e)" % gap)
 # A material between the pairs at the second variable's high end changes the image where the
 # second variable is high: the second variable is read.

@@ -213,10 +213,12 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
         across = 0.0;
       }
     }
-    const double step = pyramid.DepthStep();
-    const double along = step > voxel ? 0.5 * std::sqrt(step * step - voxel * voxel) : 0.0;
-    pyramid.AntialiasingSigma =
-      std::max(along, across > kernel ? std::sqrt(across * across - kernel * kernel) : 0.0);
+    // Nothing along the rays: a low-pass for slices farther apart than a voxel (a Gaussian of
+    // sqrt(dz^2 - h^2) / 2, as earlier versions made) blurs the volume across the rays too, and
+    // against the exact image it raised the error of every mode at every such spacing (head CT,
+    // Colour Opacity at 1.5, 2 and 3 mm slices: 0.043, 0.084, 0.144 RMS with it, 0.009, 0.017,
+    // 0.038 without; a radiograph at 2 mm: 8.2e-3 against 2.5e-3; Benchmarks.md).
+    pyramid.AntialiasingSigma = across > kernel ? std::sqrt(across * across - kernel * kernel) : 0.0;
   }
   return "";
 }

@@ -28,8 +28,9 @@
  * within 1.3 px FWHM. The half-pixel grid itself gets the Gaussian below once F/2 passes 0.58 h.
  * Gaussian: once F passes 0.58 h the volume is low-passed first by a Gaussian of sigma
  * sqrt((0.7 F)^2 - h^2 / 6), so that a sample's blur is 0.7 footprints (a voxel's centroid within
- * 0.04 px, a PSF of 1.6 px FWHM at one voxel per pixel). Either way a slice step dz longer than a
- * voxel adds sigma = sqrt(dz^2 - h^2) / 2 along the rays. A Feather (FWHM, mm) blurs the volume on
+ * 0.04 px, a PSF of 1.6 px FWHM at one voxel per pixel). Neither low-passes along the rays: where
+ * slices are farther apart than a voxel such a low-pass (it blurs the volume across the rays as
+ * well) made every mode's image farther from the exact one. A Feather (FWHM, mm) blurs the volume on
  * purpose: a binary label mask warped this way becomes a matte with a Gaussian edge (thesis
  * Fig. 4.13).
  *
