@@ -52,7 +52,7 @@
           <Entry value="1" text="Gaussian" />
           <Entry value="2" text="Supersampled" />
         </EnumerationDomain>
-        <Documentation>For a volume composited in the view's own camera: its pyramid's antialiasing where the view's pixels (times the pixel step) are as coarse as the voxels (as Perspective Pyramid's Antialiasing). Off (the default) renders by ray marching, the fastest path: a render view frames a volume at about a view pixel per voxel or finer, where antialiasing changes the picture little at several times the time. Supersampled keeps the PSF within 1.3 px at four times the warp's samples where it acts; Gaussian keeps small objects' positions. Interactive renders are never antialiased.</Documentation>
+        <Documentation>For a volume composited in the view's own camera: its pyramid's antialiasing where the view's pixels (times the pixel step) are as coarse as the voxels (as Perspective Pyramid's Antialiasing). Off (the default) renders by ray marching, the fastest path: a render view frames a volume at about a view pixel per voxel or finer, where antialiasing changes the picture little at several times the time. Supersampled keeps the PSF within 1.3 px at four times the warp's samples where it acts; Gaussian keeps small objects' positions. Interactive renders and Additive are never antialiased (for a line integral the low-pass only blurs).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
                             number_of_elements="1" default_values="50">

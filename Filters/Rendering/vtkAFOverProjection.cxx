@@ -240,7 +240,13 @@ vtkSmartPointer<vtkUnsignedCharArray> vtkAFOverProjection::DisplayBytes(const fl
   float scale = 1.0f;
   if (components == 1 && count > 0)
   {
-    const float top = *std::max_element(rendering, rendering + count);
+    // Scaled to the largest finite ray: an infinite one (an infinite voxel on it) shows white
+    // without leaving every other ray black.
+    float top = 0.0f;
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      top = std::isfinite(rendering[i]) && rendering[i] > top ? rendering[i] : top;
+    }
     scale = top > 0 ? 1.0f / top : 1.0f;
   }
   auto bytes = vtkSmartPointer<vtkUnsignedCharArray>::New();

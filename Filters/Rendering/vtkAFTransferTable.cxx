@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace afvtk
 {
@@ -26,7 +27,15 @@ std::string MakeTransferTable(vtkScalarsToColors* colours, vtkPiecewiseFunction*
     lo = r[0];
     hi = r[1];
   }
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo))
+  if (!std::isfinite(lo) || !std::isfinite(hi))
+  {
+    // ParaView rescales its maps to the data's range, which is infinite where voxels are.
+    std::ostringstream why;
+    why << "the transfer functions span a range that is not finite (" << lo << " to " << hi
+        << "; the data may hold infinite values); rescale them to a custom, finite range";
+    return why.str();
+  }
+  if (!(hi > lo))
   {
     return "the transfer functions span an empty scalar range; rescale them to the data";
   }

@@ -215,9 +215,10 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   settings.NearDepth = nearDepth;
   // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
   settings.Antialiasing =
-    interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->Antialiasing);
+    interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->PyramidAntialiasing());
   af::CompositeParams& p = settings.Composite;
   p.Mode = static_cast<af::CompositeMode>(this->CompositeMode);
+  p.AdditiveOffset = this->AdditiveOffset();
   p.Preintegrated = this->Preintegrated;
   // The Volume representation's lighting, as the warp path passes it to Over Projection.
   p.Ambient = this->Property->GetAmbient(0);

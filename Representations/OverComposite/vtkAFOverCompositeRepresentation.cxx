@@ -85,8 +85,29 @@ void vtkAFOverCompositeRepresentation::SetCompositeMode(int mode)
   if (mode != this->CompositeMode)
   {
     this->CompositeMode = mode;
+    this->Warp->SetAntialiasing(this->PyramidAntialiasing());
     this->Modified();
   }
+}
+
+double vtkAFOverCompositeRepresentation::AdditiveOffset()
+{
+  double range[2] = { 0.0, 0.0 };
+  if (vtkColorTransferFunction* colours = this->Colours())
+  {
+    colours->GetRange(range);
+  }
+  else if (vtkPiecewiseFunction* opacity = this->Opacity())
+  {
+    opacity->GetRange(range);
+  }
+  return std::isfinite(range[0]) ? -range[0] : 0.0;
+}
+
+int vtkAFOverCompositeRepresentation::PyramidAntialiasing() const
+{
+  return this->CompositeMode == static_cast<int>(af::CompositeMode::Additive) ? 0
+                                                                              : this->Antialiasing;
 }
 
 void vtkAFOverCompositeRepresentation::SetImageOffset(double z)
@@ -124,7 +145,7 @@ void vtkAFOverCompositeRepresentation::SetAntialiasing(int mode)
   if (mode != this->Antialiasing)
   {
     this->Antialiasing = mode;
-    this->Warp->SetAntialiasing(mode);
+    this->Warp->SetAntialiasing(this->PyramidAntialiasing());
     this->Modified();
   }
 }
@@ -317,10 +338,10 @@ vtkImageData* vtkAFOverCompositeRepresentation::ChooseScalars(vtkImageData* data
     this->ChoiceTime.Modified();
     if (this->DefaultMaps)
     {
-      // Black to white and transparent to opaque over the array's range (ParaView's own default
-      // opacity map for a volume).
+      // Black to white and transparent to opaque over the array's finite range (ParaView's own
+      // default opacity map for a volume; infinite voxels then take the ramps' ends).
       double range[2];
-      scalars->GetRange(range, 0);
+      scalars->GetFiniteRange(range, 0);
       if (!(range[1] > range[0]))
       {
         range[1] = range[0] + 1.0;
@@ -429,6 +450,7 @@ bool vtkAFOverCompositeRepresentation::Composite(vtkImageData* pyramid, vtkImage
   c->SetInputData(pyramid);
   c->SetInputData(3, volume); // the volume's own gradients for shading, when it is at hand
   c->SetMode(this->CompositeMode);
+  c->SetAdditiveOffset(this->AdditiveOffset());
   c->SetPreintegrated(this->Preintegrated);
   c->SetColorTransferFunction(this->Colours());
   c->SetOpacityTransferFunction(this->Opacity());

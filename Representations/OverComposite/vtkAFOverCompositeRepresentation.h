@@ -116,7 +116,8 @@ public:
   /// Pyramid's (0 off, the default, 1 Gaussian, 2 supersampled); a Perspective Pyramid input
   /// keeps its own. Off because a render view frames a volume at about a view pixel per voxel or
   /// finer, where antialiasing changes the picture little at several times the time (and only Off
-  /// takes the fused path).
+  /// takes the fused path). Additive never antialiases: for a line integral the low-pass only
+  /// blurs (Benchmarks.md).
   void SetAntialiasing(int mode);
   int GetAntialiasing() const { return this->Antialiasing; }
   ///@}
@@ -150,6 +151,12 @@ protected:
   bool RemoveFromView(vtkView* view) override;
 
 private:
+  /// The antialiasing the pyramid gets: Antialiasing, but off for Additive.
+  int PyramidAntialiasing() const;
+  /// Additive integrates the scalar above the colour map's lowest value (0 when the map's range
+  /// is not finite): a CT's radiograph integrates HU + 1000 where its map starts at -1000, where
+  /// the plain sum of mostly negative HU would show black.
+  double AdditiveOffset();
   vtkAFOverCompositeRepresentation(const vtkAFOverCompositeRepresentation&) = delete;
   void operator=(const vtkAFOverCompositeRepresentation&) = delete;
 

@@ -477,6 +477,10 @@ void AdditiveRows(const float* samples, const PyramidGeometry& pyramid, const Co
             continue;
           }
         }
+        if (std::isnan(row[ii]))
+        {
+          continue; // a sample with no value adds nothing, as one outside the volume
+        }
         sum[ii] += (row[ii] + p.AdditiveOffset) * segment[ii];
       }
     }

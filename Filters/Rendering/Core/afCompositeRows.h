@@ -29,8 +29,8 @@ Vec3 PyramidGradient(const float* samples, const PyramidGeometry& pyramid, const
                      int ii, int jj, int k);
 
 /// Additive: the line integral of (scalar + AdditiveOffset) ds along the rays of pyramid rows
-/// [rowBegin, rowEnd), over the samples inside the volume when its grid is given; one float a
-/// pixel.
+/// [rowBegin, rowEnd), over the samples inside the volume when its grid is given, leaving out
+/// samples with no value (NaN, where the warp read a NaN voxel); one float a pixel.
 void AdditiveRows(const float* samples, const PyramidGeometry& pyramid, const CompositeParams& p,
                   int rowBegin, int rowEnd, float* image);
 

@@ -316,8 +316,9 @@ void CompositeRows(const float* samples, const PyramidGeometry& pyramid,
 void StraightAlphaBytes(const float* rendering, int components, float greyScale,
                         std::size_t begin, std::size_t end, unsigned char* out)
 {
+  // NaN (a pixel with no value) as 0: std::clamp would let it through to lround.
   const auto byte = [](double x)
-  { return static_cast<unsigned char>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
+  { return static_cast<unsigned char>(std::lround(255.0 * (x > 0.0 ? (x < 1.0 ? x : 1.0) : 0.0))); };
   for (std::size_t i = begin; i < end; ++i)
   {
     unsigned char* texel = out + 4 * i;

@@ -233,6 +233,10 @@ void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::siz
       continue; // the fill: a radiograph of the volume alone leaves it out
     }
     const float value = this->Outside(x) ? this->Params.Fill : this->Sample(ii, jj, k, x, row);
+    if (std::isnan(value))
+    {
+      continue; // a sample with no value adds nothing, as the materialised path leaves it out
+    }
     sum += (value + this->Composite.AdditiveOffset) * segment;
   }
   samples += n;

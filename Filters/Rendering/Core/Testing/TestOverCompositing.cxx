@@ -371,6 +371,24 @@ TEST(OverCompositing, SamplesWithNoValueTakeTheLowestEntryInEveryMode)
     EXPECT_LT(worst, 1e-6) << (preintegrated ? "pre-integrated" : "by the slices");
   }
   p.Preintegrated = false;
+  // A radiograph leaves them out: as if they held -AdditiveOffset (adding nothing).
+  p.Mode = af::CompositeMode::Additive;
+  p.AdditiveOffset = 1000.0;
+  std::vector<float> nothing = s.Samples;
+  for (std::size_t n = 0; n < nothing.size(); n += 37)
+  {
+    nothing[n] = -1000.0f;
+  }
+  const std::vector<float> radiograph = Render(holes, s.Pyramid, p), expected = Render(nothing, s.Pyramid, p);
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t n = 0; n < radiograph.size(); ++n)
+  {
+    worst = std::max(worst, static_cast<double>(std::abs(radiograph[n] - expected[n])));
+    peak = std::max(peak, static_cast<double>(expected[n]));
+  }
+  EXPECT_GT(peak, 1e3);
+  EXPECT_LT(worst, 1e-6 * peak);
+  p.Mode = af::CompositeMode::ColourOpacity;
   // The gradient modes read the NaN's neighbours too (their gradient has no direction): finite
   // images, every pixel composited.
   for (const af::CompositeMode mode : { af::CompositeMode::Shaded, af::CompositeMode::Gradient })

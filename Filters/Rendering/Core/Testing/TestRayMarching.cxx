@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace
@@ -194,6 +195,20 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForTheAdditiveRadiograph)
     EXPECT_GT(peak, 1e4f);
     EXPECT_LT(LargestDifference(marched, expected), 1e-6 * peak);
   }
+  // Voxels with no value (a NaN block): both paths leave the samples they make out of the sum,
+  // every pixel stays finite, and the same radiograph.
+  Head holed = head;
+  for (std::size_t n = 0; n < holed.Voxels.size(); n += 53)
+  {
+    holed.Voxels[n] = std::numeric_limits<float>::quiet_NaN();
+  }
+  const aftest::Scene holes = aftest::Pyramid(holed.Voxels, holed.Grid, P, pp);
+  const std::vector<float> expected = aftest::Render(holes.Samples, holes.Pyramid, p);
+  const std::vector<float> marched = March(holed, holes.Pyramid, pp, p);
+  EXPECT_TRUE(std::all_of(marched.begin(), marched.end(), [](float v) { return std::isfinite(v); }));
+  const float peak = *std::max_element(expected.begin(), expected.end());
+  EXPECT_GT(peak, 1e4f);
+  EXPECT_LT(LargestDifference(marched, expected), 1e-6 * peak);
 }
 
 TEST(RayMarching, GivesTheSameImageForAnySplitOfTheRowsAndAPixelStep)
