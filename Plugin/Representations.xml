@@ -29,7 +29,7 @@
           <Entry value="3" text="Gradient" />
           <Entry value="4" text="Shaded" />
         </EnumerationDomain>
-        <Documentation>How the pyramid's slices are composited (as Over Projection's Mode).</Documentation>
+        <Documentation>How the pyramid's slices are composited (as Over Projection's Mode). Additive integrates the scalar above the colour map's lowest value (a CT mapped from -1000 HU: HU + 1000, a radiograph) and shows each ray against the largest finite one.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ImageOffset" label="Image Offset" command="SetImageOffset"
                             number_of_elements="1" default_values="0.5" panel_visibility="advanced">
