@@ -1,12 +1,12 @@
 #include "afBrickMap.h"
+#include "afBrickMapVector.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#ifdef AF_BRICK_VECTOR
 #define AF_BRICK_AVX2 1
-#include <immintrin.h>
 #endif
 
 namespace af
@@ -50,18 +50,7 @@ __attribute__((target("avx2"))) void Interpolate8(const BrickMap& bricks, const 
   const __m256 tz = _mm256_set_m128(fractions[2][1], fractions[2][0]);
   // BrickMap::At for each lane.
   constexpr int S = BrickMap::Stored;
-  const __m256i local = _mm256_set1_epi32(BrickMap::Size - 1);
-  __m256i brick = _mm256_srli_epi32(f[2], BrickMap::Shift);
-  brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[1])),
-                           _mm256_srli_epi32(f[1], BrickMap::Shift));
-  brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[0])),
-                           _mm256_srli_epi32(f[0], BrickMap::Shift));
-  __m256i base = _mm256_mullo_epi32(brick, _mm256_set1_epi32(S * S * S));
-  base = _mm256_add_epi32(base, _mm256_and_si256(f[0], local));
-  base =
-    _mm256_add_epi32(base, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
-  base = _mm256_add_epi32(
-    base, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
+  const __m256i base = BrickOffsets8(bricks, f);
   const float* voxels = bricks.Voxels.data();
   const __m256 a = Lerp8(Tap8(voxels, base, 0), Tap8(voxels, base, 1), tx);
   const __m256 b = Lerp8(Tap8(voxels, base, S), Tap8(voxels, base, S + 1), tx);

@@ -1,12 +1,12 @@
 #include "afShadedLanes.h"
+#include "afBrickMapVector.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#ifdef AF_BRICK_VECTOR
 #define AF_SHADED_AVX2 1
-#include <immintrin.h>
 #endif
 
 namespace af
@@ -221,7 +221,6 @@ __attribute__((target("avx2"))) int VectorTaps(const BrickMap& bricks, const Sha
                                                std::int32_t base[2][ShadedLanes::Width],
                                                float t[2][3][ShadedLanes::Width])
 {
-  constexpr int S = BrickMap::Stored;
   int inside = 0xFF;
   for (int s = 0; s < 2; ++s)
   {
@@ -256,17 +255,7 @@ __attribute__((target("avx2"))) int VectorTaps(const BrickMap& bricks, const Sha
     const __m256i f[3] = { _mm256_setr_m128i(floors[0][0], floors[0][1]),
                            _mm256_setr_m128i(floors[1][0], floors[1][1]),
                            _mm256_setr_m128i(floors[2][0], floors[2][1]) };
-    const __m256i local = _mm256_set1_epi32(BrickMap::Size - 1);
-    __m256i brick = _mm256_srli_epi32(f[2], BrickMap::Shift);
-    brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[1])),
-                             _mm256_srli_epi32(f[1], BrickMap::Shift));
-    brick = _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(bricks.Bricks[0])),
-                             _mm256_srli_epi32(f[0], BrickMap::Shift));
-    __m256i at = _mm256_mullo_epi32(brick, _mm256_set1_epi32(S * S * S));
-    at = _mm256_add_epi32(at, _mm256_and_si256(f[0], local));
-    at = _mm256_add_epi32(at, _mm256_mullo_epi32(_mm256_and_si256(f[1], local), _mm256_set1_epi32(S)));
-    at = _mm256_add_epi32(
-      at, _mm256_mullo_epi32(_mm256_and_si256(f[2], local), _mm256_set1_epi32(S * S)));
+    const __m256i at = BrickOffsets8(bricks, f);
     _mm256_store_si256(reinterpret_cast<__m256i*>(base[s]),
                        _mm256_mullo_epi32(at, _mm256_set1_epi32(3)));
   }
