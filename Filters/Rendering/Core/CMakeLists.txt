@@ -13,6 +13,7 @@ angiofusion_add_core(afRendering
     afFusion.cxx
     afVolumeGradients.cxx
     afRayMarching.cxx
+    afRayMarchingShaded.cxx
     afBrickMap.cxx
     afShading.cxx
     afShadedLanes.cxx
@@ -20,6 +21,7 @@ angiofusion_add_core(afRendering
   TESTS
     Testing/TestPerspectivePyramid.cxx
     Testing/TestOverCompositing.cxx
+    Testing/TestNonFiniteSamples.cxx
     Testing/TestFusion.cxx
     Testing/TestRenderingPSF.cxx
     Testing/TestPlainCompositing.cxx

@@ -158,6 +158,29 @@ inline Scene Pyramid(const std::vector<float>& voxels, const af::GridGeometry& g
   s.Samples = Build(voxels, g, s.Pyramid, params);
   return s;
 }
-/// A cube of 21^3 uniform random samples in 0..100, 1 mm voxels, centred on the origin.
 
+/// A cube of 21^3 uniform random samples in 0..100, 1 mm voxels, centred on the origin.
+inline std::vector<float> RandomCube(unsigned seed, af::GridGeometry& g)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);
+  g = Grid(af::Vec3(-10, -10, -10), af::Vec3(1, 1, 1), 21);
+  std::vector<float> voxels(af::VoxelCount(g));
+  for (float& v : voxels)
+  {
+    v = u(rng);
+  }
+  return voxels;
+}
+
+/// White everywhere, the given opacities evenly over 0..100.
+inline af::TransferTable WhiteTable(const std::vector<float>& opacities)
+{
+  af::TransferTable t;
+  t.Minimum = 0;
+  t.Maximum = 100;
+  t.Colour.assign(3 * opacities.size(), 1.0f);
+  t.Opacity = opacities;
+  return t;
+}
 } // namespace aftest
