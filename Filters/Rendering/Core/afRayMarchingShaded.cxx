@@ -47,7 +47,6 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
   lanes.Step[0] = m(0, 0);
   lanes.Step[1] = m(1, 0);
   lanes.Step[2] = m(2, 0);
-  const bool bricked = !this->Bricks.Gradients.empty();
   int terminated = 0;
   for (int jj = j0; jj < j1; ++jj)
   {
@@ -88,22 +87,8 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
       }
       // The light of each lane from the bricked gradients at its sample and its segment's front
       // end, half a slice nearer (the index is affine along the ray, so the front's index is
-      // half a slice's index step nearer).
-      if (bricked)
-      {
-        ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
-      }
-      else
-      {
-        for (int q = 0; q < lanes.Lanes; ++q)
-        {
-          for (int a = 0; a < 3; ++a)
-          {
-            lanes.Point[q][0][a] = lanes.Row[a] + (g0 + q) * lanes.Step[a];
-            lanes.Point[q][1][a] = lanes.Point[q][0][a] + lanes.Front[a * lanes.Stride + q];
-          }
-        }
-      }
+      // half a slice's index step nearer); without bricked gradients only the points.
+      ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
       for (int q = 0; q < lanes.Lanes; ++q)
       {
         if (!shade[q])

@@ -92,7 +92,7 @@ void ScalarLanes(const BrickMap& bricks, const ShadedLighting& l, ShadedLanes& l
     strength[q] = 0.0f; // lanes not Fast: no surface
     gradient[0][q] = gradient[1][q] = gradient[2][q] = 0.0f;
     lanes.Tie[q] = false;
-    lanes.Fast[q] = lanes.Shade[q] && Points(l, lanes, q);
+    lanes.Fast[q] = lanes.Shade[q] && Points(l, lanes, q) && !bricks.Gradients.empty();
     if (!lanes.Fast[q])
     {
       continue;

@@ -66,8 +66,9 @@ struct ShadedLanes
 bool ShadedLanesVector(const BrickMap& bricks);
 
 /// Each lane's points, and the light of the Fast ones: the stronger of the gradients (frame mm) at
-/// its sample and at its front end, trilinear from the bricked gradients (BrickMap::Gradients,
-/// which must be there); then ambient + for each light diffuse |N.L| + specular |N.H|^n. By AVX2
+/// its sample and at its front end, trilinear from the bricked gradients (BrickMap::Gradients;
+/// where the bricks hold none, no lane is Fast); then ambient + for each light diffuse |N.L| +
+/// specular |N.H|^n. By AVX2
 /// when `vector` (ShadedLanesVector) and all eight lanes are in use, else scalar: the same points,
 /// lanes and light to the last bit.
 void ShadeLanes(const BrickMap& bricks, const ShadedLighting& lighting, ShadedLanes& lanes,
