@@ -8,6 +8,7 @@ its label) must show at least one example."""
 import os
 import re
 import sys
+import time
 import traceback
 
 from af_test_support import parse_args
@@ -97,6 +98,7 @@ for document in documents:
             continue
         code = code.replace(written_path, args.plugin)
         errors.clear()
+        started = time.monotonic()
         try:
             exec(compile(code, "%s, python block %d" % (document, number), "exec"), {"__name__": "__doc__"})
         except Exception:
@@ -104,6 +106,10 @@ for document in documents:
             print("FAILED: %s, python block %d" % (document, number))
             traceback.print_exc()
             continue
+        finally:
+            # Progress, so that a run stopped by its time limit (under the sanitizers, say) shows
+            # how far it got and which block was slow.
+            print("%s, python block %d: %.1f s" % (document, number, time.monotonic() - started), flush=True)
         if errors:
             failed += 1
             print("FAILED: %s, python block %d: a pipeline object reported %d error(s): %s"
