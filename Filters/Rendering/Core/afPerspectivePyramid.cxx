@@ -1,6 +1,7 @@
 #include "afPerspectivePyramid.h"
 
 #include "afBrickMap.h"
+#include "afCubicSlices.h"
 
 #include <Eigen/LU>
 
@@ -459,6 +460,8 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
   std::vector<float> rows;
   const bool fast = params.Interpolation == Kernel::Linear && volume.Dimensions[0] > 1 &&
     volume.Dimensions[1] > 1 && volume.Dimensions[2] > 1;
+  const bool cubic =
+    params.Interpolation == Kernel::CubicBSpline || params.Interpolation == Kernel::CatmullRom;
   for (int k = kBegin; k < kEnd; ++k)
   {
     const Mat4 map = SliceIndexMap(volume, pyramid, k) * fineFromPixel;
@@ -466,6 +469,11 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
     if (fast)
     {
       ResampleSliceLinear(samples, volume, sliceDims, map, params.Fill, bricks, slice);
+    }
+    else if (cubic)
+    {
+      ResampleSliceCubic(samples, volume, sliceDims, map, params.Interpolation, params.Fill,
+                         CubicVectorKernel(), slice);
     }
     else
     {

@@ -4,13 +4,18 @@
 // depth range and pixel rectangle, pixel steps and their upsampling, and the errors of bad
 // geometry (antialiasing has its own file, TestAntialiasing.cxx).
 #include "PyramidScenes.h"
+#include "afAffineResample.h"
+#include "afCubicSlices.h"
 #include "afPerspectivePyramid.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <cmath>
 #include <limits>
+#include <random>
 
 using namespace aftest;
 
@@ -76,6 +81,62 @@ TEST(PerspectivePyramid, LinearDataIsReproducedByLinearAndCubicKernels)
         }
     EXPECT_GT(checked, 1000);
     EXPECT_LT(worst, 2e-4) << af::KernelName(kernel); // float samples of values up to ~60
+  }
+}
+
+TEST(PerspectivePyramid, TheCubicSliceKernelIsTheGeneralResamplerInSinglePrecision)
+{
+  // Random voxels (the hardest case for float sums: neighbours of either sign) on a turned grid
+  // far from the origin, an oblique camera whose slices cut the volume and its border: the cubic
+  // slice kernel (its vector path and its scalar path) against the general resampler, which sums
+  // in double, on every sample of several slices, for both cubic kernels.
+  const af::Vec3 offset(1e4, -2e4, 5e3);
+  af::GridGeometry g = Grid(offset + af::Vec3(-30, -30, -30), af::Vec3(2, 1.5, 2.5), 31,
+                            af::RotationFromAnglesXYZ(af::Vec3(10, -20, 30)));
+  g.Dimensions = { 29, 37, 23 };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> value(-100.0f, 100.0f);
+  std::vector<float> voxels(af::VoxelCount(g));
+  for (float& v : voxels)
+  {
+    v = value(rng);
+  }
+  const af::Mat34 P = Camera(offset, af::Vec3(0.3, 1, 0.2), af::Vec3(0, 0, -1));
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(g, P, Params(), pyramid), "");
+  const std::array<int, 3> dims{ pyramid.Width(), pyramid.Height(), 1 };
+  const std::size_t size = static_cast<std::size_t>(dims[0]) * dims[1];
+  for (af::Kernel kernel : { af::Kernel::CubicBSpline, af::Kernel::CatmullRom })
+  {
+    double worst = 0.0;
+    std::size_t filled = 0, differing = 0;
+    for (int k : { 0, pyramid.Slices / 3, pyramid.Slices / 2, pyramid.Slices - 1 })
+    {
+      const af::Mat4 map = af::SliceIndexMap(g, pyramid, k);
+      std::vector<float> general(size), scalar(size), vector(size);
+      af::ResampleIndexMap(voxels.data(), g, dims, map, kernel, -1000.0f, 0, size, general.data());
+      af::ResampleSliceCubic(voxels.data(), g, dims, map, kernel, -1000.0f, false, scalar.data());
+      af::ResampleSliceCubic(voxels.data(), g, dims, map, kernel, -1000.0f, true, vector.data());
+      for (std::size_t n = 0; n < size; ++n)
+      {
+        ASSERT_EQ(std::memcmp(&scalar[n], &vector[n], sizeof(float)), 0)
+          << af::KernelName(kernel) << ": the vector path differs at sample " << n << " of slice "
+          << k << " (" << vector[n] << " against " << scalar[n] << ")";
+        worst = std::max(worst, static_cast<double>(std::abs(scalar[n] - general[n])));
+        filled += general[n] == -1000.0f;
+        differing += scalar[n] != general[n];
+      }
+    }
+    // Values up to 100 (a cubic's overshoot up to ~130): float rounding of 64 products.
+    EXPECT_LT(worst, 1e-4) << af::KernelName(kernel);
+    // The slices cut the volume: both the fill and the interior are there, and the interior was
+    // summed by the single-precision kernel (it differs from the double sums by rounding).
+    EXPECT_GT(filled, size / 10) << af::KernelName(kernel);
+    EXPECT_GT(differing, size / 10) << af::KernelName(kernel);
+  }
+  if (!af::CubicVectorKernel())
+  {
+    GTEST_SKIP() << "this processor has no AVX2: only the scalar path was compared";
   }
 }
 
