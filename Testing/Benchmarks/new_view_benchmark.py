@@ -10,6 +10,7 @@ run, for the warp's samples per second.
 Run: pvpython Testing/Benchmarks/new_view_benchmark.py [--repeats N]   (or ./run bench)
 """
 import os
+import resource
 import sys
 import time
 
@@ -49,12 +50,15 @@ otf.Points = POINTS
 
 
 def stages(action):
-    """(wall seconds, {event: seconds}) of action(), from the timer log's start and end events."""
+    """(wall seconds, {event: seconds}, page faults) of action(), from the timer log's start and
+    end events and the process's minor page faults (first touches of fresh memory)."""
     vtkTimerLog.ResetLog()
     vtkTimerLog.LoggingOn()
+    faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
     start = time.perf_counter()
     action()
     wall = time.perf_counter() - start
+    faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faults
     open_events, totals = {}, {}
     for i in range(vtkTimerLog.GetNumberOfEvents()):
         name, t, kind = vtkTimerLog.GetEventString(i), vtkTimerLog.GetEventWallTime(i), vtkTimerLog.GetEventType(i)
@@ -64,7 +68,7 @@ def stages(action):
             open_events[name] = t
         elif kind == 2 and name in open_events:  # END
             totals[name] = totals.get(name, 0.0) + t - open_events.pop(name)
-    return wall, totals
+    return wall, totals, faults
 
 
 def move(dx):
@@ -90,7 +94,8 @@ SHORT = ["read", "prefilter", "resample", "composite"]
 
 print("A new view, stage by stage: head CT %s int16 voxels, %d x %d detector, %d threads"
       % ("x".join(map(str, hu.shape[::-1])), SIZE, SIZE, os.cpu_count()))
-print("%-40s %-10s %9s %9s %9s %9s %9s %12s %10s" % ("setting", "view", "total", *SHORT, "samples", "M/s warp"))
+print("%-40s %-10s %9s %9s %9s %9s %9s %12s %10s %8s" % ("setting", "view", "total", *SHORT, "samples", "M/s warp",
+                                                         "faults"))
 warp_rates = {}
 for name, properties, mode in SETTINGS:
     move(0.0)
@@ -100,21 +105,24 @@ for name, properties, mode in SETTINGS:
     renderer = rendering.GetClientSideObject()
     rows = [("first", lambda: renderer.Update())]
     rows.append(("new", lambda: (move(3.0), renderer.Update())))
+    # The second new view is the first whose buffer is reused: while the first one is made, Over
+    # Projection still holds the first view's pyramid, so it gets a fresh buffer (its first touch).
+    rows.append(("next new", lambda: (move(6.0), renderer.Update())))
     rows.append(("new size", lambda: (pyramid.SetPropertyWithName("SliceSpacing", properties["SliceSpacing"] * 0.99),
                                       pyramid.UpdateVTKObjects(), renderer.Update())))
     rows.append(("re-render", lambda: (otf.SetPropertyWithName("Points", POINTS[:5] + [0.005] + POINTS[6:]),
                                        otf.UpdateVTKObjects(), renderer.Update())))
     for view, action in rows:
-        wall, totals = stages(action)
+        wall, totals, faults = stages(action)
         # (No Fetch here: a fetched copy would hold the pyramid's buffer, and the next view would
         # have to allocate and touch a fresh one.)
         samples = pyramid.GetClientSideObject().GetOutputDataObject(0).GetNumberOfPoints()
         resample = totals.get(NAMES[2], 0.0)
         rate = samples / resample / 1e6 if resample > 0 else float("nan")
-        if view == "new":
+        if view == "next new":
             warp_rates[name] = rate
-        print("%-40s %-10s %6.0f ms %s %12d %10.0f" % (name, view, wall * 1e3,
-              " ".join("%6.0f ms" % (totals.get(n, 0.0) * 1e3) for n in NAMES), samples, rate))
+        print("%-40s %-10s %6.0f ms %s %12d %10.0f %8d" % (name, view, wall * 1e3,
+              " ".join("%6.0f ms" % (totals.get(n, 0.0) * 1e3) for n in NAMES), samples, rate, faults))
     otf.Points = POINTS
     Delete(rendering)
     Delete(pyramid)
@@ -158,8 +166,13 @@ def again():
 
 
 seconds, _ = best_of(again, args.repeats)
+reslice.SetInterpolationModeToCubic()  # VTK's cubic is Catmull-Rom-like, on the samples themselves
+cubic_seconds, _ = best_of(again, args.repeats)
 count = (e[1] - e[0] + 1) * (e[3] - e[2] + 1) * n
 print("\nThe warp alone, same frustum and sample count (%d samples):" % count)
-print("  vtkImageReslice, projective transform, linear:  %6.0f ms  %6.0f M samples/s" % (seconds * 1e3, count / seconds / 1e6))
-print("  Perspective Pyramid, linear (new view):          %6.0f ms  %6.0f M samples/s"
-      % (count / warp_rates["linear, no AA, 1 mm"] / 1e3, warp_rates["linear, no AA, 1 mm"]))
+for label, ours, theirs in (("linear", "linear, no AA, 1 mm", seconds),
+                            ("cubic", "tricubic, no AA, 1 mm", cubic_seconds)):
+    print("  vtkImageReslice, projective transform, %-7s   %6.0f ms  %6.0f M samples/s"
+          % (label + ":", theirs * 1e3, count / theirs / 1e6))
+    print("  Perspective Pyramid, %-8s (next new view):   %6.0f ms  %6.0f M samples/s  (%.1f times)"
+          % (label, count / warp_rates[ours] / 1e3, warp_rates[ours], warp_rates[ours] * theirs / count * 1e6))
