@@ -14,9 +14,23 @@ namespace af
 namespace
 {
 #ifdef AF_BRICK_AVX2
-__attribute__((target("avx2"))) inline __m256 Tap8(const float* voxels, __m256i base, int offset)
+/// The eight lanes' taps at base + offset and their neighbours along x (base + offset + 1), which
+/// the bricks hold next to each other: four 64-bit gathers of both at once, which move half the
+/// elements of eight 32-bit ones, then sorted into the lanes.
+__attribute__((target("avx2"))) inline void TapPair8(const float* voxels, __m256i base, int offset,
+                                                     __m256& tap, __m256& next)
 {
-  return _mm256_i32gather_ps(voxels, _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 4);
+  const __m256i at = _mm256_add_epi32(base, _mm256_set1_epi32(offset));
+  const auto* pairs = reinterpret_cast<const long long*>(voxels);
+  // (tap, next) of lanes 0-3, then of lanes 4-7.
+  const __m256 low = _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(at), 4));
+  const __m256 high =
+    _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_extracti128_si256(at, 1), 4));
+  // Per 128-bit half: lanes (0 1 4 5 | 2 3 6 7), then in order.
+  const __m256d taps = _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(2, 0, 2, 0)));
+  const __m256d nexts = _mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1)));
+  tap = _mm256_castpd_ps(_mm256_permute4x64_pd(taps, _MM_SHUFFLE(3, 1, 2, 0)));
+  next = _mm256_castpd_ps(_mm256_permute4x64_pd(nexts, _MM_SHUFFLE(3, 1, 2, 0)));
 }
 
 /// lo + t (hi - lo), as the scalar interpolation computes it.
@@ -52,10 +66,15 @@ __attribute__((target("avx2"))) void Interpolate8(const BrickMap& bricks, const 
   constexpr int S = BrickMap::Stored;
   const __m256i base = BrickOffsets8(bricks, f);
   const float* voxels = bricks.Voxels.data();
-  const __m256 a = Lerp8(Tap8(voxels, base, 0), Tap8(voxels, base, 1), tx);
-  const __m256 b = Lerp8(Tap8(voxels, base, S), Tap8(voxels, base, S + 1), tx);
-  const __m256 c = Lerp8(Tap8(voxels, base, S * S), Tap8(voxels, base, S * S + 1), tx);
-  const __m256 d = Lerp8(Tap8(voxels, base, S * S + S), Tap8(voxels, base, S * S + S + 1), tx);
+  __m256 p0, p1, p2, p3, p4, p5, p6, p7;
+  TapPair8(voxels, base, 0, p0, p1);
+  TapPair8(voxels, base, S, p2, p3);
+  TapPair8(voxels, base, S * S, p4, p5);
+  TapPair8(voxels, base, S * S + S, p6, p7);
+  const __m256 a = Lerp8(p0, p1, tx);
+  const __m256 b = Lerp8(p2, p3, tx);
+  const __m256 c = Lerp8(p4, p5, tx);
+  const __m256 d = Lerp8(p6, p7, tx);
   const __m256 nearer = Lerp8(a, b, ty), farther = Lerp8(c, d, ty);
   _mm256_storeu_ps(out, Lerp8(nearer, farther, tz));
 }
