@@ -96,6 +96,41 @@ __attribute__((target("avx2"))) inline __m256 Lookup8(const float* packed, __m25
   return _mm256_add_ps(lo, _mm256_mul_ps(f, _mm256_sub_ps(hi, lo)));
 }
 
+/// Lookup8 of all four channels (tau, r, g, b): each lane's entries e and e + 1 are eight
+/// neighbouring floats, read with one load and transposed into the channels (eight loads and 24
+/// shuffles where the gathers would fetch 64 elements); the same arithmetic as Lookup8.
+__attribute__((target("avx2"))) inline void LookupAll8(const float* packed, __m256i index, __m256 f,
+                                                       __m256 channel[4])
+{
+  alignas(32) int at[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(at), index);
+  __m256 r[8];
+  for (int l = 0; l < 8; ++l)
+  {
+    r[l] = _mm256_loadu_ps(packed + at[l]); // entry e's tau r g b, then entry e + 1's
+  }
+  __m256 t[8], u[8];
+  for (int q = 0; q < 4; ++q)
+  {
+    t[2 * q] = _mm256_unpacklo_ps(r[2 * q], r[2 * q + 1]);
+    t[2 * q + 1] = _mm256_unpackhi_ps(r[2 * q], r[2 * q + 1]);
+  }
+  for (int h = 0; h < 2; ++h) // lanes 0-3, then 4-7
+  {
+    const __m256* a = t + 4 * h;
+    u[4 * h + 0] = _mm256_shuffle_ps(a[0], a[2], _MM_SHUFFLE(1, 0, 1, 0));
+    u[4 * h + 1] = _mm256_shuffle_ps(a[0], a[2], _MM_SHUFFLE(3, 2, 3, 2));
+    u[4 * h + 2] = _mm256_shuffle_ps(a[1], a[3], _MM_SHUFFLE(1, 0, 1, 0));
+    u[4 * h + 3] = _mm256_shuffle_ps(a[1], a[3], _MM_SHUFFLE(3, 2, 3, 2));
+  }
+  for (int c = 0; c < 4; ++c)
+  {
+    const __m256 lo = _mm256_permute2f128_ps(u[c], u[4 + c], 0x20);
+    const __m256 hi = _mm256_permute2f128_ps(u[c], u[4 + c], 0x31);
+    channel[c] = _mm256_add_ps(lo, _mm256_mul_ps(f, _mm256_sub_ps(hi, lo)));
+  }
+}
+
 // The kernels target AVX2 without FMA, so no multiplication and addition fuse: the lanes compute
 // exactly what ScalarRow computes.
 __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
@@ -129,7 +164,17 @@ __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
     const __m256i e = _mm256_min_epi32(_mm256_cvttps_epi32(t), lastEntry);
     const __m256 f = _mm256_sub_ps(t, _mm256_cvtepi32_ps(e));
     const __m256i index = _mm256_slli_epi32(e, 2);
-    const __m256 tau = Lookup8(table.Packed, index, 0, f);
+    __m256 looked[4] = { _mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps(),
+                         _mm256_setzero_ps() };
+    if (table.Colour)
+    {
+      LookupAll8(table.Packed, index, f, looked);
+    }
+    else
+    {
+      looked[0] = Lookup8(table.Packed, index, 0, f);
+    }
+    const __m256 tau = looked[0];
     const __m256 through =
       NegativeExp8(_mm256_mul_ps(_mm256_sub_ps(_mm256_setzero_ps(), tau), _mm256_loadu_ps(exponent + i)));
     const __m256 weight = _mm256_and_ps(live, _mm256_mul_ps(T, _mm256_sub_ps(one, through)));
@@ -138,9 +183,8 @@ __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
       float* channel[3] = { s.R, s.G, s.B };
       for (int c = 0; c < 3; ++c)
       {
-        const __m256 colour = Lookup8(table.Packed, index, 1 + c, f);
-        _mm256_storeu_ps(channel[c] + i,
-                         _mm256_add_ps(_mm256_loadu_ps(channel[c] + i), _mm256_mul_ps(weight, colour)));
+        _mm256_storeu_ps(channel[c] + i, _mm256_add_ps(_mm256_loadu_ps(channel[c] + i),
+                                                       _mm256_mul_ps(weight, looked[1 + c])));
       }
     }
     _mm256_storeu_ps(s.A + i, _mm256_add_ps(_mm256_loadu_ps(s.A + i), weight));
