@@ -272,8 +272,7 @@ void Slice(const float* samples, const GridGeometry& volume, const std::array<in
       else
       {
         // Mirrored taps, the border half-voxels and the fill (NaN indices included).
-        const std::size_t at = static_cast<std::size_t>(j) * w + i;
-        ResampleIndexMap(samples, volume, sliceDims, map, K, fill, at, at + 1, slice);
+        out[i] = ResampleAt(samples, volume, K, x, fill);
       }
       ++i;
     }

@@ -308,22 +308,6 @@ Mat4 SliceIndexMap(const GridGeometry& volume, const PyramidGeometry& pyramid, i
 
 namespace
 {
-/// Whether samples i .. i + 7 of a slice row (index row + i step) all have their eight taps
-/// inside the volume, floors in [0, n - 2]: both ends a little inside [0, n - 1).
-bool InteriorRun(const double row[3], const double step[3], int i, const GridGeometry& volume)
-{
-  for (int a = 0; a < 3; ++a)
-  {
-    const double first = row[a] + i * step[a], last = row[a] + (i + 7) * step[a];
-    const double top = volume.Dimensions[a] - 1 - 1e-6;
-    if (!(first >= 1e-6 && last >= 1e-6 && first < top && last < top))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
 /// One slice with the linear kernel: a sample whose eight taps all lie inside the volume is
 /// interpolated here, one clearly outside gets the fill, and the thin shell between (border
 /// half-voxels, mirrored taps) goes through the general resampler, so the result is its own.
@@ -350,7 +334,7 @@ void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
     {
       // Eight at a time from the bricks where all their taps lie inside the volume (the index is
       // affine along the row: the run's two ends tell), the same values as below.
-      while (vector && i + 8 <= w && InteriorRun(row, step, i, volume))
+      while (vector && i + 8 <= w && BrickedRunInside(row, step, i, volume))
       {
         InterpolateBricked8(*bricks, row, step, i, out + i);
         i += 8;
@@ -370,8 +354,8 @@ void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
                 fz = static_cast<int>(z + 1.0) - 1;
       if (fx < 0 || fy < 0 || fz < 0 || fx > nx - 2 || fy > ny - 2 || fz > nz - 2)
       {
-        const std::size_t at = static_cast<std::size_t>(j) * w + i;
-        ResampleIndexMap(samples, volume, sliceDims, map, Kernel::Linear, fill, at, at + 1, slice);
+        const double u[3] = { x, y, z };
+        out[i] = ResampleAt(samples, volume, Kernel::Linear, u, fill);
         continue;
       }
       const float tx = static_cast<float>(x - fx), ty = static_cast<float>(y - fy),

@@ -174,7 +174,7 @@ bool RayMarch::EmptyBrick(const int f[3]) const
   return this->Empty[this->BrickIndex(f)] != 0;
 }
 
-float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float>& row) const
+float RayMarch::Sample(int i, int j, int k, const double x[3]) const
 {
   const GridGeometry& g = this->Volume;
   const int nx = g.Dimensions[0], ny = g.Dimensions[1], nz = g.Dimensions[2];
@@ -196,20 +196,15 @@ float RayMarch::Sample(int i, int j, int k, const double x[3], std::vector<float
             fz = static_cast<int>(x[2] + 1.0) - 1;
   if (fx < 0 || fy < 0 || fz < 0 || fx > nx - 2 || fy > ny - 2 || fz > nz - 2)
   {
-    // The border shell: the general resampler, on this slice row as the pyramid's resampler calls
-    // it (its row start computed the same way, so the same sample).
-    Mat4 rowMap = map;
-    rowMap.block<3, 1>(0, 3) = map.block<3, 1>(0, 3) +
-      static_cast<double>(j) * map.block<3, 1>(0, 1) + 0.0 * map.block<3, 1>(0, 2);
-    const std::array<int, 3> dims{ static_cast<int>(row.size()), 1, 1 };
-    ResampleIndexMap(this->Voxels, g, dims, rowMap, Kernel::Linear, fill, i, i + 1, row.data());
-    return row[i];
+    // The border shell: the general resampler's sample at the same index, as the pyramid's
+    // resampler takes it.
+    return ResampleAt(this->Voxels, g, Kernel::Linear, x, fill);
   }
   const int f[3] = { fx, fy, fz };
   return InterpolateBricked(this->Bricks, f, x);
 }
 
-void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::size_t& samples) const
+void RayMarch::Ray(int ii, int jj, float* out, std::size_t& samples) const
 {
   // The line integral over the slices, summed as the Additive mode sums the pyramid's: every
   // slice, or with the volume's grid given only the samples inside the volume.
@@ -232,7 +227,7 @@ void RayMarch::Ray(int ii, int jj, std::vector<float>& row, float* out, std::siz
     {
       continue; // the fill: a radiograph of the volume alone leaves it out
     }
-    const float value = this->Outside(x) ? this->Params.Fill : this->Sample(ii, jj, k, x, row);
+    const float value = this->Outside(x) ? this->Params.Fill : this->Sample(ii, jj, k, x);
     if (std::isnan(value))
     {
       continue; // a sample with no value adds nothing, as the materialised path leaves it out
@@ -302,17 +297,38 @@ void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const floa
 }
 
 void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float* T,
-                             float termination, std::vector<float>& row, float* values,
+                             float termination, float* values,
                              std::size_t& samples) const
 {
   const GridGeometry& g = this->Volume;
   const Mat4& m = this->Maps[k];
   const int tw = i1 - i0;
+  const double step[3] = { m(0, 0), m(1, 0), m(2, 0) };
   for (int jj = j0; jj < j1; ++jj)
   {
+    const double start[3] = { m(0, 3) + jj * m(0, 1), m(1, 3) + jj * m(1, 1),
+                              m(2, 3) + jj * m(2, 1) };
     for (int ii = i0; ii < i1; ++ii)
     {
       const int at = (jj - j0) * tw + ii - i0;
+      // Eight rays at a time where all their taps lie inside the volume (most of a border tile
+      // is), as InteriorSamples does.
+      if (this->Vector && (ii - i0) % 8 == 0 && ii + 8 <= i1 &&
+          BrickedRunInside(start, step, ii, g))
+      {
+        int live = 0;
+        for (int q = 0; q < 8; ++q)
+        {
+          live += T[at + q] >= termination ? 1 : 0;
+        }
+        if (live > 0)
+        {
+          InterpolateBricked8(this->Bricks, start, step, ii, values + at);
+          samples += live;
+        }
+        ii += 7;
+        continue;
+      }
       if (!(T[at] >= termination))
       {
         continue;
@@ -337,7 +353,7 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
         continue;
       }
       // Interior floors lie within the outer sample centres: only the shell needs Sample's tests.
-      values[at] = inner ? this->Interpolate(f, x) : this->Sample(ii, jj, k, x, row);
+      values[at] = inner ? this->Interpolate(f, x) : this->Sample(ii, jj, k, x);
       ++samples;
     }
   }
@@ -347,7 +363,6 @@ template <bool Shaded>
 void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* image,
                     std::size_t& samples) const
 {
-  std::vector<float>& row = scratch.Row;
   const PyramidGeometry& pyramid = this->Pyramid;
   const CompositeParams& p = this->Composite;
   const GridGeometry& g = this->Volume;
@@ -449,7 +464,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     }
     else
     {
-      this->BorderSamples(i0, i1, j0, j1, k, T, termination, row, values, samples);
+      this->BorderSamples(i0, i1, j0, j1, k, T, termination, values, samples);
     }
     if (Shaded)
     {
@@ -499,7 +514,6 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 {
   const int w = this->Pyramid.Width();
   Scratch scratch;
-  scratch.Row.resize(static_cast<std::size_t>(w));
   std::size_t samples = 0;
   if (this->Composite.Mode == CompositeMode::Additive)
   {
@@ -507,7 +521,7 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
     {
       for (int ii = 0; ii < w; ++ii)
       {
-        this->Ray(ii, jj, scratch.Row, image + static_cast<std::size_t>(jj) * w + ii, samples);
+        this->Ray(ii, jj, image + static_cast<std::size_t>(jj) * w + ii, samples);
       }
     }
     return samples;

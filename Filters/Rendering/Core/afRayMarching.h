@@ -72,9 +72,9 @@ public:
   double EmptyBrickShare() const;
 
 private:
-  /// The value of pixel (i, j)'s sample on slice k, as ResamplePyramidSlices computes it; `row`
-  /// holds one slice row of scratch for the general resampler at the volume's border.
-  float Sample(int i, int j, int k, const double x[3], std::vector<float>& row) const;
+  /// The value of pixel (i, j)'s sample on slice k (continuous index x), as ResamplePyramidSlices
+  /// computes it.
+  float Sample(int i, int j, int k, const double x[3]) const;
   /// The brick of an interior sample with index floors f, and whether it is empty.
   std::size_t BrickIndex(const int f[3]) const;
   bool EmptyBrick(const int f[3]) const;
@@ -89,12 +89,10 @@ private:
   void InteriorSamples(int i0, int i1, int j0, int j1, int k, const float* T, float termination,
                        float* values, std::size_t& samples) const;
   void BorderSamples(int i0, int i1, int j0, int j1, int k, const float* T, float termination,
-                     std::vector<float>& row, float* values, std::size_t& samples) const;
-  /// What a thread's tiles reuse: a slice row for the general resampler at the volume's border,
-  /// and for Shaded each ray's constants.
+                     float* values, std::size_t& samples) const;
+  /// What a thread's tiles reuse: for Shaded each ray's constants.
   struct Scratch
   {
-    std::vector<float> Row;
     std::vector<Vec3> Direction;          ///< per unit depth, frame mm
     /// The index step from a sample to its segment's front end, planar (axis a of ray r at
     /// a Direction.size() + r).
@@ -106,7 +104,7 @@ private:
     std::vector<float> Lit;
   };
   /// One ray of the Additive mode (every slice counts).
-  void Ray(int i, int j, std::vector<float>& row, float* out, std::size_t& samples) const;
+  void Ray(int i, int j, float* out, std::size_t& samples) const;
   /// Pixels [i0, i1) x [j0, j1) (at most TileWidth x TileHeight) marched together, slice by slice,
   /// with the plain kernel: a slice is skipped for the whole tile where its samples all lie outside
   /// the volume (the fill transparent) or in empty bricks, and the tile stops once every ray has.

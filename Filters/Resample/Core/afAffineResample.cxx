@@ -105,12 +105,86 @@ inline void TapOffsets(int first, int n, std::size_t stride, std::size_t* offset
   }
 }
 
+/// One sample at continuous index u (changed: snapped to whole indices within SnapTolerance):
+/// the fill outside the half-voxel border, else the kernel's weighted taps summed in double,
+/// mirrored at the ends.
+template <Kernel K>
+inline float SampleAt(const float* input, const int n[3], const std::size_t stride[3], double u[3],
+                      float fill)
+{
+  constexpr int taps = TapCount<K>();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(u[a] >= -0.5 - EdgeTolerance && u[a] <= n[a] - 0.5 + EdgeTolerance))
+    {
+      return fill;
+    }
+  }
+  double w[3][taps];
+  int first[3];
+  bool interior = true;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int nearest = Floor(u[a] + 0.5);
+    if (std::abs(u[a] - nearest) < SnapTolerance)
+    {
+      u[a] = nearest;
+    }
+    first[a] = KernelWeights<K>(u[a], w[a]);
+    interior = interior && first[a] >= 0 && first[a] + taps <= n[a];
+  }
+  double sum = 0.0;
+  if (interior)
+  {
+    // All taps inside: walk them from one base pointer.
+    const float* base = input + first[0] + first[1] * stride[1] + first[2] * stride[2];
+    for (int c = 0; c < taps; ++c)
+    {
+      double sy = 0.0;
+      for (int b = 0; b < taps; ++b)
+      {
+        const float* row = base + c * stride[2] + b * stride[1];
+        double sx = 0.0;
+        for (int a = 0; a < taps; ++a)
+        {
+          sx += w[0][a] * row[a];
+        }
+        sy += w[1][b] * sx;
+      }
+      sum += w[2][c] * sy;
+    }
+  }
+  else
+  {
+    std::size_t at[3][taps];
+    for (int a = 0; a < 3; ++a)
+    {
+      TapOffsets<K>(first[a], n[a], stride[a], at[a]);
+    }
+    for (int c = 0; c < taps; ++c)
+    {
+      double sy = 0.0;
+      for (int b = 0; b < taps; ++b)
+      {
+        const float* row = input + at[2][c] + at[1][b];
+        double sx = 0.0;
+        for (int a = 0; a < taps; ++a)
+        {
+          sx += w[0][a] * row[at[0][a]];
+        }
+        sy += w[1][b] * sx;
+      }
+      sum += w[2][c] * sy;
+    }
+  }
+  return static_cast<float>(sum);
+}
+
 template <Kernel K>
 void ResampleRange(const float* input, const GridGeometry& in, const GridGeometry& out,
                    const Mat4& indexMap, float fill, std::size_t begin, std::size_t end,
                    float* output)
 {
-  constexpr int taps = TapCount<K>();
   const int n[3] = { in.Dimensions[0], in.Dimensions[1], in.Dimensions[2] };
   const std::size_t stride[3] = { 1, static_cast<std::size_t>(n[0]),
                                   static_cast<std::size_t>(n[0]) * n[1] };
@@ -132,75 +206,11 @@ void ResampleRange(const float* input, const GridGeometry& in, const GridGeometr
     for (std::size_t i = i0; voxel < rowEnd; ++voxel, ++i)
     {
       double u[3];
-      bool inside = true;
       for (int a = 0; a < 3; ++a)
       {
         u[a] = rowStart[a] + static_cast<double>(i) * stepI[a];
-        inside = inside && u[a] >= -0.5 - EdgeTolerance && u[a] <= n[a] - 0.5 + EdgeTolerance;
       }
-      if (!inside)
-      {
-        output[voxel] = fill;
-        continue;
-      }
-      double w[3][taps];
-      int first[3];
-      bool interior = true;
-      for (int a = 0; a < 3; ++a)
-      {
-        const int nearest = Floor(u[a] + 0.5);
-        if (std::abs(u[a] - nearest) < SnapTolerance)
-        {
-          u[a] = nearest;
-        }
-        first[a] = KernelWeights<K>(u[a], w[a]);
-        interior = interior && first[a] >= 0 && first[a] + taps <= n[a];
-      }
-      double sum = 0.0;
-      if (interior)
-      {
-        // All taps inside: walk them from one base pointer.
-        const float* base = input + first[0] + first[1] * stride[1] + first[2] * stride[2];
-        for (int c = 0; c < taps; ++c)
-        {
-          double sy = 0.0;
-          for (int b = 0; b < taps; ++b)
-          {
-            const float* row = base + c * stride[2] + b * stride[1];
-            double sx = 0.0;
-            for (int a = 0; a < taps; ++a)
-            {
-              sx += w[0][a] * row[a];
-            }
-            sy += w[1][b] * sx;
-          }
-          sum += w[2][c] * sy;
-        }
-      }
-      else
-      {
-        std::size_t at[3][taps];
-        for (int a = 0; a < 3; ++a)
-        {
-          TapOffsets<K>(first[a], n[a], stride[a], at[a]);
-        }
-        for (int c = 0; c < taps; ++c)
-        {
-          double sy = 0.0;
-          for (int b = 0; b < taps; ++b)
-          {
-            const float* row = input + at[2][c] + at[1][b];
-            double sx = 0.0;
-            for (int a = 0; a < taps; ++a)
-            {
-              sx += w[0][a] * row[at[0][a]];
-            }
-            sy += w[1][b] * sx;
-          }
-          sum += w[2][c] * sy;
-        }
-      }
-      output[voxel] = static_cast<float>(sum);
+      output[voxel] = SampleAt<K>(input, n, stride, u, fill);
     }
   }
 }
@@ -274,6 +284,29 @@ std::string CheckAffineResample(const GridGeometry& inputGrid, const GridGeometr
       "Catmull-Rom";
   }
   return error;
+}
+
+float ResampleAt(const float* input, const GridGeometry& inputGrid, Kernel kernel, const double u[3],
+                 float fill)
+{
+  const int n[3] = { inputGrid.Dimensions[0], inputGrid.Dimensions[1], inputGrid.Dimensions[2] };
+  const std::size_t stride[3] = { 1, static_cast<std::size_t>(n[0]),
+                                  static_cast<std::size_t>(n[0]) * n[1] };
+  double x[3] = { u[0], u[1], u[2] };
+  switch (kernel)
+  {
+    case Kernel::Nearest:
+      return SampleAt<Kernel::Nearest>(input, n, stride, x, fill);
+    case Kernel::Linear:
+      return SampleAt<Kernel::Linear>(input, n, stride, x, fill);
+    case Kernel::CubicBSpline:
+      return SampleAt<Kernel::CubicBSpline>(input, n, stride, x, fill);
+    case Kernel::CatmullRom:
+      return SampleAt<Kernel::CatmullRom>(input, n, stride, x, fill);
+    default:
+      assert(false && "CheckAffineResample refuses this kernel");
+      return fill;
+  }
 }
 
 std::size_t VoxelCount(const GridGeometry& grid)

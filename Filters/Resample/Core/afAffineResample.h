@@ -62,6 +62,11 @@ void ResampleIndexMap(const float* input, const GridGeometry& inputGrid,
                       const std::array<int, 3>& outputDimensions, const Mat4& indexMap,
                       Kernel kernel, float fill, std::size_t begin, std::size_t end, float* output);
 
+/// One sample of ResampleIndexMap: the input at continuous index u, as ResampleIndexMap computes
+/// the output voxel whose u this is (the same value, bit for bit), without its per-call set-up.
+float ResampleAt(const float* input, const GridGeometry& inputGrid, Kernel kernel, const double u[3],
+                 float fill);
+
 /// Number of voxels of a grid.
 std::size_t VoxelCount(const GridGeometry& grid);
 } // namespace af
