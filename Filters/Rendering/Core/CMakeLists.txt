@@ -3,6 +3,7 @@
 angiofusion_add_core(afRendering
   SOURCES
     afPerspectivePyramid.cxx
+    afAvx2.cxx
     afCubicSlices.cxx
     afOverCompositing.cxx
     afCompositeRows.cxx

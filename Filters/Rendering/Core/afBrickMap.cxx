@@ -1,4 +1,5 @@
 #include "afBrickMap.h"
+#include "afAvx2.h"
 #include "afBrickMapVector.h"
 
 #include <algorithm>
@@ -79,11 +80,6 @@ __attribute__((target("avx2"))) void Interpolate8(const BrickMap& bricks, const 
   _mm256_storeu_ps(out, Lerp8(nearer, farther, tz));
 }
 
-bool DetectAvx2()
-{
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
 #endif
 } // namespace
 
@@ -135,7 +131,7 @@ bool BrickedRunInside(const double row[3], const double step[3], int i, const Gr
 bool BrickedVectorKernel(const BrickMap& bricks)
 {
 #ifdef AF_BRICK_AVX2
-  static const bool supported = DetectAvx2();
+  const bool supported = ProcessorHasAvx2();
   return supported && !bricks.Voxels.empty() && static_cast<double>(bricks.Voxels.size()) < 2.0e9;
 #else
   (void)bricks;

@@ -1,6 +1,7 @@
 #include "afCubicSlices.h"
 
 #include "afAffineResample.h"
+#include "afAvx2.h"
 
 #include <cstddef>
 
@@ -226,11 +227,6 @@ __attribute__((target("avx2"))) void Cubic8(const float* samples, std::size_t sy
   }
 }
 
-bool DetectAvx2()
-{
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
 #endif
 
 template <Kernel K>
@@ -283,7 +279,7 @@ void Slice(const float* samples, const GridGeometry& volume, const std::array<in
 bool CubicVectorKernel()
 {
 #ifdef AF_CUBIC_AVX2
-  static const bool supported = DetectAvx2();
+  const bool supported = ProcessorHasAvx2();
   return supported;
 #else
   return false;

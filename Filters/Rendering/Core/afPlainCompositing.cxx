@@ -1,5 +1,7 @@
 #include "afPlainCompositing.h"
 
+#include "afAvx2.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -197,11 +199,6 @@ __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
   return terminated;
 }
 
-bool DetectVectorKernel()
-{
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
 #endif
 } // namespace
 
@@ -251,7 +248,7 @@ void TransparentEnds(const PlainTable& table, float& zeroBelow, float& zeroFrom)
 bool PlainVectorKernel()
 {
 #ifdef AF_PLAIN_AVX2
-  static const bool supported = DetectVectorKernel();
+  const bool supported = ProcessorHasAvx2();
   return supported;
 #else
   return false;

@@ -27,6 +27,23 @@ inline float TableIndex(float s, float lowest, float toIndex, int entries)
   return t < last ? t : last;
 }
 
+/// Samples ii .. ii + 7 of a tile row (continuous index row + ii step, all taps inside the
+/// volume) into values[0 .. 7] by the vector kernel, unless all eight rays have terminated
+/// (transmittances T[0 .. 7]).
+void EightSamples(const BrickMap& bricks, const double row[3], const double step[3], int ii,
+                  const float* T, float termination, float* values, std::size_t& samples)
+{
+  int live = 0;
+  for (int q = 0; q < 8; ++q)
+  {
+    live += T[q] >= termination ? 1 : 0;
+  }
+  if (live > 0)
+  {
+    InterpolateBricked8(bricks, row, step, ii, values);
+    samples += live;
+  }
+}
 } // namespace
 
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
@@ -261,16 +278,7 @@ void RayMarch::InteriorSamples(int i0, int i1, int j0, int j1, int k, const floa
       for (; ii + 8 <= i1; ii += 8)
       {
         const int at = (jj - j0) * tw + ii - i0;
-        int live = 0;
-        for (int q = 0; q < 8; ++q)
-        {
-          live += T[at + q] >= termination ? 1 : 0;
-        }
-        if (live > 0)
-        {
-          InterpolateBricked8(this->Bricks, row, step, ii, values + at);
-          samples += live;
-        }
+        EightSamples(this->Bricks, row, step, ii, T + at, termination, values + at, samples);
       }
     }
     for (; ii < i1; ++ii)
@@ -316,16 +324,7 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
       if (this->Vector && (ii - i0) % 8 == 0 && ii + 8 <= i1 &&
           BrickedRunInside(start, step, ii, g))
       {
-        int live = 0;
-        for (int q = 0; q < 8; ++q)
-        {
-          live += T[at + q] >= termination ? 1 : 0;
-        }
-        if (live > 0)
-        {
-          InterpolateBricked8(this->Bricks, start, step, ii, values + at);
-          samples += live;
-        }
+        EightSamples(this->Bricks, start, step, ii, T + at, termination, values + at, samples);
         ii += 7;
         continue;
       }

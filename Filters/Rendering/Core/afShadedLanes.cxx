@@ -1,4 +1,5 @@
 #include "afShadedLanes.h"
+#include "afAvx2.h"
 #include "afBrickMapVector.h"
 
 #include <algorithm>
@@ -335,18 +336,13 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   _mm256_storeu_ps(lanes.Light, light);
 }
 
-bool DetectAvx2()
-{
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
 #endif
 } // namespace
 
 bool ShadedLanesVector(const BrickMap& bricks)
 {
 #ifdef AF_SHADED_AVX2
-  static const bool supported = DetectAvx2();
+  const bool supported = ProcessorHasAvx2();
   return supported && !bricks.Gradients.empty() &&
     static_cast<double>(bricks.Gradients.size()) < 2.0e9;
 #else
