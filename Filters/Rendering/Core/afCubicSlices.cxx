@@ -143,8 +143,8 @@ __attribute__((target("avx2"))) inline void AxisWeights8(__m256 t, __m256 w[4])
     const __m256 s = sub(c(1.0f), t);
     w[0] = mul(mul(mul(s, s), s), c(Sixth));
     w[1] = mul(add(sub(c(4.0f), mul(c(6.0f), t2)), mul(c(3.0f), t3)), c(Sixth));
-    w[2] = mul(sub(add(add(c(1.0f), mul(c(3.0f), t)), mul(c(3.0f), t2)), mul(c(3.0f), t3)),
-               c(Sixth));
+    w[2] =
+      mul(sub(add(add(c(1.0f), mul(c(3.0f), t)), mul(c(3.0f), t2)), mul(c(3.0f), t3)), c(Sixth));
     w[3] = mul(t3, c(Sixth));
   }
   else
@@ -217,10 +217,9 @@ __attribute__((target("avx2"))) void Cubic8(const float* samples, std::size_t sy
     }
     // (s_0 + s_2) in the low half, (s_1 + s_3) in the high half, then their sum per x tap.
     const __m256 planes = _mm256_add_ps(s[0], s[1]);
-    const __m128 u =
-      _mm_add_ps(_mm256_castps256_ps128(planes), _mm256_extractf128_ps(planes, 1));
-    const __m128 wx = _mm_set_ps(weights[0][3][l], weights[0][2][l], weights[0][1][l],
-                                 weights[0][0][l]);
+    const __m128 u = _mm_add_ps(_mm256_castps256_ps128(planes), _mm256_extractf128_ps(planes, 1));
+    const __m128 wx =
+      _mm_set_ps(weights[0][3][l], weights[0][2][l], weights[0][1][l], weights[0][0][l]);
     const __m128 v = _mm_mul_ps(u, wx);
     const __m128 pairs = _mm_hadd_ps(v, v); // (v0 + v1, v2 + v3, ...)
     out[l] = _mm_cvtss_f32(_mm_hadd_ps(pairs, pairs));

@@ -18,23 +18,6 @@ constexpr double SnapTolerance = 1e-9;
 // Samples this close (in voxels) beyond the half-voxel border still count as inside.
 constexpr double EdgeTolerance = 1e-6;
 
-// Whole-sample mirror boundary (..., s[1], s[0], s[1], ...), the one afResample.cxx and the
-// B-spline prefilter use.
-inline int Mirror(int i, int n)
-{
-  if (n == 1)
-  {
-    return 0;
-  }
-  const int period = 2 * n - 2;
-  i %= period;
-  if (i < 0)
-  {
-    i += period;
-  }
-  return i < n ? i : period - i;
-}
-
 template <Kernel K>
 constexpr int TapCount()
 {
@@ -100,7 +83,7 @@ inline void TapOffsets(int first, int n, std::size_t stride, std::size_t* offset
   {
     for (int a = 0; a < TapCount<K>(); ++a)
     {
-      offset[a] = static_cast<std::size_t>(Mirror(first + a, n)) * stride;
+      offset[a] = static_cast<std::size_t>(MirrorIndex(first + a, n)) * stride;
     }
   }
 }
@@ -286,8 +269,8 @@ std::string CheckAffineResample(const GridGeometry& inputGrid, const GridGeometr
   return error;
 }
 
-float ResampleAt(const float* input, const GridGeometry& inputGrid, Kernel kernel, const double u[3],
-                 float fill)
+float ResampleAt(const float* input, const GridGeometry& inputGrid, Kernel kernel,
+                 const double u[3], float fill)
 {
   const int n[3] = { inputGrid.Dimensions[0], inputGrid.Dimensions[1], inputGrid.Dimensions[2] };
   const std::size_t stride[3] = { 1, static_cast<std::size_t>(n[0]),

@@ -63,22 +63,6 @@ double Support(Kernel kernel)
   return 1.0;
 }
 
-// Whole-sample mirror boundary (..., s[1], s[0], s[1], ...), the boundary the B-spline prefilter
-// assumes, so that prefiltered coefficients reproduce the samples up to the edges.
-inline int Mirror(int i, int n)
-{
-  if (n == 1)
-  {
-    return 0;
-  }
-  const int period = 2 * n - 2;
-  i %= period;
-  if (i < 0)
-  {
-    i += period;
-  }
-  return i < n ? i : period - i;
-}
 } // namespace
 
 const char* KernelName(Kernel kernel)
@@ -230,7 +214,7 @@ void ResampleAxis(const float* input, const int dims[3], int axis, const AxisWei
         {
           for (int t = 0; t < taps; ++t)
           {
-            sum += weights[t] * line[Mirror(first + t, n)];
+            sum += weights[t] * line[MirrorIndex(first + t, n)];
           }
         }
         out[j] = static_cast<float>(sum);
@@ -248,7 +232,7 @@ void ResampleAxis(const float* input, const int dims[3], int axis, const AxisWei
       {
         for (int t = 0; t < taps; ++t)
         {
-          sources[t] = slice + static_cast<std::size_t>(Mirror(w.First[j] + t, dims[1])) * nx;
+          sources[t] = slice + static_cast<std::size_t>(MirrorIndex(w.First[j] + t, dims[1])) * nx;
         }
         CombineRows(sources.data(), &w.Weights[static_cast<std::size_t>(j) * taps], taps, nx,
                     out + j * nx);
@@ -263,7 +247,7 @@ void ResampleAxis(const float* input, const int dims[3], int axis, const AxisWei
     {
       for (int t = 0; t < taps; ++t)
       {
-        sources[t] = input + static_cast<std::size_t>(Mirror(w.First[k] + t, dims[2])) * slice;
+        sources[t] = input + static_cast<std::size_t>(MirrorIndex(w.First[k] + t, dims[2])) * slice;
       }
       CombineRows(sources.data(), &w.Weights[k * taps], taps, slice, output + k * slice);
     }

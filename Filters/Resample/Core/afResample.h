@@ -33,6 +33,24 @@ enum class Kernel
 
 const char* KernelName(Kernel kernel);
 
+/// Index i of a signal of n samples with the whole-sample mirror boundary
+/// (..., s[1], s[0], s[1], ...), the boundary the B-spline prefilter assumes, so that prefiltered
+/// coefficients reproduce the samples up to the edges. Every resampler mirrors this way.
+inline int MirrorIndex(int i, int n)
+{
+  if (n == 1)
+  {
+    return 0;
+  }
+  const int period = 2 * n - 2;
+  i %= period;
+  if (i < 0)
+  {
+    i += period;
+  }
+  return i < n ? i : period - i;
+}
+
 /// The weights that resample one axis: output sample j = sum_t Weights[j][t] * input[First[j] + t],
 /// with indices outside 0..n-1 mirrored about the end samples.
 struct AxisWeights
