@@ -1,5 +1,7 @@
 #include "afText.h"
 
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace af
@@ -11,5 +13,17 @@ std::string Fixed(double value, int digits)
   s.precision(digits);
   s << value;
   return s.str();
+}
+
+bool ReadFileBytes(const std::string& path, std::vector<unsigned char>& bytes, std::string& error)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+  {
+    error = "cannot open '" + path + "'";
+    return false;
+  }
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return true;
 }
 } // namespace af

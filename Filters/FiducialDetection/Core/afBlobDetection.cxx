@@ -184,6 +184,12 @@ bool MeasureBlob(const ImageView& image, const Vec2& start, double radius, doubl
     // Fit the background on the ring: a profile across one direction plus a slope along it.
     double bestMisfit = std::numeric_limits<double>::infinity();
     Eigen::VectorXd bestCoefficients;
+    struct RingRow
+    {
+      int Knot;
+      double Fraction, Along, Value;
+    };
+    std::vector<RingRow> rows;
     // All directions first; later iterations (the centre moves little) look around the best.
     const int previous = bestDirection;
     for (int step = 0; step < (iteration == 0 ? ProfileDirections : 3); ++step)
@@ -192,23 +198,29 @@ bool MeasureBlob(const ImageView& image, const Vec2& start, double radius, doubl
         iteration == 0 ? step : (previous + step - 1 + ProfileDirections) % ProfileDirections;
       const double angle = Pi * a / ProfileDirections;
       const double cu = std::cos(angle), cv = std::sin(angle);
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns);
+      // Each ring sample's row of the model: the profile's hat at its distance across the
+      // direction, and the slope along it.
+      rows.clear();
       for (const Sample& s : samples)
       {
-        if (!s.Ring)
+        if (s.Ring)
         {
-          continue;
+          RingRow r;
+          Hat(s.Du * cu + s.Dv * cv, half, r.Knot, r.Fraction);
+          r.Along = -s.Du * cv + s.Dv * cu;
+          r.Value = s.Value;
+          rows.push_back(r);
         }
-        int k;
-        double f;
-        Hat(s.Du * cu + s.Dv * cv, half, k, f);
-        const double along = -s.Du * cv + s.Dv * cu;
-        const int index[3] = { k, k + 1, knots };
-        const double value[3] = { 1.0 - f, f, along };
+      }
+      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns);
+      for (const RingRow& r : rows)
+      {
+        const int index[3] = { r.Knot, r.Knot + 1, knots };
+        const double value[3] = { 1.0 - r.Fraction, r.Fraction, r.Along };
         for (int i = 0; i < 3; ++i)
         {
-          rhs[index[i]] += value[i] * s.Value;
+          rhs[index[i]] += value[i] * r.Value;
           for (int j = 0; j < 3; ++j)
           {
             normal(index[i], index[j]) += value[i] * value[j];
@@ -230,17 +242,11 @@ bool MeasureBlob(const ImageView& image, const Vec2& start, double radius, doubl
       normal.diagonal().array() += 1e-12;
       const Eigen::VectorXd c = normal.ldlt().solve(rhs);
       double misfit = 0.0;
-      for (const Sample& s : samples)
+      for (const RingRow& r : rows)
       {
-        if (!s.Ring)
-        {
-          continue;
-        }
-        int k;
-        double f;
-        Hat(s.Du * cu + s.Dv * cv, half, k, f);
-        const double model = (1.0 - f) * c[k] + f * c[k + 1] + (-s.Du * cv + s.Dv * cu) * c[knots];
-        misfit += (s.Value - model) * (s.Value - model);
+        const double model =
+          (1.0 - r.Fraction) * c[r.Knot] + r.Fraction * c[r.Knot + 1] + r.Along * c[knots];
+        misfit += (r.Value - model) * (r.Value - model);
       }
       if (misfit < bestMisfit)
       {

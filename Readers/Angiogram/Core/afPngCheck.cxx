@@ -1,10 +1,10 @@
 #include "afPngCheck.h"
 
+#include "afText.h"
+
 #include <zlib.h>
 
 #include <array>
-#include <fstream>
-#include <iterator>
 
 namespace af
 {
@@ -300,14 +300,8 @@ bool CheckPngBytes(const std::vector<unsigned char>& b, const std::string& name,
 bool CheckPngFile(const std::string& path, PngHeader& header, std::string& error,
                   std::uint64_t maximumBytes)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-  {
-    error = "cannot open '" + path + "'";
-    return false;
-  }
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  return CheckPngBytes(bytes, path, header, error, maximumBytes);
+  std::vector<unsigned char> bytes;
+  return ReadFileBytes(path, bytes, error) &&
+    CheckPngBytes(bytes, path, header, error, maximumBytes);
 }
 } // namespace af

@@ -1,7 +1,7 @@
 #include "afTiffCheck.h"
 
-#include <fstream>
-#include <iterator>
+#include "afText.h"
+
 #include <set>
 #include <sstream>
 
@@ -328,14 +328,8 @@ bool CheckTiffBytes(const std::vector<unsigned char>& data, const std::string& n
 bool CheckTiffFile(const std::string& path, TiffHeader& header, std::string& error,
                    std::uint64_t maximumBytes)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-  {
-    error = "cannot open '" + path + "'";
-    return false;
-  }
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  return CheckTiffBytes(bytes, path, header, error, maximumBytes);
+  std::vector<unsigned char> bytes;
+  return ReadFileBytes(path, bytes, error) &&
+    CheckTiffBytes(bytes, path, header, error, maximumBytes);
 }
 } // namespace af
