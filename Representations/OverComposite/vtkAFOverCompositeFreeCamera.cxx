@@ -84,15 +84,23 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   const bool coarse = interactive && this->InteractiveFrameBudget > 0;
   // The renderer's whole last render: ours inside it, and ParaView's drawing.
   const double lastFrame = view->GetRenderer()->GetLastRenderTimeInSeconds();
+  const double now =
+    std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const double budget = 1e-3 * this->InteractiveFrameBudget;
   if (coarse && this->LastFrameInteractive && lastFrame > 0)
   {
-    // What the cost model misses (the rays do not scale exactly with their number and samples):
-    // the last interactive frame's time over the budget corrects the next one's sampling.
-    this->InteractivePressure = std::clamp(
-      this->InteractivePressure * std::sqrt(lastFrame / (1e-3 * this->InteractiveFrameBudget)),
-      0.25, 8.0);
+    // What the cost model misses (the rays do not scale exactly with their number and samples,
+    // and ParaView works around the renderer too): the last interactive frame's time over the
+    // budget corrects the next one's sampling. During a drag the frames follow each other, and
+    // the time since the last one began is the whole frame, not only the renderer's part.
+    const double period = now - this->LastInteractiveStart;
+    const double frame =
+      period > 0.0 && period < 3.0 * budget ? std::max(lastFrame, period) : lastFrame;
+    this->InteractivePressure =
+      std::clamp(this->InteractivePressure * std::sqrt(frame / budget), 0.25, 8.0);
   }
   this->LastFrameInteractive = coarse;
+  this->LastInteractiveStart = coarse ? now : -1.0;
   const FreeCameraSampling sampling = this->ChooseFreeCameraSampling(coarse, lastFrame);
   const int step = sampling.PixelStep;
   double key[16];
@@ -300,6 +308,10 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   this->FixedFrameSeconds = own - rays;
   this->OwnFrameSeconds = own;
   this->LastSliceFactor = sampling.SliceFactor;
+  if (getenv("AF_DEBUG_FRAMES"))
+    fprintf(stderr, "DEBUG step %d f %.2f own %.1f ms rays %.1f ms pressure %.2f\n",
+            sampling.PixelStep, sampling.SliceFactor, own * 1e3, rays * 1e3,
+            this->InteractivePressure);
   return true;
 }
 

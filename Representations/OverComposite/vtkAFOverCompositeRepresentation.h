@@ -240,6 +240,9 @@ private:
   double OwnFrameSeconds = 0.0;   ///< its whole time, spent inside ParaView's render of the frame
   double InteractivePressure = 1.0; ///< the cost model's correction from the interactive frames' times
   bool LastFrameInteractive = false;
+  /// When the last interactive frame began (steady clock, seconds): back to back, the time
+  /// between two interactive frames is the whole frame as the user waits for it.
+  double LastInteractiveStart = -1.0;
   vtkNew<vtkAFOverProjection> Compositor;
   vtkNew<vtkImageData> Input;  // the delivered pyramid, shallow-copied
   vtkNew<vtkImageData> Texels; // straight-alpha RGBA bytes of the composite

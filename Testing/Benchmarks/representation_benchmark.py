@@ -3,7 +3,9 @@ render view, orbited, at the representation's defaults, beside ParaView's own "V
 representation ("Ray Cast Only" and "GPU Based", llvmpipe here) with the same colour and opacity
 maps, in the same run. Prints per setting: a camera change (still render of a new view), a
 transfer-function change (still render after an opacity edit), an interactive render (what
-ParaView does while the camera is dragged), and the image's difference from ParaView's GPU mapper
+ParaView does while the camera is dragged: the first frame of a drag, after a still one), a drag
+frame (the median of frames 5 to 8 of a drag of back-to-back interactive renders, once a frame
+budget has adapted), and the image's difference from ParaView's GPU mapper
 (its most accurate image here) at the same cameras: RMS and 99th percentile over the pixels,
 0..1 per channel.
 
@@ -49,7 +51,8 @@ def grab(view):
 
 
 def run(representation, mode=None, settings=None):
-    """(camera-change ms, transfer-function ms, interactive ms, images) for one display setting."""
+    """(camera-change ms, transfer-function ms, interactive ms, drag-frame ms, images) for one display
+    setting."""
     view = black_view(SIZE)
     display = Show(volume, view)
     display.SetRepresentationType(representation)
@@ -72,7 +75,7 @@ def run(representation, mode=None, settings=None):
     view.CameraPosition = [0.0, -700.0, 0.0]
     Render(view)
     view.GetActiveCamera().SetClippingRange(100.0, 1500.0)
-    changes, edits, interactive, images = [], [], [], []
+    changes, edits, interactive, drags, images = [], [], [], [], []
     for position in cameras():
         view.CameraPosition = position
         t = time.perf_counter()
@@ -89,12 +92,25 @@ def run(representation, mode=None, settings=None):
         t = time.perf_counter()
         view.InteractiveRender()
         interactive.append(time.perf_counter() - t)
+        # A drag: interactive frames back to back, the camera turning a little each time; the
+        # last four count (by then a frame budget has had frames to adapt to).
+        frames = []
+        for d in range(1, 9):
+            turn = np.radians(0.5 * d)
+            c, s = np.cos(turn), np.sin(turn)
+            view.CameraPosition = [c * position[0] - s * position[1], s * position[0] + c * position[1],
+                                   position[2]]
+            t = time.perf_counter()
+            view.InteractiveRender()
+            frames.append(time.perf_counter() - t)
+        drags.extend(frames[-4:])
         view.CameraPosition = position
     Delete(display)
     Delete(view)
     print("  %s%s: camera changes %s ms" % (representation, " " + mode if mode else "",
                                            " ".join("%.0f" % (1e3 * c) for c in changes)))
-    return 1e3 * np.median(changes), 1e3 * np.median(edits), 1e3 * np.median(interactive), images
+    return (1e3 * np.median(changes), 1e3 * np.median(edits), 1e3 * np.median(interactive),
+            1e3 * np.median(drags), images)
 
 
 def difference(images, reference):
@@ -114,16 +130,18 @@ rows = [
      run("Over Composite", settings={"CompositeAntialiasing": "Supersampled"})),
     ("Over Composite, Shaded (vs unshaded GPU)", run("Over Composite", settings={"CompositeMode": "Shaded"})),
 ]
-print("%-42s %14s %14s %14s %10s %10s" % ("setting", "camera change", "TF change", "interactive",
-                                          "RMS vs GPU", "p99 vs GPU"))
+print("%-42s %14s %14s %14s %14s %10s %10s" % ("setting", "camera change", "TF change", "interactive",
+                                               "drag frame", "RMS vs GPU", "p99 vs GPU"))
 raycast = rows[0][1]
-for name, (change, edit, interactive, images) in rows:
-    rms, p99 = difference(images, gpu[3])
+for name, (change, edit, interactive, drag, images) in rows:
+    rms, p99 = difference(images, gpu[4])
     if args.images:
         os.makedirs(args.images, exist_ok=True)
         file = "".join(c if c.isalnum() else "_" for c in name.lower()).strip("_") + ".png"
         write_png(os.path.join(args.images, file), (np.clip(images[0], 0, 1) * 255).astype(np.uint8)[::-1])
-    print("%-42s %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f" % (name, change, edit, interactive, rms, p99))
+    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f"
+          % (name, change, edit, interactive, drag, rms, p99))
 ours = rows[2][1]
 print("\nOver Composite defaults against Ray Cast Only: camera change %.1fx, transfer-function change %.1fx, "
-      "interactive %.1fx faster" % (raycast[0] / ours[0], raycast[1] / ours[1], raycast[2] / ours[2]))
+      "interactive %.1fx, drag frame %.1fx faster"
+      % (raycast[0] / ours[0], raycast[1] / ours[1], raycast[2] / ours[2], raycast[3] / ours[3]))
