@@ -18,9 +18,10 @@ jobs=$(nproc 2>/dev/null || echo 2)
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1"
 
 start=$(date +%s)
-# The sanitized build runs the pvpython tests 10 to 50 times slower: their time limits times 8.
+# The sanitized build runs the pvpython tests 10 to 60 times slower (the documentation examples
+# 50 to 60 times, with the machine shared): their time limits times 16.
 cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DBUILD_TESTING=ON \
-  -DANGIOFUSION_TEST_TIMEOUT_FACTOR=8 \
+  -DANGIOFUSION_TEST_TIMEOUT_FACTOR=16 \
   -DCMAKE_C_FLAGS_RELEASE="-O1" -DCMAKE_CXX_FLAGS_RELEASE="-O1" \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \

@@ -104,7 +104,8 @@ if (MPIEXEC_PROGRAM)
 else ()
   message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
 endif ()
-angiofusion_python_test(Python.DocumentationExamples test_documentation_examples.py RENDERING)
+# Every example of every page in one process: 80 s here, 50 to 60 times that under the sanitizers.
+angiofusion_python_test(Python.DocumentationExamples test_documentation_examples.py RENDERING TIMEOUT 600)
 
 # Loading through PV_PLUGIN_PATH, as a user who sets it once would.
 add_test(NAME Python.PluginLoadsFromSearchPath
