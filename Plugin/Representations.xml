@@ -57,7 +57,7 @@
       <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
                             number_of_elements="1" default_values="50">
         <DoubleRangeDomain name="range" min="0" max="1000" />
-        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms, ParaView's drawing of the frame included. Such a render is marched without antialiasing at the finest pixel step (at least Composite Pixel Step) that, with slices up to twice as far apart, the last marched frame's cost and the last drawing's time say fits, and at the slice spacing that then just fits; still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
+        <Documentation>For a volume composited in the view's own camera: the time an interactive render (while the camera is dragged) may take, in ms, ParaView's drawing of the frame included. Such a render is marched without antialiasing at the finest pixel step (at least Composite Pixel Step) that, with slices up to twice as far apart, the last marched frame's cost and the last drawing's time say fits, and at the slice spacing that then just fits; during a drag each frame's whole time (from one interactive frame to the next) corrects the next one's sampling; still renders are full quality. 0 renders interactive frames at full quality.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="LastRenderPath" command="GetLastRenderPath" information_only="1"
                          number_of_elements="1" default_values="-1" panel_visibility="never">
