@@ -88,7 +88,7 @@ inline void TapOffsets(int first, int n, std::size_t stride, std::size_t* offset
   }
 }
 
-/// One sample at continuous index u (changed: snapped to whole indices within SnapTolerance):
+/// One sample at continuous index u (snapped in place to a whole index within SnapTolerance):
 /// the fill outside the half-voxel border, else the kernel's weighted taps summed in double,
 /// mirrored at the ends.
 template <Kernel K>
