@@ -208,7 +208,9 @@ checks.expect(over.GetLastRenderPath() == 1 and over.GetLastPixelStep() == 1,
 # Interactive renders (ParaView's InteractiveRender, what the view does while the camera is
 # dragged) take the pixel step the frame budget needs; the still render that follows is full
 # quality again.
-plain.InteractiveFrameBudget = 1.0  # far below any real cost: the coarsest step needed
+# Far below any real cost, so that the coarsest sampling is needed however fast the march is (a
+# 1 ms budget left a fast march at step 15 and slices 1.8 times apart).
+plain.InteractiveFrameBudget = 0.01
 view.CameraPosition = [181.0, 640.0, 150.0]
 view.InteractiveRender()
 interactive_step, interactive_slices = over.GetLastPixelStep(), over.GetLastSliceFactor()
