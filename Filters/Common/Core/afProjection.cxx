@@ -14,6 +14,17 @@ Mat34 ComposeProjection(const Mat3& K, const Mat3& R, const Vec3& t)
   return K * Rt;
 }
 
+Mat3 RotationLookingAlong(const Vec3& forward, const Vec3& down)
+{
+  const Vec3 f = forward.normalized();
+  const Vec3 v = (down - down.dot(f) * f).normalized();
+  Mat3 R;
+  R.row(0) = v.cross(f).transpose();
+  R.row(1) = v.transpose();
+  R.row(2) = f.transpose();
+  return R;
+}
+
 bool NormalizeProjection(Mat34& P, bool mirrored)
 {
   if (!P.allFinite())

@@ -32,6 +32,12 @@ struct CameraDecomposition
 /// P = K [R | t].
 Mat34 ComposeProjection(const Mat3& K, const Mat3& R, const Vec3& t);
 
+/// The rotation of a camera looking along `forward` with its image rows running along `down`
+/// projected off the viewing direction, in AngioFusion's detector convention (u right, v down,
+/// depth ahead): rows v x f, v, f, all of unit length (f = forward normalised). `down` must not be
+/// parallel to `forward`.
+Mat3 RotationLookingAlong(const Vec3& forward, const Vec3& down);
+
 /// The one normalisation of a projection matrix: scale P so that its last row's first three
 /// entries have unit length and det(P[:, 0:3]) > 0, or < 0 for a `mirrored` image (so that the
 /// scene keeps positive depth: see IsMirrored in afDetectorCamera.h). Returns false (and leaves P

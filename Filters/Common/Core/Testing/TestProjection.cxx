@@ -38,6 +38,26 @@ TEST(Projection, DecompositionRecoversComposedCameras)
   }
 }
 
+TEST(Projection, ACameraLookingAlongADirectionHasItsRowsDownTheImage)
+{
+  // A camera looking along +y with the image's rows down -z (a PA view of the frame): u = +x.
+  const Mat3 pa = RotationLookingAlong(Vec3(0, 3, 0), Vec3(0, 0.2, -2));
+  EXPECT_LT((pa - (Mat3() << 1, 0, 0, 0, 0, -1, 0, 1, 0).finished()).norm(), 1e-15);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 0; n < 100; ++n)
+  {
+    const Vec3 forward(u(rng), u(rng), u(rng)), down(u(rng), u(rng), u(rng));
+    const Mat3 R = RotationLookingAlong(forward, down);
+    EXPECT_LT((R * R.transpose() - Mat3::Identity()).norm(), 1e-14);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-14); // a right-handed frame: not a mirrored image
+    EXPECT_LT((R.row(2).transpose() - forward.normalized()).norm(), 1e-15);
+    // Image rows run down: `down` has no component along u and a positive one along v.
+    EXPECT_NEAR(R.row(0).dot(down), 0.0, 1e-14);
+    EXPECT_GT(R.row(1).dot(down), 0.0);
+  }
+}
+
 TEST(Projection, NormalisedDepthIsTheDistanceAlongTheViewingDirection)
 {
   Mat3 K;

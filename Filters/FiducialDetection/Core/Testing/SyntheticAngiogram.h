@@ -19,13 +19,7 @@ inline af::Mat34 CArmCamera(const af::Vec3& sourceDirection, const af::Vec3& dow
                             int height, double sourceDistance = 750.0,
                             double detectorDistance = 1000.0, double pixel = 0.4)
 {
-  const af::Vec3 forward = -sourceDirection.normalized();
-  const af::Vec3 v = (down - down.dot(forward) * forward).normalized();
-  const af::Vec3 u = v.cross(forward);
-  af::Mat3 R;
-  R.row(0) = u.transpose();
-  R.row(1) = v.transpose();
-  R.row(2) = forward.transpose();
+  const af::Mat3 R = af::RotationLookingAlong(-sourceDirection, down);
   af::Mat3 K;
   const double f = detectorDistance / pixel;
   K << f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0, 0, 1;

@@ -5,6 +5,7 @@
 #include "afMaterialClassification.h"
 #include "afOverCompositing.h"
 #include "afPerspectivePyramid.h"
+#include "afProjection.h"
 
 #include <gtest/gtest.h>
 
@@ -20,13 +21,7 @@ namespace aftest
 inline af::Mat34 Camera(const af::Vec3& target, const af::Vec3& towardsSource, const af::Vec3& down,
                         double distance = 750.0, double u0 = 255.5, double v0 = 255.5)
 {
-  const af::Vec3 forward = -towardsSource.normalized();
-  const af::Vec3 v = (down - down.dot(forward) * forward).normalized();
-  const af::Vec3 u = v.cross(forward);
-  af::Mat3 R;
-  R.row(0) = u.transpose();
-  R.row(1) = v.transpose();
-  R.row(2) = forward.transpose();
+  const af::Mat3 R = af::RotationLookingAlong(-towardsSource, down);
   af::Mat3 K;
   K << 2500.0, 0.0, u0, 0.0, 2500.0, v0, 0.0, 0.0, 1.0;
   const af::Vec3 C = target + distance * towardsSource.normalized();

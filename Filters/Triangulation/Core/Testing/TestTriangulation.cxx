@@ -1,5 +1,7 @@
 #include "afTriangulation.h"
 
+#include "afProjection.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,13 +18,7 @@ namespace
 Mat34 LookAt(const Vec3& source, const Vec3& target, const Vec3& down = -Vec3::UnitZ(),
              double focal = 2500.0)
 {
-  const Vec3 forward = (target - source).normalized();
-  const Vec3 vAxis = (down - down.dot(forward) * forward).normalized();
-  const Vec3 uAxis = vAxis.cross(forward);
-  Mat3 R;
-  R.row(0) = uAxis.transpose();
-  R.row(1) = vAxis.transpose();
-  R.row(2) = forward.transpose();
+  const Mat3 R = RotationLookingAlong(target - source, down);
   Mat3 K;
   K << focal, 0, 255.5, 0, focal, 255.5, 0, 0, 1;
   return ComposeProjection(K, R, -R * source);
