@@ -99,4 +99,20 @@ std::vector<Vec3> BoxCorners(const GridGeometry& grid, bool endAtOuterSamples)
   }
   return corners;
 }
+
+bool RunInside(const GridGeometry& grid, const double row[3], const double step[3], int first,
+               int count, int reach)
+{
+  constexpr double Margin = 1e-6;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double begin = row[a] + first * step[a], end = row[a] + (first + count - 1) * step[a];
+    const double bottom = reach + Margin, top = grid.Dimensions[a] - 1 - reach - Margin;
+    if (!(begin >= bottom && end >= bottom && begin < top && end < top))
+    {
+      return false;
+    }
+  }
+  return true;
+}
 } // namespace af

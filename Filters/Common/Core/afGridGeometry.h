@@ -54,4 +54,12 @@ bool GridFromRecord(const std::vector<double>& record, GridGeometry& grid);
 
 /// Whether two grids are the same within a relative 1e-9 in every number.
 bool SameGrid(const GridGeometry& a, const GridGeometry& b);
+
+/// Whether the samples at continuous indices row + i step, i in [first, first + count), all lie
+/// `reach` voxels or more inside the grid's outer samples (by 1e-6 voxel): their floors in
+/// [reach, n - 2 - reach] on every axis, so that a kernel whose taps reach `reach` voxels beyond a
+/// sample's two neighbours reads inside the grid (linear: 0, cubic: 1). The index is affine in i:
+/// the run's two ends decide.
+bool RunInside(const GridGeometry& grid, const double row[3], const double step[3], int first,
+               int count, int reach);
 } // namespace af

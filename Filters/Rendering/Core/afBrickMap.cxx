@@ -114,20 +114,6 @@ void InterpolateBrickedGradient(const BrickMap& bricks, const int f[3], const do
   }
 }
 
-bool BrickedRunInside(const double row[3], const double step[3], int i, const GridGeometry& volume)
-{
-  for (int a = 0; a < 3; ++a)
-  {
-    const double first = row[a] + i * step[a], last = row[a] + (i + 7) * step[a];
-    const double top = volume.Dimensions[a] - 1 - 1e-6;
-    if (!(first >= 1e-6 && last >= 1e-6 && first < top && last < top))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
 bool BrickedVectorKernel(const BrickMap& bricks)
 {
 #ifdef AF_BRICK_AVX2

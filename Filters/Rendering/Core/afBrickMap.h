@@ -60,12 +60,7 @@ float InterpolateBricked(const BrickMap& bricks, const int f[3], const double x[
 /// Whether this processor runs InterpolateBricked8 (AVX2) on these bricks (32-bit offsets).
 bool BrickedVectorKernel(const BrickMap& bricks);
 
-/// Whether samples i .. i + 7 of a slice row (continuous index row + i step) all have their eight
-/// taps inside the volume, floors in [0, n - 2]: both ends a little inside [0, n - 1) (the index is
-/// affine along the row), so that InterpolateBricked8 may read them.
-bool BrickedRunInside(const double row[3], const double step[3], int i, const GridGeometry& volume);
-
-/// Eight interior samples of a slice row: indices row + i step for pixels i .. i + 7 (double),
+/// Eight interior samples of a slice row (RunInside(volume, row, step, i, 8, 0)): indices row + i step for pixels i .. i + 7 (double),
 /// written to out[0 .. 7], each equal to InterpolateBricked's (AVX2 without FMA: the same products
 /// and sums in the same order). Call only where BrickedVectorKernel says so.
 void InterpolateBricked8(const BrickMap& bricks, const double row[3], const double step[3], int i,

@@ -84,24 +84,6 @@ inline float CubicAt(const float* samples, std::size_t sy, std::size_t sz, const
   return Combine(samples + FirstTap(f, sy, sz), sy, sz, w);
 }
 
-/// Whether samples i .. i + 7 of a slice row (index row + i step) all have their floors in
-/// [1, n - 3] on every axis: both ends a little inside [1, n - 2) (the index is affine along the
-/// row).
-bool InteriorRun(const double row[3], const double step[3], int i, const GridGeometry& volume)
-{
-  constexpr double Tolerance = 1e-6;
-  for (int a = 0; a < 3; ++a)
-  {
-    const double first = row[a] + i * step[a], last = row[a] + (i + 7) * step[a];
-    const double top = volume.Dimensions[a] - 2 - Tolerance;
-    if (!(first >= 1.0 + Tolerance && last >= 1.0 + Tolerance && first < top && last < top))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
 template <Kernel K>
 void Cubic8Scalar(const float* samples, std::size_t sy, std::size_t sz, const double row[3],
                   const double step[3], int i, float* out)
@@ -244,7 +226,7 @@ void Slice(const float* samples, const GridGeometry& volume, const std::array<in
     int i = 0;
     while (i < w)
     {
-      if (i + 8 <= w && InteriorRun(row, step, i, volume))
+      if (i + 8 <= w && RunInside(volume, row, step, i, 8, 1))
       {
 #ifdef AF_CUBIC_AVX2
         if (vector)
@@ -275,21 +257,11 @@ void Slice(const float* samples, const GridGeometry& volume, const std::array<in
 }
 } // namespace
 
-bool CubicVectorKernel()
-{
-#ifdef AF_CUBIC_AVX2
-  const bool supported = ProcessorHasAvx2();
-  return supported;
-#else
-  return false;
-#endif
-}
-
 void ResampleSliceCubic(const float* samples, const GridGeometry& volume,
                         const std::array<int, 3>& sliceDims, const Mat4& map, Kernel kernel,
                         float fill, bool vector, float* slice)
 {
-  vector = vector && CubicVectorKernel();
+  vector = vector && ProcessorHasAvx2();
   if (kernel == Kernel::CubicBSpline)
   {
     Slice<Kernel::CubicBSpline>(samples, volume, sliceDims, map, fill, vector, slice);

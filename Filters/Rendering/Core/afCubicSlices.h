@@ -17,14 +17,11 @@
 
 namespace af
 {
-/// Whether this processor runs the cubic slice resampler's AVX2 path.
-bool CubicVectorKernel();
-
 /// One slice of sliceDims[0] x sliceDims[1] samples at the volume's continuous index
 /// map * (i, j, 0, 1) with `kernel` (CubicBSpline, whose samples must be the prefiltered
-/// coefficients, or CatmullRom) into slice (x fastest). `vector` asks for the AVX2 path; call it
-/// with CubicVectorKernel(). The interior's weights and sums are in single precision (the general
-/// resampler sums in double: the two differ by float rounding, about 1e-7 of the values).
+/// coefficients, or CatmullRom) into slice (x fastest). `vector` asks for the AVX2 path, taken
+/// where ProcessorHasAvx2() says so. The interior's weights and sums are in single precision (the
+/// general resampler sums in double: the two differ by float rounding, about 1e-7 of the values).
 void ResampleSliceCubic(const float* samples, const GridGeometry& volume,
                         const std::array<int, 3>& sliceDims, const Mat4& map, Kernel kernel,
                         float fill, bool vector, float* slice);

@@ -334,7 +334,7 @@ void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
     {
       // Eight at a time from the bricks where all their taps lie inside the volume (the index is
       // affine along the row: the run's two ends tell), the same values as below.
-      while (vector && i + 8 <= w && BrickedRunInside(row, step, i, volume))
+      while (vector && i + 8 <= w && RunInside(volume, row, step, i, 8, 0))
       {
         InterpolateBricked8(*bricks, row, step, i, out + i);
         i += 8;
@@ -457,7 +457,7 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
     else if (cubic)
     {
       ResampleSliceCubic(samples, volume, sliceDims, map, params.Interpolation, params.Fill,
-                         CubicVectorKernel(), slice);
+                         true, slice);
     }
     else
     {

@@ -322,7 +322,7 @@ void RayMarch::BorderSamples(int i0, int i1, int j0, int j1, int k, const float*
       // Eight rays at a time where all their taps lie inside the volume (most of a border tile
       // is), as InteriorSamples does.
       if (this->Vector && (ii - i0) % 8 == 0 && ii + 8 <= i1 &&
-          BrickedRunInside(start, step, ii, g))
+          RunInside(g, start, step, ii, 8, 0))
       {
         EightSamples(this->Bricks, start, step, ii, T + at, termination, values + at, samples);
         ii += 7;

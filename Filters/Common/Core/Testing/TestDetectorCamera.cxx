@@ -186,4 +186,35 @@ TEST(GridGeometry, ItsRecordRoundTripsAndRefusesWhatIsNotAGrid)
   EXPECT_TRUE(SameGrid(back, grid)); // untouched by the refusals
   EXPECT_EQ(grid.Count(), 256LL * 200 * 108);
 }
+
+TEST(GridGeometry, ARunOfSamplesIsInsideWhereItsKernelsTapsAre)
+{
+  GridGeometry grid;
+  grid.Dimensions = { 10, 12, 14 };
+  // Eight samples along x from x0, at y = 5 and z = 6: the linear taps of floors 0 .. 8, the cubic
+  // ones of floors 1 .. 7.
+  const double step[3] = { 1.0, 0.0, 0.0 };
+  const auto inside = [&](double x0, int reach)
+  {
+    const double row[3] = { x0, 5.0, 6.0 };
+    return RunInside(grid, row, step, 0, 8, reach);
+  };
+  EXPECT_TRUE(inside(0.0 + 1e-5, 0));  // floors 0 .. 7
+  EXPECT_TRUE(inside(1.9, 0));         // floors 1 .. 8, the last's neighbour sample 9
+  EXPECT_FALSE(inside(2.0, 0));        // floor 9 has no neighbour
+  EXPECT_FALSE(inside(-1e-5, 0));      // floor -1
+  EXPECT_FALSE(inside(0.5, 1));        // floor 0: a cubic tap at -1
+  EXPECT_FALSE(inside(1.0 + 1e-5, 1)); // floor 8: a cubic tap at 10, past the last sample
+  EXPECT_TRUE(inside(1.0 + 1e-5, 0));
+  const double half[3] = { 0.5, 0.0, 0.0 };
+  const double from[3] = { 1.5, 5.0, 6.0 };
+  EXPECT_TRUE(RunInside(grid, from, half, 0, 8, 1)); // x = 1.5 .. 5: floors 1 .. 5
+  // Along another axis and from a later sample: samples 4 .. 7 of a run down z from z = 0.
+  const double down[3] = { 0.0, 0.0, 2.0 };
+  const double start[3] = { 4.0, 4.0, 0.0 };
+  EXPECT_TRUE(RunInside(grid, start, down, 4, 2, 1)); // z = 8, 10: floors within [1, 11]
+  EXPECT_FALSE(RunInside(grid, start, down, 4, 3, 1)); // z = 12 reaches past the last sample
+  const double nan[3] = { std::nan(""), 5.0, 6.0 };
+  EXPECT_FALSE(RunInside(grid, nan, step, 0, 8, 0));
+}
 } // namespace af

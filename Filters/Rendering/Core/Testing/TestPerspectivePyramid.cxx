@@ -5,6 +5,7 @@
 // geometry (antialiasing has its own file, TestAntialiasing.cxx).
 #include "PyramidScenes.h"
 #include "afAffineResample.h"
+#include "afAvx2.h"
 #include "afCubicSlices.h"
 #include "afPerspectivePyramid.h"
 
@@ -134,7 +135,7 @@ TEST(PerspectivePyramid, TheCubicSliceKernelIsTheGeneralResamplerInSinglePrecisi
     EXPECT_GT(filled, size / 10) << af::KernelName(kernel);
     EXPECT_GT(differing, size / 10) << af::KernelName(kernel);
   }
-  if (!af::CubicVectorKernel())
+  if (!af::ProcessorHasAvx2())
   {
     GTEST_SKIP() << "this processor has no AVX2: only the scalar path was compared";
   }
