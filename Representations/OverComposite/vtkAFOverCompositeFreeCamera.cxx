@@ -308,10 +308,6 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   this->FixedFrameSeconds = own - rays;
   this->OwnFrameSeconds = own;
   this->LastSliceFactor = sampling.SliceFactor;
-  if (getenv("AF_DEBUG_FRAMES"))
-    fprintf(stderr, "DEBUG step %d f %.2f own %.1f ms rays %.1f ms pressure %.2f\n",
-            sampling.PixelStep, sampling.SliceFactor, own * 1e3, rays * 1e3,
-            this->InteractivePressure);
   return true;
 }
 

@@ -24,7 +24,8 @@ __attribute__((target("avx2"))) inline void TapPair8(const float* voxels, __m256
   const __m256i at = _mm256_add_epi32(base, _mm256_set1_epi32(offset));
   const auto* pairs = reinterpret_cast<const long long*>(voxels);
   // (tap, next) of lanes 0-3, then of lanes 4-7.
-  const __m256 low = _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(at), 4));
+  const __m256 low =
+    _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_castsi256_si128(at), 4));
   const __m256 high =
     _mm256_castsi256_ps(_mm256_i32gather_epi64(pairs, _mm256_extracti128_si256(at, 1), 4));
   // Per 128-bit half: lanes (0 1 4 5 | 2 3 6 7), then in order.
@@ -117,8 +118,8 @@ void InterpolateBrickedGradient(const BrickMap& bricks, const int f[3], const do
 bool BrickedVectorKernel(const BrickMap& bricks)
 {
 #ifdef AF_BRICK_AVX2
-  const bool supported = ProcessorHasAvx2();
-  return supported && !bricks.Voxels.empty() && static_cast<double>(bricks.Voxels.size()) < 2.0e9;
+  return ProcessorHasAvx2() && !bricks.Voxels.empty() &&
+    static_cast<double>(bricks.Voxels.size()) < 2.0e9;
 #else
   (void)bricks;
   return false;

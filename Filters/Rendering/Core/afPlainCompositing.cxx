@@ -248,8 +248,7 @@ void TransparentEnds(const PlainTable& table, float& zeroBelow, float& zeroFrom)
 bool PlainVectorKernel()
 {
 #ifdef AF_PLAIN_AVX2
-  const bool supported = ProcessorHasAvx2();
-  return supported;
+  return ProcessorHasAvx2();
 #else
   return false;
 #endif

@@ -342,8 +342,7 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
 bool ShadedLanesVector(const BrickMap& bricks)
 {
 #ifdef AF_SHADED_AVX2
-  const bool supported = ProcessorHasAvx2();
-  return supported && !bricks.Gradients.empty() &&
+  return ProcessorHasAvx2() && !bricks.Gradients.empty() &&
     static_cast<double>(bricks.Gradients.size()) < 2.0e9;
 #else
   (void)bricks;
