@@ -15,4 +15,9 @@ bool ProcessorHasAvx2()
   return false;
 #endif
 }
+
+bool VectorKernelsRead(std::size_t count)
+{
+  return ProcessorHasAvx2() && count > 0 && static_cast<double>(count) < 2.0e9;
+}
 } // namespace af

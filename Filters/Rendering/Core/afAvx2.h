@@ -6,8 +6,14 @@
  */
 #pragma once
 
+#include <cstddef>
+
 namespace af
 {
 /// The processor's AVX2 support, asked once (false where the compiler cannot build the kernels).
 bool ProcessorHasAvx2();
+
+/// Whether the AVX2 kernels can read an array of `count` floats: the processor has AVX2, and the
+/// array is there and small enough for their 32-bit gather offsets.
+bool VectorKernelsRead(std::size_t count);
 } // namespace af

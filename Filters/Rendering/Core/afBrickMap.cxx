@@ -117,13 +117,7 @@ void InterpolateBrickedGradient(const BrickMap& bricks, const int f[3], const do
 
 bool BrickedVectorKernel(const BrickMap& bricks)
 {
-#ifdef AF_BRICK_AVX2
-  return ProcessorHasAvx2() && !bricks.Voxels.empty() &&
-    static_cast<double>(bricks.Voxels.size()) < 2.0e9;
-#else
-  (void)bricks;
-  return false;
-#endif
+  return VectorKernelsRead(bricks.Voxels.size());
 }
 
 void InterpolateBricked8(const BrickMap& bricks, const double row[3], const double step[3], int i,

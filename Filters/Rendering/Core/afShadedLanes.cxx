@@ -341,13 +341,7 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
 
 bool ShadedLanesVector(const BrickMap& bricks)
 {
-#ifdef AF_SHADED_AVX2
-  return ProcessorHasAvx2() && !bricks.Gradients.empty() &&
-    static_cast<double>(bricks.Gradients.size()) < 2.0e9;
-#else
-  (void)bricks;
-  return false;
-#endif
+  return VectorKernelsRead(bricks.Gradients.size());
 }
 
 void ShadeLanes(const BrickMap& bricks, const ShadedLighting& lighting, ShadedLanes& lanes,
