@@ -1,4 +1,5 @@
 #include "afCompositeRows.h"
+#include "afNegativeExp.h"
 
 #include <Eigen/LU>
 
@@ -370,8 +371,9 @@ void OverRows::Shade(int ii, int jj, int k, double& tau, double& shade) const
 /// The sample's opacity for its segment's length, composited behind the pixel's accumulators.
 void OverRows::Accumulate(int ii, double tau, double shade, const double colour[3])
 {
-  // Single precision is ample for one segment's opacity (the sums stay double).
-  const double a = 1.0 - std::exp(static_cast<float>(-tau * this->Exponent[ii]));
+  // Single precision is ample for one segment's opacity (the sums stay double); the kernels'
+  // exponential, so that the fused path's Shaded lanes give the same bits.
+  const double a = 1.0 - NegativeExp(static_cast<float>(-tau * this->Exponent[ii]));
   const double weight = this->T[ii] * a;
   if (this->P.Mode != CompositeMode::OpacityOnly)
   {

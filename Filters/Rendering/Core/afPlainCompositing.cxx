@@ -1,6 +1,7 @@
 #include "afPlainCompositing.h"
 
 #include "afAvx2.h"
+#include "afNegativeExp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,15 +17,6 @@ namespace af
 {
 namespace
 {
-// exp(x) = 2^n exp(r), n = round(x log2 e), r = x - n ln 2 in two parts (Cody and Waite), and
-// exp(r) on |r| <= ln 2 / 2 by the minimax polynomial of the Cephes library's expf.
-constexpr float Log2E = 1.44269504088896341f;
-constexpr float Ln2High = 0.693359375f;
-constexpr float Ln2Low = -2.12194440e-4f;
-constexpr float Lowest = -87.0f; // 2^-125: still a normal number
-constexpr float Poly[6] = { 1.9875691500e-4f, 1.3981999507e-3f, 8.3334519073e-3f,
-                            4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f };
-
 /// The table index of a scalar, clamped to the table; NaN reads as entry 0.
 inline float TableIndex(float s, const PlainTable& table)
 {
@@ -70,25 +62,6 @@ int ScalarRow(const float* row, int begin, int count, const PlainTable& table, f
 }
 
 #ifdef AF_PLAIN_AVX2
-__attribute__((target("avx2"))) inline __m256 NegativeExp8(__m256 x)
-{
-  x = _mm256_max_ps(x, _mm256_set1_ps(Lowest));
-  const __m256 n = _mm256_floor_ps(_mm256_add_ps(_mm256_mul_ps(x, _mm256_set1_ps(Log2E)),
-                                                 _mm256_set1_ps(0.5f)));
-  __m256 r = _mm256_sub_ps(x, _mm256_mul_ps(n, _mm256_set1_ps(Ln2High)));
-  r = _mm256_sub_ps(r, _mm256_mul_ps(n, _mm256_set1_ps(Ln2Low)));
-  __m256 p = _mm256_set1_ps(Poly[0]);
-  for (int q = 1; q < 6; ++q)
-  {
-    p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(Poly[q]));
-  }
-  const __m256 y = _mm256_add_ps(
-    _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(p, r), r), r), _mm256_set1_ps(1.0f));
-  const __m256i bits =
-    _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
-  return _mm256_mul_ps(y, _mm256_castsi256_ps(bits));
-}
-
 /// Linear interpolation between the gathered entries e and e + 1 at offset `at` of each.
 __attribute__((target("avx2"))) inline __m256 Lookup8(const float* packed, __m256i index,
                                                            int at, __m256 f)
@@ -201,24 +174,6 @@ __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
 
 #endif
 } // namespace
-
-float NegativeExp(float x)
-{
-  x = std::max(x, Lowest);
-  const float n = std::floor(x * Log2E + 0.5f);
-  float r = x - n * Ln2High;
-  r = r - n * Ln2Low;
-  float p = Poly[0];
-  for (int q = 1; q < 6; ++q)
-  {
-    p = p * r + Poly[q];
-  }
-  const float y = p * r * r + r + 1.0f;
-  const std::uint32_t bits = static_cast<std::uint32_t>(static_cast<int>(n) + 127) << 23;
-  float scale;
-  std::memcpy(&scale, &bits, sizeof scale);
-  return y * scale;
-}
 
 void TransparentEnds(const PlainTable& table, float& zeroBelow, float& zeroFrom)
 {

@@ -10,6 +10,8 @@
  */
 #pragma once
 
+#include "afNegativeExp.h" // NegativeExp, the kernels' exponential
+
 namespace af
 {
 /// The packed table of PrepareComposite and how a scalar finds its entry.
@@ -47,6 +49,4 @@ int CompositePlainRow(const float* row, int count, const PlainTable& table, floa
 /// Whether this processor runs the vector kernel.
 bool PlainVectorKernel();
 
-/// exp(x) for x <= 0 in single precision (relative error below 2e-7), as the kernels compute it.
-float NegativeExp(float x);
 } // namespace af

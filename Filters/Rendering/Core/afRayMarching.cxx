@@ -380,8 +380,10 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     }
   }
   // Shaded: the general compositing's double accumulators, T above holding 1 while a ray lives.
-  double shadedT[TileWidth * TileHeight], shadedC[3 * TileWidth * TileHeight],
+  double shadedT[TileWidth * TileHeight], shadedR[TileWidth * TileHeight],
+    shadedG[TileWidth * TileHeight], shadedB[TileWidth * TileHeight],
     shadedA[TileWidth * TileHeight];
+  double* const shadedC[3] = { shadedR, shadedG, shadedB };
   if (Shaded)
   {
     // Each ray's constants: direction, segment, lighting, and the index step to its segments'
@@ -416,7 +418,10 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       }
     }
     std::fill(shadedT, shadedT + count, 1.0);
-    std::fill(shadedC, shadedC + 3 * count, 0.0);
+    for (double* plane : shadedC)
+    {
+      std::fill(plane, plane + count, 0.0);
+    }
     std::fill(shadedA, shadedA + count, 0.0);
   }
   std::fill(T, T + count, 1.0f);
@@ -489,9 +494,9 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   {
     for (int at = 0; at < count; ++at)
     {
-      R[at] = static_cast<float>(shadedC[3 * at]);
-      G[at] = static_cast<float>(shadedC[3 * at + 1]);
-      B[at] = static_cast<float>(shadedC[3 * at + 2]);
+      R[at] = static_cast<float>(shadedR[at]);
+      G[at] = static_cast<float>(shadedG[at]);
+      B[at] = static_cast<float>(shadedB[at]);
       A[at] = static_cast<float>(shadedA[at]);
     }
   }

@@ -115,7 +115,7 @@ private:
   /// arithmetic (double accumulators T, C, A; `live` is 1 while a ray has not terminated), the
   /// rays' constants in `rays`. Returns how many rays terminated.
   int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, const Scratch& rays,
-                 float* live, double* T, double* C, double* A) const;
+                 float* live, double* T, double* const C[3], double* A) const;
   static constexpr int TileWidth = 16, TileHeight = 8;
 
   const float* Voxels;

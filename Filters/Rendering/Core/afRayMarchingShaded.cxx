@@ -2,6 +2,7 @@
 // gradients, eight neighbouring rays at a time (afShadedLanes.h), in double where a sample lies at
 // the volume's edge or its two gradients are too close to call.
 #include "afRayMarching.h"
+#include "afShadedCompositing.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,18 +28,23 @@ Vec3 RayMarch::GradientAt(const double x[3], double z, const Vec3& direction) co
 }
 
 int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values,
-                         const Scratch& rays, float* live, double* T, double* C, double* A) const
+                         const Scratch& rays, float* live, double* T, double* const C[3],
+                         double* A) const
 {
   // The general compositing's Shaded arithmetic (afCompositeRows.cxx), eight neighbouring rays at
-  // a time: their light in single precision from the bricked gradients (ShadeLanes), in double
-  // from the gradient field where a sample lies at the volume's edge or the two gradients of a
-  // sample are too close to call in single precision.
+  // a time: their classification and compositing (afShadedCompositing.h); their light in single
+  // precision from the bricked gradients (ShadeLanes), in double from the gradient field where a
+  // sample lies at the volume's edge or the two gradients of a sample are too close to call in
+  // single precision.
   const PyramidGeometry& pyramid = this->Pyramid;
   const CompositeParams& p = this->Composite;
   const TransferTable& table = p.Table;
-  const std::vector<double>& extinction = this->Tables.Extinction;
-  const int entries = table.Entries(), tw = i1 - i0;
-  const double scale = (entries - 1) / (table.Maximum - table.Minimum);
+  ShadedTable classify;
+  classify.Extinction = this->Tables.Extinction.data();
+  classify.Colour = table.Colour.data();
+  classify.Entries = table.Entries();
+  classify.Minimum = table.Minimum;
+  classify.Scale = (classify.Entries - 1) / (table.Maximum - table.Minimum);
   const double z = pyramid.Depth(k), step = pyramid.DepthStep();
   const Mat4& m = this->Maps[k];
   constexpr int Width = ShadedLanes::Width;
@@ -47,6 +53,8 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
   lanes.Step[0] = m(0, 0);
   lanes.Step[1] = m(1, 0);
   lanes.Step[2] = m(2, 0);
+  const int tw = i1 - i0;
+  ShadedClasses classes;
   int terminated = 0;
   for (int jj = j0; jj < j1; ++jj)
   {
@@ -61,66 +69,40 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
       lanes.Pixel = g0;
       lanes.Front = rays.Front.data() + first;
       lanes.Lit = rays.Lit.data() + first;
-      // Which lanes add to their pixel, and their table entries.
-      int e[Width];
-      double f[Width], tau[Width];
-      bool* shade = lanes.Shade;
-      bool any = false;
-      for (int q = 0; q < lanes.Lanes; ++q)
-      {
-        const int at = first + q;
-        shade[q] = lanes.Fast[q] = false;
-        if (!(live[at] > 0.0f))
-        {
-          continue;
-        }
-        const double t = TableCoordinate(values[at], table.Minimum, scale, entries);
-        e[q] = std::min(static_cast<int>(t), entries - 2);
-        f[q] = t - e[q];
-        tau[q] = (1.0 - f[q]) * extinction[e[q]] + f[q] * extinction[e[q] + 1];
-        shade[q] = tau[q] > 0.0;
-        any = any || shade[q];
-      }
-      if (!any)
+      if (!ClassifyShaded(classify, values + first, live + first, lanes.Lanes, classes,
+                          this->Vector))
       {
         continue;
       }
+      std::copy(classes.Shade, classes.Shade + Width, lanes.Shade);
       // The light of each lane from the bricked gradients at its sample and its segment's front
       // end, half a slice nearer (the index is affine along the ray, so the front's index is
       // half a slice's index step nearer); without bricked gradients only the points.
       ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
+      double light[Width];
       for (int q = 0; q < lanes.Lanes; ++q)
       {
-        if (!shade[q])
+        light[q] = lanes.Light[q];
+        if (classes.Shade[q] && (!lanes.Fast[q] || lanes.Tie[q]))
         {
-          continue;
-        }
-        const int at = first + q;
-        double light = lanes.Light[q];
-        if (!lanes.Fast[q] || lanes.Tie[q])
-        {
-          const Vec3& direction = rays.Direction[at];
+          const Vec3& direction = rays.Direction[first + q];
           Vec3 gradient = this->GradientAt(lanes.Point[q][0], z, direction);
           const Vec3 atFront = this->GradientAt(lanes.Point[q][1], z - 0.5 * step, direction);
           gradient = atFront.squaredNorm() > gradient.squaredNorm() ? atFront : gradient;
-          light = Lighting(p, gradient, rays.Lighting[at]);
-        }
-        const double a = 1.0 - std::exp(static_cast<float>(-tau[q] * rays.Segment[at]));
-        const double weight = T[at] * a;
-        for (int c = 0; c < 3; ++c)
-        {
-          const double colour =
-            (1.0 - f[q]) * table.Colour[3 * e[q] + c] + f[q] * table.Colour[3 * e[q] + 3 + c];
-          C[3 * at + c] += weight * light * colour;
-        }
-        A[at] += weight;
-        T[at] *= 1.0 - a;
-        if (T[at] < p.TerminationTransmittance)
-        {
-          live[at] = 0.0f;
-          ++terminated;
+          light[q] = Lighting(p, gradient, rays.Lighting[first + q]);
         }
       }
+      ShadedPixels pixels;
+      pixels.T = T + first;
+      for (int c = 0; c < 3; ++c)
+      {
+        pixels.C[c] = C[c] + first;
+      }
+      pixels.A = A + first;
+      pixels.Live = live + first;
+      pixels.Segment = rays.Segment.data() + first;
+      terminated += CompositeShaded(classify, classes, light, lanes.Lanes, pixels,
+                                    p.TerminationTransmittance, this->Vector);
     }
   }
   return terminated;

@@ -283,20 +283,22 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   alignas(32) std::int32_t base[2][ShadedLanes::Width];
   alignas(32) float t[2][3][ShadedLanes::Width];
   const int inside = VectorTaps(bricks, l, lanes, base, t);
+  // Every lane through VectorPair, without a branch (which lanes shade is a coin toss to a
+  // predictor): a lane not Fast reads voxel 0's taps at fraction 0 and its result is dropped.
   __m128 v[ShadedLanes::Width];
   for (int q = 0; q < ShadedLanes::Width; ++q)
   {
-    v[q] = _mm_setzero_ps(); // lanes not Fast: no surface
-    lanes.Tie[q] = false;
-    lanes.Fast[q] = lanes.Shade[q] && (inside >> q & 1);
-    if (lanes.Fast[q])
-    {
-      const std::size_t pair[2] = { static_cast<std::size_t>(base[0][q]),
-                                    static_cast<std::size_t>(base[1][q]) };
-      const float fractions[2][3] = { { t[0][0][q], t[0][1][q], t[0][2][q] },
-                                      { t[1][0][q], t[1][1][q], t[1][2][q] } };
-      lanes.Tie[q] = VectorPair(bricks.Gradients.data(), l.Matrix, pair, fractions, v[q]);
-    }
+    const bool fast = lanes.Shade[q] && (inside >> q & 1);
+    lanes.Fast[q] = fast;
+    const std::size_t pair[2] = { fast ? static_cast<std::size_t>(base[0][q]) : 0,
+                                  fast ? static_cast<std::size_t>(base[1][q]) : 0 };
+    const float keep = fast ? 1.0f : 0.0f;
+    const float fractions[2][3] = { { keep * t[0][0][q], keep * t[0][1][q], keep * t[0][2][q] },
+                                    { keep * t[1][0][q], keep * t[1][1][q], keep * t[1][2][q] } };
+    __m128 result;
+    const bool tie = VectorPair(bricks.Gradients.data(), l.Matrix, pair, fractions, result);
+    lanes.Tie[q] = fast && tie;
+    v[q] = _mm_and_ps(result, _mm_castsi128_ps(_mm_set1_epi32(fast ? -1 : 0))); // no surface
   }
   // Transposed in registers (x, y, z, strength of lanes 0 .. 7): stored lane by lane and loaded
   // eight at once, each load would wait on its stores.

@@ -1,14 +1,17 @@
 // The plain compositing kernel (one variable, colour or opacity): its exp, the vector kernel
 // against the scalar one on long rays with transparent ends, NaN samples and terminating rays,
-// both against double precision, and the exactness of the transparent-end skip.
+// both against double precision, and the exactness of the transparent-end skip; the fused
+// path's Shaded lanes against a double-precision oracle.
 #include "PyramidScenes.h"
 #include "afOverCompositing.h"
 #include "afPlainCompositing.h"
+#include "afShadedCompositing.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace aftest;
@@ -182,4 +185,116 @@ TEST(OverCompositing, PlainKernelSkipsExactlyTheTransparentEnds)
   std::fill(packed.begin(), packed.end(), 0.0f);
   af::TransparentEnds(table, below, from);
   EXPECT_TRUE(below >= 15.0f && from <= 0.0f);
+}
+
+TEST(OverCompositing, ShadedLanesCompositeAsADoublePrecisionOracleWithBothKernels)
+{
+  // The fused path's Shaded classification and compositing (afShadedCompositing.h), eight lanes
+  // of long rays with NaN samples, dead lanes, values beyond the table, a transparent gap and
+  // rays that terminate: the AVX2 kernel gives the scalar one's bits, and both follow the
+  // formula written out here in double precision (the exponential in double: within 1e-6).
+  constexpr int W = af::ShadedClasses::Width, N = 300;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int entries = 64;
+  std::vector<double> extinction(entries);
+  std::vector<float> colour(3 * entries);
+  for (int e = 0; e < entries; ++e)
+  {
+    extinction[e] = e < 10 || (e > 30 && e < 36) ? 0.0 : 0.02 + 0.3 * unit(rng);
+    for (int c = 0; c < 3; ++c)
+      colour[3 * e + c] = static_cast<float>(unit(rng));
+  }
+  af::ShadedTable table;
+  table.Extinction = extinction.data();
+  table.Colour = colour.data();
+  table.Entries = entries;
+  table.Minimum = -100.0;
+  table.Scale = (entries - 1) / 1200.0;
+  const double termination = 1e-3;
+  std::vector<double> segment(W);
+  for (int q = 0; q < W; ++q)
+    segment[q] = q < 2 ? 0.004 : 0.4 + unit(rng); // lanes 0 and 1 stay live
+
+  struct Run
+  {
+    double T[W], R[W], G[W], B[W], A[W];
+    float Live[W];
+    int Terminated = 0;
+  } vector{}, scalar{}, oracle{};
+  for (Run* r : { &vector, &scalar, &oracle })
+    for (int q = 0; q < W; ++q)
+    {
+      r->T[q] = 1.0;
+      r->R[q] = r->G[q] = r->B[q] = r->A[q] = 0.0;
+      r->Live[q] = q == 6 ? 0.0f : 1.0f; // lane 6 has terminated already
+    }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int k = 0; k < N; ++k)
+  {
+    float values[W];
+    double light[W];
+    for (int q = 0; q < W; ++q)
+    {
+      const double v = -300.0 + 1700.0 * unit(rng);
+      values[q] = k % 37 == q ? nan : static_cast<float>(v);
+      light[q] = 0.2 + unit(rng);
+    }
+    for (Run* r : { &vector, &scalar })
+    {
+      af::ShadedClasses classes;
+      if (!af::ClassifyShaded(table, values, r->Live, W, classes, r == &vector))
+        continue;
+      af::ShadedPixels pixels;
+      pixels.T = r->T;
+      pixels.C[0] = r->R;
+      pixels.C[1] = r->G;
+      pixels.C[2] = r->B;
+      pixels.A = r->A;
+      pixels.Live = r->Live;
+      pixels.Segment = segment.data();
+      r->Terminated += af::CompositeShaded(table, classes, light, W, pixels, termination, r == &vector);
+    }
+    for (int q = 0; q < W; ++q)
+    {
+      if (!(oracle.Live[q] > 0.0f))
+        continue;
+      double t = std::isnan(values[q]) ? 0.0 : (values[q] - table.Minimum) * table.Scale;
+      t = std::clamp(t, 0.0, entries - 1.0);
+      const int e = std::min(static_cast<int>(t), entries - 2);
+      const double f = t - e, tau = (1 - f) * extinction[e] + f * extinction[e + 1];
+      if (!(tau > 0.0))
+        continue;
+      const double a = 1.0 - std::exp(-tau * segment[q]), w = oracle.T[q] * a;
+      double* C[3] = { oracle.R, oracle.G, oracle.B };
+      for (int c = 0; c < 3; ++c)
+        C[c][q] += w * light[q] * ((1 - f) * colour[3 * e + c] + f * colour[3 * e + 3 + c]);
+      oracle.A[q] += w;
+      oracle.T[q] *= 1.0 - a;
+      if (oracle.T[q] < termination)
+      {
+        oracle.Live[q] = 0.0f;
+        ++oracle.Terminated;
+      }
+    }
+  }
+  EXPECT_EQ(vector.Terminated, scalar.Terminated);
+  EXPECT_EQ(scalar.Terminated, oracle.Terminated);
+  EXPECT_GT(oracle.Terminated, 2);
+  EXPECT_LT(oracle.Terminated, W - 1); // some rays stay live to the end
+  double worst = 0.0;
+  for (int q = 0; q < W; ++q)
+  {
+    const double v[5] = { vector.T[q], vector.R[q], vector.G[q], vector.B[q], vector.A[q] };
+    const double s[5] = { scalar.T[q], scalar.R[q], scalar.G[q], scalar.B[q], scalar.A[q] };
+    const double o[5] = { oracle.T[q], oracle.R[q], oracle.G[q], oracle.B[q], oracle.A[q] };
+    for (int c = 0; c < 5; ++c)
+    {
+      EXPECT_EQ(v[c], s[c]) << "lane " << q << " channel " << c;
+      worst = std::max(worst, std::abs(s[c] - o[c]));
+    }
+    EXPECT_EQ(vector.Live[q], scalar.Live[q]);
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_EQ(vector.A[6], 0.0); // the dead lane is untouched
 }
