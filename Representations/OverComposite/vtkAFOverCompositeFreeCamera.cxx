@@ -99,6 +99,8 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
     this->InteractivePressure =
       std::clamp(this->InteractivePressure * std::sqrt(frame / budget), 0.25, 8.0);
   }
+  // The first frame of a drag has only still frames' timing to go by.
+  this->FirstCoarseFrame = coarse && !this->LastFrameInteractive;
   this->LastFrameInteractive = coarse;
   this->LastInteractiveStart = coarse ? now : -1.0;
   const FreeCameraSampling sampling = this->ChooseFreeCameraSampling(coarse, lastFrame);
@@ -192,8 +194,14 @@ vtkAFOverCompositeRepresentation::ChooseFreeCameraSampling(bool interactive,
   const double budget = 1e-3 * this->InteractiveFrameBudget;
   const double draw = std::max(0.0, drawSeconds - this->OwnFrameSeconds);
   const double ours = std::max(0.25 * budget, budget - draw - this->FixedFrameSeconds);
+  // A still frame's rays (every pixel's) cost less per sample than a coarse frame's, which share
+  // fewer cached voxels: the first frame of a drag scales the still frame's time by the ratio the
+  // last drag ended with (the one its pressure was adapted to). With no frame of its own drag to
+  // correct it, and ParaView's switch to interactive rendering around it, it also keeps a margin.
+  const double full = this->FullFrameSeconds *
+    (this->FirstCoarseFrame ? this->CoarseCostRatio / FirstCoarseFrameShare : 1.0);
   const double reduction =
-    this->FullFrameSeconds > 0 ? this->InteractivePressure * this->FullFrameSeconds / ours : 16.0;
+    this->FullFrameSeconds > 0 ? this->InteractivePressure * full / ours : 16.0;
   // The finest step that meets the budget with slices up to twice as far apart (the pixel step
   // blurs the whole image, coarser slices only its finest depth detail); then the slice factor
   // that just meets it.
@@ -304,7 +312,16 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   const double own =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double rays = std::min(own, this->Marched->RaysSeconds());
-  this->FullFrameSeconds = rays * s * s * sampling.SliceFactor;
+  const double full = rays * s * s * sampling.SliceFactor;
+  if (!interactive)
+  {
+    this->StillFullFrameSeconds = full;
+  }
+  else if (this->StillFullFrameSeconds > 0)
+  {
+    this->CoarseCostRatio = std::clamp(full / this->StillFullFrameSeconds, 1.0, 4.0);
+  }
+  this->FullFrameSeconds = full;
   this->FixedFrameSeconds = own - rays;
   this->OwnFrameSeconds = own;
   this->LastSliceFactor = sampling.SliceFactor;

@@ -210,6 +210,10 @@ private:
   /// the slice factor that then just meets it (the cost scales with rays and slices).
   FreeCameraSampling ChooseFreeCameraSampling(bool interactive, double drawSeconds) const;
   static constexpr double MaximumInteractiveSliceFactor = 2.0;
+  /// The share of its budget the first interactive frame of a drag aims at (ParaView's switch
+  /// to interactive rendering took 2 to 5 ms more around it than around the next frames, measured
+  /// on the head CT at 512 x 512).
+  static constexpr double FirstCoarseFrameShare = 0.9;
   /// Composite a pyramid with this representation's maps, lighting and mode into the texels;
   /// volume (its source, when at hand) gives the Shaded mode its gradients.
   bool Composite(vtkImageData* pyramid, vtkImageData* volume = nullptr);
@@ -238,7 +242,15 @@ private:
     0.0; ///< the last fused render's rays' time scaled to every ray and slice
   double FixedFrameSeconds = 0.0; ///< the rest of its time (onto every pixel, the texels)
   double OwnFrameSeconds = 0.0;   ///< its whole time, spent inside ParaView's render of the frame
-  double InteractivePressure = 1.0; ///< the cost model's correction from the interactive frames' times
+  /// The cost model's correction from the interactive frames' times (what ParaView spends around
+  /// the renderer, what the rays do not scale by); it starts where drags of the head CT at
+  /// 512 x 512 settled (1.4 to 1.6).
+  double InteractivePressure = 1.5;
+  double StillFullFrameSeconds = 0.0; ///< FullFrameSeconds of the last still fused render
+  /// A coarse frame's rays' cost per sample over a still frame's: the last interactive frame's
+  /// FullFrameSeconds over that of the still frame before its drag.
+  double CoarseCostRatio = 1.5; ///< before any drag: 1.4 to 2.2 measured on the head CT
+  bool FirstCoarseFrame = false; ///< this frame is the first interactive one after a still one
   bool LastFrameInteractive = false;
   /// When the last interactive frame began (steady clock, seconds): back to back, the time
   /// between two interactive frames is the whole frame as the user waits for it.
