@@ -375,21 +375,75 @@ void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
 void FillBeyondOuterSamples(const GridGeometry& volume, const std::array<int, 3>& sliceDims,
                             const Mat4& map, float fill, float* slice)
 {
+  // A sample is beyond when its index u = (t + i c0) + j c1 lies outside [0, n - 1] on an axis,
+  // with a little tolerance. Along a row u is monotone in i (so is its rounding): the samples kept
+  // are one run, found from the straight-line estimate and then settled by the exact test at its
+  // ends (the same test, so the same samples as testing each one).
   constexpr double Tolerance = 1e-6;
+  const int w = sliceDims[0];
   for (int j = 0; j < sliceDims[1]; ++j)
   {
-    for (int i = 0; i < sliceDims[0]; ++i)
+    const auto inside = [&](int i)
     {
-      const Vec3 u = map.block<3, 1>(0, 3) + i * map.block<3, 1>(0, 0) + j * map.block<3, 1>(0, 1);
       for (int a = 0; a < 3; ++a)
       {
-        if (u(a) < -Tolerance || u(a) > volume.Dimensions[a] - 1 + Tolerance)
+        const double u = (map(a, 3) + i * map(a, 0)) + j * map(a, 1);
+        if (u < -Tolerance || u > volume.Dimensions[a] - 1 + Tolerance)
         {
-          slice[static_cast<std::size_t>(j) * sliceDims[0] + i] = fill;
-          break;
+          return false;
         }
       }
+      return true;
+    };
+    double low = 0.0, high = w - 1.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double start = map(a, 3) + j * map(a, 1), step = map(a, 0);
+      const double lo = -Tolerance, hi = volume.Dimensions[a] - 1 + Tolerance;
+      if (step == 0.0)
+      {
+        if (start < lo || start > hi)
+        {
+          high = -1.0; // this row lies beyond on axis a
+        }
+        continue;
+      }
+      const double t0 = (lo - start) / step, t1 = (hi - start) / step;
+      low = std::max(low, std::min(t0, t1));
+      high = std::min(high, std::max(t0, t1));
     }
+    float* row = slice + static_cast<std::size_t>(j) * w;
+    int first = static_cast<int>(std::ceil(std::max(low, -1.0)));
+    int last = static_cast<int>(std::floor(std::min(high, static_cast<double>(w))));
+    first = std::clamp(first, 0, w);
+    last = std::clamp(last, -1, w - 1);
+    if (first > last)
+    {
+      // None by the estimate: settle it sample by sample (a row grazing the volume).
+      for (int i = 0; i < w; ++i)
+      {
+        row[i] = inside(i) ? row[i] : fill;
+      }
+      continue;
+    }
+    while (first <= last && !inside(first))
+    {
+      ++first;
+    }
+    while (first > 0 && inside(first - 1))
+    {
+      --first;
+    }
+    while (last >= first && !inside(last))
+    {
+      --last;
+    }
+    while (last < w - 1 && last >= first && inside(last + 1))
+    {
+      ++last;
+    }
+    std::fill(row, row + first, fill);
+    std::fill(row + std::max(first, last + 1), row + w, fill);
   }
 }
 } // namespace
