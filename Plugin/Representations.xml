@@ -54,6 +54,14 @@
         </EnumerationDomain>
         <Documentation>For a volume composited in the view's own camera: its pyramid's antialiasing where the view's pixels (times the pixel step) are as coarse as the voxels (as Perspective Pyramid's Antialiasing). Off (the default) renders by ray marching, the fastest path: a render view frames a volume at about a view pixel per voxel or finer, where antialiasing changes the picture little at several times the time. Supersampled keeps the PSF within 1.3 px at four times the warp's samples where it acts; Gaussian keeps small objects' positions. Interactive renders and Additive are never antialiased (for a line integral the low-pass only blurs).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="CompositeVolumeEdges" label="Composite Volume Edges" command="SetVolumeEdges"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Voxel Faces" />
+          <Entry value="1" text="Outer Sample Centres" />
+        </EnumerationDomain>
+        <Documentation>For a volume composited in the view's own camera: where it ends (as Perspective Pyramid's Volume Edges). Outer Sample Centres (the default) is where ParaView's own volume mappers and the data's bounds end it, so a CT cut through the head shows its cut face where the Volume representation and the outline draw it; Voxel Faces adds half a voxel beyond. A Perspective Pyramid input keeps its own.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="InteractiveFrameBudget" label="Interactive Frame Budget" command="SetInteractiveFrameBudget"
                             number_of_elements="1" default_values="50">
         <DoubleRangeDomain name="range" min="0" max="1000" />
@@ -93,6 +101,7 @@
             <Property name="Preintegrated" />
             <Property name="CompositePixelStep" />
             <Property name="CompositeAntialiasing" />
+            <Property name="CompositeVolumeEdges" />
             <Property name="InteractiveFrameBudget" />
             <Property name="LastRenderPath" />
             <Property name="LastPixelStep" />

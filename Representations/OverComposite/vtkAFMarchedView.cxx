@@ -78,6 +78,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   params.PixelStep = s.PixelStep;
   params.SliceSpacing = s.SliceSpacing;
   params.Fill = this->Minimum;
+  params.EndAtOuterSamples = s.EndAtOuterSamples;
   this->Params = params;
   // What lies in front of the view's near clipping plane: all of it, or the part the plane cuts.
   this->Message =

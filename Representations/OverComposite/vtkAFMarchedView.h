@@ -41,6 +41,7 @@ public:
     /// that to SpreadOntoPixels() (an interactive frame drawn from its rays by the texture).
     bool SpreadOntoPixels = true;
     af::Antialias Antialiasing = af::Antialias::Supersampled;
+    bool EndAtOuterSamples = false; ///< the volume ends at its outer sample centres (else faces)
     double NearDepth = 0.0;      ///< the view's near clipping plane, mm in front of the camera (> 0)
     af::CompositeParams Composite; ///< its table already made
   };

@@ -54,6 +54,7 @@ vtkAFOverCompositeRepresentation::vtkAFOverCompositeRepresentation()
   this->ImageActor->SetTexture(this->Texture);
   this->ImageActor->GetProperty()->LightingOff();
   this->ImageActor->SetVisibility(0);
+  this->Warp->SetVolumeEdges(this->VolumeEdges);
 }
 
 vtkAFOverCompositeRepresentation::~vtkAFOverCompositeRepresentation() = default;
@@ -146,6 +147,17 @@ void vtkAFOverCompositeRepresentation::SetAntialiasing(int mode)
   {
     this->Antialiasing = mode;
     this->Warp->SetAntialiasing(this->PyramidAntialiasing());
+    this->Modified();
+  }
+}
+
+void vtkAFOverCompositeRepresentation::SetVolumeEdges(int edges)
+{
+  edges = std::clamp(edges, 0, 1);
+  if (edges != this->VolumeEdges)
+  {
+    this->VolumeEdges = edges;
+    this->Warp->SetVolumeEdges(edges);
     this->Modified();
   }
 }

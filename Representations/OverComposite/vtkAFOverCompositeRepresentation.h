@@ -123,6 +123,15 @@ public:
   ///@}
 
   ///@{
+  /// For a volume composited in the view's own camera: where it ends, as Perspective Pyramid's
+  /// VolumeEdges (0 at its voxels' outer faces, 1 at its outermost sample centres). 1 by default:
+  /// ParaView's own volume mappers and the data's bounds end there, so a volume cut through its
+  /// subject shows its cut where ParaView draws it; a Perspective Pyramid input keeps its own.
+  void SetVolumeEdges(int edges);
+  int GetVolumeEdges() const { return this->VolumeEdges; }
+  ///@}
+
+  ///@{
   /// For a volume composited in the view's own camera: the time an interactive render may take,
   /// in ms, ParaView's drawing of the frame included (default 50). An interactive render (the
   /// view's window asking for one frame a second or more, as ParaView's interaction does) then
@@ -233,6 +242,7 @@ private:
   bool Preintegrated = false;
   int PixelStep = 1;
   int Antialiasing = 0;
+  int VolumeEdges = 1;
   double InteractiveFrameBudget = 50.0;
   bool Visible = true;
   int LastPath = -1;

@@ -159,7 +159,8 @@ K = np.array([[f, 0, 255.5 - 0.06 * 256], [0, f, 255.5 - 0.04 * 256], [0, 0, 1]]
 P = K @ S @ E
 table = camera_table(P)
 camera_source = source_of(table)
-free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source, Antialiasing="Off")  # the representation's default
+free_pyramid = PerspectivePyramid(Input=ct, Camera=camera_source, Antialiasing="Off",
+                                  VolumeEdges="Outer Sample Centres")  # the representation's defaults
 reference = OverProjection(Input=free_pyramid, Mode="Colour Opacity", ColorTransferFunction=colours,
                            OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0)
 expected, inside = view_rendering(reference)
