@@ -6,11 +6,18 @@ transfer-function change (still render after an opacity edit), an interactive re
 ParaView does while the camera is dragged: the first frame of a drag, after a still one), a drag
 frame (the median of frames 5 to 8 of a drag of back-to-back interactive renders, once a frame
 budget has adapted), and the image's difference from ParaView's GPU mapper
-(its most accurate image here) at the same cameras: RMS and 99th percentile over the pixels,
-0..1 per channel.
+(its most accurate image here) and from the double-precision reference (Support/volume_reference.py:
+the emission-absorption integral of the same maps along each pixel's ray in numpy float64, at 0.5 mm
+steps) at the same cameras: RMS and 99th percentile over the pixels, 0..1 per channel (the largest
+channel's difference).
+
+ParaView's "Ray Cast Only" lowers its image sampling after interactive renders and keeps it low for
+the still renders that follow (its camera changes after the first view take a tenth of the first);
+it is also run in a fresh view with still renders only, its full quality, for a comparison at its
+best error.
 
 Run: scripts/with-xvfb pvpython Testing/Benchmarks/representation_benchmark.py [--views N]
-     (or ./run bench)
+     [--reference-cache DIR] (or ./run bench)
 """
 import os
 import sys
@@ -25,9 +32,14 @@ from af_measure import black_view, centred_head_ct_image, source_of, view_pixels
 
 from paraview.simple import *  # noqa: E402
 
+sys.path.insert(0, os.path.join(ROOT, "Testing", "Benchmarks", "Support"))
+import volume_reference  # noqa: E402
+
 parser = benchmark_parser("(accepted for ./run bench; this benchmark always renders)")
 parser.add_argument("--views", type=int, default=6, help="camera positions of the orbit")
 parser.add_argument("--images", help="write each setting's first view here as PNG (to judge slice rings by eye)")
+parser.add_argument("--reference-cache", help="keep the reference images here and reuse them (they take a minute or two)")
+parser.add_argument("--reference-step", type=float, default=0.5, help="the reference's step along the rays, mm")
 args = parse_and_load_plugin(parser, globals())
 SIZE = 512
 
@@ -50,9 +62,8 @@ def grab(view):
     return view_pixels(view)[:, :, :3] / 255.0
 
 
-def run(representation, mode=None, settings=None):
-    """(camera-change ms, transfer-function ms, interactive ms, drag-frame ms, images) for one display
-    setting."""
+def show(representation, mode=None, settings=None):
+    """A fresh 512 x 512 view showing the head with the benchmark's maps, camera at the start."""
     view = black_view(SIZE)
     display = Show(volume, view)
     display.SetRepresentationType(representation)
@@ -75,13 +86,22 @@ def run(representation, mode=None, settings=None):
     view.CameraPosition = [0.0, -700.0, 0.0]
     Render(view)
     view.GetActiveCamera().SetClippingRange(100.0, 1500.0)
-    changes, edits, interactive, drags, images = [], [], [], [], []
+    return view, display, otf
+
+
+def run(representation, mode=None, settings=None):
+    """(camera-change ms, transfer-function ms, interactive ms, drag-frame ms, images, cameras) for
+    one display setting."""
+    view, display, otf = show(representation, mode, settings)
+    changes, edits, interactive, drags, images, views = [], [], [], [], [], []
     for position in cameras():
         view.CameraPosition = position
         t = time.perf_counter()
         view.StillRender()
         changes.append(time.perf_counter() - t)
         images.append(grab(view))
+        c = view.GetActiveCamera()
+        views.append((c.GetPosition(), c.GetFocalPoint(), c.GetViewUp(), c.GetViewAngle()))
         otf.Points = EDITED if len(edits) % 2 == 0 else POINTS
         t = time.perf_counter()
         view.StillRender()
@@ -110,7 +130,59 @@ def run(representation, mode=None, settings=None):
     print("  %s%s: camera changes %s ms" % (representation, " " + mode if mode else "",
                                            " ".join("%.0f" % (1e3 * c) for c in changes)))
     return (1e3 * np.median(changes), 1e3 * np.median(edits), 1e3 * np.median(interactive),
-            1e3 * np.median(drags), images)
+            1e3 * np.median(drags), images, views)
+
+
+def still_only(representation, mode=None):
+    """(camera-change ms, images) of still renders only, in a fresh view after one still render to
+    warm it: ParaView's full quality for a mapper that adapts to interactive renders."""
+    view, display, otf = show(representation, mode)
+    changes, images = [], []
+    for position in cameras():
+        view.CameraPosition = position
+        t = time.perf_counter()
+        view.StillRender()
+        changes.append(time.perf_counter() - t)
+        images.append(grab(view))
+    Delete(display)
+    Delete(view)
+    print("  %s%s, still renders only: camera changes %s ms" % (
+        representation, " " + mode if mode else "", " ".join("%.0f" % (1e3 * c) for c in changes)))
+    return 1e3 * np.median(changes), images
+
+
+def references(views):
+    """The double-precision reference of each view, and the RMS of its change from half the steps
+    on the first view (about its own error); cached by the cameras and the step."""
+    ctf = GetColorTransferFunction("ImageScalars").GetClientSideObject()
+    table = []
+    for k in range(4096):
+        rgb = [0.0, 0.0, 0.0]
+        ctf.GetColor(LO + (HI - LO) * k / 4095.0, rgb)
+        table.append(rgb)
+    opacity = [POINTS[i] for i in range(len(POINTS)) if i % 4 in (0, 1)]
+    key = np.array([args.reference_step] + [x for v in views for part in v for x in np.ravel(part)])
+    cache = os.path.join(args.reference_cache, "representation_reference.npz") if args.reference_cache else None
+    if cache and os.path.exists(cache):
+        stored = np.load(cache)
+        if stored["key"].shape == key.shape and np.allclose(stored["key"], key):
+            return list(stored["images"]), float(stored["own"])
+    t = time.perf_counter()
+    origin = image.GetOrigin()
+    out, own = [], 0.0
+    for i, v in enumerate(views):
+        render = volume_reference.convergence if i == 0 else volume_reference.render
+        result = render(hu, spacing, origin, v, (SIZE, SIZE), table, (LO, HI), opacity, 1.0,
+                        args.reference_step)
+        if i == 0:
+            result, own = result
+        out.append(result)
+    print("  reference: %d views at %.2f mm steps in %.0f s" % (len(views), args.reference_step,
+                                                              time.perf_counter() - t))
+    if cache:
+        os.makedirs(args.reference_cache, exist_ok=True)
+        np.savez_compressed(cache, key=key, images=np.array(out), own=own)
+    return out, own
 
 
 def difference(images, reference):
@@ -121,8 +193,10 @@ def difference(images, reference):
 print("Over Composite in a %d x %d render view, real head CT %s voxels, %d views, %d threads"
       % (SIZE, SIZE, "x".join(map(str, hu.shape[::-1])), args.views, os.cpu_count()))
 gpu = run("Volume", "GPU Based")
+full = still_only("Volume", "Ray Cast Only")
 rows = [
     ("ParaView Volume, Ray Cast Only", run("Volume", "Ray Cast Only")),
+    ("ParaView Ray Cast Only, still renders only", (full[0], np.nan, np.nan, np.nan, full[1], None)),
     ("ParaView Volume, GPU Based (llvmpipe)", gpu),
     ("Over Composite, defaults", run("Over Composite")),
     ("Over Composite, Composite Pixel Step 2", run("Over Composite", settings={"CompositePixelStep": 2})),
@@ -130,18 +204,24 @@ rows = [
      run("Over Composite", settings={"CompositeAntialiasing": "Supersampled"})),
     ("Over Composite, Shaded (vs unshaded GPU)", run("Over Composite", settings={"CompositeMode": "Shaded"})),
 ]
-print("%-42s %14s %14s %14s %14s %10s %10s" % ("setting", "camera change", "TF change", "interactive",
-                                               "drag frame", "RMS vs GPU", "p99 vs GPU"))
+reference, own = references(gpu[5])
+print("\nThe reference's own error (RMS change from %.2f to %.2f mm steps, first view): %.4f"
+      % (2 * args.reference_step, args.reference_step, own))
+print("%-42s %14s %14s %14s %14s %10s %10s %10s" % ("setting", "camera change", "TF change", "interactive",
+                                                    "drag frame", "RMS vs ref", "p99 vs ref", "RMS vs GPU"))
 raycast = rows[0][1]
-for name, (change, edit, interactive, drag, images) in rows:
-    rms, p99 = difference(images, gpu[4])
+for name, (change, edit, interactive, drag, images, _) in rows:
+    rms, p99 = difference(images, reference)
+    gpu_rms, _ = difference(images, gpu[4])
     if args.images:
         os.makedirs(args.images, exist_ok=True)
         file = "".join(c if c.isalnum() else "_" for c in name.lower()).strip("_") + ".png"
         write_png(os.path.join(args.images, file), (np.clip(images[0], 0, 1) * 255).astype(np.uint8)[::-1])
-    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f"
-          % (name, change, edit, interactive, drag, rms, p99))
-ours = rows[2][1]
+    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f %10.4f"
+          % (name, change, edit, interactive, drag, rms, p99, gpu_rms))
+ours = rows[3][1]
 print("\nOver Composite defaults against Ray Cast Only: camera change %.1fx, transfer-function change %.1fx, "
       "interactive %.1fx, drag frame %.1fx faster"
       % (raycast[0] / ours[0], raycast[1] / ours[1], raycast[2] / ours[2], raycast[3] / ours[3]))
+print("Over Composite defaults against Ray Cast Only's still renders (its full quality): camera change %.1fx faster"
+      % (full[0] / ours[0]))
