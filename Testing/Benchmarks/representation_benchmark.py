@@ -89,17 +89,23 @@ def show(representation, mode=None, settings=None):
     return view, display, otf
 
 
+def still_at(view, position):
+    """(seconds, image) of a still render with the camera moved to `position`."""
+    view.CameraPosition = position
+    t = time.perf_counter()
+    view.StillRender()
+    return time.perf_counter() - t, grab(view)
+
+
 def run(representation, mode=None, settings=None):
     """(camera-change ms, transfer-function ms, interactive ms, drag-frame ms, images, cameras) for
     one display setting."""
     view, display, otf = show(representation, mode, settings)
     changes, edits, interactive, drags, images, views = [], [], [], [], [], []
     for position in cameras():
-        view.CameraPosition = position
-        t = time.perf_counter()
-        view.StillRender()
-        changes.append(time.perf_counter() - t)
-        images.append(grab(view))
+        seconds, shot = still_at(view, position)
+        changes.append(seconds)
+        images.append(shot)
         c = view.GetActiveCamera()
         views.append((c.GetPosition(), c.GetFocalPoint(), c.GetViewUp(), c.GetViewAngle()))
         otf.Points = EDITED if len(edits) % 2 == 0 else POINTS
@@ -139,11 +145,9 @@ def still_only(representation, mode=None):
     view, display, otf = show(representation, mode)
     changes, images = [], []
     for position in cameras():
-        view.CameraPosition = position
-        t = time.perf_counter()
-        view.StillRender()
-        changes.append(time.perf_counter() - t)
-        images.append(grab(view))
+        seconds, shot = still_at(view, position)
+        changes.append(seconds)
+        images.append(shot)
     Delete(display)
     Delete(view)
     print("  %s%s, still renders only: camera changes %s ms" % (
