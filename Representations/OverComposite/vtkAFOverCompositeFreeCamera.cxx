@@ -15,6 +15,7 @@
 #include "vtkAFTransferTable.h"
 
 #include "afDetectorCamera.h"
+#include "afFrameBudget.h"
 #include "afFieldNames.h"
 
 #include <vtkCamera.h>
@@ -96,14 +97,19 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
     const double period = now - this->LastInteractiveStart;
     const double frame =
       period > 0.0 && period < 3.0 * budget ? std::max(lastFrame, period) : lastFrame;
-    this->InteractivePressure =
-      std::clamp(this->InteractivePressure * std::sqrt(frame / budget), 0.25, 8.0);
+    af::CorrectPressure(*this->Budget, frame, budget);
   }
   // The first frame of a drag has only still frames' timing to go by.
   this->FirstCoarseFrame = coarse && !this->LastFrameInteractive;
   this->LastFrameInteractive = coarse;
   this->LastInteractiveStart = coarse ? now : -1.0;
-  const FreeCameraSampling sampling = this->ChooseFreeCameraSampling(coarse, lastFrame);
+  af::FrameSampling sampling;
+  sampling.PixelStep = this->PixelStep;
+  if (coarse)
+  {
+    sampling = af::ChooseFrameSampling(*this->Budget, budget, lastFrame, this->PixelStep,
+                                       this->FirstCoarseFrame);
+  }
   const int step = sampling.PixelStep;
   double key[16];
   std::copy(row, row + 12, key);
@@ -176,46 +182,9 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   this->Texture->InterpolateOff();
 }
 
-vtkAFOverCompositeRepresentation::FreeCameraSampling
-vtkAFOverCompositeRepresentation::ChooseFreeCameraSampling(bool interactive,
-                                                           double drawSeconds) const
-{
-  FreeCameraSampling sampling;
-  sampling.PixelStep = this->PixelStep;
-  if (!interactive)
-  {
-    return sampling;
-  }
-  // The rays' cost is about proportional to their samples: s^2 fewer rays at pixel step s, f times
-  // fewer slices at f times their spacing. They get the budget less ParaView's own drawing (the
-  // last render's time less ours inside it) and less what does not scale with them (spreading
-  // them onto every pixel, the texels), at least a quarter of it. Before anything was measured, a
-  // step of 4 (16 times fewer rays).
-  const double budget = 1e-3 * this->InteractiveFrameBudget;
-  const double draw = std::max(0.0, drawSeconds - this->OwnFrameSeconds);
-  const double ours = std::max(0.25 * budget, budget - draw - this->FixedFrameSeconds);
-  // A still frame's rays (every pixel's) cost less per sample than a coarse frame's, which share
-  // fewer cached voxels: the first frame of a drag scales the still frame's time by the ratio the
-  // last drag ended with (the one its pressure was adapted to). With no frame of its own drag to
-  // correct it, and ParaView's switch to interactive rendering around it, it also keeps a margin.
-  const double full = this->FullFrameSeconds *
-    (this->FirstCoarseFrame ? this->CoarseCostRatio / FirstCoarseFrameShare : 1.0);
-  const double reduction =
-    this->FullFrameSeconds > 0 ? this->InteractivePressure * full / ours : 16.0;
-  // The finest step that meets the budget with slices up to twice as far apart (the pixel step
-  // blurs the whole image, coarser slices only its finest depth detail); then the slice factor
-  // that just meets it.
-  const double fMax = MaximumInteractiveSliceFactor;
-  const int step = static_cast<int>(std::ceil(std::sqrt(reduction / fMax) - 1e-9));
-  sampling.PixelStep = std::clamp(std::max(step, this->PixelStep), 1, 16);
-  const double s = sampling.PixelStep;
-  sampling.SliceFactor = std::clamp(reduction / (s * s), 1.0, fMax);
-  return sampling;
-}
-
 bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
                                                        int width, int height,
-                                                       const FreeCameraSampling& sampling,
+                                                       const af::FrameSampling& sampling,
                                                        double nearDepth, bool interactive)
 {
   const auto start = std::chrono::steady_clock::now();
@@ -307,24 +276,11 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
     this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), PixelEdges(e).data());
   }
   this->Texture->SetInterpolate(asRays ? 1 : 0);
-  // What this view would cost with every pixel's ray and every slice (the time scales with
-  // 1 / s^2 and 1 / f): what the interactive sampling is chosen by.
-  const double s = pyramid.PixelStep;
+  // What the next interactive frame's sampling is chosen by.
   const double own =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double rays = std::min(own, this->Marched->RaysSeconds());
-  const double full = rays * s * s * sampling.SliceFactor;
-  if (!interactive)
-  {
-    this->StillFullFrameSeconds = full;
-  }
-  else if (this->StillFullFrameSeconds > 0)
-  {
-    this->CoarseCostRatio = std::clamp(full / this->StillFullFrameSeconds, 1.0, 4.0);
-  }
-  this->FullFrameSeconds = full;
-  this->FixedFrameSeconds = own - rays;
-  this->OwnFrameSeconds = own;
+  af::RecordFrame(*this->Budget, pyramid.PixelStep, sampling.SliceFactor,
+                  this->Marched->RaysSeconds(), own, interactive);
   this->LastSliceFactor = sampling.SliceFactor;
   return true;
 }

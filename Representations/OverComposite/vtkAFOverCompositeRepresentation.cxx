@@ -8,6 +8,7 @@
 #include "vtkAFTransferTable.h"
 
 #include "afDetectorCamera.h"
+#include "afFrameBudget.h"
 #include "afFieldNames.h"
 
 #include <vtkActor.h>
@@ -44,6 +45,7 @@ vtkStandardNewMacro(vtkAFOverCompositeRepresentation);
 
 vtkAFOverCompositeRepresentation::vtkAFOverCompositeRepresentation()
   : Marched(new afvtk::MarchedView)
+  , Budget(new af::FrameBudget)
 {
   afvtk::UseThreadedBackend();
   this->PlaneMapper->SetInputConnection(this->Plane->GetOutputPort());

@@ -67,6 +67,11 @@ class vtkImageData;
 class vtkPlaneSource;
 class vtkPolyDataMapper;
 class vtkTexture;
+namespace af
+{
+struct FrameBudget;
+struct FrameSampling;
+}
 namespace afvtk
 {
 class MarchedView;
@@ -182,17 +187,10 @@ private:
   /// (a pvserver or an MPI rank receives the client's camera only then): the free-camera view of
   /// the volume that the last render request delivered.
   void RenderStarted(vtkObject*, unsigned long, void*);
-  /// How a free-camera render samples the view: its pixel step, and its slice spacing as a
-  /// factor of the volume's smallest spacing.
-  struct FreeCameraSampling
-  {
-    int PixelStep = 1;
-    double SliceFactor = 1.0;
-  };
   /// The fused path for the view camera P (row-major) and the part of the volume beyond
   /// nearDepth (mm), sampled as `sampling` says; false when its settings need the pyramid.
   bool MarchFreeCamera(vtkImageData* volume, const double P[12], int width, int height,
-                       const FreeCameraSampling& sampling, double nearDepth, bool interactive);
+                       const af::FrameSampling& sampling, double nearDepth, bool interactive);
   /// The depth (mm) from which the view's camera sees the volume: just beyond its near clipping
   /// plane.
   static double NearDepthOf(vtkCamera* camera, vtkImageData* volume);
@@ -213,16 +211,6 @@ private:
   /// When the maps last changed beyond the volume property's own time (a new default ramp, a
   /// switch between the view's maps and the ramps).
   vtkMTimeType MapsTime() const;
-  /// A still render: CompositePixelStep and the volume's spacing. An interactive one (within a
-  /// frame budget): the finest pixel step (at least CompositePixelStep) that meets the budget less
-  /// ParaView's drawing with slices at most MaximumInteractiveSliceFactor times as far apart, and
-  /// the slice factor that then just meets it (the cost scales with rays and slices).
-  FreeCameraSampling ChooseFreeCameraSampling(bool interactive, double drawSeconds) const;
-  static constexpr double MaximumInteractiveSliceFactor = 2.0;
-  /// The share of its budget the first interactive frame of a drag aims at (ParaView's switch
-  /// to interactive rendering took 2 to 5 ms more around it than around the next frames, measured
-  /// on the head CT at 512 x 512).
-  static constexpr double FirstCoarseFrameShare = 0.9;
   /// Composite a pyramid with this representation's maps, lighting and mode into the texels;
   /// volume (its source, when at hand) gives the Shaded mode its gradients.
   bool Composite(vtkImageData* pyramid, vtkImageData* volume = nullptr);
@@ -248,18 +236,9 @@ private:
   int LastPath = -1;
   int LastPixelStep = 0;
   double LastSliceFactor = 1.0;
-  double FullFrameSeconds =
-    0.0; ///< the last fused render's rays' time scaled to every ray and slice
-  double FixedFrameSeconds = 0.0; ///< the rest of its time (onto every pixel, the texels)
-  double OwnFrameSeconds = 0.0;   ///< its whole time, spent inside ParaView's render of the frame
-  /// The cost model's correction from the interactive frames' times (what ParaView spends around
-  /// the renderer, what the rays do not scale by); it starts where drags of the head CT at
-  /// 512 x 512 settled (1.4 to 1.6).
-  double InteractivePressure = 1.5;
-  double StillFullFrameSeconds = 0.0; ///< FullFrameSeconds of the last still fused render
-  /// A coarse frame's rays' cost per sample over a still frame's: the last interactive frame's
-  /// FullFrameSeconds over that of the still frame before its drag.
-  double CoarseCostRatio = 1.5; ///< before any drag: 1.4 to 2.2 measured on the head CT
+  /// A still render takes CompositePixelStep and the volume's spacing, an interactive one (within
+  /// the frame budget) what this model says (afFrameBudget.h).
+  std::unique_ptr<af::FrameBudget> Budget;
   bool FirstCoarseFrame = false; ///< this frame is the first interactive one after a still one
   bool LastFrameInteractive = false;
   /// When the last interactive frame began (steady clock, seconds): back to back, the time
