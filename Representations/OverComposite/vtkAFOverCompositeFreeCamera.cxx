@@ -15,8 +15,8 @@
 #include "vtkAFTransferTable.h"
 
 #include "afDetectorCamera.h"
-#include "afFrameBudget.h"
 #include "afFieldNames.h"
+#include "afFrameBudget.h"
 
 #include <vtkCamera.h>
 #include <vtkDataArray.h>
