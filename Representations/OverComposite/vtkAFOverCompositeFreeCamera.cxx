@@ -100,7 +100,7 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
     af::CorrectPressure(*this->Budget, frame, budget);
   }
   // The first frame of a drag has only still frames' timing to go by.
-  this->FirstCoarseFrame = coarse && !this->LastFrameInteractive;
+  const bool firstOfDrag = coarse && !this->LastFrameInteractive;
   this->LastFrameInteractive = coarse;
   this->LastInteractiveStart = coarse ? now : -1.0;
   af::FrameSampling sampling;
@@ -108,7 +108,7 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   if (coarse)
   {
     sampling = af::ChooseFrameSampling(*this->Budget, budget, lastFrame, this->PixelStep,
-                                       this->FirstCoarseFrame);
+                                       firstOfDrag);
   }
   const int step = sampling.PixelStep;
   double key[16];

@@ -239,7 +239,6 @@ private:
   /// A still render takes CompositePixelStep and the volume's spacing, an interactive one (within
   /// the frame budget) what this model says (afFrameBudget.h).
   std::unique_ptr<af::FrameBudget> Budget;
-  bool FirstCoarseFrame = false; ///< this frame is the first interactive one after a still one
   bool LastFrameInteractive = false;
   /// When the last interactive frame began (steady clock, seconds): back to back, the time
   /// between two interactive frames is the whole frame as the user waits for it.
