@@ -375,25 +375,19 @@ void ResampleSliceLinear(const float* samples, const GridGeometry& volume,
 void FillBeyondOuterSamples(const GridGeometry& volume, const std::array<int, 3>& sliceDims,
                             const Mat4& map, float fill, float* slice)
 {
-  // A sample is beyond when its index u = (t + i c0) + j c1 lies outside [0, n - 1] on an axis,
-  // with a little tolerance. Along a row u is monotone in i (so is its rounding): the samples kept
-  // are one run, found from the straight-line estimate and then settled by the exact test at its
-  // ends (the same test, so the same samples as testing each one).
-  constexpr double Tolerance = 1e-6;
+  // A sample is beyond when its index (SliceSampleIndex) lies outside [0, n - 1] on an axis, with
+  // SampleInsideVolume's tolerance. Along a row the index is monotone in i (so is its rounding):
+  // the samples kept are one run, found from the straight-line estimate and then settled by the
+  // exact test at its ends (the same test, so the same samples as testing each one).
+  constexpr double Tolerance = 1e-6; // SampleInsideVolume's, for the estimate only
   const int w = sliceDims[0];
   for (int j = 0; j < sliceDims[1]; ++j)
   {
     const auto inside = [&](int i)
     {
-      for (int a = 0; a < 3; ++a)
-      {
-        const double u = (map(a, 3) + i * map(a, 0)) + j * map(a, 1);
-        if (u < -Tolerance || u > volume.Dimensions[a] - 1 + Tolerance)
-        {
-          return false;
-        }
-      }
-      return true;
+      double u[3];
+      SliceSampleIndex(map, i, j, u);
+      return SampleInsideVolume(u, volume, true);
     };
     double low = 0.0, high = w - 1.0;
     for (int a = 0; a < 3; ++a)
@@ -413,18 +407,28 @@ void FillBeyondOuterSamples(const GridGeometry& volume, const std::array<int, 3>
       high = std::min(high, std::max(t0, t1));
     }
     float* row = slice + static_cast<std::size_t>(j) * w;
-    int first = static_cast<int>(std::ceil(std::max(low, -1.0)));
-    int last = static_cast<int>(std::floor(std::min(high, static_cast<double>(w))));
-    first = std::clamp(first, 0, w);
-    last = std::clamp(last, -1, w - 1);
+    // Clamped before the casts: the axes' ranges may lie far beyond the row.
+    int first = static_cast<int>(std::ceil(std::clamp(low, 0.0, static_cast<double>(w))));
+    int last = static_cast<int>(std::floor(std::clamp(high, -1.0, w - 1.0)));
     if (first > last)
     {
-      // None by the estimate: settle it sample by sample (a row grazing the volume).
-      for (int i = 0; i < w; ++i)
+      // None by the estimate. Rounding could keep a sample only where the axes' ranges nearly
+      // meet (the estimate is the exact range of real columns): test those few, fill the rest.
+      first = w;
+      last = -1;
+      if (low - high <= 2.0)
       {
-        row[i] = inside(i) ? row[i] : fill;
+        const int from = static_cast<int>(std::floor(std::clamp(high, 0.0, w - 1.0))) - 1;
+        const int to = static_cast<int>(std::ceil(std::clamp(low, 0.0, w - 1.0))) + 1;
+        for (int i = std::max(from, 0); i <= std::min(to, w - 1); ++i)
+        {
+          if (inside(i))
+          {
+            first = std::min(first, i);
+            last = i;
+          }
+        }
       }
-      continue;
     }
     while (first <= last && !inside(first))
     {

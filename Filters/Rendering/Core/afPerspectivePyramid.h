@@ -97,6 +97,16 @@ void ResamplePyramidSlices(const float* samples, const GridGeometry& volume,
                            const PyramidGeometry& pyramid, const PyramidParams& params, int kBegin,
                            int kEnd, float* output, const BrickMap* bricks = nullptr);
 
+/// The continuous volume index u of sample (i, j) of a slice under its SliceIndexMap, summed as
+/// (t + i c0) + j c1: the order in which the warp and the ray march decide where a sample lies.
+inline void SliceSampleIndex(const Mat4& map, int i, int j, double u[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    u[a] = (map(a, 3) + i * map(a, 0)) + j * map(a, 1);
+  }
+}
+
 /// Whether the warp read the volume for a sample at continuous index x (else it wrote the fill):
 /// within half a voxel of the outer sample centres (the cell convention), or, with
 /// endAtOuterSamples, within them (up to the resamplers' tolerance of 1e-6 voxel).

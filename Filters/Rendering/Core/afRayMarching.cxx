@@ -1,5 +1,6 @@
 #include "afRayMarching.h"
 
+#include "afPerspectivePyramid.h"
 #include "afPlainCompositing.h"
 
 #include <Eigen/LU>
@@ -15,8 +16,6 @@ namespace
 /// Beyond this much past the half-voxel border a sample is the fill whatever the tolerance (as
 /// the pyramid's linear slice resampler decides).
 constexpr double Margin = 1e-3;
-/// FillBeyondOuterSamples' tolerance.
-constexpr double OuterTolerance = 1e-6;
 
 /// The plain kernel's table index of a scalar (afPlainCompositing's arithmetic).
 inline float TableIndex(float s, float lowest, float toIndex, int entries)
@@ -199,14 +198,12 @@ float RayMarch::Sample(int i, int j, int k, const double x[3]) const
   const float fill = this->Params.Fill;
   if (this->Params.EndAtOuterSamples)
   {
-    // As FillBeyondOuterSamples tests it.
-    const Vec3 u = map.block<3, 1>(0, 3) + i * map.block<3, 1>(0, 0) + j * map.block<3, 1>(0, 1);
-    for (int a = 0; a < 3; ++a)
+    // As the warp tests it.
+    double u[3];
+    SliceSampleIndex(map, i, j, u);
+    if (!SampleInsideVolume(u, g, true))
     {
-      if (u(a) < -OuterTolerance || u(a) > g.Dimensions[a] - 1 + OuterTolerance)
-      {
-        return fill;
-      }
+      return fill;
     }
   }
   const int fx = static_cast<int>(x[0] + 1.0) - 1, fy = static_cast<int>(x[1] + 1.0) - 1,
