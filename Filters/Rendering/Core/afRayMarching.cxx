@@ -120,6 +120,12 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
       l.Limit[a] = volume.Dimensions[a] - 1;
     }
     this->LanesVector = this->Vector && ShadedLanesVector(bricks);
+    ShadedTable& classes = this->ShadeTable;
+    classes.Extinction = tables.Extinction.data();
+    classes.Colour = table.Colour.data();
+    classes.Entries = table.Entries();
+    classes.Minimum = table.Minimum;
+    classes.Scale = (classes.Entries - 1) / (table.Maximum - table.Minimum);
   }
   this->Packed = tables.Packed.data();
   this->Entries = table.Entries();

@@ -34,6 +34,7 @@
 #include "afBrickMap.h"
 #include "afOverCompositing.h"
 #include "afPlainCompositing.h"
+#include "afShadedCompositing.h"
 #include "afShadedLanes.h"
 
 #include <array>
@@ -129,6 +130,7 @@ private:
   Mat3 GradientFromIndex;                       ///< A^T, A the volume's index-from-physical map
   ShadedLighting LanesLighting; ///< Shaded: GradientFromIndex and the lights in single precision
   bool LanesVector = false;     ///< Shaded: eight samples' light at once by the AVX2 kernel
+  ShadedTable ShadeTable;       ///< Shaded: the table as its lanes classify by it
   Vec3 Source; ///< the X-ray source (frame mm)
   /// The gradient (frame mm) at continuous index x, depth z along the ray of `direction`: from the
   /// bricked gradients where x is interior and they are there, else the field's own interpolation

@@ -2,7 +2,6 @@
 // gradients, eight neighbouring rays at a time (afShadedLanes.h), in double where a sample lies at
 // the volume's edge or its two gradients are too close to call.
 #include "afRayMarching.h"
-#include "afShadedCompositing.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,13 +37,6 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
   // single precision.
   const PyramidGeometry& pyramid = this->Pyramid;
   const CompositeParams& p = this->Composite;
-  const TransferTable& table = p.Table;
-  ShadedTable classify;
-  classify.Extinction = this->Tables.Extinction.data();
-  classify.Colour = table.Colour.data();
-  classify.Entries = table.Entries();
-  classify.Minimum = table.Minimum;
-  classify.Scale = (classify.Entries - 1) / (table.Maximum - table.Minimum);
   const double z = pyramid.Depth(k), step = pyramid.DepthStep();
   const Mat4& m = this->Maps[k];
   constexpr int Width = ShadedLanes::Width;
@@ -69,7 +61,7 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
       lanes.Pixel = g0;
       lanes.Front = rays.Front.data() + first;
       lanes.Lit = rays.Lit.data() + first;
-      if (!ClassifyShaded(classify, values + first, live + first, lanes.Lanes, classes,
+      if (!ClassifyShaded(this->ShadeTable, values + first, live + first, lanes.Lanes, classes,
                           this->Vector))
       {
         continue;
@@ -101,7 +93,7 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
       pixels.A = A + first;
       pixels.Live = live + first;
       pixels.Segment = rays.Segment.data() + first;
-      terminated += CompositeShaded(classify, classes, light, lanes.Lanes, pixels,
+      terminated += CompositeShaded(this->ShadeTable, classes, light, lanes.Lanes, pixels,
                                     p.TerminationTransmittance, this->Vector);
     }
   }

@@ -1,6 +1,7 @@
 #include "afShadedCompositing.h"
 
 #include "afNegativeExp.h"
+#include "afOverCompositing.h"
 
 #include <algorithm>
 
@@ -11,7 +12,6 @@ namespace
 bool ScalarClassify(const ShadedTable& table, const float* values, const float* live, int lanes,
                     ShadedClasses& c)
 {
-  const double last = table.Entries - 1.0;
   bool any = false;
   for (int q = 0; q < lanes; ++q)
   {
@@ -20,8 +20,7 @@ bool ScalarClassify(const ShadedTable& table, const float* values, const float* 
     {
       continue;
     }
-    double t = (values[q] - table.Minimum) * table.Scale;
-    t = t > 0.0 ? (t < last ? t : last) : 0.0; // NaN reads as entry 0
+    const double t = TableCoordinate(values[q], table.Minimum, table.Scale, table.Entries);
     const int e = std::min(static_cast<int>(t), table.Entries - 2);
     const double f = t - e;
     c.Entry[q] = e;
@@ -89,7 +88,7 @@ __attribute__((target("avx2"))) bool VectorClassify(const ShadedTable& table, co
     const __m128 alive = _mm_cmpgt_ps(_mm_loadu_ps(live + 4 * h), _mm_setzero_ps());
     __m256d t = _mm256_mul_pd(
       _mm256_sub_pd(_mm256_cvtps_pd(_mm_loadu_ps(values + 4 * h)), minimum), scale);
-    // t > 0 ? min(t, last) : 0, NaN to 0 as the scalar code.
+    // TableCoordinate: t > 0 ? min(t, last) : 0, NaN to 0.
     t = _mm256_and_pd(_mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_GT_OQ), _mm256_min_pd(t, last));
     const __m128i e = _mm_min_epi32(_mm256_cvttpd_epi32(t), lastEntry);
     const __m256d f = _mm256_sub_pd(t, _mm256_cvtepi32_pd(e));
