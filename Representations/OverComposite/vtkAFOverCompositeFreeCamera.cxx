@@ -198,7 +198,7 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
       std::min({ std::abs(spacing[0]), std::abs(spacing[1]), std::abs(spacing[2]) })
                                                      : 0.0;
   settings.NearDepth = nearDepth;
-  settings.EndAtOuterSamples = this->VolumeEdges == 1;
+  settings.EndAtOuterSamples = this->VolumeEdges == vtkAFPerspectivePyramid::OUTER_SAMPLE_CENTRES;
   // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
   settings.Antialiasing =
     interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->PyramidAntialiasing());

@@ -155,7 +155,8 @@ void vtkAFOverCompositeRepresentation::SetAntialiasing(int mode)
 
 void vtkAFOverCompositeRepresentation::SetVolumeEdges(int edges)
 {
-  edges = std::clamp(edges, 0, 1);
+  edges = std::clamp(edges, static_cast<int>(vtkAFPerspectivePyramid::VOXEL_FACES),
+                     static_cast<int>(vtkAFPerspectivePyramid::OUTER_SAMPLE_CENTRES));
   if (edges != this->VolumeEdges)
   {
     this->VolumeEdges = edges;

@@ -230,7 +230,7 @@ private:
   bool Preintegrated = false;
   int PixelStep = 1;
   int Antialiasing = 0;
-  int VolumeEdges = 1;
+  int VolumeEdges = 1; // vtkAFPerspectivePyramid::OUTER_SAMPLE_CENTRES
   double InteractiveFrameBudget = 50.0;
   bool Visible = true;
   int LastPath = -1;
