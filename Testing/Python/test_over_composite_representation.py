@@ -171,6 +171,28 @@ checks.expect(np.percentile(difference, 95) < 3.0 / 255.0 and difference.max() <
               "a plain volume is composited in the view's camera (95th percentile %.4f, worst %.4f)"
               % (np.percentile(difference, 95), difference.max()))
 
+# CompositeVolumeEdges "Voxel Faces" ends the volume half a voxel further out: the screen is then
+# Over Projection of the pyramid with the same Volume Edges.
+plain.CompositeVolumeEdges = "Voxel Faces"
+Render(view)
+faces_screen = screen()[::-1]
+faces_reference = OverProjection(Input=PerspectivePyramid(Input=ct, Camera=camera_source, Antialiasing="Off",
+                                                          VolumeEdges="Voxel Faces"),
+                                 Mode="Colour Opacity", ColorTransferFunction=colours,
+                                 OpacityTransferFunction=opacity, ScalarOpacityUnitDistance=1.0)
+faces_expected, faces_inside = view_rendering(faces_reference)
+faces_difference = np.abs(faces_screen[faces_inside] - faces_expected[faces_inside]).max(axis=2)
+between = np.abs(faces_screen - free).max(axis=2)
+print("Voxel Faces on screen vs its pyramid's Over Projection: 95th percentile %.4f, largest %.4f; "
+      "against Outer Sample Centres on screen: largest %.4f over %d pixels"
+      % (np.percentile(faces_difference, 95), faces_difference.max(), between.max(), (between > 0).sum()))
+checks.expect(np.percentile(faces_difference, 95) < 3.0 / 255.0 and faces_difference.max() < WORST_ON_SCREEN,
+              "Voxel Faces is composited as its pyramid (95th percentile %.4f, worst %.4f)"
+              % (np.percentile(faces_difference, 95), faces_difference.max()))
+checks.expect(between.max() > 0.0, "the volume's edges change the picture (largest difference %.4f)" % between.max())
+plain.CompositeVolumeEdges = "Outer Sample Centres"
+Render(view)
+
 # That view was made by the fused path (its rays marched through the volume, no pyramid); a mode
 # that needs gradients warps the pyramid instead.
 def shown_now(view):
