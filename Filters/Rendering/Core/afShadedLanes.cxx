@@ -159,59 +159,36 @@ __attribute__((target("avx2"))) inline __m256 Row(const float* p0, const float* 
   return Lerp(_mm256_loadu2_m128(p1 + o, p0 + o), _mm256_loadu2_m128(p1 + o + 3, p0 + o + 3), tx);
 }
 
-__attribute__((target("avx2"))) inline __m256 Halves(float low, float high)
+/// *low in the low half's four lanes, *high in the high half's.
+__attribute__((target("avx2"))) inline __m256 Halves(const float* low, const float* high)
 {
-  return _mm256_setr_m128(_mm_set1_ps(low), _mm_set1_ps(high));
+  return _mm256_setr_m128(_mm_broadcast_ss(low), _mm_broadcast_ss(high));
 }
 
-/// The stronger of the two points' gradients (lanes 0 to 2) and its strength (lane 3), by Choose's
-/// rule; returns the tie.
-__attribute__((target("avx2"))) inline bool VectorPair(const float* gradients, const float m[9],
-                                                       const std::size_t base[2],
-                                                       const float t[2][3],
-                                                       __m128& chosenAndStrength)
+/// Both points' index gradients (lanes 0 to 2 of each half: the sample's in the low half, the
+/// front's in the high half; lane 3 of each is the next voxel's, unused), trilinear as
+/// PhysicalGradient interpolates them. Lane q's fractions are t[s][a][q].
+__attribute__((target("avx2"))) inline __m256 IndexPair(const float* p0, const float* p1,
+                                                        const float t[2][3][ShadedLanes::Width],
+                                                        int q)
 {
-  const float* p0 = gradients + base[0];
-  const float* p1 = gradients + base[1];
-  const __m256 tx = Halves(t[0][0], t[1][0]);
-  const __m256 ty = Halves(t[0][1], t[1][1]);
-  const __m256 tz = Halves(t[0][2], t[1][2]);
+  const __m256 tx = Halves(t[0][0] + q, t[1][0] + q);
+  const __m256 ty = Halves(t[0][1] + q, t[1][1] + q);
+  const __m256 tz = Halves(t[0][2] + q, t[1][2] + q);
   const __m256 a = Row(p0, p1, 0, tx), b = Row(p0, p1, Sy, tx);
   const __m256 d = Row(p0, p1, Sz, tx), e = Row(p0, p1, Sz + Sy, tx);
-  const __m256 index = Lerp(Lerp(a, b, ty), Lerp(d, e, ty), tz);
-  // Row r of the matrix times the index gradient, in the scalar code's order: column c holds
-  // m[3 r + c] in lane r.
-  __m256 column[3];
-  for (int c = 0; c < 3; ++c)
-  {
-    const __m128 half = _mm_setr_ps(m[c], m[3 + c], m[6 + c], 0.0f);
-    column[c] = _mm256_setr_m128(half, half);
-  }
-  const __m256 physical = _mm256_add_ps(
-    _mm256_add_ps(_mm256_mul_ps(column[0], _mm256_permute_ps(index, 0x00)),
-                  _mm256_mul_ps(column[1], _mm256_permute_ps(index, 0x55))),
-    _mm256_mul_ps(column[2], _mm256_permute_ps(index, 0xAA)));
-  const __m256 square = _mm256_mul_ps(physical, physical);
-  const __m256 sum =
-    _mm256_add_ps(_mm256_add_ps(square, _mm256_permute_ps(square, 0x55)),
-                  _mm256_permute_ps(square, 0xAA));
-  // Choose without a branch (which is stronger is a coin toss to a predictor): the halves' first
-  // lanes hold the two strengths, Choose's comparisons made on them broadcast.
-  const __m128 s0 = _mm_permute_ps(_mm256_castps256_ps128(sum), 0x00);
-  const __m128 s1 = _mm_permute_ps(_mm256_extractf128_ps(sum, 1), 0x00);
-  const __m128 front = _mm_cmpgt_ps(s1, s0);
-  const __m128 chosen = _mm_blendv_ps(_mm256_castps256_ps128(physical),
-                                      _mm256_extractf128_ps(physical, 1), front);
-  const __m128 larger = _mm_blendv_ps(s0, s1, _mm_cmplt_ps(s0, s1));
-  const __m128 difference = _mm_andnot_ps(_mm_set1_ps(-0.0f), _mm_sub_ps(s1, s0));
-  const int tie =
-    _mm_movemask_ps(_mm_and_ps(
-      _mm_cmple_ps(difference, _mm_mul_ps(_mm_set1_ps(TieTolerance), larger)),
-      _mm_cmpgt_ps(larger, _mm_setzero_ps()))) &
-    1;
-  // The strength in lane 3 (the next voxel's, unused).
-  chosenAndStrength = _mm_blend_ps(chosen, _mm_blendv_ps(s0, s1, front), 0x8);
-  return tie != 0;
+  return Lerp(Lerp(a, b, ty), Lerp(d, e, ty), tz);
+}
+
+/// Each 128-bit half of r[0 .. 3] transposed (r[q]'s lane c to out[c]'s lane q), rows 0 to 2
+/// kept: with lane q's vector in r[q % 4]'s half q / 4, out[c] holds component c of lanes 0 .. 7.
+__attribute__((target("avx2"))) inline void Transpose3(const __m256 r[4], __m256 out[3])
+{
+  const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+  out[0] = _mm256_shuffle_ps(t0, t2, 0x44);
+  out[1] = _mm256_shuffle_ps(t0, t2, 0xEE);
+  out[2] = _mm256_shuffle_ps(t1, t3, 0x44);
 }
 
 /// The eight lanes' points into lanes.Point, their taps' offsets (3 BrickMap::At, 32 bits) and
@@ -283,32 +260,80 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   alignas(32) std::int32_t base[2][ShadedLanes::Width];
   alignas(32) float t[2][3][ShadedLanes::Width];
   const int inside = VectorTaps(bricks, l, lanes, base, t);
-  // Every lane through VectorPair, without a branch (which lanes shade is a coin toss to a
-  // predictor): a lane not Fast reads voxel 0's taps at fraction 0 and its result is dropped.
-  __m128 v[ShadedLanes::Width];
+  // Which lanes to light, as a mask; the others read voxel 0's taps at fraction 0 (every lane
+  // goes through the same steps without a branch: which lanes shade is a coin toss to a
+  // predictor) and give no surface.
+  alignas(32) std::int32_t fastLanes[ShadedLanes::Width];
   for (int q = 0; q < ShadedLanes::Width; ++q)
   {
-    const bool fast = lanes.Shade[q] && (inside >> q & 1);
-    lanes.Fast[q] = fast;
-    const std::size_t pair[2] = { fast ? static_cast<std::size_t>(base[0][q]) : 0,
-                                  fast ? static_cast<std::size_t>(base[1][q]) : 0 };
-    const float keep = fast ? 1.0f : 0.0f;
-    const float fractions[2][3] = { { keep * t[0][0][q], keep * t[0][1][q], keep * t[0][2][q] },
-                                    { keep * t[1][0][q], keep * t[1][1][q], keep * t[1][2][q] } };
-    __m128 result;
-    const bool tie = VectorPair(bricks.Gradients.data(), l.Matrix, pair, fractions, result);
-    lanes.Tie[q] = fast && tie;
-    v[q] = _mm_and_ps(result, _mm_castsi128_ps(_mm_set1_epi32(fast ? -1 : 0))); // no surface
+    lanes.Fast[q] = lanes.Shade[q] && (inside >> q & 1);
+    fastLanes[q] = lanes.Fast[q] ? -1 : 0;
   }
-  // Transposed in registers (x, y, z, strength of lanes 0 .. 7): stored lane by lane and loaded
-  // eight at once, each load would wait on its stores.
-  const __m256 r0 = _mm256_setr_m128(v[0], v[4]), r1 = _mm256_setr_m128(v[1], v[5]);
-  const __m256 r2 = _mm256_setr_m128(v[2], v[6]), r3 = _mm256_setr_m128(v[3], v[7]);
-  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
-  const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
-  const __m256 gradient[3] = { _mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xEE),
-                               _mm256_shuffle_ps(t1, t3, 0x44) };
-  const __m256 magnitude = _mm256_sqrt_ps(_mm256_shuffle_ps(t1, t3, 0xEE));
+  const __m256i fastMask = _mm256_load_si256(reinterpret_cast<const __m256i*>(fastLanes));
+  const __m256 fast = _mm256_castsi256_ps(fastMask);
+  for (int s = 0; s < 2; ++s)
+  {
+    __m256i* offsets = reinterpret_cast<__m256i*>(base[s]);
+    _mm256_store_si256(offsets, _mm256_and_si256(_mm256_load_si256(offsets), fastMask));
+    for (int a = 0; a < 3; ++a)
+    {
+      _mm256_store_ps(t[s][a], _mm256_and_ps(_mm256_load_ps(t[s][a]), fast));
+    }
+  }
+  // Each lane's two index gradients, then all eight lanes' in registers as planes (component c
+  // of point s for lanes 0 .. 7): the matrix, the strengths and the choice eight lanes at once.
+  const float* gradients = bricks.Gradients.data();
+  __m256 pair[ShadedLanes::Width];
+  for (int q = 0; q < ShadedLanes::Width; ++q)
+  {
+    pair[q] = IndexPair(gradients + base[0][q], gradients + base[1][q], t, q);
+  }
+  __m256 index[2][3];
+  for (int s = 0; s < 2; ++s)
+  {
+    const int halves = s == 0 ? 0x20 : 0x31; // lane q's point s, lanes q and q + 4 in one
+    const __m256 rows[4] = { _mm256_permute2f128_ps(pair[0], pair[4], halves),
+                             _mm256_permute2f128_ps(pair[1], pair[5], halves),
+                             _mm256_permute2f128_ps(pair[2], pair[6], halves),
+                             _mm256_permute2f128_ps(pair[3], pair[7], halves) };
+    Transpose3(rows, index[s]);
+  }
+  // PhysicalGradient's matrix and strength, in its order of sums.
+  const float* m = l.Matrix;
+  __m256 physical[2][3], strength[2];
+  for (int s = 0; s < 2; ++s)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      physical[s][r] = _mm256_add_ps(
+        _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(m[3 * r]), index[s][0]),
+                      _mm256_mul_ps(_mm256_set1_ps(m[3 * r + 1]), index[s][1])),
+        _mm256_mul_ps(_mm256_set1_ps(m[3 * r + 2]), index[s][2]));
+    }
+    strength[s] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(physical[s][0], physical[s][0]),
+                                              _mm256_mul_ps(physical[s][1], physical[s][1])),
+                                _mm256_mul_ps(physical[s][2], physical[s][2]));
+  }
+  // Choose's rule: the front's where strictly stronger; a tie where the two agree within the
+  // tolerance of the larger (std::max's: the first unless the second is greater), not both zero.
+  const __m256 front = _mm256_cmp_ps(strength[1], strength[0], _CMP_GT_OQ);
+  const __m256 larger = _mm256_blendv_ps(strength[0], strength[1],
+                                         _mm256_cmp_ps(strength[0], strength[1], _CMP_LT_OQ));
+  const __m256 difference = Abs(_mm256_sub_ps(strength[1], strength[0]));
+  const int tie = _mm256_movemask_ps(_mm256_and_ps(
+    _mm256_cmp_ps(difference, _mm256_mul_ps(_mm256_set1_ps(TieTolerance), larger), _CMP_LE_OQ),
+    _mm256_cmp_ps(larger, _mm256_setzero_ps(), _CMP_GT_OQ)));
+  for (int q = 0; q < ShadedLanes::Width; ++q)
+  {
+    lanes.Tie[q] = lanes.Fast[q] && (tie >> q & 1);
+  }
+  __m256 gradient[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    gradient[c] = _mm256_and_ps(_mm256_blendv_ps(physical[0][c], physical[1][c], front), fast);
+  }
+  const __m256 magnitude =
+    _mm256_sqrt_ps(_mm256_and_ps(_mm256_blendv_ps(strength[0], strength[1], front), fast));
   __m256 normal[3];
   for (int c = 0; c < 3; ++c)
   {
