@@ -68,6 +68,53 @@ std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
   return "";
 }
 
+void SliceSegment(int slices, int part, int parts, int& first, int& last)
+{
+  // Part 0 is the nearest: it ends at the nearest slice.
+  const auto bound = [&](int q)
+  { return static_cast<int>(static_cast<long long>(slices) * (parts - q) / parts); };
+  if (parts < 1 || part < 0 || part >= parts || slices < 1)
+  {
+    first = 0;
+    last = -1;
+    return;
+  }
+  first = bound(part + 1);
+  last = bound(part) - 1;
+}
+
+void CompositeSegments(const std::vector<const float*>& segments, int components,
+                       std::size_t pixels, float* out)
+{
+  const std::size_t values = pixels * components;
+  if (segments.empty())
+  {
+    std::fill(out, out + values, 0.0f);
+    return;
+  }
+  std::copy(segments[0], segments[0] + values, out);
+  for (std::size_t s = 1; s < segments.size(); ++s)
+  {
+    const float* far = segments[s];
+    if (components == 1)
+    {
+      for (std::size_t i = 0; i < values; ++i)
+      {
+        out[i] += far[i];
+      }
+      continue;
+    }
+    for (std::size_t i = 0; i < values; i += 4)
+    {
+      const float through = 1.0f - out[i + 3];
+      for (int c = 0; c < 4; ++c)
+      {
+        out[i + c] += through * far[i + c];
+      }
+    }
+  }
+}
+
 RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickMap& bricks,
                    const PyramidGeometry& pyramid, const PyramidParams& pp,
                    const CompositeParams& p, const CompositeTables& tables)
@@ -79,6 +126,7 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
   , Composite(p)
   , Tables(tables)
 {
+  this->LastSlice = pyramid.Slices - 1;
   this->Maps.resize(pyramid.Slices);
   for (int k = 0; k < pyramid.Slices; ++k)
   {
@@ -172,6 +220,11 @@ void RayMarch::UseVectorKernel(bool on)
   this->LanesVector = this->Vector && ShadedLanesVector(this->Bricks);
 }
 
+void RayMarch::MarchSegment(int part, int parts)
+{
+  SliceSegment(this->Pyramid.Slices, part, parts, this->FirstSlice, this->LastSlice);
+}
+
 double RayMarch::EmptyBrickShare() const
 {
   if (this->Empty.empty())
@@ -229,11 +282,10 @@ void RayMarch::Ray(int ii, int jj, float* out, std::size_t& samples) const
   // The line integral over the slices, summed as the Additive mode sums the pyramid's: every
   // slice, or with the volume's grid given only the samples inside the volume.
   const PyramidGeometry& pyramid = this->Pyramid;
-  const int n = pyramid.Slices;
   const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
   const double segment = pyramid.DepthStep() * direction.norm();
   double sum = 0.0;
-  for (int k = n - 1; k >= 0; --k)
+  for (int k = this->LastSlice; k >= this->FirstSlice; --k)
   {
     const Mat4& m = this->Maps[k];
     double x[3];
@@ -254,7 +306,7 @@ void RayMarch::Ray(int ii, int jj, float* out, std::size_t& samples) const
     }
     sum += (value + this->Composite.AdditiveOffset) * segment;
   }
-  samples += n;
+  samples += std::max(0, this->LastSlice - this->FirstSlice + 1);
   out[0] = static_cast<float>(sum);
 }
 
@@ -436,7 +488,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   const double lo = -0.5 - Margin;
   int active = count;
   // Front to back: k = n - 1 is the nearest slice.
-  for (int k = n - 1; k >= 0 && active > 0; --k)
+  for (int k = this->LastSlice; k >= this->FirstSlice && active > 0; --k)
   {
     // The tile's samples on this slice lie in the box of its corners' (the map is affine).
     const Mat4& m = this->Maps[k];

@@ -308,6 +308,102 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForShadingWithTheVolumesGradients)
   }
 }
 
+TEST(RayMarching, SliceSegmentsShareOutEverySliceOnceNearestFirst)
+{
+  for (int slices : { 1, 2, 7, 100, 331 })
+  {
+    for (int parts : { 1, 2, 3, 8 })
+    {
+      // Part 0 ends at the nearest slice, each part ends where the nearer one began.
+      int expectedLast = slices - 1, longest = 0, shortest = slices;
+      for (int part = 0; part < parts; ++part)
+      {
+        int first = 0, last = 0;
+        af::SliceSegment(slices, part, parts, first, last);
+        EXPECT_EQ(last, expectedLast) << slices << " slices, part " << part << " of " << parts;
+        expectedLast = first - 1;
+        longest = std::max(longest, last - first + 1);
+        shortest = std::min(shortest, last - first + 1);
+      }
+      EXPECT_EQ(expectedLast, -1) << "every slice, down to slice 0";
+      EXPECT_LE(longest - shortest, 1) << "as evenly as they divide";
+    }
+  }
+  int first = 0, last = 0;
+  af::SliceSegment(10, 3, 3, first, last);
+  EXPECT_GT(first, last) << "a part beyond the parts marches nothing";
+}
+
+TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
+{
+  // What N ranks of a parallel run each march (a depth segment of every ray), joined in depth
+  // order: the one-process image within 1e-5, opaque rays (which stop early) included.
+  const Head head = MakeHead(13, Vec3(300.0, -500.0, 200.0));
+  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
+  af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  af::AddBrickedGradients(bricks, gradients.data(), head.Grid);
+  const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
+  const af::Mat34 P = aftest::Camera(target, Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 400.0);
+  const af::PyramidParams pp = Unfiltered(-1000.0f);
+  af::PyramidGeometry pyramid;
+  ASSERT_EQ(af::PlanPyramid(head.Grid, P, pp, pyramid), "");
+  for (af::CompositeMode mode : { af::CompositeMode::ColourOpacity, af::CompositeMode::OpacityOnly,
+                                  af::CompositeMode::Shaded, af::CompositeMode::Additive })
+  {
+    af::CompositeParams p = CtParams(mode);
+    p.SourceGradient = gradients.data();
+    p.SourceGrid = head.Grid;
+    p.AdditiveOffset = 1000.0;
+    p.AdditiveVolume = head.Grid;
+    const af::CompositeTables tables = af::PrepareComposite(p);
+    af::RayMarch march(head.Voxels.data(), head.Grid, bricks, pyramid, pp, p, tables);
+    const int components = af::CompositeComponents(mode);
+    const std::size_t pixels = static_cast<std::size_t>(pyramid.Width()) * pyramid.Height();
+    std::vector<float> whole(pixels * components);
+    march.Rows(0, pyramid.Height(), whole.data());
+    const float peak = *std::max_element(whole.begin(), whole.end());
+    const double scale = mode == af::CompositeMode::Additive ? peak : 1.0;
+    ASSERT_GT(peak, mode == af::CompositeMode::Additive ? 1e3f : 0.3f);
+    std::size_t opaque = 0;
+    for (std::size_t i = components - 1; i < whole.size(); i += components)
+    {
+      opaque += whole[i] > 0.999f ? 1 : 0;
+    }
+    if (mode != af::CompositeMode::Additive)
+    {
+      EXPECT_GT(opaque, pixels / 20) << "rays that terminate early";
+    }
+    for (int parts : { 1, 2, 3, 5 })
+    {
+      std::vector<std::vector<float>> images(parts, std::vector<float>(whole.size()));
+      std::vector<const float*> segments;
+      for (int part = 0; part < parts; ++part)
+      {
+        march.MarchSegment(part, parts);
+        march.Rows(0, pyramid.Height(), images[part].data());
+        segments.push_back(images[part].data());
+        if (parts == 2)
+        {
+          // Both halves of the rays hold part of the head.
+          EXPECT_GT(*std::max_element(images[part].begin(), images[part].end()), 0.1f * peak)
+            << af::CompositeModeName(mode) << ", part " << part;
+        }
+      }
+      std::vector<float> joined(whole.size());
+      af::CompositeSegments(segments, components, pixels, joined.data());
+      const double difference = LargestDifference(joined, whole);
+      if (parts == 1)
+      {
+        EXPECT_EQ(difference, 0.0) << af::CompositeModeName(mode);
+      }
+      // Measured: 1.2e-6 (ten float ulps of an opaque pixel), Additive 1.3e-7 of its peak.
+      EXPECT_LT(difference, 3e-6 * scale) << af::CompositeModeName(mode) << ", " << parts << " parts";
+    }
+    march.MarchSegment(0, 1);
+  }
+}
+
 TEST(RayMarching, RefusesWhatOnlyTheMaterialisedPyramidComputes)
 {
   const Head head = MakeHead(8);
