@@ -82,6 +82,21 @@
         <SimpleDoubleInformationHelper />
         <Documentation>The slice spacing of the last view in the view's own camera over the volume's smallest spacing: 1 for a still render, up to 2 during interaction.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="LastMarchRanks" command="GetLastMarchRanks" information_only="1"
+                         number_of_elements="1" default_values="0" panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>In a parallel run (pvbatch or pvserver on several MPI ranks): how many ranks shared the last marched view, each marching a depth segment of every ray; 0 when none was shared (one process, or a view that warped the pyramid).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LastMarchSamples" command="GetLastMarchSamples" information_only="1"
+                            number_of_elements="1" default_values="0" panel_visibility="never">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The samples all ranks interpolated for the last shared marched view (0 when none was shared).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="LastLocalMarchSamples" command="GetLastLocalMarchSamples" information_only="1"
+                            number_of_elements="1" default_values="0" panel_visibility="never">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The samples the first rank (or the only process) interpolated for the last marched view.</Documentation>
+      </DoubleVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -106,6 +121,9 @@
             <Property name="LastRenderPath" />
             <Property name="LastPixelStep" />
             <Property name="LastSliceFactor" />
+            <Property name="LastMarchRanks" />
+            <Property name="LastMarchSamples" />
+            <Property name="LastLocalMarchSamples" />
           </PropertyGroup>
         </ExposedProperties>
       </SubProxy>

@@ -3,6 +3,6 @@
 # Its own geometry (the pyramid cut by the view's near plane) is the core in Core/.
 vtk_module_add_module(AngioFusion::OverComposite
   CLASSES vtkAFOverCompositeRepresentation
-  SOURCES vtkAFMarchedView.cxx vtkAFOverCompositeFreeCamera.cxx
-  PRIVATE_HEADERS vtkAFMarchedView.h)
+  SOURCES vtkAFMarchedView.cxx vtkAFOverCompositeFreeCamera.cxx vtkAFSharedMarch.cxx
+  PRIVATE_HEADERS vtkAFMarchedView.h vtkAFSharedMarch.h)
 vtk_module_link(AngioFusion::OverComposite PRIVATE afOverComposite afRendering afResample afCommon)

@@ -24,16 +24,17 @@ bool MarchedView::PrepareVolume(vtkImageData* volume, vtkDataArray* scalars)
   this->Message = this->Input.Read(volume, scalars);
   if (!this->Message.empty())
   {
-    this->Voxels = nullptr;
+    this->VolumeSamples = nullptr;
     return false;
   }
-  if (this->Input.Changed() || !this->Voxels)
+  if (this->Input.Changed() || !this->VolumeSamples)
   {
     const VolumeInput& input = this->Input.Volume();
-    this->Voxels = input.Data;
+    this->VolumeSamples = input.Data;
+    ++this->Version;
     this->Minimum = static_cast<float>(input.Minimum);
-    this->Grid = this->Input.Grid();
-    this->Bricks = af::BuildBrickMap(this->Voxels, this->Grid);
+    this->VolumeGrid = this->Input.Grid();
+    this->Bricks = af::BuildBrickMap(this->VolumeSamples, this->VolumeGrid);
     this->Gradients.clear(); // made again when Shaded asks for them
   }
   return true;
@@ -82,7 +83,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   this->Params = params;
   // What lies in front of the view's near clipping plane: all of it, or the part the plane cuts.
   this->Message =
-    af::PlanNearClippedPyramid(this->Grid, P, params, s.NearDepth, this->Geometry, this->Part);
+    af::PlanNearClippedPyramid(this->VolumeGrid, P, params, s.NearDepth, this->Geometry, this->Part);
   if (!this->Message.empty())
   {
     this->Part = af::NearClipPart::Nothing;
@@ -99,24 +100,24 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   {
     if (this->Gradients.empty())
     {
-      this->Gradients.resize(3 * af::VoxelCount(this->Grid));
-      afvtk::ParallelFor(0, this->Grid.Dimensions[2],
+      this->Gradients.resize(3 * af::VoxelCount(this->VolumeGrid));
+      afvtk::ParallelFor(0, this->VolumeGrid.Dimensions[2],
                          [&](vtkIdType begin, vtkIdType end)
                          {
-                           af::VolumeGradients(this->Voxels, this->Grid, static_cast<int>(begin),
+                           af::VolumeGradients(this->VolumeSamples, this->VolumeGrid, static_cast<int>(begin),
                                                static_cast<int>(end), this->Gradients.data());
                          });
     }
     if (this->Bricks.Gradients.empty())
     {
-      af::AddBrickedGradients(this->Bricks, this->Gradients.data(), this->Grid);
+      af::AddBrickedGradients(this->Bricks, this->Gradients.data(), this->VolumeGrid);
     }
     composite.SourceGradient = this->Gradients.data();
-    composite.SourceGrid = this->Grid;
+    composite.SourceGrid = this->VolumeGrid;
   }
   if (composite.Mode == af::CompositeMode::Additive)
   {
-    composite.AdditiveVolume = this->Grid;
+    composite.AdditiveVolume = this->VolumeGrid;
     composite.AdditiveEndsAtOuterSamples = params.EndAtOuterSamples;
   }
   this->Message = af::CheckMarch(this->Geometry, params, composite);
@@ -130,21 +131,46 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
     return Outcome::Failed;
   }
 
-  // March the rays, rows in parallel.
+  // March the rays (this process's depth segment of them in a parallel run), rows in parallel.
   const af::PyramidGeometry& pyramid = this->Geometry;
-  const af::CompositeTables tables = af::PrepareComposite(composite);
-  const af::RayMarch march(this->Voxels, this->Grid, this->Bricks, pyramid, params, composite,
-                           tables);
   const int components = af::CompositeComponents(composite.Mode);
   const bool coarse = pyramid.PixelStep > 1;
   std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
-  rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
   std::atomic<std::size_t> samples{ 0 };
-  afvtk::ParallelFor(0, pyramid.Height(), 4,
-                     [&](vtkIdType begin, vtkIdType end) {
-                       samples +=
-                         march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
-                     });
+  MarchShare* share = s.Share;
+  if (share)
+  {
+    share->Begin(*this);
+  }
+  try
+  {
+    const af::CompositeTables tables = af::PrepareComposite(composite);
+    af::RayMarch march(this->VolumeSamples, this->VolumeGrid, this->Bricks, pyramid, params,
+                       composite, tables);
+    if (share)
+    {
+      march.MarchSegment(share->Part(), share->Parts());
+    }
+    rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
+    afvtk::ParallelFor(0, pyramid.Height(), 4,
+                       [&](vtkIdType begin, vtkIdType end) {
+                         samples += march.Rows(static_cast<int>(begin), static_cast<int>(end),
+                                               rays.data());
+                       });
+  }
+  catch (...)
+  {
+    if (share)
+    {
+      std::string ignored; // the exception says what went wrong here
+      share->Join(nullptr, components, 0.0, ignored);
+    }
+    throw;
+  }
+  if (share && !share->Join(&rays, components, static_cast<double>(samples.load()), this->Message))
+  {
+    return Outcome::Failed;
+  }
   this->RaysElapsed =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -168,21 +194,21 @@ namespace afvtk
 bool MarchedView::Warp(vtkImageData* output)
 {
   output->Initialize();
-  if (this->Part == af::NearClipPart::Nothing || !this->Voxels)
+  if (this->Part == af::NearClipPart::Nothing || !this->VolumeSamples)
   {
     return false;
   }
   const af::PyramidGeometry& pyramid = this->Geometry;
   // The samples the kernel reads: the voxels, or their blurred copy (a feather).
   const std::vector<float> prepared = af::PreparePyramidInput(
-    this->Voxels, this->Grid, pyramid, this->Params,
+    this->VolumeSamples, this->VolumeGrid, pyramid, this->Params,
     [](std::size_t count, const std::function<void(std::size_t, std::size_t)>& work)
     {
       afvtk::ParallelFor(0, static_cast<vtkIdType>(count),
                          [&](vtkIdType begin, vtkIdType end)
                          { work(static_cast<std::size_t>(begin), static_cast<std::size_t>(end)); });
     });
-  const float* samples = prepared.empty() ? this->Voxels : prepared.data();
+  const float* samples = prepared.empty() ? this->VolumeSamples : prepared.data();
   const af::BrickMap* bricks = prepared.empty() && !this->Bricks.Voxels.empty() ? &this->Bricks : nullptr;
   vtkNew<vtkFloatArray> values;
   values->SetName(this->Input.Volume().ArrayName.c_str());
@@ -192,7 +218,7 @@ bool MarchedView::Warp(vtkImageData* output)
   afvtk::ParallelFor(0, pyramid.Slices,
                      [&](vtkIdType begin, vtkIdType end)
                      {
-                       af::ResamplePyramidSlices(samples, this->Grid, pyramid, this->Params,
+                       af::ResamplePyramidSlices(samples, this->VolumeGrid, pyramid, this->Params,
                                                  static_cast<int>(begin), static_cast<int>(end),
                                                  result, bricks);
                      });
@@ -205,7 +231,7 @@ bool MarchedView::Warp(vtkImageData* output)
   record.ImageSize = { this->Params.ImageSize[0], this->Params.ImageSize[1] };
   record.Interpolation = af::KernelName(this->Params.Interpolation);
   record.HasVolume = true;
-  record.Volume = this->Grid;
+  record.Volume = this->VolumeGrid;
   record.VolumeEndsAtOuterSamples = this->Params.EndAtOuterSamples;
   WritePyramidRecord(record, output);
   return true;

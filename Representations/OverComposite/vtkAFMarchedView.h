@@ -29,6 +29,25 @@ class vtkImageData;
 
 namespace afvtk
 {
+/// What the processes of a parallel run do around each one's share of a march (one depth segment
+/// of every ray, af::SliceSegment): vtkAFSharedMarch.h.
+class MarchShare
+{
+public:
+  virtual ~MarchShare() = default;
+  /// The depth segment this process marches: part `Part()` of `Parts()`.
+  virtual int Part() const = 0;
+  virtual int Parts() const = 0;
+  /// Called once the march is certain (the volume read, the pyramid planned and its settings
+  /// checked), before it starts.
+  virtual void Begin(const class MarchedView& view) = 0;
+  /// This process's segment of the rays (null when its march failed) and its samples in; on the
+  /// first process the whole rays' image out, in place. False (and the reason in `why`) when a
+  /// process failed.
+  virtual bool Join(std::vector<float>* rays, int components, double samples,
+                    std::string& why) = 0;
+};
+
 class MarchedView
 {
 public:
@@ -44,6 +63,9 @@ public:
     bool EndAtOuterSamples = false; ///< the volume ends at its outer sample centres (else faces)
     double NearDepth = 0.0;      ///< the view's near clipping plane, mm in front of the camera (> 0)
     af::CompositeParams Composite; ///< its table already made
+    /// A parallel run: this process's share of the march, and how the shares are joined (null:
+    /// the whole march, here).
+    MarchShare* Share = nullptr;
   };
   enum class Outcome
   {
@@ -76,6 +98,12 @@ public:
   /// Spread the last rendering's rays onto every view pixel, if that is not done yet.
   void SpreadOntoPixels();
   const int* Extent() const { return this->DetectorPixels; }
+  /// The volume as the last Render() read it: its samples as float and its grid.
+  const float* Voxels() const { return this->VolumeSamples; }
+  const af::GridGeometry& Grid() const { return this->VolumeGrid; }
+  const std::string& ArrayName() const { return this->Input.Volume().ArrayName; }
+  /// Counts the volumes read: it changes whenever Voxels() and Grid() do.
+  long long VolumeVersion() const { return this->Version; }
   /// Rays and samples of the last rendering, its time in seconds, and the part of it up to the
   /// rays' end (before they are spread onto every view pixel: what scales with their number).
   double Rays() const { return this->RayCount; }
@@ -99,9 +127,10 @@ private:
   double RayCount = 0, SampleCount = 0, Elapsed = 0, RaysElapsed = 0;
   // The volume read once, and what is made of it.
   VolumeInputCache Input;
-  const float* Voxels = nullptr;
+  const float* VolumeSamples = nullptr;
+  long long Version = 0;
   float Minimum = 0.0f;
-  af::GridGeometry Grid;
+  af::GridGeometry VolumeGrid;
   af::BrickMap Bricks;
   std::vector<float> Gradients; ///< the volume's own (Shaded), kept with it
 };

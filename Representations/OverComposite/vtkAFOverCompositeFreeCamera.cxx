@@ -12,6 +12,7 @@
 #include "vtkAFOverProjection.h"
 #include "vtkAFPerspectivePyramid.h"
 #include "vtkAFPyramidRecord.h"
+#include "vtkAFSharedMarch.h"
 #include "vtkAFTransferTable.h"
 
 #include "afDetectorCamera.h"
@@ -229,6 +230,12 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   for (int i = 0; i < 12; ++i)
   {
     P(i / 4, i % 4) = row[i];
+  }
+  if (this->Shared->Active())
+  {
+    // Each rank marches a depth segment of every ray; the segments are joined here.
+    this->Shared->Lead(P, settings);
+    settings.Share = this->Shared.get();
   }
   afvtk::MarchedView::Outcome outcome;
   {

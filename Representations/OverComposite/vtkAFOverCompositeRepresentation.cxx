@@ -5,6 +5,7 @@
 #include "vtkAFOverProjection.h"
 #include "vtkAFPerspectivePyramid.h"
 #include "vtkAFPyramidRecord.h"
+#include "vtkAFSharedMarch.h"
 #include "vtkAFTransferTable.h"
 
 #include "afDetectorCamera.h"
@@ -46,6 +47,7 @@ vtkStandardNewMacro(vtkAFOverCompositeRepresentation);
 vtkAFOverCompositeRepresentation::vtkAFOverCompositeRepresentation()
   : Marched(new afvtk::MarchedView)
   , Budget(new af::FrameBudget)
+  , Shared(new afvtk::SharedMarch)
 {
   afvtk::UseThreadedBackend();
   this->PlaneMapper->SetInputConnection(this->Plane->GetOutputPort());
@@ -214,6 +216,17 @@ bool vtkAFOverCompositeRepresentation::AddToView(vtkView* view)
 
 void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject* caller, unsigned long, void*)
 {
+  // Every rank renders the view together. Where the first one holds all the data (AngioFusion's
+  // results), it leads and the others follow its order, marching their share of the rays when it
+  // marches.
+  const bool holds = this->FreeCameraVolume && this->FreeCameraView && this->GetVisibility();
+  bool shared = false;
+  this->Guarded([this, holds, &shared] { shared = this->Shared->Share(holds); });
+  if (shared && !this->Shared->Leads())
+  {
+    this->Guarded([this] { this->Shared->Follow(*this->Marched); });
+    return;
+  }
   if (!this->FreeCameraVolume && this->CompositeDrawn && this->GetVisibility())
   {
     // In the camera being drawn (synchronised from the client by now).
@@ -229,6 +242,22 @@ void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject* caller, unsigned
                                this->FreeCameraInteractive);
       });
   }
+  this->Guarded([this] { this->Shared->Finish(); });
+}
+
+int vtkAFOverCompositeRepresentation::GetLastMarchRanks() const
+{
+  return this->Shared->LastRanks();
+}
+
+double vtkAFOverCompositeRepresentation::GetLastMarchSamples() const
+{
+  return this->Shared->LastSamples();
+}
+
+double vtkAFOverCompositeRepresentation::GetLastLocalMarchSamples() const
+{
+  return this->Marched->Samples();
 }
 
 bool vtkAFOverCompositeRepresentation::RemoveFromView(vtkView* view)

@@ -75,6 +75,7 @@ struct FrameSampling;
 namespace afvtk
 {
 class MarchedView;
+class SharedMarch;
 }
 
 class ANGIOFUSIONOVERCOMPOSITE_EXPORT vtkAFOverCompositeRepresentation
@@ -156,6 +157,13 @@ public:
   int GetLastRenderPath() const { return this->LastPath; }
   int GetLastPixelStep() const { return this->LastPixelStep; }
   double GetLastSliceFactor() const { return this->LastSliceFactor; }
+
+  /// The last fused march of a parallel run (N MPI ranks, each marching a depth segment of every
+  /// ray, vtkAFSharedMarch.h): how many ranks shared it (0 when none was shared), the samples
+  /// they interpolated in all, and this rank's own (for tests and benchmarks).
+  int GetLastMarchRanks() const;
+  double GetLastMarchSamples() const;
+  double GetLastLocalMarchSamples() const;
 
 protected:
   vtkAFOverCompositeRepresentation();
@@ -239,6 +247,8 @@ private:
   /// A still render takes CompositePixelStep and the volume's spacing, an interactive one (within
   /// the frame budget) what this model says (afFrameBudget.h).
   std::unique_ptr<af::FrameBudget> Budget;
+  /// A parallel run's ranks share the fused march (none of this with one process).
+  std::unique_ptr<afvtk::SharedMarch> Shared;
   bool LastFrameInteractive = false;
   /// When the last interactive frame began (steady clock, seconds): back to back, the time
   /// between two interactive frames is the whole frame as the user waits for it.

@@ -2,13 +2,16 @@
 phantom's CT localised, its angiogram's pellets found and its camera recovered, the CT warped into
 that camera's pyramid and rendered (Colour Opacity and Additive); a gantry-tilted phantom corrected
 and made isotropic; a real MRI read and made isotropic; ParaView's own Wavelet (which splits by
-pieces) made isotropic; the localised CT shown as "Over Composite" and as ParaView's "Volume".
+pieces) made isotropic; the localised CT shown as "Over Composite" (Colour Opacity, Shaded and
+Additive) and as ParaView's "Volume"; the Wavelet itself as "Over Composite".
 
 Every output port of the first rank (where AngioFusion computes everything; pvbatch runs this
 script there) and the size of the second rank's (which must hold nothing) go into
-<output>/data.npz; the screenshots go to <output>/*.png;
+<output>/data.npz; the screenshots go to <output>/*.png, how "Over Composite" shared its marches
+between the ranks to <output>/march.json;
 test_mpi_ranks.py compares the runs."""
 import argparse
+import json
 import os
 import sys
 
@@ -122,6 +125,16 @@ view.CameraPosition = [420.0, -560.0, 300.0]  # before anything shows: every ren
 view.CameraFocalPoint = [0.0, 0.0, 0.0]
 view.CameraViewUp = [0.0, 0.0, 1.0]
 view.CameraViewAngle = 30.0
+march = {}
+
+
+def march_of(display, key):
+    """How the last marched view was shared between the ranks (the representation's information)."""
+    display.UpdatePropertyInformation()
+    march[key] = {name: display.GetPropertyValue(name)
+                  for name in ("LastRenderPath", "LastMarchRanks", "LastMarchSamples", "LastLocalMarchSamples")}
+
+
 for representation in ("Over Composite", "Volume"):
     display = Show(localized, view)
     display.SetRepresentationType(representation)
@@ -130,6 +143,31 @@ for representation in ("Over Composite", "Volume"):
     Render(view)
     SaveScreenshot(os.path.join(args.output, representation.replace(" ", "") + ".png"), view,
                    ImageResolution=[400, 400])
+    if representation == "Over Composite":
+        march_of(display, "OverComposite")
+        # The other marched modes, in a second camera: on N ranks each rank marches a depth
+        # segment of every ray.
+        view.CameraPosition = [-500.0, -380.0, -260.0]
+        for mode in ("Shaded", "Additive"):
+            display.CompositeMode = mode
+            Render(view)
+            name = "OverComposite" + mode
+            SaveScreenshot(os.path.join(args.output, name + ".png"), view, ImageResolution=[400, 400])
+            march_of(display, name)
+        display.CompositeMode = "Colour Opacity"
+        view.CameraPosition = [420.0, -560.0, 300.0]
     Hide(localized, view)
+# ParaView's own Wavelet, which it splits between the ranks: each rank draws its piece, nothing
+# is shared (and nothing waits on a rank that holds data of its own).
+pieces = Wavelet(WholeExtent=[-20, 20, -20, 20, -10, 10])
+display = Show(pieces, view)
+display.SetRepresentationType("Over Composite")
+ColorBy(display, ("POINTS", "RTData"))
+view.CameraPosition = [90.0, -120.0, 60.0]
+Render(view)
+march_of(display, "Wavelet")
+Hide(pieces, view)
 Delete(view)
+with open(os.path.join(args.output, "march.json"), "w") as f:
+    json.dump(march, f, indent=1)
 print("AngioFusion pipeline on %d rank(s): %d arrays written" % (ranks, len(data)))

@@ -2,9 +2,12 @@
 `mpiexec -n 2 pvbatch` (or, with --client-server, by a pvpython client of a pvserver on 127.0.0.1
 that loaded the plugin at start-up, the client loading it too): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
-held by both would be drawn twice), and the screenshots of "Over Composite" and of ParaView's
-"Volume" identical within one grey level. Run under Xvfb."""
+held by both would be drawn twice), and the screenshots of "Over Composite" (Colour Opacity,
+Shaded, Additive) and of ParaView's "Volume" identical within one grey level; on 2 ranks each
+"Over Composite" march shared by both (each a depth segment of every ray), and ParaView's own
+split Wavelet drawn piece by piece. Run under Xvfb."""
 import argparse
+import json
 import os
 import shutil
 import subprocess
@@ -150,7 +153,30 @@ held = [k for k in ports if int(b[k]) != 0]
 expect(args.client_server or ports and not held, "the second rank holds nothing of %d output ports (it holds %s)" % (len(ports), held))
 print("%d arrays compared; %d output ports empty on the second rank" % (compared, len(ports) - len(held)))
 
-for name in ("OverComposite", "Volume"):
+with open(os.path.join(one, "march.json")) as f:
+    march_one = json.load(f)
+with open(os.path.join(two, "march.json")) as f:
+    march_two = json.load(f)
+# (Through pvserver the client draws these small images itself: the server's representation,
+# whose information the client reads, marches nothing.)
+for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive") if not args.client_server else ():
+    m1, m2 = march_one[name], march_two[name]
+    print("%s: marched (path %d); shared by %d rank(s) %s, %.3g samples, %.3g on the first"
+          % (name, m2["LastRenderPath"], m2["LastMarchRanks"], other, m2["LastMarchSamples"],
+             m2["LastLocalMarchSamples"]))
+    expect(m1["LastRenderPath"] == 1 and m2["LastRenderPath"] == 1, "%s: marched on 1 rank and %s" % (name, other))
+    expect(m1["LastMarchRanks"] == 0, "%s: one process shares nothing" % name)
+    # Each rank marched a depth segment of every ray: the first did only its part of the work.
+    expect(m2["LastMarchRanks"] == 2 and 0 < m2["LastLocalMarchSamples"] < 0.8 * m2["LastMarchSamples"],
+           "%s: the march shared by both ranks (%d ranks, the first %.3g of %.3g samples)"
+           % (name, m2["LastMarchRanks"], m2["LastLocalMarchSamples"], m2["LastMarchSamples"]))
+    expect(abs(m2["LastMarchSamples"] - m1["LastLocalMarchSamples"]) <= 0.1 * m1["LastLocalMarchSamples"],
+           "%s: the ranks' samples are the one process's, within the rays each segment ends on its own "
+           "(%.3g against %.3g)" % (name, m2["LastMarchSamples"], m1["LastLocalMarchSamples"]))
+expect(args.client_server or march_two["Wavelet"]["LastMarchRanks"] == 0,
+       "ParaView's Wavelet, split between the ranks, is drawn piece by piece, not shared")
+
+for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive", "Volume"):
     x = np.asarray(Image.open(os.path.join(one, name + ".png")), dtype=np.int16)
     y = np.asarray(Image.open(os.path.join(two, name + ".png")), dtype=np.int16)
     d = np.abs(x - y).max(axis=-1) if x.shape == y.shape else np.full(x.shape[:2], 255)
@@ -159,7 +185,7 @@ for name in ("OverComposite", "Volume"):
     print("%s: %.0f %% of the pixels lit; against the first run: largest difference %d/255, %.2f %% of the pixels "
           "more than 1/255 apart" % (name, 100 * lit, int(d.max()), 100 * differing))
     expect(lit > 0.05, "%s: the volume shows (%.3f of the pixels lit)" % (name, lit))
-    if name == "OverComposite":
+    if name.startswith("OverComposite"):
         expect(int(d.max()) <= 1, "%s: the same screenshot %s as on 1 rank (largest difference %d/255)"
                % (name, other, int(d.max())))
     else:

@@ -1,0 +1,315 @@
+#include "vtkAFSharedMarch.h"
+
+#include <vtkCommunicator.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
+#include <vtkMultiProcessController.h>
+#include <vtkMultiProcessStream.h>
+#include <vtkPointData.h>
+
+#include <algorithm>
+#include <sstream>
+
+namespace afvtk
+{
+namespace
+{
+enum Kind
+{
+  NothingToMarch = 0,
+  March = 1
+};
+
+/// The settings a segment's march depends on, in the order's stream (Share and SpreadOntoPixels
+/// stay each rank's own).
+void Write(vtkMultiProcessStream& out, const af::Mat34& P, const MarchedView::Settings& s)
+{
+  for (int i = 0; i < 12; ++i)
+  {
+    out << P(i / 4, i % 4);
+  }
+  out << s.ImageSize[0] << s.ImageSize[1] << s.PixelStep << s.SliceSpacing
+      << static_cast<int>(s.Antialiasing) << s.EndAtOuterSamples << s.NearDepth;
+  const af::CompositeParams& p = s.Composite;
+  out << static_cast<int>(p.Mode) << p.AdditiveOffset << p.Preintegrated << p.Ambient << p.Diffuse
+      << p.Specular << p.SpecularPower << p.TerminationTransmittance;
+  out << static_cast<int>(p.Lights.size());
+  for (const af::CompositeLight& light : p.Lights)
+  {
+    out << light.AtViewer << light.Direction(0) << light.Direction(1) << light.Direction(2)
+        << light.Intensity;
+  }
+  const af::TransferTable& t = p.Table;
+  out << t.Minimum << t.Maximum << t.UnitDistance;
+  for (const std::vector<float>* values : { &t.Colour, &t.Opacity })
+  {
+    // (An empty array, as Additive's, is its count alone: the stream takes no empty array.)
+    std::vector<float> copy = *values;
+    out << static_cast<int>(copy.size());
+    if (!copy.empty())
+    {
+      out.Push(copy.data(), static_cast<unsigned int>(copy.size()));
+    }
+  }
+}
+
+void Read(vtkMultiProcessStream& in, af::Mat34& P, MarchedView::Settings& s)
+{
+  for (int i = 0; i < 12; ++i)
+  {
+    in >> P(i / 4, i % 4);
+  }
+  int antialiasing = 0, mode = 0, lights = 0;
+  in >> s.ImageSize[0] >> s.ImageSize[1] >> s.PixelStep >> s.SliceSpacing >> antialiasing >>
+    s.EndAtOuterSamples >> s.NearDepth;
+  s.Antialiasing = static_cast<af::Antialias>(antialiasing);
+  af::CompositeParams& p = s.Composite;
+  in >> mode >> p.AdditiveOffset >> p.Preintegrated >> p.Ambient >> p.Diffuse >> p.Specular >>
+    p.SpecularPower >> p.TerminationTransmittance;
+  p.Mode = static_cast<af::CompositeMode>(mode);
+  in >> lights;
+  p.Lights.assign(std::max(0, lights), af::CompositeLight());
+  for (af::CompositeLight& light : p.Lights)
+  {
+    in >> light.AtViewer >> light.Direction(0) >> light.Direction(1) >> light.Direction(2) >>
+      light.Intensity;
+  }
+  af::TransferTable& t = p.Table;
+  in >> t.Minimum >> t.Maximum >> t.UnitDistance;
+  for (std::vector<float>* values : { &t.Colour, &t.Opacity })
+  {
+    int count = 0;
+    in >> count;
+    values->clear();
+    if (count > 0)
+    {
+      float* array = nullptr;
+      unsigned int size = 0;
+      in.Pop(array, size);
+      values->assign(array, array + size);
+      delete[] array;
+    }
+  }
+}
+
+void WriteGrid(vtkMultiProcessStream& out, const af::GridGeometry& g, const std::string& name)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    out << g.Dimensions[a] << g.Origin(a) << g.Spacing(a);
+  }
+  for (int i = 0; i < 9; ++i)
+  {
+    out << g.Direction(i / 3, i % 3);
+  }
+  out << name;
+}
+
+/// The received grid as `volume`'s, with a float array of its samples to receive into.
+float* ReadGrid(vtkMultiProcessStream& in, vtkImageData* volume)
+{
+  int dimensions[3];
+  double origin[3], spacing[3], direction[9];
+  for (int a = 0; a < 3; ++a)
+  {
+    in >> dimensions[a] >> origin[a] >> spacing[a];
+  }
+  for (double& d : direction)
+  {
+    in >> d;
+  }
+  std::string name;
+  in >> name;
+  volume->Initialize();
+  volume->SetDimensions(dimensions);
+  volume->SetOrigin(origin);
+  volume->SetSpacing(spacing);
+  volume->SetDirectionMatrix(direction);
+  vtkNew<vtkFloatArray> samples;
+  samples->SetName(name.c_str());
+  samples->SetNumberOfTuples(static_cast<vtkIdType>(dimensions[0]) * dimensions[1] *
+                             dimensions[2]);
+  volume->GetPointData()->SetScalars(samples);
+  return samples->GetPointer(0);
+}
+} // namespace
+
+SharedMarch::SharedMarch()
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    this->Controller = controller;
+    this->Rank = controller->GetLocalProcessId();
+    this->Ranks = controller->GetNumberOfProcesses();
+  }
+}
+
+bool SharedMarch::Share(bool holds)
+{
+  this->Sharing = false;
+  if (!this->Parallel())
+  {
+    return false;
+  }
+  const int mine = !this->Leads() && holds ? 1 : 0;
+  int others = 0;
+  this->Controller->AllReduce(&mine, &others, 1, vtkCommunicator::SUM_OP);
+  this->Sharing = others == 0;
+  return this->Sharing;
+}
+
+void SharedMarch::Lead(const af::Mat34& P, const MarchedView::Settings& settings)
+{
+  this->Camera = P;
+  this->Order = settings;
+  this->Order.Share = nullptr;
+  this->Components = af::CompositeComponents(settings.Composite.Mode);
+}
+
+void SharedMarch::Finish()
+{
+  if (this->Sharing && this->Leads() && !this->Sent)
+  {
+    vtkMultiProcessStream order;
+    order << static_cast<int>(NothingToMarch);
+    this->Controller->Broadcast(order, 0);
+  }
+  this->Sent = false;
+}
+
+void SharedMarch::Begin(const MarchedView& view)
+{
+  const af::PyramidGeometry& pyramid = view.Pyramid();
+  const vtkIdType values =
+    static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() * this->Components;
+  this->Joined = false;
+  if (!this->Leads())
+  {
+    // The order came first: the same volume, camera and settings plan the same pyramid here, or
+    // this rank's segment cannot be joined (Join sends an empty one and says so).
+    this->Planned = values == this->Values;
+    return;
+  }
+  this->Values = values;
+  this->Planned = true;
+  // The volume once per volume: its float samples after the order.
+  const bool volume = view.VolumeVersion() != this->SentVolume;
+  vtkMultiProcessStream order;
+  order << static_cast<int>(March) << volume;
+  if (volume)
+  {
+    WriteGrid(order, view.Grid(), view.ArrayName());
+  }
+  Write(order, this->Camera, this->Order);
+  order << static_cast<vtkTypeInt64>(this->Values);
+  this->Controller->Broadcast(order, 0);
+  if (volume)
+  {
+    this->Controller->Broadcast(const_cast<float*>(view.Voxels()),
+                                static_cast<vtkIdType>(af::VoxelCount(view.Grid())), 0);
+    this->SentVolume = view.VolumeVersion();
+  }
+  this->Sent = true;
+}
+
+void SharedMarch::Follow(MarchedView& view)
+{
+  vtkMultiProcessStream order;
+  this->Controller->Broadcast(order, 0);
+  int kind = NothingToMarch;
+  order >> kind;
+  if (kind != March)
+  {
+    return;
+  }
+  bool volume = false;
+  order >> volume;
+  float* samples = nullptr;
+  if (volume)
+  {
+    samples = ReadGrid(order, this->Volume);
+  }
+  af::Mat34 P;
+  MarchedView::Settings settings;
+  Read(order, P, settings);
+  vtkTypeInt64 values = 0;
+  order >> values;
+  if (volume)
+  {
+    const vtkIdType count = this->Volume->GetNumberOfPoints();
+    this->Controller->Broadcast(samples, count, 0);
+    this->Volume->Modified();
+  }
+  // This rank's segment, or an empty one if its march did not come to Join (it sends one all
+  // the same, as every rank must).
+  this->Values = static_cast<vtkIdType>(values);
+  this->Joined = false;
+  this->Planned = false;
+  settings.Share = this;
+  const int components = af::CompositeComponents(settings.Composite.Mode);
+  this->Components = components;
+  try
+  {
+    view.Render(this->Volume, nullptr, P, settings);
+  }
+  catch (...)
+  {
+    // Said on the first rank, which then draws nothing; the collective below still takes place.
+  }
+  if (!this->Joined)
+  {
+    std::string ignored;
+    this->Join(nullptr, components, 0.0, ignored);
+  }
+}
+
+bool SharedMarch::Join(std::vector<float>* rays, int components, double samples,
+                       std::string& why)
+{
+  this->Joined = true;
+  const vtkIdType n = this->Values;
+  const bool marched = rays && this->Planned && static_cast<vtkIdType>(rays->size()) == n;
+  const double mine[2] = { marched ? 1.0 : 0.0, samples };
+  std::vector<double> states(this->Leads() ? 2 * this->Ranks : 0);
+  this->Controller->Gather(mine, states.data(), 2, 0);
+  std::vector<float> empty;
+  if (!marched)
+  {
+    empty.assign(n, 0.0f);
+  }
+  const float* segment = marched ? rays->data() : empty.data();
+  this->Gathered.resize(this->Leads() ? static_cast<std::size_t>(n) * this->Ranks : 0);
+  this->Controller->Gather(segment, this->Gathered.data(), n, 0);
+  if (!this->Leads())
+  {
+    return true;
+  }
+  this->MarchedRanks = 0;
+  this->MarchedSamples = 0.0;
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    if (states[2 * r] != 1.0)
+    {
+      std::ostringstream message;
+      message << "rank " << r << " of " << this->Ranks
+              << " could not march its depth segment of the rays (its own messages say why); "
+                 "nothing is drawn";
+      why = message.str();
+      return false;
+    }
+    ++this->MarchedRanks;
+    this->MarchedSamples += states[2 * r + 1];
+  }
+  // Nearest first: rank r's segment is the r-th from the camera.
+  std::vector<const float*> segments;
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    segments.push_back(this->Gathered.data() + static_cast<std::size_t>(r) * n);
+  }
+  af::CompositeSegments(segments, components, static_cast<std::size_t>(n / components),
+                        rays->data());
+  return true;
+}
+} // namespace afvtk

@@ -1,0 +1,93 @@
+/**
+ * @file vtkAFSharedMarch.h
+ * @brief The "Over Composite" representation's fused march shared by the ranks of a parallel run
+ * (pvbatch or pvserver on N MPI ranks): rank r marches depth segment r of every ray
+ * (af::SliceSegment, rank 0 the nearest) and the segments' images are joined on the first rank
+ * in depth order with the over operator (af::CompositeSegments), where the image is drawn.
+ *
+ * AngioFusion's filters hold their results on the first rank (vtkAFPieces.h), so the first rank
+ * leads: at the start of every render of the view (which every rank renders together) it sends
+ * one order to the others, "nothing" or "march", with the camera, the settings, the transfer
+ * table and, when it changed, the volume (its float samples and grid, once per volume). The
+ * others march their segment of the same pyramid, planned from the same volume and camera, and
+ * send it back. Each rank takes part in the same collectives in the same order, whatever its own
+ * march gave: a rank whose march failed sends an empty segment and says so, and the first rank
+ * then draws nothing and reports it.
+ */
+#pragma once
+
+#include "vtkAFMarchedView.h"
+
+#include <vtkNew.h>
+#include <vtkType.h>
+
+#include <string>
+#include <vector>
+
+class vtkImageData;
+class vtkMultiProcessController;
+
+namespace afvtk
+{
+class SharedMarch : public MarchShare
+{
+public:
+  SharedMarch();
+
+  /// More than one rank.
+  bool Parallel() const { return this->Ranks > 1; }
+  /// The first rank (it leads, and draws).
+  bool Leads() const { return this->Rank == 0; }
+
+  /// At the start of every render, on every rank (a collective): whether this render's march is
+  /// shared, which it is when the ranks but the first hold no volume of their own (`holds`: this
+  /// rank holds one to draw). Data that ParaView itself split between the ranks (each rank a
+  /// piece) is drawn by each rank as before, and composited by ParaView.
+  bool Share(bool holds);
+  /// What the last Share() said.
+  bool Active() const { return this->Sharing; }
+
+  // The first rank, around each render: Lead() before it may march (the camera and settings the
+  // order will carry), Finish() after it, which tells the others there is nothing to march when
+  // no march began.
+  void Lead(const af::Mat34& P, const MarchedView::Settings& settings);
+  void Finish();
+
+  /// The other ranks, once per render: receive the first rank's order and, when it marches,
+  /// march this rank's segment with `view` and send it.
+  void Follow(MarchedView& view);
+
+  /// The last shared march: how many ranks marched, and their samples in all.
+  int LastRanks() const { return this->MarchedRanks; }
+  double LastSamples() const { return this->MarchedSamples; }
+
+  // MarchShare
+  int Part() const override { return this->Rank; }
+  int Parts() const override { return this->Ranks; }
+  void Begin(const MarchedView& view) override;
+  bool Join(std::vector<float>* rays, int components, double samples, std::string& why) override;
+
+private:
+  vtkMultiProcessController* Controller = nullptr;
+  int Rank = 0, Ranks = 1;
+  bool Sharing = false;
+  // The first rank: the order's camera and settings, whether it was sent this render, and the
+  // volume the others hold.
+  af::Mat34 Camera = af::Mat34::Zero();
+  MarchedView::Settings Order;
+  bool Sent = false;
+  long long SentVolume = -1;
+  // Every rank: the values of a segment, for the order being carried out; whether this rank sent
+  // its segment.
+  int Components = 4;
+  vtkIdType Values = 0;
+  bool Joined = false;
+  bool Planned = false; ///< this rank's pyramid is the first rank's
+
+  // The other ranks: the volume as received.
+  vtkNew<vtkImageData> Volume;
+  std::vector<float> Gathered;
+  int MarchedRanks = 0;
+  double MarchedSamples = 0.0;
+};
+} // namespace afvtk
