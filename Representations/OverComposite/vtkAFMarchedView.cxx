@@ -149,7 +149,9 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
                        composite, tables);
     if (share)
     {
-      march.MarchSegment(share->Part(), share->Parts());
+      int first = 0, last = 0;
+      share->Slices(pyramid.Slices, first, last);
+      march.MarchSlices(first, last);
     }
     rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
     afvtk::ParallelFor(0, pyramid.Height(), 4,

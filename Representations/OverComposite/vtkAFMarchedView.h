@@ -30,14 +30,13 @@ class vtkImageData;
 namespace afvtk
 {
 /// What the processes of a parallel run do around each one's share of a march (one depth segment
-/// of every ray, af::SliceSegment): vtkAFSharedMarch.h.
+/// of every ray, afDepthSegments.h): vtkAFSharedMarch.h.
 class MarchShare
 {
 public:
   virtual ~MarchShare() = default;
-  /// The depth segment this process marches: part `Part()` of `Parts()`.
-  virtual int Part() const = 0;
-  virtual int Parts() const = 0;
+  /// The depth segment this process marches of a pyramid's `slices`: [first, last], nearest last.
+  virtual void Slices(int slices, int& first, int& last) const = 0;
   /// Called once the march is certain (the volume read, the pyramid planned and its settings
   /// checked), before it starts.
   virtual void Begin(const class MarchedView& view) = 0;

@@ -144,6 +144,12 @@ SharedMarch::SharedMarch()
     this->Rank = controller->GetLocalProcessId();
     this->Ranks = controller->GetNumberOfProcesses();
   }
+  this->Segments = af::EvenSegments(this->Ranks);
+}
+
+void SharedMarch::Slices(int slices, int& first, int& last) const
+{
+  af::SegmentSlices(slices, this->Segments, this->Rank, first, last);
 }
 
 bool SharedMarch::Share(bool holds)
@@ -204,6 +210,7 @@ void SharedMarch::Begin(const MarchedView& view)
   }
   Write(order, this->Camera, this->Order);
   order << static_cast<vtkTypeInt64>(this->Values);
+  order.Push(this->Segments.data(), static_cast<unsigned int>(this->Segments.size()));
   this->Controller->Broadcast(order, 0);
   if (volume)
   {
@@ -236,6 +243,11 @@ void SharedMarch::Follow(MarchedView& view)
   Read(order, P, settings);
   vtkTypeInt64 values = 0;
   order >> values;
+  double* bounds = nullptr;
+  unsigned int count = 0;
+  order.Pop(bounds, count);
+  this->Segments.assign(bounds, bounds + count);
+  delete[] bounds;
   if (volume)
   {
     const vtkIdType count = this->Volume->GetNumberOfPoints();
@@ -288,8 +300,10 @@ bool SharedMarch::Join(std::vector<float>* rays, int components, double samples,
   }
   this->MarchedRanks = 0;
   this->MarchedSamples = 0.0;
+  std::vector<double> samplesOf(this->Ranks);
   for (int r = 0; r < this->Ranks; ++r)
   {
+    samplesOf[r] = states[2 * r + 1];
     if (states[2 * r] != 1.0)
     {
       std::ostringstream message;
@@ -310,6 +324,8 @@ bool SharedMarch::Join(std::vector<float>* rays, int components, double samples,
   }
   af::CompositeSegments(segments, components, static_cast<std::size_t>(n / components),
                         rays->data());
+  // The next march's segments, towards equal samples.
+  this->Segments = af::BalanceSegments(this->Segments, samplesOf);
   return true;
 }
 } // namespace afvtk

@@ -2,8 +2,10 @@
  * @file vtkAFSharedMarch.h
  * @brief The "Over Composite" representation's fused march shared by the ranks of a parallel run
  * (pvbatch or pvserver on N MPI ranks): rank r marches depth segment r of every ray
- * (af::SliceSegment, rank 0 the nearest) and the segments' images are joined on the first rank
- * in depth order with the over operator (af::CompositeSegments), where the image is drawn.
+ * (afDepthSegments.h, rank 0 the nearest) and the segments' images are joined on the first rank
+ * in depth order with the over operator (af::CompositeSegments), where the image is drawn. The
+ * segments start even; after each march the first rank moves their bounds towards equal samples
+ * (af::BalanceSegments), so that an orbit's frames share the work evenly.
  *
  * AngioFusion's filters hold their results on the first rank (vtkAFPieces.h), so the first rank
  * leads: at the start of every render of the view (which every rank renders together) it sends
@@ -17,6 +19,8 @@
 #pragma once
 
 #include "vtkAFMarchedView.h"
+
+#include "afDepthSegments.h"
 
 #include <vtkNew.h>
 #include <vtkType.h>
@@ -61,9 +65,11 @@ public:
   int LastRanks() const { return this->MarchedRanks; }
   double LastSamples() const { return this->MarchedSamples; }
 
+  /// The segments' bounds the next march takes (fractions of the depth from the nearest).
+  const af::SegmentBounds& Bounds() const { return this->Segments; }
+
   // MarchShare
-  int Part() const override { return this->Rank; }
-  int Parts() const override { return this->Ranks; }
+  void Slices(int slices, int& first, int& last) const override;
   void Begin(const MarchedView& view) override;
   bool Join(std::vector<float>* rays, int components, double samples, std::string& why) override;
 
@@ -87,6 +93,7 @@ private:
   // The other ranks: the volume as received.
   vtkNew<vtkImageData> Volume;
   std::vector<float> Gathered;
+  af::SegmentBounds Segments; ///< the order's (every rank), balanced by the first rank
   int MarchedRanks = 0;
   double MarchedSamples = 0.0;
 };

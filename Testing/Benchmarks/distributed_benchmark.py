@@ -1,6 +1,8 @@
-"""AngioFusion on 1 and 2 MPI ranks of pvbatch (this machine's cores), same run: the "Over
-Composite" representation of the real head CT in a 512 x 512 render view (camera changes and a
-transfer-function change, beside ParaView's "Volume" / "Ray Cast Only"), and the fixed-camera
+"""AngioFusion on 1 and 2 MPI ranks of pvbatch (this machine's cores, unbound), same run: the "Over
+Composite" representation of the real head CT in a 512 x 512 render view, Colour Opacity and
+Shaded (camera changes and a transfer-function change, each rank marching a depth segment of every
+ray, and the first rank's share of the samples), beside ParaView's "Volume" / "Ray Cast Only"; and
+the fixed-camera
 path (Perspective Pyramid + Over Projection on the phantom: a new view and a re-render after an
 opacity edit). Prints each time on 1 and 2 ranks and the largest pixel difference between the
 two runs' images.
@@ -24,6 +26,8 @@ from af_measure import benchmark_parser  # noqa: E402
 parser = benchmark_parser("(accepted for ./run bench; this benchmark always renders)")
 parser.add_argument("--worker", help="internal: run the measured pipeline here and write its results to this folder")
 parser.add_argument("--views", type=int, default=4)
+parser.add_argument("--threads", type=int, default=0,
+                    help="threads per rank (VTK_SMP_MAX_THREADS); 0: VTK's default, every core")
 args = parser.parse_args()
 SIZE = 512
 
@@ -73,11 +77,15 @@ def worker(out):
     opacity = GetOpacityTransferFunction("Intensity")
     opacity.Points = [-1000, 0, 0.5, 0, 300, 0.004, 0.5, 0, 1000, 0.05, 0.5, 0, 2000, 0.3, 0.5, 0]
     angles = np.linspace(0.0, 2.0 * np.pi, args.views, endpoint=False)
-    for label, kind, mapper in (("Over Composite", "Over Composite", None), ("Ray Cast Only", "Volume", "Ray Cast Only")):
+    for label, kind, mode in (("Over Composite", "Over Composite", "Colour Opacity"),
+                              ("Over Composite Shaded", "Over Composite", "Shaded"),
+                              ("Ray Cast Only", "Volume", None)):
         display = Show(ct, view)
         display.SetRepresentationType(kind)
-        if mapper:
-            display.VolumeRenderingMode = mapper
+        if kind == "Volume":
+            display.VolumeRenderingMode = "Ray Cast Only"
+        else:
+            display.CompositeMode = mode
         ColorBy(display, ("POINTS", "Intensity"))
         display.LookupTable, display.ScalarOpacityFunction = lut, opacity
         times = []
@@ -95,6 +103,12 @@ def worker(out):
         opacity.Points = [-1000, 0, 0.5, 0, 300, 0.004, 0.5, 0, 1000, 0.05, 0.5, 0, 2000, 0.3, 0.5, 0]
         results["%s: camera change (median)" % label] = float(np.median(times[1:] if len(times) > 1 else times))
         results["%s: first view" % label] = times[0]
+        if kind == "Over Composite":
+            # How the last view's march was shared: the first rank's share of the samples.
+            display.UpdatePropertyInformation()
+            total = display.GetPropertyValue("LastMarchSamples")
+            local = display.GetPropertyValue("LastLocalMarchSamples")
+            results["%s: first rank's share of the samples" % label] = local / total if total > 0 else 1.0
         Hide(ct, view)
     paraview.simple.Delete(view)  # a view alive at exit breaks the GLX teardown under Xvfb
     with open(os.path.join(out, "times.json"), "w") as f:
@@ -107,13 +121,16 @@ def compare():
 
     environment = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
     environment["OMPI_MCA_mpi_yield_when_idle"] = "1"
+    if args.threads > 0:
+        environment["VTK_SMP_MAX_THREADS"] = str(args.threads)
     runs = {}
     folder = tempfile.mkdtemp(prefix="af-distributed-")
     for ranks in (1, 2):
         out = os.path.join(folder, "ranks%d" % ranks)
         os.makedirs(out)
         command = ["mpiexec", "-n", str(ranks)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-        command += ["--oversubscribe", "pvbatch", os.path.abspath(__file__), "--plugin", args.plugin, "--worker", out,
+        # Unbound, so that one rank's threads may use every core as two ranks' do.
+        command += ["--oversubscribe", "--bind-to", "none", "pvbatch", os.path.abspath(__file__), "--plugin", args.plugin, "--worker", out,
                     "--views", str(args.views)]
         result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=environment)
         if result.returncode != 0:
@@ -121,12 +138,16 @@ def compare():
         with open(os.path.join(out, "times.json")) as f:
             runs[ranks] = json.load(f)
 
-    print("AngioFusion on 1 and 2 MPI ranks of pvbatch, %d cores, head CT 256x256x108 in a %d x %d view, %d views"
-          % (os.cpu_count(), SIZE, SIZE, args.views))
+    print("AngioFusion on 1 and 2 MPI ranks of pvbatch, %d cores, %s, head CT 256x256x108 in a %d x %d view, "
+          "%d views" % (os.cpu_count(), "%d thread(s) a rank" % args.threads if args.threads else "threads on every core",
+                        SIZE, SIZE, args.views))
     print("%-46s %12s %12s" % ("measurement", "1 rank", "2 ranks"))
     for key in runs[1]:
-        print("%-46s %9.0f ms %9.0f ms" % (key, 1000 * runs[1][key], 1000 * runs[2][key]))
-    for label in ("OverComposite", "RayCastOnly"):
+        if key.endswith("share of the samples"):
+            print("%-46s %12.2f %12.2f" % (key, runs[1][key], runs[2][key]))
+        else:
+            print("%-46s %9.0f ms %9.0f ms" % (key, 1000 * runs[1][key], 1000 * runs[2][key]))
+    for label in ("OverComposite", "OverCompositeShaded", "RayCastOnly"):
         worst = 0
         for i in range(args.views):
             x = np.asarray(Image.open(os.path.join(folder, "ranks1", "%s-%d.png" % (label, i))), dtype=np.int16)

@@ -15,6 +15,7 @@ angiofusion_add_core(afRendering
     afFusion.cxx
     afVolumeGradients.cxx
     afRayMarching.cxx
+    afDepthSegments.cxx
     afRayMarchingShaded.cxx
     afBrickMap.cxx
     afShading.cxx
@@ -30,5 +31,6 @@ angiofusion_add_core(afRendering
     Testing/TestPlainCompositing.cxx
     Testing/TestAntialiasing.cxx
     Testing/TestRayMarching.cxx
+    Testing/TestDepthSegments.cxx
     Testing/TestMatte.cxx
     Testing/TestMaterialTables.cxx)

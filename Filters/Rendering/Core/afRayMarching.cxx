@@ -68,53 +68,6 @@ std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
   return "";
 }
 
-void SliceSegment(int slices, int part, int parts, int& first, int& last)
-{
-  // Part 0 is the nearest: it ends at the nearest slice.
-  const auto bound = [&](int q)
-  { return static_cast<int>(static_cast<long long>(slices) * (parts - q) / parts); };
-  if (parts < 1 || part < 0 || part >= parts || slices < 1)
-  {
-    first = 0;
-    last = -1;
-    return;
-  }
-  first = bound(part + 1);
-  last = bound(part) - 1;
-}
-
-void CompositeSegments(const std::vector<const float*>& segments, int components,
-                       std::size_t pixels, float* out)
-{
-  const std::size_t values = pixels * components;
-  if (segments.empty())
-  {
-    std::fill(out, out + values, 0.0f);
-    return;
-  }
-  std::copy(segments[0], segments[0] + values, out);
-  for (std::size_t s = 1; s < segments.size(); ++s)
-  {
-    const float* far = segments[s];
-    if (components == 1)
-    {
-      for (std::size_t i = 0; i < values; ++i)
-      {
-        out[i] += far[i];
-      }
-      continue;
-    }
-    for (std::size_t i = 0; i < values; i += 4)
-    {
-      const float through = 1.0f - out[i + 3];
-      for (int c = 0; c < 4; ++c)
-      {
-        out[i + c] += through * far[i + c];
-      }
-    }
-  }
-}
-
 RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickMap& bricks,
                    const PyramidGeometry& pyramid, const PyramidParams& pp,
                    const CompositeParams& p, const CompositeTables& tables)
@@ -220,9 +173,10 @@ void RayMarch::UseVectorKernel(bool on)
   this->LanesVector = this->Vector && ShadedLanesVector(this->Bricks);
 }
 
-void RayMarch::MarchSegment(int part, int parts)
+void RayMarch::MarchSlices(int first, int last)
 {
-  SliceSegment(this->Pyramid.Slices, part, parts, this->FirstSlice, this->LastSlice);
+  this->FirstSlice = std::max(0, first);
+  this->LastSlice = std::min(this->Pyramid.Slices - 1, last);
 }
 
 double RayMarch::EmptyBrickShare() const

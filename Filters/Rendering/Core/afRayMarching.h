@@ -49,20 +49,6 @@ namespace af
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pyramidParams,
                        const CompositeParams& composite);
 
-/// Depth segment `part` of `parts` (0 the nearest) of a pyramid's `slices`: slices
-/// [first, last], nearest last (slice Slices - 1 is the nearest). The segments share the slices
-/// out in contiguous runs, as evenly as they divide; a segment may be empty (first > last).
-void SliceSegment(int slices, int part, int parts, int& first, int& last);
-
-/// The images of consecutive depth segments of one rendering (`segments`, nearest first, each of
-/// `pixels` pixels of `components` floats, as RayMarch::Rows writes them) joined into `out`: the
-/// over operator front to back for premultiplied RGBA (C = C_near + (1 - A_near) C_far, the same
-/// for A), the sum for Additive's one component. Over is associative, so the result is the
-/// whole ray's image up to rounding and the early termination of each segment (a transmittance
-/// below CompositeParams::TerminationTransmittance).
-void CompositeSegments(const std::vector<const float*>& segments, int components,
-                       std::size_t pixels, float* out);
-
 /// One rendering by ray marching: what every row shares (the slices' index maps, the rays' table,
 /// which bricks are empty), made once; Rows() may then run on many threads.
 class RayMarch
@@ -83,9 +69,10 @@ public:
   /// or with the scalar one; both give the same values (tested).
   void UseVectorKernel(bool on);
 
-  /// March only depth segment `part` of `parts` (SliceSegment; all slices by default): the image
-  /// is then that segment's alone, for CompositeSegments to join with the others'.
-  void MarchSegment(int part, int parts);
+  /// March only slices [first, last] (a depth segment, afDepthSegments.h; all slices by
+  /// default): the image is then that segment's alone, for CompositeSegments to join with the
+  /// others'.
+  void MarchSlices(int first, int last);
 
   /// The share of bricks the transfer function leaves empty (0..1).
   double EmptyBrickShare() const;
@@ -155,7 +142,7 @@ private:
   /// at the point.
   Vec3 GradientAt(const double x[3], double z, const Vec3& direction) const;
   std::vector<Mat4> Maps; ///< SliceIndexMap of each slice
-  int FirstSlice = 0, LastSlice = -1; ///< the slices marched (MarchSegment), nearest last
+  int FirstSlice = 0, LastSlice = -1; ///< the slices marched (MarchSlices), nearest last
   Mat3 Minv;
   // The plain kernel's table and where its extinction is zero.
   PlainTable Table;

@@ -1,6 +1,7 @@
 // The fused path against its oracle, the materialised pyramid composited by the core: the same
 // image on the same settings, whatever the bricks skipped, the rows' split or the camera.
 #include "PyramidScenes.h"
+#include "afDepthSegments.h"
 #include "afRayMarching.h"
 #include "afVolumeGradients.h"
 
@@ -308,32 +309,6 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForShadingWithTheVolumesGradients)
   }
 }
 
-TEST(RayMarching, SliceSegmentsShareOutEverySliceOnceNearestFirst)
-{
-  for (int slices : { 1, 2, 7, 100, 331 })
-  {
-    for (int parts : { 1, 2, 3, 8 })
-    {
-      // Part 0 ends at the nearest slice, each part ends where the nearer one began.
-      int expectedLast = slices - 1, longest = 0, shortest = slices;
-      for (int part = 0; part < parts; ++part)
-      {
-        int first = 0, last = 0;
-        af::SliceSegment(slices, part, parts, first, last);
-        EXPECT_EQ(last, expectedLast) << slices << " slices, part " << part << " of " << parts;
-        expectedLast = first - 1;
-        longest = std::max(longest, last - first + 1);
-        shortest = std::min(shortest, last - first + 1);
-      }
-      EXPECT_EQ(expectedLast, -1) << "every slice, down to slice 0";
-      EXPECT_LE(longest - shortest, 1) << "as evenly as they divide";
-    }
-  }
-  int first = 0, last = 0;
-  af::SliceSegment(10, 3, 3, first, last);
-  EXPECT_GT(first, last) << "a part beyond the parts marches nothing";
-}
-
 TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
 {
   // What N ranks of a parallel run each march (a depth segment of every ray), joined in depth
@@ -378,9 +353,17 @@ TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
     {
       std::vector<std::vector<float>> images(parts, std::vector<float>(whole.size()));
       std::vector<const float*> segments;
+      // Even segments, and uneven ones as balancing makes them.
+      af::SegmentBounds bounds = af::EvenSegments(parts);
+      if (parts == 3)
+      {
+        bounds = { 0.0, 0.2, 0.35, 1.0 };
+      }
       for (int part = 0; part < parts; ++part)
       {
-        march.MarchSegment(part, parts);
+        int first = 0, last = 0;
+        af::SegmentSlices(pyramid.Slices, bounds, part, first, last);
+        march.MarchSlices(first, last);
         march.Rows(0, pyramid.Height(), images[part].data());
         segments.push_back(images[part].data());
         if (parts == 2)
@@ -400,7 +383,7 @@ TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
       // Measured: 1.2e-6 (ten float ulps of an opaque pixel), Additive 1.3e-7 of its peak.
       EXPECT_LT(difference, 3e-6 * scale) << af::CompositeModeName(mode) << ", " << parts << " parts";
     }
-    march.MarchSegment(0, 1);
+    march.MarchSlices(0, pyramid.Slices - 1);
   }
 }
 
