@@ -7,6 +7,7 @@
 #include <vtkMultiProcessController.h>
 #include <vtkMultiProcessStream.h>
 #include <vtkPointData.h>
+#include <vtkTimerLog.h>
 
 #include <algorithm>
 #include <sstream>
@@ -264,6 +265,8 @@ void SharedMarch::Follow(MarchedView& view)
   this->Components = components;
   try
   {
+    // (ParaView's timer log shows it for each rank.)
+    vtkTimerLogScope timer("Over Composite: march a depth segment for the first rank");
     view.Render(this->Volume, nullptr, P, settings);
   }
   catch (...)

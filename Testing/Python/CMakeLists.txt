@@ -102,6 +102,15 @@ if (MPIEXEC_PROGRAM)
   angiofusion_timeout(client_server_timeout 600)
   set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi"
     ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
+  # The same through a pvserver on 2 MPI ranks that renders every image: both ranks march each
+  # "Over Composite" view, each a depth segment of every ray (their timer logs say so).
+  add_test(NAME Python.ParallelServerSharesTheViews
+    COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
+      --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.ParallelServer"
+      --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" --client-server
+      --server-ranks 2)
+  set_tests_properties(Python.ParallelServerSharesTheViews PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi"
+    ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
 else ()
   message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
 endif ()

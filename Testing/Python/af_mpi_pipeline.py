@@ -27,6 +27,8 @@ parser.add_argument("--plugin", required=True)
 parser.add_argument("--output", required=True)
 parser.add_argument("--mri", required=True)
 parser.add_argument("--connect", type=int, help="the port of a pvserver on 127.0.0.1 to run the pipeline on")
+parser.add_argument("--remote-render", action="store_true",
+                    help="with --connect: the server renders every image (and its ranks' timer logs say who marched)")
 args = parser.parse_args()
 if args.connect:
     # The server loaded the plugin at start-up; the client needs it too (its representations).
@@ -116,6 +118,12 @@ np.savez_compressed(os.path.join(args.output, "data.npz"), **data)
 paraview.simple._DisableFirstRenderCameraReset()
 view = CreateRenderView(ViewSize=[400, 400], OrientationAxesVisibility=0, Background=[0.1, 0.1, 0.1])
 view.UseColorPaletteForBackground = 0
+if args.remote_render:
+    # Every image made by the server's ranks, and their timer logs kept.
+    from paraview.benchmark import logbase
+    GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
+    view.RemoteRenderThreshold = 0.0
+    logbase.maximize_logs()
 lut = GetColorTransferFunction("Intensity")
 lut.ApplyPreset("Black-Body Radiation", True)
 lut.RescaleTransferFunction(-1000.0, 2000.0)
@@ -168,6 +176,15 @@ Render(view)
 march_of(display, "Wavelet")
 Hide(pieces, view)
 Delete(view)
+if args.remote_render:
+    # Each server rank's timer log: the first marches the rays ("march the rays"), the others
+    # their depth segment of them.
+    timers = servermanager.vtkPVTimerInformation()
+    timers.SetLogThreshold(0.0)
+    servermanager.ActiveConnection.Session.GatherInformation(servermanager.vtkSMSession.SERVERS, timers, 0)
+    march["server ranks"] = [{"marches": timers.GetLog(i).count("Over Composite: march the rays"),
+                              "segments": timers.GetLog(i).count("Over Composite: march a depth segment")}
+                             for i in range(timers.GetNumberOfLogs())]
 with open(os.path.join(args.output, "march.json"), "w") as f:
     json.dump(march, f, indent=1)
 print("AngioFusion pipeline on %d rank(s): %d arrays written" % (ranks, len(data)))

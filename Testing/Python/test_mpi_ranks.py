@@ -1,6 +1,7 @@
 """The same AngioFusion pipeline (af_mpi_pipeline.py) run by `mpiexec -n 1 pvbatch` and
 `mpiexec -n 2 pvbatch` (or, with --client-server, by a pvpython client of a pvserver on 127.0.0.1
-that loaded the plugin at start-up, the client loading it too): every output port identical (within 1e-5 of its values' scale), held
+that loaded the plugin at start-up, the client loading it too; with --server-ranks 2 a pvserver on
+2 MPI ranks that renders every image, each rank marching its depth segment of the views): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
 held by both would be drawn twice), and the screenshots of "Over Composite" (Colour Opacity,
 Shaded, Additive) and of ParaView's "Volume" identical within one grey level; on 2 ranks each
@@ -24,6 +25,8 @@ parser.add_argument("--output", required=True)
 parser.add_argument("--mri", required=True)
 parser.add_argument("--client-server", action="store_true",
                     help="compare a pvserver on 127.0.0.1 (plugin loaded at its start-up) with the built-in session")
+parser.add_argument("--server-ranks", type=int, default=1,
+                    help="with --client-server: the pvserver's MPI ranks; above 1 the server renders every image")
 args = parser.parse_args()
 worker = os.path.join(os.path.dirname(os.path.abspath(__file__)), "af_mpi_pipeline.py")
 if not os.path.exists(args.mri):
@@ -80,7 +83,12 @@ def run_client_server():
     port = free_port()
     environment = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
     environment["PV_PLUGIN_PATH"] = os.path.dirname(os.path.abspath(args.plugin))
-    server = subprocess.Popen(["pvserver", "--server-port=%d" % port, "--disable-further-connections"],
+    command = ["pvserver", "--server-port=%d" % port, "--disable-further-connections"]
+    if args.server_ranks > 1:
+        environment["OMPI_MCA_mpi_yield_when_idle"] = "1"
+        command = [mpiexec, "-n", str(args.server_ranks)] + (["--allow-run-as-root"] if os.geteuid() == 0 else []) + [
+            "--oversubscribe"] + command
+    server = subprocess.Popen(command,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=environment)
     # The server says when it listens. Probing its port instead would be its one connection: with
     # --disable-further-connections a probe that came first leaves the real client nothing.
@@ -102,7 +110,7 @@ def run_client_server():
         environment.pop("PV_PLUGIN_PATH")
         start = time.time()
         result = subprocess.run(["pvpython", worker, "--plugin", args.plugin, "--output", out, "--mri", args.mri,
-                                 "--connect", str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                 "--connect", str(port)] + (["--remote-render"] if args.server_ranks > 1 else []), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True, timeout=limit, env=environment)
         print("client-server: exit %d in %.1f s" % (result.returncode, time.time() - start))
         errors = [line for line in result.stdout.splitlines() if "ERROR" in line or "Traceback" in line]
@@ -120,7 +128,8 @@ def run_client_server():
     return out
 
 
-other = "through pvserver" if args.client_server else "on 2 ranks"
+other = ("through pvserver on %d ranks" % args.server_ranks if args.server_ranks > 1 else "through pvserver") \
+    if args.client_server else "on 2 ranks"
 if args.client_server:
     one, two = run(1), run_client_server()
 else:
@@ -175,6 +184,15 @@ for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive") if
            "(%.3g against %.3g)" % (name, m2["LastMarchSamples"], m1["LastLocalMarchSamples"]))
 expect(args.client_server or march_two["Wavelet"]["LastMarchRanks"] == 0,
        "ParaView's Wavelet, split between the ranks, is drawn piece by piece, not shared")
+if args.client_server and args.server_ranks > 1:
+    # The server's ranks drew every image: the first marched the rays of each "Over Composite"
+    # view, every other rank its depth segment of them.
+    logs = march_two.get("server ranks", [])
+    print("server ranks' timer logs:", logs)
+    expect(len(logs) == args.server_ranks, "a timer log from each of the %d server ranks (%d)" % (args.server_ranks, len(logs)))
+    expect(logs and logs[0]["marches"] >= 3, "the first server rank marched the three Over Composite views: %s" % logs)
+    expect(all(log["segments"] >= 3 for log in logs[1:]) and len(logs) > 1,
+           "every other server rank marched its depth segment of each: %s" % logs)
 
 for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive", "Volume"):
     x = np.asarray(Image.open(os.path.join(one, name + ".png")), dtype=np.int16)
