@@ -137,11 +137,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   const bool coarse = pyramid.PixelStep > 1;
   std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
   std::atomic<std::size_t> samples{ 0 };
-  MarchShare* share = s.Share;
-  if (share)
-  {
-    share->Begin(*this);
-  }
+  MarchShare* share = s.Share && s.Share->Begin(*this) ? s.Share : nullptr;
   try
   {
     const af::CompositeTables tables = af::PrepareComposite(composite);

@@ -38,8 +38,9 @@ public:
   /// The depth segment this process marches of a pyramid's `slices`: [first, last], nearest last.
   virtual void Slices(int slices, int& first, int& last) const = 0;
   /// Called once the march is certain (the volume read, the pyramid planned and its settings
-  /// checked), before it starts.
-  virtual void Begin(const class MarchedView& view) = 0;
+  /// checked), before it starts; false when it is not shared after all (this process then
+  /// marches every slice, and Join is not called).
+  virtual bool Begin(const class MarchedView& view) = 0;
   /// This process's segment of the rays (null when its march failed) and its samples in; on the
   /// first process the whole rays' image out, in place. False (and the reason in `why`) when a
   /// process failed.

@@ -3,13 +3,13 @@
 #include <vtkCommunicator.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
-#include <vtkMatrix3x3.h>
 #include <vtkMultiProcessController.h>
 #include <vtkMultiProcessStream.h>
 #include <vtkPointData.h>
 #include <vtkTimerLog.h>
 
 #include <algorithm>
+#include <new>
 #include <sstream>
 
 namespace afvtk
@@ -186,7 +186,7 @@ void SharedMarch::Finish()
   this->Sent = false;
 }
 
-void SharedMarch::Begin(const MarchedView& view)
+bool SharedMarch::Begin(const MarchedView& view)
 {
   const af::PyramidGeometry& pyramid = view.Pyramid();
   const vtkIdType values =
@@ -197,7 +197,7 @@ void SharedMarch::Begin(const MarchedView& view)
     // The order came first: the same volume, camera and settings plan the same pyramid here, or
     // this rank's segment cannot be joined (Join sends an empty one and says so).
     this->Planned = values == this->Values;
-    return;
+    return true;
   }
   this->Values = values;
   this->Planned = true;
@@ -213,13 +213,30 @@ void SharedMarch::Begin(const MarchedView& view)
   order << static_cast<vtkTypeInt64>(this->Values);
   order.Push(this->Segments.data(), static_cast<unsigned int>(this->Segments.size()));
   this->Controller->Broadcast(order, 0);
+  this->Sent = true;
   if (volume)
   {
+    // Every rank makes room for the volume first, or none is sent.
+    const std::size_t voxels = af::VoxelCount(view.Grid());
+    const int ready = 1;
+    int all = 0;
+    this->Controller->AllReduce(&ready, &all, 1, vtkCommunicator::MIN_OP);
+    if (!all)
+    {
+      if (this->RefusedVolume != view.VolumeVersion())
+      {
+        this->RefusedVolume = view.VolumeVersion();
+        vtkGenericWarningMacro("Over Composite: a rank could not make room for the volume ("
+                               << (4 * voxels >> 20) << " MB as float); its views are marched on "
+                               << "the first rank alone.");
+      }
+      return false;
+    }
     this->Controller->Broadcast(const_cast<float*>(view.Voxels()),
-                                static_cast<vtkIdType>(af::VoxelCount(view.Grid())), 0);
+                                static_cast<vtkIdType>(voxels), 0);
     this->SentVolume = view.VolumeVersion();
   }
-  this->Sent = true;
+  return true;
 }
 
 void SharedMarch::Follow(MarchedView& view)
@@ -237,7 +254,15 @@ void SharedMarch::Follow(MarchedView& view)
   float* samples = nullptr;
   if (volume)
   {
-    samples = ReadGrid(order, this->Volume);
+    try
+    {
+      samples = ReadGrid(order, this->Volume);
+    }
+    catch (const std::bad_alloc&)
+    {
+      samples = nullptr; // said below, to the first rank
+      this->Volume->Initialize();
+    }
   }
   af::Mat34 P;
   MarchedView::Settings settings;
@@ -245,14 +270,22 @@ void SharedMarch::Follow(MarchedView& view)
   vtkTypeInt64 values = 0;
   order >> values;
   double* bounds = nullptr;
-  unsigned int count = 0;
-  order.Pop(bounds, count);
-  this->Segments.assign(bounds, bounds + count);
+  unsigned int segments = 0;
+  order.Pop(bounds, segments);
+  this->Segments.assign(bounds, bounds + segments);
   delete[] bounds;
   if (volume)
   {
-    const vtkIdType count = this->Volume->GetNumberOfPoints();
-    this->Controller->Broadcast(samples, count, 0);
+    // Room for the volume on every rank, or the first rank marches this view alone.
+    const int ready = samples ? 1 : 0;
+    int all = 0;
+    this->Controller->AllReduce(&ready, &all, 1, vtkCommunicator::MIN_OP);
+    if (!all)
+    {
+      this->Volume->Initialize();
+      return;
+    }
+    this->Controller->Broadcast(samples, this->Volume->GetNumberOfPoints(), 0);
     this->Volume->Modified();
   }
   // This rank's segment, or an empty one if its march did not come to Join (it sends one all

@@ -13,8 +13,9 @@
  * table and, when it changed, the volume (its float samples and grid, once per volume). The
  * others march their segment of the same pyramid, planned from the same volume and camera, and
  * send it back. Each rank takes part in the same collectives in the same order, whatever its own
- * march gave: a rank whose march failed sends an empty segment and says so, and the first rank
- * then draws nothing and reports it.
+ * march gave: before a volume is sent every rank says whether it could make room for it (if one
+ * could not, the first rank marches that view alone, and says so); a rank whose march failed
+ * sends an empty segment and says so, and the first rank then draws nothing and reports it.
  */
 #pragma once
 
@@ -70,7 +71,7 @@ public:
 
   // MarchShare
   void Slices(int slices, int& first, int& last) const override;
-  void Begin(const MarchedView& view) override;
+  bool Begin(const MarchedView& view) override;
   bool Join(std::vector<float>* rays, int components, double samples, std::string& why) override;
 
 private:
@@ -83,6 +84,7 @@ private:
   MarchedView::Settings Order;
   bool Sent = false;
   long long SentVolume = -1;
+  long long RefusedVolume = -1; ///< the volume some rank could not hold (said once)
   // Every rank: the values of a segment, for the order being carried out; whether this rank sent
   // its segment.
   int Components = 4;
