@@ -288,16 +288,19 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   {
     pair[q] = IndexPair(gradients + base[0][q], gradients + base[1][q], t, q);
   }
+  // Lane q's point s, lanes q and q + 4 in one register: the sample's (low halves, 0x20) and the
+  // front's (high halves, 0x31).
   __m256 index[2][3];
-  for (int s = 0; s < 2; ++s)
-  {
-    const int halves = s == 0 ? 0x20 : 0x31; // lane q's point s, lanes q and q + 4 in one
-    const __m256 rows[4] = { _mm256_permute2f128_ps(pair[0], pair[4], halves),
-                             _mm256_permute2f128_ps(pair[1], pair[5], halves),
-                             _mm256_permute2f128_ps(pair[2], pair[6], halves),
-                             _mm256_permute2f128_ps(pair[3], pair[7], halves) };
-    Transpose3(rows, index[s]);
-  }
+  const __m256 samples[4] = { _mm256_permute2f128_ps(pair[0], pair[4], 0x20),
+                              _mm256_permute2f128_ps(pair[1], pair[5], 0x20),
+                              _mm256_permute2f128_ps(pair[2], pair[6], 0x20),
+                              _mm256_permute2f128_ps(pair[3], pair[7], 0x20) };
+  Transpose3(samples, index[0]);
+  const __m256 fronts[4] = { _mm256_permute2f128_ps(pair[0], pair[4], 0x31),
+                             _mm256_permute2f128_ps(pair[1], pair[5], 0x31),
+                             _mm256_permute2f128_ps(pair[2], pair[6], 0x31),
+                             _mm256_permute2f128_ps(pair[3], pair[7], 0x31) };
+  Transpose3(fronts, index[1]);
   // PhysicalGradient's matrix and strength, in its order of sums.
   const float* m = l.Matrix;
   __m256 physical[2][3], strength[2];
