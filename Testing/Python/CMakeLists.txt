@@ -86,31 +86,24 @@ endif ()
 # bound the processes they start.
 find_program(MPIEXEC_PROGRAM mpiexec)
 if (MPIEXEC_PROGRAM)
-  add_test(NAME Python.MPIRanksGiveTheSameResults
-    COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
-      --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.MPIRanks"
-      --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz")
+  # test_mpi_ranks.py as test `name`, its results in the build tree's `folder`, and its options.
   angiofusion_timeout(mpi_timeout 600)
-  set_tests_properties(Python.MPIRanksGiveTheSameResults PROPERTIES TIMEOUT ${mpi_timeout} LABELS "pvpython;mpi"
-    ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
+  function (angiofusion_mpi_test name folder)
+    add_test(NAME ${name}
+      COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
+        --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/${folder}"
+        --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" ${ARGN})
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${mpi_timeout} LABELS "pvpython;mpi"
+      ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
+  endfunction ()
+  angiofusion_mpi_test(Python.MPIRanksGiveTheSameResults Python.MPIRanks)
   # The same pipeline through a pvpython client of a pvserver on 127.0.0.1 that loaded the plugin
   # at start-up (the test starts it on a free port and it exits with its client).
-  add_test(NAME Python.ClientServerGivesTheSameResults
-    COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
-      --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.ClientServer"
-      --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" --client-server)
-  angiofusion_timeout(client_server_timeout 600)
-  set_tests_properties(Python.ClientServerGivesTheSameResults PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi"
-    ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
+  angiofusion_mpi_test(Python.ClientServerGivesTheSameResults Python.ClientServer --client-server)
   # The same through a pvserver on 2 MPI ranks that renders every image: both ranks march each
   # "Over Composite" view, each a depth segment of every ray (their timer logs say so).
-  add_test(NAME Python.ParallelServerSharesTheViews
-    COMMAND "${with_xvfb}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py"
-      --plugin "${plugin_file}" --output "${CMAKE_CURRENT_BINARY_DIR}/Python.ParallelServer"
-      --mri "${PROJECT_SOURCE_DIR}/data/mricron/usr/share/mricron/templates/ch2.nii.gz" --client-server
-      --server-ranks 2)
-  set_tests_properties(Python.ParallelServerSharesTheViews PROPERTIES TIMEOUT ${client_server_timeout} LABELS "pvpython;mpi"
-    ENVIRONMENT "ANGIOFUSION_TEST_TIMEOUT_FACTOR=${ANGIOFUSION_TEST_TIMEOUT_FACTOR}")
+  angiofusion_mpi_test(Python.ParallelServerSharesTheViews Python.ParallelServer --client-server
+    --server-ranks 2)
 else ()
   message(WARNING "mpiexec not found: the MPI test is not built; scripts/install-deps.sh installs openmpi-bin")
 endif ()
