@@ -5,7 +5,8 @@ maps, in the same run. Prints per setting: a camera change (still render of a ne
 transfer-function change (still render after an opacity edit), an interactive render (what
 ParaView does while the camera is dragged: the first frame of a drag, after a still one), a drag
 frame (the median of frames 5 to 8 of a drag of back-to-back interactive renders, once a frame
-budget has adapted), and the image's difference from ParaView's GPU mapper
+budget has adapted), the memory the setting's rendering holds (the most resident memory while it is
+shown, above the process's before it), and the image's difference from ParaView's GPU mapper
 (its most accurate image here) and from the double-precision reference (Support/volume_reference.py:
 the emission-absorption integral of the same maps along each pixel's ray in numpy float64, at 0.5 mm
 steps) at the same cameras: RMS and 99th percentile over the pixels, 0..1 per channel (the largest
@@ -20,6 +21,7 @@ Run: scripts/with-xvfb pvpython Testing/Benchmarks/representation_benchmark.py [
      [--reference-cache DIR] (or ./run bench)
 """
 import os
+import resource
 import sys
 import time
 
@@ -89,6 +91,28 @@ def show(representation, mode=None, settings=None):
     return view, display, otf
 
 
+def resident_mb():
+    """The process's resident memory now, MB (Linux)."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2.0 ** 20
+
+
+class Memory:
+    """The most resident memory seen while a setting is shown, above what the process held before
+    it: what its rendering holds on top of the volume and ParaView (memory an earlier setting
+    freed and the allocator kept is counted there, not again here)."""
+
+    def __init__(self):
+        self.before = resident_mb()
+        self.most = self.before
+
+    def sample(self):
+        self.most = max(self.most, resident_mb())
+
+    def added(self):
+        return self.most - self.before
+
+
 def still_at(view, position):
     """(seconds, image) of a still render with the camera moved to `position`."""
     view.CameraPosition = position
@@ -100,10 +124,12 @@ def still_at(view, position):
 def run(representation, mode=None, settings=None):
     """(camera-change ms, transfer-function ms, interactive ms, drag-frame ms, images, cameras) for
     one display setting."""
+    memory = Memory()
     view, display, otf = show(representation, mode, settings)
     changes, edits, interactive, drags, images, views = [], [], [], [], [], []
     for position in cameras():
         seconds, shot = still_at(view, position)
+        memory.sample()
         changes.append(seconds)
         images.append(shot)
         c = view.GetActiveCamera()
@@ -130,29 +156,32 @@ def run(representation, mode=None, settings=None):
             view.InteractiveRender()
             frames.append(time.perf_counter() - t)
         drags.extend(frames[-4:])
+        memory.sample()
         view.CameraPosition = position
     Delete(display)
     Delete(view)
     print("  %s%s: camera changes %s ms" % (representation, " " + mode if mode else "",
                                            " ".join("%.0f" % (1e3 * c) for c in changes)))
     return (1e3 * np.median(changes), 1e3 * np.median(edits), 1e3 * np.median(interactive),
-            1e3 * np.median(drags), images, views)
+            1e3 * np.median(drags), images, views, memory.added())
 
 
 def still_only(representation, mode=None):
     """(camera-change ms, images) of still renders only, in a fresh view after one still render to
     warm it: ParaView's full quality for a mapper that adapts to interactive renders."""
+    memory = Memory()
     view, display, otf = show(representation, mode)
     changes, images = [], []
     for position in cameras():
         seconds, shot = still_at(view, position)
+        memory.sample()
         changes.append(seconds)
         images.append(shot)
     Delete(display)
     Delete(view)
     print("  %s%s, still renders only: camera changes %s ms" % (
         representation, " " + mode if mode else "", " ".join("%.0f" % (1e3 * c) for c in changes)))
-    return 1e3 * np.median(changes), images
+    return 1e3 * np.median(changes), images, memory.added()
 
 
 def references(views):
@@ -200,7 +229,7 @@ gpu = run("Volume", "GPU Based")
 full = still_only("Volume", "Ray Cast Only")
 rows = [
     ("ParaView Volume, Ray Cast Only", run("Volume", "Ray Cast Only")),
-    ("ParaView Ray Cast Only, still renders only", (full[0], np.nan, np.nan, np.nan, full[1], None)),
+    ("ParaView Ray Cast Only, still renders only", (full[0], np.nan, np.nan, np.nan, full[1], None, full[2])),
     ("ParaView Volume, GPU Based (llvmpipe)", gpu),
     ("Over Composite, defaults", run("Over Composite")),
     ("Over Composite, Composite Pixel Step 2", run("Over Composite", settings={"CompositePixelStep": 2})),
@@ -211,21 +240,24 @@ rows = [
 reference, own = references(gpu[5])
 print("\nThe reference's own error (RMS change from %.2f to %.2f mm steps, first view): %.4f"
       % (2 * args.reference_step, args.reference_step, own))
-print("%-42s %14s %14s %14s %14s %10s %10s %10s" % ("setting", "camera change", "TF change", "interactive",
-                                                    "drag frame", "RMS vs ref", "p99 vs ref", "RMS vs GPU"))
+print("%-42s %14s %14s %14s %14s %10s %10s %10s %9s" % ("setting", "camera change", "TF change", "interactive",
+                                                         "drag frame", "RMS vs ref", "p99 vs ref", "RMS vs GPU",
+                                                         "memory"))
 raycast = rows[0][1]
-for name, (change, edit, interactive, drag, images, _) in rows:
+for name, (change, edit, interactive, drag, images, _, added) in rows:
     rms, p99 = difference(images, reference)
     gpu_rms, _ = difference(images, gpu[4])
     if args.images:
         os.makedirs(args.images, exist_ok=True)
         file = "".join(c if c.isalnum() else "_" for c in name.lower()).strip("_") + ".png"
         write_png(os.path.join(args.images, file), (np.clip(images[0], 0, 1) * 255).astype(np.uint8)[::-1])
-    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f %10.4f"
-          % (name, change, edit, interactive, drag, rms, p99, gpu_rms))
+    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f %10.4f %6.0f MB"
+          % (name, change, edit, interactive, drag, rms, p99, gpu_rms, added))
 ours = rows[3][1]
 print("\nOver Composite defaults against Ray Cast Only: camera change %.1fx, transfer-function change %.1fx, "
       "interactive %.1fx, drag frame %.1fx faster"
       % (raycast[0] / ours[0], raycast[1] / ours[1], raycast[2] / ours[2], raycast[3] / ours[3]))
 print("Over Composite defaults against Ray Cast Only's still renders (its full quality): camera change %.1fx faster"
       % (full[0] / ours[0]))
+print("memory: the most resident memory while each setting was shown, above the process's before it; "
+      "the whole run's peak %.0f MB" % (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0))
