@@ -22,6 +22,9 @@ enum Kind
   March = 1
 };
 
+/// The tag of the segments' images sent between ranks.
+constexpr int SegmentTag = 48713;
+
 /// The settings a segment's march depends on, in the order's stream (Share and SpreadOntoPixels
 /// stay each rank's own).
 void Write(vtkMultiProcessStream& out, const af::Mat34& P, const MarchedView::Settings& s)
@@ -322,14 +325,38 @@ bool SharedMarch::Join(std::vector<float>* rays, int components, double samples,
   const double mine[2] = { marched ? 1.0 : 0.0, samples };
   std::vector<double> states(this->Leads() ? 2 * this->Ranks : 0);
   this->Controller->Gather(mine, states.data(), 2, 0);
-  std::vector<float> empty;
-  if (!marched)
+  // The segments joined in depth order by a tree: at step s, rank r (a multiple of 2s) joins
+  // behind its own image the one rank r + s holds (ranks r + s .. r + 2s - 1, the segments just
+  // behind), and rank r + s is done. The first rank receives log2 N images, none holds more
+  // than two, and the joins spread over the ranks.
+  std::vector<float>& joined = this->Joining;
+  if (marched)
   {
-    empty.assign(n, 0.0f);
+    joined.swap(*rays);
   }
-  const float* segment = marched ? rays->data() : empty.data();
-  this->Gathered.resize(this->Leads() ? static_cast<std::size_t>(n) * this->Ranks : 0);
-  this->Controller->Gather(segment, this->Gathered.data(), n, 0);
+  else
+  {
+    joined.assign(n, 0.0f); // an empty segment: the first rank says which rank failed
+  }
+  const std::size_t pixels = static_cast<std::size_t>(n / components);
+  for (int step = 1; step < this->Ranks; step *= 2)
+  {
+    if (this->Rank % (2 * step) != 0)
+    {
+      this->Controller->Send(joined.data(), n, this->Rank - step, SegmentTag);
+      break;
+    }
+    if (this->Rank + step < this->Ranks)
+    {
+      this->Behind.resize(n);
+      this->Controller->Receive(this->Behind.data(), n, this->Rank + step, SegmentTag);
+      af::JoinBehind(joined.data(), this->Behind.data(), components, pixels);
+    }
+  }
+  if (marched)
+  {
+    joined.swap(*rays); // the whole rays' image on the first rank
+  }
   if (!this->Leads())
   {
     return true;
@@ -352,14 +379,6 @@ bool SharedMarch::Join(std::vector<float>* rays, int components, double samples,
     ++this->MarchedRanks;
     this->MarchedSamples += states[2 * r + 1];
   }
-  // Nearest first: rank r's segment is the r-th from the camera.
-  std::vector<const float*> segments;
-  for (int r = 0; r < this->Ranks; ++r)
-  {
-    segments.push_back(this->Gathered.data() + static_cast<std::size_t>(r) * n);
-  }
-  af::CompositeSegments(segments, components, static_cast<std::size_t>(n / components),
-                        rays->data());
   // The next march's segments, towards equal samples.
   this->Segments = af::BalanceSegments(this->Segments, samplesOf);
   return true;

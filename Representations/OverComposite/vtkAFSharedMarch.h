@@ -2,8 +2,9 @@
  * @file vtkAFSharedMarch.h
  * @brief The "Over Composite" representation's fused march shared by the ranks of a parallel run
  * (pvbatch or pvserver on N MPI ranks): rank r marches depth segment r of every ray
- * (afDepthSegments.h, rank 0 the nearest) and the segments' images are joined on the first rank
- * in depth order with the over operator (af::CompositeSegments), where the image is drawn. The
+ * (afDepthSegments.h, rank 0 the nearest) and the segments' images are joined in depth order
+ * with the over operator (af::JoinBehind) by a tree of ranks, ending on the first rank, where the
+ * image is drawn. The
  * segments start even; after each march the first rank moves their bounds towards equal samples
  * (af::BalanceSegments), so that an orbit's frames share the work evenly.
  *
@@ -94,7 +95,7 @@ private:
 
   // The other ranks: the volume as received.
   vtkNew<vtkImageData> Volume;
-  std::vector<float> Gathered;
+  std::vector<float> Joining, Behind; ///< a rank's joined segments, and the ones behind them
   af::SegmentBounds Segments; ///< the order's (every rank), balanced by the first rank
   int MarchedRanks = 0;
   double MarchedSamples = 0.0;

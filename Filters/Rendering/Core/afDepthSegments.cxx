@@ -101,6 +101,35 @@ SegmentBounds BalanceSegments(const SegmentBounds& bounds, const std::vector<dou
   return next;
 }
 
+void JoinBehind(float* nearer, const float* farther, int components, std::size_t pixels)
+{
+  const std::size_t values = pixels * components;
+  if (components == 1)
+  {
+    for (std::size_t i = 0; i < values; ++i)
+    {
+      nearer[i] += farther[i];
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < values; i += 4)
+  {
+#ifdef __SSE2__
+    // A pixel's four values at once: the same arithmetic as below, three to four times faster
+    // than what the compiler makes of the loop.
+    const __m128 joined = _mm_loadu_ps(nearer + i);
+    const __m128 through = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(joined, joined, 0xFF));
+    _mm_storeu_ps(nearer + i, _mm_add_ps(joined, _mm_mul_ps(through, _mm_loadu_ps(farther + i))));
+#else
+    const float through = 1.0f - nearer[i + 3];
+    for (int c = 0; c < 4; ++c)
+    {
+      nearer[i + c] += through * farther[i + c];
+    }
+#endif
+  }
+}
+
 void CompositeSegments(const std::vector<const float*>& segments, int components,
                        std::size_t pixels, float* out)
 {
@@ -113,31 +142,7 @@ void CompositeSegments(const std::vector<const float*>& segments, int components
   std::copy(segments[0], segments[0] + values, out);
   for (std::size_t s = 1; s < segments.size(); ++s)
   {
-    const float* far = segments[s];
-    if (components == 1)
-    {
-      for (std::size_t i = 0; i < values; ++i)
-      {
-        out[i] += far[i];
-      }
-      continue;
-    }
-    for (std::size_t i = 0; i < values; i += 4)
-    {
-#ifdef __SSE2__
-      // A pixel's four values at once: the same arithmetic as below, three to four times faster
-      // than what the compiler makes of the loop.
-      const __m128 joined = _mm_loadu_ps(out + i);
-      const __m128 through = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(joined, joined, 0xFF));
-      _mm_storeu_ps(out + i, _mm_add_ps(joined, _mm_mul_ps(through, _mm_loadu_ps(far + i))));
-#else
-      const float through = 1.0f - out[i + 3];
-      for (int c = 0; c < 4; ++c)
-      {
-        out[i + c] += through * far[i + c];
-      }
-#endif
-    }
+    JoinBehind(out, segments[s], components, pixels);
   }
 }
 } // namespace af

@@ -34,6 +34,10 @@ void SegmentSlices(int slices, const SegmentBounds& bounds, int part, int& first
 SegmentBounds BalanceSegments(const SegmentBounds& bounds, const std::vector<double>& samples,
                               double least = 0.02);
 
+/// `farther`, the image of the depth segment just behind `nearer`'s, joined into `nearer` in
+/// place (CompositeSegments' arithmetic for two segments).
+void JoinBehind(float* nearer, const float* farther, int components, std::size_t pixels);
+
 /// The images of consecutive depth segments of one rendering (`segments`, nearest first, each of
 /// `pixels` pixels of `components` floats, as RayMarch::Rows writes them) joined into `out`: the
 /// over operator front to back for premultiplied RGBA (C = C_near + (1 - A_near) C_far, the same
