@@ -67,9 +67,6 @@ public:
   int LastRanks() const { return this->MarchedRanks; }
   double LastSamples() const { return this->MarchedSamples; }
 
-  /// The segments' bounds the next march takes (fractions of the depth from the nearest).
-  const af::SegmentBounds& Bounds() const { return this->Segments; }
-
   // MarchShare
   void Slices(int slices, int& first, int& last) const override;
   bool Begin(const MarchedView& view) override;
