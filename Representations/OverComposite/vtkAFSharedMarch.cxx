@@ -1,15 +1,18 @@
 #include "vtkAFSharedMarch.h"
 
+#include "vtkAFCommon.h"
+#include "vtkAFImageInput.h"
+
 #include <vtkCommunicator.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMultiProcessController.h>
 #include <vtkMultiProcessStream.h>
 #include <vtkPointData.h>
+#include <vtkSmartPointer.h>
 #include <vtkTimerLog.h>
 
 #include <algorithm>
-#include <new>
 #include <sstream>
 
 namespace afvtk
@@ -110,30 +113,32 @@ void WriteGrid(vtkMultiProcessStream& out, const af::GridGeometry& g, const std:
   out << name;
 }
 
-/// The received grid as `volume`'s, with a float array of its samples to receive into.
+/// The received grid as `volume`'s, with a float array of its samples to receive into; null
+/// (and `volume` empty) when there is no room for it.
 float* ReadGrid(vtkMultiProcessStream& in, vtkImageData* volume)
 {
   int dimensions[3];
-  double origin[3], spacing[3], direction[9];
+  af::Vec3 origin, spacing;
+  af::Mat3 direction;
   for (int a = 0; a < 3; ++a)
   {
-    in >> dimensions[a] >> origin[a] >> spacing[a];
+    in >> dimensions[a] >> origin(a) >> spacing(a);
   }
-  for (double& d : direction)
+  for (int i = 0; i < 9; ++i)
   {
-    in >> d;
+    in >> direction(i / 3, i % 3);
   }
   std::string name;
   in >> name;
   volume->Initialize();
-  volume->SetDimensions(dimensions);
-  volume->SetOrigin(origin);
-  volume->SetSpacing(spacing);
-  volume->SetDirectionMatrix(direction);
-  vtkNew<vtkFloatArray> samples;
+  const vtkIdType count = static_cast<vtkIdType>(dimensions[0]) * dimensions[1] * dimensions[2];
+  auto samples = vtkSmartPointer<vtkFloatArray>::Take(afvtk::NewLargeFloatArray(count));
+  if (!samples)
+  {
+    return nullptr;
+  }
+  afvtk::SetImageGeometry(volume, dimensions, origin, spacing, direction);
   samples->SetName(name.c_str());
-  samples->SetNumberOfTuples(static_cast<vtkIdType>(dimensions[0]) * dimensions[1] *
-                             dimensions[2]);
   volume->GetPointData()->SetScalars(samples);
   return samples->GetPointer(0);
 }
@@ -257,15 +262,7 @@ void SharedMarch::Follow(MarchedView& view)
   float* samples = nullptr;
   if (volume)
   {
-    try
-    {
-      samples = ReadGrid(order, this->Volume);
-    }
-    catch (const std::bad_alloc&)
-    {
-      samples = nullptr; // said below, to the first rank
-      this->Volume->Initialize();
-    }
+    samples = ReadGrid(order, this->Volume); // null without room: said below, to the first rank
   }
   af::Mat34 P;
   MarchedView::Settings settings;
@@ -297,6 +294,7 @@ void SharedMarch::Follow(MarchedView& view)
   this->Joined = false;
   this->Planned = false;
   settings.Share = this;
+  settings.SpreadOntoPixels = false; // this rank's rays are joined, never drawn here
   const int components = af::CompositeComponents(settings.Composite.Mode);
   this->Components = components;
   try
