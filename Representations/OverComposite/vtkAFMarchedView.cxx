@@ -82,8 +82,8 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   params.EndAtOuterSamples = s.EndAtOuterSamples;
   this->Params = params;
   // What lies in front of the view's near clipping plane: all of it, or the part the plane cuts.
-  this->Message =
-    af::PlanNearClippedPyramid(this->VolumeGrid, P, params, s.NearDepth, this->Geometry, this->Part);
+  this->Message = af::PlanNearClippedPyramid(this->VolumeGrid, P, params, s.NearDepth,
+                                             this->Geometry, this->Part);
   if (!this->Message.empty())
   {
     this->Part = af::NearClipPart::Nothing;
@@ -104,8 +104,9 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
       afvtk::ParallelFor(0, this->VolumeGrid.Dimensions[2],
                          [&](vtkIdType begin, vtkIdType end)
                          {
-                           af::VolumeGradients(this->VolumeSamples, this->VolumeGrid, static_cast<int>(begin),
-                                               static_cast<int>(end), this->Gradients.data());
+                           af::VolumeGradients(this->VolumeSamples, this->VolumeGrid,
+                                               static_cast<int>(begin), static_cast<int>(end),
+                                               this->Gradients.data());
                          });
     }
     if (this->Bricks.Gradients.empty())
@@ -152,8 +153,8 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
     rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
     afvtk::ParallelFor(0, pyramid.Height(), 4,
                        [&](vtkIdType begin, vtkIdType end) {
-                         samples += march.Rows(static_cast<int>(begin), static_cast<int>(end),
-                                               rays.data());
+                         samples +=
+                           march.Rows(static_cast<int>(begin), static_cast<int>(end), rays.data());
                        });
   }
   catch (...)

@@ -44,8 +44,7 @@ public:
   /// This process's segment of the rays (null when its march failed) and its samples in; on the
   /// first process the whole rays' image out, in place. False (and the reason in `why`) when a
   /// process failed.
-  virtual bool Join(std::vector<float>* rays, int components, double samples,
-                    std::string& why) = 0;
+  virtual bool Join(std::vector<float>* rays, int components, double samples, std::string& why) = 0;
 };
 
 class MarchedView

@@ -240,8 +240,8 @@ bool SharedMarch::Begin(const MarchedView& view)
       }
       return false;
     }
-    this->Controller->Broadcast(const_cast<float*>(view.Voxels()),
-                                static_cast<vtkIdType>(voxels), 0);
+    this->Controller->Broadcast(const_cast<float*>(view.Voxels()), static_cast<vtkIdType>(voxels),
+                                0);
     this->SentVolume = view.VolumeVersion();
   }
   return true;
@@ -314,8 +314,7 @@ void SharedMarch::Follow(MarchedView& view)
   }
 }
 
-bool SharedMarch::Join(std::vector<float>* rays, int components, double samples,
-                       std::string& why)
+bool SharedMarch::Join(std::vector<float>* rays, int components, double samples, std::string& why)
 {
   this->Joined = true;
   const vtkIdType n = this->Values;

@@ -93,7 +93,7 @@ private:
   // The other ranks: the volume as received.
   vtkNew<vtkImageData> Volume;
   std::vector<float> Joining, Behind; ///< a rank's joined segments, and the ones behind them
-  af::SegmentBounds Segments; ///< the order's (every rank), balanced by the first rank
+  af::SegmentBounds Segments;         ///< the order's (every rank), balanced by the first rank
   int MarchedRanks = 0;
   double MarchedSamples = 0.0;
 };

@@ -308,10 +308,10 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   {
     for (int r = 0; r < 3; ++r)
     {
-      physical[s][r] = _mm256_add_ps(
-        _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(m[3 * r]), index[s][0]),
-                      _mm256_mul_ps(_mm256_set1_ps(m[3 * r + 1]), index[s][1])),
-        _mm256_mul_ps(_mm256_set1_ps(m[3 * r + 2]), index[s][2]));
+      physical[s][r] =
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(m[3 * r]), index[s][0]),
+                                    _mm256_mul_ps(_mm256_set1_ps(m[3 * r + 1]), index[s][1])),
+                      _mm256_mul_ps(_mm256_set1_ps(m[3 * r + 2]), index[s][2]));
     }
     strength[s] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(physical[s][0], physical[s][0]),
                                               _mm256_mul_ps(physical[s][1], physical[s][1])),
@@ -320,8 +320,8 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   // Choose's rule: the front's where strictly stronger; a tie where the two agree within the
   // tolerance of the larger (std::max's: the first unless the second is greater), not both zero.
   const __m256 front = _mm256_cmp_ps(strength[1], strength[0], _CMP_GT_OQ);
-  const __m256 larger = _mm256_blendv_ps(strength[0], strength[1],
-                                         _mm256_cmp_ps(strength[0], strength[1], _CMP_LT_OQ));
+  const __m256 larger =
+    _mm256_blendv_ps(strength[0], strength[1], _mm256_cmp_ps(strength[0], strength[1], _CMP_LT_OQ));
   const __m256 difference = Abs(_mm256_sub_ps(strength[1], strength[0]));
   const int tie = _mm256_movemask_ps(_mm256_and_ps(
     _mm256_cmp_ps(difference, _mm256_mul_ps(_mm256_set1_ps(TieTolerance), larger), _CMP_LE_OQ),

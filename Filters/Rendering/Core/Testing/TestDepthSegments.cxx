@@ -106,8 +106,8 @@ TEST(DepthSegments, BalancingKeepsEverySegmentAndIgnoresWhatSaysNothing)
   EXPECT_EQ(bounds.back(), 1.0);
   // No samples, a NaN, a negative count or the wrong number of segments: unchanged.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const std::vector<double>& samples :
-       std::vector<std::vector<double>>{ { 0, 0, 0, 0 }, { 1, nan, 1, 1 }, { 1, -1, 1, 1 }, { 1, 1 } })
+  for (const std::vector<double>& samples : std::vector<std::vector<double>>{
+         { 0, 0, 0, 0 }, { 1, nan, 1, 1 }, { 1, -1, 1, 1 }, { 1, 1 } })
   {
     EXPECT_EQ(af::BalanceSegments(even, samples), even);
   }

@@ -381,7 +381,8 @@ TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
         EXPECT_EQ(difference, 0.0) << af::CompositeModeName(mode);
       }
       // Measured: 1.2e-6 (ten float ulps of an opaque pixel), Additive 1.3e-7 of its peak.
-      EXPECT_LT(difference, 3e-6 * scale) << af::CompositeModeName(mode) << ", " << parts << " parts";
+      EXPECT_LT(difference, 3e-6 * scale)
+        << af::CompositeModeName(mode) << ", " << parts << " parts";
     }
     march.MarchSlices(0, pyramid.Slices - 1);
   }
