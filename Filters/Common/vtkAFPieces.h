@@ -50,6 +50,20 @@ ANGIOFUSIONCOMMON_EXPORT int ProcessRequest(vtkAlgorithm* algorithm, vtkInformat
                                             vtkInformationVector* outputs,
                                             const std::function<int()>& process);
 
+/// Defines `thisClass::ProcessRequest` as afvtk::ProcessRequest around the superclass's handling,
+/// for an algorithm on one of VTK's typed bases (vtkImageAlgorithm, vtkTableAlgorithm ...) that
+/// declares the override in its header; vtkAFAlgorithm's subclasses have it already. Write it
+/// once in the class's source file, after vtkStandardNewMacro.
+#define vtkAFProcessRequestMacro(thisClass)                                                        \
+  vtkTypeBool thisClass::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,    \
+                                        vtkInformationVector* outputs)                             \
+  {                                                                                                \
+    return afvtk::ProcessRequest(                                                                  \
+      this, request, inputs, outputs,                                                              \
+      [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });                 \
+  }                                                                                                \
+  static_assert(true, "a semicolon after the macro")
+
 /// Whether this process computes AngioFusion's results: the first of ParaView's MPI ranks, or the
 /// only process. For a request that is made before any piece is asked (RequestInformation that
 /// must read data).

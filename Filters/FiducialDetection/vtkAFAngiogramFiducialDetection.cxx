@@ -28,12 +28,7 @@
 
 vtkStandardNewMacro(vtkAFAngiogramFiducialDetection);
 
-vtkTypeBool vtkAFAngiogramFiducialDetection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFAngiogramFiducialDetection);
 
 namespace
 {

@@ -20,12 +20,7 @@
 
 vtkStandardNewMacro(vtkAFAngiogramFusion);
 
-vtkTypeBool vtkAFAngiogramFusion::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFAngiogramFusion);
 
 namespace
 {

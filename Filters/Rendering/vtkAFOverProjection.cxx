@@ -37,12 +37,7 @@
 
 vtkStandardNewMacro(vtkAFOverProjection);
 
-vtkTypeBool vtkAFOverProjection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFOverProjection);
 vtkCxxSetObjectMacro(vtkAFOverProjection, ColorTransferFunction, vtkScalarsToColors);
 vtkCxxSetObjectMacro(vtkAFOverProjection, OpacityTransferFunction, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkAFOverProjection, Matte, vtkImplicitFunction);

@@ -30,12 +30,7 @@
 
 vtkStandardNewMacro(vtkAFPerspectivePyramid);
 
-vtkTypeBool vtkAFPerspectivePyramid::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFPerspectivePyramid);
 vtkInformationKeyRestrictedMacro(vtkAFPerspectivePyramid, IMAGE_SIZE, IntegerVector, 2);
 
 namespace

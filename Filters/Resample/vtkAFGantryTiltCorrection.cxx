@@ -16,12 +16,7 @@
 
 vtkStandardNewMacro(vtkAFGantryTiltCorrection);
 
-vtkTypeBool vtkAFGantryTiltCorrection::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFGantryTiltCorrection);
 
 namespace
 {

@@ -19,12 +19,7 @@
 
 vtkStandardNewMacro(vtkAFIsotropicResample);
 
-vtkTypeBool vtkAFIsotropicResample::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFIsotropicResample);
 
 namespace
 {

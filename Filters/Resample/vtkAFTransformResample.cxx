@@ -22,12 +22,7 @@
 
 vtkStandardNewMacro(vtkAFTransformResample);
 
-vtkTypeBool vtkAFTransformResample::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFTransformResample);
 
 namespace
 {

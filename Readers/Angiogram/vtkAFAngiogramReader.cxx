@@ -36,12 +36,7 @@
 
 vtkStandardNewMacro(vtkAFAngiogramReader);
 
-vtkTypeBool vtkAFAngiogramReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFAngiogramReader);
 
 namespace
 {

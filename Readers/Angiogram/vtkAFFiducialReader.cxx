@@ -18,12 +18,7 @@
 
 vtkStandardNewMacro(vtkAFFiducialReader);
 
-vtkTypeBool vtkAFFiducialReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFFiducialReader);
 
 vtkAFFiducialReader::vtkAFFiducialReader()
 {

@@ -26,12 +26,7 @@
 
 vtkStandardNewMacro(vtkAFDICOMArchive);
 
-vtkTypeBool vtkAFDICOMArchive::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFDICOMArchive);
 
 namespace
 {

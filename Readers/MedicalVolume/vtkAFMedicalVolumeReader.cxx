@@ -24,12 +24,7 @@
 
 vtkStandardNewMacro(vtkAFMedicalVolumeReader);
 
-vtkTypeBool vtkAFMedicalVolumeReader::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
-                                    vtkInformationVector* outputs)
-{
-  return afvtk::ProcessRequest(this, request, inputs, outputs,
-                               [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+vtkAFProcessRequestMacro(vtkAFMedicalVolumeReader);
 
 struct vtkAFMedicalVolumeReader::Internals
 {
