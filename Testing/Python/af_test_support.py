@@ -88,6 +88,59 @@ def made_with_messages(create, **properties):
     return made[0], servermanager.Fetch(made[0]), messages
 
 
+def output_digest(proxy):
+    """Every point array's values and the grid of a source's output, as one hash: equal digests
+    are identical outputs."""
+    import hashlib
+    import numpy as np
+    from paraview import servermanager
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    data = servermanager.Fetch(proxy)
+    h = hashlib.sha256(repr((data.GetDimensions(), data.GetSpacing())).encode())
+    for i in range(data.GetPointData().GetNumberOfArrays()):
+        array = data.GetPointData().GetArray(i)
+        h.update(array.GetName().encode())
+        h.update(np.ascontiguousarray(vtk_to_numpy(array)).tobytes())
+    return h.hexdigest()
+
+
+def write_series_and_angiogram(folder, seed, volume_shape, angiogram_shape):
+    """A random axial CT series (volume_shape: slices, rows, columns; 2 mm slices, 0.9 x 0.8 mm
+    pixels) and a random greyscale PNG angiogram with its sidecar, in `folder`, for File > Open.
+    Returns (the series' first file, the PNG's path)."""
+    import numpy as np
+    from af_dicom_writer import write_series
+    from af_image_writer import write_angiogram_png
+    rng = np.random.default_rng(seed)
+    slices = volume_shape[0]
+    series = write_series(os.path.join(folder, "ct"), rng.normal(40.0, 20.0, size=volume_shape), [1, 0, 0],
+                          [0, 1, 0], [[0.0, 0.0, 2.0 * k] for k in range(slices)], (0.9, 0.8))
+    png = os.path.join(folder, "angio.png")
+    write_angiogram_png(png, rng.integers(0, 255, angiogram_shape).astype(np.uint8))
+    return series[0], png
+
+
+def open_as_file_open(files):
+    """Open each (name, path) of `files` as the GUI's File > Open does: the reader its reader factory
+    chooses, made, initialised and registered under `name` by ParaView's pipeline controller, and
+    updated. Returns ({name: the reader's Python proxy}, the controller)."""
+    from paraview import servermanager
+    factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()
+    factory.UpdateAvailableReaders()
+    controller = servermanager.vtkSMParaViewPipelineControllerWithRendering()
+    made = {}
+    for name, path in files:
+        factory.CanReadFile(path, servermanager.ActiveConnection.Session)
+        proxy = servermanager.ProxyManager().NewProxy(factory.GetReaderGroup(), factory.GetReaderName())
+        controller.PreInitializeProxy(proxy)
+        proxy.GetProperty("FileName").SetElement(0, path)
+        controller.PostInitializeProxy(proxy)
+        controller.RegisterPipelineProxy(proxy, name)
+        made[name] = servermanager._getPyProxy(proxy)
+        made[name].UpdatePipeline()
+    return made, controller
+
+
 def undocumented_properties(proxies):
     """The names of the properties a user sees (panel visibility not "never") that have no
     documentation for the GUI, over all `proxies`."""

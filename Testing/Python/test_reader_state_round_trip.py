@@ -6,7 +6,6 @@ named MedicalVolumeReader and AngiogramReader, loads with identical outputs too.
 
 Run as: test_reader_state_round_trip.py --plugin P (it runs itself again, as a fresh process, to
 load each state)."""
-import hashlib
 import json
 import os
 import shutil
@@ -14,12 +13,9 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from af_dicom_writer import write_series
-from af_image_writer import write_angiogram_png
-from af_test_support import Checks, load_plugin
+from af_test_support import (Checks, load_plugin, open_as_file_open, output_digest,
+                             write_series_and_angiogram)
 
 from paraview import servermanager
 from paraview.simple import *
@@ -28,15 +24,7 @@ plugin = sys.argv[sys.argv.index("--plugin") + 1]
 load_plugin(plugin, globals())
 
 
-def digest(proxy):
-    """Every point array's values and the grid of a source's output, as one hash."""
-    data = servermanager.Fetch(proxy)
-    h = hashlib.sha256(repr((data.GetDimensions(), data.GetSpacing())).encode())
-    for i in range(data.GetPointData().GetNumberOfArrays()):
-        array = data.GetPointData().GetArray(i)
-        h.update(array.GetName().encode())
-        h.update(np.ascontiguousarray(vtk_to_numpy(array)).tobytes())
-    return h.hexdigest()
+digest = output_digest
 
 
 if "--load" in sys.argv:
@@ -53,26 +41,10 @@ if "--load" in sys.argv:
 
 checks = Checks()
 work = tempfile.mkdtemp(prefix="af_state_")
-rng = np.random.default_rng(4)
-series = write_series(os.path.join(work, "ct"), rng.normal(40.0, 20.0, size=(6, 20, 16)), [1, 0, 0], [0, 1, 0],
-                      [[0.0, 0.0, 2.0 * k] for k in range(6)], (0.9, 0.8))
-png = os.path.join(work, "angio.png")
-write_angiogram_png(png, rng.integers(0, 255, (30, 40)).astype(np.uint8))
+ct, png = write_series_and_angiogram(work, 4, (6, 20, 16), (30, 40))
 
 # The readers File > Open makes (its reader factory's choice), registered as the GUI registers them.
-factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()
-factory.UpdateAvailableReaders()
-controller = servermanager.vtkSMParaViewPipelineControllerWithRendering()
-made = {}
-for name, path, prop in (("ct", series[0], "FileName"), ("angiogram", png, "FileName")):
-    factory.CanReadFile(path, servermanager.ActiveConnection.Session)
-    proxy = servermanager.ProxyManager().NewProxy(factory.GetReaderGroup(), factory.GetReaderName())
-    controller.PreInitializeProxy(proxy)
-    proxy.GetProperty(prop).SetElement(0, path)
-    controller.PostInitializeProxy(proxy)
-    controller.RegisterPipelineProxy(proxy, name)
-    made[name] = servermanager._getPyProxy(proxy)
-    made[name].UpdatePipeline()
+made, controller = open_as_file_open((("ct", ct), ("angiogram", png)))
 render_view = CreateRenderView()
 shown = controller.ShowInPreferredView(made["angiogram"].SMProxy, 0, render_view.SMProxy)
 expected = {name: [proxy.GetXMLName(), digest(proxy)] for name, proxy in made.items()}

@@ -6,7 +6,6 @@ pvpython with the plugin loaded, makes readers of the same label (Python's reade
 the File > Open proxies) whose every output array equals the original's.
 
 Run as: test_reader_trace_round_trip.py --plugin P (it runs the trace itself in a fresh pvpython)."""
-import hashlib
 import json
 import os
 import shutil
@@ -14,12 +13,9 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
 
-from af_dicom_writer import write_series
-from af_image_writer import write_angiogram_png
-from af_test_support import Checks, load_plugin, parse_args
+from af_test_support import (Checks, load_plugin, open_as_file_open, output_digest, parse_args,
+                             write_series_and_angiogram)
 
 from paraview import servermanager, smtrace
 from paraview.simple import *
@@ -28,46 +24,14 @@ args = parse_args()
 load_plugin(args.plugin, globals())
 checks = Checks()
 
-DIGEST = '''
-import hashlib
-import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from paraview import servermanager
-
-
-def digest(proxy):
-    data = servermanager.Fetch(proxy)
-    h = hashlib.sha256(repr((data.GetDimensions(), data.GetSpacing())).encode())
-    for i in range(data.GetPointData().GetNumberOfArrays()):
-        array = data.GetPointData().GetArray(i)
-        h.update(array.GetName().encode())
-        h.update(np.ascontiguousarray(vtk_to_numpy(array)).tobytes())
-    return h.hexdigest()
-'''
-exec(DIGEST)
+digest = output_digest
 
 work = tempfile.mkdtemp(prefix="af_trace_")
-rng = np.random.default_rng(8)
-series = write_series(os.path.join(work, "ct"), rng.normal(40.0, 20.0, size=(5, 18, 14)), [1, 0, 0], [0, 1, 0],
-                      [[0.0, 0.0, 2.0 * k] for k in range(5)], (0.9, 0.8))
-png = os.path.join(work, "angio.png")
-write_angiogram_png(png, rng.integers(0, 255, (24, 32)).astype(np.uint8))
+ct, png = write_series_and_angiogram(work, 8, (5, 18, 14), (24, 32))
 
-factory = servermanager.vtkSMProxyManager.GetProxyManager().GetReaderFactory()
-factory.UpdateAvailableReaders()
-controller = servermanager.vtkSMParaViewPipelineControllerWithRendering()
 render_view = CreateRenderView()
 smtrace.start_trace()
-made = {}
-for name, path in (("ct", series[0]), ("angiogram", png)):
-    factory.CanReadFile(path, servermanager.ActiveConnection.Session)
-    proxy = servermanager.ProxyManager().NewProxy(factory.GetReaderGroup(), factory.GetReaderName())
-    controller.PreInitializeProxy(proxy)
-    proxy.GetProperty("FileName").SetElement(0, path)
-    controller.PostInitializeProxy(proxy)
-    controller.RegisterPipelineProxy(proxy, name)
-    made[name] = servermanager._getPyProxy(proxy)
-    made[name].UpdatePipeline()
+made, controller = open_as_file_open((("ct", ct), ("angiogram", png)))
 controller.ShowInPreferredView(made["angiogram"].SMProxy, 0, render_view.SMProxy)
 trace = smtrace.stop_trace()
 expected = {name: [proxy.GetXMLName(), proxy.GetXMLLabel(), digest(proxy)] for name, proxy in made.items()}
@@ -81,7 +45,8 @@ with open(replay, "w") as f:
     f.write("from paraview.simple import *\n")
     f.write("LoadPlugin(%r, remote=False, ns=globals())\n" % args.plugin)
     f.write(trace + "\n")
-    f.write(DIGEST)
+    f.write("import sys\nsys.path.insert(0, %r)\n" % os.path.dirname(os.path.abspath(__file__)))
+    f.write("from af_test_support import output_digest as digest\n")
     f.write("import json\nreport = {}\n")
     f.write("for (name, _), proxy in GetSources().items():\n"
             "    report[name] = [proxy.GetXMLName(), proxy.GetXMLLabel(), digest(proxy)]\n")
