@@ -1,6 +1,7 @@
 #include "vtkAFPipelineKeys.h"
 
 #include <vtkAlgorithm.h>
+#include <vtkDataObject.h>
 #include <vtkExecutive.h>
 #include <vtkInformation.h>
 #include <vtkInformationDoubleVectorKey.h>
@@ -8,6 +9,8 @@
 #include <vtkInformationIntegerKey.h>
 #include <vtkInformationStringKey.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <vector>
 
 namespace
 {
@@ -59,17 +62,22 @@ vtkInformationIntegerKey* vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE()
   return WholeOnFirstPiece;
 }
 
-vtkInformation* vtkAFPipelineKeys::Announcing(vtkInformation* info, vtkInformationKey* key)
+namespace
 {
-  vtkInformation* at = info;
-  for (int hop = 0; at && hop < 4; ++hop)
+vtkAlgorithm* ProducerOf(vtkInformation* info)
+{
+  vtkExecutive* executive = vtkExecutive::PRODUCER()->GetExecutive(info);
+  return executive ? executive->GetAlgorithm() : nullptr;
+}
+
+/// `info`, then, past each vtkPVPostFilter ParaView puts after a source, that filter's input's.
+std::vector<vtkInformation*> PastPostFilters(vtkInformation* info)
+{
+  std::vector<vtkInformation*> chain;
+  for (vtkInformation* at = info; at && chain.size() < 4;)
   {
-    if (at->Has(key))
-    {
-      return at;
-    }
-    vtkExecutive* executive = vtkExecutive::PRODUCER()->GetExecutive(at);
-    vtkAlgorithm* producer = executive ? executive->GetAlgorithm() : nullptr;
+    chain.push_back(at);
+    vtkAlgorithm* producer = ProducerOf(at);
     if (!producer || !producer->IsA("vtkPVPostFilter") ||
         producer->GetNumberOfInputConnections(0) < 1)
     {
@@ -77,7 +85,33 @@ vtkInformation* vtkAFPipelineKeys::Announcing(vtkInformation* info, vtkInformati
     }
     at = producer->GetInputInformation(0, 0);
   }
+  return chain;
+}
+} // namespace
+
+vtkInformation* vtkAFPipelineKeys::Announcing(vtkInformation* info, vtkInformationKey* key)
+{
+  for (vtkInformation* at : PastPostFilters(info))
+  {
+    if (at->Has(key))
+    {
+      return at;
+    }
+  }
   return info;
+}
+
+vtkDataObject* vtkAFPipelineKeys::HeldData(vtkInformation* info)
+{
+  for (vtkInformation* at : PastPostFilters(info))
+  {
+    vtkAlgorithm* producer = ProducerOf(at);
+    if (producer && producer->IsA("vtkTrivialProducer"))
+    {
+      return at->Get(vtkDataObject::DATA_OBJECT());
+    }
+  }
+  return nullptr;
 }
 
 void vtkAFPipelineKeys::AnnounceProjection(vtkInformation* info, const af::Mat34& P)

@@ -28,6 +28,7 @@
 
 #include "afProjection.h"
 
+class vtkDataObject;
 class vtkInformation;
 class vtkInformationKey;
 class vtkInformationDoubleVectorKey;
@@ -49,6 +50,14 @@ public:
   /// source's outputs; it passes the data and VTK's own keys on unchanged, but not these keys.
   /// `info` when neither has the key.
   static vtkInformation* Announcing(vtkInformation* info, vtkInformationKey* key);
+
+  /// The data arriving on `info` (an input's) when it is held by a trivial producer
+  /// (vtkTrivialProducer, ParaView's vtkPVTrivialProducer), looking past vtkPVPostFilter as
+  /// Announcing does; nullptr otherwise. Such a producer's output is the data it was given: it is
+  /// its own announcement, read without executing anything (VTK's trivial producer announces an
+  /// image's extent from it the same way). A camera table made in Python, or the representation's
+  /// view camera, reaches Perspective Pyramid so.
+  static vtkDataObject* HeldData(vtkInformation* info);
 
   /// Announce a camera on an output's information (PROJECTION_MATRIX).
   static void AnnounceProjection(vtkInformation* info, const af::Mat34& P);

@@ -91,8 +91,15 @@ AnnouncedInput ReadAnnouncedInputs(vtkInformationVector** inputs, const int imag
     return AnnouncedInput::Nothing; // an empty volume: RequestData reports it
   }
   // The camera: its announced P (the phantom's angiograms), and the image's size from its extent
-  // unless ImageSize is set. A camera fitted to data (Angiogram Camera's table) announces none.
+  // unless ImageSize is set; or a camera held as data by a trivial producer (a table made in
+  // Python, the representation's view camera), which is its own announcement. A camera fitted to
+  // data (Angiogram Camera's table) announces none.
   size[0] = size[1] = 0;
+  if (vtkDataObject* held = vtkAFPipelineKeys::HeldData(camera))
+  {
+    return ReadCamera(held, imageSize, P, size).empty() ? AnnouncedInput::All
+                                                        : AnnouncedInput::Nothing;
+  }
   if (!vtkAFPipelineKeys::AnnouncedProjection(camera, P))
   {
     return AnnouncedInput::OnlyWithData;
@@ -119,7 +126,7 @@ bool ReadUpstreamData(vtkAlgorithm* pyramid, const int imageSize[2], af::GridGeo
   // What cannot be announced before the data exists: a volume whose geometry follows a fit to its
   // own data (Frame Localization's rewritten geometry: frameFromScanner is fitted in its
   // RequestData), and a camera whose P follows a fit to data (Angiogram Camera fits P to the
-  // markers found in the angiogram) or is only held as data (a table in a TrivialProducer). The
+  // markers found in the angiogram). The
   // pyramid's extent is a function of both, so for these inputs the only exact announcement is
   // the one made from their data: bring them up to date here. This is the one place where a
   // filter updates its upstream pipeline from RequestInformation; it ends when every such

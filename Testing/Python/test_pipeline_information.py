@@ -3,8 +3,9 @@
 inputs announce their geometry (the volume resampled to frame axes, the phantom's angiogram as the
 camera) learns its extent without running them.
 
-Frame Localization's rewritten geometry follows the frameFromScanner fitted to the data: it announces
-the extent only, and the pyramid downstream of it learns its extent from the data (see
+A camera held as data by a trivial producer (a table made in Python) is its own announcement. Frame
+Localization's rewritten geometry follows the frameFromScanner fitted to the data: it announces the
+extent only, and the pyramid downstream of it learns its extent from the data (see
 vtkAFPerspectivePyramid.cxx, ReadUpstreamData)."""
 import numpy as np
 from vtkmodules.vtkCommonCore import vtkCommand
@@ -111,13 +112,26 @@ for step in (1, 2):
                   "works: %d executions)" % (step, executions.count))
     Delete(pyramid)
 
-# On the rewritten geometry, and with a camera held as data, the extent comes from the inputs'
-# data: still what RequestData makes.
+# A camera held as data by a trivial producer (a table made in Python; the representation gives its
+# view camera so) is its own announcement: planning from it runs nothing upstream either.
+P = field_matrix(servermanager.Fetch(phantom, idx=1).GetFieldData(), "ProjectionMatrix", 3, 4)
+table = source_of(camera_table(P))
+fresh = phantom_ct()
+frame_axes = FrameLocalization(Input=fresh, OutputGeometry="Resample To Frame Axes")
+executions = Executions(fresh, frame_axes)
+pyramid = PerspectivePyramid(Input=resampled, Camera=table)
+pyramid.GetClientSideObject().SetInputConnection(0, frame_axes.GetClientSideObject().GetOutputPort(0))
+told = announced(pyramid)
+checks.expect(executions.count == 0 and told[0] is not None,
+              "a camera table: the pyramid announces its extent and runs nothing upstream (%d executions)"
+              % executions.count)
+same_geometry(pyramid, "Perspective Pyramid with a camera table")
+Delete(pyramid)
+
+# On the rewritten geometry (a fit) the extent comes from the inputs' data: still what RequestData
+# makes.
 angiogram = OutputPort(phantom, 1)
 same_geometry(PerspectivePyramid(Input=rewritten, Camera=angiogram), "Perspective Pyramid on rewritten geometry")
-P = field_matrix(servermanager.Fetch(phantom, idx=1).GetFieldData(), "ProjectionMatrix", 3, 4)
-same_geometry(PerspectivePyramid(Input=resampled, Camera=source_of(camera_table(P))),
-              "Perspective Pyramid with a camera table")
 same_geometry(PerspectivePyramid(Input=resampled, Camera=angiogram, ImageSize=[600, 560]),
               "Perspective Pyramid with ImageSize set")
 
