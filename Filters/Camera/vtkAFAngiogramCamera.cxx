@@ -43,6 +43,307 @@ af::Vec3 BackProject(const af::Mat34& P, double u, double v, double depth)
   const af::Vec3 rhs = depth * af::Vec3(u, v, 1.0) - P.col(3);
   return P.leftCols<3>().lu().solve(rhs);
 }
+
+constexpr const char* Label = "Angiogram Camera";
+
+/// The markers paired by label: frame positions X and pixels x, in the same order.
+struct Markers
+{
+  std::vector<std::string> Labels;
+  std::vector<af::Vec3> X;
+  std::vector<af::Vec2> x;
+  std::vector<std::string> Unmatched; ///< image markers with no frame position
+};
+
+/// Pair the 3D markers (frame mm) and the 2D markers (pixels) by label; "" or what to fix.
+std::string PairMarkers(vtkPointSet* frameMarkers, vtkPointSet* imageMarkers, Markers& m)
+{
+  std::map<std::string, af::Vec3> frame, image;
+  std::string error = afvtk::ReadLabelledPoints(frameMarkers, "3D marker", frame);
+  if (error.empty())
+  {
+    error = afvtk::ReadLabelledPoints(imageMarkers, "2D marker", image);
+  }
+  if (!error.empty())
+  {
+    return error;
+  }
+  for (const auto& [label, pixel] : image)
+  {
+    const auto partner = frame.find(label);
+    if (partner == frame.end())
+    {
+      m.Unmatched.push_back(label);
+      continue;
+    }
+    m.Labels.push_back(label);
+    m.X.push_back(partner->second);
+    m.x.emplace_back(pixel.x(), pixel.y());
+  }
+  return "";
+}
+
+/// What the angiogram (or the properties that override it) says of the camera: the image size,
+/// the pixel spacing and the source-to-detector distance.
+struct Detector
+{
+  int Size[2] = { 0, 0 };       ///< 0 0: unknown
+  std::vector<double> Spacing;  ///< mm, from the field data
+  double PixelMm = 0.0;         ///< PixelSpacing, else the field data's; 0: unknown
+  std::vector<double> Distance; ///< SourceToDetectorDistance, mm
+  std::vector<double> Piercing; ///< PiercingPoint, px
+};
+
+/// A standard deviation from a variance (0 for a negative one, rounding's).
+double Deviation(double variance)
+{
+  return std::sqrt(std::max(0.0, variance));
+}
+
+/// The detector from the angiogram and the properties that override it (ImageSize, PixelSpacing);
+/// "" or what to fix. `warning` says when ImageSize overrides the angiogram's size.
+std::string ReadDetector(vtkImageData* angiogram, const int imageSize[2], double pixelSpacing,
+                         Detector& d, std::string& warning)
+{
+  int dims[3] = { 0, 0, 0 };
+  if (angiogram)
+  {
+    angiogram->GetDimensions(dims);
+  }
+  d.Size[0] = dims[0];
+  d.Size[1] = dims[1];
+  if (imageSize[0] != 0 || imageSize[1] != 0)
+  {
+    if (imageSize[0] < 1 || imageSize[1] < 1)
+    {
+      return "ImageSize must be 0 0 (the angiogram's) or a positive width and height in pixels "
+             "(got " +
+        std::to_string(imageSize[0]) + " x " + std::to_string(imageSize[1]) + ")";
+    }
+    if (angiogram && (dims[0] != imageSize[0] || dims[1] != imageSize[1]))
+    {
+      warning = "ImageSize " + std::to_string(imageSize[0]) + " x " + std::to_string(imageSize[1]) +
+        " overrides the " + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) +
+        " angiogram";
+    }
+    d.Size[0] = imageSize[0];
+    d.Size[1] = imageSize[1];
+  }
+  d.Spacing = afvtk::FieldValues(angiogram, "ImagerPixelSpacing");
+  if (d.Spacing.empty())
+  {
+    d.Spacing = afvtk::FieldValues(angiogram, "PixelSpacing");
+  }
+  d.PixelMm = pixelSpacing > 0 ? pixelSpacing : d.Spacing.empty() ? 0.0 : d.Spacing[0];
+  d.Distance = afvtk::FieldValues(angiogram, "SourceToDetectorDistance");
+  d.Piercing = afvtk::FieldValues(angiogram, "PiercingPoint");
+  return "";
+}
+
+/// The intrinsics the fit may hold: the focal length (FocalLength, else the source-to-detector
+/// distance over the pixel spacing) and the piercing point (PiercingPoint when used, else the
+/// angiogram's, else the image's centre); both known or the fit finds them.
+void SetKnownIntrinsics(const Detector& d, double focalLength, bool usePiercingPoint,
+                        const double piercingPoint[2], af::CameraFitOptions& options)
+{
+  double f = focalLength;
+  if (!(f > 0) && !d.Distance.empty() && !d.Spacing.empty() && d.Spacing[0] > 0)
+  {
+    f = d.Distance[0] / d.Spacing[0];
+  }
+  double u0 = piercingPoint[0], v0 = piercingPoint[1];
+  if (!usePiercingPoint)
+  {
+    u0 = v0 = std::nan("");
+    if (d.Piercing.size() == 2)
+    {
+      u0 = d.Piercing[0];
+      v0 = d.Piercing[1];
+    }
+    else if (d.Size[0] > 0)
+    {
+      u0 = 0.5 * (d.Size[0] - 1);
+      v0 = 0.5 * (d.Size[1] - 1);
+    }
+  }
+  if (f > 0 && std::isfinite(u0) && std::isfinite(v0))
+  {
+    options.HasKnownIntrinsics = true;
+    const double fv = d.Spacing.size() == 2 && d.Spacing[1] > 0 && !(focalLength > 0)
+      ? d.Distance[0] / d.Spacing[1]
+      : f;
+    options.KnownK << f, 0.0, u0, 0.0, fv, v0, 0.0, 0.0, 1.0;
+  }
+}
+
+/// The camera's values, for the table and as field data: P first, the fit's quality, the
+/// decomposition, the ParaView view camera, and the image size when known.
+std::vector<Column> CameraColumns(const af::CameraFit& fit, std::size_t markers, const Detector& d,
+                                  const af::ViewCamera& view, int width, int height)
+{
+  const af::CameraDecomposition& cam = fit.Camera;
+  std::vector<double> matrix(12), rotation(9);
+  for (int i = 0; i < 12; ++i)
+  {
+    matrix[i] = fit.P(i / 4, i % 4);
+  }
+  for (int i = 0; i < 9; ++i)
+  {
+    rotation[i] = cam.R(i / 3, i % 3);
+  }
+  const double inliers =
+    static_cast<double>(std::count(fit.Inliers.begin(), fit.Inliers.end(), true));
+  const double focalMm =
+    d.PixelMm > 0 ? 0.5 * (std::abs(cam.Fu) + cam.Fv) * d.PixelMm : std::nan("");
+  std::vector<Column> columns = {
+    { af::field::ProjectionMatrix, matrix },
+    { "RMSResidual", { fit.RmsPx } },
+    { "Markers", { static_cast<double>(markers) } },
+    { "Inliers", { inliers } },
+    { "FocalLengthPixels", { std::abs(cam.Fu), cam.Fv } },
+    { "FocalDistance", { focalMm } },
+    { "PixelAspect", { cam.Fv / std::abs(cam.Fu) } },
+    { "Skew", { cam.Skew } },
+    { "PiercingPoint", { cam.U0, cam.V0 } },
+    { af::field::SourcePosition, { cam.Source.x(), cam.Source.y(), cam.Source.z() } },
+    { "Rotation", rotation },
+    { "SourceStd",
+      { Deviation(fit.SourceCovariance(0, 0)), Deviation(fit.SourceCovariance(1, 1)),
+        Deviation(fit.SourceCovariance(2, 2)) } },
+    { "PiercingStd",
+      { Deviation(fit.PiercingCovariance(0, 0)), Deviation(fit.PiercingCovariance(1, 1)) } },
+    { "PixelNoise", { fit.PixelNoise } },
+    { "ConditionNumber", { fit.ConditionNumber } },
+    { "Mirrored", { fit.Mirrored ? 1.0 : 0.0 } },
+    { "ViewPosition", { cam.Source.x(), cam.Source.y(), cam.Source.z() } },
+    { "ViewFocalPoint", { view.FocalPoint.x(), view.FocalPoint.y(), view.FocalPoint.z() } },
+    { "ViewUp", { view.ViewUp.x(), view.ViewUp.y(), view.ViewUp.z() } },
+    { "ViewAngle", { view.ViewAngle } },
+    { "WindowCenter", { view.WindowCenter[0], view.WindowCenter[1] } },
+  };
+  if (d.Size[0] > 0)
+  {
+    columns.push_back({ af::field::ImageSize, { double(width), double(height) } });
+  }
+  return columns;
+}
+
+/// Ports 1 and 2: the source, the frustum at the detector's distance (or a quarter beyond the
+/// markers) and every marker's ray, the camera's values as field data.
+void WriteGeometry(const af::CameraFit& fit, const Markers& m, int width, int height,
+                   double detector, vtkPolyData* geometry)
+{
+  const af::CameraDecomposition& cam = fit.Camera;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> lines, verts;
+  vtkNew<vtkStringArray> kind, rayLabel;
+  kind->SetName("Kind");
+  rayLabel->SetName("Label");
+  vtkNew<vtkDoubleArray> rayResidual;
+  rayResidual->SetName("Residual");
+  vtkNew<vtkIntArray> rayInlier;
+  rayInlier->SetName("Inlier");
+  const auto cell = [&](const char* what, const std::string& label, double residual, int inlier)
+  {
+    kind->InsertNextValue(what);
+    rayLabel->InsertNextValue(label);
+    rayResidual->InsertNextValue(residual);
+    rayInlier->InsertNextValue(inlier);
+  };
+  const vtkIdType source = points->InsertNextPoint(cam.Source.data());
+  verts->InsertNextCell(1, &source);
+  cell("Source", "", std::nan(""), 1);
+  const double corners[4][2] = {
+    { -0.5, -0.5 }, { width - 0.5, -0.5 }, { width - 0.5, height - 0.5 }, { -0.5, height - 0.5 }
+  };
+  vtkIdType cornerIds[5];
+  for (int c = 0; c < 4; ++c)
+  {
+    const af::Vec3 p = BackProject(fit.P, corners[c][0], corners[c][1], detector);
+    cornerIds[c] = points->InsertNextPoint(p.data());
+    const vtkIdType edge[2] = { source, cornerIds[c] };
+    lines->InsertNextCell(2, edge);
+  }
+  cornerIds[4] = cornerIds[0];
+  lines->InsertNextCell(5, cornerIds);
+  for (int c = 0; c < 5; ++c)
+  {
+    cell("Frustum", "", std::nan(""), 1);
+  }
+  for (std::size_t i = 0; i < m.X.size(); ++i)
+  {
+    // The ray of the marker's measured pixel, to the marker's depth and a little beyond.
+    const double d = 1.15 * af::ProjectiveDepth(fit.P, m.X[i]);
+    const af::Vec3 end = BackProject(fit.P, m.x[i].x(), m.x[i].y(), d);
+    const vtkIdType ray[2] = { source, points->InsertNextPoint(end.data()) };
+    lines->InsertNextCell(2, ray);
+    cell("Ray", m.Labels[i], fit.Residuals[i], fit.Inliers[i] ? 1 : 0);
+  }
+  geometry->SetPoints(points);
+  geometry->SetVerts(verts);
+  geometry->SetLines(lines);
+  for (vtkAbstractArray* a :
+       std::initializer_list<vtkAbstractArray*>{ kind, rayLabel, rayResidual, rayInlier })
+  {
+    geometry->GetCellData()->AddArray(a);
+  }
+}
+
+/// Port 2: every marker's measured and projected pixel, residual and inlier flag.
+void WriteResiduals(const af::CameraFit& fit, const Markers& m, vtkTable* residualTable)
+{
+  vtkNew<vtkStringArray> labelColumn;
+  labelColumn->SetName("Label");
+  vtkNew<vtkDoubleArray> measured, projected, residual;
+  measured->SetName("Measured");
+  measured->SetNumberOfComponents(2);
+  projected->SetName("Projected");
+  projected->SetNumberOfComponents(2);
+  residual->SetName("Residual");
+  vtkNew<vtkIntArray> inlier;
+  inlier->SetName("Inlier");
+  for (std::size_t i = 0; i < m.X.size(); ++i)
+  {
+    const af::Vec2 p = af::Project(fit.P, m.X[i]);
+    labelColumn->InsertNextValue(m.Labels[i]);
+    measured->InsertNextTuple2(m.x[i].x(), m.x[i].y());
+    projected->InsertNextTuple2(p.x(), p.y());
+    residual->InsertNextValue(fit.Residuals[i]);
+    inlier->InsertNextValue(fit.Inliers[i] ? 1 : 0);
+  }
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
+         labelColumn, measured, projected, residual, inlier })
+  {
+    residualTable->AddColumn(a);
+  }
+}
+
+/// The summary for the GUI (CameraInfo).
+std::string Summary(const af::CameraFit& fit, std::size_t markers, double pixelMm)
+{
+  const af::CameraDecomposition& cam = fit.Camera;
+  std::ostringstream info;
+  info.setf(std::ios::fixed);
+  info.precision(3);
+  info << af::CameraModelName(fit.Model) << " camera from " << markers << " markers ("
+       << std::count(fit.Inliers.begin(), fit.Inliers.end(), true) << " inliers): RMS " << fit.RmsPx
+       << " px\nsource (" << cam.Source.x() << ", " << cam.Source.y() << ", " << cam.Source.z()
+       << ") mm +- (" << Deviation(fit.SourceCovariance(0, 0)) << ", "
+       << Deviation(fit.SourceCovariance(1, 1)) << ", " << Deviation(fit.SourceCovariance(2, 2))
+       << "); piercing point (" << cam.U0 << ", " << cam.V0 << ") px; focal length "
+       << std::abs(cam.Fu) << " px";
+  if (pixelMm > 0)
+  {
+    info << " (" << 0.5 * (std::abs(cam.Fu) + cam.Fv) * pixelMm << " mm)";
+  }
+  info << "\n" << fit.Reason;
+  for (const std::string& w : fit.Warnings)
+  {
+    info << "\nwarning: " << w;
+  }
+  return info.str();
+}
 } // namespace
 
 vtkAFAngiogramCamera::vtkAFAngiogramCamera()
@@ -61,7 +362,8 @@ void vtkAFAngiogramCamera::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "PixelNoise: " << this->PixelNoise << " px\n"
      << indent << "FocalLength: " << this->FocalLength << " px\n"
      << indent << "UsePiercingPoint: " << this->UsePiercingPoint << "\n"
-     << indent << "PiercingPoint: " << this->PiercingPoint[0] << ", " << this->PiercingPoint[1] << "\n"
+     << indent << "PiercingPoint: " << this->PiercingPoint[0] << ", " << this->PiercingPoint[1]
+     << "\n"
      << indent << "PixelSpacing: " << this->PixelSpacing << " mm\n"
      << indent << "ImageSize: " << this->ImageSize[0] << " " << this->ImageSize[1] << "\n";
 }
@@ -92,191 +394,90 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   geometry->Initialize();
   residualTable->Initialize();
   this->CameraInfo.clear();
-  if (!(this->InlierThreshold > 0) || !(this->PixelNoise >= 0) || !std::isfinite(this->PixelNoise) ||
-      !(this->FocalLength >= 0) || !std::isfinite(this->FocalLength) || !(this->PixelSpacing >= 0) ||
+  if (!(this->InlierThreshold > 0) || !(this->PixelNoise >= 0) ||
+      !std::isfinite(this->PixelNoise) || !(this->FocalLength >= 0) ||
+      !std::isfinite(this->FocalLength) || !(this->PixelSpacing >= 0) ||
       !std::isfinite(this->PixelSpacing))
   {
-    vtkErrorMacro("Angiogram Camera: InlierThreshold must be positive; PixelNoise, FocalLength and "
-                  "PixelSpacing 0 (automatic) or positive.");
+    vtkAFErrorMacro(Label,
+                    "InlierThreshold must be positive; PixelNoise, FocalLength and "
+                    "PixelSpacing 0 (automatic) or positive");
     return 0;
   }
 
-  // Pair the markers by label.
-  std::map<std::string, af::Vec3> frame, image;
-  std::string error = afvtk::ReadLabelledPoints(vtkPointSet::GetData(inputs[0]), "3D marker", frame);
+  // Pair the markers by label; read the angiogram's size, pixel spacing, source-to-detector
+  // distance and piercing point.
+  Markers m;
+  Detector d;
+  std::string warning;
+  vtkImageData* angiogram = vtkImageData::GetData(inputs[2]);
+  std::string error =
+    PairMarkers(vtkPointSet::GetData(inputs[0]), vtkPointSet::GetData(inputs[1]), m);
   if (error.empty())
   {
-    error = afvtk::ReadLabelledPoints(vtkPointSet::GetData(inputs[1]), "2D marker", image);
+    error = ReadDetector(angiogram, this->ImageSize, this->PixelSpacing, d, warning);
   }
   if (!error.empty())
   {
-    vtkAFErrorMacro("Angiogram Camera", error);
+    vtkAFErrorMacro(Label, error);
     return 0;
   }
-  std::vector<std::string> labels, unmatched;
-  std::vector<af::Vec3> X;
-  std::vector<af::Vec2> x;
-  for (const auto& [label, pixel] : image)
-  {
-    const auto partner = frame.find(label);
-    if (partner == frame.end())
-    {
-      unmatched.push_back(label);
-      continue;
-    }
-    labels.push_back(label);
-    X.push_back(partner->second);
-    x.emplace_back(pixel.x(), pixel.y());
-  }
-  if (!unmatched.empty())
+  if (!m.Unmatched.empty())
   {
     std::string list;
-    for (const std::string& l : unmatched)
+    for (const std::string& l : m.Unmatched)
     {
       list += (list.empty() ? "'" : ", '") + l + "'";
     }
-    vtkWarningMacro("Angiogram Camera: image markers without a 3D position are left out: " << list << ".");
+    vtkAFWarningMacro(Label, "image markers without a 3D position are left out: " + list);
+  }
+  if (!warning.empty())
+  {
+    vtkAFWarningMacro(Label, warning);
   }
 
-  // Metadata of the angiogram: size, pixel spacing, source-to-detector distance, piercing point.
-  vtkImageData* angiogram = vtkImageData::GetData(inputs[2]);
-  int dims[3] = { 0, 0, 0 };
-  if (angiogram)
-  {
-    angiogram->GetDimensions(dims);
-  }
-  if (this->ImageSize[0] != 0 || this->ImageSize[1] != 0)
-  {
-    if (this->ImageSize[0] < 1 || this->ImageSize[1] < 1)
-    {
-      vtkErrorMacro("Angiogram Camera: ImageSize must be 0 0 (the angiogram's) or a positive width "
-                    "and height in pixels (got "
-                    << this->ImageSize[0] << " x " << this->ImageSize[1] << ").");
-      return 0;
-    }
-    if (angiogram && (dims[0] != this->ImageSize[0] || dims[1] != this->ImageSize[1]))
-    {
-      vtkWarningMacro("Angiogram Camera: ImageSize " << this->ImageSize[0] << " x "
-                                                     << this->ImageSize[1] << " overrides the "
-                                                     << dims[0] << " x " << dims[1]
-                                                     << " angiogram.");
-    }
-    dims[0] = this->ImageSize[0];
-    dims[1] = this->ImageSize[1];
-  }
-  std::vector<double> spacing = afvtk::FieldValues(angiogram, "ImagerPixelSpacing");
-  if (spacing.empty())
-  {
-    spacing = afvtk::FieldValues(angiogram, "PixelSpacing");
-  }
-  const double pixelMm = this->PixelSpacing > 0 ? this->PixelSpacing : spacing.empty() ? 0.0 : spacing[0];
-  const std::vector<double> sid = afvtk::FieldValues(angiogram, "SourceToDetectorDistance");
-  const std::vector<double> piercing = afvtk::FieldValues(angiogram, "PiercingPoint");
+  // Fit the camera.
   af::CameraFitOptions options;
   options.Model = static_cast<af::CameraModel>(this->CameraModel);
   options.Robust = this->Robust;
   options.InlierThreshold = this->InlierThreshold;
   options.PixelNoise = this->PixelNoise;
-  double f = this->FocalLength;
-  if (!(f > 0) && !sid.empty() && !spacing.empty() && spacing[0] > 0)
-  {
-    f = sid[0] / spacing[0];
-  }
-  double u0 = this->PiercingPoint[0], v0 = this->PiercingPoint[1];
-  if (!this->UsePiercingPoint)
-  {
-    u0 = v0 = std::nan("");
-    if (piercing.size() == 2)
-    {
-      u0 = piercing[0];
-      v0 = piercing[1];
-    }
-    else if (dims[0] > 0)
-    {
-      u0 = 0.5 * (dims[0] - 1);
-      v0 = 0.5 * (dims[1] - 1);
-    }
-  }
-  if (f > 0 && std::isfinite(u0) && std::isfinite(v0))
-  {
-    options.HasKnownIntrinsics = true;
-    const double fv = spacing.size() == 2 && spacing[1] > 0 && !(this->FocalLength > 0)
-      ? sid[0] / spacing[1]
-      : f;
-    options.KnownK << f, 0.0, u0, 0.0, fv, v0, 0.0, 0.0, 1.0;
-  }
-
+  SetKnownIntrinsics(d, this->FocalLength, this->UsePiercingPoint != 0, this->PiercingPoint,
+                     options);
   af::CameraFit fit;
-  if (!af::CalibrateCamera(X, x, options, fit, error))
+  if (!af::CalibrateCamera(m.X, m.x, options, fit, error))
   {
-    vtkAFErrorMacro("Angiogram Camera", error);
+    vtkAFErrorMacro(Label, error);
     return 0;
   }
   for (const std::string& w : fit.Warnings)
   {
-    vtkAFWarningMacro("Angiogram Camera", w);
+    vtkAFWarningMacro(Label, w);
   }
-  const af::CameraDecomposition& cam = fit.Camera;
 
   // A ParaView camera: at the source, looking along the optical axis, up = -v (row 0 on top),
   // its focal point at the markers' mean depth.
+  const af::CameraDecomposition& cam = fit.Camera;
   double depth = 0.0;
-  for (const af::Vec3& p : X)
+  for (const af::Vec3& p : m.X)
   {
-    depth += af::ProjectiveDepth(fit.P, p) / static_cast<double>(X.size());
+    depth += af::ProjectiveDepth(fit.P, p) / static_cast<double>(m.X.size());
   }
-  if (dims[0] == 0)
+  if (d.Size[0] == 0)
   {
-    vtkWarningMacro("Angiogram Camera: the image size is unknown (no angiogram on port 2, ImageSize "
-                    "0 0); the view camera and frustum take 2 u0 + 1 by 2 v0 + 1 pixels. Set "
-                    "ImageSize or connect the angiogram.");
+    vtkAFWarningMacro(Label,
+                      "the image size is unknown (no angiogram on port 2, ImageSize 0 0); "
+                      "the view camera and frustum take 2 u0 + 1 by 2 v0 + 1 pixels. Set "
+                      "ImageSize or connect the angiogram");
   }
-  const int width = dims[0] > 0 ? dims[0] : static_cast<int>(std::ceil(2 * std::abs(cam.U0) + 1));
-  const int height = dims[1] > 0 ? dims[1] : static_cast<int>(std::ceil(2 * cam.V0 + 1));
+  const int width =
+    d.Size[0] > 0 ? d.Size[0] : static_cast<int>(std::ceil(2 * std::abs(cam.U0) + 1));
+  const int height = d.Size[1] > 0 ? d.Size[1] : static_cast<int>(std::ceil(2 * cam.V0 + 1));
   const af::ViewCamera view = af::ViewOfDetector(cam, width, height, depth);
-  const af::Vec3& focal = view.FocalPoint;
-  const af::Vec3& up = view.ViewUp;
-  const double viewAngle = view.ViewAngle;
-  const double windowCenter[2] = { view.WindowCenter[0], view.WindowCenter[1] };
 
-  // The camera's values, for the table and as field data.
-  const auto sd = [](double variance) { return std::sqrt(std::max(0.0, variance)); };
-  std::vector<Column> columns = {
-    { "RMSResidual", { fit.RmsPx } },
-    { "Markers", { static_cast<double>(X.size()) } },
-    { "Inliers", { static_cast<double>(std::count(fit.Inliers.begin(), fit.Inliers.end(), true)) } },
-    { "FocalLengthPixels", { std::abs(cam.Fu), cam.Fv } },
-    { "FocalDistance", { pixelMm > 0 ? 0.5 * (std::abs(cam.Fu) + cam.Fv) * pixelMm : std::nan("") } },
-    { "PixelAspect", { cam.Fv / std::abs(cam.Fu) } },
-    { "Skew", { cam.Skew } },
-    { "PiercingPoint", { cam.U0, cam.V0 } },
-    { af::field::SourcePosition, { cam.Source.x(), cam.Source.y(), cam.Source.z() } },
-    { "Rotation", std::vector<double>(9) },
-    { "SourceStd", { sd(fit.SourceCovariance(0, 0)), sd(fit.SourceCovariance(1, 1)), sd(fit.SourceCovariance(2, 2)) } },
-    { "PiercingStd", { sd(fit.PiercingCovariance(0, 0)), sd(fit.PiercingCovariance(1, 1)) } },
-    { "PixelNoise", { fit.PixelNoise } },
-    { "ConditionNumber", { fit.ConditionNumber } },
-    { "Mirrored", { fit.Mirrored ? 1.0 : 0.0 } },
-    { "ViewPosition", { cam.Source.x(), cam.Source.y(), cam.Source.z() } },
-    { "ViewFocalPoint", { focal.x(), focal.y(), focal.z() } },
-    { "ViewUp", { up.x(), up.y(), up.z() } },
-    { "ViewAngle", { viewAngle } },
-    { "WindowCenter", { windowCenter[0], windowCenter[1] } },
-  };
-  for (int i = 0; i < 9; ++i)
-  {
-    columns[9].Values[i] = cam.R(i / 3, i % 3);
-  }
-  std::vector<double> matrix(12);
-  for (int i = 0; i < 12; ++i)
-  {
-    matrix[i] = fit.P(i / 4, i % 4);
-  }
-  columns.insert(columns.begin(), { af::field::ProjectionMatrix, matrix });
-  if (dims[0] > 0)
-  {
-    columns.push_back({ af::field::ImageSize, { double(width), double(height) } });
-  }
+  // Port 0: the table, one row; port 1: source, frustum and rays with the same values as field
+  // data; port 2: every marker's residual; the summary.
+  const std::vector<Column> columns = CameraColumns(fit, m.X.size(), d, view, width, height);
   std::string warnings;
   for (const std::string& w : fit.Warnings)
   {
@@ -287,8 +488,7 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
     { "ModelReason", fit.Reason },
     { "Warnings", warnings },
   };
-
-  // Port 0: the table, one row.
+  vtkFieldData* fd = geometry->GetFieldData();
   for (const Column& c : columns)
   {
     vtkNew<vtkDoubleArray> a;
@@ -296,6 +496,7 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
     a->SetNumberOfComponents(static_cast<int>(c.Values.size()));
     a->InsertNextTuple(c.Values.data());
     table->AddColumn(a);
+    afvtk::AddValues(fd, c.Name.c_str(), c.Values.data(), static_cast<int>(c.Values.size()));
   }
   for (const auto& s : strings)
   {
@@ -303,118 +504,11 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
     a->SetName(s.first);
     a->InsertNextValue(s.second);
     table->AddColumn(a);
-  }
-
-  // Port 1: source, frustum and rays, the values as field data.
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  vtkNew<vtkCellArray> lines, verts;
-  vtkNew<vtkStringArray> kind, rayLabel;
-  kind->SetName("Kind");
-  rayLabel->SetName("Label");
-  vtkNew<vtkDoubleArray> rayResidual;
-  rayResidual->SetName("Residual");
-  vtkNew<vtkIntArray> rayInlier;
-  rayInlier->SetName("Inlier");
-  const vtkIdType source = points->InsertNextPoint(cam.Source.data());
-  verts->InsertNextCell(1, &source);
-  kind->InsertNextValue("Source");
-  rayLabel->InsertNextValue("");
-  rayResidual->InsertNextValue(std::nan(""));
-  rayInlier->InsertNextValue(1);
-  const double detector = !sid.empty() && sid[0] > 0 ? sid[0] : 1.25 * depth;
-  const double corners[4][2] = { { -0.5, -0.5 }, { width - 0.5, -0.5 }, { width - 0.5, height - 0.5 },
-                                 { -0.5, height - 0.5 } };
-  vtkIdType cornerIds[5];
-  for (int c = 0; c < 4; ++c)
-  {
-    const af::Vec3 p = BackProject(fit.P, corners[c][0], corners[c][1], detector);
-    cornerIds[c] = points->InsertNextPoint(p.data());
-    const vtkIdType edge[2] = { source, cornerIds[c] };
-    lines->InsertNextCell(2, edge);
-  }
-  cornerIds[4] = cornerIds[0];
-  lines->InsertNextCell(5, cornerIds);
-  for (int c = 0; c < 5; ++c)
-  {
-    kind->InsertNextValue("Frustum");
-    rayLabel->InsertNextValue("");
-    rayResidual->InsertNextValue(std::nan(""));
-    rayInlier->InsertNextValue(1);
-  }
-  for (std::size_t i = 0; i < X.size(); ++i)
-  {
-    // The ray of the marker's measured pixel, to the marker's depth and a little beyond.
-    const double d = 1.15 * af::ProjectiveDepth(fit.P, X[i]);
-    const af::Vec3 end = BackProject(fit.P, x[i].x(), x[i].y(), d);
-    const vtkIdType ray[2] = { source, points->InsertNextPoint(end.data()) };
-    lines->InsertNextCell(2, ray);
-    kind->InsertNextValue("Ray");
-    rayLabel->InsertNextValue(labels[i]);
-    rayResidual->InsertNextValue(fit.Residuals[i]);
-    rayInlier->InsertNextValue(fit.Inliers[i] ? 1 : 0);
-  }
-  geometry->SetPoints(points);
-  geometry->SetVerts(verts);
-  geometry->SetLines(lines);
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{ kind, rayLabel, rayResidual, rayInlier })
-  {
-    geometry->GetCellData()->AddArray(a);
-  }
-  vtkFieldData* fd = geometry->GetFieldData();
-  for (const Column& c : columns)
-  {
-    afvtk::AddValues(fd, c.Name.c_str(), c.Values.data(), static_cast<int>(c.Values.size()));
-  }
-  for (const auto& s : strings)
-  {
     afvtk::AddString(fd, s.first, s.second);
   }
-
-  // Port 2: every marker's residual.
-  vtkNew<vtkStringArray> labelColumn;
-  labelColumn->SetName("Label");
-  vtkNew<vtkDoubleArray> measured, projected, residual;
-  measured->SetName("Measured");
-  measured->SetNumberOfComponents(2);
-  projected->SetName("Projected");
-  projected->SetNumberOfComponents(2);
-  residual->SetName("Residual");
-  vtkNew<vtkIntArray> inlier;
-  inlier->SetName("Inlier");
-  for (std::size_t i = 0; i < X.size(); ++i)
-  {
-    const af::Vec2 p = af::Project(fit.P, X[i]);
-    labelColumn->InsertNextValue(labels[i]);
-    measured->InsertNextTuple2(x[i].x(), x[i].y());
-    projected->InsertNextTuple2(p.x(), p.y());
-    residual->InsertNextValue(fit.Residuals[i]);
-    inlier->InsertNextValue(fit.Inliers[i] ? 1 : 0);
-  }
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{ labelColumn, measured, projected, residual, inlier })
-  {
-    residualTable->AddColumn(a);
-  }
-
-  // The summary.
-  std::ostringstream info;
-  info.setf(std::ios::fixed);
-  info.precision(3);
-  info << af::CameraModelName(fit.Model) << " camera from " << X.size() << " markers ("
-       << std::count(fit.Inliers.begin(), fit.Inliers.end(), true) << " inliers): RMS " << fit.RmsPx
-       << " px\nsource (" << cam.Source.x() << ", " << cam.Source.y() << ", " << cam.Source.z()
-       << ") mm +- (" << sd(fit.SourceCovariance(0, 0)) << ", " << sd(fit.SourceCovariance(1, 1)) << ", "
-       << sd(fit.SourceCovariance(2, 2)) << "); piercing point (" << cam.U0 << ", " << cam.V0
-       << ") px; focal length " << std::abs(cam.Fu) << " px";
-  if (pixelMm > 0)
-  {
-    info << " (" << 0.5 * (std::abs(cam.Fu) + cam.Fv) * pixelMm << " mm)";
-  }
-  info << "\n" << fit.Reason;
-  for (const std::string& w : fit.Warnings)
-  {
-    info << "\nwarning: " << w;
-  }
-  this->CameraInfo = info.str();
+  const double detector = !d.Distance.empty() && d.Distance[0] > 0 ? d.Distance[0] : 1.25 * depth;
+  WriteGeometry(fit, m, width, height, detector, geometry);
+  WriteResiduals(fit, m, residualTable);
+  this->CameraInfo = Summary(fit, m.X.size(), d.PixelMm);
   return 1;
 }
