@@ -161,8 +161,8 @@ std::string SetPelletScale(vtkImageData* image, const double diameters[2], doubl
 /// The orientation prior that breaks ties between symmetric labellings, and its name for the
 /// summary; "" or what to fix. `warning` says when the view convention does not apply.
 std::string ChooseOrientationPrior(int prior, bool mirroredImage, vtkImageData* image,
-                                const ViewPellets& vp, af::FiducialDetectionParams& params,
-                                std::string& name, std::string& warning)
+                                   const ViewPellets& vp, af::FiducialDetectionParams& params,
+                                   std::string& name, std::string& warning)
 {
   name = "none";
   if (prior == vtkAFAngiogramFiducialDetection::VIEW_CONVENTION)
@@ -449,8 +449,8 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
   ViewPellets vp;
   af::FiducialDetectionParams params;
   std::string scaleSource, priorName, priorWarning;
-  std::string problem = afvtk::ReadAngiogramPixels(
-    image, this->GetInputArrayToProcess(0, inputs), "Unsubtracted", pixels, dims[0], dims[1]);
+  std::string problem = afvtk::ReadAngiogramPixels(image, this->GetInputArrayToProcess(0, inputs),
+                                                   "Unsubtracted", pixels, dims[0], dims[1]);
   if (problem.empty())
   {
     problem = ReadViewPellets(image, this->FrameModel, this->FrameModelFile, this->View, vp);
@@ -467,7 +467,7 @@ int vtkAFAngiogramFiducialDetection::RequestData(vtkInformation*, vtkInformation
     params.Matching.HypothesisTolerance = std::max(5.0, 2.5 * this->MatchTolerance);
     params.Matching.MaximumCandidates = this->MaximumCandidates;
     problem = ChooseOrientationPrior(this->OrientationPrior, this->MirroredImage != 0, image, vp,
-                                  params, priorName, priorWarning);
+                                     params, priorName, priorWarning);
   }
   if (!problem.empty())
   {
