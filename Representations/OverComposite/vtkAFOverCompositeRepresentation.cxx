@@ -219,11 +219,29 @@ void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject* caller, unsigned
   // Every rank renders the view together. Where the first one holds all the data (AngioFusion's
   // results), it leads and the others follow its order, marching their share of the rays when it
   // marches.
-  const bool holds = this->FreeCameraVolume && this->FreeCameraView && this->GetVisibility();
+  const bool holds = this->FreeCameraPiece && this->FreeCameraView && this->GetVisibility();
+  this->FreeCameraVolume = holds ? this->FreeCameraPiece : nullptr;
   bool shared = false;
   this->Guarded([this, holds, &shared] { shared = this->Shared->Share(holds); });
+  if (shared && this->Shared->Split())
+  {
+    // ParaView split the volume between the ranks: its pieces are gathered onto the first rank,
+    // which leads the march as for a volume it holds whole; no rank draws its own piece.
+    vtkImageData* whole = nullptr;
+    this->Guarded([this, holds, &whole]
+                  { whole = this->Shared->GatherPieces(holds ? this->FreeCameraPiece : nullptr); });
+    if (this->Shared->Leads())
+    {
+      if (whole && this->DefaultMaps && whole->GetMTime() > this->DefaultRampsTime)
+      {
+        this->SetDefaultRamps(whole->GetPointData()->GetScalars()); // the whole volume's range
+      }
+      this->FreeCameraVolume = whole;
+    }
+  }
   if (shared && !this->Shared->Leads())
   {
+    this->ImageActor->SetVisibility(0); // the first rank draws the joined image
     this->Guarded([this] { this->Shared->Follow(*this->Marched); });
     return;
   }
@@ -268,6 +286,7 @@ bool vtkAFOverCompositeRepresentation::RemoveFromView(vtkView* view)
     renderView->GetRenderer()->RemoveObserver(this->RenderObserver);
   }
   this->FreeCameraVolume = nullptr;
+  this->FreeCameraPiece = nullptr;
   return this->Superclass::RemoveFromView(view);
 }
 
@@ -289,7 +308,15 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
       producer->GetProducer()->Update(producer->GetIndex());
       auto* data = vtkImageData::SafeDownCast(
         producer->GetProducer()->GetOutputDataObject(producer->GetIndex()));
-      this->FreeCameraVolume = nullptr;
+      this->FreeCameraPiece = nullptr;
+      // ParaView's interaction asks the window for frames at its interactive rate (VTK's
+      // interactor styles set the window's desired update rate while a button is held); a
+      // still render asks for far less than one frame a second. The view is kept also where
+      // this rank holds no piece of a volume split between the ranks: the first rank then draws
+      // the gathered volume.
+      this->FreeCameraView = view;
+      this->FreeCameraInteractive = inInfo->Has(vtkPVRenderView::USE_LOD()) ||
+        view->GetRenderWindow()->GetDesiredUpdateRate() >= 1.0;
       if (data && data->GetNumberOfPoints() > 0)
       {
         data = this->ChooseScalars(data);
@@ -304,15 +331,8 @@ int vtkAFOverCompositeRepresentation::ProcessViewRequest(vtkInformationRequestKe
       }
       else
       {
-        // ParaView's interaction asks the window for frames at its interactive rate (VTK's
-        // interactor styles set the window's desired update rate while a button is held); a
-        // still render asks for far less than one frame a second.
-        const bool interactive = inInfo->Has(vtkPVRenderView::USE_LOD()) ||
-          view->GetRenderWindow()->GetDesiredUpdateRate() >= 1.0;
         // Drawn when the render starts, in the camera being drawn.
-        this->FreeCameraVolume = data;
-        this->FreeCameraView = view;
-        this->FreeCameraInteractive = interactive;
+        this->FreeCameraPiece = data;
       }
     }
   }
@@ -382,23 +402,32 @@ vtkImageData* vtkAFOverCompositeRepresentation::ChooseScalars(vtkImageData* data
     this->ChoiceTime.Modified();
     if (this->DefaultMaps)
     {
-      // Black to white and transparent to opaque over the array's finite range (ParaView's own
-      // default opacity map for a volume; infinite voxels then take the ramps' ends).
-      double range[2];
-      scalars->GetFiniteRange(range, 0);
-      if (!(range[1] > range[0]))
-      {
-        range[1] = range[0] + 1.0;
-      }
-      this->DefaultColours->RemoveAllPoints();
-      this->DefaultColours->AddRGBPoint(range[0], 0.0, 0.0, 0.0);
-      this->DefaultColours->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
-      this->DefaultOpacity->RemoveAllPoints();
-      this->DefaultOpacity->AddPoint(range[0], 0.0);
-      this->DefaultOpacity->AddPoint(range[1], 1.0);
+      this->SetDefaultRamps(scalars);
     }
   }
   return this->Shown;
+}
+
+void vtkAFOverCompositeRepresentation::SetDefaultRamps(vtkDataArray* scalars)
+{
+  // Black to white and transparent to opaque over the array's finite range (ParaView's own
+  // default opacity map for a volume; infinite voxels then take the ramps' ends).
+  double range[2] = { 0.0, 1.0 };
+  if (scalars)
+  {
+    scalars->GetFiniteRange(range, 0);
+  }
+  if (!(range[1] > range[0]))
+  {
+    range[1] = range[0] + 1.0;
+  }
+  this->DefaultColours->RemoveAllPoints();
+  this->DefaultColours->AddRGBPoint(range[0], 0.0, 0.0, 0.0);
+  this->DefaultColours->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
+  this->DefaultOpacity->RemoveAllPoints();
+  this->DefaultOpacity->AddPoint(range[0], 0.0);
+  this->DefaultOpacity->AddPoint(range[1], 1.0);
+  this->DefaultRampsTime.Modified();
 }
 
 void vtkAFOverCompositeRepresentation::Guarded(const std::function<void()>& step)

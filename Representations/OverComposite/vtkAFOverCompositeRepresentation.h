@@ -207,6 +207,8 @@ private:
   /// and opacity ramps over their range (a warning says so, once). Null, with an error once, when
   /// the data has no point array.
   vtkImageData* ChooseScalars(vtkImageData* data);
+  /// The grey and opacity ramps over the finite range of `scalars` (the default maps).
+  void SetDefaultRamps(vtkDataArray* scalars);
   /// Run one compositing step with no exception let through to ParaView (whose session it would
   /// end): an allocation that failed, or any other exception, becomes an error and nothing is
   /// drawn.
@@ -275,9 +277,12 @@ private:
   vtkTimeStamp ChoiceTime;
   vtkNew<vtkColorTransferFunction> DefaultColours;
   vtkNew<vtkPiecewiseFunction> DefaultOpacity;
+  vtkTimeStamp DefaultRampsTime; // when the ramps were last set (from the data's range)
   std::string Notice; // the last warning or error ChooseScalars gave
   std::unique_ptr<afvtk::MarchedView> Marched;
-  vtkSmartPointer<vtkImageData> FreeCameraVolume; // what RenderStarted draws; null: nothing
+  vtkSmartPointer<vtkImageData> FreeCameraPiece;  // this rank's volume to draw; null: none
+  vtkSmartPointer<vtkImageData> FreeCameraVolume; // what RenderStarted draws (the piece, or the
+                                                  // pieces gathered); null: nothing
   vtkWeakPointer<vtkPVRenderView> FreeCameraView;
   bool FreeCameraInteractive = false;
   unsigned long RenderObserver = 0;

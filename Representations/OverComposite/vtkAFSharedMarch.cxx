@@ -6,6 +6,7 @@
 #include <vtkCommunicator.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
 #include <vtkMultiProcessController.h>
 #include <vtkMultiProcessStream.h>
 #include <vtkPointData.h>
@@ -13,6 +14,7 @@
 #include <vtkTimerLog.h>
 
 #include <algorithm>
+#include <array>
 #include <sstream>
 
 namespace afvtk
@@ -25,8 +27,9 @@ enum Kind
   March = 1
 };
 
-/// The tag of the segments' images sent between ranks.
+/// The tags of the segments' images sent between ranks, and of a split volume's pieces.
 constexpr int SegmentTag = 48713;
+constexpr int PieceTag = 48714;
 
 /// The settings a segment's march depends on, in the order's stream (Share and SpreadOntoPixels
 /// stay each rank's own).
@@ -171,8 +174,205 @@ bool SharedMarch::Share(bool holds)
   const int mine = !this->Leads() && holds ? 1 : 0;
   int others = 0;
   this->Controller->AllReduce(&mine, &others, 1, vtkCommunicator::SUM_OP);
-  this->Sharing = others == 0;
+  this->SplitVolume = others > 0;
+  this->Sharing = true;
   return this->Sharing;
+}
+
+vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
+{
+  // Gather only when some rank's piece changed since the last gather.
+  vtkDataArray* scalars = piece ? piece->GetPointData()->GetScalars() : nullptr;
+  const bool has = scalars && piece->GetNumberOfPoints() > 0;
+  const vtkMTimeType time = has ? std::max(piece->GetMTime(), scalars->GetMTime()) : 0;
+  const int changed = has != this->HadPiece || time != this->PieceTime ? 1 : 0;
+  this->HadPiece = has;
+  this->PieceTime = time;
+  int anyChanged = 0;
+  this->Controller->AllReduce(&changed, &anyChanged, 1, vtkCommunicator::MAX_OP);
+  if (!anyChanged)
+  {
+    return this->Leads() && this->WholeHeld ? this->Whole.GetPointer() : nullptr;
+  }
+  vtkTimerLog::MarkStartEvent("Over Composite: gather the volume's pieces");
+  // Each rank's piece: its extent, grid and array, then (where the first rank has room for the
+  // whole) its values as float.
+  vtkMultiProcessStream header;
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  int components = 0;
+  header << static_cast<int>(has);
+  if (has)
+  {
+    piece->GetExtent(extent);
+    components = scalars->GetNumberOfComponents();
+    const double* origin = piece->GetOrigin();
+    const double* spacing = piece->GetSpacing();
+    const double* direction = piece->GetDirectionMatrix()->GetData();
+    for (int i = 0; i < 6; ++i)
+    {
+      header << extent[i];
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      header << origin[i] << spacing[i];
+    }
+    for (int i = 0; i < 9; ++i)
+    {
+      header << direction[i];
+    }
+    header << components << std::string(scalars->GetName() ? scalars->GetName() : "");
+  }
+  std::vector<vtkMultiProcessStream> headers;
+  this->Controller->Gather(header, headers, 0);
+  int room = 1;
+  vtkSmartPointer<vtkFloatArray> values;
+  int whole[6] = { 0, -1, 0, -1, 0, -1 };
+  std::vector<std::array<int, 6>> extents(static_cast<std::size_t>(this->Ranks));
+  if (this->Leads())
+  {
+    this->Whole->Initialize();
+    this->WholeHeld = false;
+    bool first = true;
+    std::string name;
+    for (int r = 0; r < this->Ranks; ++r)
+    {
+      vtkMultiProcessStream& in = headers[static_cast<std::size_t>(r)];
+      int held = 0;
+      in >> held;
+      std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
+      e = { 0, -1, 0, -1, 0, -1 };
+      if (!held)
+      {
+        continue;
+      }
+      for (int& v : e)
+      {
+        in >> v;
+      }
+      double origin[3], spacing[3], direction[9];
+      for (int i = 0; i < 3; ++i)
+      {
+        in >> origin[i] >> spacing[i];
+      }
+      for (double& d : direction)
+      {
+        in >> d;
+      }
+      int c = 0;
+      std::string n;
+      in >> c >> n;
+      if (first)
+      {
+        // The pieces of one image share its grid: the first piece's.
+        this->Whole->SetOrigin(origin);
+        this->Whole->SetSpacing(spacing);
+        this->Whole->SetDirectionMatrix(direction);
+        components = c;
+        name = n;
+        std::copy(e.begin(), e.end(), whole);
+        first = false;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        whole[2 * a] = std::min(whole[2 * a], e[2 * a]);
+        whole[2 * a + 1] = std::max(whole[2 * a + 1], e[2 * a + 1]);
+      }
+      room = room && c == components;
+    }
+    const vtkIdType points = first ? 0
+                                   : static_cast<vtkIdType>(whole[1] - whole[0] + 1) *
+        (whole[3] - whole[2] + 1) * (whole[5] - whole[4] + 1);
+    if (points > 0 && room)
+    {
+      values = vtkSmartPointer<vtkFloatArray>::Take(
+        afvtk::NewLargeFloatArray(points * static_cast<vtkIdType>(components)));
+      room = values ? 1 : 0;
+      if (values)
+      {
+        values->SetNumberOfComponents(components);
+        values->SetNumberOfTuples(points);
+        values->SetName(name.c_str());
+      }
+    }
+    if (points > 0 && !room)
+    {
+      vtkGenericWarningMacro("Over Composite: the first rank could not make room for the "
+                             "volume's pieces gathered from every rank ("
+                             << ((4 * points * std::max(components, 1)) >> 20)
+                             << " MB as float), or they disagree; nothing is drawn.");
+    }
+    room = room && points > 0;
+  }
+  this->Controller->Broadcast(&room, 1, 0);
+  // The values, as float, to the first rank, which writes each piece into place.
+  vtkNew<vtkFloatArray> converted;
+  const float* mine = nullptr;
+  if (room && has)
+  {
+    if (auto* floats = vtkFloatArray::SafeDownCast(scalars))
+    {
+      mine = floats->GetPointer(0);
+    }
+    else
+    {
+      converted->DeepCopy(scalars);
+      mine = converted->GetPointer(0);
+    }
+  }
+  if (!room)
+  {
+    vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
+    return nullptr;
+  }
+  if (!this->Leads())
+  {
+    if (has)
+    {
+      this->Controller->Send(mine, static_cast<vtkIdType>(piece->GetNumberOfPoints()) * components,
+                             0, PieceTag);
+    }
+    vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
+    return nullptr;
+  }
+  std::vector<float> received;
+  const int wx = whole[1] - whole[0] + 1, wy = whole[3] - whole[2] + 1;
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    const std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
+    if (e[1] < e[0])
+    {
+      continue;
+    }
+    const int nx = e[1] - e[0] + 1, ny = e[3] - e[2] + 1, nz = e[5] - e[4] + 1;
+    const vtkIdType count = static_cast<vtkIdType>(nx) * ny * nz * components;
+    const float* from = mine;
+    if (r != 0)
+    {
+      received.resize(static_cast<std::size_t>(count));
+      this->Controller->Receive(received.data(), count, r, PieceTag);
+      from = received.data();
+    }
+    // Row by row into the whole extent (pieces that share points write the same values).
+    float* to = values->GetPointer(0);
+    for (int k = 0; k < nz; ++k)
+    {
+      for (int j = 0; j < ny; ++j)
+      {
+        const vtkIdType at =
+          ((static_cast<vtkIdType>(e[4] + k - whole[4]) * wy + (e[2] + j - whole[2])) * wx +
+           (e[0] - whole[0])) *
+          components;
+        std::copy(from + (static_cast<vtkIdType>(k) * ny + j) * nx * components,
+                  from + (static_cast<vtkIdType>(k) * ny + j + 1) * nx * components, to + at);
+      }
+    }
+  }
+  this->Whole->SetExtent(whole);
+  this->Whole->GetPointData()->SetScalars(values);
+  this->Whole->Modified();
+  this->WholeHeld = true;
+  vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
+  return this->Whole;
 }
 
 void SharedMarch::Lead(const af::Mat34& P, const MarchedView::Settings& settings)

@@ -8,15 +8,17 @@
  * segments start even; after each march the first rank moves their bounds towards equal samples
  * (af::BalanceSegments), so that an orbit's frames share the work evenly.
  *
- * AngioFusion's filters hold their results on the first rank (vtkAFPieces.h), so the first rank
- * leads: at the start of every render of the view (which every rank renders together) it sends
- * one order to the others, "nothing" or "march", with the camera, the settings, the transfer
- * table and, when it changed, the volume (its float samples and grid, once per volume). The
- * others march their segment of the same pyramid, planned from the same volume and camera, and
- * send it back. Each rank takes part in the same collectives in the same order, whatever its own
- * march gave: before a volume is sent every rank says whether it could make room for it (if one
- * could not, the first rank marches that view alone, and says so); a rank whose march failed
- * sends an empty segment and says so, and the first rank then draws nothing and reports it.
+ * AngioFusion's filters hold their results on the first rank (vtkAFPieces.h); a volume that
+ * ParaView split between the ranks (its pieces) is first gathered onto the first rank
+ * (GatherPieces). The first rank leads: at the start of every render of the view (which every rank
+ * renders together) it sends one order to the others, "nothing" or "march", with the camera, the
+ * settings, the transfer table and, when it changed, the volume (its float samples and grid, once
+ * per volume). The others march their segment of the same pyramid, planned from the same volume and
+ * camera, and send it back. Each rank takes part in the same collectives in the same order,
+ * whatever its own march gave: before a volume is sent every rank says whether it could make room
+ * for it (if one could not, the first rank marches that view alone, and says so); a rank whose
+ * march failed sends an empty segment and says so, and the first rank then draws nothing and
+ * reports it.
  */
 #pragma once
 
@@ -46,12 +48,23 @@ public:
   bool Leads() const { return this->Rank == 0; }
 
   /// At the start of every render, on every rank (a collective): whether this render's march is
-  /// shared, which it is when the ranks but the first hold no volume of their own (`holds`: this
-  /// rank holds one to draw). Data that ParaView itself split between the ranks (each rank a
-  /// piece) is drawn by each rank as before, and composited by ParaView.
+  /// shared, which it is on more than one rank (`holds`: this rank holds a volume to draw). When
+  /// ranks but the first hold one, ParaView split the volume between the ranks (its pieces: the
+  /// Wavelet, its XML readers, its image filters): Split() then says so, and the ranks gather
+  /// the pieces onto the first rank (GatherPieces) before it leads.
   bool Share(bool holds);
   /// What the last Share() said.
   bool Active() const { return this->Sharing; }
+  /// Whether the last Share() found the volume split between the ranks.
+  bool Split() const { return this->SplitVolume; }
+  /// Every rank, after a Share() that found the volume split (a collective): this rank's piece
+  /// (the chosen array as its active scalars; null when it holds none) gathered onto the first
+  /// rank as one volume, whenever any rank's piece changed (else the one gathered before). Returns
+  /// that volume on the first rank (null when no rank holds one, or there is no room for it; a
+  /// warning says which), null on the others. Over is not order-free: pieces drawn by their own
+  /// ranks and composited by ParaView would blend in no depth order, so each piece is marched
+  /// with the others' instead, by depth segments of the whole volume.
+  vtkImageData* GatherPieces(vtkImageData* piece);
 
   // The first rank, around each render: Lead() before it may march (the camera and settings the
   // order will carry), Finish() after it, which tells the others there is nothing to march when
@@ -92,6 +105,13 @@ private:
 
   // The other ranks: the volume as received.
   vtkNew<vtkImageData> Volume;
+  // A volume split between the ranks: whether it is; this rank's piece as last gathered; the
+  // whole volume, on the first rank.
+  bool SplitVolume = false;
+  bool HadPiece = false;
+  vtkMTimeType PieceTime = 0;
+  vtkNew<vtkImageData> Whole;
+  bool WholeHeld = false;
   std::vector<float> Joining, Behind; ///< a rank's joined segments, and the ones behind them
   af::SegmentBounds Segments;         ///< the order's (every rank), balanced by the first rank
   int MarchedRanks = 0;

@@ -3,7 +3,8 @@ phantom's CT localised, its angiogram's pellets found and its camera recovered, 
 that camera's pyramid and rendered (Colour Opacity and Additive); a gantry-tilted phantom corrected
 and made isotropic; a real MRI read and made isotropic; ParaView's own Wavelet (which splits by
 pieces) made isotropic; the localised CT shown as "Over Composite" (Colour Opacity, Shaded and
-Additive) and as ParaView's "Volume"; the Wavelet itself as "Over Composite".
+Additive) and as ParaView's "Volume"; the Wavelet itself (split between the ranks) as "Over
+Composite".
 
 Every output port of the first rank (where AngioFusion computes everything; pvbatch runs this
 script there) and the size of the second rank's (which must hold nothing) go into
@@ -165,14 +166,19 @@ for representation in ("Over Composite", "Volume"):
         display.CompositeMode = "Colour Opacity"
         view.CameraPosition = [420.0, -560.0, 300.0]
     Hide(localized, view)
-# ParaView's own Wavelet, which it splits between the ranks: each rank draws its piece, nothing
-# is shared (and nothing waits on a rank that holds data of its own).
+# ParaView's own Wavelet, which it splits between the ranks: the pieces are gathered onto the
+# first rank and the march shared as for a volume held whole (each rank drawing its own piece
+# would blend them in no depth order).
 pieces = Wavelet(WholeExtent=[-20, 20, -20, 20, -10, 10])
 display = Show(pieces, view)
 display.SetRepresentationType("Over Composite")
 ColorBy(display, ("POINTS", "RTData"))
+wavelet_lut = GetColorTransferFunction("RTData")
+wavelet_lut.RescaleTransferFunction(40.0, 280.0)
+GetOpacityTransferFunction("RTData").Points = [40.0, 0.0, 0.5, 0.0, 280.0, 0.6, 0.5, 0.0]
 view.CameraPosition = [90.0, -120.0, 60.0]
 Render(view)
+SaveScreenshot(os.path.join(args.output, "OverCompositeWavelet.png"), view, ImageResolution=[400, 400])
 march_of(display, "Wavelet")
 Hide(pieces, view)
 Delete(view)

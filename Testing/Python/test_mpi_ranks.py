@@ -4,9 +4,10 @@ that loaded the plugin at start-up, the client loading it too; with --server-ran
 2 MPI ranks that renders every image, each rank marching its depth segment of the views): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
 held by both would be drawn twice), and the screenshots of "Over Composite" (Colour Opacity,
-Shaded, Additive) and of ParaView's "Volume" identical within one grey level; on 2 ranks each
-"Over Composite" march shared by both (each a depth segment of every ray), and ParaView's own
-split Wavelet drawn piece by piece. Run under Xvfb."""
+Shaded, Additive; and of ParaView's own Wavelet, which it splits between the ranks) and of
+ParaView's "Volume" identical within one grey level; on 2 ranks each "Over Composite" march
+shared by both (each a depth segment of every ray), the split Wavelet's pieces gathered onto the
+first rank first. Run under Xvfb."""
 import argparse
 import json
 import os
@@ -182,8 +183,11 @@ for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive") if
     expect(abs(m2["LastMarchSamples"] - m1["LastLocalMarchSamples"]) <= 0.1 * m1["LastLocalMarchSamples"],
            "%s: the ranks' samples are the one process's, within the rays each segment ends on its own "
            "(%.3g against %.3g)" % (name, m2["LastMarchSamples"], m1["LastLocalMarchSamples"]))
-expect(args.client_server or march_two["Wavelet"]["LastMarchRanks"] == 0,
-       "ParaView's Wavelet, split between the ranks, is drawn piece by piece, not shared")
+# ParaView's Wavelet is split between the ranks: its pieces are gathered onto the first rank and
+# the march shared as for AngioFusion's results.
+expect(args.client_server or march_two["Wavelet"]["LastMarchRanks"] == 2,
+       "ParaView's Wavelet, split between the ranks, is gathered and its march shared by both ranks "
+       "(%d ranks)" % march_two["Wavelet"]["LastMarchRanks"])
 if args.client_server and args.server_ranks > 1:
     # The server's ranks drew every image: the first marched the rays of each "Over Composite"
     # view, every other rank its depth segment of them.
@@ -194,7 +198,7 @@ if args.client_server and args.server_ranks > 1:
     expect(all(log["segments"] >= 3 for log in logs[1:]) and len(logs) > 1,
            "every other server rank marched its depth segment of each: %s" % logs)
 
-for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive", "Volume"):
+for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive", "OverCompositeWavelet", "Volume"):
     x = np.asarray(Image.open(os.path.join(one, name + ".png")), dtype=np.int16)
     y = np.asarray(Image.open(os.path.join(two, name + ".png")), dtype=np.int16)
     d = np.abs(x - y).max(axis=-1) if x.shape == y.shape else np.full(x.shape[:2], 255)
