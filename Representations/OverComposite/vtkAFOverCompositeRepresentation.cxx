@@ -32,6 +32,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkShaderProperty.h>
 #include <vtkTable.h>
 #include <vtkTexture.h>
 #include <vtkTimerLog.h>
@@ -58,6 +59,14 @@ vtkAFOverCompositeRepresentation::vtkAFOverCompositeRepresentation()
   this->ImageActor->SetTexture(this->Texture);
   this->ImageActor->GetProperty()->LightingOff();
   this->ImageActor->SetVisibility(0);
+  if (this->Shared->Parallel())
+  {
+    // Where the image is drawn in the opaque pass (RenderStarted), its empty texels write no
+    // depth: what other ranks draw behind them stays visible.
+    this->ImageActor->GetShaderProperty()->AddFragmentShaderReplacement(
+      "//VTK::TCoord::Impl", true,
+      "//VTK::TCoord::Impl\n  if (gl_FragData[0].a <= 0.0) { discard; }\n", false);
+  }
   this->Warp->SetVolumeEdges(this->VolumeEdges);
 }
 
@@ -219,6 +228,13 @@ void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject* caller, unsigned
   // Every rank renders the view together. Where the first one holds all the data (AngioFusion's
   // results), it leads and the others follow its order, marching their share of the rays when it
   // marches.
+  // On several ranks ParaView composites the ranks' images by depth (IceT). A translucent image,
+  // held by the first rank only, keeps its depth through depth peeling; without peeling VTK's
+  // order-independent translucency writes none, and the image would be lost to the others'
+  // empty pixels: it is then drawn in the opaque pass, blended over what lies behind it.
+  auto* renderer = vtkRenderer::SafeDownCast(caller);
+  this->ImageActor->SetForceOpaque(
+    this->Shared->Parallel() && renderer && !renderer->GetUseDepthPeeling() ? 1 : 0);
   const bool holds = this->FreeCameraPiece && this->FreeCameraView && this->GetVisibility();
   this->FreeCameraVolume = holds ? this->FreeCameraPiece : nullptr;
   bool shared = false;
@@ -248,7 +264,6 @@ void vtkAFOverCompositeRepresentation::RenderStarted(vtkObject* caller, unsigned
   if (!this->FreeCameraVolume && this->CompositeDrawn && this->GetVisibility())
   {
     // In the camera being drawn (synchronised from the client by now).
-    auto* renderer = vtkRenderer::SafeDownCast(caller);
     this->PlaceComposite(renderer ? renderer->GetActiveCamera() : nullptr);
   }
   if (this->FreeCameraVolume && this->FreeCameraView && this->GetVisibility())

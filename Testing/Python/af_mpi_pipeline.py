@@ -154,6 +154,12 @@ for representation in ("Over Composite", "Volume"):
                    ImageResolution=[400, 400])
     if representation == "Over Composite":
         march_of(display, "OverComposite")
+        # Without depth peeling VTK's translucency writes no depth, by which ParaView composites
+        # the ranks' images: the first rank's image is then drawn in the opaque pass.
+        view.DepthPeeling = 0
+        Render(view)
+        SaveScreenshot(os.path.join(args.output, "OverCompositeNoPeeling.png"), view, ImageResolution=[400, 400])
+        view.DepthPeeling = 1
         # The other marched modes, in a second camera: on N ranks each rank marches a depth
         # segment of every ray.
         view.CameraPosition = [-500.0, -380.0, -260.0]

@@ -4,7 +4,8 @@ that loaded the plugin at start-up, the client loading it too; with --server-ran
 2 MPI ranks that renders every image, each rank marching its depth segment of the views): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
 held by both would be drawn twice), and the screenshots of "Over Composite" (Colour Opacity,
-Shaded, Additive; and of ParaView's own Wavelet, which it splits between the ranks) and of
+Shaded, Additive, Colour Opacity without depth peeling; and of ParaView's own Wavelet, which it
+splits between the ranks) and of
 ParaView's "Volume" identical within one grey level; on 2 ranks each "Over Composite" march
 shared by both (each a depth segment of every ray), the split Wavelet's pieces gathered onto the
 first rank first. Run under Xvfb."""
@@ -198,8 +199,17 @@ if args.client_server and args.server_ranks > 1:
     expect(all(log["segments"] >= 3 for log in logs[1:]) and len(logs) > 1,
            "every other server rank marched its depth segment of each: %s" % logs)
 
-for name in ("OverComposite", "OverCompositeShaded", "OverCompositeAdditive", "OverCompositeWavelet", "Volume"):
-    x = np.asarray(Image.open(os.path.join(one, name + ".png")), dtype=np.int16)
+# Without depth peeling: on several ranks the first rank's image is drawn in the opaque pass, an
+# exact over, compared with one process's peeled image (one process draws it with VTK's
+# order-independent translucency, itself within a few grey levels of exact). A pvserver on one
+# rank leaves the drawing to the client, whose translucency is VTK's: not compared.
+parallel = not args.client_server or args.server_ranks > 1
+names = ["OverComposite", "OverCompositeShaded", "OverCompositeAdditive", "OverCompositeWavelet", "Volume"]
+if parallel:
+    names.insert(1, "OverCompositeNoPeeling")
+for name in names:
+    reference = "OverComposite" if name == "OverCompositeNoPeeling" else name
+    x = np.asarray(Image.open(os.path.join(one, reference + ".png")), dtype=np.int16)
     y = np.asarray(Image.open(os.path.join(two, name + ".png")), dtype=np.int16)
     d = np.abs(x - y).max(axis=-1) if x.shape == y.shape else np.full(x.shape[:2], 255)
     lit = float(np.mean(x.max(axis=-1) > 40))
