@@ -14,7 +14,9 @@
  *
  * Each AngioFusion algorithm routes its requests through ProcessRequest (vtkAFAlgorithm does it
  * for its subclasses); its own RequestInformation, RequestUpdateExtent and RequestData see only
- * the first piece.
+ * the first piece. The one exception is the Medical Volume Reader, which reads the extent it is
+ * asked for (each rank its piece, for ParaView's filters); asked as here, the first rank gets the
+ * whole volume.
  *
  * @warning A point set or table input that a ParaView filter upstream splits between ranks
  * (ParaView's redistribution) reaches AngioFusion with its first piece only: give such inputs from

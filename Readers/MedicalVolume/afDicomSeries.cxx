@@ -80,11 +80,44 @@ bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volum
 }
 
 bool ReadDicomVoxels(DicomVolume& volume, std::string& error,
-                     const std::function<bool(double)>& progress)
+                     const std::function<bool(double)>& progress, int firstSlice, int slices)
 {
   const StackGeometry& g = volume.Geometry;
   const std::size_t frame = static_cast<std::size_t>(g.Dimensions[0]) * g.Dimensions[1];
-  volume.Voxels.assign(frame * g.Dimensions[2], 0.0f);
-  return ReadDicomPixels(g.Files, frame, volume.Voxels, error, progress);
+  if (slices < 0)
+  {
+    firstSlice = 0;
+    slices = g.Dimensions[2];
+  }
+  if (firstSlice < 0 || slices < 1 || firstSlice + slices > g.Dimensions[2])
+  {
+    error = "slices " + std::to_string(firstSlice) + ".." +
+      std::to_string(firstSlice + slices - 1) + " are outside the series' 0.." +
+      std::to_string(g.Dimensions[2] - 1);
+    return false;
+  }
+  if (volume.MultiFrame || g.Files.size() != static_cast<std::size_t>(g.Dimensions[2]))
+  {
+    // One file holds every frame: read it whole, keep the slab.
+    volume.Voxels.assign(frame * g.Dimensions[2], 0.0f);
+    if (!ReadDicomPixels(g.Files, frame, volume.Voxels, error, progress))
+    {
+      return false;
+    }
+    if (slices != g.Dimensions[2])
+    {
+      volume.Voxels.erase(volume.Voxels.begin() +
+                            static_cast<std::ptrdiff_t>(frame * (firstSlice + slices)),
+                          volume.Voxels.end());
+      volume.Voxels.erase(volume.Voxels.begin(),
+                          volume.Voxels.begin() + static_cast<std::ptrdiff_t>(frame * firstSlice));
+      volume.Voxels.shrink_to_fit();
+    }
+    return true;
+  }
+  const std::vector<std::string> files(g.Files.begin() + firstSlice,
+                                       g.Files.begin() + firstSlice + slices);
+  volume.Voxels.assign(frame * static_cast<std::size_t>(slices), 0.0f);
+  return ReadDicomPixels(files, frame, volume.Voxels, error, progress);
 }
 } // namespace af

@@ -23,7 +23,10 @@ struct DicomVolume
 bool ReadDicomGeometry(const std::vector<std::string>& files, DicomVolume& volume,
                        std::string& error);
 
-/// Decode the pixels of a series whose geometry ReadDicomGeometry computed.
+/// Decode the pixels of a series whose geometry ReadDicomGeometry computed: its slices
+/// [firstSlice, firstSlice + slices) into Voxels, all of them for slices < 0. Only those slices'
+/// files are read (a multi-frame file is read whole and its other frames dropped).
 bool ReadDicomVoxels(DicomVolume& volume, std::string& error,
-                     const std::function<bool(double)>& progress = {});
+                     const std::function<bool(double)>& progress = {}, int firstSlice = 0,
+                     int slices = -1);
 } // namespace af

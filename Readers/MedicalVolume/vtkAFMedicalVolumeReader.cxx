@@ -24,7 +24,15 @@
 
 vtkStandardNewMacro(vtkAFMedicalVolumeReader);
 
-vtkAFProcessRequestMacro(vtkAFMedicalVolumeReader);
+vtkTypeBool vtkAFMedicalVolumeReader::ProcessRequest(vtkInformation* request,
+                                                     vtkInformationVector** inputs,
+                                                     vtkInformationVector* outputs)
+{
+  // The reader reads the extent it is asked for (ParaView's pieces on MPI ranks), unlike
+  // AngioFusion's other algorithms (vtkAFPieces.h); no exception leaves it.
+  return afvtk::GuardRequest(
+    this, outputs, [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 struct vtkAFMedicalVolumeReader::Internals
 {
@@ -315,6 +323,8 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
     af::Degrees(std::atan2(in.Step.cross(in.Normal).norm(), std::abs(in.Step.dot(in.Normal))));
   std::copy(in.Step.data(), in.Step.data() + 3, this->SliceStep);
   afvtk::AnnounceVolume(info, in.Dimensions.data(), in.Origin, in.Spacing, in.Direction);
+  // Any sub-extent: ParaView's pieces of the volume on MPI ranks, each read from its own slices.
+  info->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
   return 1;
 }
 
@@ -336,6 +346,24 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
     return 0;
   }
 
+  // The extent asked for (all of it by default), read slice by slice: the slices it spans, then
+  // its rows and columns of those.
+  int extent[6] = { 0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1 };
+  if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    const int* asked = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
+    for (int a = 0; a < 3; ++a)
+    {
+      extent[2 * a] = std::max(extent[2 * a], asked[2 * a]);
+      extent[2 * a + 1] = std::min(extent[2 * a + 1], asked[2 * a + 1]);
+    }
+  }
+  if (extent[1] < extent[0] || extent[3] < extent[2] || extent[5] < extent[4])
+  {
+    output->Initialize(); // nothing asked of this piece
+    return 1;
+  }
+  const int firstSlice = extent[4], slices = extent[5] - extent[4] + 1;
   std::vector<float> voxels;
   std::string error;
   if (in.Format == Internals::Kind::Nifti)
@@ -350,7 +378,8 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
       output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(),
                                     timeIndex * in.NiftiGeometry.TimeStep);
     }
-    if (!af::ReadNiftiVolume(this->FileName, in.NiftiHeader, timeIndex, voxels, error))
+    if (!af::ReadNiftiVolume(this->FileName, in.NiftiHeader, timeIndex, voxels, error, firstSlice,
+                             slices))
     {
       vtkErrorMacro("Medical Volume Reader: " << error);
       output->Initialize();
@@ -364,7 +393,7 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
       this->UpdateProgress(fraction);
       return !this->GetAbortExecute();
     };
-    if (!af::ReadDicomVoxels(in.Dicom, error, progress))
+    if (!af::ReadDicomVoxels(in.Dicom, error, progress, firstSlice, slices))
     {
       if (!this->GetAbortExecute())
       {
@@ -376,7 +405,24 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
     voxels.swap(in.Dicom.Voxels);
   }
 
-  output->SetExtent(0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1);
+  const int nx = extent[1] - extent[0] + 1, ny = extent[3] - extent[2] + 1;
+  if (nx != in.Dimensions[0] || ny != in.Dimensions[1])
+  {
+    // Rows and columns of the slices read: in place, front to back.
+    std::size_t to = 0;
+    for (int k = 0; k < slices; ++k)
+    {
+      for (int j = extent[2]; j <= extent[3]; ++j)
+      {
+        const std::size_t from =
+          (static_cast<std::size_t>(k) * in.Dimensions[1] + j) * in.Dimensions[0] + extent[0];
+        std::copy(voxels.begin() + from, voxels.begin() + from + nx, voxels.begin() + to);
+        to += nx;
+      }
+    }
+    voxels.resize(to);
+  }
+  output->SetExtent(extent);
   output->SetOrigin(in.Origin.data());
   output->SetSpacing(in.Spacing.data());
   output->SetDirectionMatrix(in.Direction(0, 0), in.Direction(0, 1), in.Direction(0, 2),

@@ -38,9 +38,11 @@ class ANGIOFUSIONMEDICALVOLUME_EXPORT vtkAFMedicalVolumeReader : public vtkImage
 public:
   static vtkAFMedicalVolumeReader* New();
   vtkTypeMacro(vtkAFMedicalVolumeReader, vtkImageAlgorithm);
-  /// The pipeline's requests, as the superclass handles them, for the first of ParaView's pieces
-  /// (MPI ranks) only, the others holding empty outputs (vtkAFPieces.h); an exception in one (an
-  /// allocation that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  /// The pipeline's requests, as the superclass handles them: the reader reads the extent it is
+  /// asked for, so that on ParaView's MPI ranks each reads its own piece of the volume (its
+  /// slices) and AngioFusion's filters, which ask for the whole extent on the first rank, get the
+  /// whole volume there. An exception in one (an allocation that fails, say) becomes an error
+  /// and empty outputs (afvtk::GuardRequest).
   vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                              vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;

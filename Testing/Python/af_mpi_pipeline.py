@@ -8,7 +8,8 @@ Composite".
 
 Every output port of the first rank (where AngioFusion computes everything; pvbatch runs this
 script there) and the size of the second rank's (which must hold nothing) go into
-<output>/data.npz; the screenshots go to <output>/*.png, how "Over Composite" shared its marches
+<output>/data.npz, with the extent and values' digest of each rank's piece of the MRI as the
+Medical Volume Reader reads it for a ParaView filter (and on one rank the whole volume); the screenshots go to <output>/*.png, how "Over Composite" shared its marches
 between the ranks to <output>/march.json;
 test_mpi_ranks.py compares the runs."""
 import argparse
@@ -99,7 +100,45 @@ self.GetOutput().AddColumn(size)""")
     return size
 
 
+def pieces_of(proxy, ranks):
+    """The extent and the float32 values' SHA-256 of every rank's piece of an image output, as a
+    ParaView filter downstream asks for them (piece r of N on rank r), counted on each rank."""
+    probe = ProgrammableFilter(Input=proxy, OutputDataSetType="vtkTable", Script="""
+import hashlib
+import numpy as np
+from vtkmodules.vtkCommonCore import vtkIntArray, vtkStringArray
+from vtkmodules.util.numpy_support import vtk_to_numpy
+data = self.GetInputDataObject(0, 0)
+held = data.GetNumberOfPoints() > 0
+extent = vtkIntArray(); extent.SetName("Extent"); extent.SetNumberOfComponents(6)
+extent.InsertNextTuple(data.GetExtent() if held else (0, -1, 0, -1, 0, -1))
+digest = vtkStringArray(); digest.SetName("Digest")
+values = vtk_to_numpy(data.GetPointData().GetScalars()).astype(np.float32) if held else np.zeros(0, np.float32)
+digest.InsertNextValue(hashlib.sha256(np.ascontiguousarray(values).tobytes()).hexdigest())
+self.GetOutput().AddColumn(extent); self.GetOutput().AddColumn(digest)""")
+    pieces = []
+    for r in range(ranks):
+        table = servermanager.Fetch(probe, r) if ranks > 1 else servermanager.Fetch(probe)
+        pieces.append([list(map(int, table.GetColumnByName("Extent").GetTuple(0))),
+                       table.GetColumnByName("Digest").GetValue(0)])
+    Delete(probe)
+    return pieces
+
+
 data = {}
+if not args.connect:
+    # The Medical Volume Reader reads the piece each rank is asked for (ParaView's filters split
+    # their work so); AngioFusion's filters ask for the whole volume on the first rank ("mri").
+    reader = MedicalVolumeReader(FileName=args.mri)
+    reader.UpdatePipeline()
+    whole = reader.GetClientSideObject().GetOutputDataObject(0)
+    if ranks == 1:
+        data["reader/whole"] = vtk_to_numpy(whole.GetPointData().GetScalars()).astype(np.float32)
+        data["reader/extent"] = np.array(whole.GetExtent())
+    pieces = pieces_of(reader, ranks)
+    data["reader/pieces/extent"] = np.array([p[0] for p in pieces])
+    data["reader/pieces/digest"] = np.array([p[1] for p in pieces])
+    Delete(reader)
 for name, proxy in stages.items():
     ports = proxy.SMProxy.GetNumberOfOutputPorts()
     for port in range(ports):

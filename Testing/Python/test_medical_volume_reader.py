@@ -1,6 +1,7 @@
 """The Medical Volume Reader gives the geometry and voxel values that nibabel and pydicom report
-for their own test files, keeps the shear of gantry-tilted series written here with pydicom, and
-refuses bad input with a message naming what is wrong."""
+for their own test files, keeps the shear of gantry-tilted series written here with pydicom, reads
+any part of a volume it is asked for (ParaView's pieces) with the same values, and refuses bad
+input with a message naming what is wrong."""
 import math
 import os
 import shutil
@@ -229,6 +230,44 @@ with open(os.path.join(nested_folder, "nested.dcm"), "wb") as f:
     f.write(bytes(nested))
 cases.append((os.path.join(nested_folder, "nested.dcm"), "nests sequences more than 16 deep"))
 checks.refused(read, cases)
+
+# Sub-extents (ParaView's pieces on MPI ranks): a reader asked for part of the volume reads that
+# part, with the values nibabel reads there (NIfTI, plain and compressed) and the values written
+# there (a DICOM series written with pydicom): slabs of slices, rows and columns, one voxel.
+def read_extent(path, extent):
+    algorithm = MedicalVolumeReader(FileName=path).GetClientSideObject()
+    algorithm.UpdateInformation()
+    algorithm.UpdateExtent(extent)
+    return algorithm.GetOutput()
+
+
+for name in ("anatomical.nii", "standard.nii.gz"):
+    path = os.path.join(NIBABEL, name)
+    data = np.asanyarray(nibabel.load(path).dataobj, dtype=np.float64)
+    nx, ny, nz = data.shape[:3]
+    for e in [(0, nx - 1, 0, ny - 1, nz // 2, nz - 1), (0, nx - 1, ny // 3, ny - 1, 0, nz - 1),
+              (1, nx - 2, 1, ny - 2, 1, nz - 2), (nx - 1, nx - 1, 0, 0, nz - 1, nz - 1)]:
+        image = read_extent(path, e)
+        block = data[e[0]:e[1] + 1, e[2]:e[3] + 1, e[4]:e[5] + 1]
+        got = values(image).transpose(2, 1, 0) if image.GetNumberOfPoints() else None
+        checks.expect(image.GetExtent() == e and got is not None and got.shape == block.shape
+                      and np.abs(got - block).max() <= 1e-5 * max(1.0, np.abs(block).max()),
+                      "%s: the extent %s read alone holds nibabel's values there (got extent %s)"
+                      % (name, e, image.GetExtent()))
+    empty = read_extent(path, (0, -1, 0, -1, 0, -1))
+    checks.expect(empty.GetNumberOfPoints() == 0, "%s: an empty extent reads nothing" % name)
+rng = np.random.default_rng(11)
+slab_hu = np.round(rng.normal(100.0, 300.0, size=(7, 12, 10)))
+slab_series = write_series(os.path.join(work, "slabs"), slab_hu, [1, 0, 0], [0, 1, 0],
+                           [[0.0, 0.0, 1.5 * k] for k in range(7)], (0.8, 0.7))
+for e in [(0, 9, 0, 11, 2, 4), (3, 7, 5, 11, 0, 6), (9, 9, 11, 11, 6, 6)]:
+    image = read_extent(slab_series[0], e)
+    block = slab_hu[e[4]:e[5] + 1, e[2]:e[3] + 1, e[0]:e[1] + 1]
+    got = values(image) if image.GetNumberOfPoints() else None
+    checks.expect(image.GetExtent() == e and got is not None and got.shape == block.shape
+                  and np.abs(got - block).max() <= 1e-3,
+                  "DICOM series: the extent %s read alone holds the written values there (got extent %s)"
+                  % (e, image.GetExtent()))
 
 shutil.rmtree(work, ignore_errors=True)
 checks.finish()

@@ -139,12 +139,34 @@ else:
 if failures:
     sys.exit("%d failed: the pipeline did not run" % len(failures))
 a, b = np.load(os.path.join(one, "data.npz")), np.load(os.path.join(two, "data.npz"))
-first = sorted(k for k in a.files)
+if not args.client_server:
+    # The reader's pieces on 2 ranks: each rank read a part of the volume, together all of it,
+    # each part's values those of one process's volume there.
+    import hashlib
+    whole, extent = a["reader/whole"], [int(v) for v in a["reader/extent"]]
+    volume = whole.reshape(extent[5] - extent[4] + 1, extent[3] - extent[2] + 1, extent[1] - extent[0] + 1)
+    covered = np.zeros(volume.shape, bool)
+    parts = []
+    for e, digest in zip(b["reader/pieces/extent"], b["reader/pieces/digest"]):
+        e = [int(v) for v in e]
+        block = volume[e[4] - extent[4]:e[5] - extent[4] + 1, e[2] - extent[2]:e[3] - extent[2] + 1,
+                       e[0] - extent[0]:e[1] - extent[0] + 1]
+        same = hashlib.sha256(np.ascontiguousarray(block).tobytes()).hexdigest() == str(digest)
+        covered[e[4] - extent[4]:e[5] - extent[4] + 1, e[2] - extent[2]:e[3] - extent[2] + 1,
+                e[0] - extent[0]:e[1] - extent[0] + 1] = True
+        parts.append((e, block.size, same))
+    print("the reader's pieces on 2 ranks:", [(p[0], p[1]) for p in parts])
+    expect(len(parts) == 2 and all(0 < p[1] < volume.size for p in parts),
+           "the Medical Volume Reader reads a part of the volume on each of 2 ranks: %s" % [p[:2] for p in parts])
+    expect(all(p[2] for p in parts), "each rank's piece holds one process's values there")
+    expect(bool(covered.all()), "the pieces together cover the volume")
+first = sorted(k for k in a.files if not k.startswith("reader/"))
 if args.client_server:
     # What the client fetches: no pyramid (it is compared through its renderings), and the origin
     # as ParaView's data transfer rounds it (the grid is compared by extent and spacing).
     first = [k for k in first if not k.startswith("pyramid/") and not k.endswith("/origin")]
-expect(first == sorted(k for k in b.files if "/second/" not in k and not (args.client_server and k.endswith("/origin"))),
+expect(first == sorted(k for k in b.files if "/second/" not in k and not k.startswith("reader/")
+                       and not (args.client_server and k.endswith("/origin"))),
        "the same arrays on 1 and 2 ranks: %s" % sorted(set(first) ^ set(k for k in b.files if "/second/" not in k)))
 compared = 0
 for key in first:

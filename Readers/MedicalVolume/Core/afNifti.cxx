@@ -448,9 +448,10 @@ bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& e
 }
 
 bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
-                     std::vector<float>& voxels, std::string& error)
+                     std::vector<float>& voxels, std::string& error, int firstSlice, int slices)
 {
-  const std::int64_t count = h.Dim[1] * h.Dim[2] * h.Dim[3];
+  const std::int64_t frame = h.Dim[1] * h.Dim[2];
+  const std::int64_t timePoint = frame * h.Dim[3];
   const int bytes = NiftiBytesPerVoxel(h.DataType);
   if (volume < 0 || volume >= h.Dim[4])
   {
@@ -458,6 +459,19 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
       "time point " + std::to_string(volume) + " is outside 0.." + std::to_string(h.Dim[4] - 1);
     return false;
   }
+  if (slices < 0)
+  {
+    firstSlice = 0;
+    slices = static_cast<int>(h.Dim[3]);
+  }
+  if (firstSlice < 0 || slices < 1 || firstSlice + slices > h.Dim[3])
+  {
+    error = "slices " + std::to_string(firstSlice) + ".." +
+      std::to_string(firstSlice + slices - 1) + " are outside the volume's 0.." +
+      std::to_string(h.Dim[3] - 1);
+    return false;
+  }
+  const std::int64_t count = frame * slices;
   const std::string dataPath = NiftiDataFile(path, h);
   GzFile file(gzopen(dataPath.c_str(), "rb"));
   if (!file)
@@ -465,9 +479,9 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
     error = "cannot open the image data file '" + dataPath + "'";
     return false;
   }
-  const std::int64_t offset =
-    (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
-    static_cast<std::int64_t>(volume) * count * bytes;
+  const std::int64_t start = (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
+    static_cast<std::int64_t>(volume) * timePoint * bytes;
+  const std::int64_t offset = start + firstSlice * frame * bytes;
   if (gzseek(file.get(), static_cast<z_off_t>(offset), SEEK_SET) != static_cast<z_off_t>(offset))
   {
     error = "'" + dataPath + "' is truncated: it ends before the voxel data at byte " +
@@ -476,17 +490,18 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
   }
   // An uncompressed file must hold what the header declares before anything is allocated; a
   // compressed one is read in chunks, so that memory grows only with the data that arrives.
-  const std::int64_t needed = count * bytes;
+  // (The whole time point, whichever slices are read: every slab of a file gets the same answer.)
+  const std::int64_t needed = timePoint * bytes;
   std::error_code sizeError;
   const bool compressed = gzdirect(file.get()) == 0;
   const std::uintmax_t fileSize = std::filesystem::file_size(dataPath, sizeError);
-  if (!compressed && !sizeError && static_cast<double>(fileSize) < double(offset) + double(needed))
+  if (!compressed && !sizeError && static_cast<double>(fileSize) < double(start) + double(needed))
   {
     error = "'" + dataPath + "' is truncated: its header (dim[1..4] " + std::to_string(h.Dim[1]) +
       " x " + std::to_string(h.Dim[2]) + " x " + std::to_string(h.Dim[3]) + " x " +
       std::to_string(h.Dim[4]) + ", datatype " + std::to_string(h.DataType) + ", vox_offset " +
       std::to_string(h.VoxOffset) + ") declares " + std::to_string(needed) +
-      " bytes for time point " + std::to_string(volume) + " at byte " + std::to_string(offset) +
+      " bytes for time point " + std::to_string(volume) + " at byte " + std::to_string(start) +
       ", the file holds " + std::to_string(fileSize) + " bytes";
     return false;
   }
@@ -520,7 +535,8 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
     if (got < n * bytes)
     {
       const std::string compression = CompressionError(file.get());
-      const std::string held = std::to_string(done * bytes + std::max<std::int64_t>(got, 0));
+      const std::string held =
+        std::to_string((firstSlice * frame + done) * bytes + std::max<std::int64_t>(got, 0));
       error = compression.empty()
         ? "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
           std::to_string(needed) + " bytes of voxel data, the file holds " + held

@@ -66,9 +66,12 @@ bool ParseNiftiHeader(const unsigned char* bytes, std::size_t size, const std::s
 /// The geometry the header describes, or false with a message (non-finite or degenerate affine).
 bool ComputeNiftiGeometry(const NiftiHeader& header, NiftiGeometry& geometry, std::string& error);
 
-/// Read time point `volume` (0-based) as float, scaled, in file order (i fastest).
+/// Read time point `volume` (0-based) as float, scaled, in file order (i fastest): its slices
+/// [firstSlice, firstSlice + slices) (k, the third index), all of them for slices < 0. Only
+/// those slices' bytes are read (a compressed file is decompressed up to them).
 bool ReadNiftiVolume(const std::string& path, const NiftiHeader& header, int volume,
-                     std::vector<float>& voxels, std::string& error);
+                     std::vector<float>& voxels, std::string& error, int firstSlice = 0,
+                     int slices = -1);
 
 /// The image file that holds the voxels (the .img of a .hdr/.img pair, else the path itself).
 std::string NiftiDataFile(const std::string& path, const NiftiHeader& header);
