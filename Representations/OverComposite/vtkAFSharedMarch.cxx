@@ -226,6 +226,7 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
   this->Controller->Gather(header, headers, 0);
   int room = 1;
   vtkSmartPointer<vtkFloatArray> values;
+  std::vector<float> received; // the first rank: each other rank's piece as it arrives
   int whole[6] = { 0, -1, 0, -1, 0, -1 };
   std::vector<std::array<int, 6>> extents(static_cast<std::size_t>(this->Ranks));
   if (this->Leads())
@@ -294,6 +295,26 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
         values->SetName(name.c_str());
       }
     }
+    // And room to receive the largest piece another rank sends.
+    vtkIdType largest = 0;
+    for (int r = 1; r < this->Ranks; ++r)
+    {
+      const std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
+      if (e[1] >= e[0])
+      {
+        largest = std::max(largest,
+                           static_cast<vtkIdType>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) *
+                             (e[5] - e[4] + 1) * components);
+      }
+    }
+    try
+    {
+      received.resize(room ? static_cast<std::size_t>(largest) : 0);
+    }
+    catch (const std::bad_alloc&)
+    {
+      room = 0;
+    }
     if (points > 0 && !room)
     {
       vtkGenericWarningMacro("Over Composite: the first rank could not make room for the "
@@ -303,11 +324,10 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
     }
     room = room && points > 0;
   }
-  this->Controller->Broadcast(&room, 1, 0);
-  // The values, as float, to the first rank, which writes each piece into place.
+  // This rank's values as float (converted where they are another type).
   vtkNew<vtkFloatArray> converted;
   const float* mine = nullptr;
-  if (room && has)
+  if (has)
   {
     if (auto* floats = vtkFloatArray::SafeDownCast(scalars))
     {
@@ -316,11 +336,21 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
     else
     {
       converted->DeepCopy(scalars);
-      mine = converted->GetPointer(0);
+      const bool copied = converted->GetNumberOfValues() == scalars->GetNumberOfValues();
+      mine = copied ? converted->GetPointer(0) : nullptr;
+      room = copied ? room : 0; // no room to convert them: said by the first rank below
     }
   }
-  if (!room)
+  // Every rank able to take part, or none sends.
+  int everyone = 0;
+  this->Controller->AllReduce(&room, &everyone, 1, vtkCommunicator::MIN_OP);
+  if (!everyone)
   {
+    if (this->Leads() && room)
+    {
+      vtkGenericWarningMacro("Over Composite: a rank could not convert its piece of the volume "
+                             "to float; nothing is drawn.");
+    }
     vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
     return nullptr;
   }
@@ -334,8 +364,19 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
     vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
     return nullptr;
   }
-  std::vector<float> received;
   const int wx = whole[1] - whole[0] + 1, wy = whole[3] - whole[2] + 1;
+  // ParaView's pieces tile the whole extent; where they would not, the gap holds zeros.
+  vtkIdType held = 0;
+  for (const std::array<int, 6>& e : extents)
+  {
+    held += e[1] < e[0]
+      ? 0
+      : static_cast<vtkIdType>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1);
+  }
+  if (held < values->GetNumberOfTuples())
+  {
+    std::fill_n(values->GetPointer(0), values->GetNumberOfValues(), 0.0f);
+  }
   for (int r = 0; r < this->Ranks; ++r)
   {
     const std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
@@ -348,7 +389,6 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
     const float* from = mine;
     if (r != 0)
     {
-      received.resize(static_cast<std::size_t>(count));
       this->Controller->Receive(received.data(), count, r, PieceTag);
       from = received.data();
     }
