@@ -121,6 +121,146 @@ vtkSmartPointer<vtkDoubleArray> NewArray(const char* name, int components)
   array->SetNumberOfComponents(components);
   return array;
 }
+
+/// Each label's pixel in every view that sees it.
+using Matches = std::map<std::string, std::vector<std::optional<af::Vec2>>>;
+
+/// The labels seen in two views or more; `single` those seen in one only.
+Matches MatchLabels(const std::vector<ViewInput>& views, std::vector<std::string>& single)
+{
+  const int viewCount = static_cast<int>(views.size());
+  Matches matched;
+  for (int v = 0; v < viewCount; ++v)
+  {
+    for (const auto& [label, pixel] : views[v].Pixels)
+    {
+      auto& entry = matched[label];
+      entry.resize(viewCount);
+      entry[v] = pixel;
+    }
+  }
+  for (auto it = matched.begin(); it != matched.end();)
+  {
+    const auto seen = std::count_if(it->second.begin(), it->second.end(),
+                                    [](const std::optional<af::Vec2>& p) { return p.has_value(); });
+    if (seen < 2)
+    {
+      single.push_back(it->first);
+      it = matched.erase(it);
+    }
+    else
+    {
+      ++it;
+    }
+  }
+  return matched;
+}
+
+/// The triangulated points and their measures, one entry per label triangulated.
+struct TriangulatedPoints
+{
+  vtkNew<vtkPoints> Points;
+  vtkNew<vtkStringArray> Labels;
+  vtkSmartPointer<vtkDoubleArray> Rms, Residuals, Depth, Lateral, Angle, Covariance;
+  vtkNew<vtkIntArray> SeenBy;
+  std::vector<std::string> Failed; ///< "'label': why" of each label that could not be
+
+  explicit TriangulatedPoints(const std::vector<ViewInput>& views)
+  {
+    this->Points->SetDataTypeToDouble();
+    this->Labels->SetName("Label");
+    this->Rms = NewArray("ReprojectionRMS", 1);
+    this->Residuals = NewArray("Residuals", static_cast<int>(views.size()));
+    for (std::size_t v = 0; v < views.size(); ++v)
+    {
+      this->Residuals->SetComponentName(static_cast<vtkIdType>(v), views[v].Name.c_str());
+    }
+    this->Depth = NewArray("DepthUncertainty", 1);
+    this->Lateral = NewArray("LateralUncertainty", 1);
+    this->Angle = NewArray("StereoAngle", 1);
+    this->Covariance = NewArray("Covariance", 9);
+    this->SeenBy->SetName("ViewCount");
+  }
+};
+
+/// Triangulate every matched label through the views' cameras.
+void TriangulateLabels(const std::vector<ViewInput>& views, const Matches& matched,
+                       af::TriangulationParams params, TriangulatedPoints& out)
+{
+  std::vector<af::Mat34> cameras;
+  for (const ViewInput& view : views)
+  {
+    cameras.push_back(view.P);
+    params.CameraNames.push_back(view.Name);
+  }
+  for (const auto& [label, pixels] : matched)
+  {
+    af::Triangulation result;
+    std::string error;
+    if (!af::TriangulatePoint(cameras, pixels, params, result, error))
+    {
+      out.Failed.push_back("'" + label + "': " + error);
+      continue;
+    }
+    out.Points->InsertNextPoint(result.Position.data());
+    out.Labels->InsertNextValue(label);
+    out.Rms->InsertNextValue(result.ReprojectionRms);
+    out.Residuals->InsertNextTuple(result.Residuals.data());
+    out.Depth->InsertNextValue(result.DepthUncertainty);
+    out.Lateral->InsertNextValue(result.LateralUncertainty);
+    out.Angle->InsertNextValue(result.StereoAngle);
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c = result.Covariance;
+    out.Covariance->InsertNextTuple(c.data());
+    out.SeenBy->InsertNextValue(result.ViewCount);
+  }
+}
+
+/// Output 0: the points as vertices with their measures; output 1: the same a row each, with X,
+/// Y, Z; both with the pixel noise and the views' names as field data.
+void WriteOutputs(const TriangulatedPoints& t, const std::vector<ViewInput>& views,
+                  double pixelNoise, vtkPolyData* output, vtkTable* table)
+{
+  const vtkIdType n = t.Points->GetNumberOfPoints();
+  output->SetPoints(t.Points);
+  output->AllocateEstimate(n, 1);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    output->InsertNextCell(VTK_VERTEX, 1, &i);
+  }
+  vtkPointData* pd = output->GetPointData();
+  pd->AddArray(t.Labels);
+  for (vtkDataArray* array : std::initializer_list<vtkDataArray*>{
+         t.Rms, t.Residuals, t.Depth, t.Lateral, t.Angle, t.Covariance, t.SeenBy })
+  {
+    pd->AddArray(array);
+  }
+  table->AddColumn(t.Labels);
+  const char* axes[3] = { "X", "Y", "Z" };
+  for (int a = 0; a < 3; ++a)
+  {
+    auto column = NewArray(axes[a], 1);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      column->InsertNextValue(t.Points->GetPoint(i)[a]);
+    }
+    table->AddColumn(column);
+  }
+  for (int a = 1; a < pd->GetNumberOfArrays(); ++a)
+  {
+    table->AddColumn(pd->GetAbstractArray(a));
+  }
+  vtkNew<vtkStringArray> viewNames;
+  viewNames->SetName("ViewNames");
+  for (const ViewInput& view : views)
+  {
+    viewNames->InsertNextValue(view.Name);
+  }
+  for (vtkFieldData* fd : { output->GetFieldData(), table->GetFieldData() })
+  {
+    afvtk::AddValues(fd, "PixelNoise", &pixelNoise, 1);
+    fd->AddArray(viewNames);
+  }
+}
 } // namespace
 
 vtkAFStereoTriangulation::vtkAFStereoTriangulation()
@@ -213,32 +353,9 @@ int vtkAFStereoTriangulation::RequestData(vtkInformation*, vtkInformationVector*
                     << QuotedList(depthIgnored) << "; points are pixels (u, v, 0).");
   }
 
-  // Match the views by label.
-  std::map<std::string, std::vector<std::optional<af::Vec2>>> matched;
-  for (int v = 0; v < viewCount; ++v)
-  {
-    for (const auto& [label, pixel] : views[v].Pixels)
-    {
-      auto& entry = matched[label];
-      entry.resize(viewCount);
-      entry[v] = pixel;
-    }
-  }
+  // Match the views by label, triangulate each label seen twice or more, write the outputs.
   std::vector<std::string> single;
-  for (auto it = matched.begin(); it != matched.end();)
-  {
-    const auto seen = std::count_if(it->second.begin(), it->second.end(),
-                                    [](const std::optional<af::Vec2>& p) { return p.has_value(); });
-    if (seen < 2)
-    {
-      single.push_back(it->first);
-      it = matched.erase(it);
-    }
-    else
-    {
-      ++it;
-    }
-  }
+  const Matches matched = MatchLabels(views, single);
   if (matched.empty())
   {
     vtkErrorMacro("Stereo Triangulation: no label is seen in two views (mismatched labels: "
@@ -250,114 +367,27 @@ int vtkAFStereoTriangulation::RequestData(vtkInformation*, vtkInformationVector*
     vtkWarningMacro(
       "Stereo Triangulation: leaving out labels seen in one view only: " << QuotedList(single));
   }
-
-  // Triangulate each label.
   af::TriangulationParams params;
   params.PixelNoise = this->PixelNoise;
   params.MinimumStereoAngle = this->MinimumStereoAngle;
-  std::vector<af::Mat34> cameras;
-  for (const ViewInput& view : views)
-  {
-    cameras.push_back(view.P);
-    params.CameraNames.push_back(view.Name);
-  }
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  vtkNew<vtkStringArray> labelArray;
-  labelArray->SetName("Label");
-  auto rms = NewArray("ReprojectionRMS", 1);
-  auto residuals = NewArray("Residuals", viewCount);
-  for (int v = 0; v < viewCount; ++v)
-  {
-    residuals->SetComponentName(v, views[v].Name.c_str());
-  }
-  auto depth = NewArray("DepthUncertainty", 1);
-  auto lateral = NewArray("LateralUncertainty", 1);
-  auto angle = NewArray("StereoAngle", 1);
-  auto covariance = NewArray("Covariance", 9);
-  vtkNew<vtkIntArray> seenBy;
-  seenBy->SetName("ViewCount");
-  std::vector<std::string> failed;
-  for (const auto& [label, pixels] : matched)
-  {
-    af::Triangulation result;
-    std::string error;
-    if (!af::TriangulatePoint(cameras, pixels, params, result, error))
-    {
-      failed.push_back("'" + label + "': " + error);
-      continue;
-    }
-    points->InsertNextPoint(result.Position.data());
-    labelArray->InsertNextValue(label);
-    rms->InsertNextValue(result.ReprojectionRms);
-    residuals->InsertNextTuple(result.Residuals.data());
-    depth->InsertNextValue(result.DepthUncertainty);
-    lateral->InsertNextValue(result.LateralUncertainty);
-    angle->InsertNextValue(result.StereoAngle);
-    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c = result.Covariance;
-    covariance->InsertNextTuple(c.data());
-    seenBy->InsertNextValue(result.ViewCount);
-  }
-  if (!failed.empty())
+  TriangulatedPoints triangulated(views);
+  TriangulateLabels(views, matched, params, triangulated);
+  if (!triangulated.Failed.empty())
   {
     std::ostringstream list;
-    for (const std::string& f : failed)
+    for (const std::string& f : triangulated.Failed)
     {
       list << "\n  " << f;
     }
-    if (points->GetNumberOfPoints() == 0)
+    if (triangulated.Points->GetNumberOfPoints() == 0)
     {
       vtkErrorMacro("Stereo Triangulation: no label could be triangulated:" << list.str());
       return 0;
     }
-    vtkWarningMacro("Stereo Triangulation: leaving out " << failed.size()
+    vtkWarningMacro("Stereo Triangulation: leaving out " << triangulated.Failed.size()
                                                          << " label(s):" << list.str());
   }
-
-  // Output 0: the points; output 1: the same per row, with X, Y, Z.
-  const vtkIdType n = points->GetNumberOfPoints();
-  output->SetPoints(points);
-  output->AllocateEstimate(n, 1);
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    output->InsertNextCell(VTK_VERTEX, 1, &i);
-  }
-  vtkPointData* pd = output->GetPointData();
-  pd->AddArray(labelArray);
-  const std::vector<vtkDataArray*> arrays = { rms,   residuals,  depth, lateral,
-                                              angle, covariance, seenBy };
-  for (vtkDataArray* array : arrays)
-  {
-    pd->AddArray(array);
-  }
-
-  table->AddColumn(labelArray);
-  const char* axes[3] = { "X", "Y", "Z" };
-  for (int a = 0; a < 3; ++a)
-  {
-    auto column = NewArray(axes[a], 1);
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      column->InsertNextValue(points->GetPoint(i)[a]);
-    }
-    table->AddColumn(column);
-  }
-  for (int a = 1; a < pd->GetNumberOfArrays(); ++a)
-  {
-    table->AddColumn(pd->GetAbstractArray(a));
-  }
-
-  vtkNew<vtkStringArray> viewNames;
-  viewNames->SetName("ViewNames");
-  for (const ViewInput& view : views)
-  {
-    viewNames->InsertNextValue(view.Name);
-  }
-  for (vtkFieldData* fd : { output->GetFieldData(), table->GetFieldData() })
-  {
-    afvtk::AddValues(fd, "PixelNoise", &this->PixelNoise, 1);
-    fd->AddArray(viewNames);
-  }
+  WriteOutputs(triangulated, views, this->PixelNoise, output, table);
   return 1;
 }
 
