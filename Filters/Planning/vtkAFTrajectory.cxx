@@ -141,6 +141,190 @@ vtkDoubleArray* Column(vtkTable* table, const char* name)
   table->AddColumn(column);
   return column;
 }
+
+/// The vessel volume's region (VesselRange of its one-component scalars) as a boundary surface in
+/// frame mm: the iso-surface at 0.5 of its indicator, in index space, mapped by the grid. Empty
+/// when no voxel lies in the range.
+std::vector<af::Vec3> VesselSurface(vtkImageData* volume, vtkDataArray* scalars,
+                                    const double range[2])
+{
+  const af::GridGeometry grid = afvtk::GridOfImage(volume);
+  vtkNew<vtkImageData> indicator;
+  indicator->SetDimensions(grid.Dimensions[0], grid.Dimensions[1], grid.Dimensions[2]);
+  vtkNew<vtkFloatArray> inside;
+  inside->SetNumberOfTuples(scalars->GetNumberOfTuples());
+  vtkIdType count = 0;
+  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
+  {
+    const double v = scalars->GetTuple1(i);
+    const bool in = v >= range[0] && v <= range[1];
+    inside->SetValue(i, in ? 1.0f : 0.0f);
+    count += in ? 1 : 0;
+  }
+  indicator->GetPointData()->SetScalars(inside);
+  std::vector<af::Vec3> surface;
+  if (count > 0)
+  {
+    vtkNew<vtkFlyingEdges3D> contour;
+    contour->SetInputData(indicator);
+    contour->SetValue(0, 0.5);
+    contour->ComputeNormalsOff();
+    contour->ComputeGradientsOff();
+    contour->ComputeScalarsOff();
+    contour->Update();
+    vtkPoints* points = contour->GetOutput()->GetPoints();
+    for (vtkIdType i = 0; points && i < points->GetNumberOfPoints(); ++i)
+    {
+      af::Vec3 index;
+      points->GetPoint(i, index.data());
+      surface.push_back(grid.Origin + grid.Direction * grid.Spacing.cwiseProduct(index));
+    }
+  }
+  return surface;
+}
+
+/// Whether `target` lies in the grid of `volume` (its cells, half a voxel beyond the centres).
+bool InsideGrid(vtkImageData* volume, const af::Vec3& target)
+{
+  const af::GridGeometry grid = afvtk::GridOfImage(volume);
+  const af::Mat3 A = grid.Spacing.cwiseInverse().asDiagonal() * grid.Direction.inverse();
+  const af::Vec3 q = A * (target - grid.Origin);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(q(a) >= -0.5 && q(a) <= grid.Dimensions[a] - 0.5))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Output 2: each camera's view name and the pixels of the entry, the target and the closest
+/// approach (NaN without vessels); "" or what to fix in a camera.
+std::string WriteProjections(vtkInformationVector* cameras, const af::Vec3& entry,
+                             const af::Vec3& target, const af::TrajectoryPlan& plan,
+                             vtkTable* projections)
+{
+  vtkNew<vtkStringArray> views;
+  views->SetName("View");
+  projections->AddColumn(views);
+  const char* names[8] = { "Entry u",   "Entry v",   "Target u",    "Target v",
+                           "On path u", "On path v", "On vessel u", "On vessel v" };
+  vtkDoubleArray* columns[8];
+  for (int i = 0; i < 8; ++i)
+  {
+    columns[i] = Column(projections, names[i]);
+  }
+  for (int c = 0; c < cameras->GetNumberOfInformationObjects(); ++c)
+  {
+    vtkDataObject* camera = vtkDataObject::GetData(cameras, c);
+    af::Mat34 P;
+    const std::string problem = afvtk::ReadProjectionMatrix(camera, P);
+    if (!problem.empty())
+    {
+      projections->Initialize();
+      return "camera " + std::to_string(c) + " " + problem;
+    }
+    std::string name = "Camera " + std::to_string(c);
+    if (auto* n = vtkStringArray::SafeDownCast(
+          camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
+    {
+      name = n->GetNumberOfValues() ? n->GetValue(0) : name;
+    }
+    views->InsertNextValue(name);
+    const af::Vec3* X[4] = { &entry, &target, &plan.OnPath, &plan.OnVessel };
+    for (int p = 0; p < 4; ++p)
+    {
+      const af::Vec2 uv =
+        (p < 2 || plan.HasVessels) ? af::Project(P, *X[p]) : af::Vec2::Constant(std::nan(""));
+      columns[2 * p]->InsertNextValue(uv(0));
+      columns[2 * p + 1]->InsertNextValue(uv(1));
+    }
+  }
+  return "";
+}
+
+/// Output 0: the probe's tube with the plan's values as field data.
+void WriteTube(const af::Vec3& entry, const af::Vec3& target, const af::TrajectoryPlan& plan,
+               double radius, int sides, vtkPolyData* tube)
+{
+  vtkNew<vtkLineSource> line;
+  line->SetPoint1(entry.data());
+  line->SetPoint2(target.data());
+  vtkNew<vtkTubeFilter> tuber;
+  tuber->SetInputConnection(line->GetOutputPort());
+  tuber->SetRadius(radius);
+  tuber->SetNumberOfSides(sides);
+  tuber->CappingOn();
+  tuber->Update();
+  tube->ShallowCopy(tuber->GetOutput());
+  vtkFieldData* fd = tube->GetFieldData();
+  afvtk::AddValues(fd, "Length", &plan.Length, 1);
+  afvtk::AddValues(fd, "ArcAngle", &plan.ArcDegrees, 1);
+  afvtk::AddValues(fd, "RingAngle", &plan.RingDegrees, 1);
+  afvtk::AddValues(fd, "Entry", entry.data(), 3);
+  afvtk::AddValues(fd, "Target", target.data(), 3);
+  if (plan.HasVessels)
+  {
+    afvtk::AddValues(fd, "Clearance", &plan.Clearance, 1);
+    afvtk::AddValues(fd, "CentrelineDistance", &plan.CentrelineDistance, 1);
+  }
+}
+
+/// Output 1: the closest approach, the two points and the line between them.
+void WriteClosest(const af::TrajectoryPlan& plan, vtkPolyData* closest)
+{
+  vtkNew<vtkPoints> points;
+  points->InsertNextPoint(plan.OnPath.data());
+  points->InsertNextPoint(plan.OnVessel.data());
+  vtkNew<vtkCellArray> verts, lines;
+  const vtkIdType ids[2] = { 0, 1 };
+  verts->InsertNextCell(1, &ids[0]);
+  verts->InsertNextCell(1, &ids[1]);
+  lines->InsertNextCell(2, ids);
+  vtkNew<vtkStringArray> labels;
+  labels->SetName("Label");
+  labels->InsertNextValue("OnPath");
+  labels->InsertNextValue("OnVessel");
+  closest->SetPoints(points);
+  closest->SetVerts(verts);
+  closest->SetLines(lines);
+  closest->GetPointData()->AddArray(labels);
+}
+
+/// Output 3: the summary, a measure and its value a row.
+void WriteSummary(const af::TrajectoryPlan& plan, double radius, vtkTable* summary)
+{
+  vtkNew<vtkStringArray> measure;
+  measure->SetName("Measure");
+  vtkNew<vtkDoubleArray> value;
+  value->SetName("Value");
+  const auto row = [&](const std::string& name, double v)
+  {
+    measure->InsertNextValue(name);
+    value->InsertNextValue(v);
+  };
+  row("Length (mm)", plan.Length);
+  row("Arc angle (deg)", plan.ArcDegrees);
+  row("Ring angle (deg)", plan.RingDegrees);
+  const double none = std::nan("");
+  row("Clearance, path axis to vessel wall (mm)", plan.HasVessels ? plan.Clearance : none);
+  row("Clearance less the probe radius (mm)", plan.HasVessels ? plan.Clearance - radius : none);
+  row("Path to the vessel's centreline (mm)", plan.HasVessels ? plan.CentrelineDistance : none);
+  const char* axes[3] = { "X", "Y", "Z" };
+  for (int a = 0; a < 3; ++a)
+  {
+    row(std::string("Closest on path ") + axes[a] + " (mm)",
+        plan.HasVessels ? plan.OnPath(a) : none);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    row(std::string("Closest on vessel ") + axes[a] + " (mm)",
+        plan.HasVessels ? plan.OnVessel(a) : none);
+  }
+  summary->AddColumn(measure);
+  summary->AddColumn(value);
+}
 } // namespace
 
 vtkAFTrajectory::vtkAFTrajectory()
@@ -213,7 +397,7 @@ int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
   af::TrajectoryPlan plan =
     af::PlanTrajectory(entry, target, static_cast<af::ArcMounting>(this->ArcMounting));
 
-  // The vessels.
+  // The vessels: a vessel volume's boundary, or centrelines.
   vtkDataObject* vessels =
     inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;
   if (auto* volume = vtkImageData::SafeDownCast(vessels))
@@ -226,51 +410,13 @@ int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
                     "vessel or label array).");
       return 0;
     }
-    const af::GridGeometry grid = afvtk::GridOfImage(volume);
-    const af::Mat3 A = grid.Spacing.cwiseInverse().asDiagonal() * grid.Direction.inverse();
-    const af::Vec3 q = A * (target - grid.Origin);
-    for (int a = 0; a < 3; ++a)
+    if (!InsideGrid(volume, target))
     {
-      if (!(q(a) >= -0.5 && q(a) <= grid.Dimensions[a] - 0.5))
-      {
-        vtkErrorMacro("Trajectory: the target lies outside the vessel volume; plan inside it or "
-                      "connect the volume that holds the target.");
-        return 0;
-      }
+      vtkErrorMacro("Trajectory: the target lies outside the vessel volume; plan inside it or "
+                    "connect the volume that holds the target.");
+      return 0;
     }
-    // The vessel region's boundary: the iso-surface at 0.5 of its indicator, in index space,
-    // mapped to frame mm by the grid.
-    vtkNew<vtkImageData> indicator;
-    indicator->SetDimensions(grid.Dimensions[0], grid.Dimensions[1], grid.Dimensions[2]);
-    vtkNew<vtkFloatArray> inside;
-    inside->SetNumberOfTuples(scalars->GetNumberOfTuples());
-    vtkIdType count = 0;
-    for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
-    {
-      const double v = scalars->GetTuple1(i);
-      const bool in = v >= this->VesselRange[0] && v <= this->VesselRange[1];
-      inside->SetValue(i, in ? 1.0f : 0.0f);
-      count += in ? 1 : 0;
-    }
-    indicator->GetPointData()->SetScalars(inside);
-    std::vector<af::Vec3> surface;
-    if (count > 0)
-    {
-      vtkNew<vtkFlyingEdges3D> contour;
-      contour->SetInputData(indicator);
-      contour->SetValue(0, 0.5);
-      contour->ComputeNormalsOff();
-      contour->ComputeGradientsOff();
-      contour->ComputeScalarsOff();
-      contour->Update();
-      vtkPoints* points = contour->GetOutput()->GetPoints();
-      for (vtkIdType i = 0; points && i < points->GetNumberOfPoints(); ++i)
-      {
-        af::Vec3 index;
-        points->GetPoint(i, index.data());
-        surface.push_back(grid.Origin + grid.Direction * grid.Spacing.cwiseProduct(index));
-      }
-    }
+    const std::vector<af::Vec3> surface = VesselSurface(volume, scalars, this->VesselRange);
     if (surface.empty())
     {
       vtkWarningMacro("Trajectory: no voxel of the vessel volume lies within VesselRange "
@@ -292,116 +438,18 @@ int vtkAFTrajectory::RequestData(vtkInformation*, vtkInformationVector** inputs,
     af::NearestVesselSegment(entry, target, segments, plan);
   }
 
-  // The projections.
-  vtkNew<vtkStringArray> views;
-  views->SetName("View");
-  projections->AddColumn(views);
-  const char* names[8] = { "Entry u",   "Entry v",   "Target u",    "Target v",
-                           "On path u", "On path v", "On vessel u", "On vessel v" };
-  vtkDoubleArray* columns[8];
-  for (int i = 0; i < 8; ++i)
+  // The outputs: the projections, the tube, the closest approach and the summary.
+  problem = WriteProjections(inputs[2], entry, target, plan, projections);
+  if (!problem.empty())
   {
-    columns[i] = Column(projections, names[i]);
+    vtkAFErrorMacro("Trajectory", problem);
+    return 0;
   }
-  for (int c = 0; c < inputs[2]->GetNumberOfInformationObjects(); ++c)
-  {
-    vtkDataObject* camera = vtkDataObject::GetData(inputs[2], c);
-    af::Mat34 P;
-    problem = afvtk::ReadProjectionMatrix(camera, P);
-    if (!problem.empty())
-    {
-      vtkErrorMacro("Trajectory: camera " << c << " " << problem << ".");
-      projections->Initialize();
-      return 0;
-    }
-    std::string name = "Camera " + std::to_string(c);
-    if (auto* n =
-          vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
-    {
-      name = n->GetNumberOfValues() ? n->GetValue(0) : name;
-    }
-    views->InsertNextValue(name);
-    const af::Vec3* X[4] = { &entry, &target, &plan.OnPath, &plan.OnVessel };
-    for (int p = 0; p < 4; ++p)
-    {
-      const af::Vec2 uv =
-        (p < 2 || plan.HasVessels) ? af::Project(P, *X[p]) : af::Vec2::Constant(std::nan(""));
-      columns[2 * p]->InsertNextValue(uv(0));
-      columns[2 * p + 1]->InsertNextValue(uv(1));
-    }
-  }
-
-  // The tube.
-  vtkNew<vtkLineSource> line;
-  line->SetPoint1(entry.data());
-  line->SetPoint2(target.data());
-  vtkNew<vtkTubeFilter> tuber;
-  tuber->SetInputConnection(line->GetOutputPort());
-  tuber->SetRadius(this->ProbeRadius);
-  tuber->SetNumberOfSides(this->TubeSides);
-  tuber->CappingOn();
-  tuber->Update();
-  tube->ShallowCopy(tuber->GetOutput());
-  vtkFieldData* fd = tube->GetFieldData();
-  afvtk::AddValues(fd, "Length", &plan.Length, 1);
-  afvtk::AddValues(fd, "ArcAngle", &plan.ArcDegrees, 1);
-  afvtk::AddValues(fd, "RingAngle", &plan.RingDegrees, 1);
-  afvtk::AddValues(fd, "Entry", entry.data(), 3);
-  afvtk::AddValues(fd, "Target", target.data(), 3);
+  WriteTube(entry, target, plan, this->ProbeRadius, this->TubeSides, tube);
   if (plan.HasVessels)
   {
-    afvtk::AddValues(fd, "Clearance", &plan.Clearance, 1);
-    afvtk::AddValues(fd, "CentrelineDistance", &plan.CentrelineDistance, 1);
-
-    // The closest approach: the two points and the line between them.
-    vtkNew<vtkPoints> points;
-    points->InsertNextPoint(plan.OnPath.data());
-    points->InsertNextPoint(plan.OnVessel.data());
-    vtkNew<vtkCellArray> verts, lines;
-    const vtkIdType ids[2] = { 0, 1 };
-    verts->InsertNextCell(1, &ids[0]);
-    verts->InsertNextCell(1, &ids[1]);
-    lines->InsertNextCell(2, ids);
-    vtkNew<vtkStringArray> labels;
-    labels->SetName("Label");
-    labels->InsertNextValue("OnPath");
-    labels->InsertNextValue("OnVessel");
-    closest->SetPoints(points);
-    closest->SetVerts(verts);
-    closest->SetLines(lines);
-    closest->GetPointData()->AddArray(labels);
+    WriteClosest(plan, closest);
   }
-
-  // The summary.
-  vtkNew<vtkStringArray> measure;
-  measure->SetName("Measure");
-  vtkNew<vtkDoubleArray> value;
-  value->SetName("Value");
-  const auto row = [&](const char* name, double v)
-  {
-    measure->InsertNextValue(name);
-    value->InsertNextValue(v);
-  };
-  row("Length (mm)", plan.Length);
-  row("Arc angle (deg)", plan.ArcDegrees);
-  row("Ring angle (deg)", plan.RingDegrees);
-  const double none = std::nan("");
-  row("Clearance, path axis to vessel wall (mm)", plan.HasVessels ? plan.Clearance : none);
-  row("Clearance less the probe radius (mm)",
-      plan.HasVessels ? plan.Clearance - this->ProbeRadius : none);
-  row("Path to the vessel's centreline (mm)", plan.HasVessels ? plan.CentrelineDistance : none);
-  const char* axes[3] = { "X", "Y", "Z" };
-  for (int a = 0; a < 3; ++a)
-  {
-    row((std::string("Closest on path ") + axes[a] + " (mm)").c_str(),
-        plan.HasVessels ? plan.OnPath(a) : none);
-  }
-  for (int a = 0; a < 3; ++a)
-  {
-    row((std::string("Closest on vessel ") + axes[a] + " (mm)").c_str(),
-        plan.HasVessels ? plan.OnVessel(a) : none);
-  }
-  summary->AddColumn(measure);
-  summary->AddColumn(value);
+  WriteSummary(plan, this->ProbeRadius, summary);
   return 1;
 }
