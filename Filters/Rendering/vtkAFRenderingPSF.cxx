@@ -56,6 +56,104 @@ void AddImageArray(vtkImageData* image, const char* name, const std::vector<doub
   }
   image->GetPointData()->AddArray(array);
 }
+
+/// Outputs 0 and 1: the PSF image and its profiles through the centre.
+void WritePsf(const af::PsfResult& r, vtkImageData* image, vtkTable* profiles)
+{
+  SquareImage(image, r.GridSize / 2, r.Bin);
+  AddImageArray(image, "PSF", r.Psf);
+  image->GetPointData()->SetActiveScalars("PSF");
+  std::vector<double> offsets;
+  for (std::size_t i = 0; i < r.Horizontal.size(); ++i)
+  {
+    offsets.push_back((static_cast<double>(i) - static_cast<double>(r.Horizontal.size() / 2)) *
+                      r.ProfileBin);
+  }
+  Column(profiles, "Offset (px)", offsets);
+  Column(profiles, "Horizontal (u)", r.Horizontal);
+  Column(profiles, "Vertical (v)", r.Vertical);
+}
+
+/// Outputs 2 and 3: the MTF image (of the PSF, and of the random fields when measured) and its
+/// profiles along u and v.
+void WriteMtf(const af::PsfResult& r, vtkImageData* image, vtkTable* profiles)
+{
+  SquareImage(image, r.MtfSize / 2, 1.0 / (r.MtfSize - 1));
+  AddImageArray(image, "MTF (PSF)", r.Mtf2D);
+  if (!r.FieldMtf2D.empty())
+  {
+    AddImageArray(image, "MTF (fields)", r.FieldMtf2D);
+  }
+  image->GetPointData()->SetActiveScalars("MTF (PSF)");
+  Column(profiles, "Frequency (cycles/px)", r.Frequencies);
+  Column(profiles, "MTF u (PSF)", r.MtfU);
+  Column(profiles, "MTF v (PSF)", r.MtfV);
+  if (!r.FieldMtfU.empty())
+  {
+    Column(profiles, "MTF u (fields)", r.FieldMtfU);
+    Column(profiles, "MTF v (fields)", r.FieldMtfV);
+  }
+}
+
+/// Output 4: the widths against the sweep's angle (empty without a sweep).
+void WriteWidthsByAngle(const af::PsfResult& r, vtkTable* table)
+{
+  if (r.SweepAngles.empty())
+  {
+    return;
+  }
+  std::vector<double> w[8];
+  for (std::size_t a = 0; a < r.SweepAngles.size(); ++a)
+  {
+    const af::PsfWidths* both[2] = { &r.SweepU[a], &r.SweepV[a] };
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      w[4 * axis + 0].push_back(both[axis]->FwhmGauss);
+      w[4 * axis + 1].push_back(both[axis]->FwtmGauss);
+      w[4 * axis + 2].push_back(both[axis]->FwhmDirect);
+      w[4 * axis + 3].push_back(both[axis]->FwtmDirect);
+    }
+  }
+  const char* names[8] = { "FWHM u (Gaussian)", "FWTM u (Gaussian)", "FWHM u (direct)",
+                           "FWTM u (direct)",   "FWHM v (Gaussian)", "FWTM v (Gaussian)",
+                           "FWHM v (direct)",   "FWTM v (direct)" };
+  Column(table, "Angle (deg)", r.SweepAngles);
+  for (int c = 0; c < 8; ++c)
+  {
+    Column(table, names[c], w[c]);
+  }
+}
+
+/// Output 5: the summary, a measure a row, along u and v.
+void WriteSummary(const af::PsfResult& r, vtkTable* table)
+{
+  vtkNew<vtkStringArray> measure;
+  measure->SetName("Measure");
+  const std::vector<std::pair<std::string, std::pair<double, double>>> rows = {
+    { "FWHM, direct (px)", { r.Widths[0].FwhmDirect, r.Widths[1].FwhmDirect } },
+    { "FWHM, Gaussian fit (px)", { r.Widths[0].FwhmGauss, r.Widths[1].FwhmGauss } },
+    { "FWTM, direct (px)", { r.Widths[0].FwtmDirect, r.Widths[1].FwtmDirect } },
+    { "FWTM, Gaussian fit (px)", { r.Widths[0].FwtmGauss, r.Widths[1].FwtmGauss } },
+    { "3 dB point, MTF of the PSF (cycles/px)", { r.ThreeDb[0], r.ThreeDb[1] } },
+    { "3 dB point, MTF of random fields (cycles/px)",
+      { r.FieldMtf2D.empty() ? std::nan("") : r.FieldThreeDb[0],
+        r.FieldMtf2D.empty() ? std::nan("") : r.FieldThreeDb[1] } },
+    { "centroid less P X, RMS (px)", { r.CentroidRms[0], r.CentroidRms[1] } },
+    { "centroid less P X, largest (px)", { r.CentroidLargest[0], r.CentroidLargest[1] } },
+    { "pixels per mm at the centre", { r.Magnification, r.Magnification } },
+    { "PSF samples", { double(r.Samples), double(r.Samples) } },
+  };
+  std::vector<double> along[2];
+  for (const auto& row : rows)
+  {
+    measure->InsertNextValue(row.first);
+    along[0].push_back(row.second.first);
+    along[1].push_back(row.second.second);
+  }
+  table->AddColumn(measure);
+  Column(table, "Horizontal (u)", along[0]);
+  Column(table, "Vertical (v)", along[1]);
+}
 } // namespace
 
 vtkAFRenderingPSF::vtkAFRenderingPSF()
@@ -191,88 +289,10 @@ int vtkAFRenderingPSF::RequestData(vtkInformation*, vtkInformationVector** input
     return 0;
   }
 
-  // 0, 1: the PSF and its profiles.
-  SquareImage(psfImage, r.GridSize / 2, r.Bin);
-  AddImageArray(psfImage, "PSF", r.Psf);
-  psfImage->GetPointData()->SetActiveScalars("PSF");
-  std::vector<double> offsets;
-  for (std::size_t i = 0; i < r.Horizontal.size(); ++i)
-  {
-    offsets.push_back((static_cast<double>(i) - static_cast<double>(r.Horizontal.size() / 2)) *
-                      r.ProfileBin);
-  }
-  Column(tables[0], "Offset (px)", offsets);
-  Column(tables[0], "Horizontal (u)", r.Horizontal);
-  Column(tables[0], "Vertical (v)", r.Vertical);
-
-  // 2, 3: the MTF.
-  SquareImage(mtfImage, r.MtfSize / 2, 1.0 / (r.MtfSize - 1));
-  AddImageArray(mtfImage, "MTF (PSF)", r.Mtf2D);
-  if (!r.FieldMtf2D.empty())
-  {
-    AddImageArray(mtfImage, "MTF (fields)", r.FieldMtf2D);
-  }
-  mtfImage->GetPointData()->SetActiveScalars("MTF (PSF)");
-  Column(tables[1], "Frequency (cycles/px)", r.Frequencies);
-  Column(tables[1], "MTF u (PSF)", r.MtfU);
-  Column(tables[1], "MTF v (PSF)", r.MtfV);
-  if (!r.FieldMtfU.empty())
-  {
-    Column(tables[1], "MTF u (fields)", r.FieldMtfU);
-    Column(tables[1], "MTF v (fields)", r.FieldMtfV);
-  }
-
-  // 4: the widths against the angle.
-  std::vector<double> w[8];
-  for (std::size_t a = 0; a < r.SweepAngles.size(); ++a)
-  {
-    const af::PsfWidths* both[2] = { &r.SweepU[a], &r.SweepV[a] };
-    for (int axis = 0; axis < 2; ++axis)
-    {
-      w[4 * axis + 0].push_back(both[axis]->FwhmGauss);
-      w[4 * axis + 1].push_back(both[axis]->FwtmGauss);
-      w[4 * axis + 2].push_back(both[axis]->FwhmDirect);
-      w[4 * axis + 3].push_back(both[axis]->FwtmDirect);
-    }
-  }
-  if (!r.SweepAngles.empty())
-  {
-    const char* names[8] = { "FWHM u (Gaussian)", "FWTM u (Gaussian)", "FWHM u (direct)",
-                             "FWTM u (direct)",   "FWHM v (Gaussian)", "FWTM v (Gaussian)",
-                             "FWHM v (direct)",   "FWTM v (direct)" };
-    Column(tables[2], "Angle (deg)", r.SweepAngles);
-    for (int c = 0; c < 8; ++c)
-    {
-      Column(tables[2], names[c], w[c]);
-    }
-  }
-
-  // 5: the summary.
-  vtkNew<vtkStringArray> measure;
-  measure->SetName("Measure");
-  const std::vector<std::pair<std::string, std::pair<double, double>>> rows = {
-    { "FWHM, direct (px)", { r.Widths[0].FwhmDirect, r.Widths[1].FwhmDirect } },
-    { "FWHM, Gaussian fit (px)", { r.Widths[0].FwhmGauss, r.Widths[1].FwhmGauss } },
-    { "FWTM, direct (px)", { r.Widths[0].FwtmDirect, r.Widths[1].FwtmDirect } },
-    { "FWTM, Gaussian fit (px)", { r.Widths[0].FwtmGauss, r.Widths[1].FwtmGauss } },
-    { "3 dB point, MTF of the PSF (cycles/px)", { r.ThreeDb[0], r.ThreeDb[1] } },
-    { "3 dB point, MTF of random fields (cycles/px)",
-      { r.FieldMtf2D.empty() ? std::nan("") : r.FieldThreeDb[0],
-        r.FieldMtf2D.empty() ? std::nan("") : r.FieldThreeDb[1] } },
-    { "centroid less P X, RMS (px)", { r.CentroidRms[0], r.CentroidRms[1] } },
-    { "centroid less P X, largest (px)", { r.CentroidLargest[0], r.CentroidLargest[1] } },
-    { "pixels per mm at the centre", { r.Magnification, r.Magnification } },
-    { "PSF samples", { double(r.Samples), double(r.Samples) } },
-  };
-  std::vector<double> along[2];
-  for (const auto& row : rows)
-  {
-    measure->InsertNextValue(row.first);
-    along[0].push_back(row.second.first);
-    along[1].push_back(row.second.second);
-  }
-  tables[3]->AddColumn(measure);
-  Column(tables[3], "Horizontal (u)", along[0]);
-  Column(tables[3], "Vertical (v)", along[1]);
+  // The outputs: the PSF, the MTF, the widths against the angle, the summary.
+  WritePsf(r, psfImage, tables[0]);
+  WriteMtf(r, mtfImage, tables[1]);
+  WriteWidthsByAngle(r, tables[2]);
+  WriteSummary(r, tables[3]);
   return 1;
 }
