@@ -4,7 +4,6 @@
 #include "afDicomSeries.h"
 #include "afNifti.h"
 #include "vtkAFCommon.h"
-#include "vtkAFPieces.h"
 
 #include <vtkDataObject.h>
 #include <vtkFieldData.h>

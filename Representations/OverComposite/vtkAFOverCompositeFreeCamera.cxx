@@ -231,7 +231,7 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   {
     P(i / 4, i % 4) = row[i];
   }
-  if (this->Shared->Active())
+  if (this->Shared->Parallel())
   {
     // Each rank marches a depth segment of every ray; the segments are joined here.
     this->Shared->Lead(P, settings);

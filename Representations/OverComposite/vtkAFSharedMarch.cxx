@@ -166,7 +166,6 @@ void SharedMarch::Slices(int slices, int& first, int& last) const
 
 bool SharedMarch::Share(bool holds)
 {
-  this->Sharing = false;
   if (!this->Parallel())
   {
     return false;
@@ -175,8 +174,7 @@ bool SharedMarch::Share(bool holds)
   int others = 0;
   this->Controller->AllReduce(&mine, &others, 1, vtkCommunicator::SUM_OP);
   this->SplitVolume = others > 0;
-  this->Sharing = true;
-  return this->Sharing;
+  return true;
 }
 
 vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
@@ -425,7 +423,7 @@ void SharedMarch::Lead(const af::Mat34& P, const MarchedView::Settings& settings
 
 void SharedMarch::Finish()
 {
-  if (this->Sharing && this->Leads() && !this->Sent)
+  if (this->Parallel() && this->Leads() && !this->Sent)
   {
     vtkMultiProcessStream order;
     order << static_cast<int>(NothingToMarch);

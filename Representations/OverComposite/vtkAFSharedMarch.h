@@ -53,8 +53,6 @@ public:
   /// Wavelet, its XML readers, its image filters): Split() then says so, and the ranks gather
   /// the pieces onto the first rank (GatherPieces) before it leads.
   bool Share(bool holds);
-  /// What the last Share() said.
-  bool Active() const { return this->Sharing; }
   /// Whether the last Share() found the volume split between the ranks.
   bool Split() const { return this->SplitVolume; }
   /// Every rank, after a Share() that found the volume split (a collective): this rank's piece
@@ -88,7 +86,6 @@ public:
 private:
   vtkMultiProcessController* Controller = nullptr;
   int Rank = 0, Ranks = 1;
-  bool Sharing = false;
   // The first rank: the order's camera and settings, whether it was sent this render, and the
   // volume the others hold.
   af::Mat34 Camera = af::Mat34::Zero();
