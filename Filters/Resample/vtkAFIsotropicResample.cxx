@@ -1,61 +1,62 @@
 #include "vtkAFIsotropicResample.h"
 
+#include "afVolumeResampling.h"
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
-#include "afVolumeResampling.h"
 #include "vtkAFPieces.h"
+#include "vtkAFPipelineKeys.h"
 
+#include <vtkDemandDrivenPipeline.h>
+#include <vtkExtentTranslator.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkInformationIntegerKey.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
-#include <memory>
-#include <utility>
+#include <functional>
+#include <sstream>
+#include <string>
 
 vtkStandardNewMacro(vtkAFIsotropicResample);
 
-vtkAFProcessRequestMacro(vtkAFIsotropicResample);
-
-namespace
+vtkTypeBool vtkAFIsotropicResample::ProcessRequest(vtkInformation* request,
+                                                   vtkInformationVector** inputs,
+                                                   vtkInformationVector* outputs)
 {
-struct AxisPass
-{
-  const float* Input;
-  const int* Dims;
-  int Axis;
-  const af::AxisWeights& Weights;
-  float* Output;
-
-  void operator()(vtkIdType begin, vtkIdType end) const
+  // The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
+  // samples that extent needs, where the input gives the extents it is asked for (a reader,
+  // ParaView's sources and image filters). An input that AngioFusion computes whole on the first
+  // rank, or that a trivial producer holds, is resampled whole there (vtkAFPieces.h), where its
+  // data is. No exception leaves the filter.
+  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
   {
-    af::ResampleAxis(Input, Dims, Axis, Weights, Output, static_cast<std::size_t>(begin),
-                     static_cast<std::size_t>(end));
+    vtkInformation* in =
+      inputs[0]->GetNumberOfInformationObjects() ? inputs[0]->GetInformationObject(0) : nullptr;
+    this->InPieces = in &&
+      !vtkAFPipelineKeys::Announcing(in, vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE())
+         ->Has(vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE()) &&
+      !vtkAFPipelineKeys::HeldData(in);
   }
-};
-
-struct Prefilter
-{
-  float* Volume;
-  const int* Dims;
-  int Axis;
-
-  void operator()(vtkIdType begin, vtkIdType end) const
-  {
-    af::BSplinePrefilterAxis(Volume, Dims, Axis, static_cast<std::size_t>(begin),
-                             static_cast<std::size_t>(end));
-  }
-};
-} // namespace
+  const auto process = [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); };
+  return this->InPieces ? afvtk::GuardRequest(this, outputs, process)
+                        : afvtk::ProcessRequest(this, request, inputs, outputs, process);
+}
 
 vtkAFIsotropicResample::vtkAFIsotropicResample()
 {
   afvtk::UseThreadedBackend();
 }
+
+namespace
+{
+using SDDP = vtkStreamingDemandDrivenPipeline;
+
+} // namespace
 
 int vtkAFIsotropicResample::RequestInformation(vtkInformation*, vtkInformationVector** inputs,
                                                vtkInformationVector* outputs)
@@ -71,19 +72,91 @@ int vtkAFIsotropicResample::RequestInformation(vtkInformation*, vtkInformationVe
   {
     plan.Output = grid; // RequestData reports the error
   }
-  afvtk::SetGridInformation(outputs->GetInformationObject(0), plan.Output);
+  vtkInformation* out = outputs->GetInformationObject(0);
+  afvtk::SetGridInformation(out, plan.Output);
+  if (this->InPieces)
+  {
+    // Any sub-extent: ParaView's pieces on MPI ranks, each from the input samples it needs.
+    out->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
+  }
+  else
+  {
+    out->Remove(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT());
+  }
   return 1;
+}
+
+std::string vtkAFIsotropicResample::PlanPiece(const af::GridGeometry& grid, vtkInformation* out,
+                                              bool translate, af::IsotropicPlan& plan,
+                                              af::IsotropicPiece& piece)
+{
+  if (this->Interpolation < 0 || this->Interpolation > 4)
+  {
+    std::ostringstream msg;
+    msg << "Interpolation must be 0 (nearest) to 4 (windowed sinc), got " << this->Interpolation;
+    return msg.str();
+  }
+  std::string error;
+  if (!af::PlanIsotropicResample(grid, this->VoxelSize, plan, error))
+  {
+    return error;
+  }
+  // The extent asked of the output (all of it when none was asked, or when it is made whole).
+  int extent[6] = { 0, plan.Output.Dimensions[0] - 1, 0, plan.Output.Dimensions[1] - 1,
+                    0, plan.Output.Dimensions[2] - 1 };
+  const int pieces =
+    out->Has(SDDP::UPDATE_NUMBER_OF_PIECES()) ? out->Get(SDDP::UPDATE_NUMBER_OF_PIECES()) : 1;
+  if (this->InPieces && translate && pieces > 1)
+  {
+    // The executive turns a request for one of several pieces into that piece's extent only when
+    // the data is requested, as VTK's extent translator splits the whole extent.
+    int whole[6] = { extent[0], extent[1], extent[2], extent[3], extent[4], extent[5] };
+    vtkNew<vtkExtentTranslator> translator;
+    translator->PieceToExtentThreadSafe(out->Get(SDDP::UPDATE_PIECE_NUMBER()), pieces,
+                                        out->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+                                          ? out->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+                                          : 0,
+                                        whole, extent, vtkExtentTranslator::BLOCK_MODE, 0);
+  }
+  else if (this->InPieces && out->Has(SDDP::UPDATE_EXTENT()))
+  {
+    out->Get(SDDP::UPDATE_EXTENT(), extent);
+  }
+  piece =
+    af::PlanIsotropicPiece(plan, grid.Dimensions.data(),
+                           static_cast<af::Kernel>(this->Interpolation), this->AntiAlias, extent);
+  return "";
 }
 
 int vtkAFIsotropicResample::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
-                                                vtkInformationVector*)
+                                                vtkInformationVector* outputs)
 {
-  // Every output voxel may need any input voxel.
-  afvtk::RequestWholeInput(inputs);
+  vtkInformation* in = inputs[0]->GetInformationObject(0);
+  af::GridGeometry grid;
+  af::IsotropicPlan plan;
+  af::IsotropicPiece piece;
+  if (!afvtk::GridFromInformation(in, grid) ||
+      !this->PlanPiece(grid, outputs->GetInformationObject(0), true, plan, piece).empty())
+  {
+    afvtk::RequestWholeInput(inputs); // RequestData reports the error
+    return 1;
+  }
+  // The input samples this piece reads (all of them on one process), asked as the one piece, so
+  // that the executive does not turn the request into the input's own piece of the ranks'.
+  const int* whole = in->Get(SDDP::WHOLE_EXTENT());
+  int extent[6];
+  for (int a = 0; a < 6; ++a)
+  {
+    extent[a] = piece.Input[a] + whole[a - a % 2];
+  }
+  in->Set(SDDP::UPDATE_EXTENT(), extent, 6);
+  in->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+  in->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+  in->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
   return 1;
 }
 
-int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** inputs,
+int vtkAFIsotropicResample::RequestData(vtkInformation* request, vtkInformationVector** inputs,
                                         vtkInformationVector* outputs)
 {
   vtkImageData* input = vtkImageData::GetData(inputs[0]);
@@ -91,104 +164,80 @@ int vtkAFIsotropicResample::RequestData(vtkInformation*, vtkInformationVector** 
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
-    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure.
-    vtkAFWarningMacro("Isotropic Resample",
-                      "the input volume is empty (no voxels), so the output is empty "
-                      "too; check the reader or filter upstream");
+    int pieces = 1;
+    afvtk::RequestedPiece(request, outputs, &pieces);
+    vtkInformation* out = outputs->GetInformationObject(0);
+    const int* asked = out->Has(SDDP::UPDATE_EXTENT()) ? out->Get(SDDP::UPDATE_EXTENT()) : nullptr;
+    if (asked && (asked[1] < asked[0] || asked[3] < asked[2] || asked[5] < asked[4]))
+    {
+      return 1; // nothing is asked of this piece
+    }
+    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure,
+    // and on one of several ranks a producer that holds all of its data on the first.
+    vtkAFWarningMacro(
+      "Isotropic Resample",
+      pieces > 1 ? "this rank's input holds none of the volume, so its piece of the output is "
+                   "empty; give the volume from a producer that gives each rank the extent "
+                   "it asks for (a reader), or from AngioFusion's filters"
+                 : "the input volume is empty (no voxels), so the output is empty "
+                   "too; check the reader or filter upstream");
     return 1;
-  }
-  if (this->Interpolation < 0 || this->Interpolation > 4)
-  {
-    vtkErrorMacro("Interpolation must be 0 (nearest) to 4 (windowed sinc), got "
-                  << this->Interpolation);
-    return 0;
   }
   afvtk::VolumeInput in;
   std::string error = afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), in);
   af::IsotropicPlan plan;
+  af::IsotropicPiece piece;
+  int held[6]; // the samples the input holds, counted from its whole extent's start
   if (error.empty())
   {
-    af::PlanIsotropicResample(afvtk::GridOf(in), this->VoxelSize, plan, error);
+    // The whole input's grid: the data's own geometry over the whole extent.
+    const int* whole = inputs[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT());
+    input->GetExtent(held);
+    af::GridGeometry grid = afvtk::GridOf(in);
+    for (int a = 0; a < 3; ++a)
+    {
+      grid.Dimensions[a] = whole[2 * a + 1] - whole[2 * a] + 1;
+      held[2 * a] -= whole[2 * a];
+      held[2 * a + 1] -= whole[2 * a];
+    }
+    grid.Origin = af::Vec3(input->GetOrigin()) +
+      in.Direction * in.Spacing.cwiseProduct(af::Vec3(whole[0], whole[2], whole[4]));
+    error = this->PlanPiece(grid, outputs->GetInformationObject(0), false, plan, piece);
+  }
+  if (error.empty() && !piece.Empty() && !piece.ReadsWithin(held))
+  {
+    error = "the input holds only part of the extent this piece of the resampling needs; the "
+            "filter upstream must give the extent it is asked for";
   }
   if (!error.empty())
   {
     vtkAFErrorMacro("Isotropic Resample", error);
     return 0;
   }
-
-  // One 1D pass per axis that moves samples; the B-spline's prefilter runs along axes that are
-  // not downsampled. Buffers: the input (read in place), one working volume per pass, and the
-  // output array, which the last pass writes directly.
-  const af::Kernel kernel = static_cast<af::Kernel>(this->Interpolation);
-  std::vector<int> axes;
-  for (int axis = 0; axis < 3; ++axis)
+  if (piece.Empty())
   {
-    if (!(plan.Step[axis] == 1.0 && plan.Start[axis] == 0.0 &&
-          plan.Output.Dimensions[axis] == in.Dimensions[axis]))
-    {
-      axes.push_back(axis);
-    }
+    return 1; // nothing is asked of this piece
   }
+
+  // One 1D pass per axis that moves samples (afVolumeResampling.h); the last writes the output.
   afvtk::SetImageGeometry(output, plan.Output.Dimensions.data(), plan.Output.Origin,
                           plan.Output.Spacing, plan.Output.Direction);
+  output->SetExtent(piece.Output.data());
   vtkNew<vtkFloatArray> scalars;
   scalars->SetName(in.ArrayName.c_str());
   scalars->SetNumberOfTuples(output->GetNumberOfPoints());
-  float* result = scalars->GetPointer(0);
-  int dims[3] = { in.Dimensions[0], in.Dimensions[1], in.Dimensions[2] };
-  if (axes.empty())
+  const af::PassRunner run = [this](std::size_t items, double progressStart, double progressEnd,
+                                    const std::function<void(std::size_t, std::size_t)>& work)
   {
-    std::copy(in.Data, in.Data + scalars->GetNumberOfTuples(), result);
-  }
-  const float* source = in.Data;
-  std::unique_ptr<float[]> work, next;
-  for (std::size_t m = 0; m < axes.size(); ++m)
+    return afvtk::ParallelForWithProgress(
+      this, static_cast<vtkIdType>(items), progressStart, progressEnd,
+      [&work](vtkIdType begin, vtkIdType end)
+      { work(static_cast<std::size_t>(begin), static_cast<std::size_t>(end)); });
+  };
+  if (!af::ResampleIsotropicPiece(in.Data, held, piece, scalars->GetPointer(0), run))
   {
-    const int axis = axes[m];
-    const double progressStart = static_cast<double>(m) / axes.size();
-    const double progressEnd = static_cast<double>(m + 1) / axes.size();
-    const std::size_t size = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-    if (kernel == af::Kernel::CubicBSpline && plan.Step[axis] <= 1.0)
-    {
-      if (source != work.get())
-      {
-        // The prefilter works in place: never on the input.
-        std::unique_ptr<float[]> copy(new float[size]);
-        std::copy(source, source + size, copy.get());
-        work = std::move(copy);
-        source = work.get();
-      }
-      const Prefilter prefilter{ work.get(), dims, axis };
-      const auto items = static_cast<vtkIdType>(af::PrefilterWorkItems(dims, axis));
-      if (!afvtk::ParallelForWithProgress(this, items, progressStart, progressStart, prefilter))
-      {
-        output->Initialize();
-        return 1;
-      }
-    }
-    const af::AxisWeights weights = af::MakeAxisWeights(
-      kernel, plan.Start[axis], plan.Step[axis], plan.Output.Dimensions[axis], this->AntiAlias);
-    int outDims[3] = { dims[0], dims[1], dims[2] };
-    outDims[axis] = plan.Output.Dimensions[axis];
-    const bool last = m + 1 == axes.size();
-    if (!last)
-    {
-      next.reset(new float[static_cast<std::size_t>(outDims[0]) * outDims[1] * outDims[2]]);
-    }
-    float* destination = last ? result : next.get();
-    const AxisPass pass{ source, dims, axis, weights, destination };
-    const auto items = static_cast<vtkIdType>(af::WorkItems(dims, axis, weights));
-    if (!afvtk::ParallelForWithProgress(this, items, progressStart, progressEnd, pass))
-    {
-      output->Initialize();
-      return 1;
-    }
-    if (!last)
-    {
-      work = std::move(next);
-      source = work.get();
-    }
-    std::copy(outDims, outDims + 3, dims);
+    output->Initialize(); // aborted
+    return 1;
   }
   output->GetPointData()->SetScalars(scalars);
   output->GetFieldData()->PassData(input->GetFieldData());
@@ -202,4 +251,3 @@ void vtkAFIsotropicResample::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Interpolation: " << this->Interpolation << "\n";
   os << indent << "AntiAlias: " << this->AntiAlias << "\n";
 }
-

@@ -19,14 +19,26 @@
 
 #include <vtkImageAlgorithm.h>
 
+#include <string>
+
+namespace af
+{
+struct GridGeometry;
+struct IsotropicPlan;
+struct IsotropicPiece;
+} // namespace af
+
 class ANGIOFUSIONRESAMPLE_EXPORT vtkAFIsotropicResample : public vtkImageAlgorithm
 {
 public:
   static vtkAFIsotropicResample* New();
   vtkTypeMacro(vtkAFIsotropicResample, vtkImageAlgorithm);
-  /// The pipeline's requests, as the superclass handles them, for the first of ParaView's pieces
-  /// (MPI ranks) only, the others holding empty outputs (vtkAFPieces.h); an exception in one (an
-  /// allocation that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  /// The pipeline's requests, as the superclass handles them: the filter computes the extent it is
+  /// asked for (each of ParaView's pieces on MPI ranks its own) from the input samples it needs,
+  /// where the input gives the extents it is asked for; an input that AngioFusion computes whole
+  /// on the first piece, or that a trivial producer holds, is resampled whole there
+  /// (vtkAFPieces.h). An exception in a request (an allocation that fails, say) becomes an error
+  /// and empty outputs (afvtk::GuardRequest).
   vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                              vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
@@ -57,7 +69,14 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
+  /// The resampling of the whole input `grid` and the piece of it that the output's request asks
+  /// for (with `translate`, a piece of several as the executive will translate it to an extent);
+  /// an error otherwise.
+  std::string PlanPiece(const af::GridGeometry& grid, vtkInformation* out, bool translate,
+                        af::IsotropicPlan& plan, af::IsotropicPiece& piece);
+
   double VoxelSize = 0.0;
+  bool InPieces = false; ///< the input gives the extents it is asked for: compute the one asked
   int Interpolation = 2;
   bool AntiAlias = true;
 

@@ -6,12 +6,13 @@ pieces) made isotropic; the localised CT shown as "Over Composite" (Colour Opaci
 Additive) and as ParaView's "Volume"; the Wavelet itself (split between the ranks) as "Over
 Composite".
 
-Every output port of the first rank (where AngioFusion computes everything; pvbatch runs this
-script there) and the size of the second rank's (which must hold nothing) go into
-<output>/data.npz, with the extent and values' digest of each rank's piece of the MRI as the
-Medical Volume Reader reads it for a ParaView filter (and on one rank the whole volume); the screenshots go to <output>/*.png, how "Over Composite" shared its marches
-between the ranks to <output>/march.json;
-test_mpi_ranks.py compares the runs."""
+Every output port of the first rank (where AngioFusion computes everything its input does not
+split; pvbatch runs this script there) and the size of the second rank's (which must hold nothing)
+go into <output>/data.npz. So do the extent, grid and values' digest of each rank's piece of what
+is split between the ranks, as a ParaView filter downstream asks for it: the MRI as the Medical
+Volume Reader reads it, and Isotropic Resample of the MRI and of the Wavelet (on one rank the whole
+volumes). The screenshots go to <output>/*.png, how "Over Composite" shared its marches between
+the ranks to <output>/march.json; test_mpi_ranks.py compares the runs."""
 import argparse
 import json
 import os
@@ -58,10 +59,13 @@ tilted = StereotacticPhantom(Modality="CT", GantryTilt=12.0, SliceDimensions=[12
 corrected = GantryTiltCorrection(Input=OutputPort(tilted, 0))
 cubic = IsotropicResample(Input=corrected)
 mri = IsotropicResample(Input=MedicalVolumeReader(FileName=args.mri), VoxelSize=2.0)
-wavelet = IsotropicResample(Input=Wavelet(WholeExtent=[-20, 20, -20, 20, -10, 10]))
+# Upsampled by the cubic B-spline: its prefilter reads whole lines along the split axis.
+wavelet = IsotropicResample(Input=Wavelet(WholeExtent=[-20, 20, -20, 20, -10, 10]), VoxelSize=0.75)
 stages = {"phantom": phantom, "localized": localized, "detection": detection, "camera": camera,
           "pyramid": pyramid, "colour": colour, "radiograph": radiograph, "corrected": corrected,
-          "cubic": cubic, "mri": mri, "wavelet": wavelet}
+          "cubic": cubic}
+# Split between the ranks: each resamples its piece of a volume that its input splits.
+split_stages = {"mri": mri, "wavelet": wavelet}
 
 
 def arrays(data, prefix, out):
@@ -106,21 +110,24 @@ def pieces_of(proxy, ranks):
     probe = ProgrammableFilter(Input=proxy, OutputDataSetType="vtkTable", Script="""
 import hashlib
 import numpy as np
-from vtkmodules.vtkCommonCore import vtkIntArray, vtkStringArray
+from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkStringArray
 from vtkmodules.util.numpy_support import vtk_to_numpy
 data = self.GetInputDataObject(0, 0)
 held = data.GetNumberOfPoints() > 0
 extent = vtkIntArray(); extent.SetName("Extent"); extent.SetNumberOfComponents(6)
 extent.InsertNextTuple(data.GetExtent() if held else (0, -1, 0, -1, 0, -1))
+grid = vtkDoubleArray(); grid.SetName("Grid"); grid.SetNumberOfComponents(6)
+grid.InsertNextTuple(tuple(data.GetOrigin()) + tuple(data.GetSpacing()) if held else (0,) * 6)
 digest = vtkStringArray(); digest.SetName("Digest")
 values = vtk_to_numpy(data.GetPointData().GetScalars()).astype(np.float32) if held else np.zeros(0, np.float32)
 digest.InsertNextValue(hashlib.sha256(np.ascontiguousarray(values).tobytes()).hexdigest())
-self.GetOutput().AddColumn(extent); self.GetOutput().AddColumn(digest)""")
+self.GetOutput().AddColumn(extent); self.GetOutput().AddColumn(grid); self.GetOutput().AddColumn(digest)""")
     pieces = []
     for r in range(ranks):
         table = servermanager.Fetch(probe, r) if ranks > 1 else servermanager.Fetch(probe)
         pieces.append([list(map(int, table.GetColumnByName("Extent").GetTuple(0))),
-                       table.GetColumnByName("Digest").GetValue(0)])
+                       table.GetColumnByName("Digest").GetValue(0),
+                       list(table.GetColumnByName("Grid").GetTuple(0))])
     Delete(probe)
     return pieces
 
@@ -129,16 +136,23 @@ data = {}
 if not args.connect:
     # The Medical Volume Reader reads the piece each rank is asked for (ParaView's filters split
     # their work so); AngioFusion's filters ask for the whole volume on the first rank ("mri").
+    # Isotropic Resample of a split volume resamples each rank's piece from the input samples it
+    # needs.
     reader = MedicalVolumeReader(FileName=args.mri)
-    reader.UpdatePipeline()
-    whole = reader.GetClientSideObject().GetOutputDataObject(0)
-    if ranks == 1:
-        data["reader/whole"] = vtk_to_numpy(whole.GetPointData().GetScalars()).astype(np.float32)
-        data["reader/extent"] = np.array(whole.GetExtent())
-    pieces = pieces_of(reader, ranks)
-    data["reader/pieces/extent"] = np.array([p[0] for p in pieces])
-    data["reader/pieces/digest"] = np.array([p[1] for p in pieces])
+    for name, proxy in [("reader", reader)] + list(split_stages.items()):
+        proxy.UpdatePipeline()
+        whole = proxy.GetClientSideObject().GetOutputDataObject(0)
+        if ranks == 1:
+            data["split/%s/whole" % name] = vtk_to_numpy(whole.GetPointData().GetScalars()).astype(np.float32)
+            data["split/%s/extent" % name] = np.array(whole.GetExtent())
+            data["split/%s/grid" % name] = np.array(tuple(whole.GetOrigin()) + tuple(whole.GetSpacing()))
+        pieces = pieces_of(proxy, ranks)
+        data["split/%s/pieces/extent" % name] = np.array([p[0] for p in pieces])
+        data["split/%s/pieces/digest" % name] = np.array([p[1] for p in pieces])
+        data["split/%s/pieces/grid" % name] = np.array([p[2] for p in pieces])
     Delete(reader)
+if ranks == 1:
+    stages.update(split_stages)  # whole on one process, also compared with the client-server run
 for name, proxy in stages.items():
     ports = proxy.SMProxy.GetNumberOfOutputPorts()
     for port in range(ports):

@@ -3,7 +3,9 @@
 that loaded the plugin at start-up, the client loading it too; with --server-ranks 2 a pvserver on
 2 MPI ranks that renders every image, each rank marching its depth segment of the views): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
-held by both would be drawn twice), and the screenshots of "Over Composite" (Colour Opacity,
+held by both would be drawn twice), but for what is split between the ranks (the Medical Volume
+Reader's and Isotropic Resample's pieces of a volume that their input splits: each rank's piece
+holds one process's values there, bit for bit), and the screenshots of "Over Composite" (Colour Opacity,
 Shaded, Additive, Colour Opacity without depth peeling; and of ParaView's own Wavelet, which it
 splits between the ranks) and of
 ParaView's "Volume" identical within one grey level; on 2 ranks each "Over Composite" march
@@ -139,33 +141,43 @@ else:
 if failures:
     sys.exit("%d failed: the pipeline did not run" % len(failures))
 a, b = np.load(os.path.join(one, "data.npz")), np.load(os.path.join(two, "data.npz"))
+pieced = ("reader", "mri", "wavelet")
 if not args.client_server:
-    # The reader's pieces on 2 ranks: each rank read a part of the volume, together all of it,
-    # each part's values those of one process's volume there.
+    # The reader's pieces on 2 ranks, and Isotropic Resample's of the MRI and of ParaView's
+    # Wavelet: each rank computed a part of the volume, together all of it, each part's values
+    # those of one process's volume there (the same bits), on the same grid.
     import hashlib
-    whole, extent = a["reader/whole"], [int(v) for v in a["reader/extent"]]
-    volume = whole.reshape(extent[5] - extent[4] + 1, extent[3] - extent[2] + 1, extent[1] - extent[0] + 1)
-    covered = np.zeros(volume.shape, bool)
-    parts = []
-    for e, digest in zip(b["reader/pieces/extent"], b["reader/pieces/digest"]):
-        e = [int(v) for v in e]
-        block = volume[e[4] - extent[4]:e[5] - extent[4] + 1, e[2] - extent[2]:e[3] - extent[2] + 1,
-                       e[0] - extent[0]:e[1] - extent[0] + 1]
-        same = hashlib.sha256(np.ascontiguousarray(block).tobytes()).hexdigest() == str(digest)
-        covered[e[4] - extent[4]:e[5] - extent[4] + 1, e[2] - extent[2]:e[3] - extent[2] + 1,
-                e[0] - extent[0]:e[1] - extent[0] + 1] = True
-        parts.append((e, block.size, same))
-    print("the reader's pieces on 2 ranks:", [(p[0], p[1]) for p in parts])
-    expect(len(parts) == 2 and all(0 < p[1] < volume.size for p in parts),
-           "the Medical Volume Reader reads a part of the volume on each of 2 ranks: %s" % [p[:2] for p in parts])
-    expect(all(p[2] for p in parts), "each rank's piece holds one process's values there")
-    expect(bool(covered.all()), "the pieces together cover the volume")
-first = sorted(k for k in a.files if not k.startswith("reader/"))
+    for name in pieced:
+        at = "split/%s/" % name
+        whole, extent = a[at + "whole"], [int(v) for v in a[at + "extent"]]
+        volume = whole.reshape(extent[5] - extent[4] + 1, extent[3] - extent[2] + 1, extent[1] - extent[0] + 1)
+        covered = np.zeros(volume.shape, bool)
+        parts = []
+        for e, digest, grid in zip(b[at + "pieces/extent"], b[at + "pieces/digest"], b[at + "pieces/grid"]):
+            e = [int(v) for v in e]
+            box = (slice(e[4] - extent[4], e[5] - extent[4] + 1), slice(e[2] - extent[2], e[3] - extent[2] + 1),
+                   slice(e[0] - extent[0], e[1] - extent[0] + 1))
+            block = volume[box]
+            same = hashlib.sha256(np.ascontiguousarray(block).tobytes()).hexdigest() == str(digest)
+            same_grid = bool(np.allclose(grid, a[at + "grid"], rtol=0, atol=1e-9))
+            covered[box] = True
+            parts.append((e, block.size, same, same_grid))
+        print("%s: the pieces on 2 ranks:" % name, [(p[0], p[1]) for p in parts])
+        expect(len(parts) == 2 and all(0 < p[1] < volume.size for p in parts),
+               "%s: a part of the volume on each of 2 ranks: %s" % (name, [p[:2] for p in parts]))
+        expect(all(p[2] for p in parts), "%s: each rank's piece holds one process's values there, bit for bit" % name)
+        expect(all(p[3] for p in parts), "%s: each rank's piece has one process's origin and spacing" % name)
+        expect(bool(covered.all()), "%s: the pieces together cover the volume" % name)
+# What is split between the ranks was compared piece by piece above; through one pvserver rank
+# it is compared whole (the client fetches the first server rank's data).
+whole_on_server = args.client_server and args.server_ranks == 1
+skipped = ("split/",) + (() if whole_on_server else ("mri/", "wavelet/"))
+first = sorted(k for k in a.files if not k.startswith(skipped))
 if args.client_server:
     # What the client fetches: no pyramid (it is compared through its renderings), and the origin
     # as ParaView's data transfer rounds it (the grid is compared by extent and spacing).
     first = [k for k in first if not k.startswith("pyramid/") and not k.endswith("/origin")]
-expect(first == sorted(k for k in b.files if "/second/" not in k and not k.startswith("reader/")
+expect(first == sorted(k for k in b.files if "/second/" not in k and not k.startswith(skipped)
                        and not (args.client_server and k.endswith("/origin"))),
        "the same arrays on 1 and 2 ranks: %s" % sorted(set(first) ^ set(k for k in b.files if "/second/" not in k)))
 compared = 0

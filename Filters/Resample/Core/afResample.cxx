@@ -126,6 +126,46 @@ AxisWeights MakeAxisWeights(Kernel kernel, double start, double step, int count,
   return w;
 }
 
+AxisPart PartOfAxis(const AxisWeights& w, int n, int first, int count, bool whole)
+{
+  AxisPart part;
+  part.Weights.TapsPerSample = w.TapsPerSample;
+  part.Weights.Identity = w.Identity;
+  if (count <= 0)
+  {
+    return part;
+  }
+  const int taps = w.TapsPerSample;
+  int lo = n - 1, hi = 0;
+  bool below = false, above = false, folds = false;
+  for (int j = first; j < first + count; ++j)
+  {
+    for (int t = 0; t < taps; ++t)
+    {
+      const int raw = w.First[j] + t;
+      const int i = MirrorIndex(raw, n);
+      lo = std::min(lo, i);
+      hi = std::max(hi, i);
+      below = below || raw < 0;
+      above = above || raw > n - 1;
+      // Beyond one reflection the mirror's period is that of the whole axis.
+      folds = folds || raw < -(n - 1) || raw > 2 * n - 2;
+    }
+  }
+  // A tap mirrored about an end sample mirrors the same way in a part that reaches that end,
+  // and lands on the sample it lands on in the whole axis, which the part holds.
+  part.Lo = whole || folds || below ? 0 : lo;
+  part.Hi = whole || folds || above ? n - 1 : hi;
+  part.Weights.First.resize(count);
+  for (int j = 0; j < count; ++j)
+  {
+    part.Weights.First[j] = w.First[first + j] - part.Lo;
+  }
+  const auto begin = w.Weights.begin() + static_cast<std::ptrdiff_t>(first) * taps;
+  part.Weights.Weights.assign(begin, begin + static_cast<std::ptrdiff_t>(count) * taps);
+  return part;
+}
+
 std::size_t LineCount(const int dims[3], int axis)
 {
   std::size_t n = 1;

@@ -68,6 +68,21 @@ struct AxisWeights
 AxisWeights MakeAxisWeights(Kernel kernel, double start, double step, int count,
                             bool antialias = true);
 
+/// The part of an axis of `n` samples that output samples [first, first + count) of `weights`
+/// read: input samples [Lo, Hi], with those output samples' weights re-indexed to a buffer that
+/// starts at Lo. ResampleAxis on that part of the axis gives the same values, bit for bit, as on
+/// the whole axis, and so does ResampleAxis on any part that contains it (First shifted to that
+/// part's start): where the taps mirror about an end sample, the part reaches to that end.
+/// `whole` keeps the whole axis (one that the B-spline prefilter runs along). A count of 0 reads
+/// nothing (Hi < Lo).
+struct AxisPart
+{
+  AxisWeights Weights;
+  int Lo = 0;
+  int Hi = -1;
+};
+AxisPart PartOfAxis(const AxisWeights& weights, int n, int first, int count, bool whole);
+
 /// Resample a volume (x fastest) along one axis (0, 1, 2) with the given weights; `output` must
 /// hold the volume with that axis resized to the weights' count. Work items [begin, end) are done
 /// (see WorkItems); callers split them over threads. Memory is walked contiguously on every axis:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -177,6 +178,192 @@ bool PlanIsotropicResample(const GridGeometry& in, double voxelSize, IsotropicPl
     in.Direction *
       Vec3(plan.Start[0] * in.Spacing[0], plan.Start[1] * in.Spacing[1],
            plan.Start[2] * in.Spacing[2]);
+  return true;
+}
+
+namespace
+{
+std::array<int, 3> Sizes(const std::array<int, 6>& extent)
+{
+  return { std::max(0, extent[1] - extent[0] + 1), std::max(0, extent[3] - extent[2] + 1),
+           std::max(0, extent[5] - extent[4] + 1) };
+}
+
+// An axis the resampling moves: not the identity of the same length.
+bool Moves(const IsotropicPlan& plan, const int inputDimensions[3], int axis)
+{
+  return !(plan.Step[axis] == 1.0 && plan.Start[axis] == 0.0 &&
+           plan.Output.Dimensions[axis] == inputDimensions[axis]);
+}
+} // namespace
+
+std::array<int, 3> IsotropicPiece::InputDimensions() const
+{
+  return Sizes(this->Input);
+}
+
+std::array<int, 3> IsotropicPiece::OutputDimensions() const
+{
+  return Sizes(this->Output);
+}
+
+bool IsotropicPiece::ReadsWithin(const int inputExtent[6]) const
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (inputExtent[2 * a] > this->Input[2 * a] || inputExtent[2 * a + 1] < this->Input[2 * a + 1])
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+IsotropicPiece PlanIsotropicPiece(const IsotropicPlan& plan, const int inputDimensions[3],
+                                  Kernel kernel, bool antialias, const int outputExtent[6])
+{
+  IsotropicPiece piece;
+  for (int a = 0; a < 3; ++a)
+  {
+    piece.Output[2 * a] = std::max(0, outputExtent[2 * a]);
+    piece.Output[2 * a + 1] = std::min(plan.Output.Dimensions[a] - 1, outputExtent[2 * a + 1]);
+  }
+  if (piece.Empty())
+  {
+    piece.Output = { 0, -1, 0, -1, 0, -1 };
+    return piece;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    const int first = piece.Output[2 * a], count = piece.Output[2 * a + 1] - first + 1;
+    if (!Moves(plan, inputDimensions, a))
+    {
+      piece.Input[2 * a] = piece.Output[2 * a];
+      piece.Input[2 * a + 1] = piece.Output[2 * a + 1];
+      continue;
+    }
+    IsotropicPass pass;
+    pass.Axis = a;
+    pass.Prefilter = kernel == Kernel::CubicBSpline && plan.Step[a] <= 1.0;
+    const AxisWeights whole =
+      MakeAxisWeights(kernel, plan.Start[a], plan.Step[a], plan.Output.Dimensions[a], antialias);
+    AxisPart part = PartOfAxis(whole, inputDimensions[a], first, count, pass.Prefilter);
+    pass.Weights = std::move(part.Weights);
+    piece.Input[2 * a] = part.Lo;
+    piece.Input[2 * a + 1] = part.Hi;
+    piece.Passes.push_back(std::move(pass));
+  }
+  return piece;
+}
+
+namespace
+{
+// The passes that run on an input holding `inputExtent`: the piece's, their weights counted from
+// the first sample the input holds (a part of an axis may be read from more of it, PartOfAxis),
+// and a copy of the piece's samples along an axis that does not move but of which the input
+// holds more.
+std::vector<IsotropicPass> PassesOnInput(const IsotropicPiece& piece, const int inputExtent[6])
+{
+  std::vector<IsotropicPass> passes;
+  auto planned = piece.Passes.begin();
+  for (int a = 0; a < 3; ++a)
+  {
+    const int offset = piece.Input[2 * a] - inputExtent[2 * a];
+    if (planned != piece.Passes.end() && planned->Axis == a)
+    {
+      passes.push_back(*planned++);
+      for (int& first : passes.back().Weights.First)
+      {
+        first += offset;
+      }
+    }
+    else if (offset != 0 || inputExtent[2 * a + 1] != piece.Input[2 * a + 1])
+    {
+      IsotropicPass copy;
+      copy.Axis = a;
+      copy.Weights.TapsPerSample = 1;
+      copy.Weights.Identity = true;
+      const int count = piece.Output[2 * a + 1] - piece.Output[2 * a] + 1;
+      for (int j = 0; j < count; ++j)
+      {
+        copy.Weights.First.push_back(offset + j);
+      }
+      copy.Weights.Weights.assign(count, 1.0f);
+      passes.push_back(std::move(copy));
+    }
+  }
+  return passes;
+}
+} // namespace
+
+bool ResampleIsotropicPiece(const float* input, const int inputExtent[6],
+                            const IsotropicPiece& piece, float* output, const PassRunner& run)
+{
+  if (!piece.ReadsWithin(inputExtent))
+  {
+    return false;
+  }
+  std::array<int, 3> dims;
+  for (int a = 0; a < 3; ++a)
+  {
+    dims[a] = inputExtent[2 * a + 1] - inputExtent[2 * a] + 1;
+  }
+  const std::vector<IsotropicPass> onInput = PassesOnInput(piece, inputExtent);
+  if (onInput.empty())
+  {
+    std::copy(input, input + static_cast<std::size_t>(dims[0]) * dims[1] * dims[2], output);
+    return true;
+  }
+  // The input is read in place; the prefilter, which works in place, on a copy of it.
+  const float* source = input;
+  std::unique_ptr<float[]> work, next;
+  const std::size_t passes = onInput.size();
+  for (std::size_t m = 0; m < passes; ++m)
+  {
+    const IsotropicPass& pass = onInput[m];
+    const double progressStart = static_cast<double>(m) / passes;
+    const double progressEnd = static_cast<double>(m + 1) / passes;
+    const std::size_t size = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+    if (pass.Prefilter)
+    {
+      if (source != work.get())
+      {
+        std::unique_ptr<float[]> copy(new float[size]);
+        std::copy(source, source + size, copy.get());
+        work = std::move(copy);
+        source = work.get();
+      }
+      float* volume = work.get();
+      const int* d = dims.data();
+      if (!run(PrefilterWorkItems(d, pass.Axis), progressStart, progressStart,
+               [volume, d, &pass](std::size_t begin, std::size_t end)
+               { BSplinePrefilterAxis(volume, d, pass.Axis, begin, end); }))
+      {
+        return false;
+      }
+    }
+    std::array<int, 3> outDims = dims;
+    outDims[pass.Axis] = static_cast<int>(pass.Weights.First.size());
+    const bool last = m + 1 == passes;
+    if (!last)
+    {
+      next.reset(new float[static_cast<std::size_t>(outDims[0]) * outDims[1] * outDims[2]]);
+    }
+    float* destination = last ? output : next.get();
+    const int* d = dims.data();
+    if (!run(WorkItems(d, pass.Axis, pass.Weights), progressStart, progressEnd,
+             [source, d, &pass, destination](std::size_t begin, std::size_t end)
+             { ResampleAxis(source, d, pass.Axis, pass.Weights, destination, begin, end); }))
+    {
+      return false;
+    }
+    if (!last)
+    {
+      work = std::move(next);
+      source = work.get();
+    }
+    dims = outDims;
+  }
   return true;
 }
 } // namespace af

@@ -20,7 +20,10 @@
 #include "afResample.h"
 
 #include <array>
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace af
 {
@@ -66,4 +69,54 @@ struct IsotropicPlan
 /// voxels.
 bool PlanIsotropicResample(const GridGeometry& input, double voxelSize, IsotropicPlan& plan,
                            std::string& error);
+
+/// One 1D pass of an isotropic resampling: along `Axis`, after the B-spline prefilter along it
+/// when `Prefilter`.
+struct IsotropicPass
+{
+  int Axis = 0;
+  bool Prefilter = false;
+  AxisWeights Weights;
+};
+
+/// What one piece of an isotropic resampling (an extent of the output, as ParaView asks of an MPI
+/// rank) reads and does: the input samples `Input` (index ranges per axis, inclusive, 0 at the
+/// input's first sample) and the passes, x before y before z, over the axes that move. The
+/// values equal the whole resampling's at the same samples, bit for bit.
+struct IsotropicPiece
+{
+  std::array<int, 6> Input{ 0, -1, 0, -1, 0, -1 };
+  std::array<int, 6> Output{ 0, -1, 0, -1, 0, -1 };
+  std::vector<IsotropicPass> Passes;
+
+  bool Empty() const
+  {
+    return Output[1] < Output[0] || Output[3] < Output[2] || Output[5] < Output[4];
+  }
+  /// Samples along each axis of the input part and of the output piece.
+  std::array<int, 3> InputDimensions() const;
+  std::array<int, 3> OutputDimensions() const;
+  /// Whether an input holding the samples `inputExtent` holds all that the piece reads.
+  bool ReadsWithin(const int inputExtent[6]) const;
+};
+
+/// The piece of `plan` (of an input of `inputDimensions`) that computes the output samples
+/// `outputExtent` (index ranges, inclusive; clamped to the output's grid). The B-spline
+/// prefilter runs along whole lines, so along an axis it prefilters the whole input is read.
+IsotropicPiece PlanIsotropicPiece(const IsotropicPlan& plan, const int inputDimensions[3],
+                                  Kernel kernel, bool antialias, const int outputExtent[6]);
+
+/// Run work(begin, end) over [0, items), reporting progress from progressStart to progressEnd;
+/// false when the user aborted.
+using PassRunner = std::function<bool(std::size_t items, double progressStart, double progressEnd,
+                                      const std::function<void(std::size_t, std::size_t)>& work)>;
+
+/// Resample a piece: `input` holds the input samples `inputExtent` (index ranges per axis,
+/// inclusive, x fastest), which contain piece.Input; `output` receives piece.Output. Samples
+/// beyond piece.Input are carried along (the whole input, read in place, on one process).
+/// Working volumes: one per pass but the last, which writes `output`. False when the input does
+/// not hold piece.Input (ReadsWithin), or when `run` reports an abort (the output is then
+/// incomplete).
+bool ResampleIsotropicPiece(const float* input, const int inputExtent[6],
+                            const IsotropicPiece& piece, float* output, const PassRunner& run);
 } // namespace af

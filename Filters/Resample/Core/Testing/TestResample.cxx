@@ -1,9 +1,11 @@
 #include "afResample.h"
+#include "afVolumeResampling.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 namespace af
@@ -194,5 +196,184 @@ TEST(Resample, AxesOfAVolumeResampleIndependently)
           ASSERT_NEAR(r[x + out[0] * (y + out[1] * z)], expected, 1e-3) << axis;
         }
   }
+}
+
+namespace
+{
+// Serial runner for the resampling's passes (the filter runs them on threads).
+bool Serially(std::size_t items, double, double,
+              const std::function<void(std::size_t, std::size_t)>& work)
+{
+  work(0, items);
+  return true;
+}
+
+// The input samples `piece` reads, cut out of a whole volume of `dims`.
+std::vector<float> PieceInput(const std::vector<float>& volume, const int dims[3],
+                              const IsotropicPiece& piece)
+{
+  const std::array<int, 3> n = piece.InputDimensions();
+  std::vector<float> out;
+  for (int z = 0; z < n[2]; ++z)
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x)
+      {
+        const std::size_t i = static_cast<std::size_t>(piece.Input[0] + x) +
+          static_cast<std::size_t>(dims[0]) *
+            (piece.Input[2] + y + static_cast<std::size_t>(dims[1]) * (piece.Input[4] + z));
+        out.push_back(volume[i]);
+      }
+  return out;
+}
+} // namespace
+
+TEST(Resample, PartOfAnAxisReadsWhatItsSamplesNeedAndGivesTheSameBits)
+{
+  std::mt19937 random(7);
+  for (Kernel kernel : AllKernels)
+  {
+    for (int n : { 1, 2, 3, 5, 17, 40 })
+    {
+      for (double step : { 0.3, 1.0, 1.7, 4.5 })
+      {
+        std::vector<float> signal(n);
+        std::uniform_real_distribution<float> value(-100.0f, 100.0f);
+        for (float& v : signal)
+        {
+          v = value(random);
+        }
+        const int count = std::max(1, static_cast<int>(n / step));
+        const double start = 0.5 * (n - 1) - 0.5 * (count - 1) * step;
+        const AxisWeights whole = MakeAxisWeights(kernel, start, step, count);
+        const int dims[3] = { n, 1, 1 };
+        std::vector<float> reference(count);
+        ResampleAxis(signal.data(), dims, 0, whole, reference.data(), 0, 1);
+        for (int first = 0; first < count; ++first)
+        {
+          for (int last = first; last < count; last += 1 + count / 5)
+          {
+            const AxisPart part = PartOfAxis(whole, n, first, last - first + 1, false);
+            ASSERT_LE(0, part.Lo);
+            ASSERT_LE(part.Lo, part.Hi);
+            ASSERT_LT(part.Hi, n);
+            const int partDims[3] = { part.Hi - part.Lo + 1, 1, 1 };
+            std::vector<float> out(last - first + 1);
+            ResampleAxis(signal.data() + part.Lo, partDims, 0, part.Weights, out.data(), 0, 1);
+            for (int j = first; j <= last; ++j)
+            {
+              ASSERT_EQ(reference[j], out[j - first])
+                << KernelName(kernel) << " n " << n << " step " << step << " samples " << first
+                << ".." << last << " read " << part.Lo << ".." << part.Hi;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Resample, PiecesOfAnIsotropicResamplingEqualTheWholeBitForBit)
+{
+  // Every kernel, up- and downsampled axes, short axes (mirrored more than once), pieces at the
+  // edges and inside, split along any axis as ParaView's extent translator splits.
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> value(-1000.0f, 3000.0f);
+  const int shapes[][3] = { { 9, 7, 5 }, { 2, 12, 3 }, { 16, 1, 11 } };
+  const double spacings[][3] = { { 1.0, 1.0, 2.5 }, { 0.7, 1.3, 0.4 }, { 3.0, 1.0, 1.0 } };
+  for (const auto& shape : shapes)
+  {
+    for (const auto& spacing : spacings)
+    {
+      GridGeometry grid;
+      grid.Dimensions = { shape[0], shape[1], shape[2] };
+      grid.Spacing = Vec3(spacing[0], spacing[1], spacing[2]);
+      std::vector<float> volume(static_cast<std::size_t>(shape[0]) * shape[1] * shape[2]);
+      for (float& v : volume)
+      {
+        v = value(random);
+      }
+      for (double voxelSize : { 0.0, 0.9, 2.2 })
+      {
+        IsotropicPlan plan;
+        std::string error;
+        ASSERT_TRUE(PlanIsotropicResample(grid, voxelSize, plan, error)) << error;
+        const auto& out = plan.Output.Dimensions;
+        for (Kernel kernel : AllKernels)
+        {
+          for (bool antialias : { true, false })
+          {
+            const int all[6] = { 0, out[0] - 1, 0, out[1] - 1, 0, out[2] - 1 };
+            const IsotropicPiece whole = PlanIsotropicPiece(plan, shape, kernel, antialias, all);
+            const int wholeInput[6] = { 0, shape[0] - 1, 0, shape[1] - 1, 0, shape[2] - 1 };
+            std::vector<float> reference(static_cast<std::size_t>(out[0]) * out[1] * out[2]);
+            ASSERT_TRUE(
+              ResampleIsotropicPiece(volume.data(), wholeInput, whole, reference.data(), Serially));
+            for (int trial = 0; trial < 6; ++trial)
+            {
+              int extent[6];
+              for (int a = 0; a < 3; ++a)
+              {
+                std::uniform_int_distribution<int> index(0, out[a] - 1);
+                const int i = index(random), j = index(random);
+                extent[2 * a] = std::min(i, j);
+                extent[2 * a + 1] = trial == 0 ? out[a] - 1 : std::max(i, j);
+              }
+              const IsotropicPiece piece =
+                PlanIsotropicPiece(plan, shape, kernel, antialias, extent);
+              // From just the samples the piece reads, and from the whole input.
+              const std::vector<float> input = PieceInput(volume, shape, piece);
+              const std::array<int, 3> n = piece.OutputDimensions();
+              std::vector<float> result(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+              const bool fromWhole = trial % 2 == 1;
+              ASSERT_TRUE(ResampleIsotropicPiece(fromWhole ? volume.data() : input.data(),
+                                                 fromWhole ? wholeInput : piece.Input.data(), piece,
+                                                 result.data(), Serially));
+              for (int z = 0; z < n[2]; ++z)
+                for (int y = 0; y < n[1]; ++y)
+                  for (int x = 0; x < n[0]; ++x)
+                  {
+                    const std::size_t w = static_cast<std::size_t>(extent[0] + x) +
+                      static_cast<std::size_t>(out[0]) *
+                        (extent[2] + y + static_cast<std::size_t>(out[1]) * (extent[4] + z));
+                    ASSERT_EQ(reference[w],
+                              result[x + n[0] * (y + static_cast<std::size_t>(n[1]) * z)])
+                      << KernelName(kernel) << " voxel size " << voxelSize << " at " << x << ","
+                      << y << "," << z << (fromWhole ? " from the whole input" : "");
+                  }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Resample, AnEmptyPieceReadsNothing)
+{
+  GridGeometry grid;
+  grid.Dimensions = { 4, 4, 4 };
+  IsotropicPlan plan;
+  std::string error;
+  ASSERT_TRUE(PlanIsotropicResample(grid, 0.5, plan, error));
+  const int nothing[6] = { 0, -1, 0, -1, 0, -1 };
+  const IsotropicPiece piece =
+    PlanIsotropicPiece(plan, grid.Dimensions.data(), Kernel::Linear, true, nothing);
+  EXPECT_TRUE(piece.Empty());
+  EXPECT_EQ(piece.InputDimensions(), (std::array<int, 3>{ 0, 0, 0 }));
+}
+
+TEST(Resample, APieceRefusesAnInputThatLacksWhatItReads)
+{
+  GridGeometry grid;
+  grid.Dimensions = { 8, 8, 8 };
+  IsotropicPlan plan;
+  std::string error;
+  ASSERT_TRUE(PlanIsotropicResample(grid, 0.5, plan, error));
+  const int extent[6] = { 0, 15, 0, 15, 0, 3 };
+  const IsotropicPiece piece =
+    PlanIsotropicPiece(plan, grid.Dimensions.data(), Kernel::Linear, true, extent);
+  const int half[6] = { 0, 7, 0, 7, 0, 0 }; // one slice: the piece reads more
+  std::vector<float> input(64, 1.0f), output(16 * 16 * 4);
+  EXPECT_FALSE(ResampleIsotropicPiece(input.data(), half, piece, output.data(), Serially));
 }
 } // namespace af
