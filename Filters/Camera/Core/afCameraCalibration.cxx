@@ -309,21 +309,20 @@ bool RobustInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixe
   }
   return true;
 }
-} // namespace
 
-bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixelsIn,
-                     const CameraFitOptions& options, CameraFit& fit, std::string& error)
+/// Why the markers or the options cannot be fitted; false then, with `error` saying so.
+bool CheckCalibrationInput(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
+                           const CameraFitOptions& options, std::string& error)
 {
-  fit = CameraFit();
   const std::size_t n = frame.size();
-  if (n != pixelsIn.size())
+  if (n != pixels.size())
   {
     error = "the 3D and 2D marker lists differ in length";
     return false;
   }
   for (std::size_t i = 0; i < n; ++i)
   {
-    if (!frame[i].allFinite() || !pixelsIn[i].allFinite())
+    if (!frame[i].allFinite() || !pixels[i].allFinite())
     {
       error = "marker " + std::to_string(i) + " has a non-finite coordinate";
       return false;
@@ -344,18 +343,24 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
             "the false-alarm rates between 0 and 0.5";
     return false;
   }
+  return true;
+}
 
-  // Start from the DLT on all markers, or the best consensus of 6-marker samples.
-  std::vector<int> use(n);
+/// The DLT camera that starts the refinement and the markers it is fitted to (`use`): all of
+/// them, or with options.Robust the largest set that one camera explains.
+bool StartingProjection(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
+                        const CameraFitOptions& options, std::vector<int>& use, Mat34& start,
+                        std::string& error)
+{
+  use.resize(frame.size());
   std::iota(use.begin(), use.end(), 0);
-  Mat34 start;
-  if (!EstimateProjectionDLT(frame, pixelsIn, start, error))
+  if (!EstimateProjectionDLT(frame, pixels, start, error))
   {
     return false;
   }
   if (options.Robust)
   {
-    if (!RobustInliers(frame, pixelsIn, options, use, error))
+    if (!RobustInliers(frame, pixels, options, use, error))
     {
       return false;
     }
@@ -364,15 +369,20 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     for (int i : use)
     {
       X.push_back(frame[i]);
-      x.push_back(pixelsIn[i]);
+      x.push_back(pixels[i]);
     }
     if (!EstimateProjectionDLT(X, x, start, error))
     {
       return false;
     }
   }
+  return true;
+}
 
-  // A mirrored image (det < 0 with the markers in front) is fitted with u negated.
+/// The pixels to fit: u negated for a mirrored image, and the first row of `start` with it;
+/// fit.Mirrored and its warning say so.
+std::vector<Vec2> PixelsToFit(const std::vector<Vec2>& pixelsIn, Mat34& start, CameraFit& fit)
+{
   std::vector<Vec2> pixels = pixelsIn;
   fit.Mirrored = start.leftCols<3>().determinant() < 0;
   if (fit.Mirrored)
@@ -385,14 +395,12 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     fit.Warnings.push_back("the image is mirrored (det P < 0): the u axis points the other way; "
                            "check how the angiogram was stored");
   }
-  CameraState initial;
-  if (!StateFromProjection(start, initial))
-  {
-    error = "the DLT camera cannot be decomposed; check the marker labels";
-    return false;
-  }
+  return pixels;
+}
 
-  // Fit the requested model, or every model the markers and metadata allow.
+/// The requested model, or for Automatic every model the metadata allow, the largest first.
+std::vector<CameraModel> CandidateModels(const CameraFitOptions& options)
+{
   std::vector<CameraModel> models;
   if (options.Model == CameraModel::Automatic)
   {
@@ -406,75 +414,91 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   {
     models = { options.Model };
   }
-  if (use.size() * 2 <= static_cast<std::size_t>(CameraModelDegrees(models.front())))
-  {
-    error = "too few markers for the " + std::string(CameraModelName(models.front())) + " model";
-    return false;
-  }
-  // Each model from the DLT camera and from every larger model's fit: a smaller model's least
-  // squares must not stop in a local minimum above what the larger fit hands it, or the test
-  // between them sees a misfit that is not there.
-  const auto constrain = [&](CameraState s, CameraModel model)
-  {
-    if (model == CameraModel::Pinhole)
-    {
-      s.Fu = s.Fv = 0.5 * (s.Fu + s.Fv);
-      s.Skew = 0.0;
-    }
-    else if (model == CameraModel::KnownIntrinsics)
-    {
-      const Mat3& K = options.KnownK;
-      s.Fu = fit.Mirrored ? -K(0, 0) : K(0, 0);
-      s.Skew = fit.Mirrored ? -K(0, 1) : K(0, 1);
-      s.U0 = fit.Mirrored ? -K(0, 2) : K(0, 2);
-      s.Fv = K(1, 1);
-      s.V0 = K(1, 2);
-    }
-    return s;
-  };
-  std::vector<ModelFit> fits;
-  for (CameraModel model : models)
-  {
-    std::vector<CameraState> starts = { constrain(initial, model) };
-    for (const ModelFit& f : fits)
-    {
-      if (f.Valid)
-      {
-        starts.push_back(constrain(f.State, model));
-      }
-    }
-    // A model asked for alone starts from the next larger model's fit as well, as in Automatic.
-    const CameraModel larger =
-      model == CameraModel::KnownIntrinsics ? CameraModel::Pinhole : CameraModel::Projective;
-    if (fits.empty() && model != CameraModel::Projective &&
-        2 * use.size() > static_cast<std::size_t>(CameraModelDegrees(larger)))
-    {
-      CameraState state = constrain(initial, larger);
-      int ignored = 0;
-      Refine(state, larger, frame, pixels, use, options.MaxIterations, ignored);
-      starts.push_back(constrain(state, model));
-    }
-    ModelFit best;
-    best.Model = model;
-    best.Cost = std::numeric_limits<double>::infinity();
-    for (CameraState state : starts)
-    {
-      int iterations = 0;
-      const double cost =
-        Refine(state, model, frame, pixels, use, options.MaxIterations, iterations);
-      if (cost < best.Cost)
-      {
-        best.State = state;
-        best.Cost = cost;
-        best.Iterations = iterations;
-      }
-    }
-    best.Valid = std::isfinite(best.Cost);
-    fits.push_back(best);
-  }
+  return models;
+}
 
-  // Automatic: the least model that no larger one beats by more than the pixel noise explains.
-  const double m = 2.0 * use.size();
+/// What every model's refinement fits: the markers in `Use`, their pixels with u negated for a
+/// mirrored image, and the options.
+struct FitProblem
+{
+  const std::vector<Vec3>& Frame;
+  const std::vector<Vec2>& Pixels;
+  const std::vector<int>& Use;
+  const CameraFitOptions& Options;
+  bool Mirrored = false;
+};
+
+/// The camera `s` with the constraints of `model`: equal focal lengths and no skew (Pinhole), or
+/// the known intrinsics (u negated for a mirrored image).
+CameraState Constrain(CameraState s, CameraModel model, const FitProblem& problem)
+{
+  if (model == CameraModel::Pinhole)
+  {
+    s.Fu = s.Fv = 0.5 * (s.Fu + s.Fv);
+    s.Skew = 0.0;
+  }
+  else if (model == CameraModel::KnownIntrinsics)
+  {
+    const Mat3& K = problem.Options.KnownK;
+    s.Fu = problem.Mirrored ? -K(0, 0) : K(0, 0);
+    s.Skew = problem.Mirrored ? -K(0, 1) : K(0, 1);
+    s.U0 = problem.Mirrored ? -K(0, 2) : K(0, 2);
+    s.Fv = K(1, 1);
+    s.V0 = K(1, 2);
+  }
+  return s;
+}
+
+/// The best refinement of `model` from the DLT camera and from every larger model's fit in
+/// `fits`: a smaller model's least squares must not stop in a local minimum above what the larger
+/// fit hands it, or the test between them sees a misfit that is not there.
+ModelFit FitModel(CameraModel model, const CameraState& initial, const std::vector<ModelFit>& fits,
+                  const FitProblem& problem)
+{
+  const int maxIterations = problem.Options.MaxIterations;
+  std::vector<CameraState> starts = { Constrain(initial, model, problem) };
+  for (const ModelFit& f : fits)
+  {
+    if (f.Valid)
+    {
+      starts.push_back(Constrain(f.State, model, problem));
+    }
+  }
+  // A model asked for alone starts from the next larger model's fit as well, as in Automatic.
+  const CameraModel larger =
+    model == CameraModel::KnownIntrinsics ? CameraModel::Pinhole : CameraModel::Projective;
+  if (fits.empty() && model != CameraModel::Projective &&
+      2 * problem.Use.size() > static_cast<std::size_t>(CameraModelDegrees(larger)))
+  {
+    CameraState state = Constrain(initial, larger, problem);
+    int ignored = 0;
+    Refine(state, larger, problem.Frame, problem.Pixels, problem.Use, maxIterations, ignored);
+    starts.push_back(Constrain(state, model, problem));
+  }
+  ModelFit best;
+  best.Model = model;
+  best.Cost = std::numeric_limits<double>::infinity();
+  for (CameraState state : starts)
+  {
+    int iterations = 0;
+    const double cost =
+      Refine(state, model, problem.Frame, problem.Pixels, problem.Use, maxIterations, iterations);
+    if (cost < best.Cost)
+    {
+      best.State = state;
+      best.Cost = cost;
+      best.Iterations = iterations;
+    }
+  }
+  best.Valid = std::isfinite(best.Cost);
+  return best;
+}
+
+/// Automatic: the least model that no larger one beats by more than the pixel noise explains
+/// (`observations` residual components); fit.Model, fit.Reason and fit.Iterations say which.
+const ModelFit& ChooseFit(const std::vector<ModelFit>& fits, double observations,
+                          const CameraFitOptions& options, CameraFit& fit)
+{
   const ModelFit* chosen = &fits[0];
   if (fits.size() > 1)
   {
@@ -483,8 +507,9 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     {
       costs.push_back({ f.Model, f.Cost, f.Valid });
     }
-    const ModelChoice choice = ChooseCameraModel(
-      costs, m, options.PixelNoise, options.FalseAlarmRate, options.MetadataFalseAlarmRate);
+    const ModelChoice choice =
+      ChooseCameraModel(costs, observations, options.PixelNoise, options.FalseAlarmRate,
+                        options.MetadataFalseAlarmRate);
     chosen = &fits[choice.Index];
     fit.Reason = choice.Reason;
   }
@@ -494,12 +519,16 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   }
   fit.Model = chosen->Model;
   fit.Iterations = chosen->Iterations;
+  return *chosen;
+}
 
-  // Camera, residuals, uncertainty.
-  const CameraState& st = chosen->State;
+/// fit.P and fit.Camera from the fitted camera `st`, in the stored image (u = -u' when mirrored);
+/// `marker` decides the sign of P (in front).
+void SetCamera(const CameraState& st, const Vec3& marker, CameraFit& fit)
+{
   Mat34 P = st.Projection();
   P /= P.row(2).head<3>().norm();
-  if (ProjectiveDepth(P, frame[use[0]]) < 0)
+  if (ProjectiveDepth(P, marker) < 0)
   {
     P = -P;
   }
@@ -522,6 +551,13 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
     fit.Camera.U0 = -st.U0;
   }
   fit.P = P;
+}
+
+/// Every marker's residual under fit.P, which markers are inliers (`use`), and their RMS.
+void SetResiduals(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixelsIn,
+                  const std::vector<int>& use, CameraFit& fit)
+{
+  const std::size_t n = frame.size();
   fit.Residuals.resize(n);
   fit.Inliers.assign(n, false);
   double inlierSum = 0.0;
@@ -531,18 +567,19 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   }
   for (std::size_t i = 0; i < n; ++i)
   {
-    fit.Residuals[i] = (Project(P, frame[i]) - pixelsIn[i]).norm();
+    fit.Residuals[i] = (Project(fit.P, frame[i]) - pixelsIn[i]).norm();
     if (fit.Inliers[i])
     {
       inlierSum += fit.Residuals[i] * fit.Residuals[i];
     }
   }
   fit.RmsPx = std::sqrt(inlierSum / use.size());
-  const int k = CameraModelDegrees(fit.Model);
-  fit.PixelNoise =
-    options.PixelNoise > 0 ? options.PixelNoise : std::sqrt(chosen->Cost / std::max(1.0, m - k));
-  const Eigen::MatrixXd J = Jacobian(st, fit.Model, frame, pixels, use);
-  // Condition number of the column-scaled Jacobian: which parameter the markers barely fix.
+}
+
+/// The condition number of the column-scaled Jacobian J (k parameters), with a warning naming
+/// the parameter that the markers barely fix.
+void SetConditionNumber(const Eigen::MatrixXd& J, int k, CameraFit& fit)
+{
   Eigen::MatrixXd scaled = J;
   for (int j = 0; j < k; ++j)
   {
@@ -561,6 +598,22 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
                            Fixed(fit.ConditionNumber, 0) +
                            "); fix it from the metadata (Known Intrinsics) or add markers");
   }
+}
+
+/// The pixel noise, the condition number, the source's and the piercing point's covariances of
+/// the chosen fit, and the warnings where the markers barely fix the camera.
+void SetUncertainty(const ModelFit& chosen, const FitProblem& problem, double observations,
+                    CameraFit& fit)
+{
+  const CameraState& st = chosen.State;
+  const std::vector<int>& use = problem.Use;
+  const int k = CameraModelDegrees(fit.Model);
+  fit.PixelNoise = problem.Options.PixelNoise > 0
+    ? problem.Options.PixelNoise
+    : std::sqrt(chosen.Cost / std::max(1.0, observations - k));
+  const Eigen::MatrixXd J = Jacobian(st, fit.Model, problem.Frame, problem.Pixels, use);
+  // Condition number of the column-scaled Jacobian: which parameter the markers barely fix.
+  SetConditionNumber(J, k, fit);
   const Eigen::MatrixXd covariance = fit.PixelNoise * fit.PixelNoise *
     (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
   fit.SourceCovariance = covariance.bottomRightCorner<3, 3>();
@@ -577,7 +630,7 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
   Vec3 centroid = Vec3::Zero();
   for (int i : use)
   {
-    centroid += frame[i] / static_cast<double>(use.size());
+    centroid += problem.Frame[i] / static_cast<double>(use.size());
   }
   const double sourceSd = std::sqrt(std::max(0.0, fit.SourceCovariance.trace()));
   if (sourceSd > 0.01 * (st.C - centroid).norm())
@@ -592,6 +645,55 @@ bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pi
       "only " + std::to_string(use.size()) + " markers for " + std::to_string(k) +
       " parameters: the residual cannot show the noise or a mislabelled marker");
   }
+}
+} // namespace
+
+bool CalibrateCamera(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixelsIn,
+                     const CameraFitOptions& options, CameraFit& fit, std::string& error)
+{
+  fit = CameraFit();
+  if (!CheckCalibrationInput(frame, pixelsIn, options, error))
+  {
+    return false;
+  }
+
+  // Start from the DLT on all markers, or the best consensus of 6-marker samples.
+  std::vector<int> use;
+  Mat34 start;
+  if (!StartingProjection(frame, pixelsIn, options, use, start, error))
+  {
+    return false;
+  }
+  // A mirrored image (det < 0 with the markers in front) is fitted with u negated.
+  const std::vector<Vec2> pixels = PixelsToFit(pixelsIn, start, fit);
+  CameraState initial;
+  if (!StateFromProjection(start, initial))
+  {
+    error = "the DLT camera cannot be decomposed; check the marker labels";
+    return false;
+  }
+
+  // Fit the requested model, or every model the markers and metadata allow, each from the DLT
+  // camera and from every larger model's fit.
+  const std::vector<CameraModel> models = CandidateModels(options);
+  if (use.size() * 2 <= static_cast<std::size_t>(CameraModelDegrees(models.front())))
+  {
+    error = "too few markers for the " + std::string(CameraModelName(models.front())) + " model";
+    return false;
+  }
+  const FitProblem problem{ frame, pixels, use, options, fit.Mirrored };
+  std::vector<ModelFit> fits;
+  for (CameraModel model : models)
+  {
+    fits.push_back(FitModel(model, initial, fits, problem));
+  }
+
+  // Choose the model, then report its camera, residuals and uncertainty.
+  const double m = 2.0 * use.size();
+  const ModelFit& chosen = ChooseFit(fits, m, options, fit);
+  SetCamera(chosen.State, frame[use[0]], fit);
+  SetResiduals(frame, pixelsIn, use, fit);
+  SetUncertainty(chosen, problem, m, fit);
   return true;
 }
 } // namespace af
