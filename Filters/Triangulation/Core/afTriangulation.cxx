@@ -103,11 +103,13 @@ Vec3 BackProjectDirection(const Mat34& input, const Vec2& pixel)
   return (P.leftCols<3>().inverse() * Vec3(pixel.x(), pixel.y(), 1.0)).normalized();
 }
 
-bool TriangulatePoint(const std::vector<Mat34>& cameras,
-                      const std::vector<std::optional<Vec2>>& pixels,
-                      const TriangulationParams& params, Triangulation& result, std::string& error)
+namespace
 {
-  result = Triangulation();
+/// Why the cameras, pixels or parameters cannot be triangulated; false then, with `error`.
+bool CheckTriangulationInput(const std::vector<Mat34>& cameras,
+                             const std::vector<std::optional<Vec2>>& pixels,
+                             const TriangulationParams& params, std::string& error)
+{
   std::ostringstream message;
   if (cameras.size() != pixels.size())
   {
@@ -122,9 +124,13 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
     error = message.str();
     return false;
   }
+  return true;
+}
 
-  // Check and normalise every seeing camera.
-  std::vector<View> views;
+/// The cameras that see the point, each checked, its projection normalised and its ray found.
+bool SeeingViews(const std::vector<Mat34>& cameras, const std::vector<std::optional<Vec2>>& pixels,
+                 const TriangulationParams& params, std::vector<View>& views, std::string& error)
+{
   for (std::size_t i = 0; i < cameras.size(); ++i)
   {
     if (!pixels[i])
@@ -150,7 +156,14 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
     view.Ray = BackProjectDirection(view.P, view.Pixel);
     views.push_back(view);
   }
-  result.ViewCount = static_cast<int>(views.size());
+  return true;
+}
+
+/// Whether the rays of at least two views lie far enough apart to determine the depth.
+bool CheckRays(const std::vector<View>& views, const TriangulationParams& params,
+               std::string& error)
+{
+  std::ostringstream message;
   if (views.size() < 2)
   {
     message << "the point is seen in " << views.size()
@@ -158,8 +171,6 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
     error = message.str();
     return false;
   }
-
-  // Refuse (near) parallel rays before solving: their intersection is not determined.
   double widest = 0.0;
   for (std::size_t a = 0; a < views.size(); ++a)
   {
@@ -179,8 +190,20 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
     error = message.str();
     return false;
   }
+  return true;
+}
 
-  // Normalise the coordinates: centre on the rays' closest point, scale by the source distance.
+/// The normalised coordinates Y = (X - Centre) / Scale of the views' PNormed.
+struct Normalisation
+{
+  Vec3 Centre = Vec3::Zero();
+  double Scale = 1.0;
+};
+
+/// Centre on the rays' closest point, scale by the mean source distance, and set every view's
+/// PNormed.
+bool Normalise(std::vector<View>& views, Normalisation& normed, std::string& error)
+{
   Vec3 centre;
   if (!ClosestPointToRays(views, centre))
   {
@@ -200,8 +223,14 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
   {
     view.PNormed = view.P * normedFromY;
   }
+  normed.Centre = centre;
+  normed.Scale = scale;
+  return true;
+}
 
-  // Linear start: the homogeneous DLT, u p3 - p1 = 0 and v p3 - p2 = 0, each row of unit length.
+/// The homogeneous DLT, u p3 - p1 = 0 and v p3 - p2 = 0, each row of unit length: Y.
+bool LinearEstimate(const std::vector<View>& views, Vec3& Y, std::string& error)
+{
   Eigen::MatrixXd A(2 * views.size(), 4);
   for (std::size_t i = 0; i < views.size(); ++i)
   {
@@ -219,11 +248,15 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
             "apart";
     return false;
   }
-  Vec3 Y = h.head<3>() / h[3];
-  result.LinearPosition = centre + scale * Y;
+  Y = h.head<3>() / h[3];
+  return true;
+}
 
-  // Refine: Levenberg-Marquardt on the reprojection error, keeping the point on its side of
-  // every source plane.
+/// Levenberg-Marquardt on the reprojection error from Y, keeping the point on its side of every
+/// source plane; JtJ is J^T J at the result (normalised coordinates).
+bool RefinePoint(const std::vector<View>& views, const TriangulationParams& params, Vec3& Y,
+                 Eigen::Matrix3d& JtJ, int& iterations, std::string& error)
+{
   Eigen::VectorXd r, depths;
   Eigen::MatrixXd J;
   if (!Evaluate(views, Y, r, J, &depths))
@@ -234,7 +267,7 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
   }
   Eigen::VectorXd startSigns = depths.array().sign();
   double cost = r.squaredNorm();
-  Eigen::Matrix3d JtJ = J.transpose() * J;
+  JtJ = J.transpose() * J;
   double lambda = 1e-3 * JtJ.diagonal().maxCoeff();
   int iteration = 0;
   for (; iteration < params.MaximumIterations && cost > 0.0; ++iteration)
@@ -274,15 +307,20 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
       }
     }
   }
-  result.Iterations = iteration;
-  result.Position = centre + scale * Y;
+  iterations = iteration;
+  return true;
+}
 
-  // Cheirality: the point must lie in front of every source that sees it.
+/// Cheirality: whether the point lies in front of every source that sees it.
+bool CheckInFront(const std::vector<View>& views, const TriangulationParams& params,
+                  const Vec3& position, std::string& error)
+{
   for (std::size_t i = 0; i < views.size(); ++i)
   {
-    const double depth = ProjectiveDepth(views[i].P, result.Position);
+    const double depth = ProjectiveDepth(views[i].P, position);
     if (!(depth > 0.0))
     {
+      std::ostringstream message;
       message << "the rays meet behind the source of " << CameraName(params, views[i].Camera)
               << " (depth " << depth
               << " mm); check that the cameras and the pixels belong together";
@@ -290,10 +328,15 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
       return false;
     }
   }
+  return true;
+}
 
-  // Residuals per camera, NaN where the camera does not see the point.
-  result.ResidualVectors.assign(cameras.size(), Vec2::Constant(NaN));
-  result.Residuals.assign(cameras.size(), NaN);
+/// Residuals per camera (of `cameras`), NaN where the camera does not see the point, and their
+/// RMS over the views.
+void SetResiduals(const std::vector<View>& views, std::size_t cameras, Triangulation& result)
+{
+  result.ResidualVectors.assign(cameras, Vec2::Constant(NaN));
+  result.Residuals.assign(cameras, NaN);
   double sum = 0.0;
   for (std::size_t i = 0; i < views.size(); ++i)
   {
@@ -303,8 +346,13 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
     sum += residual.squaredNorm();
   }
   result.ReprojectionRms = std::sqrt(sum / static_cast<double>(views.size()));
+}
 
-  // Covariance sigma^2 (J^T J)^-1 in mm: J in px/mm is J_Y / scale.
+/// Covariance sigma^2 (J^T J)^-1 in mm from JtJ in normalised coordinates: J in px/mm is
+/// J_Y / scale. Fails where the point is not determined in every direction.
+bool SetCovariance(const Eigen::Matrix3d& JtJ, double scale, const TriangulationParams& params,
+                   Triangulation& result, std::string& error)
+{
   const Mat3 information = JtJ / (scale * scale);
   Eigen::SelfAdjointEigenSolver<Mat3> eigen(information);
   const Vec3 lambdas = eigen.eigenvalues();
@@ -312,6 +360,7 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
     lambdas[0] > 0.0 ? lambdas[2] / lambdas[0] : std::numeric_limits<double>::infinity();
   if (!(lambdas[0] > 0.0) || !(result.Condition <= params.MaximumCondition))
   {
+    std::ostringstream message;
     message << "the point is not determined in every direction (J^T J has condition "
             << result.Condition << ", above " << params.MaximumCondition
             << "); use views further apart";
@@ -321,8 +370,12 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
   const double sigma2 = params.PixelNoise * params.PixelNoise;
   result.Covariance = sigma2 * eigen.eigenvectors() * lambdas.cwiseInverse().asDiagonal() *
     eigen.eigenvectors().transpose();
+  return true;
+}
 
-  // The mean viewing direction, the stereo angle, and the uncertainty along and across it.
+/// The mean viewing direction, the stereo angle, and the uncertainty along and across it.
+void SetViewingGeometry(const std::vector<View>& views, Triangulation& result)
+{
   Vec3 mean = Vec3::Zero();
   std::vector<Vec3> rays;
   for (const View& view : views)
@@ -344,6 +397,59 @@ bool TriangulatePoint(const std::vector<Mat34>& cameras,
   const double along = d.dot(result.Covariance * d);
   result.DepthUncertainty = std::sqrt(std::max(along, 0.0));
   result.LateralUncertainty = std::sqrt(std::max(result.Covariance.trace() - along, 0.0) / 2.0);
+}
+} // namespace
+
+bool TriangulatePoint(const std::vector<Mat34>& cameras,
+                      const std::vector<std::optional<Vec2>>& pixels,
+                      const TriangulationParams& params, Triangulation& result, std::string& error)
+{
+  result = Triangulation();
+  if (!CheckTriangulationInput(cameras, pixels, params, error))
+  {
+    return false;
+  }
+
+  // Check and normalise every seeing camera.
+  std::vector<View> views;
+  if (!SeeingViews(cameras, pixels, params, views, error))
+  {
+    return false;
+  }
+  result.ViewCount = static_cast<int>(views.size());
+  // Refuse (near) parallel rays before solving: their intersection is not determined.
+  if (!CheckRays(views, params, error))
+  {
+    return false;
+  }
+
+  // Normalise the coordinates, start from the linear estimate and refine it.
+  Normalisation normed;
+  Vec3 Y;
+  if (!Normalise(views, normed, error) || !LinearEstimate(views, Y, error))
+  {
+    return false;
+  }
+  result.LinearPosition = normed.Centre + normed.Scale * Y;
+  Eigen::Matrix3d JtJ;
+  if (!RefinePoint(views, params, Y, JtJ, result.Iterations, error))
+  {
+    return false;
+  }
+  result.Position = normed.Centre + normed.Scale * Y;
+
+  // The point must lie in front of every source that sees it; then its residuals, covariance and
+  // viewing geometry.
+  if (!CheckInFront(views, params, result.Position, error))
+  {
+    return false;
+  }
+  SetResiduals(views, cameras.size(), result);
+  if (!SetCovariance(JtJ, normed.Scale, params, result, error))
+  {
+    return false;
+  }
+  SetViewingGeometry(views, result);
   return true;
 }
 } // namespace af
