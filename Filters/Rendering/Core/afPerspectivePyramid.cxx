@@ -58,12 +58,16 @@ AxisWeights GaussianAxisWeights(double sigma, int n)
   }
   return w;
 }
-} // namespace
 
-std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const PyramidParams& params,
-                        PyramidGeometry& pyramid)
+/// Whether the parameters give a depth range of their own (not 0 0).
+bool GivenDepths(const PyramidParams& params)
 {
-  pyramid = PyramidGeometry();
+  return params.DepthRange[0] != 0 || params.DepthRange[1] != 0;
+}
+
+/// "" or what to fix in the volume's grid or the parameters.
+std::string CheckPyramidInput(const GridGeometry& volume, const PyramidParams& params)
+{
   std::ostringstream msg;
   const std::string gridProblem = CheckGrid(volume, "the volume");
   if (!gridProblem.empty())
@@ -81,8 +85,7 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   {
     return "SliceSpacing must be 0 (the volume's smallest spacing) or a positive number of mm";
   }
-  const bool givenDepths = params.DepthRange[0] != 0 || params.DepthRange[1] != 0;
-  if (givenDepths &&
+  if (GivenDepths(params) &&
       !(params.DepthRange[0] > 0 && params.DepthRange[1] > params.DepthRange[0] &&
         std::isfinite(params.DepthRange[1])))
   {
@@ -97,63 +100,72 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
   {
     return "the interpolation must be Nearest, Linear, Cubic B-spline or Catmull-Rom";
   }
-  const std::string stepProblem = CheckPixelStep(params.PixelStep, true);
-  if (!stepProblem.empty())
-  {
-    return stepProblem;
-  }
+  return CheckPixelStep(params.PixelStep, true);
+}
 
-  // The volume's corners (cell convention: half a voxel beyond the outermost centres; or at
-  // those centres).
-  const std::vector<Vec3> corners = BoxCorners(volume, params.EndAtOuterSamples);
-  Vec3 centre = Vec3::Zero();
+/// The depths and the pixel coordinates that the volume's corners reach under a camera; the
+/// pixels only of the corners in front of the source.
+struct CornerReach
+{
+  double Nearest = std::numeric_limits<double>::infinity(), Farthest = -Nearest;
+  double UMin = Nearest, UMax = -Nearest, VMin = Nearest, VMax = -Nearest;
+};
+
+CornerReach ReachOfCorners(const std::vector<Vec3>& corners, const Mat34& P)
+{
+  CornerReach reach;
   for (const Vec3& x : corners)
   {
-    centre += x / 8.0;
-  }
-  pyramid.P = P;
-  if (!NormalizeProjection(pyramid.P, IsMirrored(P, centre)))
-  {
-    return "the projection matrix is not finite or its left 3x3 block is singular; recover the "
-           "camera again";
-  }
-  double nearest = std::numeric_limits<double>::infinity(), farthest = -nearest;
-  double umin = nearest, umax = -nearest, vmin = nearest, vmax = -nearest;
-  for (const Vec3& x : corners)
-  {
-    const Vec3 h = pyramid.P * x.homogeneous();
-    nearest = std::min(nearest, h(2));
-    farthest = std::max(farthest, h(2));
+    const Vec3 h = P * x.homogeneous();
+    reach.Nearest = std::min(reach.Nearest, h(2));
+    reach.Farthest = std::max(reach.Farthest, h(2));
     if (h(2) > 0)
     {
-      umin = std::min(umin, h(0) / h(2));
-      umax = std::max(umax, h(0) / h(2));
-      vmin = std::min(vmin, h(1) / h(2));
-      vmax = std::max(vmax, h(1) / h(2));
+      reach.UMin = std::min(reach.UMin, h(0) / h(2));
+      reach.UMax = std::max(reach.UMax, h(0) / h(2));
+      reach.VMin = std::min(reach.VMin, h(1) / h(2));
+      reach.VMax = std::max(reach.VMax, h(1) / h(2));
     }
   }
-  if (!(nearest > 0))
+  return reach;
+}
+
+/// The pyramid's depth range (the parameters' or the volume's own) and its pixel rectangle (the
+/// volume's, inside the image); "" or why the volume cannot be seen.
+std::string SetDepthsAndPixels(const CornerReach& reach, const PyramidParams& params,
+                               PyramidGeometry& pyramid)
+{
+  std::ostringstream msg;
+  if (!(reach.Nearest > 0))
   {
-    msg << "the volume reaches behind the X-ray source (its nearest corner is at depth " << nearest
+    msg << "the volume reaches behind the X-ray source (its nearest corner is at depth "
+        << reach.Nearest
         << " mm): the source lies inside or beside the volume; check the camera and the volume's "
            "coordinates";
     return msg.str();
   }
-  pyramid.NearDepth = givenDepths ? params.DepthRange[0] : nearest;
-  pyramid.FarDepth = givenDepths ? params.DepthRange[1] : farthest;
-  pyramid.I0 = std::max(0, static_cast<int>(std::floor(umin)));
-  pyramid.I1 = std::min(W - 1, static_cast<int>(std::ceil(umax)));
-  pyramid.J0 = std::max(0, static_cast<int>(std::floor(vmin)));
-  pyramid.J1 = std::min(H - 1, static_cast<int>(std::ceil(vmax)));
+  const bool givenDepths = GivenDepths(params);
+  const int W = params.ImageSize[0], H = params.ImageSize[1];
+  pyramid.NearDepth = givenDepths ? params.DepthRange[0] : reach.Nearest;
+  pyramid.FarDepth = givenDepths ? params.DepthRange[1] : reach.Farthest;
+  pyramid.I0 = std::max(0, static_cast<int>(std::floor(reach.UMin)));
+  pyramid.I1 = std::min(W - 1, static_cast<int>(std::ceil(reach.UMax)));
+  pyramid.J0 = std::max(0, static_cast<int>(std::floor(reach.VMin)));
+  pyramid.J1 = std::min(H - 1, static_cast<int>(std::ceil(reach.VMax)));
   if (pyramid.I0 > pyramid.I1 || pyramid.J0 > pyramid.J1)
   {
     msg << "the volume does not project into the " << W << " x " << H
-        << " image (it projects onto u " << umin << ".." << umax << ", v " << vmin << ".." << vmax
-        << "); check that the camera and the volume share frame coordinates";
+        << " image (it projects onto u " << reach.UMin << ".." << reach.UMax << ", v " << reach.VMin
+        << ".." << reach.VMax << "); check that the camera and the volume share frame coordinates";
     return msg.str();
   }
+  return "";
+}
 
-  const double voxel = volume.Spacing.minCoeff();
+/// The pixel step (automatic: the largest whose footprint at the far depth needs no low-pass)
+/// and the camera and pixel rectangle of every step-th pixel.
+void SetPixelStep(double voxel, const PyramidParams& params, PyramidGeometry& pyramid)
+{
   int pixelStep = params.PixelStep;
   if (pixelStep == 0)
   {
@@ -175,51 +187,106 @@ std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const Pyrami
     pyramid.J1 = static_cast<int>(std::ceil(pyramid.J1 / s));
   }
   pyramid.PixelStep = pixelStep;
+}
 
+/// The number of slices at the slice spacing (0: the smallest voxel); "" or why there are too
+/// many.
+std::string SetSlices(double voxel, const PyramidParams& params, PyramidGeometry& pyramid)
+{
   const double step = params.SliceSpacing > 0 ? params.SliceSpacing : voxel;
   const double slices = std::ceil((pyramid.FarDepth - pyramid.NearDepth) / step - 1e-9) + 1.0;
   const double samples = slices * pyramid.Width() * pyramid.Height();
   if (slices > params.MaximumSlices || samples > 2147483647.0)
   {
+    std::ostringstream msg;
     msg << "the pyramid would need " << slices << " slices of " << pyramid.Width() << " x "
         << pyramid.Height() << " pixels; raise SliceSpacing (now " << step << " mm)";
     return msg.str();
   }
   pyramid.Slices = std::max(2, static_cast<int>(slices));
+  return "";
+}
 
+/// The antialiasing of a pyramid whose pixels are coarse against the voxels: the pixel tent of
+/// half-pixel samples (Supersampled) and the Gaussian low-pass across the rays.
+void SetAntialiasing(double voxel, const PyramidParams& params, PyramidGeometry& pyramid)
+{
+  // Across the rays: a pixel's footprint at the far end (the largest); along them: the slice
+  // step, which only aliases when it is longer than a voxel.
+  const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
+  const double lateral = pyramid.FarDepth * std::max(Minv.col(0).norm(), Minv.col(1).norm());
+  const double kernel = TentSigma * voxel;
+  double across = AntialiasingWidth * lateral;
+  if (params.Antialiasing == Antialias::Supersampled)
+  {
+    // Where the kernel leaves room in the budget: half-pixel samples and the pixel tent, whose
+    // double zero at 1 cycle/px removes the pixel grid's first alias from a point's centroid;
+    // the Gaussian below then only has to serve the half-pixel grid.
+    const double tent =
+      2.0 * (PixelBlurBudget * PixelBlurBudget - (kernel * kernel) / (lateral * lateral));
+    if (tent > 0.0)
+    {
+      pyramid.Supersampling = 2;
+      pyramid.PixelTent = std::min(0.25, tent);
+      across *= 0.5;
+    }
+    else
+    {
+      across = 0.0;
+    }
+  }
+  // Nothing along the rays: a low-pass for slices farther apart than a voxel (a Gaussian of
+  // sqrt(dz^2 - h^2) / 2, as earlier versions made) blurs the volume across the rays too, and
+  // against the exact image it raised the error of every mode at every such spacing (head CT,
+  // Colour Opacity at 1.5, 2 and 3 mm slices: 0.043, 0.084, 0.144 RMS with it, 0.009, 0.017,
+  // 0.038 without; a radiograph at 2 mm: 8.2e-3 against 2.5e-3; Benchmarks.md).
+  pyramid.AntialiasingSigma = across > kernel ? std::sqrt(across * across - kernel * kernel) : 0.0;
+}
+} // namespace
+
+std::string PlanPyramid(const GridGeometry& volume, const Mat34& P, const PyramidParams& params,
+                        PyramidGeometry& pyramid)
+{
+  pyramid = PyramidGeometry();
+  const std::string inputProblem = CheckPyramidInput(volume, params);
+  if (!inputProblem.empty())
+  {
+    return inputProblem;
+  }
+
+  // The volume's corners (cell convention: half a voxel beyond the outermost centres; or at
+  // those centres).
+  const std::vector<Vec3> corners = BoxCorners(volume, params.EndAtOuterSamples);
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& x : corners)
+  {
+    centre += x / 8.0;
+  }
+  pyramid.P = P;
+  if (!NormalizeProjection(pyramid.P, IsMirrored(P, centre)))
+  {
+    return "the projection matrix is not finite or its left 3x3 block is singular; recover the "
+           "camera again";
+  }
+  const std::string reachProblem =
+    SetDepthsAndPixels(ReachOfCorners(corners, pyramid.P), params, pyramid);
+  if (!reachProblem.empty())
+  {
+    return reachProblem;
+  }
+
+  // The pixels and slices to sample, and how they are kept from aliasing.
+  const double voxel = volume.Spacing.minCoeff();
+  SetPixelStep(voxel, params, pyramid);
+  const std::string slicesProblem = SetSlices(voxel, params, pyramid);
+  if (!slicesProblem.empty())
+  {
+    return slicesProblem;
+  }
   pyramid.FeatherSigma = params.Feather / 2.3548200450309493;
   if (params.Antialiasing != Antialias::Off)
   {
-    // Across the rays: a pixel's footprint at the far end (the largest); along them: the slice
-    // step, which only aliases when it is longer than a voxel.
-    const Mat3 Minv = pyramid.P.leftCols<3>().inverse();
-    const double lateral = pyramid.FarDepth * std::max(Minv.col(0).norm(), Minv.col(1).norm());
-    const double kernel = TentSigma * voxel;
-    double across = AntialiasingWidth * lateral;
-    if (params.Antialiasing == Antialias::Supersampled)
-    {
-      // Where the kernel leaves room in the budget: half-pixel samples and the pixel tent, whose
-      // double zero at 1 cycle/px removes the pixel grid's first alias from a point's centroid;
-      // the Gaussian below then only has to serve the half-pixel grid.
-      const double tent =
-        2.0 * (PixelBlurBudget * PixelBlurBudget - (kernel * kernel) / (lateral * lateral));
-      if (tent > 0.0)
-      {
-        pyramid.Supersampling = 2;
-        pyramid.PixelTent = std::min(0.25, tent);
-        across *= 0.5;
-      }
-      else
-      {
-        across = 0.0;
-      }
-    }
-    // Nothing along the rays: a low-pass for slices farther apart than a voxel (a Gaussian of
-    // sqrt(dz^2 - h^2) / 2, as earlier versions made) blurs the volume across the rays too, and
-    // against the exact image it raised the error of every mode at every such spacing (head CT,
-    // Colour Opacity at 1.5, 2 and 3 mm slices: 0.043, 0.084, 0.144 RMS with it, 0.009, 0.017,
-    // 0.038 without; a radiograph at 2 mm: 8.2e-3 against 2.5e-3; Benchmarks.md).
-    pyramid.AntialiasingSigma = across > kernel ? std::sqrt(across * across - kernel * kernel) : 0.0;
+    SetAntialiasing(voxel, params, pyramid);
   }
   return "";
 }
