@@ -87,19 +87,23 @@ bool MaterialTableOverMaterials(const std::vector<Material>& materials, int entr
   return MaterialTable(materials, lo, hi, entries, table, error);
 }
 
-bool MaterialTable2(const std::vector<Material2>& materials, const double minimum[2],
-                    const double maximum[2], int entries, TransferTable2& table, std::string& error)
+namespace
+{
+using Triangle = std::array<std::size_t, 3>;
+using Edge = std::pair<std::size_t, std::size_t>;
+
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// The materials' centres in the unit square of the table's rectangle; false, with `error`, for
+/// a non-finite centre, an opacity outside 0..1 or two materials on one centre.
+bool UnitCentres(const std::vector<Material2>& materials, const double minimum[2],
+                 const double maximum[2], std::vector<Eigen::Vector2d>& c, std::string& error)
 {
   const std::size_t n = materials.size();
-  if (n < 2 || entries < 2 || !(maximum[0] > minimum[0]) || !(maximum[1] > minimum[1]) ||
-      !std::isfinite(minimum[0] + minimum[1] + maximum[0] + maximum[1]))
-  {
-    error = "a two-variable classification needs two or more materials and a rectangle of the two "
-            "values";
-    return false;
-  }
-  // Centres in the unit square of the table's rectangle.
-  std::vector<Eigen::Vector2d> c(n);
+  c.resize(n);
   for (std::size_t m = 0; m < n; ++m)
   {
     const Material2& mat = materials[m];
@@ -121,25 +125,29 @@ bool MaterialTable2(const std::vector<Material2>& materials, const double minimu
       }
     }
   }
-  const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b)
-  { return a.x() * b.y() - a.y() * b.x(); };
-  // Delaunay triangles by the empty-circumcircle test (a handful of materials), on centres moved
-  // by a millionth in distinct directions: four centres on one circle (a rectangle of materials)
-  // then give one of the two triangulations, not both overlapping.
+  return true;
+}
+
+/// Delaunay triangles by the empty-circumcircle test (a handful of materials), on centres moved
+/// by a millionth in distinct directions: four centres on one circle (a rectangle of materials)
+/// then give one of the two triangulations, not both overlapping.
+std::vector<Triangle> DelaunayTriangles(const std::vector<Eigen::Vector2d>& c)
+{
+  const std::size_t n = c.size();
   std::vector<Eigen::Vector2d> moved(n);
   for (std::size_t m = 0; m < n; ++m)
   {
     const double angle = 2.399963229728653 * static_cast<double>(m + 1); // the golden angle
     moved[m] = c[m] + 1e-6 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
   }
-  std::vector<std::array<std::size_t, 3>> triangles;
+  std::vector<Triangle> triangles;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
       for (std::size_t k = j + 1; k < n; ++k)
       {
         const Eigen::Vector2d ab = moved[j] - moved[i], ac = moved[k] - moved[i];
-        const double d = 2.0 * cross(ab, ac);
-        if (std::abs(cross(c[j] - c[i], c[k] - c[i])) < 1e-9)
+        const double d = 2.0 * Cross(ab, ac);
+        if (std::abs(Cross(c[j] - c[i], c[k] - c[i])) < 1e-9)
         {
           continue; // collinear
         }
@@ -157,9 +165,16 @@ bool MaterialTable2(const std::vector<Material2>& materials, const double minimu
           triangles.push_back({ i, j, k });
         }
       }
-  // The border: the triangles' edges (the nearest point of the triangulation to a point outside
-  // it lies on one), or, for centres on one line, consecutive centres along it.
-  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  return triangles;
+}
+
+/// The border: the triangles' edges (the nearest point of the triangulation to a point outside
+/// it lies on one), or, for centres on one line, consecutive centres along it.
+std::vector<Edge> BorderEdges(const std::vector<Eigen::Vector2d>& c,
+                              const std::vector<Triangle>& triangles)
+{
+  const std::size_t n = c.size();
+  std::vector<Edge> edges;
   for (const auto& t : triangles)
   {
     edges.push_back({ t[0], t[1] });
@@ -181,7 +196,90 @@ bool MaterialTable2(const std::vector<Material2>& materials, const double minimu
       edges.push_back({ order[m], order[m + 1] });
     }
   }
+  return edges;
+}
 
+/// Each material's fraction at x (unit square): barycentric in the triangle that holds x, or
+/// along the border edge nearest to x.
+void MaterialFractions(const Eigen::Vector2d& x, const std::vector<Eigen::Vector2d>& c,
+                       const std::vector<Triangle>& triangles, const std::vector<Edge>& edges,
+                       std::vector<double>& fraction)
+{
+  std::fill(fraction.begin(), fraction.end(), 0.0);
+  for (const auto& t : triangles)
+  {
+    const Eigen::Vector2d ab = c[t[1]] - c[t[0]], ac = c[t[2]] - c[t[0]], ax = x - c[t[0]];
+    const double d = Cross(ab, ac);
+    const double wb = Cross(ax, ac) / d, wc = Cross(ab, ax) / d, wa = 1.0 - wb - wc;
+    if (wa >= -1e-12 && wb >= -1e-12 && wc >= -1e-12)
+    {
+      fraction[t[0]] = std::max(0.0, wa);
+      fraction[t[1]] = std::max(0.0, wb);
+      fraction[t[2]] = std::max(0.0, wc);
+      return;
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& edge : edges)
+  {
+    const Eigen::Vector2d ab = c[edge.second] - c[edge.first];
+    const double f = std::clamp((x - c[edge.first]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double distance = (c[edge.first] + f * ab - x).squaredNorm();
+    if (distance < best)
+    {
+      best = distance;
+      std::fill(fraction.begin(), fraction.end(), 0.0);
+      fraction[edge.first] = 1.0 - f;
+      fraction[edge.second] += f;
+    }
+  }
+}
+
+/// Entry `at` of the table: the materials' opacities mixed by their fractions, and their colours
+/// weighted by opacity (by the fractions alone where all are transparent).
+void SetEntry(const std::vector<Material2>& materials, const std::vector<double>& fraction,
+              std::size_t at, TransferTable2& table)
+{
+  double opacity = 0.0, colour[3] = { 0.0, 0.0, 0.0 }, plain[3] = { 0.0, 0.0, 0.0 };
+  for (std::size_t m = 0; m < materials.size(); ++m)
+  {
+    const double w = fraction[m] * materials[m].Opacity;
+    opacity += w;
+    for (int k = 0; k < 3; ++k)
+    {
+      colour[k] += w * materials[m].Colour[k];
+      plain[k] += fraction[m] * materials[m].Colour[k];
+    }
+  }
+  table.Opacity[at] = static_cast<float>(opacity);
+  for (int k = 0; k < 3; ++k)
+  {
+    table.Colour[3 * at + k] = static_cast<float>(opacity > 0 ? colour[k] / opacity : plain[k]);
+  }
+}
+} // namespace
+
+bool MaterialTable2(const std::vector<Material2>& materials, const double minimum[2],
+                    const double maximum[2], int entries, TransferTable2& table, std::string& error)
+{
+  const std::size_t n = materials.size();
+  if (n < 2 || entries < 2 || !(maximum[0] > minimum[0]) || !(maximum[1] > minimum[1]) ||
+      !std::isfinite(minimum[0] + minimum[1] + maximum[0] + maximum[1]))
+  {
+    error = "a two-variable classification needs two or more materials and a rectangle of the two "
+            "values";
+    return false;
+  }
+  // Triangulate the centres in the unit square of the table's rectangle, and find their border.
+  std::vector<Eigen::Vector2d> c;
+  if (!UnitCentres(materials, minimum, maximum, c, error))
+  {
+    return false;
+  }
+  const std::vector<Triangle> triangles = DelaunayTriangles(c);
+  const std::vector<Edge> edges = BorderEdges(c, triangles);
+
+  // Mix the materials at every entry of the table.
   table = TransferTable2();
   for (int a = 0; a < 2; ++a)
   {
@@ -198,56 +296,8 @@ bool MaterialTable2(const std::vector<Material2>& materials, const double minimu
     for (int e0 = 0; e0 < entries; ++e0)
     {
       const Eigen::Vector2d x(e0 / (entries - 1.0), e1 / (entries - 1.0));
-      std::fill(fraction.begin(), fraction.end(), 0.0);
-      bool inside = false;
-      for (const auto& t : triangles)
-      {
-        const Eigen::Vector2d ab = c[t[1]] - c[t[0]], ac = c[t[2]] - c[t[0]], ax = x - c[t[0]];
-        const double d = cross(ab, ac);
-        const double wb = cross(ax, ac) / d, wc = cross(ab, ax) / d, wa = 1.0 - wb - wc;
-        if (wa >= -1e-12 && wb >= -1e-12 && wc >= -1e-12)
-        {
-          fraction[t[0]] = std::max(0.0, wa);
-          fraction[t[1]] = std::max(0.0, wb);
-          fraction[t[2]] = std::max(0.0, wc);
-          inside = true;
-          break;
-        }
-      }
-      if (!inside)
-      {
-        double best = std::numeric_limits<double>::infinity();
-        for (const auto& edge : edges)
-        {
-          const Eigen::Vector2d ab = c[edge.second] - c[edge.first];
-          const double f = std::clamp((x - c[edge.first]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-          const double distance = (c[edge.first] + f * ab - x).squaredNorm();
-          if (distance < best)
-          {
-            best = distance;
-            std::fill(fraction.begin(), fraction.end(), 0.0);
-            fraction[edge.first] = 1.0 - f;
-            fraction[edge.second] += f;
-          }
-        }
-      }
-      const std::size_t at = static_cast<std::size_t>(e1) * entries + e0;
-      double opacity = 0.0, colour[3] = { 0.0, 0.0, 0.0 }, plain[3] = { 0.0, 0.0, 0.0 };
-      for (std::size_t m = 0; m < n; ++m)
-      {
-        const double w = fraction[m] * materials[m].Opacity;
-        opacity += w;
-        for (int k = 0; k < 3; ++k)
-        {
-          colour[k] += w * materials[m].Colour[k];
-          plain[k] += fraction[m] * materials[m].Colour[k];
-        }
-      }
-      table.Opacity[at] = static_cast<float>(opacity);
-      for (int k = 0; k < 3; ++k)
-      {
-        table.Colour[3 * at + k] = static_cast<float>(opacity > 0 ? colour[k] / opacity : plain[k]);
-      }
+      MaterialFractions(x, c, triangles, edges, fraction);
+      SetEntry(materials, fraction, static_cast<std::size_t>(e1) * entries + e0, table);
     }
   }
   return true;
