@@ -86,6 +86,282 @@ void Hat(double t, int half, int& k, double& f)
   k = static_cast<int>(std::floor(x));
   f = x - k;
 }
+
+/// The pixels MeasureBlob looks at around a centre, and the background model's size.
+struct WindowGeometry
+{
+  double Window; ///< blob pixels: distance <= Window + 0.5
+  double Outer;  ///< background ring: Window + 0.5 .. Outer
+  int Reach;     ///< pixels sampled on each side of the centre
+  int Half;      ///< the profile's knots: -Half..Half
+  int Knots;
+  int Unknowns; ///< the profile's knots and the slope
+};
+
+WindowGeometry GeometryOfWindow(double radius)
+{
+  WindowGeometry g;
+  g.Window = radius + 2.0;
+  g.Outer = g.Window + 0.5 + RingWidth;
+  g.Reach = static_cast<int>(std::ceil(g.Outer)) + 1;
+  g.Half = static_cast<int>(std::ceil(g.Outer));
+  g.Knots = 2 * g.Half + 1;
+  g.Unknowns = g.Knots + 1;
+  return g;
+}
+
+struct Sample
+{
+  double Du, Dv, Value;
+  int U, V;
+  bool Ring, Inside;
+};
+
+/// The pixels within the window's outer edge around `centre`; false when the window leaves the
+/// image or the ring holds too few pixels to fit the background.
+bool SampleWindow(const ImageView& image, const WindowGeometry& g, const Vec2& centre,
+                  std::vector<Sample>& samples, int& ringCount)
+{
+  const int w = image.Width, h = image.Height;
+  // The window must lie inside the image, or the centroid is biased.
+  if (centre.x() < g.Window + 0.5 || centre.y() < g.Window + 0.5 ||
+      centre.x() > w - 1 - g.Window - 0.5 || centre.y() > h - 1 - g.Window - 0.5)
+  {
+    return false;
+  }
+  const int ui = static_cast<int>(std::lround(centre.x()));
+  const int vi = static_cast<int>(std::lround(centre.y()));
+  samples.clear();
+  ringCount = 0;
+  for (int v = std::max(0, vi - g.Reach); v <= std::min(h - 1, vi + g.Reach); ++v)
+  {
+    for (int u = std::max(0, ui - g.Reach); u <= std::min(w - 1, ui + g.Reach); ++u)
+    {
+      const double du = u - centre.x(), dv = v - centre.y();
+      const double d = std::hypot(du, dv);
+      if (d > g.Outer)
+      {
+        continue;
+      }
+      const bool ring = d > g.Window + 0.5;
+      samples.push_back({ du, dv, static_cast<double>(Pixel(image, u, v)), u, v, ring, !ring });
+      ringCount += ring ? 1 : 0;
+    }
+  }
+  return ringCount >= 12;
+}
+
+struct RingRow
+{
+  int Knot;
+  double Fraction, Along, Value;
+};
+
+/// Each ring sample's row of the model: the profile's hat at its distance across the direction,
+/// and the slope along it.
+void RingRows(const std::vector<Sample>& samples, const WindowGeometry& g, int direction,
+              std::vector<RingRow>& rows)
+{
+  const double angle = Pi * direction / ProfileDirections;
+  const double cu = std::cos(angle), cv = std::sin(angle);
+  rows.clear();
+  for (const Sample& s : samples)
+  {
+    if (s.Ring)
+    {
+      RingRow r;
+      Hat(s.Du * cu + s.Dv * cv, g.Half, r.Knot, r.Fraction);
+      r.Along = -s.Du * cv + s.Dv * cu;
+      r.Value = s.Value;
+      rows.push_back(r);
+    }
+  }
+}
+
+/// Least squares of the profile and the slope on the ring's rows, the profile's second
+/// differences damped.
+Eigen::VectorXd SolveProfile(const std::vector<RingRow>& rows, const WindowGeometry& g)
+{
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(g.Unknowns, g.Unknowns);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(g.Unknowns);
+  for (const RingRow& r : rows)
+  {
+    const int index[3] = { r.Knot, r.Knot + 1, g.Knots };
+    const double value[3] = { 1.0 - r.Fraction, r.Fraction, r.Along };
+    for (int i = 0; i < 3; ++i)
+    {
+      rhs[index[i]] += value[i] * r.Value;
+      for (int j = 0; j < 3; ++j)
+      {
+        normal(index[i], index[j]) += value[i] * value[j];
+      }
+    }
+  }
+  for (int k = 0; k + 2 < g.Knots; ++k)
+  {
+    const int index[3] = { k, k + 1, k + 2 };
+    const double value[3] = { 1.0, -2.0, 1.0 };
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        normal(index[i], index[j]) += ProfileSmoothing * value[i] * value[j];
+      }
+    }
+  }
+  normal.diagonal().array() += 1e-12;
+  return normal.ldlt().solve(rhs);
+}
+
+/// Sum of the squared residuals of the ring's rows under the coefficients `c`.
+double ProfileMisfit(const std::vector<RingRow>& rows, const Eigen::VectorXd& c,
+                     const WindowGeometry& g)
+{
+  double misfit = 0.0;
+  for (const RingRow& r : rows)
+  {
+    const double model =
+      (1.0 - r.Fraction) * c[r.Knot] + r.Fraction * c[r.Knot + 1] + r.Along * c[g.Knots];
+    misfit += (r.Value - model) * (r.Value - model);
+  }
+  return misfit;
+}
+
+/// The background fitted to the ring: the best direction's profile and slope.
+struct BackgroundFit
+{
+  int Direction = 0;
+  double Misfit = 0.0;
+  Eigen::VectorXd Coefficients;
+};
+
+/// Fit the background on the ring: a profile across one direction plus a slope along it, in the
+/// direction that fits best. False when no direction gives a finite misfit.
+bool FitBackground(const std::vector<Sample>& samples, const WindowGeometry& g, int iteration,
+                   BackgroundFit& fit)
+{
+  fit.Misfit = std::numeric_limits<double>::infinity();
+  std::vector<RingRow> rows;
+  // All directions first; later iterations (the centre moves little) look around the best.
+  const int previous = fit.Direction;
+  for (int step = 0; step < (iteration == 0 ? ProfileDirections : 3); ++step)
+  {
+    const int a =
+      iteration == 0 ? step : (previous + step - 1 + ProfileDirections) % ProfileDirections;
+    RingRows(samples, g, a, rows);
+    const Eigen::VectorXd c = SolveProfile(rows, g);
+    const double misfit = ProfileMisfit(rows, c, g);
+    if (misfit < fit.Misfit)
+    {
+      fit.Misfit = misfit;
+      fit.Coefficients = c;
+      fit.Direction = a;
+    }
+  }
+  return std::isfinite(fit.Misfit);
+}
+
+/// The fitted background at every sample, and the centroid of the background-subtracted
+/// intensity in `next`; false when the blob has no excess over the background.
+bool Centroid(const std::vector<Sample>& samples, const WindowGeometry& g, const BackgroundFit& fit,
+              double radius, double sign, std::vector<double>& background, Vec2& next)
+{
+  // Centroid of the background-subtracted intensity, weighted by a Gaussian of 0.8 radius within
+  // a one-pixel soft edge: symmetric about the centre, so the fixed point stays unbiased for a
+  // round blob while the noise of the outer pixels counts less (27 % less error on the phantom).
+  const double bestAngle = Pi * fit.Direction / ProfileDirections;
+  const double cu = std::cos(bestAngle), cv = std::sin(bestAngle);
+  background.assign(samples.size(), 0.0);
+  double sum = 0.0;
+  Vec2 moment = Vec2::Zero();
+  for (std::size_t i = 0; i < samples.size(); ++i)
+  {
+    const Sample& s = samples[i];
+    int k;
+    double f;
+    Hat(s.Du * cu + s.Dv * cv, g.Half, k, f);
+    background[i] = (1.0 - f) * fit.Coefficients[k] + f * fit.Coefficients[k + 1] +
+      (-s.Du * cv + s.Dv * cu) * fit.Coefficients[g.Knots];
+    if (!s.Inside)
+    {
+      continue;
+    }
+    const double d = std::hypot(s.Du, s.Dv);
+    const double weight = std::clamp(g.Window + 0.5 - d, 0.0, 1.0) *
+      std::exp(-0.5 * d * d / (CentroidWeightWidth * CentroidWeightWidth * radius * radius));
+    const double excess = sign * (s.Value - background[i]) * weight;
+    sum += excess;
+    moment += excess * Vec2(s.U, s.V);
+  }
+  if (!(sum > 0))
+  {
+    return false;
+  }
+  next = moment / sum;
+  return true;
+}
+
+/// The blob's mean contrast over its central pixels and the eigenvalues of its second moments.
+struct BlobShape
+{
+  double Contrast = 0.0;
+  double Small = 0.0, Large = 0.0;
+};
+
+/// Contrast, shape and size around the final centre (samples of the last window).
+bool MeasureShape(const std::vector<Sample>& samples, const std::vector<double>& background,
+                  const WindowGeometry& g, const Vec2& centre, double sign, BlobShape& shape)
+{
+  double peak = 0.0, sum = 0.0;
+  int peakCount = 0;
+  Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < samples.size(); ++i)
+  {
+    const Sample& s = samples[i];
+    if (!s.Inside)
+    {
+      continue;
+    }
+    const Vec2 d(s.U - centre.x(), s.V - centre.y());
+    const double excess = sign * (s.Value - background[i]);
+    if (d.norm() <= 1.0)
+    {
+      peak += excess;
+      ++peakCount;
+    }
+    const double weight = std::clamp(g.Window + 0.5 - d.norm(), 0.0, 1.0);
+    const double positive = std::max(0.0, excess) * weight;
+    sum += positive;
+    second += positive * d * d.transpose();
+  }
+  if (!(sum > 0) || peakCount == 0)
+  {
+    return false;
+  }
+  second /= sum;
+  const double mean = 0.5 * (second(0, 0) + second(1, 1));
+  const double spread = std::hypot(0.5 * (second(0, 0) - second(1, 1)), second(0, 1));
+  shape.Contrast = peak / peakCount;
+  shape.Small = std::max(0.0, mean - spread);
+  shape.Large = std::max(1e-12, mean + spread);
+  return true;
+}
+
+/// The blob's measures from its shape and the noise of its surroundings.
+void DescribeBlob(const Vec2& centre, const BlobShape& shape, double noiseSigma, double ringMisfit,
+                  Blob& blob)
+{
+  blob.Position = centre;
+  blob.Contrast = shape.Contrast;
+  blob.Noise = std::max(noiseSigma, ringMisfit);
+  blob.ContrastToNoise =
+    blob.Noise > 0 ? blob.Contrast / blob.Noise : std::numeric_limits<double>::infinity();
+  blob.Roundness = shape.Small / shape.Large;
+  // A sphere's projection sqrt(1 - rho^2 / r^2) has variance r^2 / 5 per axis; a pixel adds 1/12.
+  blob.Diameter =
+    2.0 * std::sqrt(std::max(0.0, 0.5 * (shape.Small + shape.Large) - 1.0 / 12.0) / 0.2);
+  blob.Confidence = blob.Roundness * (1.0 - std::exp(-std::max(0.0, blob.ContrastToNoise) / 10.0));
+}
 } // namespace
 
 double EstimateImageNoise(const ImageView& image)
@@ -130,169 +406,27 @@ double EstimateImageNoise(const ImageView& image)
 bool MeasureBlob(const ImageView& image, const Vec2& start, double radius, double sign,
                  double noiseSigma, Blob& blob)
 {
-  const int w = image.Width, h = image.Height;
-  const double window = radius + 2.0;            // blob pixels: distance <= window + 0.5
-  const double outer = window + 0.5 + RingWidth; // background ring: window + 0.5 .. outer
-  const int reach = static_cast<int>(std::ceil(outer)) + 1;
-  const int half = static_cast<int>(std::ceil(outer));
-  const int knots = 2 * half + 1;
-  const int unknowns = knots + 1;
-
-  struct Sample
-  {
-    double Du, Dv, Value;
-    int U, V;
-    bool Ring, Inside;
-  };
+  const WindowGeometry g = GeometryOfWindow(radius);
   std::vector<Sample> samples;
+  std::vector<double> background;
+  BackgroundFit fit;
   Vec2 centre = start;
   double ringMisfit = 0.0;
-  std::vector<double> background;
-  int bestDirection = 0;
+  // Move the centre to the centroid above the local background until it stays put.
   for (int iteration = 0; iteration < 8; ++iteration)
   {
-    // The window must lie inside the image, or the centroid is biased.
-    if (centre.x() < window + 0.5 || centre.y() < window + 0.5 ||
-        centre.x() > w - 1 - window - 0.5 || centre.y() > h - 1 - window - 0.5)
-    {
-      return false;
-    }
-    const int ui = static_cast<int>(std::lround(centre.x()));
-    const int vi = static_cast<int>(std::lround(centre.y()));
-    samples.clear();
     int ringCount = 0;
-    for (int v = std::max(0, vi - reach); v <= std::min(h - 1, vi + reach); ++v)
-    {
-      for (int u = std::max(0, ui - reach); u <= std::min(w - 1, ui + reach); ++u)
-      {
-        const double du = u - centre.x(), dv = v - centre.y();
-        const double d = std::hypot(du, dv);
-        if (d > outer)
-        {
-          continue;
-        }
-        const bool ring = d > window + 0.5;
-        samples.push_back({ du, dv, static_cast<double>(Pixel(image, u, v)), u, v, ring, !ring });
-        ringCount += ring ? 1 : 0;
-      }
-    }
-    if (ringCount < 12)
+    if (!SampleWindow(image, g, centre, samples, ringCount) ||
+        !FitBackground(samples, g, iteration, fit))
     {
       return false;
     }
-
-    // Fit the background on the ring: a profile across one direction plus a slope along it.
-    double bestMisfit = std::numeric_limits<double>::infinity();
-    Eigen::VectorXd bestCoefficients;
-    struct RingRow
-    {
-      int Knot;
-      double Fraction, Along, Value;
-    };
-    std::vector<RingRow> rows;
-    // All directions first; later iterations (the centre moves little) look around the best.
-    const int previous = bestDirection;
-    for (int step = 0; step < (iteration == 0 ? ProfileDirections : 3); ++step)
-    {
-      const int a =
-        iteration == 0 ? step : (previous + step - 1 + ProfileDirections) % ProfileDirections;
-      const double angle = Pi * a / ProfileDirections;
-      const double cu = std::cos(angle), cv = std::sin(angle);
-      // Each ring sample's row of the model: the profile's hat at its distance across the
-      // direction, and the slope along it.
-      rows.clear();
-      for (const Sample& s : samples)
-      {
-        if (s.Ring)
-        {
-          RingRow r;
-          Hat(s.Du * cu + s.Dv * cv, half, r.Knot, r.Fraction);
-          r.Along = -s.Du * cv + s.Dv * cu;
-          r.Value = s.Value;
-          rows.push_back(r);
-        }
-      }
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns);
-      for (const RingRow& r : rows)
-      {
-        const int index[3] = { r.Knot, r.Knot + 1, knots };
-        const double value[3] = { 1.0 - r.Fraction, r.Fraction, r.Along };
-        for (int i = 0; i < 3; ++i)
-        {
-          rhs[index[i]] += value[i] * r.Value;
-          for (int j = 0; j < 3; ++j)
-          {
-            normal(index[i], index[j]) += value[i] * value[j];
-          }
-        }
-      }
-      for (int k = 0; k + 2 < knots; ++k)
-      {
-        const int index[3] = { k, k + 1, k + 2 };
-        const double value[3] = { 1.0, -2.0, 1.0 };
-        for (int i = 0; i < 3; ++i)
-        {
-          for (int j = 0; j < 3; ++j)
-          {
-            normal(index[i], index[j]) += ProfileSmoothing * value[i] * value[j];
-          }
-        }
-      }
-      normal.diagonal().array() += 1e-12;
-      const Eigen::VectorXd c = normal.ldlt().solve(rhs);
-      double misfit = 0.0;
-      for (const RingRow& r : rows)
-      {
-        const double model =
-          (1.0 - r.Fraction) * c[r.Knot] + r.Fraction * c[r.Knot + 1] + r.Along * c[knots];
-        misfit += (r.Value - model) * (r.Value - model);
-      }
-      if (misfit < bestMisfit)
-      {
-        bestMisfit = misfit;
-        bestCoefficients = c;
-        bestDirection = a;
-      }
-    }
-    if (!std::isfinite(bestMisfit))
+    ringMisfit = std::sqrt(fit.Misfit / ringCount);
+    Vec2 next;
+    if (!Centroid(samples, g, fit, radius, sign, background, next))
     {
       return false;
     }
-    ringMisfit = std::sqrt(bestMisfit / ringCount);
-
-    // Centroid of the background-subtracted intensity, weighted by a Gaussian of 0.8 radius within
-    // a one-pixel soft edge: symmetric about the centre, so the fixed point stays unbiased for a
-    // round blob while the noise of the outer pixels counts less (27 % less error on the phantom).
-    const double bestAngle = Pi * bestDirection / ProfileDirections;
-    const double cu = std::cos(bestAngle), cv = std::sin(bestAngle);
-    background.assign(samples.size(), 0.0);
-    double sum = 0.0;
-    Vec2 moment = Vec2::Zero();
-    for (std::size_t i = 0; i < samples.size(); ++i)
-    {
-      const Sample& s = samples[i];
-      int k;
-      double f;
-      Hat(s.Du * cu + s.Dv * cv, half, k, f);
-      background[i] = (1.0 - f) * bestCoefficients[k] + f * bestCoefficients[k + 1] +
-        (-s.Du * cv + s.Dv * cu) * bestCoefficients[knots];
-      if (!s.Inside)
-      {
-        continue;
-      }
-      const double d = std::hypot(s.Du, s.Dv);
-      const double weight = std::clamp(window + 0.5 - d, 0.0, 1.0) *
-        std::exp(-0.5 * d * d / (CentroidWeightWidth * CentroidWeightWidth * radius * radius));
-      const double excess = sign * (s.Value - background[i]) * weight;
-      sum += excess;
-      moment += excess * Vec2(s.U, s.V);
-    }
-    if (!(sum > 0))
-    {
-      return false;
-    }
-    const Vec2 next = moment / sum;
     if (!next.allFinite() || (next - start).norm() > radius + 1.0)
     {
       return false;
@@ -305,47 +439,12 @@ bool MeasureBlob(const ImageView& image, const Vec2& start, double radius, doubl
     }
   }
 
-  // Contrast, shape and size around the final centre (samples of the last window).
-  double peak = 0.0, sum = 0.0;
-  int peakCount = 0;
-  Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
-  for (std::size_t i = 0; i < samples.size(); ++i)
-  {
-    const Sample& s = samples[i];
-    if (!s.Inside)
-    {
-      continue;
-    }
-    const Vec2 d(s.U - centre.x(), s.V - centre.y());
-    const double excess = sign * (s.Value - background[i]);
-    if (d.norm() <= 1.0)
-    {
-      peak += excess;
-      ++peakCount;
-    }
-    const double weight = std::clamp(window + 0.5 - d.norm(), 0.0, 1.0);
-    const double positive = std::max(0.0, excess) * weight;
-    sum += positive;
-    second += positive * d * d.transpose();
-  }
-  if (!(sum > 0) || peakCount == 0)
+  BlobShape shape;
+  if (!MeasureShape(samples, background, g, centre, sign, shape))
   {
     return false;
   }
-  second /= sum;
-  const double mean = 0.5 * (second(0, 0) + second(1, 1));
-  const double spread = std::hypot(0.5 * (second(0, 0) - second(1, 1)), second(0, 1));
-  const double small = std::max(0.0, mean - spread);
-  const double large = std::max(1e-12, mean + spread);
-  blob.Position = centre;
-  blob.Contrast = peak / peakCount;
-  blob.Noise = std::max(noiseSigma, ringMisfit);
-  blob.ContrastToNoise =
-    blob.Noise > 0 ? blob.Contrast / blob.Noise : std::numeric_limits<double>::infinity();
-  blob.Roundness = small / large;
-  // A sphere's projection sqrt(1 - rho^2 / r^2) has variance r^2 / 5 per axis; a pixel adds 1/12.
-  blob.Diameter = 2.0 * std::sqrt(std::max(0.0, 0.5 * (small + large) - 1.0 / 12.0) / 0.2);
-  blob.Confidence = blob.Roundness * (1.0 - std::exp(-std::max(0.0, blob.ContrastToNoise) / 10.0));
+  DescribeBlob(centre, shape, noiseSigma, ringMisfit, blob);
   return true;
 }
 
