@@ -86,13 +86,11 @@ bool Verify(const std::vector<Vec2>& blobs, const std::vector<FramePellet>& pell
   }
   return false;
 }
-} // namespace
 
-bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>& pellets,
-                  const PelletMatchingParams& p, PelletMatchingResult& result, std::string& error)
+/// What is wrong with the parameters or the input, or "".
+std::string CheckMatchingInput(const std::vector<Vec2>& blobs, std::size_t n,
+                               const PelletMatchingParams& p)
 {
-  result = PelletMatchingResult();
-  const std::size_t n = pellets.size();
   std::ostringstream msg;
   if (p.MinimumMatches < 6)
   {
@@ -115,19 +113,14 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
     msg << "only " << blobs.size() << " blobs were found, fewer than the " << p.MinimumMatches
         << " pellets a camera needs";
   }
-  if (!msg.str().empty())
-  {
-    error = msg.str();
-    return false;
-  }
-  const std::vector<PlateBasis> plates = FindPlateBases(pellets);
-  if (plates.empty())
-  {
-    error = "no plate of the view has 4 pellets in one plane; the matching needs one";
-    return false;
-  }
+  return msg.str();
+}
 
-  // Minimal hypotheses with each plate as the basis.
+/// Minimal hypotheses with each plate as the basis; `scored` counts the hypotheses scored.
+HypothesisSet Hypothesise(const std::vector<Vec2>& blobs, const std::vector<FramePellet>& pellets,
+                          const std::vector<PlateBasis>& plates, const PelletMatchingParams& p,
+                          long long& scored, int& bestCount)
+{
   HypothesisSearch search;
   search.Gate = p.HypothesisTolerance;
   search.Candidates = p.MaximumCandidates;
@@ -135,22 +128,22 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
   search.MinimumPixelsPerMm = p.MinimumPixelsPerMm;
   search.MaximumPixelsPerMm = p.MaximumPixelsPerMm;
   HypothesisSet hypotheses;
-  int bestCount = 0;
   for (const PlateBasis& plate : plates)
   {
-    result.Hypotheses += EnumerateHypotheses(blobs, pellets, plate, search, hypotheses, bestCount);
+    scored += EnumerateHypotheses(blobs, pellets, plate, search, hypotheses, bestCount);
   }
-  if (hypotheses.empty())
-  {
-    msg << "no labelling of the " << blobs.size() << " blobs matches " << p.MinimumMatches
-        << " or more of the view's " << n << " pellets within " << p.HypothesisTolerance
-        << " px; check the frame model and the view, or that " << p.MinimumMatches
-        << " pellets, all 4 of one plate among them, are in the image";
-    error = msg.str();
-    return false;
-  }
+  return hypotheses;
+}
 
-  // Verify the best hypotheses with the DLT over all their pairs.
+using VerifiedLabellings = std::map<std::vector<int>, Labelling>;
+
+/// Verify the best hypotheses with the DLT over all their pairs; keep those whose camera is
+/// plausible.
+VerifiedLabellings VerifyBest(const std::vector<Vec2>& blobs,
+                              const std::vector<FramePellet>& pellets,
+                              const PelletMatchingParams& p, const HypothesisSet& hypotheses,
+                              int bestCount)
+{
   std::vector<std::pair<std::vector<int>, HypothesisScore>> ranked;
   for (const auto& h : hypotheses)
   {
@@ -167,7 +160,7 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
                 : a.second.SquaredError < b.second.SquaredError;
             });
   ranked.resize(std::min(ranked.size(), MaximumVerified));
-  std::map<std::vector<int>, Labelling> verified;
+  VerifiedLabellings verified;
   for (const auto& h : ranked)
   {
     Labelling l;
@@ -176,17 +169,17 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
       verified.emplace(l.BlobOfPellet, l);
     }
   }
-  if (verified.empty())
-  {
-    msg << "no labelling kept " << p.MinimumMatches << " pellets within " << p.MatchTolerance
-        << " px of a plausible projection fitted to them (square pixels within "
-        << p.MaximumCameraDistortion
-        << "); check the frame model and the view, or raise MatchTolerance";
-    error = msg.str();
-    return false;
-  }
+  return verified;
+}
 
-  // Most pellets, then the smallest residual.
+/// A labelling as good as the best, and the distortion of its camera.
+using Candidate = std::pair<const Labelling*, double>;
+
+/// The labellings as good as the best (most pellets, then the smallest residual) and, in
+/// `plausible`, the least distortion of their cameras.
+std::vector<Candidate> EquallyGood(const VerifiedLabellings& verified,
+                                   const PelletMatchingParams& p, double& plausible)
+{
   int most = 0;
   for (const auto& v : verified)
   {
@@ -202,8 +195,8 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
   }
   // Equally good: as many pellets, a residual as small and a camera as plausible. The prior
   // chooses among them.
-  std::vector<std::pair<const Labelling*, double>> equal;
-  double plausible = std::numeric_limits<double>::infinity();
+  std::vector<Candidate> equal;
+  plausible = std::numeric_limits<double>::infinity();
   for (const auto& v : verified)
   {
     const Labelling& l = v.second;
@@ -213,13 +206,23 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
       plausible = std::min(plausible, equal.back().second);
     }
   }
+  return equal;
+}
+
+/// Among the candidates whose camera is as plausible as the most plausible, the one the prior
+/// agrees with most (without a prior, the smallest residual); `ties` counts them.
+const Labelling* ChooseByPrior(const std::vector<Candidate>& equal, double plausible,
+                               const std::vector<FramePellet>& pellets,
+                               const PelletMatchingParams& p, int& ties)
+{
+  const std::size_t n = pellets.size();
   Vec3 centre = Vec3::Zero();
   for (const FramePellet& pellet : pellets)
   {
     centre += pellet.Position / static_cast<double>(n);
   }
   const Labelling* chosen = nullptr;
-  int ties = 0;
+  ties = 0;
   double bestAgreement = -std::numeric_limits<double>::infinity();
   for (const auto& e : equal)
   {
@@ -237,44 +240,106 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
       bestAgreement = agreement;
     }
   }
-  result.EquallyGood = ties;
-  result.PriorDecided = ties > 1 && p.Prior.Valid;
-  if (ties > 1)
-  {
-    std::ostringstream w;
-    w << ties
-      << " labellings of the pellets fit equally well (the frame's pellets are symmetric); ";
-    if (p.Prior.Valid)
-    {
-      w << "the one whose camera agrees with the orientation prior was kept";
-    }
-    else
-    {
-      w << "the labels are one of them, chosen by the smallest residual: give an orientation prior";
-    }
-    result.Warnings.push_back(w.str());
-  }
+  return chosen;
+}
 
-  // The result.
-  result.BlobOfPellet = chosen->BlobOfPellet;
+std::string TieWarning(int ties, bool prior)
+{
+  std::ostringstream w;
+  w << ties << " labellings of the pellets fit equally well (the frame's pellets are symmetric); ";
+  if (prior)
+  {
+    w << "the one whose camera agrees with the orientation prior was kept";
+  }
+  else
+  {
+    w << "the labels are one of them, chosen by the smallest residual: give an orientation prior";
+  }
+  return w.str();
+}
+
+/// The chosen labelling, its camera and the residual of each blob.
+void WriteResult(const Labelling& chosen, const std::vector<Vec2>& blobs,
+                 const std::vector<FramePellet>& pellets, PelletMatchingResult& result)
+{
+  const std::size_t n = pellets.size();
+  result.BlobOfPellet = chosen.BlobOfPellet;
   result.PelletOfBlob.assign(blobs.size(), -1);
   result.ResidualOfBlob.assign(blobs.size(), std::numeric_limits<double>::quiet_NaN());
-  result.P = chosen->P;
-  result.Matched = chosen->Matched;
-  result.RmsResidual = chosen->Rms;
-  result.MaxResidual = chosen->Max;
-  result.Mirrored = chosen->P.leftCols<3>().determinant() < 0;
+  result.P = chosen.P;
+  result.Matched = chosen.Matched;
+  result.RmsResidual = chosen.Rms;
+  result.MaxResidual = chosen.Max;
+  result.Mirrored = chosen.P.leftCols<3>().determinant() < 0;
   result.Reprojected.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    result.Reprojected[i] = Project(chosen->P, pellets[i].Position);
-    const int b = chosen->BlobOfPellet[i];
+    result.Reprojected[i] = Project(chosen.P, pellets[i].Position);
+    const int b = chosen.BlobOfPellet[i];
     if (b >= 0)
     {
       result.PelletOfBlob[b] = static_cast<int>(i);
       result.ResidualOfBlob[b] = (result.Reprojected[i] - blobs[b]).norm();
     }
   }
+}
+} // namespace
+
+bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>& pellets,
+                  const PelletMatchingParams& p, PelletMatchingResult& result, std::string& error)
+{
+  result = PelletMatchingResult();
+  const std::size_t n = pellets.size();
+  const std::string problem = CheckMatchingInput(blobs, n, p);
+  if (!problem.empty())
+  {
+    error = problem;
+    return false;
+  }
+  const std::vector<PlateBasis> plates = FindPlateBases(pellets);
+  if (plates.empty())
+  {
+    error = "no plate of the view has 4 pellets in one plane; the matching needs one";
+    return false;
+  }
+
+  int bestCount = 0;
+  const HypothesisSet hypotheses =
+    Hypothesise(blobs, pellets, plates, p, result.Hypotheses, bestCount);
+  std::ostringstream msg;
+  if (hypotheses.empty())
+  {
+    msg << "no labelling of the " << blobs.size() << " blobs matches " << p.MinimumMatches
+        << " or more of the view's " << n << " pellets within " << p.HypothesisTolerance
+        << " px; check the frame model and the view, or that " << p.MinimumMatches
+        << " pellets, all 4 of one plate among them, are in the image";
+    error = msg.str();
+    return false;
+  }
+
+  const VerifiedLabellings verified = VerifyBest(blobs, pellets, p, hypotheses, bestCount);
+  if (verified.empty())
+  {
+    msg << "no labelling kept " << p.MinimumMatches << " pellets within " << p.MatchTolerance
+        << " px of a plausible projection fitted to them (square pixels within "
+        << p.MaximumCameraDistortion
+        << "); check the frame model and the view, or raise MatchTolerance";
+    error = msg.str();
+    return false;
+  }
+
+  // Most pellets, then the smallest residual; the prior chooses among the equally good.
+  double plausible = 0.0;
+  const std::vector<Candidate> equal = EquallyGood(verified, p, plausible);
+  int ties = 0;
+  const Labelling* chosen = ChooseByPrior(equal, plausible, pellets, p, ties);
+  result.EquallyGood = ties;
+  result.PriorDecided = ties > 1 && p.Prior.Valid;
+  if (ties > 1)
+  {
+    result.Warnings.push_back(TieWarning(ties, p.Prior.Valid));
+  }
+  WriteResult(*chosen, blobs, pellets, result);
   return true;
 }
 } // namespace af
