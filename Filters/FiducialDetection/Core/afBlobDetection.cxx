@@ -362,6 +362,188 @@ void DescribeBlob(const Vec2& centre, const BlobShape& shape, double noiseSigma,
     2.0 * std::sqrt(std::max(0.0, 0.5 * (shape.Small + shape.Large) - 1.0 / 12.0) / 0.2);
   blob.Confidence = blob.Roundness * (1.0 - std::exp(-std::max(0.0, blob.ContrastToNoise) / 10.0));
 }
+
+/// What is wrong with the parameters or the image's size, or "".
+std::string CheckDetectionInput(const ImageView& image, const BlobDetectionParams& p)
+{
+  std::ostringstream msg;
+  if (!(p.MinimumDiameter > 0) || !(p.MaximumDiameter >= p.MinimumDiameter) ||
+      !std::isfinite(p.MaximumDiameter))
+  {
+    msg << "the expected blob diameters must satisfy 0 < minimum <= maximum, got "
+        << p.MinimumDiameter << " .. " << p.MaximumDiameter << " px";
+  }
+  else if (p.MaximumDiameter > 200)
+  {
+    msg << "the expected blob diameter " << p.MaximumDiameter
+        << " px is implausibly large; check the pixel spacing and the magnification range";
+  }
+  else if (p.ScaleCount < 1 || p.MaximumBlobs < 1)
+  {
+    msg << "ScaleCount and MaximumBlobs must be at least 1";
+  }
+  else if (!(p.MinimumContrastToNoise >= 0) ||
+           !(p.MinimumRoundness >= 0 && p.MinimumRoundness <= 1))
+  {
+    msg << "the minimum contrast-to-noise must be >= 0 and the minimum roundness in 0..1";
+  }
+  else if (!image.Data || image.Width < 1 || image.Height < 1)
+  {
+    msg << "the image is empty";
+  }
+  else if (std::min(image.Width, image.Height) < 2 * (p.MaximumDiameter / 2 + 2 + RingWidth) + 3)
+  {
+    msg << "the image (" << image.Width << " x " << image.Height
+        << " px) is smaller than one blob window for " << p.MaximumDiameter << " px blobs";
+  }
+  return msg.str();
+}
+
+/// The image's pixels as doubles; false, with `error` naming the first, when one is not finite.
+bool FinitePixels(const ImageView& image, std::vector<double>& pixels, std::string& error)
+{
+  const int w = image.Width;
+  const std::size_t count = static_cast<std::size_t>(w) * image.Height;
+  pixels.resize(count);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    pixels[i] = image.Data[i];
+    if (!std::isfinite(pixels[i]))
+    {
+      std::ostringstream msg;
+      msg << "the image holds a non-finite value at pixel (" << i % w << ", " << i / w
+          << "); replace NaN and infinite pixels first";
+      error = msg.str();
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The blob radii of the scales, geometrically spaced from the smallest to the largest expected.
+std::vector<double> ScaleRadii(const BlobDetectionParams& p)
+{
+  const int scales = p.MaximumDiameter > p.MinimumDiameter ? std::max(2, p.ScaleCount) : 1;
+  std::vector<double> radii(scales);
+  for (int s = 0; s < scales; ++s)
+  {
+    const double t = scales > 1 ? static_cast<double>(s) / (scales - 1) : 0.0;
+    radii[s] = 0.5 * p.MinimumDiameter * std::pow(p.MaximumDiameter / p.MinimumDiameter, t);
+  }
+  return radii;
+}
+
+/// The strongest response of each pixel over the scales, for bright and for dark blobs, and the
+/// scale that gave it.
+struct ScaleResponses
+{
+  std::vector<double> Bright, Dark;
+  std::vector<int> BrightScale, DarkScale;
+};
+
+/// The scale-normalised Laplacian of Gaussian (sigma = r / sqrt(2)) at every radius, its maximum
+/// over the scales for either polarity.
+ScaleResponses LaplacianResponses(const std::vector<double>& pixels, int w, int h,
+                                  const std::vector<double>& radii)
+{
+  const std::size_t count = static_cast<std::size_t>(w) * h;
+  ScaleResponses r;
+  r.Bright.assign(count, -std::numeric_limits<double>::infinity());
+  r.Dark = r.Bright;
+  r.BrightScale.assign(count, 0);
+  r.DarkScale.assign(count, 0);
+  std::vector<double> g, g2, a, b, xx, yy;
+  for (int s = 0; s < static_cast<int>(radii.size()); ++s)
+  {
+    const double sigma = radii[s] / std::sqrt(2.0);
+    GaussianKernels(sigma, g, g2);
+    Convolve(pixels, w, h, g2, 0, a);
+    Convolve(a, w, h, g, 1, xx);
+    Convolve(pixels, w, h, g, 0, b);
+    Convolve(b, w, h, g2, 1, yy);
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      const double response = -sigma * sigma * (xx[i] + yy[i]);
+      if (response > r.Bright[i])
+      {
+        r.Bright[i] = response;
+        r.BrightScale[i] = s;
+      }
+      if (-response > r.Dark[i])
+      {
+        r.Dark[i] = -response;
+        r.DarkScale[i] = s;
+      }
+    }
+  }
+  return r;
+}
+
+/// The local maxima of the requested polarity, strongest first, and in `polarity` the one used
+/// (for Automatic, the one whose k-th strongest maximum responds more).
+std::vector<Maximum> MaximaOfPolarity(const ScaleResponses& r, const std::vector<double>& radii,
+                                      int w, int h, const BlobDetectionParams& p,
+                                      BlobPolarity& polarity)
+{
+  const int neighbourhood = std::max(1, static_cast<int>(std::floor(radii.front())));
+  std::vector<Maximum> maxima;
+  if (p.Polarity == BlobPolarity::Dark)
+  {
+    maxima = LocalMaxima(r.Dark, r.DarkScale, radii, w, h, neighbourhood);
+    polarity = BlobPolarity::Dark;
+  }
+  else
+  {
+    maxima = LocalMaxima(r.Bright, r.BrightScale, radii, w, h, neighbourhood);
+    polarity = BlobPolarity::Bright;
+    if (p.Polarity == BlobPolarity::Automatic)
+    {
+      // Markers are the most compact strong objects: their polarity's k-th maximum is stronger.
+      std::vector<Maximum> other = LocalMaxima(r.Dark, r.DarkScale, radii, w, h, neighbourhood);
+      const std::size_t k = static_cast<std::size_t>(std::clamp(p.ExpectedBlobs, 1, 6));
+      const double brightK = maxima.size() >= k ? maxima[k - 1].Response : 0.0;
+      const double darkK = other.size() >= k ? other[k - 1].Response : 0.0;
+      if (darkK > brightK)
+      {
+        maxima.swap(other);
+        polarity = BlobPolarity::Dark;
+      }
+    }
+  }
+  return maxima;
+}
+
+/// Measure the strongest maxima (at most 4 MaximumBlobs of them, counted in result.Maxima) and
+/// keep in result.Blobs those round and contrasted enough and not already found.
+void KeepBlobs(const ImageView& image, const std::vector<Maximum>& maxima,
+               const BlobDetectionParams& p, double sign, BlobDetectionResult& result)
+{
+  const std::size_t examine =
+    std::min(maxima.size(), static_cast<std::size_t>(4) * static_cast<std::size_t>(p.MaximumBlobs));
+  for (std::size_t m = 0; m < examine && static_cast<int>(result.Blobs.size()) < p.MaximumBlobs;
+       ++m)
+  {
+    ++result.Maxima;
+    Blob blob;
+    if (!MeasureBlob(image, Vec2(maxima[m].U, maxima[m].V), maxima[m].Radius, sign,
+                     result.NoiseSigma, blob))
+    {
+      continue;
+    }
+    blob.Response = maxima[m].Response;
+    if (blob.ContrastToNoise < p.MinimumContrastToNoise || blob.Roundness < p.MinimumRoundness)
+    {
+      continue;
+    }
+    const bool duplicate = std::any_of(
+      result.Blobs.begin(), result.Blobs.end(),
+      [&](const Blob& o) { return (o.Position - blob.Position).norm() < maxima[m].Radius; });
+    if (!duplicate)
+    {
+      result.Blobs.push_back(blob);
+    }
+  }
+}
 } // namespace
 
 double EstimateImageNoise(const ImageView& image)
@@ -452,144 +634,28 @@ bool DetectBlobs(const ImageView& image, const BlobDetectionParams& p, BlobDetec
                  std::string& error)
 {
   result = BlobDetectionResult();
-  std::ostringstream msg;
-  if (!(p.MinimumDiameter > 0) || !(p.MaximumDiameter >= p.MinimumDiameter) ||
-      !std::isfinite(p.MaximumDiameter))
+  const std::string problem = CheckDetectionInput(image, p);
+  if (!problem.empty())
   {
-    msg << "the expected blob diameters must satisfy 0 < minimum <= maximum, got "
-        << p.MinimumDiameter << " .. " << p.MaximumDiameter << " px";
-  }
-  else if (p.MaximumDiameter > 200)
-  {
-    msg << "the expected blob diameter " << p.MaximumDiameter
-        << " px is implausibly large; check the pixel spacing and the magnification range";
-  }
-  else if (p.ScaleCount < 1 || p.MaximumBlobs < 1)
-  {
-    msg << "ScaleCount and MaximumBlobs must be at least 1";
-  }
-  else if (!(p.MinimumContrastToNoise >= 0) ||
-           !(p.MinimumRoundness >= 0 && p.MinimumRoundness <= 1))
-  {
-    msg << "the minimum contrast-to-noise must be >= 0 and the minimum roundness in 0..1";
-  }
-  else if (!image.Data || image.Width < 1 || image.Height < 1)
-  {
-    msg << "the image is empty";
-  }
-  else if (std::min(image.Width, image.Height) < 2 * (p.MaximumDiameter / 2 + 2 + RingWidth) + 3)
-  {
-    msg << "the image (" << image.Width << " x " << image.Height
-        << " px) is smaller than one blob window for " << p.MaximumDiameter << " px blobs";
-  }
-  if (!msg.str().empty())
-  {
-    error = msg.str();
+    error = problem;
     return false;
   }
-  const int w = image.Width, h = image.Height;
-  const std::size_t count = static_cast<std::size_t>(w) * h;
-  std::vector<double> pixels(count);
-  for (std::size_t i = 0; i < count; ++i)
+  std::vector<double> pixels;
+  if (!FinitePixels(image, pixels, error))
   {
-    pixels[i] = image.Data[i];
-    if (!std::isfinite(pixels[i]))
-    {
-      msg << "the image holds a non-finite value at pixel (" << i % w << ", " << i / w
-          << "); replace NaN and infinite pixels first";
-      error = msg.str();
-      return false;
-    }
+    return false;
   }
   result.NoiseSigma = EstimateImageNoise(image);
 
   // Scale-normalised Laplacian of Gaussian at each expected radius.
-  const int scales = p.MaximumDiameter > p.MinimumDiameter ? std::max(2, p.ScaleCount) : 1;
-  std::vector<double> radii(scales);
-  for (int s = 0; s < scales; ++s)
-  {
-    const double t = scales > 1 ? static_cast<double>(s) / (scales - 1) : 0.0;
-    radii[s] = 0.5 * p.MinimumDiameter * std::pow(p.MaximumDiameter / p.MinimumDiameter, t);
-  }
-  std::vector<double> bright(count, -std::numeric_limits<double>::infinity()), dark = bright;
-  std::vector<int> brightScale(count, 0), darkScale(count, 0);
-  std::vector<double> g, g2, a, b, xx, yy;
-  for (int s = 0; s < scales; ++s)
-  {
-    const double sigma = radii[s] / std::sqrt(2.0);
-    GaussianKernels(sigma, g, g2);
-    Convolve(pixels, w, h, g2, 0, a);
-    Convolve(a, w, h, g, 1, xx);
-    Convolve(pixels, w, h, g, 0, b);
-    Convolve(b, w, h, g2, 1, yy);
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      const double response = -sigma * sigma * (xx[i] + yy[i]);
-      if (response > bright[i])
-      {
-        bright[i] = response;
-        brightScale[i] = s;
-      }
-      if (-response > dark[i])
-      {
-        dark[i] = -response;
-        darkScale[i] = s;
-      }
-    }
-  }
-  const int neighbourhood = std::max(1, static_cast<int>(std::floor(radii.front())));
-  std::vector<Maximum> maxima;
-  if (p.Polarity == BlobPolarity::Dark)
-  {
-    maxima = LocalMaxima(dark, darkScale, radii, w, h, neighbourhood);
-    result.Polarity = BlobPolarity::Dark;
-  }
-  else
-  {
-    maxima = LocalMaxima(bright, brightScale, radii, w, h, neighbourhood);
-    result.Polarity = BlobPolarity::Bright;
-    if (p.Polarity == BlobPolarity::Automatic)
-    {
-      // Markers are the most compact strong objects: their polarity's k-th maximum is stronger.
-      std::vector<Maximum> other = LocalMaxima(dark, darkScale, radii, w, h, neighbourhood);
-      const std::size_t k = static_cast<std::size_t>(std::clamp(p.ExpectedBlobs, 1, 6));
-      const double brightK = maxima.size() >= k ? maxima[k - 1].Response : 0.0;
-      const double darkK = other.size() >= k ? other[k - 1].Response : 0.0;
-      if (darkK > brightK)
-      {
-        maxima.swap(other);
-        result.Polarity = BlobPolarity::Dark;
-      }
-    }
-  }
+  const std::vector<double> radii = ScaleRadii(p);
+  const ScaleResponses responses = LaplacianResponses(pixels, image.Width, image.Height, radii);
+  const std::vector<Maximum> maxima =
+    MaximaOfPolarity(responses, radii, image.Width, image.Height, p, result.Polarity);
   const double sign = result.Polarity == BlobPolarity::Dark ? -1.0 : 1.0;
 
   // Measure the strongest maxima; keep round, contrasted, distinct blobs.
-  const std::size_t examine =
-    std::min(maxima.size(), static_cast<std::size_t>(4) * static_cast<std::size_t>(p.MaximumBlobs));
-  for (std::size_t m = 0; m < examine && static_cast<int>(result.Blobs.size()) < p.MaximumBlobs;
-       ++m)
-  {
-    ++result.Maxima;
-    Blob blob;
-    if (!MeasureBlob(image, Vec2(maxima[m].U, maxima[m].V), maxima[m].Radius, sign,
-                     result.NoiseSigma, blob))
-    {
-      continue;
-    }
-    blob.Response = maxima[m].Response;
-    if (blob.ContrastToNoise < p.MinimumContrastToNoise || blob.Roundness < p.MinimumRoundness)
-    {
-      continue;
-    }
-    const bool duplicate = std::any_of(
-      result.Blobs.begin(), result.Blobs.end(),
-      [&](const Blob& o) { return (o.Position - blob.Position).norm() < maxima[m].Radius; });
-    if (!duplicate)
-    {
-      result.Blobs.push_back(blob);
-    }
-  }
+  KeepBlobs(image, maxima, p, sign, result);
   return true;
 }
 } // namespace af
