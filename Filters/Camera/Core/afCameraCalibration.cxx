@@ -287,19 +287,11 @@ bool TrialErrors(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels
   return true;
 }
 
-/// The largest set of markers that one camera of the requested model explains within the inlier
-/// threshold: every set that leaves out at most two markers is refined (the fit itself, not a
-/// minimal sample, decides; a 6-marker DLT has too little redundancy to expose an outlier), and
-/// for many markers 6-marker DLT samples (RANSAC) propose the sets.
-bool RobustInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
-                   const CameraFitOptions& options, std::vector<int>& best, std::string& error)
+/// The sets of markers whose refined fits propose the inliers: for up to 30 markers all of them
+/// and every set that leaves out one marker, or two (`leaveTwo`); for more, 300 random samples
+/// of 7.
+std::vector<std::vector<int>> InlierTrials(int n, bool leaveTwo)
 {
-  const int n = static_cast<int>(frame.size());
-  const CameraModel model = options.Model != CameraModel::Automatic ? options.Model
-    : options.HasKnownIntrinsics                                    ? CameraModel::KnownIntrinsics
-                                                                    : CameraModel::Pinhole;
-  // Two markers may be left out while the rest still over-determine the camera.
-  const bool leaveTwo = 2 * (n - 2) - CameraModelDegrees(model) >= 3;
   std::vector<std::vector<int>> trials;
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
@@ -342,28 +334,59 @@ bool RobustInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixe
       trials.push_back(sample);
     }
   }
+  return trials;
+}
+
+/// The markers within the inlier threshold of the camera refined on `trial`, and the sum of their
+/// squared errors; false when the trial has fewer than 6 markers or its camera fails.
+bool TrialInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
+                  const CameraFitOptions& options, const std::vector<int>& trial,
+                  std::vector<int>& inliers, double& cost)
+{
+  if (trial.size() < 6)
+  {
+    return false;
+  }
+  std::vector<double> errors;
+  if (!TrialErrors(frame, pixels, options, trial, errors))
+  {
+    return false;
+  }
+  inliers.clear();
+  cost = 0.0;
+  for (int i = 0; i < static_cast<int>(frame.size()); ++i)
+  {
+    if (errors[i] <= options.InlierThreshold)
+    {
+      inliers.push_back(i);
+      cost += errors[i] * errors[i];
+    }
+  }
+  return true;
+}
+
+/// The largest set of markers that one camera of the requested model explains within the inlier
+/// threshold: every set that leaves out at most two markers is refined (the fit itself, not a
+/// minimal sample, decides; a 6-marker DLT has too little redundancy to expose an outlier), and
+/// for many markers 6-marker DLT samples (RANSAC) propose the sets.
+bool RobustInliers(const std::vector<Vec3>& frame, const std::vector<Vec2>& pixels,
+                   const CameraFitOptions& options, std::vector<int>& best, std::string& error)
+{
+  const int n = static_cast<int>(frame.size());
+  const CameraModel model = options.Model != CameraModel::Automatic ? options.Model
+    : options.HasKnownIntrinsics                                    ? CameraModel::KnownIntrinsics
+                                                                    : CameraModel::Pinhole;
+  // Two markers may be left out while the rest still over-determine the camera.
+  const bool leaveTwo = 2 * (n - 2) - CameraModelDegrees(model) >= 3;
   std::size_t bestCount = 0;
   double bestCost = std::numeric_limits<double>::infinity();
-  for (const std::vector<int>& trial : trials)
+  for (const std::vector<int>& trial : InlierTrials(n, leaveTwo))
   {
-    if (trial.size() < 6)
-    {
-      continue;
-    }
-    std::vector<double> errors;
-    if (!TrialErrors(frame, pixels, options, trial, errors))
-    {
-      continue;
-    }
     std::vector<int> inliers;
     double cost = 0.0;
-    for (int i = 0; i < n; ++i)
+    if (!TrialInliers(frame, pixels, options, trial, inliers, cost))
     {
-      if (errors[i] <= options.InlierThreshold)
-      {
-        inliers.push_back(i);
-        cost += errors[i] * errors[i];
-      }
+      continue;
     }
     if (inliers.size() > bestCount || (inliers.size() == bestCount && cost < bestCost))
     {
