@@ -280,6 +280,145 @@ void ScorePlacement(Search& s, const Mat3& H, const std::array<int, 4>& blobOfBa
     }
   }
 }
+
+/// The blobs about the first `candidates` blobs' centroid, divided by their mean distance from it
+/// (`imageScale`, at least 1e-9).
+std::vector<Vec2> NormalisedBlobs(const std::vector<Vec2>& blobsIn, int candidates,
+                                  double& imageScale)
+{
+  Vec2 imageCentre = Vec2::Zero();
+  for (int b = 0; b < candidates; ++b)
+  {
+    imageCentre += blobsIn[b] / candidates;
+  }
+  imageScale = 0.0;
+  for (int b = 0; b < candidates; ++b)
+  {
+    imageScale += (blobsIn[b] - imageCentre).norm() / candidates;
+  }
+  imageScale = std::max(imageScale, 1e-9);
+  std::vector<Vec2> blobs(blobsIn.size());
+  for (std::size_t b = 0; b < blobsIn.size(); ++b)
+  {
+    blobs[b] = (blobsIn[b] - imageCentre) / imageScale;
+  }
+  return blobs;
+}
+
+/// The pellets' mean distance from their centroid, mm.
+double FrameScale(const std::vector<FramePellet>& pellets)
+{
+  const std::size_t n = pellets.size();
+  Vec3 frameCentre = Vec3::Zero();
+  for (const FramePellet& pellet : pellets)
+  {
+    frameCentre += pellet.Position / static_cast<double>(n);
+  }
+  double frameScale = 0.0;
+  for (const FramePellet& pellet : pellets)
+  {
+    frameScale += (pellet.Position - frameCentre).norm() / static_cast<double>(n);
+  }
+  return frameScale;
+}
+
+/// Every pellet's plane coordinates (a, b, height) on `plate`, divided by `frameScale`, and in
+/// `off` the pellets off the plate's plane.
+std::vector<Vec3> PlaneCoordinates(const std::vector<FramePellet>& pellets, const PlateBasis& plate,
+                                   double frameScale, std::vector<int>& off)
+{
+  const std::size_t n = pellets.size();
+  std::vector<Vec3> abh(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Vec3 r = pellets[i].Position - plate.Centre;
+    abh[i] = Vec3(r.dot(plate.E1), r.dot(plate.E2), r.dot(plate.Normal)) / frameScale;
+    if (std::abs(abh[i].z()) > 1e-3)
+    {
+      off.push_back(static_cast<int>(i));
+    }
+  }
+  return abh;
+}
+
+/// What every quadrilateral of blobs is tried as: the basis's plane coordinates and its longest
+/// side (mm), the blob orders the plate allows, the off-plate pairs, and the image's scale.
+struct BasisPlacement
+{
+  std::array<Vec2, 4> Plane;
+  double LongestMm = 0.0;
+  std::vector<std::array<int, 4>> Permutations;
+  std::vector<std::pair<int, int>> Pairs;
+  double ImageScale = 1.0;
+};
+
+/// The placement of `plate`'s basis: its pellets' plane coordinates from `abh` and its longest
+/// side in frame mm.
+BasisPlacement PlacementOfBasis(const std::vector<FramePellet>& pellets, const PlateBasis& plate,
+                                const std::vector<Vec3>& abh,
+                                const std::vector<std::pair<int, int>>& pairs, double imageScale)
+{
+  BasisPlacement basis;
+  for (int k = 0; k < 4; ++k)
+  {
+    basis.Plane[k] = abh[plate.Basis[k]].head<2>();
+    for (int l = k + 1; l < 4; ++l)
+    {
+      basis.LongestMm =
+        std::max(basis.LongestMm,
+                 (pellets[plate.Basis[k]].Position - pellets[plate.Basis[l]].Position).norm());
+    }
+  }
+  basis.Permutations = BasisPermutations(plate.Convex);
+  basis.Pairs = pairs;
+  basis.ImageScale = imageScale;
+  return basis;
+}
+
+/// Hypotheses with the plate's basis on the blobs `quad`: in cyclic order when the basis is
+/// convex, and when the quadrilateral's size fits the plate's scale bounds.
+void TryQuadrilateral(Search& s, const BasisPlacement& basis, const std::array<int, 4>& quad)
+{
+  const std::vector<Vec2>& blobs = s.Blobs;
+  const HypothesisSearch& params = s.Params;
+  const std::array<Vec2, 4> q{ { blobs[quad[0]], blobs[quad[1]], blobs[quad[2]], blobs[quad[3]] } };
+  std::array<int, 4> order{ { 0, 1, 2, 3 } };
+  if (s.Plate.Convex && !ConvexCyclicOrder(q, order))
+  {
+    return;
+  }
+  // The plate's size in the image bounds its scale (a tilt only shrinks it).
+  double longest = 0.0;
+  for (int k = 0; k < 4; ++k)
+  {
+    for (int l = k + 1; l < 4; ++l)
+    {
+      longest = std::max(longest, (q[k] - q[l]).norm() * basis.ImageScale);
+    }
+  }
+  if ((params.MaximumPixelsPerMm > 0 &&
+       longest > 1.25 * params.MaximumPixelsPerMm * basis.LongestMm) ||
+      (params.MinimumPixelsPerMm > 0 &&
+       longest < 0.25 * params.MinimumPixelsPerMm * basis.LongestMm))
+  {
+    return;
+  }
+  for (const std::array<int, 4>& perm : basis.Permutations)
+  {
+    std::array<Vec2, 4> image;
+    std::array<int, 4> blobOfBasis;
+    for (int k = 0; k < 4; ++k)
+    {
+      blobOfBasis[k] = quad[order[perm[k]]];
+      image[k] = blobs[blobOfBasis[k]];
+    }
+    Mat3 H;
+    if (Homography(basis.Plane, image, H))
+    {
+      ScorePlacement(s, H, blobOfBasis, basis.Pairs);
+    }
+  }
+}
 } // namespace
 
 std::vector<PlateBasis> FindPlateBases(const std::vector<FramePellet>& pellets)
@@ -417,67 +556,25 @@ long long EnumerateHypotheses(const std::vector<Vec2>& blobsIn,
   }
 
   // Normalise: pixels about the candidates' centroid, frame mm about the pellets' centroid.
-  Vec2 imageCentre = Vec2::Zero();
-  for (int b = 0; b < candidates; ++b)
-  {
-    imageCentre += blobsIn[b] / candidates;
-  }
   double imageScale = 0.0;
-  for (int b = 0; b < candidates; ++b)
-  {
-    imageScale += (blobsIn[b] - imageCentre).norm() / candidates;
-  }
-  imageScale = std::max(imageScale, 1e-9);
-  std::vector<Vec2> blobs(blobsIn.size());
-  for (std::size_t b = 0; b < blobsIn.size(); ++b)
-  {
-    blobs[b] = (blobsIn[b] - imageCentre) / imageScale;
-  }
-  Vec3 frameCentre = Vec3::Zero();
-  for (const FramePellet& pellet : pellets)
-  {
-    frameCentre += pellet.Position / static_cast<double>(n);
-  }
-  double frameScale = 0.0;
-  for (const FramePellet& pellet : pellets)
-  {
-    frameScale += (pellet.Position - frameCentre).norm() / static_cast<double>(n);
-  }
+  const std::vector<Vec2> blobs = NormalisedBlobs(blobsIn, candidates, imageScale);
+  const double frameScale = FrameScale(pellets);
   if (!(frameScale > 0))
   {
     return 0;
   }
 
   // Plane coordinates (a, b, height) of every pellet; the off-plate ones fix m.
-  std::vector<Vec3> abh(n);
   std::vector<int> off;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const Vec3 r = pellets[i].Position - plate.Centre;
-    abh[i] = Vec3(r.dot(plate.E1), r.dot(plate.E2), r.dot(plate.Normal)) / frameScale;
-    if (std::abs(abh[i].z()) > 1e-3)
-    {
-      off.push_back(static_cast<int>(i));
-    }
-  }
+  const std::vector<Vec3> abh = PlaneCoordinates(pellets, plate, frameScale, off);
   const std::vector<std::pair<int, int>> pairs = OffPlatePairs(pellets, off);
   if (pairs.empty())
   {
     return 0;
   }
-  std::array<Vec2, 4> basisPlane;
-  double longestMm = 0.0;
-  for (int k = 0; k < 4; ++k)
-  {
-    basisPlane[k] = abh[plate.Basis[k]].head<2>();
-    for (int l = k + 1; l < 4; ++l)
-    {
-      longestMm = std::max(
-        longestMm, (pellets[plate.Basis[k]].Position - pellets[plate.Basis[l]].Position).norm());
-    }
-  }
-  const std::vector<std::array<int, 4>> permutations = BasisPermutations(plate.Convex);
+  const BasisPlacement basis = PlacementOfBasis(pellets, plate, abh, pairs, imageScale);
 
+  // Every quadrilateral of candidates as the basis, in every order the plate allows.
   Search search{ blobs,      abh,        plate,    params, params.Gate / imageScale,
                  candidates, hypotheses, bestCount };
   for (int i0 = 0; i0 < candidates; ++i0)
@@ -485,44 +582,7 @@ long long EnumerateHypotheses(const std::vector<Vec2>& blobsIn,
       for (int i2 = i1 + 1; i2 < candidates; ++i2)
         for (int i3 = i2 + 1; i3 < candidates; ++i3)
         {
-          const std::array<int, 4> quad{ { i0, i1, i2, i3 } };
-          const std::array<Vec2, 4> q{ { blobs[i0], blobs[i1], blobs[i2], blobs[i3] } };
-          std::array<int, 4> order{ { 0, 1, 2, 3 } };
-          if (plate.Convex && !ConvexCyclicOrder(q, order))
-          {
-            continue;
-          }
-          // The plate's size in the image bounds its scale (a tilt only shrinks it).
-          double longest = 0.0;
-          for (int k = 0; k < 4; ++k)
-          {
-            for (int l = k + 1; l < 4; ++l)
-            {
-              longest = std::max(longest, (q[k] - q[l]).norm() * imageScale);
-            }
-          }
-          if ((params.MaximumPixelsPerMm > 0 &&
-               longest > 1.25 * params.MaximumPixelsPerMm * longestMm) ||
-              (params.MinimumPixelsPerMm > 0 &&
-               longest < 0.25 * params.MinimumPixelsPerMm * longestMm))
-          {
-            continue;
-          }
-          for (const std::array<int, 4>& perm : permutations)
-          {
-            std::array<Vec2, 4> image;
-            std::array<int, 4> blobOfBasis;
-            for (int k = 0; k < 4; ++k)
-            {
-              blobOfBasis[k] = quad[order[perm[k]]];
-              image[k] = blobs[blobOfBasis[k]];
-            }
-            Mat3 H;
-            if (Homography(basisPlane, image, H))
-            {
-              ScorePlacement(search, H, blobOfBasis, pairs);
-            }
-          }
+          TryQuadrilateral(search, basis, { { i0, i1, i2, i3 } });
         }
   return search.Scored;
 }
