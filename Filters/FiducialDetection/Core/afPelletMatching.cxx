@@ -87,10 +87,41 @@ bool Verify(const std::vector<Vec2>& blobs, const std::vector<FramePellet>& pell
   return false;
 }
 
+/// The first blob or pellet whose position is not finite, and what to fix, or "". The
+/// hypotheses and the verification would pass over it or fail with a misleading message.
+std::string NonFinitePosition(const std::vector<Vec2>& blobs,
+                              const std::vector<FramePellet>& pellets)
+{
+  std::ostringstream msg;
+  for (std::size_t b = 0; b < blobs.size(); ++b)
+  {
+    if (!blobs[b].allFinite())
+    {
+      msg << "blob " << b << " is at (" << blobs[b].x() << ", " << blobs[b].y()
+          << ") px; blob positions must be finite: drop the blobs with NaN or infinite coordinates";
+      return msg.str();
+    }
+  }
+  for (const FramePellet& pellet : pellets)
+  {
+    const Vec3& X = pellet.Position;
+    if (!X.allFinite())
+    {
+      msg << "pellet \"" << pellet.Label << "\" of the frame model is at (" << X.x() << ", "
+          << X.y() << ", " << X.z()
+          << ") mm; pellet positions must be finite: correct the frame model";
+      return msg.str();
+    }
+  }
+  return msg.str();
+}
+
 /// What is wrong with the parameters or the input, or "".
-std::string CheckMatchingInput(const std::vector<Vec2>& blobs, std::size_t n,
+std::string CheckMatchingInput(const std::vector<Vec2>& blobs,
+                               const std::vector<FramePellet>& pellets,
                                const PelletMatchingParams& p)
 {
+  const std::size_t n = pellets.size();
   std::ostringstream msg;
   if (p.MinimumMatches < 6)
   {
@@ -112,6 +143,10 @@ std::string CheckMatchingInput(const std::vector<Vec2>& blobs, std::size_t n,
   {
     msg << "only " << blobs.size() << " blobs were found, fewer than the " << p.MinimumMatches
         << " pellets a camera needs";
+  }
+  else
+  {
+    msg << NonFinitePosition(blobs, pellets);
   }
   return msg.str();
 }
@@ -290,7 +325,7 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
 {
   result = PelletMatchingResult();
   const std::size_t n = pellets.size();
-  const std::string problem = CheckMatchingInput(blobs, n, p);
+  const std::string problem = CheckMatchingInput(blobs, pellets, p);
   if (!problem.empty())
   {
     error = problem;
@@ -333,6 +368,13 @@ bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>
   const std::vector<Candidate> equal = EquallyGood(verified, p, plausible);
   int ties = 0;
   const Labelling* chosen = ChooseByPrior(equal, plausible, pellets, p, ties);
+  if (!chosen)
+  {
+    // Only residuals that are not numbers leave none: the input checks above should catch them.
+    error = "no verified labelling has a finite residual; check that the blob positions and the "
+            "frame model's pellet positions are finite";
+    return false;
+  }
   result.EquallyGood = ties;
   result.PriorDecided = ties > 1 && p.Prior.Valid;
   if (ties > 1)

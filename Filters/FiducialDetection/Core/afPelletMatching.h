@@ -68,8 +68,8 @@ struct PelletMatchingResult
 };
 
 /// Label the blobs (pixel positions, strongest first) with the pellets of one view. Fails with a
-/// message when the pellets cannot determine a camera (fewer than 6, one plane, no plate with 4),
-/// or no labelling reaches MinimumMatches.
+/// message when a blob or pellet position is not finite, the pellets cannot determine a camera
+/// (fewer than 6, one plane, no plate with 4), or no labelling reaches MinimumMatches.
 bool MatchPellets(const std::vector<Vec2>& blobs, const std::vector<FramePellet>& pellets,
                   const PelletMatchingParams& params, PelletMatchingResult& result,
                   std::string& error);

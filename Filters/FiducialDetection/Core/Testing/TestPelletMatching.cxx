@@ -1,12 +1,14 @@
 // Pellet matching and the whole detection: labels of exact and noisy projections, extra blobs, a
 // missing pellet, mirrored and rotated images (the DLT residual decides for an asymmetric frame,
-// the prior among the symmetric phantom's equal labellings), rendered angiograms, bad input.
+// the prior among the symmetric phantom's equal labellings), rendered angiograms, bad input
+// (non-finite blobs and pellets included).
 #include "SyntheticAngiogram.h"
 #include "afFiducialDetection.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -245,6 +247,61 @@ TEST(FiducialMatching, FailsWithAMessageWhenThePelletsCannotFixACamera)
   p.MinimumMatches = 5;
   EXPECT_FALSE(af::MatchPellets(blobs, pellets, p, r, error));
   EXPECT_NE(error.find("at least 6"), std::string::npos) << error;
+}
+
+TEST(FiducialMatching, NonFiniteBlobsAreRefusedWithWhatToFix)
+{
+  const af::FrameModel model = Phantom();
+  const std::vector<af::FramePellet> pellets = af::PelletsOfView(model, "PA");
+  std::vector<af::Vec2> clean = Projections(aftest::PACamera(-3.5), pellets);
+  for (int k = 0; k < 8; ++k)
+  {
+    clean.push_back(af::Vec2(40.0 + 50.0 * k, 450.0 - 30.0 * k));
+  }
+  af::PelletMatchingParams p;
+  p.Prior = af::ViewConventionPrior("PA", FromPatient(model));
+  af::PelletMatchingResult r;
+  std::string error;
+  ASSERT_TRUE(af::MatchPellets(clean, pellets, p, r, error)) << error;
+  ASSERT_EQ(r.Matched, 8);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // A bad blob among the candidates that the hypotheses are made of, and one after them (only
+  // the verification of a labelling looks at it).
+  for (const std::size_t bad : { std::size_t(2), clean.size() - 1 })
+  {
+    for (const af::Vec2& value : { af::Vec2(nan, 200.0), af::Vec2(inf, -inf) })
+    {
+      std::vector<af::Vec2> blobs = clean;
+      blobs[bad] = value;
+      error.clear();
+      EXPECT_FALSE(af::MatchPellets(blobs, pellets, p, r, error)) << "blob " << bad;
+      EXPECT_NE(error.find("blob " + std::to_string(bad) + " "), std::string::npos) << error;
+      EXPECT_NE(error.find("blob positions must be finite"), std::string::npos) << error;
+      EXPECT_EQ(r.Matched, 0) << "blob " << bad;
+    }
+  }
+}
+
+TEST(FiducialMatching, NonFinitePelletPositionsAreRefusedWithWhatToFix)
+{
+  const af::FrameModel model = Phantom();
+  const std::vector<af::FramePellet> clean = af::PelletsOfView(model, "PA");
+  const std::vector<af::Vec2> blobs = Projections(aftest::PACamera(-3.5), clean);
+  af::PelletMatchingParams p;
+  p.Prior = af::ViewConventionPrior("PA", FromPatient(model));
+  for (const double value :
+       { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+  {
+    std::vector<af::FramePellet> pellets = clean;
+    pellets[5].Position.z() = value;
+    af::PelletMatchingResult r;
+    std::string error;
+    EXPECT_FALSE(af::MatchPellets(blobs, pellets, p, r, error)) << value;
+    EXPECT_NE(error.find(pellets[5].Label), std::string::npos) << error;
+    EXPECT_NE(error.find("pellet positions must be finite"), std::string::npos) << error;
+    EXPECT_EQ(r.Matched, 0) << value;
+  }
 }
 
 TEST(FiducialDetection, FindsAndLabelsEveryPelletOfARenderedAngiogramWithinATenthOfAPixel)
