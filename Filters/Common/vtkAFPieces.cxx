@@ -8,6 +8,7 @@
 #include <vtkDataObject.h>
 #include <vtkDemandDrivenPipeline.h>
 #include <vtkExecutive.h>
+#include <vtkExtentTranslator.h>
 #include <vtkInformation.h>
 #include <vtkInformationIntegerKey.h>
 #include <vtkInformationVector.h>
@@ -75,6 +76,61 @@ void UpdateAsFirstPiece(vtkAlgorithmOutput* connection)
     request->Set(SDDP::UPDATE_EXTENT(), out->Get(SDDP::WHOLE_EXTENT()), 6);
   }
   producer->Update(port, requests);
+}
+
+bool GivesRequestedExtents(vtkInformation* input)
+{
+  return input &&
+    !vtkAFPipelineKeys::Announcing(input, vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE())
+       ->Has(vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE()) &&
+    !vtkAFPipelineKeys::HeldData(input);
+}
+
+void AskedExtent(vtkInformation* output, const int whole[6], bool translate, int extent[6])
+{
+  std::copy(whole, whole + 6, extent);
+  const int pieces =
+    output->Has(SDDP::UPDATE_NUMBER_OF_PIECES()) ? output->Get(SDDP::UPDATE_NUMBER_OF_PIECES()) : 1;
+  if (pieces > 1 && translate)
+  {
+    int from[6];
+    std::copy(whole, whole + 6, from);
+    vtkNew<vtkExtentTranslator> translator;
+    translator->PieceToExtentThreadSafe(output->Get(SDDP::UPDATE_PIECE_NUMBER()), pieces,
+                                        output->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+                                          ? output->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+                                          : 0,
+                                        from, extent, vtkExtentTranslator::BLOCK_MODE, 0);
+  }
+  else if (pieces > 1 && output->Has(SDDP::UPDATE_EXTENT()))
+  {
+    output->Get(SDDP::UPDATE_EXTENT(), extent);
+  }
+}
+
+bool AskedNothing(vtkInformation* output)
+{
+  const int* asked =
+    output->Has(SDDP::UPDATE_EXTENT()) ? output->Get(SDDP::UPDATE_EXTENT()) : nullptr;
+  return asked && (asked[1] < asked[0] || asked[3] < asked[2] || asked[5] < asked[4]);
+}
+
+const char* EmptyInputWarning(int pieces)
+{
+  return pieces > 1
+    ? "this rank's input holds none of the volume, so its piece of the output is empty; give the "
+      "volume from a producer that gives each rank the extent it asks for (a reader), or from "
+      "AngioFusion's filters"
+    : "the input volume is empty (no voxels), so the output is empty too; check the reader or "
+      "filter upstream";
+}
+
+void AskExtentAsOnePiece(vtkInformation* input, const int extent[6])
+{
+  input->Set(SDDP::UPDATE_EXTENT(), extent, 6);
+  input->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+  input->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+  input->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
 }
 
 int RequestedPiece(vtkInformation* request, vtkInformationVector* outputs, int* pieces)
@@ -157,5 +213,33 @@ int ProcessRequest(vtkAlgorithm* algorithm, vtkInformation* request, vtkInformat
   return GuardRequest(algorithm, outputs,
                       [&]() -> vtkTypeBool
                       { return ProcessInPieces(algorithm, request, inputs, outputs, process); });
+}
+
+int ProcessRequestInExtents(vtkAlgorithm* algorithm, bool& inPieces, vtkInformation* request,
+                            vtkInformationVector** inputs, vtkInformationVector* outputs,
+                            const std::function<int()>& process)
+{
+  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
+  {
+    inPieces = GivesRequestedExtents(
+      inputs[0]->GetNumberOfInformationObjects() ? inputs[0]->GetInformationObject(0) : nullptr);
+  }
+  if (!inPieces)
+  {
+    return ProcessRequest(algorithm, request, inputs, outputs, process);
+  }
+  return GuardRequest(algorithm, outputs,
+                      [&]() -> vtkTypeBool
+                      {
+                        const int result = process();
+                        if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
+                        {
+                          // Any sub-extent: ParaView's pieces on MPI ranks, each from the input
+                          // samples it needs.
+                          outputs->GetInformationObject(0)->Set(
+                            vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
+                        }
+                        return result;
+                      });
 }
 } // namespace afvtk

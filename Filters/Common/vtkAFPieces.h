@@ -14,9 +14,10 @@
  *
  * Each AngioFusion algorithm routes its requests through ProcessRequest (vtkAFAlgorithm does it
  * for its subclasses); its own RequestInformation, RequestUpdateExtent and RequestData see only
- * the first piece. The one exception is the Medical Volume Reader, which reads the extent it is
- * asked for (each rank its piece, for ParaView's filters); asked as here, the first rank gets the
- * whole volume.
+ * the first piece. The exceptions compute the extent they are asked for (each rank its piece, for
+ * ParaView's filters; asked as here, the first rank gets the whole volume): the Medical Volume
+ * Reader, and the resamplers whose input gives the extents it is asked for
+ * (GivesRequestedExtents): Isotropic Resample and Gantry Tilt Correction.
  *
  * @warning A point set or table input that a ParaView filter upstream splits between ranks
  * (ParaView's redistribution) reaches AngioFusion with its first piece only: give such inputs from
@@ -52,6 +53,17 @@ ANGIOFUSIONCOMMON_EXPORT int ProcessRequest(vtkAlgorithm* algorithm, vtkInformat
                                             vtkInformationVector* outputs,
                                             const std::function<int()>& process);
 
+/// ProcessRequest of a filter that computes the extent it is asked for where its input gives the
+/// extents asked of it (GivesRequestedExtents of input port 0, decided at each
+/// REQUEST_INFORMATION into `inPieces`; its output then announces CAN_PRODUCE_SUB_EXTENT), and
+/// otherwise computes the whole on the first piece as every AngioFusion algorithm
+/// (ProcessRequest). No exception leaves it (GuardRequest).
+ANGIOFUSIONCOMMON_EXPORT int ProcessRequestInExtents(vtkAlgorithm* algorithm, bool& inPieces,
+                                                     vtkInformation* request,
+                                                     vtkInformationVector** inputs,
+                                                     vtkInformationVector* outputs,
+                                                     const std::function<int()>& process);
+
 /// Defines `thisClass::ProcessRequest` as afvtk::ProcessRequest around the superclass's handling,
 /// for an algorithm on one of VTK's typed bases (vtkImageAlgorithm, vtkTableAlgorithm ...) that
 /// declares the override in its header; vtkAFAlgorithm's subclasses have it already. Write it
@@ -75,6 +87,33 @@ ANGIOFUSIONCOMMON_EXPORT bool OnFirstRank();
 /// first of as many pieces as there are ranks), so that it is not executed again when the pipeline
 /// then asks for it. For a filter that must read an input's data before its own request.
 ANGIOFUSIONCOMMON_EXPORT void UpdateAsFirstPiece(vtkAlgorithmOutput* connection);
+
+/// Whether the data arriving on `input` (an input's information) comes in the extents asked of it:
+/// not computed whole on the first piece by AngioFusion (WHOLE_ON_FIRST_PIECE) and not held by a
+/// trivial producer (which holds what it was given, on whichever rank it was given). A filter
+/// that computes sub-extents computes its piece from such an input, else the whole on the first.
+ANGIOFUSIONCOMMON_EXPORT bool GivesRequestedExtents(vtkInformation* input);
+
+/// The extent an image output of whole extent `whole` is asked for: for one of several pieces its
+/// UPDATE_EXTENT (the executive translates the piece into it once the data is requested), or with
+/// `translate` that piece's extent as the executive will translate it (VTK's extent translator,
+/// block mode), which a filter needs in RequestUpdateExtent to ask its input for what the piece
+/// reads; the whole extent for one piece (ParaView's views and updates may leave an UPDATE_EXTENT
+/// of an earlier whole extent there, and a larger extent than asked is always allowed).
+ANGIOFUSIONCOMMON_EXPORT void AskedExtent(vtkInformation* output, const int whole[6],
+                                          bool translate, int extent[6]);
+
+/// Whether an image output is asked for an empty extent (a piece of ParaView's that holds nothing
+/// of the data), for which an empty input is no failure.
+ANGIOFUSIONCOMMON_EXPORT bool AskedNothing(vtkInformation* output);
+
+/// The warning for an empty input of a filter that computes its piece: on one of several pieces
+/// (`pieces` > 1), a producer that holds all of its data on the first is the likely cause.
+ANGIOFUSIONCOMMON_EXPORT const char* EmptyInputWarning(int pieces);
+
+/// Ask an input for `extent` as the one piece, so that the executive does not turn the request
+/// into the input's own piece of the ranks'.
+ANGIOFUSIONCOMMON_EXPORT void AskExtentAsOnePiece(vtkInformation* input, const int extent[6]);
 
 /// The piece (0 ..) a request asks of the output port it comes from, and of how many; 0 of 1 when
 /// none was asked.

@@ -14,12 +14,27 @@
 #include <vtkPointData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <algorithm>
+
 vtkStandardNewMacro(vtkAFGantryTiltCorrection);
 
-vtkAFProcessRequestMacro(vtkAFGantryTiltCorrection);
+vtkTypeBool vtkAFGantryTiltCorrection::ProcessRequest(vtkInformation* request,
+                                                      vtkInformationVector** inputs,
+                                                      vtkInformationVector* outputs)
+{
+  // The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
+  // slices it needs, where the input gives the extents it is asked for (a reader, ParaView's
+  // sources and image filters); an input that AngioFusion computes whole on the first rank, or
+  // that a trivial producer holds, is corrected whole there, where its data is.
+  return afvtk::ProcessRequestInExtents(
+    this, this->InPieces, request, inputs, outputs,
+    [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
+}
 
 namespace
 {
+using SDDP = vtkStreamingDemandDrivenPipeline;
+
 struct SliceShifter
 {
   const float* Input;
@@ -27,12 +42,14 @@ struct SliceShifter
   const af::TiltCorrectionPlan& Plan;
   af::Kernel Kernel;
   float Fill;
+  const int* Extent;
   float* Output;
 
   void operator()(vtkIdType begin, vtkIdType end) const
   {
-    af::CorrectTiltSlices(Input, InputGrid, Plan, Kernel, Fill, static_cast<int>(begin),
-                          static_cast<int>(end), Output);
+    af::CorrectTiltPiece(Input, InputGrid, Plan, Kernel, Fill, Extent,
+                         Extent[4] + static_cast<int>(begin), Extent[4] + static_cast<int>(end),
+                         Output);
   }
 };
 } // namespace
@@ -62,15 +79,52 @@ int vtkAFGantryTiltCorrection::RequestInformation(vtkInformation*, vtkInformatio
   return 1;
 }
 
-int vtkAFGantryTiltCorrection::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
-                                                   vtkInformationVector*)
+void vtkAFGantryTiltCorrection::InputSlices(int first, int last, int slices, int range[2]) const
 {
-  // Every output voxel may need any input voxel.
-  afvtk::RequestWholeInput(inputs);
+  // Each output slice comes from the input slice of the same index; the fill may be the minimum
+  // of the whole volume.
+  range[0] = this->FillWithMinimum ? 0 : first;
+  range[1] = this->FillWithMinimum ? slices - 1 : last;
+}
+
+int vtkAFGantryTiltCorrection::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
+                                                   vtkInformationVector* outputs)
+{
+  vtkInformation* in = inputs[0]->GetInformationObject(0);
+  if (!this->InPieces || !in->Has(SDDP::WHOLE_EXTENT()))
+  {
+    afvtk::RequestWholeInput(inputs); // the whole volume, on the first piece
+    return 1;
+  }
+  // The slices this piece of the output reads, whole in their plane (all of them on one process).
+  af::GridGeometry grid;
+  af::TiltCorrectionPlan plan;
+  std::string error;
+  if (!afvtk::GridFromInformation(in, grid) ||
+      !af::PlanTiltCorrection(grid, this->UserTilt, this->TiltAngle, this->TiltAxis,
+                              static_cast<af::TiltExtent>(this->OutputExtent), plan, error))
+  {
+    afvtk::RequestWholeInput(inputs); // RequestData reports the error
+    return 1;
+  }
+  const int* whole = in->Get(SDDP::WHOLE_EXTENT());
+  const int outWhole[6] = { 0, plan.Output.Dimensions[0] - 1, 0, plan.Output.Dimensions[1] - 1,
+                            0, plan.Output.Dimensions[2] - 1 };
+  int asked[6];
+  afvtk::AskedExtent(outputs->GetInformationObject(0), outWhole, true, asked);
+  int extent[6] = { whole[0], whole[1], whole[2], whole[3], 0, -1 };
+  if (asked[4] <= asked[5])
+  {
+    int range[2];
+    this->InputSlices(asked[4], asked[5], whole[5] - whole[4] + 1, range);
+    extent[4] = whole[4] + range[0];
+    extent[5] = whole[4] + range[1];
+  }
+  afvtk::AskExtentAsOnePiece(in, extent);
   return 1;
 }
 
-int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector** inputs,
+int vtkAFGantryTiltCorrection::RequestData(vtkInformation* request, vtkInformationVector** inputs,
                                            vtkInformationVector* outputs)
 {
   vtkImageData* input = vtkImageData::GetData(inputs[0]);
@@ -78,10 +132,13 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
-    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure.
-    vtkAFWarningMacro("Gantry Tilt Correction",
-                      "the input volume is empty (no voxels), so the output is empty "
-                      "too; check the reader or filter upstream");
+    // Empty in, empty out (STYLE 10), but said, unless nothing is asked of this piece.
+    int pieces = 1;
+    afvtk::RequestedPiece(request, outputs, &pieces);
+    if (!afvtk::AskedNothing(outputs->GetInformationObject(0)))
+    {
+      vtkAFWarningMacro("Gantry Tilt Correction", afvtk::EmptyInputWarning(pieces));
+    }
     return 1;
   }
   if (this->Interpolation < NEAREST || this->Interpolation > WINDOWED_SINC)
@@ -103,10 +160,22 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
   }
   afvtk::VolumeInput in;
   std::string error = afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), in);
-  const af::GridGeometry grid = afvtk::GridOf(in);
+  af::GridGeometry grid = afvtk::GridOf(in);
   af::TiltCorrectionPlan plan;
+  int held[6]; // the input slices the data holds, counted from the whole extent's start
+  input->GetExtent(held);
   if (error.empty())
   {
+    // The whole input's grid: the data's own geometry over the whole extent.
+    const int* whole = inputs[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT());
+    for (int a = 0; a < 3; ++a)
+    {
+      grid.Dimensions[a] = whole[2 * a + 1] - whole[2 * a] + 1;
+      held[2 * a] -= whole[2 * a];
+      held[2 * a + 1] -= whole[2 * a];
+    }
+    grid.Origin = af::Vec3(input->GetOrigin()) +
+      in.Direction * in.Spacing.cwiseProduct(af::Vec3(whole[0], whole[2], whole[4]));
     af::PlanTiltCorrection(grid, this->UserTilt, this->TiltAngle, this->TiltAxis,
                            static_cast<af::TiltExtent>(this->OutputExtent), plan, error);
   }
@@ -116,16 +185,48 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation*, vtkInformationVector
     return 0;
   }
 
+  // The output samples asked of this piece (all of them on one process), from the input slices
+  // they read, whole in their plane.
+  const int outWhole[6] = { 0, plan.Output.Dimensions[0] - 1, 0, plan.Output.Dimensions[1] - 1,
+                            0, plan.Output.Dimensions[2] - 1 };
+  int extent[6];
+  std::copy(outWhole, outWhole + 6, extent);
+  if (this->InPieces)
+  {
+    afvtk::AskedExtent(outputs->GetInformationObject(0), outWhole, false, extent);
+  }
+  if (extent[1] < extent[0] || extent[3] < extent[2] || extent[5] < extent[4])
+  {
+    return 1; // nothing is asked of this piece
+  }
+  int range[2];
+  this->InputSlices(extent[4], extent[5], grid.Dimensions[2], range);
+  if (held[0] != 0 || held[1] != grid.Dimensions[0] - 1 || held[2] != 0 ||
+      held[3] != grid.Dimensions[1] - 1 || held[4] > range[0] || held[5] < range[1])
+  {
+    vtkAFErrorMacro("Gantry Tilt Correction",
+                    "the input holds only part of the slices this piece of the correction needs; "
+                    "the filter upstream must give the extent it is asked for");
+    return 0;
+  }
+
   afvtk::SetImageGeometry(output, plan.Output.Dimensions.data(), plan.Output.Origin,
                           plan.Output.Spacing, plan.Output.Direction);
+  output->SetExtent(extent);
   vtkNew<vtkFloatArray> scalars;
   scalars->SetName(in.ArrayName.c_str());
   scalars->SetNumberOfTuples(output->GetNumberOfPoints());
   const float fill = static_cast<float>(this->FillWithMinimum ? in.Minimum : this->FillValue);
-  const SliceShifter shifter{ in.Data, grid,
-                              plan,    static_cast<af::Kernel>(this->Interpolation),
-                              fill,    scalars->GetPointer(0) };
-  if (!afvtk::ParallelForWithProgress(this, grid.Dimensions[2], 0.0, 1.0, shifter))
+  const float* slices = in.Data +
+    static_cast<std::size_t>(grid.Dimensions[0]) * grid.Dimensions[1] * (extent[4] - held[4]);
+  const SliceShifter shifter{ slices,
+                              grid,
+                              plan,
+                              static_cast<af::Kernel>(this->Interpolation),
+                              fill,
+                              extent,
+                              scalars->GetPointer(0) };
+  if (!afvtk::ParallelForWithProgress(this, extent[5] - extent[4] + 1, 0.0, 1.0, shifter))
   {
     output->Initialize();
     return 1;

@@ -24,9 +24,12 @@ class ANGIOFUSIONRESAMPLE_EXPORT vtkAFGantryTiltCorrection : public vtkImageAlgo
 public:
   static vtkAFGantryTiltCorrection* New();
   vtkTypeMacro(vtkAFGantryTiltCorrection, vtkImageAlgorithm);
-  /// The pipeline's requests, as the superclass handles them, for the first of ParaView's pieces
-  /// (MPI ranks) only, the others holding empty outputs (vtkAFPieces.h); an exception in one (an
-  /// allocation that fails, say) becomes an error and empty outputs (afvtk::GuardRequest).
+  /// The pipeline's requests, as the superclass handles them: the filter computes the extent it is
+  /// asked for (each of ParaView's pieces on MPI ranks its own) from the input slices it needs,
+  /// where the input gives the extents it is asked for; an input that AngioFusion computes whole
+  /// on the first piece, or that a trivial producer holds, is corrected whole there
+  /// (vtkAFPieces.h). An exception in a request (an allocation that fails, say) becomes an error
+  /// and empty outputs (afvtk::GuardRequest).
   vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,
                              vtkInformationVector* outputs) override;
   void PrintSelf(ostream& os, vtkIndent indent) override;
@@ -90,6 +93,11 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
+  /// The input slices (index range, inclusive, from the whole extent's start) that output slices
+  /// [first, last] of a volume of `slices` read: the same slices, or all of them when the fill is
+  /// the volume's minimum.
+  void InputSlices(int first, int last, int slices, int range[2]) const;
+
   int Interpolation = CUBIC_BSPLINE;
   int OutputExtent = KEEP_GRID;
   bool UserTilt = false;
@@ -97,6 +105,7 @@ protected:
   int TiltAxis = 0;
   bool FillWithMinimum = true;
   double FillValue = 0.0;
+  bool InPieces = false; ///< the input gives the extents it is asked for: compute the one asked
 
 private:
   vtkAFGantryTiltCorrection(const vtkAFGantryTiltCorrection&) = delete;

@@ -4,15 +4,11 @@
 #include "vtkAFCommon.h"
 #include "vtkAFImageInput.h"
 #include "vtkAFPieces.h"
-#include "vtkAFPipelineKeys.h"
 
-#include <vtkDemandDrivenPipeline.h>
-#include <vtkExtentTranslator.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
-#include <vtkInformationIntegerKey.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
@@ -31,20 +27,10 @@ vtkTypeBool vtkAFIsotropicResample::ProcessRequest(vtkInformation* request,
   // The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
   // samples that extent needs, where the input gives the extents it is asked for (a reader,
   // ParaView's sources and image filters). An input that AngioFusion computes whole on the first
-  // rank, or that a trivial producer holds, is resampled whole there (vtkAFPieces.h), where its
-  // data is. No exception leaves the filter.
-  if (request->Has(vtkDemandDrivenPipeline::REQUEST_INFORMATION()))
-  {
-    vtkInformation* in =
-      inputs[0]->GetNumberOfInformationObjects() ? inputs[0]->GetInformationObject(0) : nullptr;
-    this->InPieces = in &&
-      !vtkAFPipelineKeys::Announcing(in, vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE())
-         ->Has(vtkAFPipelineKeys::WHOLE_ON_FIRST_PIECE()) &&
-      !vtkAFPipelineKeys::HeldData(in);
-  }
-  const auto process = [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); };
-  return this->InPieces ? afvtk::GuardRequest(this, outputs, process)
-                        : afvtk::ProcessRequest(this, request, inputs, outputs, process);
+  // rank, or that a trivial producer holds, is resampled whole there, where its data is.
+  return afvtk::ProcessRequestInExtents(
+    this, this->InPieces, request, inputs, outputs,
+    [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
 }
 
 vtkAFIsotropicResample::vtkAFIsotropicResample()
@@ -72,17 +58,7 @@ int vtkAFIsotropicResample::RequestInformation(vtkInformation*, vtkInformationVe
   {
     plan.Output = grid; // RequestData reports the error
   }
-  vtkInformation* out = outputs->GetInformationObject(0);
-  afvtk::SetGridInformation(out, plan.Output);
-  if (this->InPieces)
-  {
-    // Any sub-extent: ParaView's pieces on MPI ranks, each from the input samples it needs.
-    out->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
-  }
-  else
-  {
-    out->Remove(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT());
-  }
+  afvtk::SetGridInformation(outputs->GetInformationObject(0), plan.Output);
   return 1;
 }
 
@@ -104,23 +80,10 @@ std::string vtkAFIsotropicResample::PlanPiece(const af::GridGeometry& grid, vtkI
   // The extent asked of the output (all of it when none was asked, or when it is made whole).
   int extent[6] = { 0, plan.Output.Dimensions[0] - 1, 0, plan.Output.Dimensions[1] - 1,
                     0, plan.Output.Dimensions[2] - 1 };
-  const int pieces =
-    out->Has(SDDP::UPDATE_NUMBER_OF_PIECES()) ? out->Get(SDDP::UPDATE_NUMBER_OF_PIECES()) : 1;
-  if (this->InPieces && translate && pieces > 1)
+  if (this->InPieces)
   {
-    // The executive turns a request for one of several pieces into that piece's extent only when
-    // the data is requested, as VTK's extent translator splits the whole extent.
-    int whole[6] = { extent[0], extent[1], extent[2], extent[3], extent[4], extent[5] };
-    vtkNew<vtkExtentTranslator> translator;
-    translator->PieceToExtentThreadSafe(out->Get(SDDP::UPDATE_PIECE_NUMBER()), pieces,
-                                        out->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
-                                          ? out->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
-                                          : 0,
-                                        whole, extent, vtkExtentTranslator::BLOCK_MODE, 0);
-  }
-  else if (this->InPieces && out->Has(SDDP::UPDATE_EXTENT()))
-  {
-    out->Get(SDDP::UPDATE_EXTENT(), extent);
+    const int whole[6] = { extent[0], extent[1], extent[2], extent[3], extent[4], extent[5] };
+    afvtk::AskedExtent(out, whole, translate, extent);
   }
   piece =
     af::PlanIsotropicPiece(plan, grid.Dimensions.data(),
@@ -149,10 +112,7 @@ int vtkAFIsotropicResample::RequestUpdateExtent(vtkInformation*, vtkInformationV
   {
     extent[a] = piece.Input[a] + whole[a - a % 2];
   }
-  in->Set(SDDP::UPDATE_EXTENT(), extent, 6);
-  in->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
-  in->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
-  in->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  afvtk::AskExtentAsOnePiece(in, extent);
   return 1;
 }
 
@@ -164,23 +124,13 @@ int vtkAFIsotropicResample::RequestData(vtkInformation* request, vtkInformationV
   output->Initialize();
   if (!input || input->GetNumberOfPoints() == 0)
   {
+    // Empty in, empty out (STYLE 10), but said, unless nothing is asked of this piece.
     int pieces = 1;
     afvtk::RequestedPiece(request, outputs, &pieces);
-    vtkInformation* out = outputs->GetInformationObject(0);
-    const int* asked = out->Has(SDDP::UPDATE_EXTENT()) ? out->Get(SDDP::UPDATE_EXTENT()) : nullptr;
-    if (asked && (asked[1] < asked[0] || asked[3] < asked[2] || asked[5] < asked[4]))
+    if (!afvtk::AskedNothing(outputs->GetInformationObject(0)))
     {
-      return 1; // nothing is asked of this piece
+      vtkAFWarningMacro("Isotropic Resample", afvtk::EmptyInputWarning(pieces));
     }
-    // Empty in, empty out (STYLE 10), but said: an empty volume is most often a reader's failure,
-    // and on one of several ranks a producer that holds all of its data on the first.
-    vtkAFWarningMacro(
-      "Isotropic Resample",
-      pieces > 1 ? "this rank's input holds none of the volume, so its piece of the output is "
-                   "empty; give the volume from a producer that gives each rank the extent "
-                   "it asks for (a reader), or from AngioFusion's filters"
-                 : "the input volume is empty (no voxels), so the output is empty "
-                   "too; check the reader or filter upstream");
     return 1;
   }
   afvtk::VolumeInput in;

@@ -65,7 +65,14 @@ stages = {"phantom": phantom, "localized": localized, "detection": detection, "c
           "pyramid": pyramid, "colour": colour, "radiograph": radiograph, "corrected": corrected,
           "cubic": cubic}
 # Split between the ranks: each resamples its piece of a volume that its input splits.
-split_stages = {"mri": mri, "wavelet": wavelet}
+# Gantry Tilt Correction of the MRI with its minimum as the fill (every rank reads the whole
+# volume), and of a Wavelet split along its slices with a fixed fill (every rank reads only the
+# slices of its piece).
+tilt = GantryTiltCorrection(Input=MedicalVolumeReader(FileName=args.mri), UserTilt=1, TiltAngle=10.0)
+tilt_slab = GantryTiltCorrection(Input=Wavelet(WholeExtent=[-10, 10, -12, 12, -30, 30]), UserTilt=1,
+                                 TiltAngle=-8.0, TiltAxis=1, OutputExtent="Pad To Data",
+                                 FillWithMinimum=0, FillValue=-5.0)
+split_stages = {"mri": mri, "wavelet": wavelet, "tilt": tilt, "tilt_slab": tilt_slab}
 
 
 def arrays(data, prefix, out):

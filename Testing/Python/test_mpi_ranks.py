@@ -4,8 +4,8 @@ that loaded the plugin at start-up, the client loading it too; with --server-ran
 2 MPI ranks that renders every image, each rank marching its depth segment of the views): every output port identical (within 1e-5 of its values' scale), held
 whole by the first rank and empty on the second (ParaView composites each rank's part: a result
 held by both would be drawn twice), but for what is split between the ranks (the Medical Volume
-Reader's and Isotropic Resample's pieces of a volume that their input splits: each rank's piece
-holds one process's values there, bit for bit), and the screenshots of "Over Composite" (Colour Opacity,
+Reader's, Isotropic Resample's and Gantry Tilt Correction's pieces of a volume that their input
+splits: each rank's piece holds one process's values there, bit for bit), and the screenshots of "Over Composite" (Colour Opacity,
 Shaded, Additive, Colour Opacity without depth peeling; and of ParaView's own Wavelet, which it
 splits between the ranks) and of
 ParaView's "Volume" identical within one grey level; on 2 ranks each "Over Composite" march
@@ -141,7 +141,7 @@ else:
 if failures:
     sys.exit("%d failed: the pipeline did not run" % len(failures))
 a, b = np.load(os.path.join(one, "data.npz")), np.load(os.path.join(two, "data.npz"))
-pieced = ("reader", "mri", "wavelet")
+pieced = ("reader", "mri", "wavelet", "tilt", "tilt_slab")
 if not args.client_server:
     # The reader's pieces on 2 ranks, and Isotropic Resample's of the MRI and of ParaView's
     # Wavelet: each rank computed a part of the volume, together all of it, each part's values
@@ -171,7 +171,7 @@ if not args.client_server:
 # What is split between the ranks was compared piece by piece above; through one pvserver rank
 # it is compared whole (the client fetches the first server rank's data).
 whole_on_server = args.client_server and args.server_ranks == 1
-skipped = ("split/",) + (() if whole_on_server else ("mri/", "wavelet/"))
+skipped = ("split/",) + (() if whole_on_server else tuple(n + "/" for n in pieced[1:]))
 first = sorted(k for k in a.files if not k.startswith(skipped))
 if args.client_server:
     # What the client fetches: no pyramid (it is compared through its renderings), and the origin

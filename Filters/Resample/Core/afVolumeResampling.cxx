@@ -91,18 +91,46 @@ bool PlanTiltCorrection(const GridGeometry& in, bool userTilt, double tiltDegree
 void CorrectTiltSlices(const float* input, const GridGeometry& in, const TiltCorrectionPlan& plan,
                        Kernel kernel, float fill, int kBegin, int kEnd, float* output)
 {
+  const int all[6] = { 0, plan.Output.Dimensions[0] - 1, 0, plan.Output.Dimensions[1] - 1,
+                       0, plan.Output.Dimensions[2] - 1 };
+  CorrectTiltPiece(input, in, plan, kernel, fill, all, kBegin, kEnd, output);
+}
+
+namespace
+{
+// Weights of output samples [first, last] of an axis's weights (the buffer they read unchanged).
+AxisWeights Samples(const AxisWeights& all, int first, int last)
+{
+  AxisWeights w;
+  w.TapsPerSample = all.TapsPerSample;
+  w.Identity = all.Identity;
+  w.First.assign(all.First.begin() + first, all.First.begin() + last + 1);
+  w.Weights.assign(all.Weights.begin() + static_cast<std::ptrdiff_t>(first) * all.TapsPerSample,
+                   all.Weights.begin() + static_cast<std::ptrdiff_t>(last + 1) * all.TapsPerSample);
+  return w;
+}
+} // namespace
+
+void CorrectTiltPiece(const float* input, const GridGeometry& in, const TiltCorrectionPlan& plan,
+                      Kernel kernel, float fill, const int extent[6], int kBegin, int kEnd,
+                      float* output)
+{
   const int nx = in.Dimensions[0], ny = in.Dimensions[1];
-  const int ox = plan.Output.Dimensions[0], oy = plan.Output.Dimensions[1];
+  const int x0 = extent[0], y0 = extent[2], px = extent[1] - x0 + 1, py = extent[3] - y0 + 1;
   const std::size_t inSlice = static_cast<std::size_t>(nx) * ny;
-  const std::size_t outSlice = static_cast<std::size_t>(ox) * oy;
-  std::vector<float> work(inSlice), rows(static_cast<std::size_t>(ox) * ny);
+  const std::size_t outSlice = static_cast<std::size_t>(px) * py;
+  std::vector<float> work(inSlice), rows(static_cast<std::size_t>(px) * ny);
   for (int k = kBegin; k < kEnd; ++k)
   {
-    const float* slice = input + inSlice * k;
-    float* out = output + outSlice * k;
+    const float* slice = input + inSlice * (k - extent[4]);
+    float* out = output + outSlice * (k - extent[4]);
     if (plan.Identity)
     {
-      std::copy(slice, slice + inSlice, out);
+      for (int j = 0; j < py; ++j)
+      {
+        const float* row = slice + x0 + static_cast<std::size_t>(nx) * (y0 + j);
+        std::copy(row, row + px, out + static_cast<std::size_t>(px) * j);
+      }
       continue;
     }
     // Input index of output (0, 0) in this slice.
@@ -115,23 +143,26 @@ void CorrectTiltSlices(const float* input, const GridGeometry& in, const TiltCor
       BSplinePrefilterAxis(work.data(), dims, 0, 0, PrefilterWorkItems(dims, 0));
       BSplinePrefilterAxis(work.data(), dims, 1, 0, PrefilterWorkItems(dims, 1));
     }
-    // Shift along i, then along j: the tensor-product interpolation of the in-plane shift.
-    const AxisWeights wi = MakeAxisWeights(kernel, startI, 1.0, ox);
+    // Shift along i, then along j: the tensor-product interpolation of the in-plane shift, for the
+    // piece's columns and rows (each sample computed as in the whole slice).
+    const AxisWeights wi =
+      Samples(MakeAxisWeights(kernel, startI, 1.0, plan.Output.Dimensions[0]), x0, extent[1]);
     ResampleAxis(work.data(), dims, 0, wi, rows.data(), 0, WorkItems(dims, 0, wi));
-    int rowDims[3] = { ox, ny, 1 };
-    const AxisWeights wj = MakeAxisWeights(kernel, startJ, 1.0, oy);
+    int rowDims[3] = { px, ny, 1 };
+    const AxisWeights wj =
+      Samples(MakeAxisWeights(kernel, startJ, 1.0, plan.Output.Dimensions[1]), y0, extent[3]);
     ResampleAxis(rows.data(), rowDims, 1, wj, out, 0, WorkItems(rowDims, 1, wj));
     // Samples that come from outside the slice (cell convention: beyond half a pixel) are fill.
-    for (int j = 0; j < oy; ++j)
+    for (int j = 0; j < py; ++j)
     {
-      const double v = startJ + j;
+      const double v = startJ + (y0 + j);
       const bool rowInside = v >= -0.5 && v <= ny - 0.5;
-      for (int i = 0; i < ox; ++i)
+      for (int i = 0; i < px; ++i)
       {
-        const double u = startI + i;
+        const double u = startI + (x0 + i);
         if (!rowInside || u < -0.5 || u > nx - 0.5)
         {
-          out[i + static_cast<std::size_t>(ox) * j] = fill;
+          out[i + static_cast<std::size_t>(px) * j] = fill;
         }
       }
     }

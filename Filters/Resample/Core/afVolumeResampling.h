@@ -57,6 +57,14 @@ void CorrectTiltSlices(const float* input, const GridGeometry& inputGrid,
                        const TiltCorrectionPlan& plan, Kernel kernel, float fill, int kBegin,
                        int kEnd, float* output);
 
+/// The output samples `extent` (index ranges of plan.Output, inclusive) of slices [kBegin, kEnd)
+/// within it: `input` holds the input's slices from extent[4] on (each output slice comes from the
+/// input slice of the same index, read whole), `output` the piece (x fastest, from extent[4]).
+/// Each sample equals CorrectTiltSlices's, bit for bit (a piece of ParaView's on one MPI rank).
+void CorrectTiltPiece(const float* input, const GridGeometry& inputGrid,
+                      const TiltCorrectionPlan& plan, Kernel kernel, float fill,
+                      const int extent[6], int kBegin, int kEnd, float* output);
+
 struct IsotropicPlan
 {
   GridGeometry Output;

@@ -376,4 +376,68 @@ TEST(Resample, APieceRefusesAnInputThatLacksWhatItReads)
   std::vector<float> input(64, 1.0f), output(16 * 16 * 4);
   EXPECT_FALSE(ResampleIsotropicPiece(input.data(), half, piece, output.data(), Serially));
 }
+
+TEST(Resample, PiecesOfAGantryTiltCorrectionEqualTheWholeBitForBit)
+{
+  // Tilts about either axis, every extent rule and kernel, pieces at the edges and inside.
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> value(-1000.0f, 3000.0f);
+  GridGeometry grid;
+  grid.Dimensions = { 13, 11, 7 };
+  grid.Spacing = Vec3(0.8, 0.9, 2.5);
+  std::vector<float> volume(13 * 11 * 7);
+  for (float& v : volume)
+  {
+    v = value(random);
+  }
+  const Kernel kernels[] = { Kernel::Nearest, Kernel::Linear, Kernel::CubicBSpline,
+                             Kernel::CatmullRom, Kernel::LanczosSinc };
+  for (int axis : { 0, 1 })
+  {
+    for (double tilt : { 0.0, 17.0, -25.0 })
+    {
+      for (TiltExtent rule :
+           { TiltExtent::KeepGrid, TiltExtent::CropToData, TiltExtent::PadToData })
+      {
+        TiltCorrectionPlan plan;
+        std::string error;
+        ASSERT_TRUE(PlanTiltCorrection(grid, true, tilt, axis, rule, plan, error)) << error;
+        const auto& out = plan.Output.Dimensions;
+        for (Kernel kernel : kernels)
+        {
+          std::vector<float> whole(static_cast<std::size_t>(out[0]) * out[1] * out[2]);
+          CorrectTiltSlices(volume.data(), grid, plan, kernel, -7.0f, 0, out[2], whole.data());
+          for (int trial = 0; trial < 5; ++trial)
+          {
+            int extent[6];
+            for (int a = 0; a < 3; ++a)
+            {
+              std::uniform_int_distribution<int> index(0, out[a] - 1);
+              const int i = index(random), j = index(random);
+              extent[2 * a] = trial == 0 ? 0 : std::min(i, j);
+              extent[2 * a + 1] = trial == 0 ? out[a] - 1 : std::max(i, j);
+            }
+            const int n[3] = { extent[1] - extent[0] + 1, extent[3] - extent[2] + 1,
+                               extent[5] - extent[4] + 1 };
+            std::vector<float> piece(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+            const float* slab = volume.data() + static_cast<std::size_t>(13 * 11) * extent[4];
+            CorrectTiltPiece(slab, grid, plan, kernel, -7.0f, extent, extent[4], extent[5] + 1,
+                             piece.data());
+            for (int z = 0; z < n[2]; ++z)
+              for (int y = 0; y < n[1]; ++y)
+                for (int x = 0; x < n[0]; ++x)
+                {
+                  const std::size_t w = static_cast<std::size_t>(extent[0] + x) +
+                    static_cast<std::size_t>(out[0]) *
+                      (extent[2] + y + static_cast<std::size_t>(out[1]) * (extent[4] + z));
+                  ASSERT_EQ(whole[w], piece[x + n[0] * (y + static_cast<std::size_t>(n[1]) * z)])
+                    << KernelName(kernel) << " tilt " << tilt << " about " << axis << " at " << x
+                    << "," << y << "," << z;
+                }
+          }
+        }
+      }
+    }
+  }
+}
 } // namespace af
