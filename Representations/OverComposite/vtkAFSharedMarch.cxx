@@ -177,32 +177,36 @@ bool SharedMarch::Share(bool holds)
   return true;
 }
 
-vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
+namespace
 {
-  // Gather only when some rank's piece changed since the last gather.
-  vtkDataArray* scalars = piece ? piece->GetPointData()->GetScalars() : nullptr;
-  const bool has = scalars && piece->GetNumberOfPoints() > 0;
-  const vtkMTimeType time = has ? std::max(piece->GetMTime(), scalars->GetMTime()) : 0;
-  const int changed = has != this->HadPiece || time != this->PieceTime ? 1 : 0;
-  this->HadPiece = has;
-  this->PieceTime = time;
-  int anyChanged = 0;
-  this->Controller->AllReduce(&changed, &anyChanged, 1, vtkCommunicator::MAX_OP);
-  if (!anyChanged)
+/// What the first rank learns of the pieces from their headers: each rank's extent (empty when
+/// it holds none), the whole extent they tile, the array's components and name, and whether the
+/// pieces agree on the components.
+struct PieceLayout
+{
+  std::vector<std::array<int, 6>> Extents;
+  int Whole[6] = { 0, -1, 0, -1, 0, -1 };
+  int Components = 0;
+  std::string Name;
+  bool Agree = true;
+
+  static vtkIdType Points(const int* e)
   {
-    return this->Leads() && this->WholeHeld ? this->Whole.GetPointer() : nullptr;
+    return e[1] < e[0]
+      ? 0
+      : static_cast<vtkIdType>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1);
   }
-  vtkTimerLog::MarkStartEvent("Over Composite: gather the volume's pieces");
-  // Each rank's piece: its extent, grid and array, then (where the first rank has room for the
-  // whole) its values as float.
+};
+
+/// A rank's piece announced to the first: whether it holds one, then its extent, grid, and its
+/// array's components and name.
+vtkMultiProcessStream PieceHeader(vtkImageData* piece, vtkDataArray* scalars)
+{
   vtkMultiProcessStream header;
-  int extent[6] = { 0, -1, 0, -1, 0, -1 };
-  int components = 0;
-  header << static_cast<int>(has);
-  if (has)
+  header << static_cast<int>(scalars != nullptr);
+  if (scalars)
   {
-    piece->GetExtent(extent);
-    components = scalars->GetNumberOfComponents();
+    const int* extent = piece->GetExtent();
     const double* origin = piece->GetOrigin();
     const double* spacing = piece->GetSpacing();
     const double* direction = piece->GetDirectionMatrix()->GetData();
@@ -218,158 +222,207 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
     {
       header << direction[i];
     }
-    header << components << std::string(scalars->GetName() ? scalars->GetName() : "");
+    header << scalars->GetNumberOfComponents()
+           << std::string(scalars->GetName() ? scalars->GetName() : "");
   }
+  return header;
+}
+
+/// The first rank: every rank's header read into the layout; the whole volume takes the first
+/// piece's grid (the pieces of one image share it).
+PieceLayout ReadHeaders(std::vector<vtkMultiProcessStream>& headers, vtkImageData* whole)
+{
+  PieceLayout layout;
+  layout.Extents.assign(headers.size(), { 0, -1, 0, -1, 0, -1 });
+  bool first = true;
+  for (std::size_t r = 0; r < headers.size(); ++r)
+  {
+    vtkMultiProcessStream& in = headers[r];
+    int held = 0;
+    in >> held;
+    if (!held)
+    {
+      continue;
+    }
+    std::array<int, 6>& e = layout.Extents[r];
+    for (int& v : e)
+    {
+      in >> v;
+    }
+    double origin[3], spacing[3], direction[9];
+    for (int i = 0; i < 3; ++i)
+    {
+      in >> origin[i] >> spacing[i];
+    }
+    for (double& d : direction)
+    {
+      in >> d;
+    }
+    int components = 0;
+    std::string name;
+    in >> components >> name;
+    if (first)
+    {
+      whole->SetOrigin(origin);
+      whole->SetSpacing(spacing);
+      whole->SetDirectionMatrix(direction);
+      layout.Components = components;
+      layout.Name = name;
+      std::copy(e.begin(), e.end(), layout.Whole);
+      first = false;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      layout.Whole[2 * a] = std::min(layout.Whole[2 * a], e[2 * a]);
+      layout.Whole[2 * a + 1] = std::max(layout.Whole[2 * a + 1], e[2 * a + 1]);
+    }
+    layout.Agree = layout.Agree && components == layout.Components;
+  }
+  return layout;
+}
+
+/// The first rank: room for the whole volume as float (`values`) and for the largest piece
+/// another rank sends (`received`); false, and a warning, where there is none.
+bool MakeRoom(const PieceLayout& layout, vtkSmartPointer<vtkFloatArray>& values,
+              std::vector<float>& received)
+{
+  const vtkIdType points = PieceLayout::Points(layout.Whole);
+  bool room = layout.Agree;
+  if (points > 0 && room)
+  {
+    values = vtkSmartPointer<vtkFloatArray>::Take(
+      afvtk::NewLargeFloatArray(points * static_cast<vtkIdType>(layout.Components)));
+    room = values != nullptr;
+    if (values)
+    {
+      values->SetNumberOfComponents(layout.Components);
+      values->SetNumberOfTuples(points);
+      values->SetName(layout.Name.c_str());
+    }
+  }
+  vtkIdType largest = 0;
+  for (std::size_t r = 1; r < layout.Extents.size(); ++r)
+  {
+    largest = std::max(largest, PieceLayout::Points(layout.Extents[r].data()) * layout.Components);
+  }
+  try
+  {
+    received.resize(room ? static_cast<std::size_t>(largest) : 0);
+  }
+  catch (const std::bad_alloc&)
+  {
+    room = false;
+  }
+  if (points > 0 && !room)
+  {
+    vtkGenericWarningMacro("Over Composite: the first rank could not make room for the "
+                           "volume's pieces gathered from every rank ("
+                           << ((4 * points * std::max(layout.Components, 1)) >> 20)
+                           << " MB as float), or they disagree; nothing is drawn.");
+  }
+  return room && points > 0;
+}
+
+/// A piece's values as float: in place, or converted into `converted`; null when there is no room
+/// to convert them.
+const float* FloatValues(vtkDataArray* scalars, vtkFloatArray* converted)
+{
+  if (auto* floats = vtkFloatArray::SafeDownCast(scalars))
+  {
+    return floats->GetPointer(0);
+  }
+  converted->DeepCopy(scalars);
+  return converted->GetNumberOfValues() == scalars->GetNumberOfValues() ? converted->GetPointer(0)
+                                                                        : nullptr;
+}
+
+/// The first rank: a piece's values (`from`, x fastest over extent `e`) written row by row into
+/// the whole volume's (pieces that share points write the same values).
+void PlacePiece(const PieceLayout& layout, const std::array<int, 6>& e, const float* from,
+                float* to)
+{
+  const int* whole = layout.Whole;
+  const int components = layout.Components;
+  const int wx = whole[1] - whole[0] + 1, wy = whole[3] - whole[2] + 1;
+  const int nx = e[1] - e[0] + 1, ny = e[3] - e[2] + 1, nz = e[5] - e[4] + 1;
+  for (int k = 0; k < nz; ++k)
+  {
+    for (int j = 0; j < ny; ++j)
+    {
+      const vtkIdType at =
+        ((static_cast<vtkIdType>(e[4] + k - whole[4]) * wy + (e[2] + j - whole[2])) * wx +
+         (e[0] - whole[0])) *
+        components;
+      std::copy(from + (static_cast<vtkIdType>(k) * ny + j) * nx * components,
+                from + (static_cast<vtkIdType>(k) * ny + j + 1) * nx * components, to + at);
+    }
+  }
+}
+} // namespace
+
+bool SharedMarch::PieceChanged(vtkImageData* piece, vtkDataArray* scalars)
+{
+  const bool has = scalars != nullptr;
+  const vtkMTimeType time = has ? std::max(piece->GetMTime(), scalars->GetMTime()) : 0;
+  const int changed = has != this->HadPiece || time != this->PieceTime ? 1 : 0;
+  this->HadPiece = has;
+  this->PieceTime = time;
+  int anyChanged = 0;
+  this->Controller->AllReduce(&changed, &anyChanged, 1, vtkCommunicator::MAX_OP);
+  return anyChanged != 0;
+}
+
+vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
+{
+  // Gather only when some rank's piece changed since the last gather.
+  vtkDataArray* scalars = piece ? piece->GetPointData()->GetScalars() : nullptr;
+  scalars = scalars && piece->GetNumberOfPoints() > 0 ? scalars : nullptr;
+  if (!this->PieceChanged(piece, scalars))
+  {
+    return this->Leads() && this->WholeHeld ? this->Whole.GetPointer() : nullptr;
+  }
+  vtkTimerLog::MarkStartEvent("Over Composite: gather the volume's pieces");
+  // Each rank's piece announced; the first rank makes room for the whole volume.
   std::vector<vtkMultiProcessStream> headers;
-  this->Controller->Gather(header, headers, 0);
-  int room = 1;
+  this->Controller->Gather(PieceHeader(piece, scalars), headers, 0);
+  PieceLayout layout;
   vtkSmartPointer<vtkFloatArray> values;
   std::vector<float> received; // the first rank: each other rank's piece as it arrives
-  int whole[6] = { 0, -1, 0, -1, 0, -1 };
-  std::vector<std::array<int, 6>> extents(static_cast<std::size_t>(this->Ranks));
+  bool room = true;
   if (this->Leads())
   {
     this->Whole->Initialize();
     this->WholeHeld = false;
-    bool first = true;
-    std::string name;
-    for (int r = 0; r < this->Ranks; ++r)
-    {
-      vtkMultiProcessStream& in = headers[static_cast<std::size_t>(r)];
-      int held = 0;
-      in >> held;
-      std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
-      e = { 0, -1, 0, -1, 0, -1 };
-      if (!held)
-      {
-        continue;
-      }
-      for (int& v : e)
-      {
-        in >> v;
-      }
-      double origin[3], spacing[3], direction[9];
-      for (int i = 0; i < 3; ++i)
-      {
-        in >> origin[i] >> spacing[i];
-      }
-      for (double& d : direction)
-      {
-        in >> d;
-      }
-      int c = 0;
-      std::string n;
-      in >> c >> n;
-      if (first)
-      {
-        // The pieces of one image share its grid: the first piece's.
-        this->Whole->SetOrigin(origin);
-        this->Whole->SetSpacing(spacing);
-        this->Whole->SetDirectionMatrix(direction);
-        components = c;
-        name = n;
-        std::copy(e.begin(), e.end(), whole);
-        first = false;
-      }
-      for (int a = 0; a < 3; ++a)
-      {
-        whole[2 * a] = std::min(whole[2 * a], e[2 * a]);
-        whole[2 * a + 1] = std::max(whole[2 * a + 1], e[2 * a + 1]);
-      }
-      room = room && c == components;
-    }
-    const vtkIdType points = first ? 0
-                                   : static_cast<vtkIdType>(whole[1] - whole[0] + 1) *
-        (whole[3] - whole[2] + 1) * (whole[5] - whole[4] + 1);
-    if (points > 0 && room)
-    {
-      values = vtkSmartPointer<vtkFloatArray>::Take(
-        afvtk::NewLargeFloatArray(points * static_cast<vtkIdType>(components)));
-      room = values ? 1 : 0;
-      if (values)
-      {
-        values->SetNumberOfComponents(components);
-        values->SetNumberOfTuples(points);
-        values->SetName(name.c_str());
-      }
-    }
-    // And room to receive the largest piece another rank sends.
-    vtkIdType largest = 0;
-    for (int r = 1; r < this->Ranks; ++r)
-    {
-      const std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
-      if (e[1] >= e[0])
-      {
-        largest = std::max(largest,
-                           static_cast<vtkIdType>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) *
-                             (e[5] - e[4] + 1) * components);
-      }
-    }
-    try
-    {
-      received.resize(room ? static_cast<std::size_t>(largest) : 0);
-    }
-    catch (const std::bad_alloc&)
-    {
-      room = 0;
-    }
-    if (points > 0 && !room)
-    {
-      vtkGenericWarningMacro("Over Composite: the first rank could not make room for the "
-                             "volume's pieces gathered from every rank ("
-                             << ((4 * points * std::max(components, 1)) >> 20)
-                             << " MB as float), or they disagree; nothing is drawn.");
-    }
-    room = room && points > 0;
+    layout = ReadHeaders(headers, this->Whole);
+    room = MakeRoom(layout, values, received);
   }
-  // This rank's values as float (converted where they are another type).
+  // This rank's values as float, then every rank able to take part, or none sends.
   vtkNew<vtkFloatArray> converted;
-  const float* mine = nullptr;
-  if (has)
-  {
-    if (auto* floats = vtkFloatArray::SafeDownCast(scalars))
-    {
-      mine = floats->GetPointer(0);
-    }
-    else
-    {
-      converted->DeepCopy(scalars);
-      const bool copied = converted->GetNumberOfValues() == scalars->GetNumberOfValues();
-      mine = copied ? converted->GetPointer(0) : nullptr;
-      room = copied ? room : 0; // no room to convert them: said by the first rank below
-    }
-  }
-  // Every rank able to take part, or none sends.
+  const float* mine = scalars ? FloatValues(scalars, converted) : nullptr;
+  const int able = room && (!scalars || mine) ? 1 : 0;
   int everyone = 0;
-  this->Controller->AllReduce(&room, &everyone, 1, vtkCommunicator::MIN_OP);
-  if (!everyone)
+  this->Controller->AllReduce(&able, &everyone, 1, vtkCommunicator::MIN_OP);
+  if (!everyone || !this->Leads())
   {
-    if (this->Leads() && room)
+    if (!everyone && this->Leads() && room)
     {
       vtkGenericWarningMacro("Over Composite: a rank could not convert its piece of the volume "
                              "to float; nothing is drawn.");
     }
-    vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
-    return nullptr;
-  }
-  if (!this->Leads())
-  {
-    if (has)
+    if (everyone && scalars)
     {
-      this->Controller->Send(mine, static_cast<vtkIdType>(piece->GetNumberOfPoints()) * components,
-                             0, PieceTag);
+      this->Controller->Send(mine, piece->GetNumberOfPoints() * scalars->GetNumberOfComponents(), 0,
+                             PieceTag);
     }
     vtkTimerLog::MarkEndEvent("Over Composite: gather the volume's pieces");
     return nullptr;
   }
-  const int wx = whole[1] - whole[0] + 1, wy = whole[3] - whole[2] + 1;
-  // ParaView's pieces tile the whole extent; where they would not, the gap holds zeros.
+  // The first rank: every piece written into the whole extent; where ParaView's pieces would not
+  // tile it, the gap holds zeros.
   vtkIdType held = 0;
-  for (const std::array<int, 6>& e : extents)
+  for (const std::array<int, 6>& e : layout.Extents)
   {
-    held += e[1] < e[0]
-      ? 0
-      : static_cast<vtkIdType>(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1);
+    held += PieceLayout::Points(e.data());
   }
   if (held < values->GetNumberOfTuples())
   {
@@ -377,35 +430,21 @@ vtkImageData* SharedMarch::GatherPieces(vtkImageData* piece)
   }
   for (int r = 0; r < this->Ranks; ++r)
   {
-    const std::array<int, 6>& e = extents[static_cast<std::size_t>(r)];
+    const std::array<int, 6>& e = layout.Extents[static_cast<std::size_t>(r)];
     if (e[1] < e[0])
     {
       continue;
     }
-    const int nx = e[1] - e[0] + 1, ny = e[3] - e[2] + 1, nz = e[5] - e[4] + 1;
-    const vtkIdType count = static_cast<vtkIdType>(nx) * ny * nz * components;
     const float* from = mine;
     if (r != 0)
     {
-      this->Controller->Receive(received.data(), count, r, PieceTag);
+      this->Controller->Receive(received.data(), PieceLayout::Points(e.data()) * layout.Components,
+                                r, PieceTag);
       from = received.data();
     }
-    // Row by row into the whole extent (pieces that share points write the same values).
-    float* to = values->GetPointer(0);
-    for (int k = 0; k < nz; ++k)
-    {
-      for (int j = 0; j < ny; ++j)
-      {
-        const vtkIdType at =
-          ((static_cast<vtkIdType>(e[4] + k - whole[4]) * wy + (e[2] + j - whole[2])) * wx +
-           (e[0] - whole[0])) *
-          components;
-        std::copy(from + (static_cast<vtkIdType>(k) * ny + j) * nx * components,
-                  from + (static_cast<vtkIdType>(k) * ny + j + 1) * nx * components, to + at);
-      }
-    }
+    PlacePiece(layout, e, from, values->GetPointer(0));
   }
-  this->Whole->SetExtent(whole);
+  this->Whole->SetExtent(layout.Whole);
   this->Whole->GetPointData()->SetScalars(values);
   this->Whole->Modified();
   this->WholeHeld = true;

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+class vtkDataArray;
 class vtkImageData;
 class vtkMultiProcessController;
 
@@ -84,6 +85,10 @@ public:
   bool Join(std::vector<float>* rays, int components, double samples, std::string& why) override;
 
 private:
+  /// Every rank (a collective): whether any rank's piece (its `scalars`, null when it holds none)
+  /// changed since the last gather.
+  bool PieceChanged(vtkImageData* piece, vtkDataArray* scalars);
+
   vtkMultiProcessController* Controller = nullptr;
   int Rank = 0, Ranks = 1;
   // The first rank: the order's camera and settings, whether it was sent this render, and the

@@ -1,5 +1,6 @@
 """AngioFusion on 1 and 2 MPI ranks of pvbatch (this machine's cores, unbound), same run: the "Over
-Composite" representation of the real head CT in a 512 x 512 render view, Colour Opacity and
+Composite" representation of the real head CT in a 512 x 512 render view,
+Isotropic Resample and Gantry Tilt Correction of it (each rank its piece), Colour Opacity and
 Shaded (camera changes and a transfer-function change, each rank marching a depth segment of every
 ray, and the first rank's share of the samples), beside ParaView's "Volume" / "Ray Cast Only"; and
 the fixed-camera
@@ -68,6 +69,19 @@ def worker(out):
     path = os.path.join(out, "head.nii")
     nibabel.save(nibabel.Nifti1Image(np.ascontiguousarray(hu.transpose(2, 1, 0)), affine), path)
     ct = MedicalVolumeReader(FileName=path)
+
+    # The resamplers compute each rank's piece of a volume the reader splits between the ranks:
+    # the head CT to 0.5 mm cubic voxels (cubic B-spline), and a 15-degree tilt corrected (its
+    # minimum as the fill: every rank reads the whole volume).
+    ct.UpdatePipeline()
+    for label, stage in (("Isotropic Resample to 0.5 mm", lambda: IsotropicResample(Input=ct, VoxelSize=0.5)),
+                         ("Gantry Tilt Correction, 15 degrees",
+                          lambda: GantryTiltCorrection(Input=ct, UserTilt=1, TiltAngle=15.0))):
+        filter = stage()
+        start = time.time()
+        filter.UpdatePipeline()
+        results["%s: compute" % label] = time.time() - start
+        paraview.simple.Delete(filter)
     view = CreateRenderView(ViewSize=[SIZE, SIZE], OrientationAxesVisibility=0)
     view.UseColorPaletteForBackground = 0
     view.Background = [0.0, 0.0, 0.0]
