@@ -5,6 +5,7 @@ Testing/Python/af_test_support.py)."""
 import math
 import os
 import plistlib
+import shutil
 import sys
 import tarfile
 import tempfile
@@ -368,10 +369,13 @@ def head_ct():
     if not os.path.exists(path):
         sys.exit("run scripts/fetch-sample-data.sh first (%s is missing)" % path)
     work = tempfile.mkdtemp(prefix="af_head_ct_")
-    with tarfile.open(path) as tar:
-        tar.extractall(work)
-    folder = os.path.join(work, os.listdir(work)[0])
-    with open(os.path.join(folder, "main.plist"), "rb") as f:
-        project = plistlib.load(f)
-    hu = np.fromfile(os.path.join(folder, "matrix.dat"), dtype="<i2").reshape(project["matrix"]["shape"])
+    try:
+        with tarfile.open(path) as tar:
+            tar.extractall(work)
+        folder = os.path.join(work, os.listdir(work)[0])
+        with open(os.path.join(folder, "main.plist"), "rb") as f:
+            project = plistlib.load(f)
+        hu = np.fromfile(os.path.join(folder, "matrix.dat"), dtype="<i2").reshape(project["matrix"]["shape"])
+    finally:
+        shutil.rmtree(work, ignore_errors=True)  # the extracted project (tens of MB) is not kept
     return hu.astype(np.float32), [float(s) for s in project["spacing"]]
