@@ -184,6 +184,23 @@ void SetGridInformation(vtkInformation* info, const af::GridGeometry& grid)
   afvtk::AnnounceVolume(info, grid.Dimensions.data(), grid.Origin, grid.Spacing, grid.Direction);
 }
 
+af::GridGeometry WholeGridOf(vtkImageData* image, const VolumeInput& input, vtkInformation* info,
+                             int held[6])
+{
+  const int* whole = info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
+  image->GetExtent(held);
+  af::GridGeometry grid = GridOf(input);
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.Dimensions[a] = whole[2 * a + 1] - whole[2 * a] + 1;
+    held[2 * a] -= whole[2 * a];
+    held[2 * a + 1] -= whole[2 * a];
+  }
+  grid.Origin = af::Vec3(image->GetOrigin()) +
+    input.Direction * input.Spacing.cwiseProduct(af::Vec3(whole[0], whole[2], whole[4]));
+  return grid;
+}
+
 af::GridGeometry GridOf(const VolumeInput& input)
 {
   af::GridGeometry grid;

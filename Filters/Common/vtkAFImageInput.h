@@ -75,6 +75,14 @@ ANGIOFUSIONCOMMON_EXPORT void SetGridInformation(vtkInformation* info, const af:
 /// it), spacing, direction and dimensions.
 ANGIOFUSIONCOMMON_EXPORT af::GridGeometry GridOfImage(vtkImageData* image);
 
+/// The grid of the whole volume of which `image` (read by ReadVolumeInput into `input`) holds a
+/// part, its whole extent announced on `info` (the input's pipeline information): the data's own
+/// spacing and direction over the whole extent, index 0 at its start. `held` receives the index
+/// ranges the image holds, counted from that start. For a filter that computes one piece of
+/// ParaView's from a piece of its input.
+ANGIOFUSIONCOMMON_EXPORT af::GridGeometry WholeGridOf(vtkImageData* image, const VolumeInput& input,
+                                                      vtkInformation* info, int held[6]);
+
 /// The grid of a volume read by ReadVolumeInput.
 ANGIOFUSIONCOMMON_EXPORT af::GridGeometry GridOf(const VolumeInput& input);
 

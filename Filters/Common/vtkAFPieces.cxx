@@ -9,6 +9,7 @@
 #include <vtkDemandDrivenPipeline.h>
 #include <vtkExecutive.h>
 #include <vtkExtentTranslator.h>
+#include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationIntegerKey.h>
 #include <vtkInformationVector.h>
@@ -115,14 +116,29 @@ bool AskedNothing(vtkInformation* output)
   return asked && (asked[1] < asked[0] || asked[3] < asked[2] || asked[5] < asked[4]);
 }
 
-const char* EmptyInputWarning(int pieces)
+bool EmptyPieceInput(vtkAlgorithm* algorithm, const char* label, vtkDataObject* input,
+                     vtkInformation* request, vtkInformationVector* outputs)
 {
-  return pieces > 1
-    ? "this rank's input holds none of the volume, so its piece of the output is empty; give the "
-      "volume from a producer that gives each rank the extent it asks for (a reader), or from "
-      "AngioFusion's filters"
-    : "the input volume is empty (no voxels), so the output is empty too; check the reader or "
-      "filter upstream";
+  auto* image = vtkImageData::SafeDownCast(input);
+  if (image && image->GetNumberOfPoints() > 0)
+  {
+    return false;
+  }
+  if (!AskedNothing(outputs->GetInformationObject(0)))
+  {
+    int pieces = 1;
+    RequestedPiece(request, outputs, &pieces);
+    vtkWarningWithObjectMacro(
+      algorithm, << Sentence(label,
+                             pieces > 1
+                               ? "this rank's input holds none of the volume, so its piece of the "
+                                 "output is empty; give the volume from a producer that gives each "
+                                 "rank the extent it asks for (a reader), or from AngioFusion's "
+                                 "filters"
+                               : "the input volume is empty (no voxels), so the output is empty "
+                                 "too; check the reader or filter upstream"));
+  }
+  return true;
 }
 
 void AskExtentAsOnePiece(vtkInformation* input, const int extent[6])

@@ -28,9 +28,11 @@
 #include "AngioFusionCommonModule.h"
 
 #include <functional>
+#include <string>
 
 class vtkAlgorithm;
 class vtkAlgorithmOutput;
+class vtkDataObject;
 class vtkInformation;
 class vtkInformationVector;
 
@@ -63,6 +65,20 @@ ANGIOFUSIONCOMMON_EXPORT int ProcessRequestInExtents(vtkAlgorithm* algorithm, bo
                                                      vtkInformationVector** inputs,
                                                      vtkInformationVector* outputs,
                                                      const std::function<int()>& process);
+
+/// Defines `thisClass::ProcessRequest` as afvtk::ProcessRequestInExtents around the superclass's
+/// handling, for a filter on vtkImageAlgorithm that computes the extent it is asked for where its
+/// input gives the extents asked of it (its bool member InPieces holds the choice). Write it once
+/// in the class's source file, after vtkStandardNewMacro.
+#define vtkAFProcessRequestInExtentsMacro(thisClass)                                               \
+  vtkTypeBool thisClass::ProcessRequest(vtkInformation* request, vtkInformationVector** inputs,    \
+                                        vtkInformationVector* outputs)                             \
+  {                                                                                                \
+    return afvtk::ProcessRequestInExtents(                                                         \
+      this, this->InPieces, request, inputs, outputs,                                              \
+      [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });                 \
+  }                                                                                                \
+  static_assert(true, "a semicolon after the macro")
 
 /// Defines `thisClass::ProcessRequest` as afvtk::ProcessRequest around the superclass's handling,
 /// for an algorithm on one of VTK's typed bases (vtkImageAlgorithm, vtkTableAlgorithm ...) that
@@ -107,9 +123,13 @@ ANGIOFUSIONCOMMON_EXPORT void AskedExtent(vtkInformation* output, const int whol
 /// of the data), for which an empty input is no failure.
 ANGIOFUSIONCOMMON_EXPORT bool AskedNothing(vtkInformation* output);
 
-/// The warning for an empty input of a filter that computes its piece: on one of several pieces
-/// (`pieces` > 1), a producer that holds all of its data on the first is the likely cause.
-ANGIOFUSIONCOMMON_EXPORT const char* EmptyInputWarning(int pieces);
+/// Whether the image input of a filter that computes the piece `request` asks for is empty: its
+/// output then stays empty (STYLE 10), said by a warning of `algorithm` under `label` unless
+/// nothing is asked of the piece (AskedNothing). An empty volume is most often a reader's failure,
+/// and on one of several pieces a producer that holds all of its data on the first.
+ANGIOFUSIONCOMMON_EXPORT bool EmptyPieceInput(vtkAlgorithm* algorithm, const char* label,
+                                              vtkDataObject* input, vtkInformation* request,
+                                              vtkInformationVector* outputs);
 
 /// Ask an input for `extent` as the one piece, so that the executive does not turn the request
 /// into the input's own piece of the ranks'.

@@ -18,18 +18,11 @@
 
 vtkStandardNewMacro(vtkAFGantryTiltCorrection);
 
-vtkTypeBool vtkAFGantryTiltCorrection::ProcessRequest(vtkInformation* request,
-                                                      vtkInformationVector** inputs,
-                                                      vtkInformationVector* outputs)
-{
-  // The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
-  // slices it needs, where the input gives the extents it is asked for (a reader, ParaView's
-  // sources and image filters); an input that AngioFusion computes whole on the first rank, or
-  // that a trivial producer holds, is corrected whole there, where its data is.
-  return afvtk::ProcessRequestInExtents(
-    this, this->InPieces, request, inputs, outputs,
-    [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+// The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
+// slices it needs where the input gives the extents it is asked for (a reader, ParaView's sources
+// and image filters); an input that AngioFusion computes whole on the first rank, or that a
+// trivial producer holds, is processed whole there, where its data is.
+vtkAFProcessRequestInExtentsMacro(vtkAFGantryTiltCorrection);
 
 namespace
 {
@@ -130,15 +123,8 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation* request, vtkInformati
   vtkImageData* input = vtkImageData::GetData(inputs[0]);
   vtkImageData* output = vtkImageData::GetData(outputs);
   output->Initialize();
-  if (!input || input->GetNumberOfPoints() == 0)
+  if (afvtk::EmptyPieceInput(this, "Gantry Tilt Correction", input, request, outputs))
   {
-    // Empty in, empty out (STYLE 10), but said, unless nothing is asked of this piece.
-    int pieces = 1;
-    afvtk::RequestedPiece(request, outputs, &pieces);
-    if (!afvtk::AskedNothing(outputs->GetInformationObject(0)))
-    {
-      vtkAFWarningMacro("Gantry Tilt Correction", afvtk::EmptyInputWarning(pieces));
-    }
     return 1;
   }
   if (this->Interpolation < NEAREST || this->Interpolation > WINDOWED_SINC)
@@ -160,22 +146,12 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation* request, vtkInformati
   }
   afvtk::VolumeInput in;
   std::string error = afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), in);
-  af::GridGeometry grid = afvtk::GridOf(in);
+  af::GridGeometry grid;
   af::TiltCorrectionPlan plan;
   int held[6]; // the input slices the data holds, counted from the whole extent's start
-  input->GetExtent(held);
   if (error.empty())
   {
-    // The whole input's grid: the data's own geometry over the whole extent.
-    const int* whole = inputs[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT());
-    for (int a = 0; a < 3; ++a)
-    {
-      grid.Dimensions[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-      held[2 * a] -= whole[2 * a];
-      held[2 * a + 1] -= whole[2 * a];
-    }
-    grid.Origin = af::Vec3(input->GetOrigin()) +
-      in.Direction * in.Spacing.cwiseProduct(af::Vec3(whole[0], whole[2], whole[4]));
+    grid = afvtk::WholeGridOf(input, in, inputs[0]->GetInformationObject(0), held);
     af::PlanTiltCorrection(grid, this->UserTilt, this->TiltAngle, this->TiltAxis,
                            static_cast<af::TiltExtent>(this->OutputExtent), plan, error);
   }

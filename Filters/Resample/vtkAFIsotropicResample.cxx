@@ -20,18 +20,11 @@
 
 vtkStandardNewMacro(vtkAFIsotropicResample);
 
-vtkTypeBool vtkAFIsotropicResample::ProcessRequest(vtkInformation* request,
-                                                   vtkInformationVector** inputs,
-                                                   vtkInformationVector* outputs)
-{
-  // The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
-  // samples that extent needs, where the input gives the extents it is asked for (a reader,
-  // ParaView's sources and image filters). An input that AngioFusion computes whole on the first
-  // rank, or that a trivial producer holds, is resampled whole there, where its data is.
-  return afvtk::ProcessRequestInExtents(
-    this, this->InPieces, request, inputs, outputs,
-    [&] { return this->Superclass::ProcessRequest(request, inputs, outputs); });
-}
+// The filter computes the extent it is asked for (ParaView's pieces on MPI ranks) from the input
+// samples it needs where the input gives the extents it is asked for (a reader, ParaView's sources
+// and image filters); an input that AngioFusion computes whole on the first rank, or that a
+// trivial producer holds, is processed whole there, where its data is.
+vtkAFProcessRequestInExtentsMacro(vtkAFIsotropicResample);
 
 vtkAFIsotropicResample::vtkAFIsotropicResample()
 {
@@ -122,15 +115,8 @@ int vtkAFIsotropicResample::RequestData(vtkInformation* request, vtkInformationV
   vtkImageData* input = vtkImageData::GetData(inputs[0]);
   vtkImageData* output = vtkImageData::GetData(outputs);
   output->Initialize();
-  if (!input || input->GetNumberOfPoints() == 0)
+  if (afvtk::EmptyPieceInput(this, "Isotropic Resample", input, request, outputs))
   {
-    // Empty in, empty out (STYLE 10), but said, unless nothing is asked of this piece.
-    int pieces = 1;
-    afvtk::RequestedPiece(request, outputs, &pieces);
-    if (!afvtk::AskedNothing(outputs->GetInformationObject(0)))
-    {
-      vtkAFWarningMacro("Isotropic Resample", afvtk::EmptyInputWarning(pieces));
-    }
     return 1;
   }
   afvtk::VolumeInput in;
@@ -140,18 +126,8 @@ int vtkAFIsotropicResample::RequestData(vtkInformation* request, vtkInformationV
   int held[6]; // the samples the input holds, counted from its whole extent's start
   if (error.empty())
   {
-    // The whole input's grid: the data's own geometry over the whole extent.
-    const int* whole = inputs[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT());
-    input->GetExtent(held);
-    af::GridGeometry grid = afvtk::GridOf(in);
-    for (int a = 0; a < 3; ++a)
-    {
-      grid.Dimensions[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-      held[2 * a] -= whole[2 * a];
-      held[2 * a + 1] -= whole[2 * a];
-    }
-    grid.Origin = af::Vec3(input->GetOrigin()) +
-      in.Direction * in.Spacing.cwiseProduct(af::Vec3(whole[0], whole[2], whole[4]));
+    const af::GridGeometry grid =
+      afvtk::WholeGridOf(input, in, inputs[0]->GetInformationObject(0), held);
     error = this->PlanPiece(grid, outputs->GetInformationObject(0), false, plan, piece);
   }
   if (error.empty() && !piece.Empty() && !piece.ReadsWithin(held))

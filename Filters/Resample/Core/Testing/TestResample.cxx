@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace af
@@ -208,6 +210,31 @@ bool Serially(std::size_t items, double, double,
   return true;
 }
 
+// Whether `piece` (x fastest over `extent`) holds the values of `whole` (x fastest over dims
+// `dims`) there, bit for bit; the first difference is reported with `what`.
+::testing::AssertionResult PieceOfWhole(const std::vector<float>& whole, const int dims[3],
+                                        const int extent[6], const std::vector<float>& piece,
+                                        const std::string& what)
+{
+  const int n[3] = { extent[1] - extent[0] + 1, extent[3] - extent[2] + 1,
+                     extent[5] - extent[4] + 1 };
+  for (int z = 0; z < n[2]; ++z)
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x)
+      {
+        const std::size_t w = static_cast<std::size_t>(extent[0] + x) +
+          static_cast<std::size_t>(dims[0]) *
+            (extent[2] + y + static_cast<std::size_t>(dims[1]) * (extent[4] + z));
+        const float p = piece[x + n[0] * (y + static_cast<std::size_t>(n[1]) * z)];
+        if (!(whole[w] == p))
+        {
+          return ::testing::AssertionFailure()
+            << what << " at " << x << "," << y << "," << z << ": " << p << " against " << whole[w];
+        }
+      }
+  return ::testing::AssertionSuccess();
+}
+
 // The input samples `piece` reads, cut out of a whole volume of `dims`.
 std::vector<float> PieceInput(const std::vector<float>& volume, const int dims[3],
                               const IsotropicPiece& piece)
@@ -328,18 +355,10 @@ TEST(Resample, PiecesOfAnIsotropicResamplingEqualTheWholeBitForBit)
               ASSERT_TRUE(ResampleIsotropicPiece(fromWhole ? volume.data() : input.data(),
                                                  fromWhole ? wholeInput : piece.Input.data(), piece,
                                                  result.data(), Serially));
-              for (int z = 0; z < n[2]; ++z)
-                for (int y = 0; y < n[1]; ++y)
-                  for (int x = 0; x < n[0]; ++x)
-                  {
-                    const std::size_t w = static_cast<std::size_t>(extent[0] + x) +
-                      static_cast<std::size_t>(out[0]) *
-                        (extent[2] + y + static_cast<std::size_t>(out[1]) * (extent[4] + z));
-                    ASSERT_EQ(reference[w],
-                              result[x + n[0] * (y + static_cast<std::size_t>(n[1]) * z)])
-                      << KernelName(kernel) << " voxel size " << voxelSize << " at " << x << ","
-                      << y << "," << z << (fromWhole ? " from the whole input" : "");
-                  }
+              std::ostringstream what;
+              what << KernelName(kernel) << " voxel size " << voxelSize
+                   << (fromWhole ? " from the whole input" : "");
+              ASSERT_TRUE(PieceOfWhole(reference, out.data(), extent, result, what.str()));
             }
           }
         }
@@ -348,32 +367,39 @@ TEST(Resample, PiecesOfAnIsotropicResamplingEqualTheWholeBitForBit)
   }
 }
 
-TEST(Resample, AnEmptyPieceReadsNothing)
+namespace
+{
+// The isotropic resampling of an n^3 grid of 1 mm voxels.
+IsotropicPlan PlanOfCube(int n, double voxelSize)
 {
   GridGeometry grid;
-  grid.Dimensions = { 4, 4, 4 };
+  grid.Dimensions = { n, n, n };
   IsotropicPlan plan;
   std::string error;
-  ASSERT_TRUE(PlanIsotropicResample(grid, 0.5, plan, error));
+  EXPECT_TRUE(PlanIsotropicResample(grid, voxelSize, plan, error)) << error;
+  return plan;
+}
+} // namespace
+
+TEST(Resample, AnEmptyPieceReadsNothing)
+{
+  const int dims[3] = { 4, 4, 4 };
   const int nothing[6] = { 0, -1, 0, -1, 0, -1 };
   const IsotropicPiece piece =
-    PlanIsotropicPiece(plan, grid.Dimensions.data(), Kernel::Linear, true, nothing);
+    PlanIsotropicPiece(PlanOfCube(4, 0.5), dims, Kernel::Linear, true, nothing);
   EXPECT_TRUE(piece.Empty());
   EXPECT_EQ(piece.InputDimensions(), (std::array<int, 3>{ 0, 0, 0 }));
 }
 
 TEST(Resample, APieceRefusesAnInputThatLacksWhatItReads)
 {
-  GridGeometry grid;
-  grid.Dimensions = { 8, 8, 8 };
-  IsotropicPlan plan;
-  std::string error;
-  ASSERT_TRUE(PlanIsotropicResample(grid, 0.5, plan, error));
+  const int dims[3] = { 8, 8, 8 };
   const int extent[6] = { 0, 15, 0, 15, 0, 3 };
   const IsotropicPiece piece =
-    PlanIsotropicPiece(plan, grid.Dimensions.data(), Kernel::Linear, true, extent);
+    PlanIsotropicPiece(PlanOfCube(8, 0.5), dims, Kernel::Linear, true, extent);
   const int half[6] = { 0, 7, 0, 7, 0, 0 }; // one slice: the piece reads more
   std::vector<float> input(64, 1.0f), output(16 * 16 * 4);
+  EXPECT_FALSE(piece.ReadsWithin(half));
   EXPECT_FALSE(ResampleIsotropicPiece(input.data(), half, piece, output.data(), Serially));
 }
 
@@ -423,17 +449,9 @@ TEST(Resample, PiecesOfAGantryTiltCorrectionEqualTheWholeBitForBit)
             const float* slab = volume.data() + static_cast<std::size_t>(13 * 11) * extent[4];
             CorrectTiltPiece(slab, grid, plan, kernel, -7.0f, extent, extent[4], extent[5] + 1,
                              piece.data());
-            for (int z = 0; z < n[2]; ++z)
-              for (int y = 0; y < n[1]; ++y)
-                for (int x = 0; x < n[0]; ++x)
-                {
-                  const std::size_t w = static_cast<std::size_t>(extent[0] + x) +
-                    static_cast<std::size_t>(out[0]) *
-                      (extent[2] + y + static_cast<std::size_t>(out[1]) * (extent[4] + z));
-                  ASSERT_EQ(whole[w], piece[x + n[0] * (y + static_cast<std::size_t>(n[1]) * z)])
-                    << KernelName(kernel) << " tilt " << tilt << " about " << axis << " at " << x
-                    << "," << y << "," << z;
-                }
+            std::ostringstream what;
+            what << KernelName(kernel) << " tilt " << tilt << " about " << axis;
+            ASSERT_TRUE(PieceOfWhole(whole, out.data(), extent, piece, what.str()));
           }
         }
       }
