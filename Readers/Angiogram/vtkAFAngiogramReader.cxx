@@ -171,6 +171,14 @@ int vtkAFAngiogramReader::CanReadFile(const char* name)
   return 0;
 }
 
+/// What the image file's header gives the phases of RequestInformation after it.
+struct vtkAFAngiogramReader::ImageHeader
+{
+  int Frames = 1;
+  /// The metadata of the DICOM attributes (Source "none" for PNG and TIFF).
+  af::AngiogramMetadataResult Metadata;
+};
+
 int vtkAFAngiogramReader::RequestInformation(vtkInformation*, vtkInformationVector**,
                                              vtkInformationVector* outputs)
 {
@@ -197,167 +205,27 @@ int vtkAFAngiogramReader::RequestInformation(vtkInformation*, vtkInformationVect
     info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
     return 0;
   };
-  const std::string& file = this->FileName;
-  if (file.empty())
+  std::string error;
+  if (!this->CheckFileName(error))
   {
-    return fail("no FileName; choose a DICOM (XA, RF, CR, DX), PNG or TIFF angiogram");
-  }
-  if (!vtksys::SystemTools::FileExists(file))
-  {
-    return fail("'" + file + "' does not exist");
-  }
-  if (vtksys::SystemTools::FileIsDirectory(file))
-  {
-    return fail("'" + file + "' is a folder; choose one angiogram file in it");
+    return fail(error);
   }
 
   // Read the header: image size, frames, pixel type, DICOM attributes.
-  int frames = 1;
-  af::AngiogramMetadataResult header;
-  header.Metadata.Source = "none";
-  std::string error;
-  in.Format = Sniff(file);
-  switch (in.Format)
+  ImageHeader header;
+  header.Metadata.Metadata.Source = "none";
+  if (!this->ReadImageHeader(header, error))
   {
-    case FileKind::Dicom:
-    {
-      if (!af::ReadAngiogramDicomHeader(file, in.Dicom, error))
-      {
-        return fail(error);
-      }
-      for (const std::string& w : in.Dicom.Warnings)
-      {
-        vtkWarningMacro("Angiogram Reader: " << w);
-      }
-      if (!ProjectionModality(in.Dicom.Modality))
-      {
-        vtkWarningMacro("Angiogram Reader: '" << file << "' has modality '" << in.Dicom.Modality
-                                              << "', not XA, RF, CR or DX; it is read as an "
-                                                 "angiogram all the same");
-      }
-      in.Columns = in.Dicom.Columns;
-      in.Rows = in.Dicom.Rows;
-      frames = in.Dicom.Frames;
-      in.Unsigned16 = in.Dicom.FitsUnsigned16;
-      header = af::AngiogramMetadataFromDicom(in.Dicom.Tags, file);
-      break;
-    }
-    case FileKind::Png:
-    case FileKind::Tiff:
-    {
-      if (in.Format == FileKind::Png)
-      {
-        // vtkPNGReader crashes on any libpng error: hand it only files that are whole.
-        af::PngHeader png;
-        if (!af::CheckPngFile(file, png, error, MaximumDecodedBytes))
-        {
-          return fail(error);
-        }
-        in.Raster = vtkSmartPointer<vtkPNGReader>::New();
-      }
-      else
-      {
-        // libtiff turns what it cannot decode into RGBA: hand it only pages it decodes.
-        af::TiffHeader tiffHeader;
-        if (!af::CheckTiffFile(file, tiffHeader, error, MaximumDecodedBytes))
-        {
-          return fail(error);
-        }
-        auto tiff = vtkSmartPointer<vtkTIFFReader>::New();
-        // Rows in the order they are stored: row 0 of the file is v = 0.
-        tiff->SetOrientationType(1);
-        in.Raster = tiff;
-      }
-      in.Messages->Text.clear();
-      in.Raster->AddObserver(vtkCommand::ErrorEvent, in.Messages);
-      in.Raster->AddObserver(vtkCommand::WarningEvent, in.Messages);
-      in.Raster->SetFileName(file.c_str());
-      in.Raster->UpdateInformation();
-      const int* extent = in.Raster->GetDataExtent();
-      if (!in.Messages->Text.empty() || extent[1] < extent[0] || extent[3] < extent[2])
-      {
-        return fail("cannot read '" + file + "' as " +
-                    (in.Format == FileKind::Png ? "PNG" : "TIFF") +
-                    (in.Messages->Text.empty() ? std::string() : " (" + in.Messages->Text + ")"));
-      }
-      in.Columns = extent[1] - extent[0] + 1;
-      in.Rows = extent[3] - extent[2] + 1;
-      frames = extent[5] - extent[4] + 1;
-      const int type = in.Raster->GetDataScalarType();
-      in.Unsigned16 = type == VTK_UNSIGNED_CHAR || type == VTK_UNSIGNED_SHORT;
-      const double bytes = double(in.Columns) * in.Rows * frames *
-        in.Raster->GetNumberOfScalarComponents() * vtkDataArray::GetDataTypeSize(type);
-      if (bytes > double(MaximumDecodedBytes))
-      {
-        std::ostringstream msg;
-        msg << "'" << file << "' claims " << in.Columns << " x " << in.Rows << " x " << frames
-            << " pixels (" << bytes / (1 << 20) << " MiB), more than this reader decodes ("
-            << (MaximumDecodedBytes >> 20) << " MiB)";
-        return fail(msg.str());
-      }
-      break;
-    }
-    case FileKind::Unknown:
-      return fail("'" + file +
-                  "' is neither DICOM (Part 10, with the 'DICM' preamble), PNG nor TIFF; "
-                  "convert it to one of them");
+    return fail(error);
   }
 
   // The sidecar: named, else found next to the image.
   std::string sidecarPath;
-  if (!this->SidecarFileName.empty())
+  if (!this->FindSidecar(sidecarPath, error) ||
+      !this->CombineMetadata(header.Metadata, sidecarPath, error) ||
+      !this->SetFrames(header.Frames, error))
   {
-    if (!vtksys::SystemTools::FileExists(this->SidecarFileName, true))
-    {
-      return fail("the sidecar '" + this->SidecarFileName +
-                  "' does not exist; fix SidecarFileName or clear it");
-    }
-    sidecarPath = this->SidecarFileName;
-  }
-  else
-  {
-    for (const std::string& candidate : af::AngiogramSidecarCandidates(file))
-    {
-      if (vtksys::SystemTools::FileExists(candidate, true))
-      {
-        sidecarPath = candidate;
-        break;
-      }
-    }
-  }
-  af::AngiogramMetadataResult sidecar;
-  if (!sidecarPath.empty())
-  {
-    sidecar = af::ReadAngiogramSidecar(sidecarPath);
-  }
-  const af::AngiogramMetadataResult combined =
-    af::CombineAngiogramMetadata(header, sidecarPath.empty() ? nullptr : &sidecar);
-  if (!combined.Ok)
-  {
-    return fail(combined.Error);
-  }
-  for (const std::string& w : combined.Warnings)
-  {
-    vtkWarningMacro("Angiogram Reader: " << w);
-  }
-  in.Metadata = combined.Metadata;
-  if (in.Metadata.ImageSize &&
-      ((*in.Metadata.ImageSize)[0] != in.Columns || (*in.Metadata.ImageSize)[1] != in.Rows))
-  {
-    std::ostringstream msg;
-    msg << "the sidecar '" << sidecarPath << "' describes a " << (*in.Metadata.ImageSize)[0]
-        << " x " << (*in.Metadata.ImageSize)[1] << " image, but '" << file << "' is " << in.Columns
-        << " x " << in.Rows << "; give this image's sidecar";
-    return fail(msg.str());
-  }
-
-  this->NumberOfFrames = frames;
-  this->FrameRange[1] = frames - 1;
-  if (this->Frame < 0 || this->Frame >= frames)
-  {
-    return fail("Frame " + std::to_string(this->Frame) + " is out of range: '" + file + "' holds " +
-                std::to_string(frames) + (frames == 1 ? " frame" : " frames") + " (0 to " +
-                std::to_string(frames - 1) + ")");
+    return fail(error);
   }
 
   // Pixel units: point (u, v, 0) is column u, row v.
@@ -369,6 +237,213 @@ int vtkAFAngiogramReader::RequestInformation(vtkInformation*, vtkInformationVect
   vtkDataObject::SetPointDataActiveScalarInfo(info, in.Unsigned16 ? VTK_UNSIGNED_SHORT : VTK_FLOAT,
                                               1);
   return 1;
+}
+
+bool vtkAFAngiogramReader::CheckFileName(std::string& error) const
+{
+  const std::string& file = this->FileName;
+  if (file.empty())
+  {
+    error = "no FileName; choose a DICOM (XA, RF, CR, DX), PNG or TIFF angiogram";
+    return false;
+  }
+  if (!vtksys::SystemTools::FileExists(file))
+  {
+    error = "'" + file + "' does not exist";
+    return false;
+  }
+  if (vtksys::SystemTools::FileIsDirectory(file))
+  {
+    error = "'" + file + "' is a folder; choose one angiogram file in it";
+    return false;
+  }
+  return true;
+}
+
+bool vtkAFAngiogramReader::ReadImageHeader(ImageHeader& header, std::string& error)
+{
+  Internals& in = *this->Internal;
+  in.Format = Sniff(this->FileName);
+  switch (in.Format)
+  {
+    case FileKind::Dicom:
+      return this->ReadDicomHeader(header, error);
+    case FileKind::Png:
+    case FileKind::Tiff:
+      return this->OpenRaster(error) && this->ReadRasterHeader(header, error);
+    case FileKind::Unknown:
+      break;
+  }
+  error = "'" + this->FileName +
+    "' is neither DICOM (Part 10, with the 'DICM' preamble), PNG nor TIFF; "
+    "convert it to one of them";
+  return false;
+}
+
+bool vtkAFAngiogramReader::ReadDicomHeader(ImageHeader& header, std::string& error)
+{
+  Internals& in = *this->Internal;
+  const std::string& file = this->FileName;
+  if (!af::ReadAngiogramDicomHeader(file, in.Dicom, error))
+  {
+    return false;
+  }
+  for (const std::string& w : in.Dicom.Warnings)
+  {
+    vtkWarningMacro("Angiogram Reader: " << w);
+  }
+  if (!ProjectionModality(in.Dicom.Modality))
+  {
+    vtkWarningMacro("Angiogram Reader: '" << file << "' has modality '" << in.Dicom.Modality
+                                          << "', not XA, RF, CR or DX; it is read as an "
+                                             "angiogram all the same");
+  }
+  in.Columns = in.Dicom.Columns;
+  in.Rows = in.Dicom.Rows;
+  header.Frames = in.Dicom.Frames;
+  in.Unsigned16 = in.Dicom.FitsUnsigned16;
+  header.Metadata = af::AngiogramMetadataFromDicom(in.Dicom.Tags, file);
+  return true;
+}
+
+bool vtkAFAngiogramReader::OpenRaster(std::string& error)
+{
+  Internals& in = *this->Internal;
+  const std::string& file = this->FileName;
+  if (in.Format == FileKind::Png)
+  {
+    // vtkPNGReader crashes on any libpng error: hand it only files that are whole.
+    af::PngHeader png;
+    if (!af::CheckPngFile(file, png, error, MaximumDecodedBytes))
+    {
+      return false;
+    }
+    in.Raster = vtkSmartPointer<vtkPNGReader>::New();
+  }
+  else
+  {
+    // libtiff turns what it cannot decode into RGBA: hand it only pages it decodes.
+    af::TiffHeader tiffHeader;
+    if (!af::CheckTiffFile(file, tiffHeader, error, MaximumDecodedBytes))
+    {
+      return false;
+    }
+    auto tiff = vtkSmartPointer<vtkTIFFReader>::New();
+    // Rows in the order they are stored: row 0 of the file is v = 0.
+    tiff->SetOrientationType(1);
+    in.Raster = tiff;
+  }
+  return true;
+}
+
+bool vtkAFAngiogramReader::ReadRasterHeader(ImageHeader& header, std::string& error)
+{
+  Internals& in = *this->Internal;
+  const std::string& file = this->FileName;
+  in.Messages->Text.clear();
+  in.Raster->AddObserver(vtkCommand::ErrorEvent, in.Messages);
+  in.Raster->AddObserver(vtkCommand::WarningEvent, in.Messages);
+  in.Raster->SetFileName(file.c_str());
+  in.Raster->UpdateInformation();
+  const int* extent = in.Raster->GetDataExtent();
+  if (!in.Messages->Text.empty() || extent[1] < extent[0] || extent[3] < extent[2])
+  {
+    error = "cannot read '" + file + "' as " + (in.Format == FileKind::Png ? "PNG" : "TIFF") +
+      (in.Messages->Text.empty() ? std::string() : " (" + in.Messages->Text + ")");
+    return false;
+  }
+  int& frames = header.Frames;
+  in.Columns = extent[1] - extent[0] + 1;
+  in.Rows = extent[3] - extent[2] + 1;
+  frames = extent[5] - extent[4] + 1;
+  const int type = in.Raster->GetDataScalarType();
+  in.Unsigned16 = type == VTK_UNSIGNED_CHAR || type == VTK_UNSIGNED_SHORT;
+  const double bytes = double(in.Columns) * in.Rows * frames *
+    in.Raster->GetNumberOfScalarComponents() * vtkDataArray::GetDataTypeSize(type);
+  if (bytes > double(MaximumDecodedBytes))
+  {
+    std::ostringstream msg;
+    msg << "'" << file << "' claims " << in.Columns << " x " << in.Rows << " x " << frames
+        << " pixels (" << bytes / (1 << 20) << " MiB), more than this reader decodes ("
+        << (MaximumDecodedBytes >> 20) << " MiB)";
+    error = msg.str();
+    return false;
+  }
+  return true;
+}
+
+bool vtkAFAngiogramReader::FindSidecar(std::string& sidecarPath, std::string& error) const
+{
+  if (!this->SidecarFileName.empty())
+  {
+    if (!vtksys::SystemTools::FileExists(this->SidecarFileName, true))
+    {
+      error = "the sidecar '" + this->SidecarFileName +
+        "' does not exist; fix SidecarFileName or clear it";
+      return false;
+    }
+    sidecarPath = this->SidecarFileName;
+  }
+  else
+  {
+    for (const std::string& candidate : af::AngiogramSidecarCandidates(this->FileName))
+    {
+      if (vtksys::SystemTools::FileExists(candidate, true))
+      {
+        sidecarPath = candidate;
+        break;
+      }
+    }
+  }
+  return true;
+}
+
+bool vtkAFAngiogramReader::CombineMetadata(const af::AngiogramMetadataResult& header,
+                                           const std::string& sidecarPath, std::string& error)
+{
+  Internals& in = *this->Internal;
+  af::AngiogramMetadataResult sidecar;
+  if (!sidecarPath.empty())
+  {
+    sidecar = af::ReadAngiogramSidecar(sidecarPath);
+  }
+  const af::AngiogramMetadataResult combined =
+    af::CombineAngiogramMetadata(header, sidecarPath.empty() ? nullptr : &sidecar);
+  if (!combined.Ok)
+  {
+    error = combined.Error;
+    return false;
+  }
+  for (const std::string& w : combined.Warnings)
+  {
+    vtkWarningMacro("Angiogram Reader: " << w);
+  }
+  in.Metadata = combined.Metadata;
+  if (in.Metadata.ImageSize &&
+      ((*in.Metadata.ImageSize)[0] != in.Columns || (*in.Metadata.ImageSize)[1] != in.Rows))
+  {
+    std::ostringstream msg;
+    msg << "the sidecar '" << sidecarPath << "' describes a " << (*in.Metadata.ImageSize)[0]
+        << " x " << (*in.Metadata.ImageSize)[1] << " image, but '" << this->FileName << "' is "
+        << in.Columns << " x " << in.Rows << "; give this image's sidecar";
+    error = msg.str();
+    return false;
+  }
+  return true;
+}
+
+bool vtkAFAngiogramReader::SetFrames(int frames, std::string& error)
+{
+  this->NumberOfFrames = frames;
+  this->FrameRange[1] = frames - 1;
+  if (this->Frame < 0 || this->Frame >= frames)
+  {
+    error = "Frame " + std::to_string(this->Frame) + " is out of range: '" + this->FileName +
+      "' holds " + std::to_string(frames) + (frames == 1 ? " frame" : " frames") + " (0 to " +
+      std::to_string(frames - 1) + ")";
+    return false;
+  }
+  return true;
 }
 
 int vtkAFAngiogramReader::RequestData(vtkInformation*, vtkInformationVector**,
@@ -389,58 +464,80 @@ int vtkAFAngiogramReader::RequestData(vtkInformation*, vtkInformationVector**,
   {
     return fail(in.Error.empty() ? std::string("nothing to read; set a valid FileName") : in.Error);
   }
-  const std::size_t perFrame = static_cast<std::size_t>(in.Columns) * in.Rows;
   std::vector<float> pixels;
   this->UpdateProgress(0.0);
-  if (in.Format == FileKind::Dicom)
+  std::string error;
+  if (!this->ReadPixels(pixels, error))
   {
-    std::string error;
-    if (!af::ReadAngiogramDicomFrame(this->FileName, in.Dicom, this->Frame, pixels, error))
-    {
-      return fail(error);
-    }
-  }
-  else
-  {
-    in.Messages->Text.clear();
-    in.Raster->Update();
-    vtkImageData* raster = in.Raster->GetOutput();
-    vtkDataArray* values = raster ? raster->GetPointData()->GetScalars() : nullptr;
-    if (!in.Messages->Text.empty() || !values ||
-        static_cast<std::size_t>(values->GetNumberOfTuples()) <
-          perFrame * static_cast<std::size_t>(this->NumberOfFrames))
-    {
-      return fail("cannot decode the pixels of '" + this->FileName + "'" +
-                  (in.Messages->Text.empty() ? std::string() : " (" + in.Messages->Text + ")"));
-    }
-    // One grey value per pixel: grey + alpha keeps the grey; RGB(A) only when R = G = B.
-    const int components = values->GetNumberOfComponents();
-    const bool colour = components >= 3;
-    pixels.resize(perFrame);
-    // vtkPNGReader always puts the file's last row at y = 0; undo that.
-    const bool flip = in.Format == FileKind::Png;
-    const vtkIdType frameStart = static_cast<vtkIdType>(perFrame) * this->Frame;
-    for (int v = 0; v < in.Rows; ++v)
-    {
-      const int y = flip ? in.Rows - 1 - v : v;
-      for (int u = 0; u < in.Columns; ++u)
-      {
-        const vtkIdType id = frameStart + static_cast<vtkIdType>(y) * in.Columns + u;
-        const double grey = values->GetComponent(id, 0);
-        if (colour && (values->GetComponent(id, 1) != grey || values->GetComponent(id, 2) != grey))
-        {
-          return fail("'" + this->FileName + "' is a colour image (pixel (" + std::to_string(u) +
-                      ", " + std::to_string(v) +
-                      ") has R, G, B differing); save the angiogram as greyscale");
-        }
-        pixels[static_cast<std::size_t>(v) * in.Columns + u] = static_cast<float>(grey);
-      }
-    }
-    // The decoded file is not kept: a new frame reads it again.
-    in.Raster->GetOutput()->Initialize();
+    return fail(error);
   }
   this->UpdateProgress(0.8);
 
+  this->FillImage(output, pixels);
+  // Field data: what is known, and only that.
+  this->AddFieldData(output);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+bool vtkAFAngiogramReader::ReadPixels(std::vector<float>& pixels, std::string& error)
+{
+  Internals& in = *this->Internal;
+  if (in.Format == FileKind::Dicom)
+  {
+    return af::ReadAngiogramDicomFrame(this->FileName, in.Dicom, this->Frame, pixels, error);
+  }
+  return this->ReadRasterPixels(pixels, error);
+}
+
+bool vtkAFAngiogramReader::ReadRasterPixels(std::vector<float>& pixels, std::string& error)
+{
+  Internals& in = *this->Internal;
+  const std::size_t perFrame = static_cast<std::size_t>(in.Columns) * in.Rows;
+  in.Messages->Text.clear();
+  in.Raster->Update();
+  vtkImageData* raster = in.Raster->GetOutput();
+  vtkDataArray* values = raster ? raster->GetPointData()->GetScalars() : nullptr;
+  if (!in.Messages->Text.empty() || !values ||
+      static_cast<std::size_t>(values->GetNumberOfTuples()) <
+        perFrame * static_cast<std::size_t>(this->NumberOfFrames))
+  {
+    error = "cannot decode the pixels of '" + this->FileName + "'" +
+      (in.Messages->Text.empty() ? std::string() : " (" + in.Messages->Text + ")");
+    return false;
+  }
+  // One grey value per pixel: grey + alpha keeps the grey; RGB(A) only when R = G = B.
+  const int components = values->GetNumberOfComponents();
+  const bool colour = components >= 3;
+  pixels.resize(perFrame);
+  // vtkPNGReader always puts the file's last row at y = 0; undo that.
+  const bool flip = in.Format == FileKind::Png;
+  const vtkIdType frameStart = static_cast<vtkIdType>(perFrame) * this->Frame;
+  for (int v = 0; v < in.Rows; ++v)
+  {
+    const int y = flip ? in.Rows - 1 - v : v;
+    for (int u = 0; u < in.Columns; ++u)
+    {
+      const vtkIdType id = frameStart + static_cast<vtkIdType>(y) * in.Columns + u;
+      const double grey = values->GetComponent(id, 0);
+      if (colour && (values->GetComponent(id, 1) != grey || values->GetComponent(id, 2) != grey))
+      {
+        error = "'" + this->FileName + "' is a colour image (pixel (" + std::to_string(u) + ", " +
+          std::to_string(v) + ") has R, G, B differing); save the angiogram as greyscale";
+        return false;
+      }
+      pixels[static_cast<std::size_t>(v) * in.Columns + u] = static_cast<float>(grey);
+    }
+  }
+  // The decoded file is not kept: a new frame reads it again.
+  in.Raster->GetOutput()->Initialize();
+  return true;
+}
+
+void vtkAFAngiogramReader::FillImage(vtkImageData* output, const std::vector<float>& pixels) const
+{
+  const Internals& in = *this->Internal;
+  const std::size_t perFrame = static_cast<std::size_t>(in.Columns) * in.Rows;
   output->SetExtent(0, in.Columns - 1, 0, in.Rows - 1, 0, 0);
   output->SetOrigin(0, 0, 0);
   output->SetSpacing(1, 1, 1);
@@ -464,8 +561,11 @@ int vtkAFAngiogramReader::RequestData(vtkInformation*, vtkInformationVector**,
   }
   scalars->SetName("Intensity");
   output->GetPointData()->SetScalars(scalars);
+}
 
-  // Field data: what is known, and only that.
+void vtkAFAngiogramReader::AddFieldData(vtkImageData* output) const
+{
+  const Internals& in = *this->Internal;
   const af::AngiogramMetadata& m = in.Metadata;
   vtkFieldData* fd = output->GetFieldData();
   afvtk::AddString(fd, "Modality", m.Modality ? *m.Modality : std::string("unknown"));
@@ -505,8 +605,6 @@ int vtkAFAngiogramReader::RequestData(vtkInformation*, vtkInformationVector**,
   {
     afvtk::AddValues(fd, af::field::ProjectionMatrix, m.ProjectionMatrix->data(), 12);
   }
-  this->UpdateProgress(1.0);
-  return 1;
 }
 
 void vtkAFAngiogramReader::PrintSelf(ostream& os, vtkIndent indent)

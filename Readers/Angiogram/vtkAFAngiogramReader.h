@@ -37,6 +37,12 @@
 
 #include <memory>
 #include <string>
+#include <vector>
+
+namespace af
+{
+struct AngiogramMetadataResult;
+}
 
 class ANGIOFUSIONANGIOGRAM_EXPORT vtkAFAngiogramReader : public vtkImageAlgorithm
 {
@@ -99,6 +105,34 @@ private:
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
+
+  /// What the image file's header gives the phases of RequestInformation after it.
+  struct ImageHeader;
+  /// False, with the message, when FileName names no file to read.
+  bool CheckFileName(std::string& error) const;
+  /// Reads the header of the DICOM, PNG or TIFF file: its size, frames and pixel type.
+  bool ReadImageHeader(ImageHeader& header, std::string& error);
+  /// Reads a DICOM header and the metadata of its attributes, warning of what is not honoured.
+  bool ReadDicomHeader(ImageHeader& header, std::string& error);
+  /// Checks a PNG or TIFF file as a whole and makes the VTK reader that decodes it.
+  bool OpenRaster(std::string& error);
+  /// Reads the PNG or TIFF header with the VTK reader, within the bytes this reader decodes.
+  bool ReadRasterHeader(ImageHeader& header, std::string& error);
+  /// The sidecar: SidecarFileName, else the first candidate beside FileName that exists.
+  bool FindSidecar(std::string& sidecarPath, std::string& error) const;
+  /// Combines the header's metadata with the sidecar's, which must describe this image's size.
+  bool CombineMetadata(const af::AngiogramMetadataResult& header, const std::string& sidecarPath,
+                       std::string& error);
+  /// Sets NumberOfFrames and FrameRange; false, with the message, when Frame is outside them.
+  bool SetFrames(int frames, std::string& error);
+  /// Decodes the frame Frame: from the DICOM file, else from the PNG or TIFF reader.
+  bool ReadPixels(std::vector<float>& pixels, std::string& error);
+  /// Decodes the frame from the PNG or TIFF reader, one grey value per pixel, row 0 first.
+  bool ReadRasterPixels(std::vector<float>& pixels, std::string& error);
+  /// Sets the output's grid (pixel units) and its "Intensity" array from the pixels.
+  void FillImage(vtkImageData* output, const std::vector<float>& pixels) const;
+  /// Adds the metadata that is known, and only that, to the output's field data.
+  void AddFieldData(vtkImageData* output) const;
 };
 
 #endif
