@@ -72,6 +72,63 @@ bool IsNiftiName(const std::string& name)
   }
   return false;
 }
+
+/// The series of `series` that holds `file` (the last, should several), else null.
+const af::DicomSeriesInfo* SeriesHolding(const std::vector<af::DicomSeriesInfo>& series,
+                                         const std::string& file)
+{
+  const af::DicomSeriesInfo* chosen = nullptr;
+  const std::string wanted = vtksys::SystemTools::CollapseFullPath(file);
+  for (const af::DicomSeriesInfo& s : series)
+  {
+    for (const std::string& f : s.Files)
+    {
+      if (vtksys::SystemTools::CollapseFullPath(f) == wanted)
+      {
+        chosen = &s;
+      }
+    }
+  }
+  return chosen;
+}
+
+/// `extent`, the whole extent, narrowed to the update extent the pipeline asks for, if any.
+void ClampToUpdateExtent(vtkInformation* info, int extent[6])
+{
+  if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    const int* asked = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
+    for (int a = 0; a < 3; ++a)
+    {
+      extent[2 * a] = std::max(extent[2 * a], asked[2 * a]);
+      extent[2 * a + 1] = std::min(extent[2 * a + 1], asked[2 * a + 1]);
+    }
+  }
+}
+
+/// The voxels of `extent`'s rows and columns, of the whole slices read of a volume of
+/// `dimensions`.
+void CropToExtent(const std::array<int, 3>& dimensions, const int extent[6], int slices,
+                  std::vector<float>& voxels)
+{
+  const int nx = extent[1] - extent[0] + 1, ny = extent[3] - extent[2] + 1;
+  if (nx != dimensions[0] || ny != dimensions[1])
+  {
+    // Rows and columns of the slices read: in place, front to back.
+    std::size_t to = 0;
+    for (int k = 0; k < slices; ++k)
+    {
+      for (int j = extent[2]; j <= extent[3]; ++j)
+      {
+        const std::size_t from =
+          (static_cast<std::size_t>(k) * dimensions[1] + j) * dimensions[0] + extent[0];
+        std::copy(voxels.begin() + from, voxels.begin() + from + nx, voxels.begin() + to);
+        to += nx;
+      }
+    }
+    voxels.resize(to);
+  }
+}
 } // namespace
 
 vtkAFMedicalVolumeReader::vtkAFMedicalVolumeReader()
@@ -161,6 +218,14 @@ int vtkAFMedicalVolumeReader::CanReadFile(const char* name)
   return modality == "XA" || modality == "RF" || modality == "CR" || modality == "DX" ? 0 : 1;
 }
 
+/// The DICOM series of the folder RequestInformation reads.
+struct vtkAFMedicalVolumeReader::SeriesListing
+{
+  std::string Folder; ///< FileName, or the folder that holds it
+  std::vector<af::DicomSeriesInfo> Series;
+  std::vector<std::string> Skipped; ///< why each DICOM file left out as damaged was
+};
+
 int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformationVector**,
                                                  vtkInformationVector* outputs)
 {
@@ -185,137 +250,33 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
     info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
     return 0;
   };
-  if (this->FileName.empty())
+  std::string error;
+  if (!this->CheckFileName(error))
   {
-    return fail("no FileName; choose a NIfTI file, a DICOM file or a folder of DICOM files");
-  }
-  if (!vtksys::SystemTools::FileExists(this->FileName))
-  {
-    return fail("'" + this->FileName + "' does not exist");
+    return fail(error);
   }
 
-  std::string error;
   const bool isFolder = vtksys::SystemTools::FileIsDirectory(this->FileName);
   if (!isFolder && IsNiftiName(this->FileName))
   {
     in.Format = Internals::Kind::Nifti;
-    if (!af::ReadNiftiHeader(this->FileName, in.NiftiHeader, error) ||
-        !af::ComputeNiftiGeometry(in.NiftiHeader, in.NiftiGeometry, error))
+    if (!this->ReadNiftiInformation(info, error))
     {
       return fail(error);
-    }
-    const af::NiftiGeometry& g = in.NiftiGeometry;
-    in.Dimensions = g.Dimensions;
-    in.Origin = g.Origin;
-    in.Spacing = g.Spacing;
-    in.Direction = g.Direction;
-    in.Normal = g.Direction.col(0).cross(g.Direction.col(1)).normalized();
-    in.Step = g.Direction.col(2) * g.Spacing[2];
-    in.Source = g.Source;
-    if (g.TimePoints > 1)
-    {
-      std::vector<double> times(g.TimePoints);
-      for (int t = 0; t < g.TimePoints; ++t)
-      {
-        times[t] = t * g.TimeStep;
-      }
-      info->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), g.TimePoints);
-      const double range[2] = { times.front(), times.back() };
-      info->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
     }
   }
   else
   {
     // A DICOM file selects its folder's series; a folder lists its series.
     in.Format = Internals::Kind::Dicom;
-    const std::string folder =
-      isFolder ? this->FileName : vtksys::SystemTools::GetFilenamePath(this->FileName);
-    std::vector<af::DicomSeriesInfo> series;
-    std::vector<std::string> skipped;
-    if (!af::ListDicomSeries(folder.empty() ? "." : folder, series, error, &skipped))
+    SeriesListing listing;
+    const af::DicomSeriesInfo* chosen = nullptr;
+    if (!this->ListSeries(isFolder, listing, error) ||
+        !this->ChooseSeries(isFolder, listing, chosen, error) ||
+        !this->ReadSeriesGeometry(*chosen, listing, error))
     {
-      // A named file says best what is wrong with it.
-      af::DicomFileHeader header;
-      if (!isFolder)
-      {
-        af::ReadDicomFileHeader(this->FileName, header, error);
-      }
       return fail(error);
     }
-    const af::DicomSeriesInfo* chosen = nullptr;
-    for (const af::DicomSeriesInfo& s : series)
-    {
-      this->SeriesUIDs.push_back(s.Uid);
-      this->SeriesDescriptions.push_back(s.Description);
-      if (!this->SeriesUID.empty() && s.Uid == this->SeriesUID)
-      {
-        chosen = &s;
-      }
-    }
-    if (!this->SeriesUID.empty() && !chosen)
-    {
-      return fail("no series '" + this->SeriesUID + "' in '" + folder + "'; it holds " +
-                  std::to_string(series.size()) + " series (see the SeriesUID list)");
-    }
-    if (!chosen && !isFolder)
-    {
-      const std::string wanted = vtksys::SystemTools::CollapseFullPath(this->FileName);
-      for (const af::DicomSeriesInfo& s : series)
-      {
-        for (const std::string& f : s.Files)
-        {
-          if (vtksys::SystemTools::CollapseFullPath(f) == wanted)
-          {
-            chosen = &s;
-          }
-        }
-      }
-      if (!chosen)
-      {
-        af::DicomFileHeader header;
-        return fail(af::ReadDicomFileHeader(this->FileName, header, error) ? "'" + this->FileName +
-                        "' is not part of any DICOM image series in its folder"
-                                                                           : error);
-      }
-    }
-    if (!chosen)
-    {
-      chosen = &series.front();
-      if (series.size() > 1)
-      {
-        vtkWarningMacro("'" << folder << "' holds " << series.size() << " series; reading '"
-                            << chosen->Description << "'. Set SeriesUID to choose another.");
-      }
-    }
-    // A damaged file the listing left out may be a slice of this series: say so, rather than let
-    // the gap it leaves speak for it.
-    std::string leftOut;
-    if (!skipped.empty())
-    {
-      leftOut = std::to_string(skipped.size()) + " DICOM file(s) of '" + folder +
-        "' were left out as damaged: " + skipped.front() +
-        (skipped.size() > 1 ? " (and " + std::to_string(skipped.size() - 1) + " more)" : "");
-    }
-    if (!af::ReadDicomGeometry(chosen->Files, in.Dicom, error))
-    {
-      return fail(leftOut.empty() ? error : error + "; " + leftOut);
-    }
-    if (!leftOut.empty())
-    {
-      vtkWarningMacro("Medical Volume Reader: " << leftOut);
-    }
-    for (const std::string& w : in.Dicom.Geometry.Warnings)
-    {
-      vtkWarningMacro("Medical Volume Reader: " << w);
-    }
-    const af::StackGeometry& g = in.Dicom.Geometry;
-    in.Dimensions = g.Dimensions;
-    in.Origin = g.Origin;
-    in.Spacing = g.Spacing;
-    in.Direction = g.Direction;
-    in.Normal = g.Normal;
-    in.Step = g.Step;
-    in.Source = "DICOM";
   }
 
   this->GantryTilt =
@@ -325,6 +286,155 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
   // Any sub-extent: ParaView's pieces of the volume on MPI ranks, each read from its own slices.
   info->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
   return 1;
+}
+
+bool vtkAFMedicalVolumeReader::CheckFileName(std::string& error) const
+{
+  if (this->FileName.empty())
+  {
+    error = "no FileName; choose a NIfTI file, a DICOM file or a folder of DICOM files";
+    return false;
+  }
+  if (!vtksys::SystemTools::FileExists(this->FileName))
+  {
+    error = "'" + this->FileName + "' does not exist";
+    return false;
+  }
+  return true;
+}
+
+bool vtkAFMedicalVolumeReader::ReadNiftiInformation(vtkInformation* info, std::string& error)
+{
+  Internals& in = *this->Internal;
+  if (!af::ReadNiftiHeader(this->FileName, in.NiftiHeader, error) ||
+      !af::ComputeNiftiGeometry(in.NiftiHeader, in.NiftiGeometry, error))
+  {
+    return false;
+  }
+  const af::NiftiGeometry& g = in.NiftiGeometry;
+  in.Dimensions = g.Dimensions;
+  in.Origin = g.Origin;
+  in.Spacing = g.Spacing;
+  in.Direction = g.Direction;
+  in.Normal = g.Direction.col(0).cross(g.Direction.col(1)).normalized();
+  in.Step = g.Direction.col(2) * g.Spacing[2];
+  in.Source = g.Source;
+  if (g.TimePoints > 1)
+  {
+    std::vector<double> times(g.TimePoints);
+    for (int t = 0; t < g.TimePoints; ++t)
+    {
+      times[t] = t * g.TimeStep;
+    }
+    info->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), g.TimePoints);
+    const double range[2] = { times.front(), times.back() };
+    info->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+  }
+  return true;
+}
+
+bool vtkAFMedicalVolumeReader::ListSeries(bool isFolder, SeriesListing& listing,
+                                          std::string& error) const
+{
+  listing.Folder = isFolder ? this->FileName : vtksys::SystemTools::GetFilenamePath(this->FileName);
+  const std::string& folder = listing.Folder;
+  if (!af::ListDicomSeries(folder.empty() ? "." : folder, listing.Series, error, &listing.Skipped))
+  {
+    // A named file says best what is wrong with it.
+    af::DicomFileHeader header;
+    if (!isFolder)
+    {
+      af::ReadDicomFileHeader(this->FileName, header, error);
+    }
+    return false;
+  }
+  return true;
+}
+
+bool vtkAFMedicalVolumeReader::ChooseSeries(bool isFolder, const SeriesListing& listing,
+                                            const af::DicomSeriesInfo*& chosen, std::string& error)
+{
+  const std::vector<af::DicomSeriesInfo>& series = listing.Series;
+  const std::string& folder = listing.Folder;
+  for (const af::DicomSeriesInfo& s : series)
+  {
+    this->SeriesUIDs.push_back(s.Uid);
+    this->SeriesDescriptions.push_back(s.Description);
+    if (!this->SeriesUID.empty() && s.Uid == this->SeriesUID)
+    {
+      chosen = &s;
+    }
+  }
+  if (!this->SeriesUID.empty() && !chosen)
+  {
+    error = "no series '" + this->SeriesUID + "' in '" + folder + "'; it holds " +
+      std::to_string(series.size()) + " series (see the SeriesUID list)";
+    return false;
+  }
+  if (!chosen && !isFolder)
+  {
+    chosen = SeriesHolding(series, this->FileName);
+    if (!chosen)
+    {
+      af::DicomFileHeader header;
+      if (af::ReadDicomFileHeader(this->FileName, header, error))
+      {
+        error = "'" + this->FileName + "' is not part of any DICOM image series in its folder";
+      }
+      return false;
+    }
+  }
+  if (!chosen)
+  {
+    chosen = &series.front();
+    if (series.size() > 1)
+    {
+      vtkWarningMacro("'" << folder << "' holds " << series.size() << " series; reading '"
+                          << chosen->Description << "'. Set SeriesUID to choose another.");
+    }
+  }
+  return true;
+}
+
+bool vtkAFMedicalVolumeReader::ReadSeriesGeometry(const af::DicomSeriesInfo& chosen,
+                                                  const SeriesListing& listing, std::string& error)
+{
+  Internals& in = *this->Internal;
+  const std::vector<std::string>& skipped = listing.Skipped;
+  // A damaged file the listing left out may be a slice of this series: say so, rather than let
+  // the gap it leaves speak for it.
+  std::string leftOut;
+  if (!skipped.empty())
+  {
+    leftOut = std::to_string(skipped.size()) + " DICOM file(s) of '" + listing.Folder +
+      "' were left out as damaged: " + skipped.front() +
+      (skipped.size() > 1 ? " (and " + std::to_string(skipped.size() - 1) + " more)" : "");
+  }
+  if (!af::ReadDicomGeometry(chosen.Files, in.Dicom, error))
+  {
+    if (!leftOut.empty())
+    {
+      error += "; " + leftOut;
+    }
+    return false;
+  }
+  if (!leftOut.empty())
+  {
+    vtkWarningMacro("Medical Volume Reader: " << leftOut);
+  }
+  for (const std::string& w : in.Dicom.Geometry.Warnings)
+  {
+    vtkWarningMacro("Medical Volume Reader: " << w);
+  }
+  const af::StackGeometry& g = in.Dicom.Geometry;
+  in.Dimensions = g.Dimensions;
+  in.Origin = g.Origin;
+  in.Spacing = g.Spacing;
+  in.Direction = g.Direction;
+  in.Normal = g.Normal;
+  in.Step = g.Step;
+  in.Source = "DICOM";
+  return true;
 }
 
 int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector**,
@@ -348,15 +458,7 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
   // The extent asked for (all of it by default), read slice by slice: the slices it spans, then
   // its rows and columns of those.
   int extent[6] = { 0, in.Dimensions[0] - 1, 0, in.Dimensions[1] - 1, 0, in.Dimensions[2] - 1 };
-  if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
-  {
-    const int* asked = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
-    for (int a = 0; a < 3; ++a)
-    {
-      extent[2 * a] = std::max(extent[2 * a], asked[2 * a]);
-      extent[2 * a + 1] = std::min(extent[2 * a + 1], asked[2 * a + 1]);
-    }
-  }
+  ClampToUpdateExtent(info, extent);
   if (extent[1] < extent[0] || extent[3] < extent[2] || extent[5] < extent[4])
   {
     output->Initialize(); // nothing asked of this piece
@@ -364,63 +466,73 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
   }
   const int firstSlice = extent[4], slices = extent[5] - extent[4] + 1;
   std::vector<float> voxels;
-  std::string error;
-  if (in.Format == Internals::Kind::Nifti)
+  const bool read = in.Format == Internals::Kind::Nifti
+    ? this->ReadNiftiSlices(info, output, firstSlice, slices, voxels)
+    : this->ReadDicomSlices(firstSlice, slices, voxels);
+  if (!read)
   {
-    int timeIndex = 0;
-    if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()) &&
-        in.NiftiGeometry.TimePoints > 1)
-    {
-      const double t = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
-      timeIndex = std::clamp(static_cast<int>(std::lround(t / in.NiftiGeometry.TimeStep)), 0,
-                             in.NiftiGeometry.TimePoints - 1);
-      output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(),
-                                    timeIndex * in.NiftiGeometry.TimeStep);
-    }
-    if (!af::ReadNiftiVolume(this->FileName, in.NiftiHeader, timeIndex, voxels, error, firstSlice,
-                             slices))
-    {
-      vtkErrorMacro("Medical Volume Reader: " << error);
-      output->Initialize();
-      return 0;
-    }
-  }
-  else
-  {
-    const auto progress = [this](double fraction)
-    {
-      this->UpdateProgress(fraction);
-      return !this->GetAbortExecute();
-    };
-    if (!af::ReadDicomVoxels(in.Dicom, error, progress, firstSlice, slices))
-    {
-      if (!this->GetAbortExecute())
-      {
-        vtkErrorMacro("Medical Volume Reader: " << error);
-      }
-      output->Initialize();
-      return this->GetAbortExecute() ? 1 : 0;
-    }
-    voxels.swap(in.Dicom.Voxels);
+    output->Initialize();
+    // An aborted DICOM read is no failure.
+    return in.Format == Internals::Kind::Dicom && this->GetAbortExecute() ? 1 : 0;
   }
 
-  const int nx = extent[1] - extent[0] + 1, ny = extent[3] - extent[2] + 1;
-  if (nx != in.Dimensions[0] || ny != in.Dimensions[1])
+  CropToExtent(in.Dimensions, extent, slices, voxels);
+  this->FillVolume(output, extent, voxels);
+  this->AddFieldData(output);
+  return 1;
+}
+
+bool vtkAFMedicalVolumeReader::ReadNiftiSlices(vtkInformation* info, vtkImageData* output,
+                                               int firstSlice, int slices,
+                                               std::vector<float>& voxels)
+{
+  Internals& in = *this->Internal;
+  int timeIndex = 0;
+  if (info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()) &&
+      in.NiftiGeometry.TimePoints > 1)
   {
-    // Rows and columns of the slices read: in place, front to back.
-    std::size_t to = 0;
-    for (int k = 0; k < slices; ++k)
-    {
-      for (int j = extent[2]; j <= extent[3]; ++j)
-      {
-        const std::size_t from =
-          (static_cast<std::size_t>(k) * in.Dimensions[1] + j) * in.Dimensions[0] + extent[0];
-        std::copy(voxels.begin() + from, voxels.begin() + from + nx, voxels.begin() + to);
-        to += nx;
-      }
-    }
-    voxels.resize(to);
+    const double t = info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+    timeIndex = std::clamp(static_cast<int>(std::lround(t / in.NiftiGeometry.TimeStep)), 0,
+                           in.NiftiGeometry.TimePoints - 1);
+    output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(),
+                                  timeIndex * in.NiftiGeometry.TimeStep);
   }
+  std::string error;
+  if (!af::ReadNiftiVolume(this->FileName, in.NiftiHeader, timeIndex, voxels, error, firstSlice,
+                           slices))
+  {
+    vtkErrorMacro("Medical Volume Reader: " << error);
+    return false;
+  }
+  return true;
+}
+
+bool vtkAFMedicalVolumeReader::ReadDicomSlices(int firstSlice, int slices,
+                                               std::vector<float>& voxels)
+{
+  Internals& in = *this->Internal;
+  const auto progress = [this](double fraction)
+  {
+    this->UpdateProgress(fraction);
+    return !this->GetAbortExecute();
+  };
+  std::string error;
+  if (!af::ReadDicomVoxels(in.Dicom, error, progress, firstSlice, slices))
+  {
+    if (!this->GetAbortExecute())
+    {
+      vtkErrorMacro("Medical Volume Reader: " << error);
+    }
+    return false;
+  }
+  voxels.swap(in.Dicom.Voxels);
+  return true;
+}
+
+void vtkAFMedicalVolumeReader::FillVolume(vtkImageData* output, int extent[6],
+                                          const std::vector<float>& voxels) const
+{
+  const Internals& in = *this->Internal;
   output->SetExtent(extent);
   output->SetOrigin(in.Origin.data());
   output->SetSpacing(in.Spacing.data());
@@ -433,7 +545,11 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
   scalars->SetNumberOfTuples(count);
   std::copy(voxels.begin(), voxels.end(), scalars->GetPointer(0));
   output->GetPointData()->SetScalars(scalars);
+}
 
+void vtkAFMedicalVolumeReader::AddFieldData(vtkImageData* output) const
+{
+  const Internals& in = *this->Internal;
   vtkFieldData* fd = output->GetFieldData();
   afvtk::AddString(fd, "GeometrySource", in.Source);
   afvtk::AddValues(fd, "GantryTilt", &this->GantryTilt, 1);
@@ -447,7 +563,6 @@ int vtkAFMedicalVolumeReader::RequestData(vtkInformation*, vtkInformationVector*
     afvtk::AddValues(fd, "RescaleSlope", &in.Dicom.RescaleSlope, 1);
     afvtk::AddValues(fd, "RescaleIntercept", &in.Dicom.RescaleIntercept, 1);
   }
-  return 1;
 }
 
 void vtkAFMedicalVolumeReader::PrintSelf(ostream& os, vtkIndent indent)

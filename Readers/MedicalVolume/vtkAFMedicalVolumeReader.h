@@ -33,6 +33,11 @@
 #include <string>
 #include <vector>
 
+namespace af
+{
+struct DicomSeriesInfo;
+}
+
 class ANGIOFUSIONMEDICALVOLUME_EXPORT vtkAFMedicalVolumeReader : public vtkImageAlgorithm
 {
 public:
@@ -101,6 +106,30 @@ private:
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
+
+  /// The DICOM series of the folder RequestInformation reads.
+  struct SeriesListing;
+  /// False, with the message, when FileName names nothing to read.
+  bool CheckFileName(std::string& error) const;
+  /// Reads a NIfTI header and its geometry, and announces its time steps.
+  bool ReadNiftiInformation(vtkInformation* info, std::string& error);
+  /// Lists the DICOM series of FileName's folder (or of FileName, a folder).
+  bool ListSeries(bool isFolder, SeriesListing& listing, std::string& error) const;
+  /// Keeps the series found and chooses one: SeriesUID's, else FileName's, else the first.
+  bool ChooseSeries(bool isFolder, const SeriesListing& listing, const af::DicomSeriesInfo*& chosen,
+                    std::string& error);
+  /// Reads the geometry of the chosen series, saying which damaged files were left out.
+  bool ReadSeriesGeometry(const af::DicomSeriesInfo& chosen, const SeriesListing& listing,
+                          std::string& error);
+  /// Reads the slices asked for of the NIfTI time point the pipeline asks for.
+  bool ReadNiftiSlices(vtkInformation* info, vtkImageData* output, int firstSlice, int slices,
+                       std::vector<float>& voxels);
+  /// Decodes the slices asked for of the DICOM series, with progress and abort.
+  bool ReadDicomSlices(int firstSlice, int slices, std::vector<float>& voxels);
+  /// Sets the output's grid of `extent` and its "Intensity" array from the voxels.
+  void FillVolume(vtkImageData* output, int extent[6], const std::vector<float>& voxels) const;
+  /// Adds the geometry's source and steps, and a DICOM series' attributes, to the field data.
+  void AddFieldData(vtkImageData* output) const;
 };
 
 #endif
