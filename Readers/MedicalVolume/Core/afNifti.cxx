@@ -447,12 +447,27 @@ bool ComputeNiftiGeometry(const NiftiHeader& h, NiftiGeometry& g, std::string& e
   return true;
 }
 
-bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
-                     std::vector<float>& voxels, std::string& error, int firstSlice, int slices)
+namespace
 {
-  const std::int64_t frame = h.Dim[1] * h.Dim[2];
-  const std::int64_t timePoint = frame * h.Dim[3];
-  const int bytes = NiftiBytesPerVoxel(h.DataType);
+/// What ReadNiftiVolume is asked for, checked against the header, and its sizes.
+struct VolumeRequest
+{
+  int Volume = 0;             ///< the time point
+  int FirstSlice = 0;         ///< the first slice read
+  int Slices = 0;             ///< how many slices are read
+  std::int64_t Frame = 0;     ///< voxels per slice
+  std::int64_t TimePoint = 0; ///< voxels per time point
+  int Bytes = 0;              ///< bytes per voxel
+  std::int64_t Count = 0;     ///< voxels read
+};
+
+/// The time point and slices asked for, inside the volume; all slices for slices < 0.
+bool CheckRequest(const NiftiHeader& h, int volume, int firstSlice, int slices, VolumeRequest& r,
+                  std::string& error)
+{
+  r.Frame = h.Dim[1] * h.Dim[2];
+  r.TimePoint = r.Frame * h.Dim[3];
+  r.Bytes = NiftiBytesPerVoxel(h.DataType);
   if (volume < 0 || volume >= h.Dim[4])
   {
     error =
@@ -471,76 +486,155 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
       std::to_string(h.Dim[3] - 1);
     return false;
   }
-  const std::int64_t count = frame * slices;
-  const std::string dataPath = NiftiDataFile(path, h);
-  GzFile file(gzopen(dataPath.c_str(), "rb"));
-  if (!file)
+  r.Volume = volume;
+  r.FirstSlice = firstSlice;
+  r.Slices = slices;
+  r.Count = r.Frame * slices;
+  return true;
+}
+
+/// The image data file, open at the first voxel asked for.
+struct VoxelFile
+{
+  std::string Path;
+  GzFile File;
+  std::int64_t Start = 0; ///< byte of the time point's first voxel
+};
+
+/// Open the data file and seek to the first slice asked for; false when it ends before it.
+bool OpenVoxelData(const std::string& path, const NiftiHeader& h, const VolumeRequest& r,
+                   VoxelFile& f, std::string& error)
+{
+  f.Path = NiftiDataFile(path, h);
+  f.File.reset(gzopen(f.Path.c_str(), "rb"));
+  if (!f.File)
   {
-    error = "cannot open the image data file '" + dataPath + "'";
+    error = "cannot open the image data file '" + f.Path + "'";
     return false;
   }
-  const std::int64_t start = (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
-    static_cast<std::int64_t>(volume) * timePoint * bytes;
-  const std::int64_t offset = start + firstSlice * frame * bytes;
-  if (gzseek(file.get(), static_cast<z_off_t>(offset), SEEK_SET) != static_cast<z_off_t>(offset))
+  f.Start = (h.SingleFile ? h.VoxOffset : std::max<std::int64_t>(h.VoxOffset, 0)) +
+    static_cast<std::int64_t>(r.Volume) * r.TimePoint * r.Bytes;
+  const std::int64_t offset = f.Start + r.FirstSlice * r.Frame * r.Bytes;
+  if (gzseek(f.File.get(), static_cast<z_off_t>(offset), SEEK_SET) != static_cast<z_off_t>(offset))
   {
-    error = "'" + dataPath + "' is truncated: it ends before the voxel data at byte " +
+    error = "'" + f.Path + "' is truncated: it ends before the voxel data at byte " +
       std::to_string(offset);
     return false;
   }
+  return true;
+}
+
+/// An uncompressed data file holds the whole time point the header declares; the voxels are
+/// emptied and their room reserved.
+bool PrepareVoxels(const NiftiHeader& h, const VolumeRequest& r, const VoxelFile& f,
+                   std::vector<float>& voxels, std::string& error)
+{
   // An uncompressed file must hold what the header declares before anything is allocated; a
   // compressed one is read in chunks, so that memory grows only with the data that arrives.
   // (The whole time point, whichever slices are read: every slab of a file gets the same answer.)
-  const std::int64_t needed = timePoint * bytes;
+  const std::int64_t needed = r.TimePoint * r.Bytes;
   std::error_code sizeError;
-  const bool compressed = gzdirect(file.get()) == 0;
-  const std::uintmax_t fileSize = std::filesystem::file_size(dataPath, sizeError);
-  if (!compressed && !sizeError && static_cast<double>(fileSize) < double(start) + double(needed))
+  const bool compressed = gzdirect(f.File.get()) == 0;
+  const std::uintmax_t fileSize = std::filesystem::file_size(f.Path, sizeError);
+  if (!compressed && !sizeError && static_cast<double>(fileSize) < double(f.Start) + double(needed))
   {
-    error = "'" + dataPath + "' is truncated: its header (dim[1..4] " + std::to_string(h.Dim[1]) +
+    error = "'" + f.Path + "' is truncated: its header (dim[1..4] " + std::to_string(h.Dim[1]) +
       " x " + std::to_string(h.Dim[2]) + " x " + std::to_string(h.Dim[3]) + " x " +
       std::to_string(h.Dim[4]) + ", datatype " + std::to_string(h.DataType) + ", vox_offset " +
       std::to_string(h.VoxOffset) + ") declares " + std::to_string(needed) +
-      " bytes for time point " + std::to_string(volume) + " at byte " + std::to_string(start) +
+      " bytes for time point " + std::to_string(r.Volume) + " at byte " + std::to_string(f.Start) +
       ", the file holds " + std::to_string(fileSize) + " bytes";
     return false;
   }
   voxels.clear();
   try
   {
-    voxels.reserve(static_cast<std::size_t>(count)); // address space only, touched as filled
+    voxels.reserve(static_cast<std::size_t>(r.Count)); // address space only, touched as filled
   }
   catch (const std::bad_alloc&)
   {
-    error = "'" + dataPath + "' declares " + std::to_string(count) +
+    error = "'" + f.Path + "' declares " + std::to_string(r.Count) +
       " voxels, more than this machine's memory can hold";
     return false;
   }
-  const bool swap = h.SwapBytes;
-  const auto convert = [&](auto tag, const unsigned char* raw, std::int64_t n)
+  return true;
+}
+
+/// Append `n` stored values of type T, as float.
+template <class T>
+void Convert(const unsigned char* raw, std::int64_t n, bool swap, std::vector<float>& voxels)
+{
+  for (std::int64_t q = 0; q < n; ++q)
   {
-    using T = decltype(tag);
-    for (std::int64_t q = 0; q < n; ++q)
-    {
-      voxels.push_back(
-        static_cast<float>(Get<T>(raw, static_cast<std::size_t>(q * sizeof(T)), swap)));
-    }
-  };
+    voxels.push_back(
+      static_cast<float>(Get<T>(raw, static_cast<std::size_t>(q * sizeof(T)), swap)));
+  }
+}
+
+/// Append `n` stored values of the header's data type, as float; false for an unsupported type.
+bool ConvertChunk(const NiftiHeader& h, const unsigned char* raw, std::int64_t n,
+                  std::vector<float>& voxels)
+{
+  const bool swap = h.SwapBytes;
+  switch (h.DataType)
+  {
+    case 2:
+      Convert<std::uint8_t>(raw, n, swap, voxels);
+      return true;
+    case 256:
+      Convert<std::int8_t>(raw, n, swap, voxels);
+      return true;
+    case 4:
+      Convert<std::int16_t>(raw, n, swap, voxels);
+      return true;
+    case 512:
+      Convert<std::uint16_t>(raw, n, swap, voxels);
+      return true;
+    case 8:
+      Convert<std::int32_t>(raw, n, swap, voxels);
+      return true;
+    case 768:
+      Convert<std::uint32_t>(raw, n, swap, voxels);
+      return true;
+    case 16:
+      Convert<float>(raw, n, swap, voxels);
+      return true;
+    case 64:
+      Convert<double>(raw, n, swap, voxels);
+      return true;
+    case 1024:
+      Convert<std::int64_t>(raw, n, swap, voxels);
+      return true;
+    case 1280:
+      Convert<std::uint64_t>(raw, n, swap, voxels);
+      return true;
+    default:
+      return false;
+  }
+}
+
+/// The voxels asked for, read chunk by chunk and converted; false, with the voxels freed, when
+/// the data ends early or its compressed stream is corrupt.
+bool ReadVoxels(const NiftiHeader& h, const VolumeRequest& r, VoxelFile& f,
+                std::vector<float>& voxels, std::string& error)
+{
+  const int bytes = r.Bytes;
+  const std::int64_t count = r.Count, needed = r.TimePoint * bytes;
   constexpr std::int64_t ChunkVoxels = 1 << 22;
   std::vector<unsigned char> raw(static_cast<std::size_t>(std::min(count, ChunkVoxels) * bytes));
   for (std::int64_t done = 0; done < count;)
   {
     const std::int64_t n = std::min(ChunkVoxels, count - done);
-    const std::int64_t got = ReadFully(file.get(), raw.data(), n * bytes);
+    const std::int64_t got = ReadFully(f.File.get(), raw.data(), n * bytes);
     if (got < n * bytes)
     {
-      const std::string compression = CompressionError(file.get());
+      const std::string compression = CompressionError(f.File.get());
       const std::string held =
-        std::to_string((firstSlice * frame + done) * bytes + std::max<std::int64_t>(got, 0));
+        std::to_string((r.FirstSlice * r.Frame + done) * bytes + std::max<std::int64_t>(got, 0));
       error = compression.empty()
-        ? "'" + dataPath + "' is truncated: time point " + std::to_string(volume) + " needs " +
+        ? "'" + f.Path + "' is truncated: time point " + std::to_string(r.Volume) + " needs " +
           std::to_string(needed) + " bytes of voxel data, the file holds " + held
-        : "'" + dataPath + "' is compressed (gzip) but its compressed data is corrupt (" +
+        : "'" + f.Path + "' is compressed (gzip) but its compressed data is corrupt (" +
           compression + ", after " + held +
           " bytes of voxel data); the file is damaged, copy "
           "or export it again";
@@ -548,44 +642,21 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
       voxels.shrink_to_fit();
       return false;
     }
-    switch (h.DataType)
+    if (!ConvertChunk(h, raw.data(), n, voxels))
     {
-      case 2:
-        convert(std::uint8_t{}, raw.data(), n);
-        break;
-      case 256:
-        convert(std::int8_t{}, raw.data(), n);
-        break;
-      case 4:
-        convert(std::int16_t{}, raw.data(), n);
-        break;
-      case 512:
-        convert(std::uint16_t{}, raw.data(), n);
-        break;
-      case 8:
-        convert(std::int32_t{}, raw.data(), n);
-        break;
-      case 768:
-        convert(std::uint32_t{}, raw.data(), n);
-        break;
-      case 16:
-        convert(float{}, raw.data(), n);
-        break;
-      case 64:
-        convert(double{}, raw.data(), n);
-        break;
-      case 1024:
-        convert(std::int64_t{}, raw.data(), n);
-        break;
-      case 1280:
-        convert(std::uint64_t{}, raw.data(), n);
-        break;
-      default:
-        error = "data type " + std::to_string(h.DataType) + " is not supported";
-        return false;
+      error = "data type " + std::to_string(h.DataType) + " is not supported";
+      return false;
     }
     done += n;
   }
+  return true;
+}
+
+/// scl_slope and scl_inter applied, when the slope is finite and non-zero; false, with the
+/// voxels emptied, for an intercept that is not finite.
+bool ScaleVoxels(const NiftiHeader& h, const std::string& dataPath, std::vector<float>& voxels,
+                 std::string& error)
+{
   if (std::isfinite(h.SclSlope) && h.SclSlope != 0.0 && !std::isfinite(h.SclInter))
   {
     // NIfTI scales by a finite, non-zero slope; an intercept that is not a number cannot be left
@@ -606,5 +677,24 @@ bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
     }
   }
   return true;
+}
+} // namespace
+
+bool ReadNiftiVolume(const std::string& path, const NiftiHeader& h, int volume,
+                     std::vector<float>& voxels, std::string& error, int firstSlice, int slices)
+{
+  VolumeRequest request;
+  if (!CheckRequest(h, volume, firstSlice, slices, request, error))
+  {
+    return false;
+  }
+  VoxelFile file;
+  if (!OpenVoxelData(path, h, request, file, error) ||
+      !PrepareVoxels(h, request, file, voxels, error) ||
+      !ReadVoxels(h, request, file, voxels, error))
+  {
+    return false;
+  }
+  return ScaleVoxels(h, file.Path, voxels, error);
 }
 } // namespace af
