@@ -103,18 +103,22 @@ struct Parser
   static constexpr int MaximumDepth = 2 * MaximumSequenceDepth; ///< a sequence and its item each
   static constexpr int MaximumElements = 200000;
 
+  /// Where a step of the walk leaves it: at Pos, the next element, or (Done) at the end of the
+  /// level, Pos being then what ParseElements returns (npos on malformed data).
+  struct Step
+  {
+    std::size_t Pos = std::string::npos;
+    bool Done = true;
+  };
+
   // Parse elements from pos until end (or a sequence/item delimiter when end is npos); returns the
   // position after them, or npos on malformed data. Only depth 0 records attributes.
   std::size_t ParseElements(std::size_t pos, std::size_t end, int depth, bool& stop)
   {
     while (pos < end && !stop)
     {
-      if (depth > MaximumDepth || ++Elements > MaximumElements)
+      if (!CountElement(depth))
       {
-        Refusal = depth > MaximumDepth
-          ? "nests sequences more than " + std::to_string(MaximumSequenceDepth) + " deep"
-          : "holds more than " + std::to_string(MaximumElements) +
-            " elements before its pixel data";
         return std::string::npos;
       }
       if (!R.Has(pos, 8))
@@ -122,94 +126,138 @@ struct Parser
         // Fewer than an element header's 8 bytes left: the data set is cut inside an element.
         return std::string::npos;
       }
-      const std::uint16_t group = R.U16(pos, Big), element = R.U16(pos + 2, Big);
-      const std::uint32_t tag = std::uint32_t(group) << 16 | element;
-      if (group == 0xFFFE)
+      const std::uint16_t group = R.U16(pos, Big);
+      const Step next =
+        group == 0xFFFE ? ParseItem(pos, depth, stop) : ParseElement(pos, depth, stop);
+      if (next.Done)
       {
-        const std::uint32_t length = R.U32(pos + 4, Big);
-        pos += 8;
-        if (element == 0xE00D || element == 0xE0DD)
-        {
-          return pos; // item or sequence delimiter
-        }
-        if (element == 0xE000)
-        {
-          if (length == 0xFFFFFFFFu)
-          {
-            pos = ParseElements(pos, std::string::npos, depth + 1, stop);
-          }
-          else if (R.Has(pos, length))
-          {
-            pos = ParseElements(pos, pos + length, depth + 1, stop);
-          }
-          else
-          {
-            return std::string::npos;
-          }
-          if (pos == std::string::npos)
-          {
-            return pos;
-          }
-          continue;
-        }
-        return std::string::npos;
+        return next.Pos;
       }
-      std::size_t header = 8;
-      std::uint32_t length = 0;
-      char vr[3] = { 0, 0, 0 };
-      if (Explicit)
+      pos = next.Pos;
+    }
+    return pos;
+  }
+
+  /// Counts an element at `depth`; false, with the refusal, beyond the limits of a real data set.
+  bool CountElement(int depth)
+  {
+    if (depth > MaximumDepth || ++Elements > MaximumElements)
+    {
+      Refusal = depth > MaximumDepth
+        ? "nests sequences more than " + std::to_string(MaximumSequenceDepth) + " deep"
+        : "holds more than " + std::to_string(MaximumElements) + " elements before its pixel data";
+      return false;
+    }
+    return true;
+  }
+
+  /// An element of group FFFE at pos: an item, whose elements are parsed, or a delimiter, which
+  /// ends the level.
+  Step ParseItem(std::size_t pos, int depth, bool& stop)
+  {
+    const std::uint16_t element = R.U16(pos + 2, Big);
+    const std::uint32_t length = R.U32(pos + 4, Big);
+    pos += 8;
+    if (element == 0xE00D || element == 0xE0DD)
+    {
+      return { pos, true }; // item or sequence delimiter
+    }
+    if (element == 0xE000)
+    {
+      if (length == 0xFFFFFFFFu)
       {
-        vr[0] = static_cast<char>(R.U16(pos + 4, false) & 0xFF);
-        vr[1] = static_cast<char>(R.U16(pos + 4, false) >> 8);
-        if (LongLengthVR(vr))
-        {
-          if (!R.Has(pos, 12))
-          {
-            return std::string::npos;
-          }
-          length = R.U32(pos + 8, Big);
-          header = 12;
-        }
-        else
-        {
-          length = R.U16(pos + 6, Big);
-        }
+        pos = ParseElements(pos, std::string::npos, depth + 1, stop);
+      }
+      else if (R.Has(pos, length))
+      {
+        pos = ParseElements(pos, pos + length, depth + 1, stop);
       }
       else
       {
-        length = R.U32(pos + 4, Big);
+        return { std::string::npos, true };
       }
-      pos += header;
-      if (depth == 0 && tag == 0x7FE00010u)
+      if (pos == std::string::npos)
       {
-        Entry.HasPixelData = true;
-        Entry.PixelDataEncapsulated = length == 0xFFFFFFFFu;
-        Entry.PixelDataOffset = pos;
-        Entry.PixelDataLength = Entry.PixelDataEncapsulated ? 0 : length;
-        stop = true;
-        return pos;
+        return { pos, true };
       }
-      if (length == 0xFFFFFFFFu)
-      {
-        // A sequence (or encapsulated data) of undefined length: its items end with a delimiter.
-        pos = ParseElements(pos, std::string::npos, depth + 1, stop);
-        if (pos == std::string::npos)
-        {
-          return pos;
-        }
-        continue;
-      }
-      if (!R.Has(pos, length))
-      {
-        return std::string::npos;
-      }
-      if (depth == 0)
-      {
-        Record(tag, pos, length);
-      }
-      pos += length;
+      return { pos, false };
     }
-    return pos;
+    return { std::string::npos, true };
+  }
+
+  /// The value length of the element at pos, and the length of its header (12 for an explicit
+  /// VR with a 4-byte length, else 8); false when the header is cut by the end of the data.
+  bool ReadValueLength(std::size_t pos, std::size_t& header, std::uint32_t& length) const
+  {
+    header = 8;
+    length = 0;
+    char vr[3] = { 0, 0, 0 };
+    if (Explicit)
+    {
+      vr[0] = static_cast<char>(R.U16(pos + 4, false) & 0xFF);
+      vr[1] = static_cast<char>(R.U16(pos + 4, false) >> 8);
+      if (LongLengthVR(vr))
+      {
+        if (!R.Has(pos, 12))
+        {
+          return false;
+        }
+        length = R.U32(pos + 8, Big);
+        header = 12;
+      }
+      else
+      {
+        length = R.U16(pos + 6, Big);
+      }
+    }
+    else
+    {
+      length = R.U32(pos + 4, Big);
+    }
+    return true;
+  }
+
+  /// A data element at pos: the pixel data (at depth 0, which stops the walk), a sequence of
+  /// undefined length, whose items are parsed, or a value, recorded at depth 0 and passed over.
+  Step ParseElement(std::size_t pos, int depth, bool& stop)
+  {
+    const std::uint16_t group = R.U16(pos, Big), element = R.U16(pos + 2, Big);
+    const std::uint32_t tag = std::uint32_t(group) << 16 | element;
+    std::size_t header = 8;
+    std::uint32_t length = 0;
+    if (!ReadValueLength(pos, header, length))
+    {
+      return { std::string::npos, true };
+    }
+    pos += header;
+    if (depth == 0 && tag == 0x7FE00010u)
+    {
+      Entry.HasPixelData = true;
+      Entry.PixelDataEncapsulated = length == 0xFFFFFFFFu;
+      Entry.PixelDataOffset = pos;
+      Entry.PixelDataLength = Entry.PixelDataEncapsulated ? 0 : length;
+      stop = true;
+      return { pos, true };
+    }
+    if (length == 0xFFFFFFFFu)
+    {
+      // A sequence (or encapsulated data) of undefined length: its items end with a delimiter.
+      pos = ParseElements(pos, std::string::npos, depth + 1, stop);
+      if (pos == std::string::npos)
+      {
+        return { pos, true };
+      }
+      return { pos, false };
+    }
+    if (!R.Has(pos, length))
+    {
+      return { std::string::npos, true };
+    }
+    if (depth == 0)
+    {
+      Record(tag, pos, length);
+    }
+    return { pos + length, false };
   }
 
   void Record(std::uint32_t tag, std::size_t pos, std::uint32_t length)
