@@ -81,16 +81,17 @@ bool CheckInPlaneOffsets(const std::vector<SliceHeader>& slices, const Vec3& nor
   }
   return true;
 }
-} // namespace
 
-bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std::string& error)
+/// The grid's directions, from the first slice: its row and column directions and their normal.
+struct SliceAxes
 {
-  if (slices.empty())
-  {
-    error = "the series holds no image slices";
-    return false;
-  }
-  const SliceHeader& first = slices.front();
+  Vec3 Row, Column, Normal;
+};
+
+/// The first slice, which the others are compared with: a valid position and orientation, a
+/// pixel spacing, perpendicular directions and at least one pixel; false with the message else.
+bool CheckFirstSlice(const SliceHeader& first, SliceAxes& axes, std::string& error)
+{
   if (!first.Position.allFinite() || !first.RowDirection.allFinite() ||
       !first.ColumnDirection.allFinite() || first.RowDirection.norm() < 0.5 ||
       first.ColumnDirection.norm() < 0.5)
@@ -120,7 +121,17 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
       std::to_string(first.Rows) + " pixels; an image slice has at least one of each";
     return false;
   }
-  const Vec3 normal = Unit(row.cross(column));
+  axes.Row = row;
+  axes.Column = column;
+  axes.Normal = Unit(row.cross(column));
+  return true;
+}
+
+/// Every slice like the first: a position near the origin, the same orientation, size and pixel
+/// spacing; false with the message naming the first slice that differs.
+bool CheckSlicesAgree(const std::vector<SliceHeader>& slices, const SliceHeader& first,
+                      const SliceAxes& axes, std::string& error)
+{
   for (const SliceHeader& s : slices)
   {
     // Beyond 10 km no scanner places a slice, and below it differences of positions cannot
@@ -134,8 +145,8 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
       error = msg.str();
       return false;
     }
-    if (!s.Position.allFinite() || (Unit(s.RowDirection) - row).norm() > 1e-4 ||
-        (Unit(s.ColumnDirection) - column).norm() > 1e-4)
+    if (!s.Position.allFinite() || (Unit(s.RowDirection) - axes.Row).norm() > 1e-4 ||
+        (Unit(s.ColumnDirection) - axes.Column).norm() > 1e-4)
     {
       error = Describe(s) + " is oriented differently from " + Describe(first) +
         ": the folder mixes series; choose one series";
@@ -155,10 +166,111 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
       return false;
     }
   }
+  return true;
+}
 
+/// The step of a single slice: its SliceThickness along the normal, else 1 mm.
+void SingleSliceStep(const SliceHeader& first, const Vec3& normal, StackGeometry& g)
+{
+  // One slice has no step; its SliceThickness stands in, 1 mm when it is absent or unusable.
+  const bool usable = std::isfinite(first.SliceThickness) && first.SliceThickness >= 1e-6 &&
+    first.SliceThickness <= 1e6;
+  if (!usable && first.SliceThickness != 0.0)
+  {
+    std::ostringstream msg;
+    msg << Describe(first) << " has a SliceThickness of " << first.SliceThickness
+        << " mm, which cannot be a thickness; the single slice is given 1 mm";
+    g.Warnings.push_back(msg.str());
+  }
+  g.Step = normal * (usable ? first.SliceThickness : 1.0);
+}
+
+/// The steps along the normal between sorted slices, each checked against their median: none at
+/// the same position, none a gap of missing slices; a warning for each more than 1% off.
+bool CheckSteps(const std::vector<SliceHeader>& slices, const Vec3& normal, StackGeometry& g,
+                std::string& error)
+{
+  const int n = static_cast<int>(slices.size());
+  std::vector<double> steps;
+  for (int k = 0; k + 1 < n; ++k)
+  {
+    steps.push_back(normal.dot(slices[k + 1].Position - slices[k].Position));
+  }
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  for (int k = 0; k + 1 < n; ++k)
+  {
+    if (steps[k] < 1e-3 * std::max(median, 1e-3))
+    {
+      error = Describe(slices[k]) + " and " + Describe(slices[k + 1]) +
+        " lie at the same position: the folder holds duplicate slices or several series";
+      return false;
+    }
+    if (steps[k] > 1.5 * median)
+    {
+      std::ostringstream msg;
+      msg << "slices are missing between " << Describe(slices[k]) << " and "
+          << Describe(slices[k + 1]) << ": a gap of " << steps[k] << " mm where the step is "
+          << median << " mm";
+      error = msg.str();
+      return false;
+    }
+    if (std::abs(steps[k] - median) > 0.01 * median)
+    {
+      std::ostringstream msg;
+      msg << "the step between " << Describe(slices[k]) << " and " << Describe(slices[k + 1])
+          << " is " << steps[k] << " mm, not " << median << " mm; the grid uses the mean step";
+      g.Warnings.push_back(msg.str());
+    }
+  }
+  return true;
+}
+
+/// The mean step of sorted slices, once their steps and in-plane offsets are checked.
+bool StackStep(const std::vector<SliceHeader>& slices, const Vec3& normal, StackGeometry& g,
+               std::string& error)
+{
+  const int n = static_cast<int>(slices.size());
+  if (!CheckSteps(slices, normal, g, error) || !CheckInPlaneOffsets(slices, normal, error))
+  {
+    return false;
+  }
+  g.Step = (slices.back().Position - slices.front().Position) / (n - 1);
+  return true;
+}
+
+/// Spacing, direction and tilt of the grid from its step; `first` gives the pixel spacing.
+void FinishGrid(const SliceHeader& first, const SliceAxes& axes, StackGeometry& g)
+{
+  const double stepLength = g.Step.norm();
+  g.Spacing = Vec3(first.ColumnSpacing, first.RowSpacing, stepLength);
+  g.Direction.col(0) = axes.Row;
+  g.Direction.col(1) = axes.Column;
+  g.Direction.col(2) = g.Step / stepLength;
+  g.TiltDegrees = Degrees(std::atan2(g.Step.cross(axes.Normal).norm(), g.Step.dot(axes.Normal)));
+}
+} // namespace
+
+bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std::string& error)
+{
+  if (slices.empty())
+  {
+    error = "the series holds no image slices";
+    return false;
+  }
+  const SliceHeader& first = slices.front();
+  SliceAxes axes;
+  if (!CheckFirstSlice(first, axes, error) || !CheckSlicesAgree(slices, first, axes, error))
+  {
+    return false;
+  }
+
+  const Vec3& normal = axes.Normal;
   std::stable_sort(slices.begin(), slices.end(),
                    [&](const SliceHeader& a, const SliceHeader& b)
                    { return normal.dot(a.Position) < normal.dot(b.Position); });
+  // `first` refers to slices.front(): from here on, the slice lowest along the normal.
   const int n = static_cast<int>(slices.size());
   g = StackGeometry();
   g.Normal = normal;
@@ -171,65 +283,13 @@ bool ComputeStackGeometry(std::vector<SliceHeader> slices, StackGeometry& g, std
 
   if (n == 1)
   {
-    // One slice has no step; its SliceThickness stands in, 1 mm when it is absent or unusable.
-    const bool usable = std::isfinite(first.SliceThickness) && first.SliceThickness >= 1e-6 &&
-      first.SliceThickness <= 1e6;
-    if (!usable && first.SliceThickness != 0.0)
-    {
-      std::ostringstream msg;
-      msg << Describe(first) << " has a SliceThickness of " << first.SliceThickness
-          << " mm, which cannot be a thickness; the single slice is given 1 mm";
-      g.Warnings.push_back(msg.str());
-    }
-    g.Step = normal * (usable ? first.SliceThickness : 1.0);
+    SingleSliceStep(first, normal, g);
   }
-  else
+  else if (!StackStep(slices, normal, g, error))
   {
-    std::vector<double> steps;
-    for (int k = 0; k + 1 < n; ++k)
-    {
-      steps.push_back(normal.dot(slices[k + 1].Position - slices[k].Position));
-    }
-    std::vector<double> sorted = steps;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    for (int k = 0; k + 1 < n; ++k)
-    {
-      if (steps[k] < 1e-3 * std::max(median, 1e-3))
-      {
-        error = Describe(slices[k]) + " and " + Describe(slices[k + 1]) +
-          " lie at the same position: the folder holds duplicate slices or several series";
-        return false;
-      }
-      if (steps[k] > 1.5 * median)
-      {
-        std::ostringstream msg;
-        msg << "slices are missing between " << Describe(slices[k]) << " and "
-            << Describe(slices[k + 1]) << ": a gap of " << steps[k] << " mm where the step is "
-            << median << " mm";
-        error = msg.str();
-        return false;
-      }
-      if (std::abs(steps[k] - median) > 0.01 * median)
-      {
-        std::ostringstream msg;
-        msg << "the step between " << Describe(slices[k]) << " and " << Describe(slices[k + 1])
-            << " is " << steps[k] << " mm, not " << median << " mm; the grid uses the mean step";
-        g.Warnings.push_back(msg.str());
-      }
-    }
-    if (!CheckInPlaneOffsets(slices, normal, error))
-    {
-      return false;
-    }
-    g.Step = (slices.back().Position - slices.front().Position) / (n - 1);
+    return false;
   }
-  const double stepLength = g.Step.norm();
-  g.Spacing = Vec3(first.ColumnSpacing, first.RowSpacing, stepLength);
-  g.Direction.col(0) = row;
-  g.Direction.col(1) = column;
-  g.Direction.col(2) = g.Step / stepLength;
-  g.TiltDegrees = Degrees(std::atan2(g.Step.cross(normal).norm(), g.Step.dot(normal)));
+  FinishGrid(first, axes, g);
   return true;
 }
 } // namespace af
