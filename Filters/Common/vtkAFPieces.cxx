@@ -124,10 +124,10 @@ bool EmptyPieceInput(vtkAlgorithm* algorithm, const char* label, vtkDataObject* 
   {
     return false;
   }
-  if (!AskedNothing(outputs->GetInformationObject(0)))
+  int pieces = 1;
+  RequestedPiece(request, outputs, &pieces);
+  if (pieces == 1 || !AskedNothing(outputs->GetInformationObject(0)))
   {
-    int pieces = 1;
-    RequestedPiece(request, outputs, &pieces);
     vtkWarningWithObjectMacro(
       algorithm, << Sentence(label,
                              pieces > 1

@@ -125,7 +125,7 @@ ANGIOFUSIONCOMMON_EXPORT bool AskedNothing(vtkInformation* output);
 
 /// Whether the image input of a filter that computes the piece `request` asks for is empty: its
 /// output then stays empty (STYLE 10), said by a warning of `algorithm` under `label` unless
-/// nothing is asked of the piece (AskedNothing). An empty volume is most often a reader's failure,
+/// nothing is asked of this one of several pieces (AskedNothing). An empty volume is most often a reader's failure,
 /// and on one of several pieces a producer that holds all of its data on the first.
 ANGIOFUSIONCOMMON_EXPORT bool EmptyPieceInput(vtkAlgorithm* algorithm, const char* label,
                                               vtkDataObject* input, vtkInformation* request,
