@@ -106,6 +106,22 @@ checks.expect("malformed or truncated data set" in messages and os.path.basename
               "the damaged slice is named beside the gap: %r" % messages[:600])
 Delete(reader)
 
+# 4b. Slices cut inside their meta header, and just after it: refused by AngioFusion's own scan
+#     (GDCM fails an assertion on both and ends the process), and named beside the gap.
+for cut, expected in ((100 + 200, "truncated meta header"), (None, "malformed or truncated data set")):
+    files = series("cut_%s" % (cut or "after_meta"))
+    with open(files[2], "rb") as f:
+        data = f.read()
+    meta_end = data.index(b"\x08\x00")  # the first element after the meta group (0008,xxxx)
+    with open(files[2], "wb") as f:
+        f.write(data[:cut if cut else meta_end + 40])
+    for path in (os.path.dirname(files[2]), files[2]):
+        reader, image, messages = volume_reader(path)
+        checks.expect(expected in messages and os.path.basename(files[2]) in messages,
+                      "a slice cut at %s bytes is refused, named: %r" % (cut or "meta + 40", messages[:500]))
+        checks.expect(image.GetNumberOfPoints() == 0, "no volume from a series with a cut slice")
+        Delete(reader)
+
 # 5. A file of zeros is not DICOM (not a plan or a report).
 zeros = os.path.join(work, "zeros", "zeros.dcm")
 os.makedirs(os.path.dirname(zeros))

@@ -394,6 +394,8 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
     }
     if (!r.Has(pos + header, length))
     {
+      // GDCM fails an assertion on such a file and ends the process.
+      entry.Refused = true;
       error = "'" + path + "' has a truncated meta header";
       return false;
     }
@@ -412,7 +414,9 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
   bool stop = false;
   if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
   {
-    entry.Refused = !parser.Refusal.empty();
+    // A data set that ends or breaks before any pixel data holds no image, and GDCM fails an
+    // assertion on some such files (cut short after the meta header) and ends the process.
+    entry.Refused = !parser.Refusal.empty() || !entry.HasPixelData;
     error = "'" + path + "' " +
       (parser.Refusal.empty() ? "has a malformed or truncated data set"
                               : parser.Refusal + ", which no image needs; it is not read");

@@ -45,8 +45,10 @@ struct DicomScanEntry
   bool HasPosition = false;
   std::array<double, 3> Position{ 0, 0, 0 };
   std::array<double, 6> Orientation{ 0, 0, 0, 0, 0, 0 };
-  /// Refused as hostile though well-formed so far (sequences nested more than 16 deep, more than
-  /// 200,000 elements before the pixel data): no toolkit should be handed the file.
+  /// Refused: no toolkit should be handed the file. Hostile though well-formed so far (sequences
+  /// nested more than 16 deep, more than 200,000 elements before the pixel data), a PixelData
+  /// longer than the file or than its image, or cut short (in its meta header, or anywhere before
+  /// its pixel data: GDCM aborts the process on some such files).
   bool Refused = false;
 };
 
