@@ -134,6 +134,13 @@ bool CheckSlicesAgree(const std::vector<SliceHeader>& slices, const SliceHeader&
 {
   for (const SliceHeader& s : slices)
   {
+    if (!s.Position.allFinite())
+    {
+      error = Describe(s) +
+        " has an ImagePositionPatient that is not a number (NaN or infinite); the header is "
+        "corrupt (remove the slice)";
+      return false;
+    }
     // Beyond 10 km no scanner places a slice, and below it differences of positions cannot
     // overflow.
     if (!(s.Position.cwiseAbs().maxCoeff() <= MaximumCoordinate))
@@ -145,7 +152,7 @@ bool CheckSlicesAgree(const std::vector<SliceHeader>& slices, const SliceHeader&
       error = msg.str();
       return false;
     }
-    if (!s.Position.allFinite() || (Unit(s.RowDirection) - axes.Row).norm() > 1e-4 ||
+    if ((Unit(s.RowDirection) - axes.Row).norm() > 1e-4 ||
         (Unit(s.ColumnDirection) - axes.Column).norm() > 1e-4)
     {
       error = Describe(s) + " is oriented differently from " + Describe(first) +

@@ -160,6 +160,26 @@ TEST(SliceGeometry, ASliceOutOfLineWithTheSeriesIsRefusedNotStackedInLine)
   EXPECT_TRUE(ComputeStackGeometry(jitter, g, error)) << error;
 }
 
+TEST(SliceGeometry, ASliceAtANonFinitePositionIsNamedAsCorrupt)
+{
+  // NaN or infinity in any coordinate of a later slice: said as such, not as another orientation.
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    for (double bad :
+         { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+    {
+      std::vector<SliceHeader> slices = Stack(6, 0.0, 2.0);
+      slices[3].Position[axis] = bad;
+      StackGeometry g;
+      std::string error;
+      EXPECT_FALSE(ComputeStackGeometry(slices, g, error));
+      EXPECT_NE(error.find("'slice3.dcm'"), std::string::npos) << error;
+      EXPECT_NE(error.find("has an ImagePositionPatient that is not a number"), std::string::npos)
+        << error;
+    }
+  }
+}
+
 TEST(SliceGeometry, ParallelDirectionsEmptySlicesAndUnusableThicknessesAreCaught)
 {
   StackGeometry g;
