@@ -160,7 +160,10 @@ struct Parser
     pos += 8;
     if (element == 0xE00D || element == 0xE0DD)
     {
-      return { pos, true }; // item or sequence delimiter
+      // An item or sequence delimiter ends its level. At the top level no sequence is open: a
+      // stray one (some writers leave one) is passed over, as DICOM toolkits do, so that it does
+      // not end the data set early and hide the attributes after it.
+      return { pos, depth > 0 };
     }
     if (element == 0xE000)
     {
@@ -410,7 +413,7 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
     error = "'" + path + "' is deflated, which the folder scan does not read";
     return false;
   }
-  Parser parser{ r, syntax != "1.2.840.10008.1.2", syntax == "1.2.840.10008.1.2.2", entry };
+  Parser parser{ r, syntax != "1.2.840.10008.1.2", syntax == "1.2.840.10008.1.2.2", entry, 0, "" };
   bool stop = false;
   if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
   {

@@ -284,6 +284,34 @@ TEST(DicomScan, TruncatedOrForeignFilesAreRefusedWithoutHarm)
   EXPECT_FALSE(ScanDicomFile(::testing::TempDir() + "no_such.dcm", e, error));
 }
 
+TEST(DicomScan, AStrayDelimiterOutsideAnySequenceIsPassedOverNotTheEndOfTheDataSet)
+{
+  // A sequence or item delimiter at the top level, before the series' UID and the pixel data:
+  // read as the data set's end, it accepted a file whose attributes it never saw.
+  for (std::uint16_t delimiter : { std::uint16_t(0xE0DD), std::uint16_t(0xE00D) })
+  {
+    DicomBytes d;
+    d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+    d.Short(0x0008, 0x0060, "CS", "CT");
+    d.U16(0xFFFE);
+    d.U16(delimiter);
+    d.U32(0);
+    d.Short(0x0020, 0x000E, "UI", "1.2.3.4.5");
+    d.SmallPixelData();
+    DicomScanEntry e;
+    std::string error;
+    EXPECT_TRUE(ScanDicomFile(d.Write("scan_stray_delimiter.dcm"), e, error)) << error;
+    EXPECT_EQ(e.SeriesInstanceUid, "1.2.3.4.5") << delimiter;
+    EXPECT_TRUE(e.HasPixelData) << delimiter;
+    EXPECT_EQ(e.Rows, 2);
+  }
+  // Inside a sequence the same delimiters end their level, as they must.
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_TRUE(ScanDicomFile(Image().Write("scan_nested_delimiters.dcm"), e, error)) << error;
+  EXPECT_EQ(e.SeriesInstanceUid, "1.2.3.4.5");
+}
+
 TEST(DicomScan, TrimmingDropsPaddingAndLeadingSpacesButKeepsInnerOnes)
 {
   EXPECT_EQ(TrimDicomText("CT "), "CT");
