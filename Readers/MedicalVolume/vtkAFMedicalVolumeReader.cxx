@@ -389,8 +389,9 @@ bool vtkAFMedicalVolumeReader::ChooseSeries(bool isFolder, const SeriesListing& 
     chosen = &series.front();
     if (series.size() > 1)
     {
-      vtkWarningMacro("'" << folder << "' holds " << series.size() << " series; reading '"
-                          << chosen->Description << "'. Set SeriesUID to choose another.");
+      vtkWarningMacro("Medical Volume Reader: '" << folder << "' holds " << series.size()
+                                                 << " series; reading '" << chosen->Description
+                                                 << "'. Set SeriesUID to choose another.");
     }
   }
   return true;
