@@ -158,6 +158,28 @@ bool ReadUpstreamData(vtkAlgorithm* pyramid, const int imageSize[2], af::GridGeo
   grid = afvtk::GridOfImage(volume);
   return true;
 }
+
+/// What the pyramid is, for Over Projection and the representation (vtkAFPyramidRecord.h).
+void WriteRecord(const af::PyramidGeometry& pyramid, const af::PyramidParams& params,
+                 const af::GridGeometry& grid, vtkDataObject* camera, vtkImageData* output)
+{
+  afvtk::PyramidRecord record;
+  record.Geometry = pyramid;
+  record.ImageSize = { params.ImageSize[0], params.ImageSize[1] };
+  record.Interpolation = af::KernelName(params.Interpolation);
+  record.HasVolume = true;
+  record.Volume = grid;
+  record.VolumeEndsAtOuterSamples = params.EndAtOuterSamples;
+  if (auto* name =
+        vtkStringArray::SafeDownCast(camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
+  {
+    if (name->GetNumberOfValues() > 0)
+    {
+      record.ViewName = name->GetValue(0);
+    }
+  }
+  afvtk::WritePyramidRecord(record, output);
+}
 } // namespace
 
 void vtkAFPerspectivePyramid::FillParams(af::PyramidParams& params) const
@@ -330,69 +352,42 @@ const float* vtkAFPerspectivePyramid::PreparedSamples(const af::PyramidGeometry&
   return p.Samples.empty() ? p.Input.Volume().Data : p.Samples.data();
 }
 
-int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector** inputs,
-                                         vtkInformationVector* outputs)
+std::string vtkAFPerspectivePyramid::PlanFromInputs(vtkImageData* input, vtkDataArray* chosen,
+                                                    vtkDataObject* camera,
+                                                    af::PyramidParams& params,
+                                                    af::PyramidGeometry& pyramid)
 {
-  vtkImageData* output = vtkImageData::GetData(outputs, 0);
-  output->Initialize();
-
-  vtkImageData* input = vtkImageData::GetData(inputs[0]);
   if (!input || input->GetNumberOfPoints() == 0)
   {
-    vtkErrorMacro("Perspective Pyramid: the Input holds no volume; connect a CT or MR volume "
-                  "(vtkImageData with point scalars) in the camera's coordinates.");
-    return 0;
+    return "the Input holds no volume; connect a CT or MR volume (vtkImageData with point "
+           "scalars) in the camera's coordinates";
   }
-  // Each phase is a timer-log event (ParaView's Tools > Timer Log), for profiling a new view.
   std::string problem;
+  af::Mat34 P;
   {
     vtkTimerLogScope timer("Perspective Pyramid: read the volume");
-    problem = this->ReadVolume(input, this->GetInputArrayToProcess(0, inputs));
+    problem = this->ReadVolume(input, chosen);
   }
   if (!problem.empty())
   {
-    vtkAFErrorMacro("Perspective Pyramid", problem);
-    return 0;
+    return problem;
   }
-  const afvtk::VolumeInput& volume = this->Prepared->Input.Volume();
-  const af::GridGeometry grid = afvtk::GridOfImage(input); // as RequestInformation planned it
-  vtkDataObject* camera =
-    inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;
-  af::Mat34 P;
-  af::PyramidParams params;
   problem = ReadCamera(camera, this->ImageSize, P, params.ImageSize);
   if (!problem.empty())
   {
-    vtkAFErrorMacro("Perspective Pyramid", problem);
-    return 0;
+    return problem;
   }
   this->FillParams(params);
+  const afvtk::VolumeInput& volume = this->Prepared->Input.Volume();
   params.Fill = static_cast<float>(this->FillWithMinimum ? volume.Minimum : this->OutsideValue);
-  af::PyramidGeometry pyramid;
-  problem = af::PlanPyramid(grid, P, params, pyramid);
-  if (!problem.empty())
-  {
-    vtkAFErrorMacro("Perspective Pyramid", problem);
-    return 0;
-  }
+  // The volume's grid as RequestInformation planned it.
+  return af::PlanPyramid(afvtk::GridOfImage(input), P, params, pyramid);
+}
 
-  // The samples the kernel reads (low-passed, B-spline coefficients), then one slice per task.
-  const float* samples = nullptr;
-  {
-    vtkTimerLogScope timer("Perspective Pyramid: low-pass and prefilter");
-    samples = this->PreparedSamples(pyramid, params);
-  }
-  if (!samples)
-  {
-    return 1;
-  }
-  int extent[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
-  output->SetExtent(extent);
-  output->SetOrigin(0.0, 0.0, 0.0);
-  output->SetSpacing(pyramid.PixelStep, pyramid.PixelStep, 1.0);
+vtkFloatArray* vtkAFPerspectivePyramid::SampleBuffer(vtkIdType count)
+{
   // A previous pyramid's buffer when the size is the same (a new view of the same volume): its
   // pages are already mapped; touching 256 MB of fresh pages costs more than the warp itself.
-  const vtkIdType count = static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() * pyramid.Slices;
   // A buffer is reused only when nothing else holds it (no output of ours, no copy downstream).
   vtkSmartPointer<vtkFloatArray>* free = nullptr;
   for (auto& buffer : this->Buffers)
@@ -419,49 +414,77 @@ int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector**
     *free = vtkSmartPointer<vtkFloatArray>::Take(afvtk::NewLargeFloatArray(count));
     if (!*free)
     {
-      vtkErrorMacro("Perspective Pyramid: no memory for " << count << " samples; raise SliceSpacing "
-                                                          "or PixelStep.");
-      return 0;
+      return nullptr;
     }
   }
   // The one used now goes second, so that the older is tried first next time.
   std::swap(*free, this->Buffers[1]);
-  vtkFloatArray* scalars = this->Buffers[1];
-  scalars->SetName(volume.ArrayName.c_str());
-  float* result = scalars->GetPointer(0);
-  vtkTimerLogScope timer("Perspective Pyramid: resample the slices");
-  const af::BrickMap* bricks = this->Prepared->Bricks.Voxels.empty() ? nullptr : &this->Prepared->Bricks;
-  if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,
-                                      [&](vtkIdType begin, vtkIdType end)
-                                      {
-                                        af::ResamplePyramidSlices(samples, grid, pyramid,
-                                                                  params, static_cast<int>(begin),
-                                                                  static_cast<int>(end), result,
-                                                                  bricks);
-                                      }))
-  {
-    output->Initialize();
-    return 1;
-  }
-  output->GetPointData()->SetScalars(scalars);
-
-  // What the pyramid is, for Over Projection and the representation (vtkAFPyramidRecord.h).
-  afvtk::PyramidRecord record;
-  record.Geometry = pyramid;
-  record.ImageSize = { params.ImageSize[0], params.ImageSize[1] };
-  record.Interpolation = af::KernelName(params.Interpolation);
-  record.HasVolume = true;
-  record.Volume = grid;
-  record.VolumeEndsAtOuterSamples = params.EndAtOuterSamples;
-  if (auto* name = vtkStringArray::SafeDownCast(
-        camera->GetFieldData()->GetAbstractArray(af::field::ViewName)))
-  {
-    if (name->GetNumberOfValues() > 0)
-    {
-      record.ViewName = name->GetValue(0);
-    }
-  }
-  afvtk::WritePyramidRecord(record, output);
-  return 1;
+  return this->Buffers[1];
 }
 
+int vtkAFPerspectivePyramid::RequestData(vtkInformation*, vtkInformationVector** inputs,
+                                         vtkInformationVector* outputs)
+{
+  vtkImageData* output = vtkImageData::GetData(outputs, 0);
+  output->Initialize();
+  // Each phase is a timer-log event (ParaView's Tools > Timer Log), for profiling a new view.
+  vtkImageData* input = vtkImageData::GetData(inputs[0]);
+  vtkDataObject* camera =
+    inputs[1]->GetNumberOfInformationObjects() ? vtkDataObject::GetData(inputs[1]) : nullptr;
+  af::PyramidParams params;
+  af::PyramidGeometry pyramid;
+  const std::string problem =
+    this->PlanFromInputs(input, this->GetInputArrayToProcess(0, inputs), camera, params, pyramid);
+  if (!problem.empty())
+  {
+    vtkAFErrorMacro("Perspective Pyramid", problem);
+    return 0;
+  }
+
+  // The samples the kernel reads (low-passed, B-spline coefficients), then one slice per task.
+  const float* samples = nullptr;
+  {
+    vtkTimerLogScope timer("Perspective Pyramid: low-pass and prefilter");
+    samples = this->PreparedSamples(pyramid, params);
+  }
+  if (!samples)
+  {
+    return 1;
+  }
+  const vtkIdType count =
+    static_cast<vtkIdType>(pyramid.Width()) * pyramid.Height() * pyramid.Slices;
+  vtkFloatArray* scalars = this->SampleBuffer(count);
+  if (!scalars)
+  {
+    vtkErrorMacro("Perspective Pyramid: no memory for " << count
+                                                        << " samples; raise SliceSpacing "
+                                                           "or PixelStep.");
+    return 0;
+  }
+  const afvtk::VolumeInput& volume = this->Prepared->Input.Volume();
+  scalars->SetName(volume.ArrayName.c_str());
+  float* result = scalars->GetPointer(0);
+  const af::GridGeometry grid = afvtk::GridOfImage(input);
+  const af::BrickMap* bricks =
+    this->Prepared->Bricks.Voxels.empty() ? nullptr : &this->Prepared->Bricks;
+  {
+    vtkTimerLogScope timer("Perspective Pyramid: resample the slices");
+    if (!afvtk::ParallelForWithProgress(this, pyramid.Slices, PrepareShare, 1.0,
+                                        [&](vtkIdType begin, vtkIdType end)
+                                        {
+                                          af::ResamplePyramidSlices(
+                                            samples, grid, pyramid, params, static_cast<int>(begin),
+                                            static_cast<int>(end), result, bricks);
+                                        }))
+    {
+      return 1;
+    }
+  }
+  int extent[6] = { pyramid.I0, pyramid.I1, pyramid.J0, pyramid.J1, 0, pyramid.Slices - 1 };
+  output->SetExtent(extent);
+  output->SetOrigin(0.0, 0.0, 0.0);
+  output->SetSpacing(pyramid.PixelStep, pyramid.PixelStep, 1.0);
+  output->GetPointData()->SetScalars(scalars);
+  WriteRecord(pyramid, params, grid, camera, output);
+  return 1;
+}

@@ -195,6 +195,12 @@ private:
   /// until the volume, the blur or the kernel change; null when the user aborted.
   const float* PreparedSamples(const af::PyramidGeometry& pyramid, const af::PyramidParams& params);
   std::unique_ptr<vtkAFPreparedVolume> Prepared;
+  /// Read the volume and the camera and plan the pyramid; "" or what to fix.
+  std::string PlanFromInputs(vtkImageData* input, vtkDataArray* chosen, vtkDataObject* camera,
+                             af::PyramidParams& params, af::PyramidGeometry& pyramid);
+  /// A buffer of `count` samples for the output: one of the last two when nothing else holds it
+  /// and it has that size, else fresh memory; null when there is no memory for it.
+  vtkFloatArray* SampleBuffer(vtkIdType count);
   vtkAFPerspectivePyramid(const vtkAFPerspectivePyramid&) = delete;
   void operator=(const vtkAFPerspectivePyramid&) = delete;
 };
