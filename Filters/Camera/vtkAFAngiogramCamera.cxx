@@ -319,6 +319,59 @@ void WriteResiduals(const af::CameraFit& fit, const Markers& m, vtkTable* residu
   }
 }
 
+/// The size of the image the view camera and frustum take: the detector's, or 2 u0 + 1 by
+/// 2 v0 + 1 pixels when it is unknown.
+void ViewSize(const Detector& d, const af::CameraDecomposition& cam, int& width, int& height)
+{
+  width = d.Size[0] > 0 ? d.Size[0] : static_cast<int>(std::ceil(2 * std::abs(cam.U0) + 1));
+  height = d.Size[1] > 0 ? d.Size[1] : static_cast<int>(std::ceil(2 * cam.V0 + 1));
+}
+
+/// The markers' mean depth in front of the source under the fitted P, mm.
+double MeanDepth(const af::CameraFit& fit, const Markers& m)
+{
+  double depth = 0.0;
+  for (const af::Vec3& p : m.X)
+  {
+    depth += af::ProjectiveDepth(fit.P, p) / static_cast<double>(m.X.size());
+  }
+  return depth;
+}
+
+/// The camera's columns and the fit's model, reason and warnings: one row of the table, and the
+/// same values as field data of the geometry.
+void WriteCameraTable(const af::CameraFit& fit, const std::vector<Column>& columns, vtkTable* table,
+                      vtkFieldData* fd)
+{
+  std::string warnings;
+  for (const std::string& w : fit.Warnings)
+  {
+    warnings += (warnings.empty() ? "" : "\n") + w;
+  }
+  const std::pair<const char*, std::string> strings[] = {
+    { "CameraModel", af::CameraModelName(fit.Model) },
+    { "ModelReason", fit.Reason },
+    { "Warnings", warnings },
+  };
+  for (const Column& c : columns)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(c.Name.c_str());
+    a->SetNumberOfComponents(static_cast<int>(c.Values.size()));
+    a->InsertNextTuple(c.Values.data());
+    table->AddColumn(a);
+    afvtk::AddValues(fd, c.Name.c_str(), c.Values.data(), static_cast<int>(c.Values.size()));
+  }
+  for (const auto& s : strings)
+  {
+    vtkNew<vtkStringArray> a;
+    a->SetName(s.first);
+    a->InsertNextValue(s.second);
+    table->AddColumn(a);
+    afvtk::AddString(fd, s.first, s.second);
+  }
+}
+
 /// The summary for the GUI (CameraInfo).
 std::string Summary(const af::CameraFit& fit, std::size_t markers, double pixelMm)
 {
@@ -457,12 +510,7 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
 
   // A ParaView camera: at the source, looking along the optical axis, up = -v (row 0 on top),
   // its focal point at the markers' mean depth.
-  const af::CameraDecomposition& cam = fit.Camera;
-  double depth = 0.0;
-  for (const af::Vec3& p : m.X)
-  {
-    depth += af::ProjectiveDepth(fit.P, p) / static_cast<double>(m.X.size());
-  }
+  const double depth = MeanDepth(fit, m);
   if (d.Size[0] == 0)
   {
     vtkAFWarningMacro(Label,
@@ -470,42 +518,14 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
                       "the view camera and frustum take 2 u0 + 1 by 2 v0 + 1 pixels. Set "
                       "ImageSize or connect the angiogram");
   }
-  const int width =
-    d.Size[0] > 0 ? d.Size[0] : static_cast<int>(std::ceil(2 * std::abs(cam.U0) + 1));
-  const int height = d.Size[1] > 0 ? d.Size[1] : static_cast<int>(std::ceil(2 * cam.V0 + 1));
-  const af::ViewCamera view = af::ViewOfDetector(cam, width, height, depth);
+  int width = 0, height = 0;
+  ViewSize(d, fit.Camera, width, height);
+  const af::ViewCamera view = af::ViewOfDetector(fit.Camera, width, height, depth);
 
   // Port 0: the table, one row; port 1: source, frustum and rays with the same values as field
   // data; port 2: every marker's residual; the summary.
-  const std::vector<Column> columns = CameraColumns(fit, m.X.size(), d, view, width, height);
-  std::string warnings;
-  for (const std::string& w : fit.Warnings)
-  {
-    warnings += (warnings.empty() ? "" : "\n") + w;
-  }
-  const std::pair<const char*, std::string> strings[] = {
-    { "CameraModel", af::CameraModelName(fit.Model) },
-    { "ModelReason", fit.Reason },
-    { "Warnings", warnings },
-  };
-  vtkFieldData* fd = geometry->GetFieldData();
-  for (const Column& c : columns)
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(c.Name.c_str());
-    a->SetNumberOfComponents(static_cast<int>(c.Values.size()));
-    a->InsertNextTuple(c.Values.data());
-    table->AddColumn(a);
-    afvtk::AddValues(fd, c.Name.c_str(), c.Values.data(), static_cast<int>(c.Values.size()));
-  }
-  for (const auto& s : strings)
-  {
-    vtkNew<vtkStringArray> a;
-    a->SetName(s.first);
-    a->InsertNextValue(s.second);
-    table->AddColumn(a);
-    afvtk::AddString(fd, s.first, s.second);
-  }
+  WriteCameraTable(fit, CameraColumns(fit, m.X.size(), d, view, width, height), table,
+                   geometry->GetFieldData());
   const double detector = !d.Distance.empty() && d.Distance[0] > 0 ? d.Distance[0] : 1.25 * depth;
   WriteGeometry(fit, m, width, height, detector, geometry);
   WriteResiduals(fit, m, residualTable);
