@@ -71,18 +71,9 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   }
 
   // The pyramid the warp would make for this camera: linear, the volume's minimum outside.
-  af::PyramidParams params;
-  params.ImageSize[0] = s.ImageSize[0];
-  params.ImageSize[1] = s.ImageSize[1];
-  params.Interpolation = af::Kernel::Linear;
-  params.Antialiasing = s.Antialiasing;
-  params.PixelStep = s.PixelStep;
-  params.SliceSpacing = s.SliceSpacing;
-  params.Fill = this->Minimum;
-  params.EndAtOuterSamples = s.EndAtOuterSamples;
-  this->Params = params;
+  this->Params = this->PyramidParamsOf(s);
   // What lies in front of the view's near clipping plane: all of it, or the part the plane cuts.
-  this->Message = af::PlanNearClippedPyramid(this->VolumeGrid, P, params, s.NearDepth,
+  this->Message = af::PlanNearClippedPyramid(this->VolumeGrid, P, this->Params, s.NearDepth,
                                              this->Geometry, this->Part);
   if (!this->Message.empty())
   {
@@ -93,6 +84,62 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   {
     return Outcome::Nothing;
   }
+  const af::CompositeParams composite = this->MarchCompositing(s);
+  this->Message = af::CheckMarch(this->Geometry, this->Params, composite);
+  if (!this->Message.empty())
+  {
+    return Outcome::NeedsPyramid;
+  }
+  this->Message = af::CheckComposite(composite);
+  if (!this->Message.empty())
+  {
+    return Outcome::Failed;
+  }
+
+  // March the rays (this process's depth segment of them in a parallel run), rows in parallel.
+  const af::PyramidGeometry& pyramid = this->Geometry;
+  const int components = af::CompositeComponents(composite.Mode);
+  const bool coarse = pyramid.PixelStep > 1;
+  std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
+  MarchShare* share = s.Share && s.Share->Begin(*this) ? s.Share : nullptr;
+  const std::size_t samples = this->MarchRays(composite, share, rays);
+  if (share && !share->Join(&rays, components, static_cast<double>(samples), this->Message))
+  {
+    return Outcome::Failed;
+  }
+  this->RaysElapsed =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Onto every view pixel the rays span (now, or when asked).
+  af::DetectorExtent(pyramid, s.ImageSize, this->DetectorPixels);
+  this->Components = components;
+  this->Spread = !coarse;
+  if (coarse && s.SpreadOntoPixels)
+  {
+    this->SpreadOntoPixels();
+  }
+  this->RayCount = static_cast<double>(pyramid.Width()) * pyramid.Height();
+  this->SampleCount = static_cast<double>(samples);
+  this->Elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return Outcome::Rendered;
+}
+
+af::PyramidParams MarchedView::PyramidParamsOf(const Settings& s) const
+{
+  af::PyramidParams params;
+  params.ImageSize[0] = s.ImageSize[0];
+  params.ImageSize[1] = s.ImageSize[1];
+  params.Interpolation = af::Kernel::Linear;
+  params.Antialiasing = s.Antialiasing;
+  params.PixelStep = s.PixelStep;
+  params.SliceSpacing = s.SliceSpacing;
+  params.Fill = this->Minimum;
+  params.EndAtOuterSamples = s.EndAtOuterSamples;
+  return params;
+}
+
+af::CompositeParams MarchedView::MarchCompositing(const Settings& s)
+{
   // A radiograph integrates the volume alone (as Over Projection does it on the warped pyramid);
   // Shaded takes the volume's own gradients (as Over Projection's SourceVolume gives them).
   af::CompositeParams composite = s.Composite;
@@ -119,30 +166,21 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   if (composite.Mode == af::CompositeMode::Additive)
   {
     composite.AdditiveVolume = this->VolumeGrid;
-    composite.AdditiveEndsAtOuterSamples = params.EndAtOuterSamples;
+    composite.AdditiveEndsAtOuterSamples = this->Params.EndAtOuterSamples;
   }
-  this->Message = af::CheckMarch(this->Geometry, params, composite);
-  if (!this->Message.empty())
-  {
-    return Outcome::NeedsPyramid;
-  }
-  this->Message = af::CheckComposite(composite);
-  if (!this->Message.empty())
-  {
-    return Outcome::Failed;
-  }
+  return composite;
+}
 
-  // March the rays (this process's depth segment of them in a parallel run), rows in parallel.
+std::size_t MarchedView::MarchRays(const af::CompositeParams& composite, MarchShare* share,
+                                   std::vector<float>& rays)
+{
   const af::PyramidGeometry& pyramid = this->Geometry;
   const int components = af::CompositeComponents(composite.Mode);
-  const bool coarse = pyramid.PixelStep > 1;
-  std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
   std::atomic<std::size_t> samples{ 0 };
-  MarchShare* share = s.Share && s.Share->Begin(*this) ? s.Share : nullptr;
   try
   {
     const af::CompositeTables tables = af::PrepareComposite(composite);
-    af::RayMarch march(this->VolumeSamples, this->VolumeGrid, this->Bricks, pyramid, params,
+    af::RayMarch march(this->VolumeSamples, this->VolumeGrid, this->Bricks, pyramid, this->Params,
                        composite, tables);
     if (share)
     {
@@ -166,25 +204,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
     }
     throw;
   }
-  if (share && !share->Join(&rays, components, static_cast<double>(samples.load()), this->Message))
-  {
-    return Outcome::Failed;
-  }
-  this->RaysElapsed =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  // Onto every view pixel the rays span (now, or when asked).
-  af::DetectorExtent(pyramid, s.ImageSize, this->DetectorPixels);
-  this->Components = components;
-  this->Spread = !coarse;
-  if (coarse && s.SpreadOntoPixels)
-  {
-    this->SpreadOntoPixels();
-  }
-  this->RayCount = static_cast<double>(pyramid.Width()) * pyramid.Height();
-  this->SampleCount = static_cast<double>(samples.load());
-  this->Elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return Outcome::Rendered;
+  return samples.load();
 }
 } // namespace afvtk
 

@@ -114,6 +114,17 @@ private:
   /// The volume (`scalars`, else its active scalars) as float and its brick map, made again only
   /// when the volume changed.
   bool PrepareVolume(vtkImageData* volume, vtkDataArray* scalars);
+  /// The pyramid the warp would make for the settings' camera: linear, the volume's minimum
+  /// outside.
+  af::PyramidParams PyramidParamsOf(const Settings& s) const;
+  /// The settings' compositing with what the march takes from the volume: its own gradients
+  /// (Shaded, made once per volume) and its grid (Additive integrates the volume alone).
+  af::CompositeParams MarchCompositing(const Settings& s);
+  /// March the planned pyramid's rays into `rays` (this process's depth segment of them when
+  /// `share` is given), rows in parallel; the samples marched. An exception still joins the share
+  /// (with nothing), then passes on.
+  std::size_t MarchRays(const af::CompositeParams& composite, MarchShare* share,
+                        std::vector<float>& rays);
 
   std::string Message;
   af::PyramidGeometry Geometry;

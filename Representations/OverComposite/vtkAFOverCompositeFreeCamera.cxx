@@ -41,6 +41,35 @@
 #include <chrono>
 #include <cmath>
 
+namespace
+{
+/// The view camera of a W x H viewport as P = K [R | t] in AngioFusion's convention (u right,
+/// v down, depth ahead), row-major.
+std::array<double, 12> ProjectionOfView(vtkCamera* camera, int W, int H)
+{
+  vtkMatrix4x4* eye = camera->GetViewTransformMatrix();
+  af::Mat3 eyeRotation;
+  af::Vec3 eyeTranslation;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      eyeRotation(r, k) = eye->GetElement(r, k);
+    }
+    eyeTranslation(r) = eye->GetElement(r, 3);
+  }
+  const af::Mat34 P = af::DetectorOfView(eyeRotation, eyeTranslation, camera->GetViewAngle(),
+                                         camera->GetUseHorizontalViewAngle(),
+                                         af::Vec2(camera->GetWindowCenter()), W, H);
+  std::array<double, 12> row;
+  for (int i = 0; i < 12; ++i)
+  {
+    row[i] = P(i / 4, i % 4);
+  }
+  return row;
+}
+} // namespace
+
 void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view,
                                                         bool interactive)
 {
@@ -59,58 +88,14 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
   {
     return;
   }
-  // The view camera as P = K [R | t] in AngioFusion's convention: u right, v down, depth ahead.
-  vtkMatrix4x4* eye = camera->GetViewTransformMatrix();
-  af::Mat3 eyeRotation;
-  af::Vec3 eyeTranslation;
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      eyeRotation(r, k) = eye->GetElement(r, k);
-    }
-    eyeTranslation(r) = eye->GetElement(r, 3);
-  }
-  const af::Mat34 P = af::DetectorOfView(eyeRotation, eyeTranslation, camera->GetViewAngle(),
-                                         camera->GetUseHorizontalViewAngle(),
-                                         af::Vec2(camera->GetWindowCenter()), W, H);
-  double row[12];
-  for (int i = 0; i < 12; ++i)
-  {
-    row[i] = P(i / 4, i % 4);
-  }
+  const std::array<double, 12> P = ProjectionOfView(camera, W, H);
+  const double* row = P.data();
   const double nearDepth = NearDepthOf(camera, volume);
+  const bool coarse = interactive && this->InteractiveFrameBudget > 0;
+  const af::FrameSampling sampling = this->ChooseSampling(view, coarse);
 
   // Nothing to do when the camera, the data, the pixel step and the rendering settings are those
   // of the image on screen.
-  const bool coarse = interactive && this->InteractiveFrameBudget > 0;
-  // The renderer's whole last render: ours inside it, and ParaView's drawing.
-  const double lastFrame = view->GetRenderer()->GetLastRenderTimeInSeconds();
-  const double now =
-    std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  const double budget = 1e-3 * this->InteractiveFrameBudget;
-  if (coarse && this->LastFrameInteractive && lastFrame > 0)
-  {
-    // What the cost model misses (the rays do not scale exactly with their number and samples,
-    // and ParaView works around the renderer too): the last interactive frame's time over the
-    // budget corrects the next one's sampling. During a drag the frames follow each other, and
-    // the time since the last one began is the whole frame, not only the renderer's part.
-    const double period = now - this->LastInteractiveStart;
-    const double frame =
-      period > 0.0 && period < 3.0 * budget ? std::max(lastFrame, period) : lastFrame;
-    af::CorrectPressure(*this->Budget, frame, budget);
-  }
-  // The first frame of a drag has only still frames' timing to go by.
-  const bool firstOfDrag = coarse && !this->LastFrameInteractive;
-  this->LastFrameInteractive = coarse;
-  this->LastInteractiveStart = coarse ? now : -1.0;
-  af::FrameSampling sampling;
-  sampling.PixelStep = this->PixelStep;
-  if (coarse)
-  {
-    sampling = af::ChooseFrameSampling(*this->Budget, budget, lastFrame, this->PixelStep,
-                                       firstOfDrag);
-  }
   const int step = sampling.PixelStep;
   double key[16];
   std::copy(row, row + 12, key);
@@ -144,20 +129,53 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
       this->ImageActor->SetVisibility(0);
       return;
     }
-    int extent[6];
-    this->Compositor->GetOutput()->GetExtent(extent);
-    const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
-    this->PlaceInView(row, this->Marched->Pyramid().NearDepth, PixelEdges(pixels).data());
-    this->Texture->InterpolateOff();
+    this->PlaceCompositeInView(row, this->Marched->Pyramid().NearDepth);
     return;
   }
+  this->WarpAndComposite(row, W, H, step);
+}
 
+af::FrameSampling vtkAFOverCompositeRepresentation::ChooseSampling(vtkPVRenderView* view,
+                                                                   bool coarse)
+{
+  // The renderer's whole last render: ours inside it, and ParaView's drawing.
+  const double lastFrame = view->GetRenderer()->GetLastRenderTimeInSeconds();
+  const double now =
+    std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const double budget = 1e-3 * this->InteractiveFrameBudget;
+  if (coarse && this->LastFrameInteractive && lastFrame > 0)
+  {
+    // What the cost model misses (the rays do not scale exactly with their number and samples,
+    // and ParaView works around the renderer too): the last interactive frame's time over the
+    // budget corrects the next one's sampling. During a drag the frames follow each other, and
+    // the time since the last one began is the whole frame, not only the renderer's part.
+    const double period = now - this->LastInteractiveStart;
+    const double frame =
+      period > 0.0 && period < 3.0 * budget ? std::max(lastFrame, period) : lastFrame;
+    af::CorrectPressure(*this->Budget, frame, budget);
+  }
+  // The first frame of a drag has only still frames' timing to go by.
+  const bool firstOfDrag = coarse && !this->LastFrameInteractive;
+  this->LastFrameInteractive = coarse;
+  this->LastInteractiveStart = coarse ? now : -1.0;
+  af::FrameSampling sampling;
+  sampling.PixelStep = this->PixelStep;
+  if (coarse)
+  {
+    sampling =
+      af::ChooseFrameSampling(*this->Budget, budget, lastFrame, this->PixelStep, firstOfDrag);
+  }
+  return sampling;
+}
+
+void vtkAFOverCompositeRepresentation::WarpAndComposite(const double P[12], int W, int H, int step)
+{
   // The camera as a table, the warp, the composite.
   this->ViewCamera->Initialize();
   vtkNew<vtkDoubleArray> matrix, imageSize;
   matrix->SetName(af::field::ProjectionMatrix);
   matrix->SetNumberOfComponents(12);
-  matrix->InsertNextTuple(row);
+  matrix->InsertNextTuple(P);
   imageSize->SetName(af::field::ImageSize);
   imageSize->SetNumberOfComponents(2);
   imageSize->InsertNextTuple2(W, H);
@@ -174,12 +192,17 @@ void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vt
     this->ImageActor->SetVisibility(0); // the warp said why
     return;
   }
-  int extent[6];
-  this->Compositor->GetOutput()->GetExtent(extent);
   afvtk::PyramidRecord record;
   afvtk::ReadPyramidRecord(pyramid, record); // the warp's own output: it reads
+  this->PlaceCompositeInView(P, record.Geometry.NearDepth);
+}
+
+void vtkAFOverCompositeRepresentation::PlaceCompositeInView(const double P[12], double nearDepth)
+{
+  int extent[6];
+  this->Compositor->GetOutput()->GetExtent(extent);
   const int pixels[4] = { extent[0], extent[1], extent[2], extent[3] };
-  this->PlaceInView(row, record.Geometry.NearDepth, PixelEdges(pixels).data());
+  this->PlaceInView(P, nearDepth, PixelEdges(pixels).data());
   this->Texture->InterpolateOff();
 }
 

@@ -191,6 +191,15 @@ private:
   /// Warp an ordinary volume into the view camera's pyramid when the camera, the viewport or the
   /// data changed, composite it and place the rectangle at its near depth.
   void UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view, bool interactive);
+  /// The pixel step and slice factor of this frame: the still settings, or for an interactive
+  /// frame (`coarse`) what the frame budget affords, the budget's pressure corrected by the last
+  /// interactive frame's time.
+  af::FrameSampling ChooseSampling(vtkPVRenderView* view, bool coarse);
+  /// Warp the whole volume (Input) into the view camera P's pyramid (row-major, W x H pixels,
+  /// PixelStep `step`), composite it and place the rectangle at its near depth.
+  void WarpAndComposite(const double P[12], int W, int H, int step);
+  /// Place the composite's pixel rectangle at depth nearDepth (mm) of the view camera P.
+  void PlaceCompositeInView(const double P[12], double nearDepth);
   /// At the start of each render of the view's renderer, when its camera is the one being drawn
   /// (a pvserver or an MPI rank receives the client's camera only then): the free-camera view of
   /// the volume that the last render request delivered.
