@@ -326,16 +326,33 @@ void BinPsf(const Scatter& scatter, int O, int R, PsfResult& result)
   result.Widths[1] = ProfileWidths(result.Vertical, result.ProfileBin, along[1]);
 }
 
-/// The MTF of the projection of random fields (thesis 5.5, second experiment) into
-/// result.FieldMtf2D and its profiles, on the frequencies f of result.Mtf2D: a plane of random
-/// voxels, the grid's plane that faces the camera most. `next(fields done)` returns false to stop.
-std::string FieldMtf(const PsfGeometry& geometry, const Mat3& D, const PsfParams& params,
-                     const std::vector<double>& f, std::mt19937& rng, PsfResult& result,
-                     const std::function<bool(int)>& next)
+/// The plane of random voxels of the field experiment and the window it is seen through: the
+/// grid's plane that faces the camera most, covering the window and a margin.
+struct RandomField
+{
+  int Normal = 0, In0 = 1, In1 = 2; ///< the grid axes: across the plane, and in it
+  int N0 = 0, N1 = 0;               ///< voxels along In0, In1
+  GridGeometry Grid;
+  int X0 = 0, Y0 = 0; ///< the window's first pixel
+  int Size = 0;       ///< the window's side, pixels
+
+  /// The Hann weight of pixel coordinate x in a window starting at `origin`.
+  double Hann(double x, int origin) const
+  {
+    const double t = (x - origin + 0.5) / this->Size;
+    return t > 0.0 && t < 1.0 ? 0.5 - 0.5 * std::cos(2.0 * Pi * t) : 0.0;
+  }
+  double Window(const Vec2& u) const
+  {
+    return this->Hann(u(0), this->X0) * this->Hann(u(1), this->Y0);
+  }
+};
+
+/// The random field's plane and window for the camera; "" or what to change.
+std::string PlanRandomField(const PsfGeometry& geometry, const Mat3& D, const PsfParams& params,
+                            RandomField& field)
 {
   const Mat34& P = geometry.P;
-  const int F = params.FrequencySteps;
-  std::string problem;
   CameraDecomposition camera;
   DecomposeProjection(P, camera);
   const Vec3 forward = camera.R.row(2).transpose();
@@ -362,7 +379,7 @@ std::string FieldMtf(const PsfGeometry& geometry, const Mat3& D, const PsfParams
   const double reach = std::sqrt(2.0) * 0.5 * params.FieldSize + 8.0;
   const int n0 = std::min(2048, static_cast<int>(std::ceil(2.0 * reach / pitch0)) + 1);
   const int n1 = std::min(2048, static_cast<int>(std::ceil(2.0 * reach / pitch1)) + 1);
-  GridGeometry g;
+  GridGeometry& g = field.Grid;
   g.Dimensions[in0] = n0;
   g.Dimensions[in1] = n1;
   // Empty planes on both sides, as many as around a single voxel: the resampling mirrors
@@ -376,72 +393,101 @@ std::string FieldMtf(const PsfGeometry& geometry, const Mat3& D, const PsfParams
   half(in1) = 0.5 * (n1 - 1);
   half(normal) = VoxelBox / 2;
   g.Origin = geometry.Centre - D * geometry.Spacing.cwiseProduct(half);
+  field.Normal = normal;
+  field.In0 = in0;
+  field.In1 = in1;
+  field.N0 = n0;
+  field.N1 = n1;
   // The window: FieldSize pixels centred on the centre's pixel, Hann-weighted.
-  const int x0 = static_cast<int>(std::lround(at(0))) - params.FieldSize / 2;
-  const int y0 = static_cast<int>(std::lround(at(1))) - params.FieldSize / 2;
-  const auto hann = [&](double x, int origin)
+  field.Size = params.FieldSize;
+  field.X0 = static_cast<int>(std::lround(at(0))) - params.FieldSize / 2;
+  field.Y0 = static_cast<int>(std::lround(at(1))) - params.FieldSize / 2;
+  return "";
+}
+
+/// One random field: its voxels drawn from `rng` into `voxels` (zero elsewhere), and the ideal
+/// image's samples in the window (each voxel at its projected point, Hann-weighted) in `ideal`.
+void DrawRandomField(const RandomField& field, const Mat34& P, std::mt19937& rng,
+                     std::vector<float>& voxels, Scatter& ideal)
+{
+  const GridGeometry& g = field.Grid;
+  std::uniform_real_distribution<float> value(0.0f, 1.0f);
+  std::fill(voxels.begin(), voxels.end(), 0.0f);
+  for (int b = 0; b < field.N1; ++b)
   {
-    const double t = (x - origin + 0.5) / params.FieldSize;
-    return t > 0.0 && t < 1.0 ? 0.5 - 0.5 * std::cos(2.0 * Pi * t) : 0.0;
-  };
+    for (int a = 0; a < field.N0; ++a)
+    {
+      int index[3];
+      index[field.In0] = a;
+      index[field.In1] = b;
+      index[field.Normal] = VoxelBox / 2;
+      const float w = value(rng);
+      voxels[index[0] +
+             static_cast<std::size_t>(g.Dimensions[0]) *
+               (index[1] + static_cast<std::size_t>(g.Dimensions[1]) * index[2])] = w;
+      const Vec3 X =
+        g.Origin + g.Direction * g.Spacing.cwiseProduct(Vec3(index[0], index[1], index[2]));
+      const Vec2 u = Project(P, X);
+      const double window = field.Window(u);
+      if (window > 0)
+      {
+        ideal.U.push_back(u(0) - field.X0);
+        ideal.V.push_back(u(1) - field.Y0);
+        ideal.W.push_back(w * window);
+      }
+    }
+  }
+}
+
+/// The MTF of the projection of random fields (thesis 5.5, second experiment) into
+/// result.FieldMtf2D and its profiles, on the frequencies f of result.Mtf2D: a plane of random
+/// voxels, the grid's plane that faces the camera most. `next(fields done)` returns false to stop.
+std::string FieldMtf(const PsfGeometry& geometry, const Mat3& D, const PsfParams& params,
+                     const std::vector<double>& f, std::mt19937& rng, PsfResult& result,
+                     const std::function<bool(int)>& next)
+{
+  const Mat34& P = geometry.P;
+  const int F = params.FrequencySteps;
+  RandomField field;
+  std::string problem = PlanRandomField(geometry, D, params, field);
+  if (!problem.empty())
+  {
+    return problem;
+  }
   // The transfer H(f) = sum Out conj(Ideal) / sum |Ideal|^2 over the fields (the thesis
   // averages |Out| / |Ideal|, which explodes where a field's spectrum happens to be near zero).
   ComplexMatrix cross = ComplexMatrix::Zero(result.MtfSize, result.MtfSize);
   Eigen::MatrixXd power = Eigen::MatrixXd::Zero(result.MtfSize, result.MtfSize);
-  std::uniform_real_distribution<float> value(0.0f, 1.0f);
-  std::vector<float> voxels(VoxelCount(g));
+  std::vector<float> voxels(VoxelCount(field.Grid));
   std::vector<Vec3> pixels;
-  for (int field = 0; field < params.Fields; ++field)
+  for (int done = 0; done < params.Fields; ++done)
   {
-    std::fill(voxels.begin(), voxels.end(), 0.0f);
-    std::vector<double> iu, iv, iw;
-    for (int b = 0; b < n1; ++b)
-    {
-      for (int a = 0; a < n0; ++a)
-      {
-        int index[3];
-        index[in0] = a;
-        index[in1] = b;
-        index[normal] = VoxelBox / 2;
-        const float w = value(rng);
-        voxels[index[0] +
-               static_cast<std::size_t>(g.Dimensions[0]) *
-                 (index[1] + static_cast<std::size_t>(g.Dimensions[1]) * index[2])] = w;
-        const Vec3 X = g.Origin + D * g.Spacing.cwiseProduct(Vec3(index[0], index[1], index[2]));
-        const Vec2 u = Project(P, X);
-        const double window = hann(u(0), x0) * hann(u(1), y0);
-        if (window > 0)
-        {
-          iu.push_back(u(0) - x0);
-          iv.push_back(u(1) - y0);
-          iw.push_back(w * window);
-        }
-      }
-    }
-    problem = RenderAdditive(voxels, g, P, params.Pyramid, pixels);
+    Scatter ideal, rendered;
+    DrawRandomField(field, P, rng, voxels, ideal);
+    problem = RenderAdditive(voxels, field.Grid, P, params.Pyramid, pixels);
     if (!problem.empty())
     {
       return problem;
     }
-    std::vector<double> pu, pv, pw;
     for (const Vec3& p : pixels)
     {
-      const double window = hann(p(0), x0) * hann(p(1), y0);
+      const double window = field.Window(Vec2(p(0), p(1)));
       if (window > 0)
       {
-        pu.push_back(p(0) - x0);
-        pv.push_back(p(1) - y0);
-        pw.push_back(p(2) * window);
+        rendered.U.push_back(p(0) - field.X0);
+        rendered.V.push_back(p(1) - field.Y0);
+        rendered.W.push_back(p(2) * window);
       }
     }
-    if (pw.empty() || iw.empty())
+    if (rendered.W.empty() || ideal.W.empty())
     {
       return "the random field does not cover the window";
     }
-    const ComplexMatrix out = SampleSpectrum(pu, pv, pw, f), ideal = SampleSpectrum(iu, iv, iw, f);
-    cross += out.cwiseProduct(ideal.conjugate());
-    power += ideal.cwiseAbs2();
-    if (!next(field + 1))
+    const ComplexMatrix out = SampleSpectrum(rendered.U, rendered.V, rendered.W, f);
+    const ComplexMatrix spectrum = SampleSpectrum(ideal.U, ideal.V, ideal.W, f);
+    cross += out.cwiseProduct(spectrum.conjugate());
+    power += spectrum.cwiseAbs2();
+    if (!next(done + 1))
     {
       return "stopped";
     }
