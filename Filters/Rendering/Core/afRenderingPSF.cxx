@@ -220,23 +220,21 @@ std::string GatherVoxels(const PsfGeometry& geometry, const Mat3& D, const Pyram
   return "";
 }
 
-/// The binned, peak-normalised 2D PSF of the samples, its profiles through the centre and their
-/// widths.
-void BinPsf(const Scatter& scatter, int O, int R, PsfResult& result)
+/// The 2D PSF: the samples' mean in bins of 1/O pixel, 2 R O + 1 a side, scaled to the peak
+/// (which it returns); NaN where no sample fell.
+double BinPsf2D(const Scatter& scatter, int O, int R, PsfResult& result)
 {
-  const std::vector<double>& su = scatter.U;
-  const std::vector<double>& sv = scatter.V;
-  const std::vector<double>& sw = scatter.W;
   const int size = 2 * R * O + 1;
   result.GridSize = size;
   result.Bin = 1.0 / O;
   std::vector<double> sum(static_cast<std::size_t>(size) * size, 0.0), count(sum.size(), 0.0);
-  for (std::size_t s = 0; s < sw.size(); ++s)
+  for (std::size_t s = 0; s < scatter.W.size(); ++s)
   {
-    const long bx = std::lround(su[s] * O) + R * O, by = std::lround(sv[s] * O) + R * O;
+    const long bx = std::lround(scatter.U[s] * O) + R * O,
+               by = std::lround(scatter.V[s] * O) + R * O;
     if (bx >= 0 && by >= 0 && bx < size && by < size)
     {
-      sum[by * size + bx] += sw[s];
+      sum[by * size + bx] += scatter.W[s];
       count[by * size + bx] += 1.0;
     }
   }
@@ -254,9 +252,46 @@ void BinPsf(const Scatter& scatter, int O, int R, PsfResult& result)
   {
     p /= peak;
   }
-  // The profiles: the samples within half a bin of the line through the centre, binned along
-  // the line twice as finely as the 2D grid (a bin's average flattens a sharp peak: the tent's
-  // reads about 3 % wide at 1/8 px).
+  return peak;
+}
+
+/// A profile's empty bins take the line between their neighbours (the ends stay NaN); the profile
+/// and its scattered samples are then scaled to its own peak.
+void FinishProfile(std::vector<double>& p, std::vector<Vec2>& along)
+{
+  int last = -1;
+  for (int b = 0; b < static_cast<int>(p.size()); ++b)
+  {
+    if (!std::isfinite(p[b]))
+    {
+      continue;
+    }
+    for (int gap = last + 1; last >= 0 && gap < b; ++gap)
+    {
+      p[gap] = p[last] + (p[b] - p[last]) * (gap - last) / (b - last);
+    }
+    last = b;
+  }
+  double top = 0.0;
+  for (double v : p)
+  {
+    top = std::isfinite(v) ? std::max(top, v) : top;
+  }
+  for (double& v : p)
+  {
+    v = top > 0 ? v / top : v;
+  }
+  for (Vec2& q : along)
+  {
+    q(1) = top > 0 ? q(1) / top : q(1);
+  }
+}
+
+/// The profiles: the samples within half a bin of the line through the centre, binned along
+/// the line twice as finely as the 2D grid (a bin's average flattens a sharp peak: the tent's
+/// reads about 3 % wide at 1/8 px), and their widths.
+void PsfProfiles(const Scatter& scatter, int O, int R, double peak, PsfResult& result)
+{
   const int fine = 2 * O, length = 2 * R * fine + 1;
   result.ProfileBin = 1.0 / fine;
   std::vector<double> profile[2], hits[2];
@@ -266,20 +301,21 @@ void BinPsf(const Scatter& scatter, int O, int R, PsfResult& result)
     profile[axis].assign(length, 0.0);
     hits[axis].assign(length, 0.0);
   }
-  for (std::size_t s = 0; s < sw.size(); ++s)
+  for (std::size_t s = 0; s < scatter.W.size(); ++s)
   {
     for (int axis = 0; axis < 2; ++axis)
     {
-      const double on = axis == 0 ? su[s] : sv[s], off = axis == 0 ? sv[s] : su[s];
+      const double on = axis == 0 ? scatter.U[s] : scatter.V[s],
+                   off = axis == 0 ? scatter.V[s] : scatter.U[s];
       if (std::abs(off) > 0.5 / O)
       {
         continue;
       }
-      along[axis].emplace_back(on, sw[s] / peak);
+      along[axis].emplace_back(on, scatter.W[s] / peak);
       const long b = std::lround(on * fine) + R * fine;
       if (b >= 0 && b < length)
       {
-        profile[axis][b] += sw[s] / peak;
+        profile[axis][b] += scatter.W[s] / peak;
         hits[axis][b] += 1.0;
       }
     }
@@ -291,39 +327,19 @@ void BinPsf(const Scatter& scatter, int O, int R, PsfResult& result)
     {
       p[b] = hits[axis][b] > 0 ? p[b] / hits[axis][b] : NaN;
     }
-    // Bins no sample fell in take the line between their neighbours (the ends stay NaN); the
-    // profile is then scaled to its own peak.
-    int last = -1;
-    for (int b = 0; b < length; ++b)
-    {
-      if (!std::isfinite(p[b]))
-      {
-        continue;
-      }
-      for (int gap = last + 1; last >= 0 && gap < b; ++gap)
-      {
-        p[gap] = p[last] + (p[b] - p[last]) * (gap - last) / (b - last);
-      }
-      last = b;
-    }
-    double top = 0.0;
-    for (double v : p)
-    {
-      top = std::isfinite(v) ? std::max(top, v) : top;
-    }
-    for (double& v : p)
-    {
-      v = top > 0 ? v / top : v;
-    }
-    for (Vec2& q : along[axis])
-    {
-      q(1) = top > 0 ? q(1) / top : q(1);
-    }
+    FinishProfile(p, along[axis]);
   }
   result.Horizontal = profile[0];
   result.Vertical = profile[1];
   result.Widths[0] = ProfileWidths(result.Horizontal, result.ProfileBin, along[0]);
   result.Widths[1] = ProfileWidths(result.Vertical, result.ProfileBin, along[1]);
+}
+
+/// The binned, peak-normalised 2D PSF of the samples, its profiles through the centre and their
+/// widths.
+void BinPsf(const Scatter& scatter, int O, int R, PsfResult& result)
+{
+  PsfProfiles(scatter, O, R, BinPsf2D(scatter, O, R, result), result);
 }
 
 /// The plane of random voxels of the field experiment and the window it is seen through: the
@@ -507,6 +523,86 @@ std::string FieldMtf(const PsfGeometry& geometry, const Mat3& D, const PsfParams
   result.FieldThreeDb[1] = FirstCrossing(result.Frequencies, result.FieldMtfV, ThreeDbAmplitude);
   return "";
 }
+/// The camera's magnification at the centre: pixels per mm across the ray (the mean of the
+/// projected camera u and v axes' lengths).
+double Magnification(const PsfGeometry& geometry)
+{
+  const Mat34& P = geometry.P;
+  CameraDecomposition camera;
+  DecomposeProjection(P, camera);
+  const Vec2 at = Project(P, geometry.Centre);
+  const double h = 1e-3;
+  return 0.5 / h *
+    ((Project(P, geometry.Centre + h * camera.R.row(0).transpose()) - at).norm() +
+     (Project(P, geometry.Centre + h * camera.R.row(1).transpose()) - at).norm());
+}
+
+/// The MTF from the PSF (result.Mtf2D, its profiles and -3 dB points): the voxels' spectra at
+/// their exact offsets, on 2 F + 1 frequencies from -0.5 to 0.5 cycles/pixel, which it returns.
+std::vector<double> VoxelMtf(const Scatter& scatter, int F, PsfResult& result)
+{
+  result.MtfSize = 2 * F + 1;
+  std::vector<double> f(result.MtfSize);
+  for (int m = 0; m < result.MtfSize; ++m)
+  {
+    f[m] = (m - F) / (2.0 * F);
+  }
+  for (int m = F; m < result.MtfSize; ++m)
+  {
+    result.Frequencies.push_back(f[m]);
+  }
+  std::vector<double> nu, nv, nw; // the non-zero samples: zeros add nothing to a spectrum
+  for (std::size_t q = 0; q < scatter.W.size(); ++q)
+  {
+    if (scatter.W[q] != 0.0)
+    {
+      nu.push_back(scatter.U[q]);
+      nv.push_back(scatter.V[q]);
+      nw.push_back(scatter.W[q]);
+    }
+  }
+  const ComplexMatrix S = SampleSpectrum(nu, nv, nw, f);
+  result.Mtf2D.resize(static_cast<std::size_t>(result.MtfSize) * result.MtfSize);
+  for (int r = 0; r < result.MtfSize; ++r)
+  {
+    for (int q = 0; q < result.MtfSize; ++q)
+    {
+      result.Mtf2D[static_cast<std::size_t>(r) * result.MtfSize + q] =
+        std::abs(S(r, q)) / scatter.Total;
+    }
+  }
+  Profiles(result.Mtf2D, result.MtfSize, result.MtfU, result.MtfV);
+  result.ThreeDb[0] = FirstCrossing(result.Frequencies, result.MtfU, ThreeDbAmplitude);
+  result.ThreeDb[1] = FirstCrossing(result.Frequencies, result.MtfV, ThreeDbAmplitude);
+  return f;
+}
+
+/// The widths against the angle of a turn about one camera axis, 0 to `angles` - 1 degrees
+/// (thesis Fig. 5.6), on top of RotationDegrees. `next(voxels done)` returns false to stop.
+std::string SweepWidths(const PsfGeometry& geometry, const PsfParams& params, int angles,
+                        std::mt19937& rng, const std::function<bool(int)>& next, PsfResult& result)
+{
+  for (int angle = 0; angle < angles; ++angle)
+  {
+    Vec3 rotation = geometry.RotationDegrees;
+    rotation(params.SweepAxis) += angle;
+    Scatter sweep;
+    PsfResult widths;
+    int sweepDone = 0;
+    const std::string problem = GatherVoxels(
+      geometry, PsfGridDirection(geometry.P, rotation), params.Pyramid, params.SweepVoxels, rng,
+      sweep, [&]() { return next(angle * params.SweepVoxels + ++sweepDone); });
+    if (!problem.empty())
+    {
+      return problem;
+    }
+    BinPsf(sweep, params.Oversampling, params.Radius, widths);
+    result.SweepAngles.push_back(angle);
+    result.SweepU.push_back(widths.Widths[0]);
+    result.SweepV.push_back(widths.Widths[1]);
+  }
+  return "";
+}
 } // namespace
 
 Mat3 PsfGridDirection(const Mat34& P, const Vec3& rotationDegrees)
@@ -588,17 +684,8 @@ std::string MeasurePsf(const PsfGeometry& geometry, const PsfParams& params, Psf
     return problem;
   }
   result = PsfResult();
-  const Mat34& P = geometry.P;
-  const Mat3 D = PsfGridDirection(P, geometry.RotationDegrees);
-  {
-    CameraDecomposition camera;
-    DecomposeProjection(P, camera);
-    const Vec2 at = Project(P, geometry.Centre);
-    const double h = 1e-3;
-    result.Magnification = 0.5 / h *
-      ((Project(P, geometry.Centre + h * camera.R.row(0).transpose()) - at).norm() +
-       (Project(P, geometry.Centre + h * camera.R.row(1).transpose()) - at).norm());
-  }
+  const Mat3 D = PsfGridDirection(geometry.P, geometry.RotationDegrees);
+  result.Magnification = Magnification(geometry);
   const int angles = params.SweepAxis >= 0 ? 91 : 0;
   const int work = params.Voxels + params.Fields + angles * params.SweepVoxels;
   const auto advance = [&](int done)
@@ -614,60 +701,21 @@ std::string MeasurePsf(const PsfGeometry& geometry, const PsfParams& params, Psf
   {
     return problem;
   }
-  const std::vector<double>& su = scatter.U;
-  const std::vector<double>& sv = scatter.V;
-  const std::vector<double>& sw = scatter.W;
-  const double total = scatter.Total;
-  result.Samples = static_cast<int>(sw.size());
+  result.Samples = static_cast<int>(scatter.W.size());
   BinPsf(scatter, params.Oversampling, params.Radius, result);
   for (int a = 0; a < 2; ++a)
   {
     result.CentroidRms[a] = std::sqrt(scatter.CentroidSquares[a] / std::max(1, scatter.Voxels));
     result.CentroidLargest[a] = scatter.CentroidLargest[a];
   }
-  result.Scattered.reserve(sw.size());
-  for (std::size_t q = 0; q < sw.size(); ++q)
+  result.Scattered.reserve(scatter.W.size());
+  for (std::size_t q = 0; q < scatter.W.size(); ++q)
   {
-    result.Scattered.emplace_back(su[q], sv[q], sw[q]);
+    result.Scattered.emplace_back(scatter.U[q], scatter.V[q], scatter.W[q]);
   }
 
-  // MTF from the PSF: the voxels' spectra at their exact offsets.
-  const int F = params.FrequencySteps;
-  result.MtfSize = 2 * F + 1;
-  std::vector<double> f(result.MtfSize);
-  for (int m = 0; m < result.MtfSize; ++m)
-  {
-    f[m] = (m - F) / (2.0 * F);
-  }
-  for (int m = F; m < result.MtfSize; ++m)
-  {
-    result.Frequencies.push_back(f[m]);
-  }
-  {
-    std::vector<double> nu, nv, nw; // the non-zero samples: zeros add nothing to a spectrum
-    for (std::size_t q = 0; q < sw.size(); ++q)
-    {
-      if (sw[q] != 0.0)
-      {
-        nu.push_back(su[q]);
-        nv.push_back(sv[q]);
-        nw.push_back(sw[q]);
-      }
-    }
-    const ComplexMatrix S = SampleSpectrum(nu, nv, nw, f);
-    result.Mtf2D.resize(static_cast<std::size_t>(result.MtfSize) * result.MtfSize);
-    for (int r = 0; r < result.MtfSize; ++r)
-    {
-      for (int q = 0; q < result.MtfSize; ++q)
-      {
-        result.Mtf2D[static_cast<std::size_t>(r) * result.MtfSize + q] = std::abs(S(r, q)) / total;
-      }
-    }
-    Profiles(result.Mtf2D, result.MtfSize, result.MtfU, result.MtfV);
-    result.ThreeDb[0] = FirstCrossing(result.Frequencies, result.MtfU, ThreeDbAmplitude);
-    result.ThreeDb[1] = FirstCrossing(result.Frequencies, result.MtfV, ThreeDbAmplitude);
-  }
-
+  // MTF from the PSF, then of random fields, then the widths against a turn.
+  const std::vector<double> f = VoxelMtf(scatter, params.FrequencySteps, result);
   if (params.Fields > 0)
   {
     problem = FieldMtf(geometry, D, params, f, rng, result,
@@ -677,30 +725,8 @@ std::string MeasurePsf(const PsfGeometry& geometry, const PsfParams& params, Psf
       return problem;
     }
   }
-
-  // The widths against the angle of a turn about one camera axis, 0 to 90 degrees (thesis Fig.
-  // 5.6), on top of RotationDegrees.
-  for (int angle = 0; angle < angles; ++angle)
-  {
-    Vec3 rotation = geometry.RotationDegrees;
-    rotation(params.SweepAxis) += angle;
-    Scatter sweep;
-    PsfResult widths;
-    int sweepDone = 0;
-    problem = GatherVoxels(
-      geometry, PsfGridDirection(P, rotation), params.Pyramid, params.SweepVoxels, rng, sweep,
-      [&]() {
-        return advance(params.Voxels + params.Fields + angle * params.SweepVoxels + ++sweepDone);
-      });
-    if (!problem.empty())
-    {
-      return problem;
-    }
-    BinPsf(sweep, params.Oversampling, params.Radius, widths);
-    result.SweepAngles.push_back(angle);
-    result.SweepU.push_back(widths.Widths[0]);
-    result.SweepV.push_back(widths.Widths[1]);
-  }
-  return "";
+  return SweepWidths(
+    geometry, params, angles, rng,
+    [&](int swept) { return advance(params.Voxels + params.Fields + swept); }, result);
 }
 } // namespace af
