@@ -106,9 +106,29 @@ double ReadPositive(const Json& object, const char* key, const std::string& what
   return object[key].get<double>();
 }
 
-void ParseOrThrow(const std::string& text, FrameModel& model)
+/// The document's array `key` (it may be empty); throws when it is missing or not an array.
+const Json& RequiredArray(const Json& doc, const char* key)
 {
-  const Json doc = Json::parse(text);
+  if (!doc.contains(key) || !doc[key].is_array())
+  {
+    throw std::runtime_error(std::string("'") + key + "' must be an array (it may be empty)");
+  }
+  return doc[key];
+}
+
+/// `name` (of a `kind`: "localizer name", "pellet label") added to those seen; throws when it was
+/// seen before.
+void AddUnique(std::set<std::string>& seen, const std::string& name, const char* kind)
+{
+  if (!seen.insert(name).second)
+  {
+    throw std::runtime_error(std::string(kind) + " '" + name + "' is used twice");
+  }
+}
+
+/// The document's header: its format, version and units must be AngioFusion's frame model's.
+void CheckHeader(const Json& doc)
+{
   if (!doc.is_object())
   {
     throw std::runtime_error("the document must be a JSON object");
@@ -125,6 +145,67 @@ void ParseOrThrow(const std::string& text, FrameModel& model)
   {
     throw std::runtime_error("'units' must be \"mm\"");
   }
+}
+
+/// One localizer of the "localizers" array, its name not among `names` (which it joins).
+FrameLocalizer ReadLocalizer(const Json& item, std::set<std::string>& names)
+{
+  FrameLocalizer loc;
+  loc.Name = ReadString(item, "name", "a localizer");
+  AddUnique(names, loc.Name, "localizer name");
+  const std::string what = "localizer '" + loc.Name + "'";
+  loc.Plate = ReadString(item, "plate", what);
+  loc.RodDiameter = ReadPositive(item, "rod_diameter_mm", what);
+  if (!item.contains("modalities") || !item["modalities"].is_array() || item["modalities"].empty())
+  {
+    throw std::runtime_error(what + " needs 'modalities', a list of \"CT\" and/or \"MR\"");
+  }
+  for (const Json& mod : item["modalities"])
+  {
+    const std::string s = mod.is_string() ? mod.get<std::string>() : "";
+    if (s != "CT" && s != "MR")
+    {
+      throw std::runtime_error(what + ": modality must be \"CT\" or \"MR\"");
+    }
+    loc.Modalities.push_back(s);
+  }
+  if (!item.contains("rods") || !item["rods"].is_object())
+  {
+    throw std::runtime_error(what + " needs 'rods' with 'first', 'diagonal' and 'second'");
+  }
+  loc.Rods[0] = ReadRod(item["rods"], "first", loc.Name);
+  loc.Rods[1] = ReadRod(item["rods"], "diagonal", loc.Name);
+  loc.Rods[2] = ReadRod(item["rods"], "second", loc.Name);
+  CheckLocalizerShape(loc);
+  return loc;
+}
+
+/// One pellet of the "pellets" array, its label not among `labels` (which it joins).
+FramePellet ReadPellet(const Json& item, std::set<std::string>& labels)
+{
+  FramePellet pellet;
+  pellet.Label = ReadString(item, "label", "a pellet");
+  AddUnique(labels, pellet.Label, "pellet label");
+  const std::string what = "pellet '" + pellet.Label + "'";
+  pellet.Plate = ReadString(item, "plate", what);
+  pellet.View = ReadString(item, "view", what);
+  if (pellet.View != "PA" && pellet.View != "LAT")
+  {
+    throw std::runtime_error(what + ": 'view' must be \"PA\" or \"LAT\"");
+  }
+  if (!item.contains("position"))
+  {
+    throw std::runtime_error(what + " needs 'position' [x, y, z] (mm)");
+  }
+  pellet.Position = ReadPoint(item["position"], what + " position");
+  pellet.Diameter = ReadPositive(item, "diameter_mm", what);
+  return pellet;
+}
+
+void ParseOrThrow(const std::string& text, FrameModel& model)
+{
+  const Json doc = Json::parse(text);
+  CheckHeader(doc);
   FrameModel m;
   m.Name = ReadString(doc, "name", "the model");
   m.Description = doc.value("description", "");
@@ -136,73 +217,14 @@ void ParseOrThrow(const std::string& text, FrameModel& model)
     m.AxisY = axes.value("y", "");
     m.AxisZ = axes.value("z", "");
   }
-  if (!doc.contains("localizers") || !doc["localizers"].is_array())
+  std::set<std::string> names, labels;
+  for (const Json& item : RequiredArray(doc, "localizers"))
   {
-    throw std::runtime_error("'localizers' must be an array (it may be empty)");
+    m.Localizers.push_back(ReadLocalizer(item, names));
   }
-  std::set<std::string> names;
-  for (const Json& item : doc["localizers"])
+  for (const Json& item : RequiredArray(doc, "pellets"))
   {
-    FrameLocalizer loc;
-    loc.Name = ReadString(item, "name", "a localizer");
-    if (!names.insert(loc.Name).second)
-    {
-      throw std::runtime_error("localizer name '" + loc.Name + "' is used twice");
-    }
-    const std::string what = "localizer '" + loc.Name + "'";
-    loc.Plate = ReadString(item, "plate", what);
-    loc.RodDiameter = ReadPositive(item, "rod_diameter_mm", what);
-    if (!item.contains("modalities") || !item["modalities"].is_array() ||
-        item["modalities"].empty())
-    {
-      throw std::runtime_error(what + " needs 'modalities', a list of \"CT\" and/or \"MR\"");
-    }
-    for (const Json& mod : item["modalities"])
-    {
-      const std::string s = mod.is_string() ? mod.get<std::string>() : "";
-      if (s != "CT" && s != "MR")
-      {
-        throw std::runtime_error(what + ": modality must be \"CT\" or \"MR\"");
-      }
-      loc.Modalities.push_back(s);
-    }
-    if (!item.contains("rods") || !item["rods"].is_object())
-    {
-      throw std::runtime_error(what + " needs 'rods' with 'first', 'diagonal' and 'second'");
-    }
-    loc.Rods[0] = ReadRod(item["rods"], "first", loc.Name);
-    loc.Rods[1] = ReadRod(item["rods"], "diagonal", loc.Name);
-    loc.Rods[2] = ReadRod(item["rods"], "second", loc.Name);
-    CheckLocalizerShape(loc);
-    m.Localizers.push_back(loc);
-  }
-  if (!doc.contains("pellets") || !doc["pellets"].is_array())
-  {
-    throw std::runtime_error("'pellets' must be an array (it may be empty)");
-  }
-  std::set<std::string> labels;
-  for (const Json& item : doc["pellets"])
-  {
-    FramePellet pellet;
-    pellet.Label = ReadString(item, "label", "a pellet");
-    if (!labels.insert(pellet.Label).second)
-    {
-      throw std::runtime_error("pellet label '" + pellet.Label + "' is used twice");
-    }
-    const std::string what = "pellet '" + pellet.Label + "'";
-    pellet.Plate = ReadString(item, "plate", what);
-    pellet.View = ReadString(item, "view", what);
-    if (pellet.View != "PA" && pellet.View != "LAT")
-    {
-      throw std::runtime_error(what + ": 'view' must be \"PA\" or \"LAT\"");
-    }
-    if (!item.contains("position"))
-    {
-      throw std::runtime_error(what + " needs 'position' [x, y, z] (mm)");
-    }
-    pellet.Position = ReadPoint(item["position"], what + " position");
-    pellet.Diameter = ReadPositive(item, "diameter_mm", what);
-    m.Pellets.push_back(pellet);
+    m.Pellets.push_back(ReadPellet(item, labels));
   }
   if (m.Localizers.empty() && m.Pellets.empty())
   {
