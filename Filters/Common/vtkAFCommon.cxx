@@ -156,6 +156,16 @@ void AnnounceVolume(vtkInformation* info, const int dims[3], const af::Vec3& ori
   vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
 }
 
+void AnnounceNothing(vtkInformationVector* outputs)
+{
+  if (vtkDataObject* output = vtkDataObject::GetData(outputs, 0))
+  {
+    output->Initialize();
+  }
+  const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+  outputs->GetInformationObject(0)->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+}
+
 void RequestWholeInput(vtkInformationVector** inputs)
 {
   vtkInformation* in = inputs[0]->GetInformationObject(0);

@@ -63,6 +63,10 @@ ANGIOFUSIONCOMMON_EXPORT void AnnounceVolume(vtkInformation* info, const int dim
                                              const af::Vec3& origin, const af::Vec3& spacing,
                                              const af::Mat3& direction);
 
+/// Announce that an image output holds nothing (an empty whole extent) and empty its data, so
+/// that a reader whose file failed leaves no stale image of an earlier, valid file behind.
+ANGIOFUSIONCOMMON_EXPORT void AnnounceNothing(vtkInformationVector* outputs);
+
 /// Ask for the whole extent of input port 0 (for filters whose every output voxel may need any
 /// input voxel).
 ANGIOFUSIONCOMMON_EXPORT void RequestWholeInput(vtkInformationVector** inputs);

@@ -196,13 +196,7 @@ int vtkAFAngiogramReader::RequestInformation(vtkInformation*, vtkInformationVect
     vtkErrorMacro("Angiogram Reader: " << message);
     in.Format = FileKind::Unknown;
     in.Error = message;
-    // Leave no stale image of an earlier, valid file behind.
-    if (vtkDataObject* output = vtkDataObject::GetData(outputs, 0))
-    {
-      output->Initialize();
-    }
-    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
-    info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    afvtk::AnnounceNothing(outputs);
     return 0;
   };
   std::string error;

@@ -241,13 +241,7 @@ int vtkAFMedicalVolumeReader::RequestInformation(vtkInformation*, vtkInformation
     vtkErrorMacro("Medical Volume Reader: " << message);
     in.Format = Internals::Kind::None;
     in.Error = message;
-    // Leave no stale volume of an earlier, valid file behind.
-    if (vtkDataObject* output = vtkDataObject::GetData(outputs, 0))
-    {
-      output->Initialize();
-    }
-    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
-    info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    afvtk::AnnounceNothing(outputs);
     return 0;
   };
   std::string error;
