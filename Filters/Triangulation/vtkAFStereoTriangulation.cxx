@@ -261,7 +261,59 @@ void WriteOutputs(const TriangulatedPoints& t, const std::vector<ViewInput>& vie
     fd->AddArray(viewNames);
   }
 }
+/// Every view's points and camera, read once (ReadView); the views whose points had a depth
+/// (ignored) and the points in all; "" or what to fix.
+std::string ReadViews(vtkInformationVector** inputs, std::vector<ViewInput>& views,
+                      std::vector<std::string>& depthIgnored, vtkIdType& pointCount)
+{
+  const int viewCount = inputs[0]->GetNumberOfInformationObjects();
+  if (viewCount < 2)
+  {
+    return std::to_string(viewCount) +
+      " view(s) connected; connect the labelled points of two or more angiograms (a stereo pair) "
+      "to the input";
+  }
+  const int cameraCount = inputs[1]->GetNumberOfInformationObjects();
+  if (cameraCount != 0 && cameraCount != viewCount)
+  {
+    return std::to_string(cameraCount) + " camera(s) for " + std::to_string(viewCount) +
+      " views; connect one Angiogram Camera per view, in the order of the views, or none";
+  }
+  views.assign(viewCount, ViewInput());
+  for (int v = 0; v < viewCount; ++v)
+  {
+    vtkPointSet* set = vtkPointSet::GetData(inputs[0], v);
+    vtkDataObject* camera = cameraCount ? vtkDataObject::GetData(inputs[1], v) : nullptr;
+    const std::string error = ReadView(set, camera, v, views[v]);
+    if (!error.empty())
+    {
+      return error;
+    }
+    pointCount += set->GetNumberOfPoints();
+    if (views[v].HadDepth)
+    {
+      depthIgnored.push_back(views[v].Name);
+    }
+  }
+  return "";
+}
 } // namespace
+
+std::string vtkAFStereoTriangulation::CheckProperties() const
+{
+  std::ostringstream problem;
+  if (!(this->PixelNoise > 0.0) || !std::isfinite(this->PixelNoise))
+  {
+    problem << "PixelNoise must be positive and finite (got " << this->PixelNoise
+            << " px); 0.3 px suits picked pellet centres";
+  }
+  else if (!(this->MinimumStereoAngle >= 0.0) || !(this->MinimumStereoAngle < 90.0))
+  {
+    problem << "MinimumStereoAngle must lie in [0, 90) degrees (got " << this->MinimumStereoAngle
+            << ")";
+  }
+  return problem.str();
+}
 
 vtkAFStereoTriangulation::vtkAFStereoTriangulation()
 {
@@ -295,53 +347,18 @@ int vtkAFStereoTriangulation::RequestData(vtkInformation*, vtkInformationVector*
   table->Initialize();
 
   // Check the properties and read every view once.
-  if (!(this->PixelNoise > 0.0) || !std::isfinite(this->PixelNoise))
-  {
-    vtkErrorMacro("Stereo Triangulation: PixelNoise must be positive and finite (got "
-                  << this->PixelNoise << " px); 0.3 px suits picked pellet centres.");
-    return 0;
-  }
-  if (!(this->MinimumStereoAngle >= 0.0) || !(this->MinimumStereoAngle < 90.0))
-  {
-    vtkErrorMacro("Stereo Triangulation: MinimumStereoAngle must lie in [0, 90) degrees (got "
-                  << this->MinimumStereoAngle << ").");
-    return 0;
-  }
-  const int viewCount = inputs[0]->GetNumberOfInformationObjects();
-  if (viewCount < 2)
-  {
-    vtkErrorMacro("Stereo Triangulation: "
-                  << viewCount
-                  << " view(s) connected; connect the "
-                     "labelled points of two or more angiograms (a stereo pair) to the input.");
-    return 0;
-  }
-  const int cameraCount = inputs[1]->GetNumberOfInformationObjects();
-  if (cameraCount != 0 && cameraCount != viewCount)
-  {
-    vtkErrorMacro("Stereo Triangulation: " << cameraCount << " camera(s) for " << viewCount
-                                           << " views; connect one Angiogram Camera per view, in "
-                                              "the order of the views, or none.");
-    return 0;
-  }
-  std::vector<ViewInput> views(viewCount);
+  std::vector<ViewInput> views;
   std::vector<std::string> depthIgnored;
   vtkIdType pointCount = 0;
-  for (int v = 0; v < viewCount; ++v)
+  std::string problem = this->CheckProperties();
+  if (problem.empty())
   {
-    vtkPointSet* set = vtkPointSet::GetData(inputs[0], v);
-    vtkDataObject* camera = cameraCount ? vtkDataObject::GetData(inputs[1], v) : nullptr;
-    const std::string error = ReadView(set, camera, v, views[v]);
-    if (!error.empty())
-    {
-      vtkAFErrorMacro("Stereo Triangulation", error);
-      return 0;
-    }
-    pointCount += set->GetNumberOfPoints();
-    if (views[v].HadDepth)
-    {
-      depthIgnored.push_back(views[v].Name);
-    }
+    problem = ReadViews(inputs, views, depthIgnored, pointCount);
+  }
+  if (!problem.empty())
+  {
+    vtkAFErrorMacro("Stereo Triangulation", problem);
+    return 0;
   }
   if (pointCount == 0)
   {

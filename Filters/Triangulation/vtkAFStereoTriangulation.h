@@ -32,6 +32,8 @@
 
 #include "vtkAFAlgorithm.h"
 
+#include <string>
+
 class ANGIOFUSIONTRIANGULATION_EXPORT vtkAFStereoTriangulation : public vtkAFAlgorithm
 {
 public:
@@ -70,6 +72,8 @@ protected:
   double MinimumStereoAngle = 0.5;
 
 private:
+  /// "" when PixelNoise and MinimumStereoAngle are valid, else what to fix.
+  std::string CheckProperties() const;
   vtkAFStereoTriangulation(const vtkAFStereoTriangulation&) = delete;
   void operator=(const vtkAFStereoTriangulation&) = delete;
 };
