@@ -95,17 +95,11 @@ int CompositeComponents(CompositeMode mode)
   return mode == CompositeMode::Additive ? 1 : 4;
 }
 
-std::string CheckComposite(const CompositeParams& p)
+namespace
 {
-  const int mode = static_cast<int>(p.Mode);
-  if (mode < 0 || mode > 4)
-  {
-    return "the mode must be Additive, Opacity Only, Colour Opacity, Gradient or Shaded";
-  }
-  if (!std::isfinite(p.AdditiveOffset))
-  {
-    return "AdditiveOffset must be finite";
-  }
+/// The source volume's grid, when its gradients are given.
+std::string CheckSourceGrid(const CompositeParams& p)
+{
   if (p.SourceGradient)
   {
     const GridGeometry& g = p.SourceGrid;
@@ -117,16 +111,23 @@ std::string CheckComposite(const CompositeParams& p)
              "an invertible direction";
     }
   }
-  if (p.Mode == CompositeMode::Additive)
+  return "";
+}
+
+/// Additive: the grid of the volume the radiograph integrates, when it is given.
+std::string CheckRadiographVolume(const CompositeParams& p)
+{
+  const GridGeometry& g = p.AdditiveVolume;
+  if (g.Dimensions[0] != 0 || g.Dimensions[1] != 0 || g.Dimensions[2] != 0)
   {
-    const GridGeometry& g = p.AdditiveVolume;
-    if ((g.Dimensions[0] != 0 || g.Dimensions[1] != 0 || g.Dimensions[2] != 0) &&
-        !CheckGrid(g, "the volume of the radiograph").empty())
-    {
-      return CheckGrid(g, "the volume of the radiograph");
-    }
-    return "";
+    return CheckGrid(g, "the volume of the radiograph");
   }
+  return "";
+}
+
+/// The transfer table (or the two-variable one), its unit distance and its opacities.
+std::string CheckTables(const CompositeParams& p)
+{
   const TransferTable& t = p.Table;
   if (p.Second)
   {
@@ -167,6 +168,12 @@ std::string CheckComposite(const CompositeParams& p)
       return "opacities must lie between 0 and 1";
     }
   }
+  return "";
+}
+
+/// The gradient scale, the lighting coefficients and the lights.
+std::string CheckLighting(const CompositeParams& p)
+{
   if (!(p.GradientScale >= 0) || !std::isfinite(p.GradientScale) || !(p.Ambient >= 0) ||
       !(p.Diffuse >= 0) || !(p.Specular >= 0) || !(p.SpecularPower >= 0) ||
       !std::isfinite(p.Ambient + p.Diffuse + p.Specular + p.SpecularPower))
@@ -186,6 +193,12 @@ std::string CheckComposite(const CompositeParams& p)
       return "a light needs a finite, non-zero direction and a finite intensity";
     }
   }
+  return "";
+}
+
+/// Every matte's shape and feather.
+std::string CheckMattes(const CompositeParams& p)
+{
   for (const Matte& m : p.Mattes)
   {
     if (!m.Centre.allFinite() || !m.HalfSize.allFinite() || !m.Normal.allFinite() ||
@@ -197,6 +210,35 @@ std::string CheckComposite(const CompositeParams& p)
     {
       return "a matte has a non-finite or empty shape (plane normal, sphere radius, box size) or "
              "a negative feather";
+    }
+  }
+  return "";
+}
+
+} // namespace
+
+std::string CheckComposite(const CompositeParams& p)
+{
+  const int mode = static_cast<int>(p.Mode);
+  if (mode < 0 || mode > 4)
+  {
+    return "the mode must be Additive, Opacity Only, Colour Opacity, Gradient or Shaded";
+  }
+  if (!std::isfinite(p.AdditiveOffset))
+  {
+    return "AdditiveOffset must be finite";
+  }
+  const std::string problem = CheckSourceGrid(p);
+  if (!problem.empty() || p.Mode == CompositeMode::Additive)
+  {
+    return problem.empty() ? CheckRadiographVolume(p) : problem;
+  }
+  for (const auto check : { CheckTables, CheckLighting, CheckMattes })
+  {
+    const std::string problem = check(p);
+    if (!problem.empty())
+    {
+      return problem;
     }
   }
   return "";
