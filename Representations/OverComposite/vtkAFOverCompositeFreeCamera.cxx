@@ -68,6 +68,26 @@ std::array<double, 12> ProjectionOfView(vtkCamera* camera, int W, int H)
   }
   return row;
 }
+
+/// The fused path's view and sampling for this frame: the view's size, the frame's pixel step and
+/// slices (SliceFactor times the volume's finest spacing), and whether the rays are spread onto
+/// every pixel (a still frame) or drawn as they are (an interactive one at a pixel step).
+afvtk::MarchedView::Settings SampledSettings(vtkImageData* volume, int width, int height,
+                                             const af::FrameSampling& sampling, double nearDepth,
+                                             bool interactive)
+{
+  afvtk::MarchedView::Settings settings;
+  settings.ImageSize[0] = width;
+  settings.ImageSize[1] = height;
+  settings.PixelStep = sampling.PixelStep;
+  settings.SpreadOntoPixels = !(interactive && sampling.PixelStep > 1);
+  const double* spacing = volume->GetSpacing();
+  settings.SliceSpacing = sampling.SliceFactor > 1.0 ? sampling.SliceFactor *
+      std::min({ std::abs(spacing[0]), std::abs(spacing[1]), std::abs(spacing[2]) })
+                                                     : 0.0;
+  settings.NearDepth = nearDepth;
+  return settings;
+}
 } // namespace
 
 void vtkAFOverCompositeRepresentation::UpdateFreeCamera(vtkImageData* volume, vtkPVRenderView* view,
@@ -206,27 +226,8 @@ void vtkAFOverCompositeRepresentation::PlaceCompositeInView(const double P[12], 
   this->Texture->InterpolateOff();
 }
 
-bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
-                                                       int width, int height,
-                                                       const af::FrameSampling& sampling,
-                                                       double nearDepth, bool interactive)
+std::string vtkAFOverCompositeRepresentation::ViewCompositing(af::CompositeParams& p)
 {
-  const auto start = std::chrono::steady_clock::now();
-  afvtk::MarchedView::Settings settings;
-  settings.ImageSize[0] = width;
-  settings.ImageSize[1] = height;
-  settings.PixelStep = sampling.PixelStep;
-  settings.SpreadOntoPixels = !(interactive && sampling.PixelStep > 1);
-  const double* spacing = volume->GetSpacing();
-  settings.SliceSpacing = sampling.SliceFactor > 1.0 ? sampling.SliceFactor *
-      std::min({ std::abs(spacing[0]), std::abs(spacing[1]), std::abs(spacing[2]) })
-                                                     : 0.0;
-  settings.NearDepth = nearDepth;
-  settings.EndAtOuterSamples = this->VolumeEdges == vtkAFPerspectivePyramid::OUTER_SAMPLE_CENTRES;
-  // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
-  settings.Antialiasing =
-    interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->PyramidAntialiasing());
-  af::CompositeParams& p = settings.Composite;
   p.Mode = static_cast<af::CompositeMode>(this->CompositeMode);
   p.AdditiveOffset = this->AdditiveOffset();
   p.Preintegrated = this->Preintegrated;
@@ -235,19 +236,35 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   p.Diffuse = this->Property->GetDiffuse(0);
   p.Specular = this->Property->GetSpecular(0);
   p.SpecularPower = this->Property->GetSpecularPower(0);
-  if (p.Mode != af::CompositeMode::Additive)
+  if (p.Mode == af::CompositeMode::Additive)
   {
-    const double range[2] = { 0.0, 1.0 }; // the functions give the table its range
-    const std::string problem = afvtk::MakeTransferTable(
-      this->Colours(), this->Opacity(), range, this->Compositor->GetTableSize(),
-      this->Property->GetScalarOpacityUnitDistance(0), p.Table);
-    if (!problem.empty())
-    {
-      vtkErrorMacro("Over Composite: " << problem << ".");
-      this->ImageActor->SetVisibility(0);
-      this->LastPath = 1;
-      return true;
-    }
+    return "";
+  }
+  const double range[2] = { 0.0, 1.0 }; // the functions give the table its range
+  return afvtk::MakeTransferTable(this->Colours(), this->Opacity(), range,
+                                  this->Compositor->GetTableSize(),
+                                  this->Property->GetScalarOpacityUnitDistance(0), p.Table);
+}
+
+bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, const double row[12],
+                                                       int width, int height,
+                                                       const af::FrameSampling& sampling,
+                                                       double nearDepth, bool interactive)
+{
+  const auto start = std::chrono::steady_clock::now();
+  afvtk::MarchedView::Settings settings =
+    SampledSettings(volume, width, height, sampling, nearDepth, interactive);
+  settings.EndAtOuterSamples = this->VolumeEdges == vtkAFPerspectivePyramid::OUTER_SAMPLE_CENTRES;
+  // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
+  settings.Antialiasing =
+    interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->PyramidAntialiasing());
+  const std::string problem = this->ViewCompositing(settings.Composite);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Over Composite: " << problem << ".");
+    this->ImageActor->SetVisibility(0);
+    this->LastPath = 1;
+    return true;
   }
   af::Mat34 P;
   for (int i = 0; i < 12; ++i)
@@ -283,13 +300,24 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
       break;
   }
   this->LastPath = 1;
-  const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
+  this->DrawMarchedView(row, af::CompositeComponents(settings.Composite.Mode),
+                        !settings.SpreadOntoPixels);
+  // What the next interactive frame's sampling is chosen by.
+  const double own =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  af::RecordFrame(*this->Budget, this->Marched->Pyramid().PixelStep, sampling.SliceFactor,
+                  this->Marched->RaysSeconds(), own, interactive);
+  this->LastSliceFactor = sampling.SliceFactor;
+  return true;
+}
 
+void vtkAFOverCompositeRepresentation::DrawMarchedView(const double P[12], int components,
+                                                       bool asRays)
+{
   // Its texels (GetComposite makes the image as Over Projection writes it, only when asked). An
   // interactive frame at a pixel step draws its rays as they are, one texel each, and the texture
   // interpolates them onto the screen; a still frame draws every pixel's value.
-  const int components = af::CompositeComponents(p.Mode);
-  const bool asRays = !settings.SpreadOntoPixels;
+  const af::PyramidGeometry& pyramid = this->Marched->Pyramid();
   if (asRays)
   {
     const double s = pyramid.PixelStep;
@@ -297,22 +325,15 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
                       pyramid.Height());
     const double edges[4] = { (pyramid.I0 - 0.5) * s, (pyramid.I1 + 0.5) * s,
                               (pyramid.J0 - 0.5) * s, (pyramid.J1 + 0.5) * s };
-    this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), edges);
+    this->PlaceInView(P, pyramid.Depth(pyramid.Slices - 1), edges);
   }
   else
   {
     const int* e = this->Marched->Extent();
     this->WriteTexels(this->Marched->Image().data(), components, e[1] - e[0] + 1, e[3] - e[2] + 1);
-    this->PlaceInView(row, pyramid.Depth(pyramid.Slices - 1), PixelEdges(e).data());
+    this->PlaceInView(P, pyramid.Depth(pyramid.Slices - 1), PixelEdges(e).data());
   }
   this->Texture->SetInterpolate(asRays ? 1 : 0);
-  // What the next interactive frame's sampling is chosen by.
-  const double own =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  af::RecordFrame(*this->Budget, pyramid.PixelStep, sampling.SliceFactor,
-                  this->Marched->RaysSeconds(), own, interactive);
-  this->LastSliceFactor = sampling.SliceFactor;
-  return true;
 }
 
 double vtkAFOverCompositeRepresentation::NearDepthOf(vtkCamera* camera, vtkImageData* volume)

@@ -69,6 +69,7 @@ class vtkPolyDataMapper;
 class vtkTexture;
 namespace af
 {
+struct CompositeParams;
 struct FrameBudget;
 struct FrameSampling;
 }
@@ -211,6 +212,13 @@ private:
   /// The depth (mm) from which the view's camera sees the volume: just beyond its near clipping
   /// plane.
   static double NearDepthOf(vtkCamera* camera, vtkImageData* volume);
+  /// The fused path's compositing: the mode, the volume property's lighting and the maps' table;
+  /// "" or what to fix.
+  std::string ViewCompositing(af::CompositeParams& p);
+  /// Draw the marched view: its rays one texel each (`asRays`, an interactive frame at a pixel
+  /// step, interpolated by the texture) or every pixel's value, at the pyramid's near depth of the
+  /// view camera P.
+  void DrawMarchedView(const double P[12], int components, bool asRays);
   /// The delivered data with the array to composite as its active scalars: the colour array, or
   /// with none (Solid Color) or one that is not a point array, the active point scalars with grey
   /// and opacity ramps over their range (a warning says so, once). Null, with an error once, when
