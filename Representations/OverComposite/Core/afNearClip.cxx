@@ -34,14 +34,11 @@ std::vector<Vec3> CutVertices(const std::vector<Vec3>& corners, const std::vecto
   }
   return vertices;
 }
-} // namespace
-
-std::string PlanNearClippedPyramid(const GridGeometry& volume, const Mat34& P,
-                                   const PyramidParams& params, double nearDepth,
-                                   PyramidGeometry& pyramid, NearClipPart& part)
+/// The volume's grid, the image size, the near depth, the slice spacing and the pixel step, and
+/// the camera, normalised in place; "" or what to fix.
+std::string CheckNearClipInput(const GridGeometry& volume, Mat34& camera,
+                               const PyramidParams& params, double nearDepth)
 {
-  pyramid = PyramidGeometry();
-  part = NearClipPart::Nothing;
   const std::string gridProblem = CheckGrid(volume, "the volume");
   if (!gridProblem.empty())
   {
@@ -69,10 +66,66 @@ std::string PlanNearClippedPyramid(const GridGeometry& volume, const Mat34& P,
   {
     return stepProblem;
   }
-  Mat34 camera = P;
   if (!NormalizeProjection(camera, false))
   {
     return "the view's camera is not finite or its left 3x3 block is singular; reset the camera";
+  }
+  return "";
+}
+
+/// The image pixels (first and last column, first and last row) that the points in front of the
+/// camera project onto; false when they all project outside the image.
+bool PixelsOf(const Mat34& camera, const std::vector<Vec3>& points, const int imageSize[2],
+              int pixels[4])
+{
+  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+  for (const Vec3& x : points)
+  {
+    const Vec3 h = camera * x.homogeneous();
+    umin = std::min(umin, h(0) / h(2));
+    umax = std::max(umax, h(0) / h(2));
+    vmin = std::min(vmin, h(1) / h(2));
+    vmax = std::max(vmax, h(1) / h(2));
+  }
+  pixels[0] = std::max(0, static_cast<int>(std::floor(umin)));
+  pixels[1] = std::min(imageSize[0] - 1, static_cast<int>(std::ceil(umax)));
+  pixels[2] = std::max(0, static_cast<int>(std::floor(vmin)));
+  pixels[3] = std::min(imageSize[1] - 1, static_cast<int>(std::ceil(vmax)));
+  return pixels[0] <= pixels[1] && pixels[2] <= pixels[3];
+}
+
+/// The pyramid's pixel rectangle and camera for every s-th pixel of `pixels`, as af::PlanPyramid
+/// steps them (u' = u / s).
+void StepPixels(const int pixels[4], int pixelStep, PyramidGeometry& pyramid)
+{
+  pyramid.I0 = pixels[0];
+  pyramid.I1 = pixels[1];
+  pyramid.J0 = pixels[2];
+  pyramid.J1 = pixels[3];
+  const int s = std::max(1, pixelStep);
+  if (s > 1)
+  {
+    pyramid.P.topRows<2>() /= s;
+    pyramid.I0 = static_cast<int>(std::floor(pixels[0] / static_cast<double>(s)));
+    pyramid.J0 = static_cast<int>(std::floor(pixels[2] / static_cast<double>(s)));
+    pyramid.I1 = static_cast<int>(std::ceil(pixels[1] / static_cast<double>(s)));
+    pyramid.J1 = static_cast<int>(std::ceil(pixels[3] / static_cast<double>(s)));
+  }
+  pyramid.PixelStep = s;
+}
+} // namespace
+
+std::string PlanNearClippedPyramid(const GridGeometry& volume, const Mat34& P,
+                                   const PyramidParams& params, double nearDepth,
+                                   PyramidGeometry& pyramid, NearClipPart& part)
+{
+  pyramid = PyramidGeometry();
+  part = NearClipPart::Nothing;
+  Mat34 camera = P;
+  const std::string problem = CheckNearClipInput(volume, camera, params, nearDepth);
+  if (!problem.empty())
+  {
+    return problem;
   }
 
   // What lies in front of the plane, and where it projects.
@@ -83,30 +136,12 @@ std::string PlanNearClippedPyramid(const GridGeometry& volume, const Mat34& P,
     depths.push_back(ProjectiveDepth(camera, x));
   }
   const std::vector<Vec3> vertices = CutVertices(corners, depths, nearDepth);
-  if (vertices.empty())
+  int pixels[4];
+  if (vertices.empty() || !PixelsOf(camera, vertices, params.ImageSize, pixels))
   {
-    return ""; // the volume lies wholly behind the near plane
+    return ""; // the volume lies wholly behind the near plane, or outside the image
   }
-  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
-  for (const Vec3& x : vertices)
-  {
-    const Vec3 h = camera * x.homogeneous();
-    umin = std::min(umin, h(0) / h(2));
-    umax = std::max(umax, h(0) / h(2));
-    vmin = std::min(vmin, h(1) / h(2));
-    vmax = std::max(vmax, h(1) / h(2));
-  }
-  const int i0 = std::max(0, static_cast<int>(std::floor(umin)));
-  const int i1 = std::min(W - 1, static_cast<int>(std::ceil(umax)));
-  const int j0 = std::max(0, static_cast<int>(std::floor(vmin)));
-  const int j1 = std::min(H - 1, static_cast<int>(std::ceil(vmax)));
-  if (i0 > i1 || j0 > j1)
-  {
-    return ""; // in front of the camera but outside the image
-  }
-  const double nearest = *std::min_element(depths.begin(), depths.end());
-  const double farthest = *std::max_element(depths.begin(), depths.end());
-  if (nearest >= nearDepth)
+  if (*std::min_element(depths.begin(), depths.end()) >= nearDepth)
   {
     part = NearClipPart::Whole;
     return PlanPyramid(volume, P, params, pyramid);
@@ -116,27 +151,14 @@ std::string PlanNearClippedPyramid(const GridGeometry& volume, const Mat34& P,
   part = NearClipPart::Cut;
   pyramid.P = camera;
   pyramid.NearDepth = nearDepth;
-  pyramid.FarDepth = std::max(farthest, nearDepth);
-  pyramid.I0 = i0;
-  pyramid.I1 = i1;
-  pyramid.J0 = j0;
-  pyramid.J1 = j1;
-  const int s = std::max(1, params.PixelStep);
-  if (s > 1)
-  {
-    // The camera of every s-th pixel, as af::PlanPyramid steps it: u' = u / s.
-    pyramid.P.topRows<2>() /= s;
-    pyramid.I0 = static_cast<int>(std::floor(i0 / static_cast<double>(s)));
-    pyramid.J0 = static_cast<int>(std::floor(j0 / static_cast<double>(s)));
-    pyramid.I1 = static_cast<int>(std::ceil(i1 / static_cast<double>(s)));
-    pyramid.J1 = static_cast<int>(std::ceil(j1 / static_cast<double>(s)));
-  }
-  pyramid.PixelStep = s;
+  pyramid.FarDepth = std::max(*std::max_element(depths.begin(), depths.end()), nearDepth);
+  StepPixels(pixels, params.PixelStep, pyramid);
   const double step = params.SliceSpacing > 0 ? params.SliceSpacing : volume.Spacing.minCoeff();
   const double slices = std::ceil((pyramid.FarDepth - pyramid.NearDepth) / step - 1e-9) + 1.0;
   if (slices > params.MaximumSlices ||
       slices * pyramid.Width() * pyramid.Height() > 2147483647.0)
   {
+    std::ostringstream msg;
     msg << "the pyramid in front of the camera would need " << slices << " slices of "
         << pyramid.Width() << " x " << pyramid.Height() << " pixels; raise the pixel step";
     part = NearClipPart::Nothing;
