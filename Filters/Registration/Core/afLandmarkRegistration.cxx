@@ -29,35 +29,98 @@ Vec3 Spread(const std::vector<Vec3>& points, const Vec3& centre)
   }
   return Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 3>>(m).singularValues();
 }
-} // namespace
 
-bool RegisterLandmarks(const std::vector<Vec3>& moving, const std::vector<Vec3>& fixed,
-                       TransformModel model, LandmarkRegistration& result, std::string& error)
+/// Why the pairs cannot be registered by `model` (sizes differ, too few, a non-finite
+/// coordinate); "" when they can be tried.
+std::string CheckPairs(const std::vector<Vec3>& moving, const std::vector<Vec3>& fixed,
+                       TransformModel model)
 {
   const std::size_t n = moving.size();
   const std::size_t needed = model == TransformModel::Affine ? 4 : 3;
   if (n != fixed.size())
   {
-    error = "the point sets differ in size (" + std::to_string(n) + " and " +
+    return "the point sets differ in size (" + std::to_string(n) + " and " +
       std::to_string(fixed.size()) + "); every moving point needs its fixed partner";
-    return false;
   }
   if (n < needed)
   {
-    error = std::to_string(n) + " point pairs are too few: a " +
+    return std::to_string(n) + " point pairs are too few: a " +
       (model == TransformModel::Affine ? std::string("affine")
                                        : std::string("rigid or similarity")) +
       " transform needs at least " + std::to_string(needed);
-    return false;
   }
   for (std::size_t i = 0; i < n; ++i)
   {
     if (!moving[i].allFinite() || !fixed[i].allFinite())
     {
-      error = "point pair " + std::to_string(i) + " has a non-finite coordinate";
-      return false;
+      return "point pair " + std::to_string(i) + " has a non-finite coordinate";
     }
   }
+  return "";
+}
+
+/// The affine fit of the centred pairs: least squares [m 1] X = f by QR (A, t, and the scale of
+/// A's determinant).
+void FitAffine(const std::vector<Vec3>& moving, const std::vector<Vec3>& fixed, const Vec3& cm,
+               const Vec3& cf, Mat3& A, Vec3& t, LandmarkRegistration& result)
+{
+  const std::size_t n = moving.size();
+  Eigen::MatrixXd M(n, 4), F(n, 3);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    M.row(i) << (moving[i] - cm).transpose(), 1.0;
+    F.row(i) = (fixed[i] - cf).transpose();
+  }
+  const Eigen::MatrixXd X = M.colPivHouseholderQr().solve(F);
+  A = X.topRows<3>().transpose();
+  t = cf + X.row(3).transpose() - A * cm;
+  result.Scale = std::cbrt(std::abs(A.determinant()));
+}
+
+/// The rigid or similarity fit of the centred pairs (Umeyama: the SVD of the cross-covariance,
+/// the nearest proper rotation, and the scale for a similarity).
+void FitOrthogonal(const std::vector<Vec3>& moving, const std::vector<Vec3>& fixed, const Vec3& cm,
+                   const Vec3& cf, TransformModel model, Mat3& A, Vec3& t,
+                   LandmarkRegistration& result)
+{
+  const std::size_t n = moving.size();
+  Mat3 H = Mat3::Zero();
+  double movingVariance = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Vec3 a = moving[i] - cm, b = fixed[i] - cf;
+    H += b * a.transpose();
+    movingVariance += a.squaredNorm();
+  }
+  Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Vec3 d = Vec3::Ones();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0)
+  {
+    d[2] = -1.0; // the nearest proper rotation
+    result.Reflected = !result.Coplanar;
+  }
+  const Mat3 R = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
+  double scale = 1.0;
+  if (model == TransformModel::Similarity)
+  {
+    scale = (svd.singularValues().cwiseProduct(d)).sum() / movingVariance;
+  }
+  A = scale * R;
+  t = cf - A * cm;
+  result.Scale = scale;
+}
+} // namespace
+
+bool RegisterLandmarks(const std::vector<Vec3>& moving, const std::vector<Vec3>& fixed,
+                       TransformModel model, LandmarkRegistration& result, std::string& error)
+{
+  const std::string problem = CheckPairs(moving, fixed, model);
+  if (!problem.empty())
+  {
+    error = problem;
+    return false;
+  }
+  const std::size_t n = moving.size();
   const Vec3 cm = Centroid(moving), cf = Centroid(fixed);
   const Vec3 spread = Spread(moving, cm);
   const double size = spread[0];
@@ -81,44 +144,11 @@ bool RegisterLandmarks(const std::vector<Vec3>& moving, const std::vector<Vec3>&
   Vec3 t;
   if (model == TransformModel::Affine)
   {
-    // Least squares [m 1] X = f by QR.
-    Eigen::MatrixXd M(n, 4), F(n, 3);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      M.row(i) << (moving[i] - cm).transpose(), 1.0;
-      F.row(i) = (fixed[i] - cf).transpose();
-    }
-    const Eigen::MatrixXd X = M.colPivHouseholderQr().solve(F);
-    A = X.topRows<3>().transpose();
-    t = cf + X.row(3).transpose() - A * cm;
-    result.Scale = std::cbrt(std::abs(A.determinant()));
+    FitAffine(moving, fixed, cm, cf, A, t, result);
   }
   else
   {
-    Mat3 H = Mat3::Zero();
-    double movingVariance = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      const Vec3 a = moving[i] - cm, b = fixed[i] - cf;
-      H += b * a.transpose();
-      movingVariance += a.squaredNorm();
-    }
-    Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Vec3 d = Vec3::Ones();
-    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0)
-    {
-      d[2] = -1.0; // the nearest proper rotation
-      result.Reflected = !result.Coplanar;
-    }
-    const Mat3 R = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
-    double scale = 1.0;
-    if (model == TransformModel::Similarity)
-    {
-      scale = (svd.singularValues().cwiseProduct(d)).sum() / movingVariance;
-    }
-    A = scale * R;
-    t = cf - A * cm;
-    result.Scale = scale;
+    FitOrthogonal(moving, fixed, cm, cf, model, A, t, result);
   }
   result.FixedFromMoving.topLeftCorner<3, 3>() = A;
   result.FixedFromMoving.topRightCorner<3, 1>() = t;
