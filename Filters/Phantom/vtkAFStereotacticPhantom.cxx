@@ -216,65 +216,98 @@ void AddViewFieldData(vtkFieldData* fd, const af::AngiogramView& view,
   fd->AddArray(visible);
 }
 
-void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::VolumeGeometry& g,
-                    const std::vector<af::AngiogramView>& views)
+/// The truth table's columns: one row per pellet, rod, vessel joint and vessel segment, its
+/// points in frame and scanner mm, its radii and its projection in every view.
+class TruthTable
 {
-  vtkNew<vtkStringArray> label, kind, plate;
-  label->SetName("Label");
-  kind->SetName("Kind");
-  plate->SetName("Plate");
-  const char* const coordinateNames[12] = {
-    "FrameX",   "FrameY",   "FrameZ",   "FrameEndX",   "FrameEndY",   "FrameEndZ",
-    "ScannerX", "ScannerY", "ScannerZ", "ScannerEndX", "ScannerEndY", "ScannerEndZ"
-  };
-  std::vector<vtkSmartPointer<vtkDoubleArray>> columns;
-  for (const char* name : coordinateNames)
+public:
+  TruthTable(const af::VolumeGeometry& g, const std::vector<af::AngiogramView>& views)
+    : Geometry(g)
+    , Views(views)
   {
-    columns.push_back(vtkSmartPointer<vtkDoubleArray>::New());
-    columns.back()->SetName(name);
-  }
-  std::vector<vtkSmartPointer<vtkDoubleArray>> projections;
-  for (const af::AngiogramView& view : views)
-  {
-    for (const char* axis : { "u_", "v_" })
+    this->Label->SetName("Label");
+    this->Kind->SetName("Kind");
+    this->Plate->SetName("Plate");
+    const char* const coordinateNames[12] = { "FrameX",      "FrameY",      "FrameZ",
+                                              "FrameEndX",   "FrameEndY",   "FrameEndZ",
+                                              "ScannerX",    "ScannerY",    "ScannerZ",
+                                              "ScannerEndX", "ScannerEndY", "ScannerEndZ" };
+    for (const char* name : coordinateNames)
     {
-      projections.push_back(vtkSmartPointer<vtkDoubleArray>::New());
-      projections.back()->SetName((axis + view.Name).c_str());
+      this->Columns.push_back(vtkSmartPointer<vtkDoubleArray>::New());
+      this->Columns.back()->SetName(name);
     }
+    for (const af::AngiogramView& view : views)
+    {
+      for (const char* axis : { "u_", "v_" })
+      {
+        this->Projections.push_back(vtkSmartPointer<vtkDoubleArray>::New());
+        this->Projections.back()->SetName((axis + view.Name).c_str());
+      }
+    }
+    // Radii (mm) of the rows that have one: vessel joints and segments (a segment's at both ends).
+    this->Radius->SetName("Radius");
+    this->EndRadius->SetName("EndRadius");
   }
 
-  // Radii (mm) of the rows that have one: vessel joints and segments (a segment's at both ends).
-  vtkNew<vtkDoubleArray> radius, endRadius;
-  radius->SetName("Radius");
-  endRadius->SetName("EndRadius");
-  const auto addRow = [&](const std::string& l, const char* k, const std::string& p,
-                          const af::Vec3& a, const af::Vec3& b, bool isPoint,
-                          double r0 = std::numeric_limits<double>::quiet_NaN(),
-                          double r1 = std::numeric_limits<double>::quiet_NaN())
+  /// A row from frame point a to b (a point: a == b, projected into every view).
+  void AddRow(const std::string& l, const char* k, const std::string& p, const af::Vec3& a,
+              const af::Vec3& b, bool isPoint, double r0 = std::numeric_limits<double>::quiet_NaN(),
+              double r1 = std::numeric_limits<double>::quiet_NaN())
   {
-    radius->InsertNextValue(r0);
-    endRadius->InsertNextValue(r1);
-    label->InsertNextValue(l);
-    kind->InsertNextValue(k);
-    plate->InsertNextValue(p);
-    const af::Vec3 sa = af::TransformPoint(g.ScannerFromFrame, a);
-    const af::Vec3 sb = af::TransformPoint(g.ScannerFromFrame, b);
+    this->Radius->InsertNextValue(r0);
+    this->EndRadius->InsertNextValue(r1);
+    this->Label->InsertNextValue(l);
+    this->Kind->InsertNextValue(k);
+    this->Plate->InsertNextValue(p);
+    const af::Vec3 sa = af::TransformPoint(this->Geometry.ScannerFromFrame, a);
+    const af::Vec3 sb = af::TransformPoint(this->Geometry.ScannerFromFrame, b);
     const af::Vec3* points[4] = { &a, &b, &sa, &sb };
     for (int n = 0; n < 12; ++n)
     {
-      columns[n]->InsertNextValue((*points[n / 3])[n % 3]);
+      this->Columns[n]->InsertNextValue((*points[n / 3])[n % 3]);
     }
-    for (std::size_t v = 0; v < views.size(); ++v)
+    for (std::size_t v = 0; v < this->Views.size(); ++v)
     {
-      const af::Vec2 x = isPoint ? af::Project(views[v].P, a)
-                                  : af::Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-      projections[2 * v]->InsertNextValue(x.x());
-      projections[2 * v + 1]->InsertNextValue(x.y());
+      const af::Vec2 x = isPoint ? af::Project(this->Views[v].P, a)
+                                 : af::Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+      this->Projections[2 * v]->InsertNextValue(x.x());
+      this->Projections[2 * v + 1]->InsertNextValue(x.y());
     }
-  };
+  }
+
+  void WriteTo(vtkTable* table) const
+  {
+    table->AddColumn(this->Label);
+    table->AddColumn(this->Kind);
+    table->AddColumn(this->Plate);
+    for (auto& c : this->Columns)
+    {
+      table->AddColumn(c);
+    }
+    table->AddColumn(this->Radius);
+    table->AddColumn(this->EndRadius);
+    for (auto& c : this->Projections)
+    {
+      table->AddColumn(c);
+    }
+  }
+
+private:
+  const af::VolumeGeometry& Geometry;
+  const std::vector<af::AngiogramView>& Views;
+  vtkNew<vtkStringArray> Label, Kind, Plate;
+  std::vector<vtkSmartPointer<vtkDoubleArray>> Columns, Projections;
+  vtkNew<vtkDoubleArray> Radius, EndRadius;
+};
+
+void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::VolumeGeometry& g,
+                    const std::vector<af::AngiogramView>& views)
+{
+  TruthTable truth(g, views);
   for (const af::FramePellet& pellet : scene.GetFrameModel().Pellets)
   {
-    addRow(pellet.Label, "Pellet", pellet.Plate, pellet.Position, pellet.Position, true);
+    truth.AddRow(pellet.Label, "Pellet", pellet.Plate, pellet.Position, pellet.Position, true);
   }
   for (const af::FrameLocalizer& loc : scene.GetFrameModel().Localizers)
   {
@@ -284,7 +317,7 @@ void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::Vo
       {
         if (rod.Name == sceneRod.Name)
         {
-          addRow(rod.Name, "Rod", loc.Plate, rod.Start, rod.End, false);
+          truth.AddRow(rod.Name, "Rod", loc.Plate, rod.Start, rod.End, false);
         }
       }
     }
@@ -295,8 +328,8 @@ void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::Vo
   {
     char name[32];
     std::snprintf(name, sizeof(name), "Vessel-%02zu", j);
-    addRow(name, "VesselJoint", "", joints[j].Centre, joints[j].Centre, true, joints[j].Radius,
-           joints[j].Radius);
+    truth.AddRow(name, "VesselJoint", "", joints[j].Centre, joints[j].Centre, true,
+                 joints[j].Radius, joints[j].Radius);
   }
   // The vessel tree's segments (truncated cones between joints): centrelines and radii, the
   // truth for distances from a planned path.
@@ -305,22 +338,64 @@ void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::Vo
   {
     char name[32];
     std::snprintf(name, sizeof(name), "VesselSegment-%02zu", j);
-    addRow(name, "VesselSegment", "", segments[j].Start, segments[j].End, false,
-           segments[j].StartRadius, segments[j].EndRadius);
+    truth.AddRow(name, "VesselSegment", "", segments[j].Start, segments[j].End, false,
+                 segments[j].StartRadius, segments[j].EndRadius);
   }
-  table->AddColumn(label);
-  table->AddColumn(kind);
-  table->AddColumn(plate);
-  for (auto& c : columns)
+  truth.WriteTo(table);
+}
+/// The phantom's volume sampled onto its grid (Intensity and TissueLabel), progress from 0 to
+/// `share`; false when the user aborted.
+bool SampleVolume(vtkAlgorithm* algorithm, const af::PhantomScene& scene,
+                  const af::VolumeGeometry& geometry, const af::AcquisitionParams& acquisition,
+                  double share, vtkImageData* volume)
+{
+  volume->SetExtent(0, geometry.Dimensions[0] - 1, 0, geometry.Dimensions[1] - 1, 0,
+                    geometry.Dimensions[2] - 1);
+  volume->SetSpacing(geometry.Spacing.data());
+  volume->SetOrigin(geometry.Origin.data());
+  volume->SetDirectionMatrix(
+    geometry.Direction(0, 0), geometry.Direction(0, 1), geometry.Direction(0, 2),
+    geometry.Direction(1, 0), geometry.Direction(1, 1), geometry.Direction(1, 2),
+    geometry.Direction(2, 0), geometry.Direction(2, 1), geometry.Direction(2, 2));
+  const vtkIdType voxels = volume->GetNumberOfPoints();
+  vtkFloatArray* intensity = AddPointArray<vtkFloatArray>(volume, "Intensity", voxels);
+  vtkUnsignedCharArray* labels = AddPointArray<vtkUnsignedCharArray>(volume, "TissueLabel", voxels);
+  volume->GetPointData()->SetActiveScalars("Intensity");
+  const VolumeSampler sampler{ scene, geometry, acquisition, intensity->GetPointer(0),
+                               labels->GetPointer(0) };
+  return afvtk::ParallelForWithProgress(algorithm, geometry.Dimensions[2], 0.0, share, sampler);
+}
+
+/// Every view's angiogram (Unsubtracted, Subtracted, Markers) with the truth and the view's own
+/// field data, progress from `share` to 1; false when the user aborted.
+bool RenderAngiograms(vtkAlgorithm* algorithm, const af::PhantomScene& scene,
+                      const af::VolumeGeometry& geometry,
+                      const std::vector<af::AngiogramView>& views,
+                      const af::AngiographyParams& angiography, const std::string& modality,
+                      double share, const std::vector<vtkImageData*>& angiograms)
+{
+  const int width = angiography.ImageDimensions[0];
+  const int height = angiography.ImageDimensions[1];
+  AngiogramRenderer renderer{ scene, views, angiography, {}, {}, {} };
+  for (std::size_t v = 0; v < views.size(); ++v)
   {
-    table->AddColumn(c);
+    vtkImageData* image = angiograms[v];
+    image->SetExtent(0, width - 1, 0, height - 1, 0, 0);
+    image->SetOrigin(0, 0, 0);
+    image->SetSpacing(1, 1, 1);
+    const vtkIdType pixels = image->GetNumberOfPoints();
+    renderer.Unsubtracted.push_back(
+      AddPointArray<vtkFloatArray>(image, "Unsubtracted", pixels)->GetPointer(0));
+    renderer.Subtracted.push_back(
+      AddPointArray<vtkFloatArray>(image, "Subtracted", pixels)->GetPointer(0));
+    renderer.Markers.push_back(
+      AddPointArray<vtkFloatArray>(image, "Markers", pixels)->GetPointer(0));
+    image->GetPointData()->SetActiveScalars("Unsubtracted");
+    AddTruth(image->GetFieldData(), scene, geometry, views, modality);
+    AddViewFieldData(image->GetFieldData(), views[v], scene);
   }
-  table->AddColumn(radius);
-  table->AddColumn(endRadius);
-  for (auto& c : projections)
-  {
-    table->AddColumn(c);
-  }
+  return afvtk::ParallelForWithProgress(algorithm, static_cast<vtkIdType>(views.size()) * height,
+                                        share, 1.0, renderer);
 }
 } // namespace
 
@@ -504,23 +579,9 @@ int vtkAFStereotacticPhantom::RequestData(vtkInformation*, vtkInformationVector*
   assert(views.size() == AngiogramCount);
   const std::string modality = this->Modality == CT ? "CT" : "MR";
 
-  // Sample the volume.
-  volume->SetExtent(0, geometry.Dimensions[0] - 1, 0, geometry.Dimensions[1] - 1, 0,
-                    geometry.Dimensions[2] - 1);
-  volume->SetSpacing(geometry.Spacing.data());
-  volume->SetOrigin(geometry.Origin.data());
-  volume->SetDirectionMatrix(
-    geometry.Direction(0, 0), geometry.Direction(0, 1), geometry.Direction(0, 2),
-    geometry.Direction(1, 0), geometry.Direction(1, 1), geometry.Direction(1, 2),
-    geometry.Direction(2, 0), geometry.Direction(2, 1), geometry.Direction(2, 2));
-  const vtkIdType voxels = volume->GetNumberOfPoints();
-  vtkFloatArray* intensity = AddPointArray<vtkFloatArray>(volume, "Intensity", voxels);
-  vtkUnsignedCharArray* labels = AddPointArray<vtkUnsignedCharArray>(volume, "TissueLabel", voxels);
-  volume->GetPointData()->SetActiveScalars("Intensity");
+  // Sample the volume, then render the angiograms.
   const double volumeShare = this->GenerateAngiograms ? 0.4 : 1.0;
-  const VolumeSampler sampler{ scene, geometry, params.Acquisition, intensity->GetPointer(0),
-                               labels->GetPointer(0) };
-  if (!afvtk::ParallelForWithProgress(this, geometry.Dimensions[2], 0.0, volumeShare, sampler))
+  if (!SampleVolume(this, scene, geometry, params.Acquisition, volumeShare, volume))
   {
     volume->Initialize();
     return 1;
@@ -531,39 +592,15 @@ int vtkAFStereotacticPhantom::RequestData(vtkInformation*, vtkInformationVector*
   afvtk::AddValues(volume->GetFieldData(), "SliceStep", geometry.SliceStep().data(), 3);
   afvtk::AddValues(volume->GetFieldData(), "SliceNormal", geometry.SliceNormal.data(), 3);
   afvtk::AddValues(volume->GetFieldData(), "SliceThickness", &this->SliceThickness, 1);
-
-  // Render the angiograms.
-  if (this->GenerateAngiograms)
+  if (this->GenerateAngiograms &&
+      !RenderAngiograms(this, scene, geometry, views, params.Angiography, modality, volumeShare,
+                        angiograms))
   {
-    const int width = params.Angiography.ImageDimensions[0];
-    const int height = params.Angiography.ImageDimensions[1];
-    AngiogramRenderer renderer{ scene, views, params.Angiography, {}, {}, {} };
-    for (std::size_t v = 0; v < views.size(); ++v)
+    for (vtkImageData* image : angiograms)
     {
-      vtkImageData* image = angiograms[v];
-      image->SetExtent(0, width - 1, 0, height - 1, 0, 0);
-      image->SetOrigin(0, 0, 0);
-      image->SetSpacing(1, 1, 1);
-      const vtkIdType pixels = image->GetNumberOfPoints();
-      renderer.Unsubtracted.push_back(
-        AddPointArray<vtkFloatArray>(image, "Unsubtracted", pixels)->GetPointer(0));
-      renderer.Subtracted.push_back(
-        AddPointArray<vtkFloatArray>(image, "Subtracted", pixels)->GetPointer(0));
-      renderer.Markers.push_back(
-        AddPointArray<vtkFloatArray>(image, "Markers", pixels)->GetPointer(0));
-      image->GetPointData()->SetActiveScalars("Unsubtracted");
-      AddTruth(image->GetFieldData(), scene, geometry, views, modality);
-      AddViewFieldData(image->GetFieldData(), views[v], scene);
+      image->Initialize();
     }
-    if (!afvtk::ParallelForWithProgress(this, static_cast<vtkIdType>(views.size()) * height,
-                                        volumeShare, 1.0, renderer))
-    {
-      for (vtkImageData* image : angiograms)
-      {
-        image->Initialize();
-      }
-      return 1;
-    }
+    return 1;
   }
 
   FillTruthTable(truth, scene, geometry, views);
