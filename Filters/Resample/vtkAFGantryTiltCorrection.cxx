@@ -15,6 +15,8 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 
 vtkStandardNewMacro(vtkAFGantryTiltCorrection);
 
@@ -45,7 +47,38 @@ struct SliceShifter
                          Output);
   }
 };
+/// The input's field data, and what the correction did: the tilt it removed, the slice step it
+/// made, and a gantry tilt of 0 now.
+void WriteCorrectionFields(vtkImageData* input, const af::TiltCorrectionPlan& plan,
+                           vtkImageData* output)
+{
+  output->GetFieldData()->PassData(input->GetFieldData());
+  afvtk::AddValues(output->GetFieldData(), "CorrectedGantryTilt", &plan.TiltDegrees, 1);
+  afvtk::AddValues(output->GetFieldData(), "CorrectedSliceStep", plan.Step.data(), 3);
+  const double zero = 0.0;
+  afvtk::AddValues(output->GetFieldData(), "GantryTilt", &zero, 1);
+}
 } // namespace
+
+std::string vtkAFGantryTiltCorrection::CheckProperties() const
+{
+  std::ostringstream problem;
+  if (this->Interpolation < NEAREST || this->Interpolation > WINDOWED_SINC)
+  {
+    problem << "Interpolation must be 0 (nearest) to 4 (windowed sinc), got "
+            << this->Interpolation;
+  }
+  else if (this->OutputExtent < KEEP_GRID || this->OutputExtent > PAD_TO_DATA)
+  {
+    problem << "OutputExtent must be 0 (keep grid), 1 (crop to data) or 2 (pad to data), got "
+            << this->OutputExtent;
+  }
+  else if (!this->FillWithMinimum && !std::isfinite(this->FillValue))
+  {
+    problem << "FillValue must be finite; set a value or turn FillWithMinimum on";
+  }
+  return problem.str();
+}
 
 vtkAFGantryTiltCorrection::vtkAFGantryTiltCorrection()
 {
@@ -127,25 +160,12 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation* request, vtkInformati
   {
     return 1;
   }
-  if (this->Interpolation < NEAREST || this->Interpolation > WINDOWED_SINC)
-  {
-    vtkErrorMacro("Interpolation must be 0 (nearest) to 4 (windowed sinc), got "
-                  << this->Interpolation);
-    return 0;
-  }
-  if (this->OutputExtent < KEEP_GRID || this->OutputExtent > PAD_TO_DATA)
-  {
-    vtkErrorMacro("OutputExtent must be 0 (keep grid), 1 (crop to data) or 2 (pad to data), got "
-                  << this->OutputExtent);
-    return 0;
-  }
-  if (!this->FillWithMinimum && !std::isfinite(this->FillValue))
-  {
-    vtkErrorMacro("FillValue must be finite; set a value or turn FillWithMinimum on");
-    return 0;
-  }
   afvtk::VolumeInput in;
-  std::string error = afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), in);
+  std::string error = this->CheckProperties();
+  if (error.empty())
+  {
+    error = afvtk::ReadVolumeInput(input, this->GetInputArrayToProcess(0, inputs), in);
+  }
   af::GridGeometry grid;
   af::TiltCorrectionPlan plan;
   int held[6]; // the input slices the data holds, counted from the whole extent's start
@@ -208,11 +228,7 @@ int vtkAFGantryTiltCorrection::RequestData(vtkInformation* request, vtkInformati
     return 1;
   }
   output->GetPointData()->SetScalars(scalars);
-  output->GetFieldData()->PassData(input->GetFieldData());
-  afvtk::AddValues(output->GetFieldData(), "CorrectedGantryTilt", &plan.TiltDegrees, 1);
-  afvtk::AddValues(output->GetFieldData(), "CorrectedSliceStep", plan.Step.data(), 3);
-  const double zero = 0.0;
-  afvtk::AddValues(output->GetFieldData(), "GantryTilt", &zero, 1);
+  WriteCorrectionFields(input, plan, output);
   return 1;
 }
 

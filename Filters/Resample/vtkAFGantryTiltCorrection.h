@@ -19,6 +19,8 @@
 
 #include <vtkImageAlgorithm.h>
 
+#include <string>
+
 class ANGIOFUSIONRESAMPLE_EXPORT vtkAFGantryTiltCorrection : public vtkImageAlgorithm
 {
 public:
@@ -108,6 +110,8 @@ protected:
   bool InPieces = false; ///< the input gives the extents it is asked for: compute the one asked
 
 private:
+  /// "" when Interpolation, OutputExtent and FillValue are valid, else what to fix.
+  std::string CheckProperties() const;
   vtkAFGantryTiltCorrection(const vtkAFGantryTiltCorrection&) = delete;
   void operator=(const vtkAFGantryTiltCorrection&) = delete;
 };
