@@ -319,6 +319,38 @@ void WriteResiduals(const af::CameraFit& fit, const Markers& m, vtkTable* residu
   }
 }
 
+/// The markers paired by label and the detector (ReadDetector) from the filter's inputs; "" or
+/// what to fix. `warnings` says what was left out or overridden.
+std::string ReadInputs(vtkInformationVector** inputs, const int imageSize[2], double pixelSpacing,
+                       Markers& m, Detector& d, std::vector<std::string>& warnings)
+{
+  std::string warning;
+  std::string error =
+    PairMarkers(vtkPointSet::GetData(inputs[0]), vtkPointSet::GetData(inputs[1]), m);
+  if (error.empty())
+  {
+    error = ReadDetector(vtkImageData::GetData(inputs[2]), imageSize, pixelSpacing, d, warning);
+  }
+  if (!error.empty())
+  {
+    return error;
+  }
+  if (!m.Unmatched.empty())
+  {
+    std::string list;
+    for (const std::string& l : m.Unmatched)
+    {
+      list += (list.empty() ? "'" : ", '") + l + "'";
+    }
+    warnings.push_back("image markers without a 3D position are left out: " + list);
+  }
+  if (!warning.empty())
+  {
+    warnings.push_back(warning);
+  }
+  return "";
+}
+
 /// The size of the image the view camera and frustum take: the detector's, or 2 u0 + 1 by
 /// 2 v0 + 1 pixels when it is unknown.
 void ViewSize(const Detector& d, const af::CameraDecomposition& cam, int& width, int& height)
@@ -462,31 +494,16 @@ int vtkAFAngiogramCamera::RequestData(vtkInformation*, vtkInformationVector** in
   // distance and piercing point.
   Markers m;
   Detector d;
-  std::string warning;
-  vtkImageData* angiogram = vtkImageData::GetData(inputs[2]);
-  std::string error =
-    PairMarkers(vtkPointSet::GetData(inputs[0]), vtkPointSet::GetData(inputs[1]), m);
-  if (error.empty())
-  {
-    error = ReadDetector(angiogram, this->ImageSize, this->PixelSpacing, d, warning);
-  }
+  std::vector<std::string> warnings;
+  std::string error = ReadInputs(inputs, this->ImageSize, this->PixelSpacing, m, d, warnings);
   if (!error.empty())
   {
     vtkAFErrorMacro(Label, error);
     return 0;
   }
-  if (!m.Unmatched.empty())
+  for (const std::string& w : warnings)
   {
-    std::string list;
-    for (const std::string& l : m.Unmatched)
-    {
-      list += (list.empty() ? "'" : ", '") + l + "'";
-    }
-    vtkAFWarningMacro(Label, "image markers without a 3D position are left out: " + list);
-  }
-  if (!warning.empty())
-  {
-    vtkAFWarningMacro(Label, warning);
+    vtkAFWarningMacro(Label, w);
   }
 
   // Fit the camera.
