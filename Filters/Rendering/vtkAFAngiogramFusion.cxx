@@ -36,11 +36,24 @@ const char* StereoName(int mode)
   return names[mode];
 }
 
-/// One view's inputs read for the core; "" or what to fix.
-std::string ReadView(vtkImageData* angiogram, vtkImageData* rendering, const std::string& array,
-                     const std::string& vesselArray, bool needVessels, const double window[2],
-                     bool invert, int& width, int& height, std::vector<float>& grey,
-                     std::vector<float>& vessels, af::PlacedRendering& placed)
+/// The values of a one-component array as float, converted from double as GetComponent gives
+/// them (into `copy`).
+const float* FirstComponent(vtkDataArray* a, std::vector<float>& copy)
+{
+  copy.resize(static_cast<std::size_t>(a->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    copy[i] = static_cast<float>(a->GetComponent(i, 0));
+  }
+  return copy.data();
+}
+
+/// The windowed grey levels of an angiogram's `array` (its active scalars without it) and, with
+/// `needVessels`, of its subtracted `vesselArray`; its size; "" or what to fix.
+std::string ReadAngiogram(vtkImageData* angiogram, const std::string& array,
+                          const std::string& vesselArray, bool needVessels, const double window[2],
+                          bool invert, int& width, int& height, std::vector<float>& grey,
+                          std::vector<float>& vessels)
 {
   if (!angiogram || angiogram->GetNumberOfPoints() == 0)
   {
@@ -63,17 +76,9 @@ std::string ReadView(vtkImageData* angiogram, vtkImageData* rendering, const std
   {
     return "the angiogram has no one-component array \"" + array + "\" or active scalars";
   }
-  const auto copy = [](vtkDataArray* a)
-  {
-    std::vector<float> v(a->GetNumberOfTuples());
-    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
-    {
-      v[i] = static_cast<float>(a->GetComponent(i, 0));
-    }
-    return v;
-  };
-  const std::vector<float> raw = copy(values);
-  grey = af::WindowGrey(raw.data(), raw.size(), window[0], window[1], invert);
+  std::vector<float> copy;
+  const std::size_t count = static_cast<std::size_t>(values->GetNumberOfTuples());
+  grey = af::WindowGrey(FirstComponent(values, copy), count, window[0], window[1], invert);
   if (needVessels)
   {
     vtkDataArray* v = angiogram->GetPointData()->GetArray(vesselArray.c_str());
@@ -81,10 +86,17 @@ std::string ReadView(vtkImageData* angiogram, vtkImageData* rendering, const std
     {
       return "Vessels In Colour needs the angiogram's subtracted array \"" + vesselArray + "\"";
     }
-    const std::vector<float> rawVessels = copy(v);
-    vessels = af::WindowGrey(rawVessels.data(), rawVessels.size(), 0.0, 0.0, false);
+    vessels = af::WindowGrey(FirstComponent(v, copy),
+                             static_cast<std::size_t>(v->GetNumberOfTuples()), 0.0, 0.0, false);
   }
+  return "";
+}
 
+/// Over Projection's rendering placed on its pixels of a width x height angiogram, as RGBA (a
+/// one-component radiograph as grey); "" or what to fix.
+std::string ReadRendering(vtkImageData* rendering, int width, int height,
+                          af::PlacedRendering& placed)
+{
   if (!rendering || rendering->GetNumberOfPoints() == 0)
   {
     return "a rendering input holds no image; connect the view's Over Projection";
@@ -121,17 +133,27 @@ std::string ReadView(vtkImageData* angiogram, vtkImageData* rendering, const std
         placed.RGBA[4 * i + c] = static_cast<float>(r->GetComponent(i, c));
       }
     }
+    return "";
   }
-  else
+  std::vector<float> copy;
+  const std::vector<float> g =
+    af::WindowGrey(FirstComponent(r, copy), static_cast<std::size_t>(n), 0.0, 0.0, false);
+  for (vtkIdType i = 0; i < n; ++i)
   {
-    const std::vector<float> additive = copy(r);
-    const std::vector<float> g = af::WindowGrey(additive.data(), additive.size(), 0.0, 0.0, false);
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      std::fill_n(&placed.RGBA[4 * i], 4, g[i]);
-    }
+    std::fill_n(&placed.RGBA[4 * i], 4, g[i]);
   }
   return "";
+}
+
+/// An angiogram and its view's rendering (ReadAngiogram, ReadRendering); "" or what to fix.
+std::string ReadView(vtkImageData* angiogram, vtkImageData* rendering, const std::string& array,
+                     const std::string& vesselArray, bool needVessels, const double window[2],
+                     bool invert, int& width, int& height, std::vector<float>& grey,
+                     std::vector<float>& vessels, af::PlacedRendering& placed)
+{
+  const std::string problem = ReadAngiogram(angiogram, array, vesselArray, needVessels, window,
+                                            invert, width, height, grey, vessels);
+  return problem.empty() ? ReadRendering(rendering, width, height, placed) : problem;
 }
 } // namespace
 
