@@ -177,13 +177,102 @@ struct Search
   long long Scored = 0;
 };
 
+/// Blob xa as off-plate pellet A (plane coordinates A, qa = H [a b 1]): its two equations in m,
+/// h_A (m0 - u m2) = u qa2 - qa0 and h_A (m1 - v m2) = v qa2 - qa1 (G m = g), and the line in the
+/// image that pellet B's blob must then lie on (B's image qb + h_B m, m on a line); false when
+/// they do not fix one.
+struct OffPlateLine
+{
+  Eigen::Matrix<double, 2, 3> G;
+  Eigen::Vector2d g;
+  Vec3 Line;       ///< homogeneous image line
+  double Norm = 0; ///< of the line's normal
+};
+
+bool LineOfSecondPellet(const Vec3& A, const Vec3& B, const Vec2& xa, const Vec3& qa,
+                        const Vec3& qb, OffPlateLine& l)
+{
+  l.G << A.z(), 0, -xa.x() * A.z(), 0, A.z(), -xa.y() * A.z();
+  l.g = Eigen::Vector2d(xa.x() * qa.z() - qa.x(), xa.y() * qa.z() - qa.y());
+  const Eigen::Matrix2d GGt = l.G * l.G.transpose();
+  if (!(std::abs(GGt.determinant()) > 0))
+  {
+    return false;
+  }
+  const Vec3 particular = l.G.transpose() * (GGt.inverse() * l.g);
+  const Vec3 along = Vec3(l.G.row(0).transpose()).cross(Vec3(l.G.row(1).transpose()));
+  l.Line = (qb + B.z() * particular).cross(B.z() * along);
+  l.Norm = l.Line.head<2>().norm();
+  return l.Norm > 0;
+}
+
+/// m from both off-plate pellets' blobs (4 equations, 3 unknowns); false when they leave it
+/// undetermined.
+bool SolveOffPlate(const OffPlateLine& l, const Vec3& B, const Vec2& xb, const Vec3& qb, Vec3& m)
+{
+  Eigen::Matrix<double, 4, 3> J;
+  Eigen::Vector4d r;
+  J.topRows<2>() = l.G;
+  J.bottomRows<2>() << B.z(), 0, -xb.x() * B.z(), 0, B.z(), -xb.y() * B.z();
+  r << l.g, xb.x() * qb.z() - qb.x(), xb.y() * qb.z() - qb.y();
+  const Mat3 normal = J.transpose() * J;
+  if (!(std::abs(normal.determinant()) > 1e-12 * std::pow(normal.trace(), 3)))
+  {
+    return false;
+  }
+  m = normal.inverse() * (J.transpose() * r);
+  return true;
+}
+
+/// The hypothesis of camera (H, m) with the basis on `blobOfBasis` and the pair's pellets on
+/// blobs j0 and j1 (predicted at pa and pb): every other pellet predicted and given the nearest
+/// free blob, scored, and kept if it is among the best.
+void ScoreHypothesis(Search& s, const Mat3& H, const Vec3& m, const std::array<int, 4>& blobOfBasis,
+                     const std::pair<int, int>& pair, int j0, int j1, const Vec2& pa,
+                     const Vec2& pb)
+{
+  const std::vector<Vec2>& blobs = s.Blobs;
+  const std::size_t n = s.Abh.size();
+  std::vector<int> blobOfPellet(n, -1);
+  std::vector<char> used(blobs.size(), 0);
+  for (int k = 0; k < 4; ++k)
+  {
+    blobOfPellet[s.Plate.Basis[k]] = blobOfBasis[k];
+    used[blobOfBasis[k]] = 1;
+  }
+  blobOfPellet[pair.first] = j0;
+  blobOfPellet[pair.second] = j1;
+  used[j0] = used[j1] = 1;
+  std::vector<Vec2> predicted(n, Vec2::Zero());
+  std::vector<bool> predictable(n, false);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    predictable[k] = Predict(H, m, s.Abh[k], predicted[k]);
+  }
+  HypothesisScore score;
+  score.SquaredError = (pa - blobs[j0]).squaredNorm() + (pb - blobs[j1]).squaredNorm() +
+    AssignNearest(predicted, predictable, blobs, s.Gate, blobOfPellet, used);
+  score.Matched = static_cast<int>(
+    std::count_if(blobOfPellet.begin(), blobOfPellet.end(), [](int b) { return b >= 0; }));
+  if (score.Matched < s.Params.MinimumMatches || score.Matched + 1 < s.BestCount)
+  {
+    return;
+  }
+  s.BestCount = std::max(s.BestCount, score.Matched);
+  HypothesisScore& stored = s.Hypotheses[blobOfPellet];
+  if (score.Matched > stored.Matched ||
+      (score.Matched == stored.Matched && score.SquaredError < stored.SquaredError))
+  {
+    stored = score;
+  }
+}
+
 /// Hypotheses with the basis on `blobOfBasis` (homography H): every off-plate pair on two more
 /// blobs, every pellet predicted and matched.
 void ScorePlacement(Search& s, const Mat3& H, const std::array<int, 4>& blobOfBasis,
                     const std::vector<std::pair<int, int>>& pairs)
 {
   const std::vector<Vec2>& blobs = s.Blobs;
-  const std::size_t n = s.Abh.size();
   const auto inBasis = [&](int j)
   { return std::find(blobOfBasis.begin(), blobOfBasis.end(), j) != blobOfBasis.end(); };
   for (const auto& pair : pairs)
@@ -193,26 +282,8 @@ void ScorePlacement(Search& s, const Mat3& H, const std::array<int, 4>& blobOfBa
     const Vec3 qa = H * Vec3(A.x(), A.y(), 1.0), qb = H * Vec3(B.x(), B.y(), 1.0);
     for (int j0 = 0; j0 < s.Candidates; ++j0)
     {
-      if (inBasis(j0))
-      {
-        continue;
-      }
-      // Blob j0 as pellet A: h_A (m0 - u m2) = u qa2 - qa0, h_A (m1 - v m2) = v qa2 - qa1. m is
-      // on a line, and pellet B's image, qb + h_B m, too.
-      const Vec2& xa = blobs[j0];
-      Eigen::Matrix<double, 2, 3> G;
-      G << A.z(), 0, -xa.x() * A.z(), 0, A.z(), -xa.y() * A.z();
-      const Eigen::Vector2d g(xa.x() * qa.z() - qa.x(), xa.y() * qa.z() - qa.y());
-      const Eigen::Matrix2d GGt = G * G.transpose();
-      if (!(std::abs(GGt.determinant()) > 0))
-      {
-        continue;
-      }
-      const Vec3 particular = G.transpose() * (GGt.inverse() * g);
-      const Vec3 along = Vec3(G.row(0).transpose()).cross(Vec3(G.row(1).transpose()));
-      const Vec3 line = (qb + B.z() * particular).cross(B.z() * along);
-      const double lineNorm = line.head<2>().norm();
-      if (!(lineNorm > 0))
+      OffPlateLine line;
+      if (inBasis(j0) || !LineOfSecondPellet(A, B, blobs[j0], qa, qb, line))
       {
         continue;
       }
@@ -220,62 +291,19 @@ void ScorePlacement(Search& s, const Mat3& H, const std::array<int, 4>& blobOfBa
       {
         const Vec2& xb = blobs[j1];
         if (j1 == j0 || inBasis(j1) ||
-            std::abs(line.dot(Vec3(xb.x(), xb.y(), 1.0))) > s.Gate * lineNorm)
+            std::abs(line.Line.dot(Vec3(xb.x(), xb.y(), 1.0))) > s.Gate * line.Norm)
         {
           continue;
         }
         ++s.Scored;
-        // m from both pairs: 4 equations, 3 unknowns.
-        Eigen::Matrix<double, 4, 3> J;
-        Eigen::Vector4d r;
-        J.topRows<2>() = G;
-        J.bottomRows<2>() << B.z(), 0, -xb.x() * B.z(), 0, B.z(), -xb.y() * B.z();
-        r << g, xb.x() * qb.z() - qb.x(), xb.y() * qb.z() - qb.y();
-        const Mat3 normal = J.transpose() * J;
-        if (!(std::abs(normal.determinant()) > 1e-12 * std::pow(normal.trace(), 3)))
-        {
-          continue;
-        }
-        const Vec3 m = normal.inverse() * (J.transpose() * r);
+        Vec3 m;
         Vec2 pa, pb;
-        if (!Predict(H, m, A, pa) || !Predict(H, m, B, pb) || (pa - xa).norm() > s.Gate ||
-            (pb - xb).norm() > s.Gate)
+        if (!SolveOffPlate(line, B, xb, qb, m) || !Predict(H, m, A, pa) || !Predict(H, m, B, pb) ||
+            (pa - blobs[j0]).norm() > s.Gate || (pb - xb).norm() > s.Gate)
         {
           continue;
         }
-        // Predict every pellet; the free ones take the nearest free blob.
-        std::vector<int> blobOfPellet(n, -1);
-        std::vector<char> used(blobs.size(), 0);
-        for (int k = 0; k < 4; ++k)
-        {
-          blobOfPellet[s.Plate.Basis[k]] = blobOfBasis[k];
-          used[blobOfBasis[k]] = 1;
-        }
-        blobOfPellet[pair.first] = j0;
-        blobOfPellet[pair.second] = j1;
-        used[j0] = used[j1] = 1;
-        std::vector<Vec2> predicted(n, Vec2::Zero());
-        std::vector<bool> predictable(n, false);
-        for (std::size_t k = 0; k < n; ++k)
-        {
-          predictable[k] = Predict(H, m, s.Abh[k], predicted[k]);
-        }
-        HypothesisScore score;
-        score.SquaredError = (pa - xa).squaredNorm() + (pb - xb).squaredNorm() +
-          AssignNearest(predicted, predictable, blobs, s.Gate, blobOfPellet, used);
-        score.Matched = static_cast<int>(
-          std::count_if(blobOfPellet.begin(), blobOfPellet.end(), [](int b) { return b >= 0; }));
-        if (score.Matched < s.Params.MinimumMatches || score.Matched + 1 < s.BestCount)
-        {
-          continue;
-        }
-        s.BestCount = std::max(s.BestCount, score.Matched);
-        HypothesisScore& stored = s.Hypotheses[blobOfPellet];
-        if (score.Matched > stored.Matched ||
-            (score.Matched == stored.Matched && score.SquaredError < stored.SquaredError))
-        {
-          stored = score;
-        }
+        ScoreHypothesis(s, H, m, blobOfBasis, pair, j0, j1, pa, pb);
       }
     }
   }
