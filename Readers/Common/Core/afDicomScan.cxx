@@ -364,21 +364,13 @@ bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& 
   return ScanDicomBytes(std::move(bytes), fileSize, path, entry, error);
 }
 
-bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
-                    const std::string& path, DicomScanEntry& entry, std::string& error)
+namespace
 {
-  entry = DicomScanEntry();
-  entry.File = path;
-  entry.FileSize = std::max<unsigned long long>(fileSize, bytes.size());
-  const Reader r(std::move(bytes));
-  if (!r.Has(0, 132) || r.Text(128, 4) != "DICM")
-  {
-    error = "'" + path + "' is not a DICOM Part 10 file (no DICM preamble)";
-    return false;
-  }
-  // The meta group is always explicit VR little endian.
-  std::size_t pos = 132;
-  std::string syntax;
+/// The meta group from `pos` (always explicit VR little endian): the transfer syntax, and `pos`
+/// moved past it; false, with `error` (and the entry refused), when the group is cut short.
+bool ReadMetaGroup(const Reader& r, const std::string& path, std::size_t& pos, std::string& syntax,
+                   DicomScanEntry& entry, std::string& error)
+{
   while (r.Has(pos, 8) && r.U16(pos, false) == 0x0002)
   {
     const std::uint16_t element = r.U16(pos + 2, false);
@@ -408,34 +400,24 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
     }
     pos += header + length;
   }
-  if (syntax == "1.2.840.10008.1.2.1.99")
-  {
-    error = "'" + path + "' is deflated, which the folder scan does not read";
-    return false;
-  }
-  Parser parser{ r, syntax != "1.2.840.10008.1.2", syntax == "1.2.840.10008.1.2.2", entry, 0, "" };
-  bool stop = false;
-  if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
-  {
-    // A data set that ends or breaks before any pixel data holds no image, and GDCM fails an
-    // assertion on some such files (cut short after the meta header) and ends the process.
-    entry.Refused = !parser.Refusal.empty() || !entry.HasPixelData;
-    error = "'" + path + "' " +
-      (parser.Refusal.empty() ? "has a malformed or truncated data set"
-                              : parser.Refusal + ", which no image needs; it is not read");
-    return false;
-  }
+  return true;
+}
+
+/// Why the native PixelData's declared length cannot be read as the image the header describes
+/// (beyond the end of the file, or not rows x columns x frames x samples x bits / 8), the entry
+/// then refused; "" when it can.
+std::string CheckPixelDataLength(DicomScanEntry& entry, const std::string& path)
+{
   // A toolkit allocates what PixelData declares before it reads it (GDCM: 4 GiB, several times, for
   // a length of 0xFFFFFFF0), so a length the file cannot hold is refused here.
   if (entry.HasPixelData && !entry.PixelDataEncapsulated &&
       entry.PixelDataLength > entry.FileSize - std::min(entry.FileSize, entry.PixelDataOffset))
   {
     entry.Refused = true;
-    error = "'" + path + "': its PixelData (7FE0,0010) declares " +
+    return "'" + path + "': its PixelData (7FE0,0010) declares " +
       std::to_string(entry.PixelDataLength) + " bytes at byte " +
       std::to_string(entry.PixelDataOffset) + ", beyond the end of the file (" +
       std::to_string(entry.FileSize) + " bytes); the file is truncated or corrupt and is not read";
-    return false;
   }
   // Native pixel data is exactly what the image attributes describe (plus one byte of padding
   // to an even length); any other length would be decoded as the wrong pixels.
@@ -458,11 +440,51 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
           << "the pixel data, which would be read as the wrong pixels; fix the header or export "
              "the image again";
       entry.Refused = true;
-      error = msg.str();
-      return false;
+      return msg.str();
     }
   }
-  return true;
+  return "";
+}
+
+} // namespace
+
+bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+                    const std::string& path, DicomScanEntry& entry, std::string& error)
+{
+  entry = DicomScanEntry();
+  entry.File = path;
+  entry.FileSize = std::max<unsigned long long>(fileSize, bytes.size());
+  const Reader r(std::move(bytes));
+  if (!r.Has(0, 132) || r.Text(128, 4) != "DICM")
+  {
+    error = "'" + path + "' is not a DICOM Part 10 file (no DICM preamble)";
+    return false;
+  }
+  std::size_t pos = 132;
+  std::string syntax;
+  if (!ReadMetaGroup(r, path, pos, syntax, entry, error))
+  {
+    return false;
+  }
+  if (syntax == "1.2.840.10008.1.2.1.99")
+  {
+    error = "'" + path + "' is deflated, which the folder scan does not read";
+    return false;
+  }
+  Parser parser{ r, syntax != "1.2.840.10008.1.2", syntax == "1.2.840.10008.1.2.2", entry, 0, "" };
+  bool stop = false;
+  if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
+  {
+    // A data set that ends or breaks before any pixel data holds no image, and GDCM fails an
+    // assertion on some such files (cut short after the meta header) and ends the process.
+    entry.Refused = !parser.Refusal.empty() || !entry.HasPixelData;
+    error = "'" + path + "' " +
+      (parser.Refusal.empty() ? "has a malformed or truncated data set"
+                              : parser.Refusal + ", which no image needs; it is not read");
+    return false;
+  }
+  error = CheckPixelDataLength(entry, path);
+  return error.empty();
 }
 
 std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder,
