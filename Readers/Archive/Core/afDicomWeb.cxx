@@ -192,108 +192,135 @@ bool MultipartReader::Feed(const char* data, std::size_t size)
     return true; // an epilogue is ignored
   }
   this->Buffer.append(data, size);
-  for (bool progress = true; progress;)
+  for (Step step = Step::Progress; step == Step::Progress;)
   {
-    progress = false;
     switch (this->State)
     {
       case Phase::Preamble:
-      {
-        const std::size_t at = this->Buffer.find(this->Delimiter);
-        if (at != std::string::npos)
-        {
-          this->Buffer.erase(0, at + this->Delimiter.size());
-          this->State = Phase::AfterDelimiter;
-          progress = true;
-        }
-        else if (this->Buffer.size() > 65536)
-        {
-          return this->Fail("no multipart boundary in the first 64 kB of the answer");
-        }
+        step = this->Preamble();
         break;
-      }
       case Phase::AfterDelimiter:
-      {
-        if (this->Buffer.size() >= 2 && this->Buffer.compare(0, 2, "--") == 0)
-        {
-          this->State = Phase::Done;
-          this->Buffer.clear();
-          return true;
-        }
-        const std::size_t eol = this->Buffer.find("\r\n");
-        if (eol != std::string::npos)
-        {
-          if (this->Buffer.find_first_not_of(" \t") < eol)
-          {
-            return this->Fail("text after a multipart boundary");
-          }
-          this->Buffer.erase(0, eol + 2);
-          this->State = Phase::Headers;
-          progress = true;
-        }
-        else if (this->Buffer.size() > 1024)
-        {
-          return this->Fail("a multipart boundary line does not end");
-        }
+        step = this->AfterDelimiter();
         break;
-      }
       case Phase::Headers:
-      {
-        std::size_t skip = std::string::npos;
-        if (this->Buffer.compare(0, 2, "\r\n") == 0)
-        {
-          skip = 2; // a part without headers
-        }
-        else
-        {
-          const std::size_t end = this->Buffer.find("\r\n\r\n");
-          skip = end == std::string::npos ? std::string::npos : end + 4;
-        }
-        if (skip != std::string::npos)
-        {
-          this->Buffer.erase(0, skip);
-          this->Searched = 0;
-          this->State = Phase::Body;
-          progress = true;
-        }
-        else if (this->Buffer.size() > 65536)
-        {
-          return this->Fail("a multipart part's headers are longer than 64 kB");
-        }
+        step = this->Headers();
         break;
-      }
       case Phase::Body:
-      {
-        const std::string marker = "\r\n" + this->Delimiter;
-        const std::size_t at = this->Buffer.find(marker, this->Searched);
-        if (at != std::string::npos)
-        {
-          ++this->Parts;
-          if (!this->Handler(this->Buffer.substr(0, at)))
-          {
-            return this->Fail("stopped");
-          }
-          this->Buffer.erase(0, at + marker.size());
-          this->State = Phase::AfterDelimiter;
-          progress = true;
-        }
-        else
-        {
-          if (this->Buffer.size() > this->MaxPartBytes)
-          {
-            return this->Fail("a part of the answer is larger than " +
-                              std::to_string(this->MaxPartBytes >> 20) + " MB");
-          }
-          this->Searched =
-            this->Buffer.size() >= marker.size() ? this->Buffer.size() - marker.size() + 1 : 0;
-        }
+        step = this->Body();
         break;
-      }
       case Phase::Done:
       case Phase::Failed:
+        step = Step::Wait;
         break;
+    }
+    if (step == Step::Failed)
+    {
+      return false;
     }
   }
   return true;
+}
+
+MultipartReader::Step MultipartReader::FailStep(const std::string& message)
+{
+  this->Fail(message);
+  return Step::Failed;
+}
+
+/// Up to the first delimiter.
+MultipartReader::Step MultipartReader::Preamble()
+{
+  const std::size_t at = this->Buffer.find(this->Delimiter);
+  if (at != std::string::npos)
+  {
+    this->Buffer.erase(0, at + this->Delimiter.size());
+    this->State = Phase::AfterDelimiter;
+    return Step::Progress;
+  }
+  if (this->Buffer.size() > 65536)
+  {
+    return this->FailStep("no multipart boundary in the first 64 kB of the answer");
+  }
+  return Step::Wait;
+}
+
+/// The rest of a delimiter's line: "--" closes the stream, else the line must end blank.
+MultipartReader::Step MultipartReader::AfterDelimiter()
+{
+  if (this->Buffer.size() >= 2 && this->Buffer.compare(0, 2, "--") == 0)
+  {
+    this->State = Phase::Done;
+    this->Buffer.clear();
+    return Step::Finished;
+  }
+  const std::size_t eol = this->Buffer.find("\r\n");
+  if (eol != std::string::npos)
+  {
+    if (this->Buffer.find_first_not_of(" \t") < eol)
+    {
+      return this->FailStep("text after a multipart boundary");
+    }
+    this->Buffer.erase(0, eol + 2);
+    this->State = Phase::Headers;
+    return Step::Progress;
+  }
+  if (this->Buffer.size() > 1024)
+  {
+    return this->FailStep("a multipart boundary line does not end");
+  }
+  return Step::Wait;
+}
+
+/// A part's headers, up to the blank line (none at all: the blank line alone).
+MultipartReader::Step MultipartReader::Headers()
+{
+  std::size_t skip = std::string::npos;
+  if (this->Buffer.compare(0, 2, "\r\n") == 0)
+  {
+    skip = 2; // a part without headers
+  }
+  else
+  {
+    const std::size_t end = this->Buffer.find("\r\n\r\n");
+    skip = end == std::string::npos ? std::string::npos : end + 4;
+  }
+  if (skip != std::string::npos)
+  {
+    this->Buffer.erase(0, skip);
+    this->Searched = 0;
+    this->State = Phase::Body;
+    return Step::Progress;
+  }
+  if (this->Buffer.size() > 65536)
+  {
+    return this->FailStep("a multipart part's headers are longer than 64 kB");
+  }
+  return Step::Wait;
+}
+
+/// A part's body, up to the next delimiter, handed to the handler whole.
+MultipartReader::Step MultipartReader::Body()
+{
+  const std::string marker = "\r\n" + this->Delimiter;
+  const std::size_t at = this->Buffer.find(marker, this->Searched);
+  if (at != std::string::npos)
+  {
+    ++this->Parts;
+    if (!this->Handler(this->Buffer.substr(0, at)))
+    {
+      return this->FailStep("stopped");
+    }
+    this->Buffer.erase(0, at + marker.size());
+    this->State = Phase::AfterDelimiter;
+    return Step::Progress;
+  }
+  if (this->Buffer.size() > this->MaxPartBytes)
+  {
+    return this->FailStep("a part of the answer is larger than " +
+                          std::to_string(this->MaxPartBytes >> 20) + " MB");
+  }
+  this->Searched =
+    this->Buffer.size() >= marker.size() ? this->Buffer.size() - marker.size() + 1 : 0;
+  return Step::Wait;
 }
 } // namespace af

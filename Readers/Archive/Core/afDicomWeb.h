@@ -57,7 +57,21 @@ private:
     Done,
     Failed
   };
+  /// What one step of the stream did: moved to the next phase, waits for more bytes, or ended it
+  /// (the closing delimiter, or a failure).
+  enum class Step
+  {
+    Progress,
+    Wait,
+    Finished,
+    Failed
+  };
   bool Fail(const std::string& message);
+  Step FailStep(const std::string& message);
+  Step Preamble();
+  Step AfterDelimiter();
+  Step Headers();
+  Step Body();
 
   std::string Delimiter; ///< "--" + boundary
   PartHandler Handler;
