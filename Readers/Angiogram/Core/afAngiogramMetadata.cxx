@@ -190,6 +190,148 @@ std::optional<std::string> DicomPositive(const std::string& text, std::size_t co
   }
   return std::nullopt;
 }
+
+/// The sidecar's JSON; false, with the message, when it is not JSON a double can hold.
+bool ParseSidecarJson(const std::string& text, const std::string& name, Json& root,
+                      std::string& error)
+{
+  try
+  {
+    root = Json::parse(text);
+  }
+  catch (const Json::parse_error& e)
+  {
+    error = Quote(name) + " is not valid JSON at " + Where(text, e.byte) +
+      "; fix the syntax (an object of keys such as \"pixel_spacing_mm\": [0.3, 0.3])";
+    return false;
+  }
+  catch (const Json::out_of_range&)
+  {
+    // A number beyond a double's range (1e999): the parser refuses it before any key is read.
+    error = Quote(name) + " holds a number too large for a double (such as 1e999); write " +
+      "finite values";
+    return false;
+  }
+  return true;
+}
+
+/// The file is one object of this format; unknown keys and a newer version are warned about.
+void CheckSidecarKeys(const Json& root, const std::string& name, std::vector<std::string>& warnings)
+{
+  if (!root.is_object())
+  {
+    throw std::runtime_error("the file must hold one JSON object, not " +
+                             std::string(root.type_name()));
+  }
+  static const std::set<std::string> known = { "format",
+                                               "version",
+                                               "description",
+                                               "comment",
+                                               "pixel_spacing_mm",
+                                               "source_to_detector_mm",
+                                               "source_to_patient_mm",
+                                               "primary_angle_deg",
+                                               "secondary_angle_deg",
+                                               "view_name",
+                                               "modality",
+                                               "image_size_px",
+                                               "projection_matrix" };
+  for (const auto& item : root.items())
+  {
+    if (!known.count(item.key()))
+    {
+      warnings.push_back(Quote(name) + ": unknown key " + Quote(item.key()) +
+                         " ignored (see AngiogramReader.md for the keys)");
+    }
+  }
+  if (root.contains("format") && root["format"] != SidecarFormat)
+  {
+    throw std::runtime_error("\"format\" is " + root["format"].dump() + ", not \"" + SidecarFormat +
+                             "\"");
+  }
+  if (root.contains("version") &&
+      (!root["version"].is_number_integer() || root["version"].get<int>() > SidecarVersion))
+  {
+    warnings.push_back(Quote(name) + ": version " + root["version"].dump() +
+                       " is newer than this reader's (1); keys it knows are read");
+  }
+}
+
+/// The pixel spacing: [du, dv] or one number for both (mm).
+void ReadSidecarSpacing(const Json& root, AngiogramMetadata& m)
+{
+  if (!root.contains("pixel_spacing_mm"))
+  {
+    return;
+  }
+  const Json& v = root["pixel_spacing_mm"];
+  std::array<double, 2> spacing{};
+  if (v.is_number())
+  {
+    spacing[0] = spacing[1] = ReadPositive(v, "pixel_spacing_mm", "mm");
+  }
+  else if (v.is_array() && v.size() == 2)
+  {
+    spacing[0] = ReadPositive(v[0], "pixel_spacing_mm[0]", "mm between columns");
+    spacing[1] = ReadPositive(v[1], "pixel_spacing_mm[1]", "mm between rows");
+  }
+  else
+  {
+    throw std::runtime_error(
+      "'pixel_spacing_mm' must be [du, dv] (mm between columns, between rows) or one number");
+  }
+  m.PixelSpacing = spacing;
+  m.PixelSpacingSource = "sidecar";
+}
+
+/// The distances, the positioner's angles and the names of the view and the modality.
+void ReadSidecarAcquisition(const Json& root, AngiogramMetadata& m)
+{
+  if (root.contains("source_to_detector_mm"))
+  {
+    m.SourceToDetector = ReadPositive(root["source_to_detector_mm"], "source_to_detector_mm", "mm");
+  }
+  if (root.contains("source_to_patient_mm"))
+  {
+    m.SourceToPatient = ReadPositive(root["source_to_patient_mm"], "source_to_patient_mm", "mm");
+  }
+  if (root.contains("primary_angle_deg"))
+  {
+    m.PrimaryAngle = ReadAngle(root["primary_angle_deg"], "primary_angle_deg");
+  }
+  if (root.contains("secondary_angle_deg"))
+  {
+    m.SecondaryAngle = ReadAngle(root["secondary_angle_deg"], "secondary_angle_deg");
+  }
+  if (root.contains("view_name"))
+  {
+    m.ViewName = ReadText(root["view_name"], "view_name");
+  }
+  if (root.contains("modality"))
+  {
+    m.Modality = ReadText(root["modality"], "modality");
+  }
+}
+
+/// The image size the metadata belongs to, and the projection matrix (normalised).
+void ReadSidecarImage(const Json& root, AngiogramMetadata& m, std::vector<std::string>& warnings)
+{
+  if (root.contains("image_size_px"))
+  {
+    const Json& v = root["image_size_px"];
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer() ||
+        v[0].get<long long>() < 1 || v[1].get<long long>() < 1 || v[0].get<long long>() > 1 << 20 ||
+        v[1].get<long long>() > 1 << 20)
+    {
+      throw std::runtime_error("'image_size_px' must be [columns, rows], two positive integers");
+    }
+    m.ImageSize = std::array<int, 2>{ v[0].get<int>(), v[1].get<int>() };
+  }
+  if (root.contains("projection_matrix"))
+  {
+    m.ProjectionMatrix = ReadProjection(root["projection_matrix"], warnings);
+  }
+}
 } // namespace
 
 bool ParseDicomDecimals(const std::string& text, std::vector<double>& values)
@@ -227,125 +369,17 @@ AngiogramMetadataResult ParseAngiogramSidecar(const std::string& text, const std
   AngiogramMetadataResult result;
   AngiogramMetadata& m = result.Metadata;
   Json root;
-  try
-  {
-    root = Json::parse(text);
-  }
-  catch (const Json::parse_error& e)
+  if (!ParseSidecarJson(text, name, root, result.Error))
   {
     result.Ok = false;
-    result.Error = Quote(name) + " is not valid JSON at " + Where(text, e.byte) +
-      "; fix the syntax (an object of keys such as \"pixel_spacing_mm\": [0.3, 0.3])";
-    return result;
-  }
-  catch (const Json::out_of_range&)
-  {
-    // A number beyond a double's range (1e999): the parser refuses it before any key is read.
-    result.Ok = false;
-    result.Error = Quote(name) + " holds a number too large for a double (such as 1e999); write " +
-      "finite values";
     return result;
   }
   try
   {
-    if (!root.is_object())
-    {
-      throw std::runtime_error("the file must hold one JSON object, not " +
-                               std::string(root.type_name()));
-    }
-    static const std::set<std::string> known = { "format",
-                                                 "version",
-                                                 "description",
-                                                 "comment",
-                                                 "pixel_spacing_mm",
-                                                 "source_to_detector_mm",
-                                                 "source_to_patient_mm",
-                                                 "primary_angle_deg",
-                                                 "secondary_angle_deg",
-                                                 "view_name",
-                                                 "modality",
-                                                 "image_size_px",
-                                                 "projection_matrix" };
-    for (const auto& item : root.items())
-    {
-      if (!known.count(item.key()))
-      {
-        result.Warnings.push_back(Quote(name) + ": unknown key " + Quote(item.key()) +
-                                  " ignored (see AngiogramReader.md for the keys)");
-      }
-    }
-    if (root.contains("format") && root["format"] != SidecarFormat)
-    {
-      throw std::runtime_error("\"format\" is " + root["format"].dump() + ", not \"" +
-                               SidecarFormat + "\"");
-    }
-    if (root.contains("version") &&
-        (!root["version"].is_number_integer() || root["version"].get<int>() > SidecarVersion))
-    {
-      result.Warnings.push_back(Quote(name) + ": version " + root["version"].dump() +
-                                " is newer than this reader's (1); keys it knows are read");
-    }
-    if (root.contains("pixel_spacing_mm"))
-    {
-      const Json& v = root["pixel_spacing_mm"];
-      std::array<double, 2> spacing{};
-      if (v.is_number())
-      {
-        spacing[0] = spacing[1] = ReadPositive(v, "pixel_spacing_mm", "mm");
-      }
-      else if (v.is_array() && v.size() == 2)
-      {
-        spacing[0] = ReadPositive(v[0], "pixel_spacing_mm[0]", "mm between columns");
-        spacing[1] = ReadPositive(v[1], "pixel_spacing_mm[1]", "mm between rows");
-      }
-      else
-      {
-        throw std::runtime_error(
-          "'pixel_spacing_mm' must be [du, dv] (mm between columns, between rows) or one number");
-      }
-      m.PixelSpacing = spacing;
-      m.PixelSpacingSource = "sidecar";
-    }
-    if (root.contains("source_to_detector_mm"))
-    {
-      m.SourceToDetector =
-        ReadPositive(root["source_to_detector_mm"], "source_to_detector_mm", "mm");
-    }
-    if (root.contains("source_to_patient_mm"))
-    {
-      m.SourceToPatient = ReadPositive(root["source_to_patient_mm"], "source_to_patient_mm", "mm");
-    }
-    if (root.contains("primary_angle_deg"))
-    {
-      m.PrimaryAngle = ReadAngle(root["primary_angle_deg"], "primary_angle_deg");
-    }
-    if (root.contains("secondary_angle_deg"))
-    {
-      m.SecondaryAngle = ReadAngle(root["secondary_angle_deg"], "secondary_angle_deg");
-    }
-    if (root.contains("view_name"))
-    {
-      m.ViewName = ReadText(root["view_name"], "view_name");
-    }
-    if (root.contains("modality"))
-    {
-      m.Modality = ReadText(root["modality"], "modality");
-    }
-    if (root.contains("image_size_px"))
-    {
-      const Json& v = root["image_size_px"];
-      if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() ||
-          !v[1].is_number_integer() || v[0].get<long long>() < 1 || v[1].get<long long>() < 1 ||
-          v[0].get<long long>() > 1 << 20 || v[1].get<long long>() > 1 << 20)
-      {
-        throw std::runtime_error("'image_size_px' must be [columns, rows], two positive integers");
-      }
-      m.ImageSize = std::array<int, 2>{ v[0].get<int>(), v[1].get<int>() };
-    }
-    if (root.contains("projection_matrix"))
-    {
-      m.ProjectionMatrix = ReadProjection(root["projection_matrix"], result.Warnings);
-    }
+    CheckSidecarKeys(root, name, result.Warnings);
+    ReadSidecarSpacing(root, m);
+    ReadSidecarAcquisition(root, m);
+    ReadSidecarImage(root, m, result.Warnings);
   }
   catch (const std::exception& e)
   {
