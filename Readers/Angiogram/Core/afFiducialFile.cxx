@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -276,6 +277,257 @@ void ReadRows(FiducialSet& set, const std::vector<std::string>& fields, const Co
   }
   set.Points.push_back(p);
 }
+
+/// What a CSV file's comments and its first line have said so far.
+struct CsvLayout
+{
+  Columns Fields;
+  bool Known = false;    ///< the first line that is not a comment has been read
+  bool Strict = true;    ///< fields beyond the named columns are refused
+  bool Declared = false; ///< a CoordinateSystem comment was given
+  FiducialCoordinates DeclaredSystem = FiducialCoordinates::LPS;
+};
+
+/// A comment line: only "# CoordinateSystem = RAS|LPS" says anything.
+void ReadCsvComment(const std::string& line, int lineNumber, CsvLayout& layout)
+{
+  std::string key, value;
+  if (CommentSetting(line, key, value) && key == "coordinatesystem")
+  {
+    if (!ParseCoordinateSystem(value, layout.DeclaredSystem))
+    {
+      throw FileError(lineNumber,
+                      "CoordinateSystem '" + value + "' is not supported; use RAS or LPS");
+    }
+    layout.Declared = true;
+  }
+}
+
+/// A header naming x, y, z (or l, p, s / r, a, s) sets the columns and the coordinates stored;
+/// false when the line names no such columns.
+bool ReadCsvHeader(const std::vector<std::string>& fields, CsvLayout& layout,
+                   FiducialCoordinates& stored)
+{
+  std::map<std::string, int> index;
+  for (std::size_t c = 0; c < fields.size(); ++c)
+  {
+    index.emplace(Lower(fields[c]), static_cast<int>(c));
+  }
+  const auto has = [&](const char* a, const char* b, const char* c)
+  { return index.count(a) && index.count(b) && index.count(c); };
+  const char* axes[3] = { nullptr, nullptr, nullptr };
+  if (has("x", "y", "z"))
+  {
+    axes[0] = "x", axes[1] = "y", axes[2] = "z";
+    stored = layout.DeclaredSystem;
+  }
+  else if (has("l", "p", "s"))
+  {
+    axes[0] = "l", axes[1] = "p", axes[2] = "s";
+    stored = FiducialCoordinates::LPS;
+  }
+  else if (has("r", "a", "s"))
+  {
+    axes[0] = "r", axes[1] = "a", axes[2] = "s";
+    stored = FiducialCoordinates::RAS;
+  }
+  if (!axes[0])
+  {
+    return false;
+  }
+  Columns& columns = layout.Fields;
+  columns.Names = fields;
+  columns.X = index[axes[0]];
+  columns.Y = index[axes[1]];
+  columns.Z = index[axes[2]];
+  columns.Label =
+    index.count("label") ? index["label"] : (index.count("name") ? index["name"] : -1);
+  return true;
+}
+
+/// The first line that is not a comment: a header (true), or else the first point, whose fields
+/// (x,y,z or label,x,y,z) set the columns (false).
+bool ReadCsvLayout(const std::vector<std::string>& fields, int lineNumber, CsvLayout& layout,
+                   FiducialSet& set)
+{
+  layout.Known = true;
+  if (ReadCsvHeader(fields, layout, set.Stored))
+  {
+    return true;
+  }
+  Columns& columns = layout.Fields;
+  if (fields.size() == 3)
+  {
+    columns.Names = { "x", "y", "z" };
+    columns.X = 0, columns.Y = 1, columns.Z = 2;
+  }
+  else if (fields.size() >= 4)
+  {
+    columns.Names = { "label", "x", "y", "z" };
+    columns.Label = 0, columns.X = 1, columns.Y = 2, columns.Z = 3;
+    layout.Strict = false; // further fields (descriptions, flags) are ignored
+  }
+  double ignored = 0;
+  if (fields.size() < 3 || !ParseNumber(fields[columns.X], ignored) ||
+      !ParseNumber(fields[columns.Y], ignored) || !ParseNumber(fields[columns.Z], ignored))
+  {
+    throw FileError(lineNumber,
+                    "the first line is neither a header naming columns x, y and z (and "
+                    "optionally label) nor a point (x,y,z or label,x,y,z)");
+  }
+  set.Stored = layout.DeclaredSystem;
+  return false;
+}
+
+/// A markups file's JSON, or what to report: the line of a syntax error, or a number too large.
+std::optional<FileError> ParseMarkupsText(const std::string& text, Json& root)
+{
+  try
+  {
+    root = Json::parse(text);
+  }
+  catch (const Json::parse_error& e)
+  {
+    int line = 1;
+    const std::size_t end = std::min<std::size_t>(e.byte, text.size());
+    for (std::size_t i = 0; i + 1 < end; ++i)
+    {
+      line += text[i] == '\n';
+    }
+    return FileError(line, "not valid JSON; fix the syntax");
+  }
+  catch (const Json::out_of_range&)
+  {
+    // A number beyond a double's range (1e999): the parser refuses it before any key is read.
+    return FileError(0,
+                     "a number is too large for a double (such as 1e999); write "
+                     "finite coordinates");
+  }
+  return std::nullopt;
+}
+
+/// The first of the file's markups, the one read (a warning when there are more).
+const Json& FirstMarkup(const Json& root, const std::string& name, FiducialSet& set)
+{
+  if (!root.is_object() || !root.contains("markups") || !root["markups"].is_array() ||
+      root["markups"].empty())
+  {
+    throw FileError(0, "a markups file is an object with a non-empty \"markups\" array");
+  }
+  const Json& markups = root["markups"];
+  if (markups.size() > 1)
+  {
+    set.Warnings.push_back("'" + name + "' holds " + std::to_string(markups.size()) +
+                           " markups; the first is read");
+  }
+  const Json& first = markups[0];
+  if (!first.is_object())
+  {
+    throw FileError(0, "markups[0] must be an object");
+  }
+  return first;
+}
+
+/// The markup's coordinate system (into `stored`) and its units: the factor to mm.
+double ReadMarkupCoordinates(const Json& markup, FiducialCoordinates& stored)
+{
+  if (markup.contains("coordinateSystem"))
+  {
+    const Json& cs = markup["coordinateSystem"];
+    if (!cs.is_string() || !ParseCoordinateSystem(cs.get<std::string>(), stored))
+    {
+      throw FileError(0,
+                      "markups[0].coordinateSystem is " + cs.dump() + "; use \"LPS\" or \"RAS\"");
+    }
+  }
+  double scale = 1.0;
+  if (markup.contains("coordinateUnits"))
+  {
+    const Json& units = markup["coordinateUnits"];
+    const std::string u = units.is_string() ? Lower(units.get<std::string>()) : "";
+    if (u == "um")
+    {
+      scale = 1e-3;
+    }
+    else if (u != "mm")
+    {
+      throw FileError(0,
+                      "markups[0].coordinateUnits is " + units.dump() + "; use \"mm\" or \"um\"");
+    }
+  }
+  return scale;
+}
+
+/// Control point i, its position scaled to mm; false for one without a position that says so
+/// (missing, undefined), which is left out.
+bool ReadControlPoint(const Json& point, std::size_t i, double scale, Fiducial& p)
+{
+  const std::string where = "markups[0].controlPoints[" + std::to_string(i) + "]";
+  if (!point.is_object())
+  {
+    throw FileError(0, where + " must be an object");
+  }
+  const std::string status = point.contains("positionStatus") && point["positionStatus"].is_string()
+    ? point["positionStatus"].get<std::string>()
+    : "defined";
+  if (!point.contains("position") && (status == "missing" || status == "undefined"))
+  {
+    return false;
+  }
+  const Json position = point.contains("position") ? point["position"] : Json();
+  if (!position.is_array() || position.size() != 3)
+  {
+    throw FileError(0, where + ".position must be three numbers (mm)");
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    if (!position[k].is_number() || !std::isfinite(position[k].get<double>()))
+    {
+      throw FileError(0,
+                      where + ".position[" + std::to_string(k) + "] is " + position[k].dump() +
+                        ", not a finite number");
+    }
+    p.Position[k] = position[k].get<double>() * scale;
+  }
+  if (point.contains("label"))
+  {
+    if (!point["label"].is_string())
+    {
+      throw FileError(0, where + ".label must be a string");
+    }
+    p.Label = Trim(point["label"].get<std::string>());
+  }
+  return true;
+}
+
+/// The markup's control points (a warning naming how many were left out).
+void ReadControlPoints(const Json& markup, double scale, const std::string& name, FiducialSet& set)
+{
+  const Json empty = Json::array();
+  const Json& points = markup.contains("controlPoints") ? markup["controlPoints"] : empty;
+  if (!points.is_array())
+  {
+    throw FileError(0, "markups[0].controlPoints must be an array");
+  }
+  int skipped = 0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    Fiducial p;
+    if (ReadControlPoint(points[i], i, scale, p))
+    {
+      set.Points.push_back(p);
+    }
+    else
+    {
+      ++skipped;
+    }
+  }
+  if (skipped)
+  {
+    set.Warnings.push_back("'" + name + "': " + std::to_string(skipped) +
+                           " control points without a position were left out");
+  }
+}
 } // namespace
 
 const char* FiducialCoordinatesName(FiducialCoordinates c)
@@ -308,10 +560,7 @@ FiducialSet ParseFiducialCsv(const std::string& text, const std::string& name)
   try
   {
     const std::vector<std::string> lines = Lines(text);
-    Columns columns;
-    bool haveLayout = false, declared = false, strict = true;
-    FiducialCoordinates declaredSystem = FiducialCoordinates::LPS;
-    std::string key, value;
+    CsvLayout layout;
     for (std::size_t i = 0; i < lines.size(); ++i)
     {
       const int lineNumber = static_cast<int>(i) + 1;
@@ -322,79 +571,17 @@ FiducialSet ParseFiducialCsv(const std::string& text, const std::string& name)
       }
       if (line[0] == '#')
       {
-        if (CommentSetting(line, key, value) && key == "coordinatesystem")
-        {
-          if (!ParseCoordinateSystem(value, declaredSystem))
-          {
-            throw FileError(lineNumber,
-                            "CoordinateSystem '" + value + "' is not supported; use RAS or LPS");
-          }
-          declared = true;
-        }
+        ReadCsvComment(line, lineNumber, layout);
         continue;
       }
       const std::vector<std::string> fields = SplitFields(line, lineNumber);
-      if (!haveLayout)
+      if (!layout.Known && ReadCsvLayout(fields, lineNumber, layout, set))
       {
-        haveLayout = true;
-        // A header names x, y, z (or l, p, s / r, a, s); anything else is the first point.
-        std::map<std::string, int> index;
-        for (std::size_t c = 0; c < fields.size(); ++c)
-        {
-          index.emplace(Lower(fields[c]), static_cast<int>(c));
-        }
-        const auto has = [&](const char* a, const char* b, const char* c)
-        { return index.count(a) && index.count(b) && index.count(c); };
-        const char* axes[3] = { nullptr, nullptr, nullptr };
-        if (has("x", "y", "z"))
-        {
-          axes[0] = "x", axes[1] = "y", axes[2] = "z";
-          set.Stored = declaredSystem;
-        }
-        else if (has("l", "p", "s"))
-        {
-          axes[0] = "l", axes[1] = "p", axes[2] = "s";
-          set.Stored = FiducialCoordinates::LPS;
-        }
-        else if (has("r", "a", "s"))
-        {
-          axes[0] = "r", axes[1] = "a", axes[2] = "s";
-          set.Stored = FiducialCoordinates::RAS;
-        }
-        if (axes[0])
-        {
-          columns.Names = fields;
-          columns.X = index[axes[0]];
-          columns.Y = index[axes[1]];
-          columns.Z = index[axes[2]];
-          columns.Label =
-            index.count("label") ? index["label"] : (index.count("name") ? index["name"] : -1);
-          continue;
-        }
-        if (fields.size() == 3)
-        {
-          columns.Names = { "x", "y", "z" };
-          columns.X = 0, columns.Y = 1, columns.Z = 2;
-        }
-        else if (fields.size() >= 4)
-        {
-          columns.Names = { "label", "x", "y", "z" };
-          columns.Label = 0, columns.X = 1, columns.Y = 2, columns.Z = 3;
-          strict = false; // further fields (descriptions, flags) are ignored
-        }
-        double ignored = 0;
-        if (fields.size() < 3 || !ParseNumber(fields[columns.X], ignored) ||
-            !ParseNumber(fields[columns.Y], ignored) || !ParseNumber(fields[columns.Z], ignored))
-        {
-          throw FileError(lineNumber,
-                          "the first line is neither a header naming columns x, y and z (and "
-                          "optionally label) nor a point (x,y,z or label,x,y,z)");
-        }
-        set.Stored = declaredSystem;
+        continue;
       }
-      ReadRows(set, fields, columns, lineNumber, strict);
+      ReadRows(set, fields, layout.Fields, lineNumber, layout.Strict);
     }
-    if (declared && set.Stored != declaredSystem)
+    if (layout.Declared && set.Stored != layout.DeclaredSystem)
     {
       set.Warnings.push_back("'" + name + "': the columns' names decide the coordinate system (" +
                              FiducialCoordinatesName(set.Stored) +
@@ -486,124 +673,15 @@ FiducialSet ParseFiducialMarkupsJson(const std::string& text, const std::string&
   FiducialSet set;
   set.Format = "MarkupsJSON";
   Json root;
-  try
+  if (const std::optional<FileError> error = ParseMarkupsText(text, root))
   {
-    root = Json::parse(text);
-  }
-  catch (const Json::parse_error& e)
-  {
-    int line = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte, text.size());
-    for (std::size_t i = 0; i + 1 < end; ++i)
-    {
-      line += text[i] == '\n';
-    }
-    return Failure(set, name, FileError(line, "not valid JSON; fix the syntax"));
-  }
-  catch (const Json::out_of_range&)
-  {
-    // A number beyond a double's range (1e999): the parser refuses it before any key is read.
-    return Failure(set, name,
-                   FileError(0, "a number is too large for a double (such as 1e999); write "
-                                "finite coordinates"));
+    return Failure(set, name, *error);
   }
   try
   {
-    if (!root.is_object() || !root.contains("markups") || !root["markups"].is_array() ||
-        root["markups"].empty())
-    {
-      throw FileError(0, "a markups file is an object with a non-empty \"markups\" array");
-    }
-    const Json& markups = root["markups"];
-    if (markups.size() > 1)
-    {
-      set.Warnings.push_back("'" + name + "' holds " + std::to_string(markups.size()) +
-                             " markups; the first is read");
-    }
-    const Json& first = markups[0];
-    if (!first.is_object())
-    {
-      throw FileError(0, "markups[0] must be an object");
-    }
-    if (first.contains("coordinateSystem"))
-    {
-      const Json& cs = first["coordinateSystem"];
-      if (!cs.is_string() || !ParseCoordinateSystem(cs.get<std::string>(), set.Stored))
-      {
-        throw FileError(0,
-                        "markups[0].coordinateSystem is " + cs.dump() + "; use \"LPS\" or \"RAS\"");
-      }
-    }
-    double scale = 1.0;
-    if (first.contains("coordinateUnits"))
-    {
-      const Json& units = first["coordinateUnits"];
-      const std::string u = units.is_string() ? Lower(units.get<std::string>()) : "";
-      if (u == "um")
-      {
-        scale = 1e-3;
-      }
-      else if (u != "mm")
-      {
-        throw FileError(0,
-                        "markups[0].coordinateUnits is " + units.dump() + "; use \"mm\" or \"um\"");
-      }
-    }
-    const Json empty = Json::array();
-    const Json& points = first.contains("controlPoints") ? first["controlPoints"] : empty;
-    if (!points.is_array())
-    {
-      throw FileError(0, "markups[0].controlPoints must be an array");
-    }
-    int skipped = 0;
-    for (std::size_t i = 0; i < points.size(); ++i)
-    {
-      const std::string where = "markups[0].controlPoints[" + std::to_string(i) + "]";
-      const Json& point = points[i];
-      if (!point.is_object())
-      {
-        throw FileError(0, where + " must be an object");
-      }
-      const std::string status =
-        point.contains("positionStatus") && point["positionStatus"].is_string()
-        ? point["positionStatus"].get<std::string>()
-        : "defined";
-      if (!point.contains("position") && (status == "missing" || status == "undefined"))
-      {
-        ++skipped;
-        continue;
-      }
-      const Json position = point.contains("position") ? point["position"] : Json();
-      if (!position.is_array() || position.size() != 3)
-      {
-        throw FileError(0, where + ".position must be three numbers (mm)");
-      }
-      Fiducial p;
-      for (int k = 0; k < 3; ++k)
-      {
-        if (!position[k].is_number() || !std::isfinite(position[k].get<double>()))
-        {
-          throw FileError(0,
-                          where + ".position[" + std::to_string(k) + "] is " + position[k].dump() +
-                            ", not a finite number");
-        }
-        p.Position[k] = position[k].get<double>() * scale;
-      }
-      if (point.contains("label"))
-      {
-        if (!point["label"].is_string())
-        {
-          throw FileError(0, where + ".label must be a string");
-        }
-        p.Label = Trim(point["label"].get<std::string>());
-      }
-      set.Points.push_back(p);
-    }
-    if (skipped)
-    {
-      set.Warnings.push_back("'" + name + "': " + std::to_string(skipped) +
-                             " control points without a position were left out");
-    }
+    const Json& first = FirstMarkup(root, name, set);
+    const double scale = ReadMarkupCoordinates(first, set.Stored);
+    ReadControlPoints(first, scale, name, set);
     FinishLabels(set);
   }
   catch (const FileError& e)
