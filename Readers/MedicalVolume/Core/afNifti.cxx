@@ -163,6 +163,121 @@ void ParseVersion2(const unsigned char* h, bool swap, NiftiHeader& out, std::str
   out.SingleFile = std::memcmp(h + 4, "n+2", 4) == 0;
 }
 
+/// The fields of a NIfTI-1 or NIfTI-2 header in either byte order; false, with the message, for
+/// a header cut short, a file without the magic of either, or a vox_offset beyond any file.
+bool ReadNiftiFields(const unsigned char* h, std::size_t got, const std::string& path,
+                     NiftiHeader& out, std::string& error)
+{
+  if (got < 348)
+  {
+    error =
+      "'" + path + "' is too short for a NIfTI header (" + std::to_string(got) + " of 348 bytes)";
+    return false;
+  }
+  const std::int32_t size = Get<std::int32_t>(h, 0, false);
+  const std::int32_t swapped = Get<std::int32_t>(h, 0, true);
+  const bool swap = size != 348 && size != 540;
+  const std::int32_t sizeofHdr = swap ? swapped : size;
+  out.SwapBytes = swap;
+  std::string problem;
+  if (sizeofHdr == 348 &&
+      (std::memcmp(h + 344, "n+1", 4) == 0 || std::memcmp(h + 344, "ni1", 4) == 0))
+  {
+    ParseVersion1(h, swap, out, problem);
+  }
+  else if (sizeofHdr == 540 &&
+           (std::memcmp(h + 4, "n+2", 4) == 0 || std::memcmp(h + 4, "ni2", 4) == 0))
+  {
+    if (got < 540)
+    {
+      error = "'" + path + "' is too short for a NIfTI-2 header (" + std::to_string(got) +
+        " of 540 bytes)";
+      return false;
+    }
+    ParseVersion2(h, swap, out, problem);
+  }
+  else
+  {
+    error = "'" + path + "' is not a NIfTI-1 or NIfTI-2 file (no NIfTI magic in its header)";
+    return false;
+  }
+  if (!problem.empty())
+  {
+    error = "'" + path + "': " + problem;
+    return false;
+  }
+  return true;
+}
+
+/// What is wrong with dim[] ("" when nothing): a rank outside 1..7, an axis not positive or with
+/// more entries than an int holds, a fifth axis or beyond with more than one. Unused ones become 1.
+std::string DimensionProblem(NiftiHeader& out)
+{
+  const std::int64_t rank = out.Dim[0];
+  if (rank < 1 || rank > 7)
+  {
+    // The loops below index dim[] by it.
+    return "dim[0] must be 1..7, got " + std::to_string(rank) + "; the header is corrupt";
+  }
+  std::ostringstream msg;
+  for (int i = 1; msg.str().empty() && i <= rank; ++i)
+  {
+    if (out.Dim[i] < 1)
+    {
+      msg << "dim[" << i << "] must be positive, got " << out.Dim[i];
+    }
+  }
+  for (int i = 1; msg.str().empty() && i <= rank; ++i)
+  {
+    if (out.Dim[i] > std::numeric_limits<int>::max())
+    {
+      msg << "dim[" << i << "] is " << out.Dim[i] << ", more than "
+          << std::numeric_limits<int>::max() << " entries along one axis";
+    }
+  }
+  for (int i = rank + 1; i < 8; ++i)
+  {
+    out.Dim[i] = 1; // unused dimensions count once
+  }
+  for (int i = 5; msg.str().empty() && i <= rank; ++i)
+  {
+    if (out.Dim[i] > 1)
+    {
+      msg << "dimension " << i << " has " << out.Dim[i]
+          << " entries; only 3D volumes and 4D time series are supported";
+    }
+  }
+  return msg.str();
+}
+
+/// What is wrong with the voxels the header describes ("" when nothing): a data type this reader
+/// does not read, more than maxBytes of them, or (in a single file) an offset into the header.
+std::string VoxelProblem(const NiftiHeader& out, double maxBytes)
+{
+  std::ostringstream msg;
+  const int bytes = NiftiBytesPerVoxel(out.DataType);
+  if (bytes == 0)
+  {
+    msg << "data type " << out.DataType << " is not supported (use integer or real scalars)";
+    return msg.str();
+  }
+  // In double, so a header asking for terabytes cannot overflow the test.
+  const double total =
+    static_cast<double>(out.Dim[1]) * out.Dim[2] * out.Dim[3] * out.Dim[4] * bytes;
+  if (total > maxBytes)
+  {
+    msg << "its dimensions " << out.Dim[1] << " x " << out.Dim[2] << " x " << out.Dim[3] << " x "
+        << out.Dim[4] << " would need " << total / (1024.0 * 1024 * 1024)
+        << " GiB; the header is corrupt or the image too large";
+    return msg.str();
+  }
+  if (out.SingleFile && out.VoxOffset < (out.Version == 1 ? 348 : 540))
+  {
+    msg << "vox_offset " << out.VoxOffset << " points into the header";
+  }
+  return msg.str();
+}
+
 // Spatial units to millimetres (NIFTI_UNITS_METER 1, MM 2, MICRON 3; unknown 0 means mm).
 double MillimetresPerUnit(int xyztUnits)
 {
@@ -243,105 +358,19 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& header, std::string& 
 bool ParseNiftiHeader(const unsigned char* h, std::size_t got, const std::string& path,
                       NiftiHeader& header, std::string& error, double maxBytes)
 {
-  if (got < 348)
-  {
-    error =
-      "'" + path + "' is too short for a NIfTI header (" + std::to_string(got) + " of 348 bytes)";
-    return false;
-  }
   NiftiHeader out;
-  const std::int32_t size = Get<std::int32_t>(h, 0, false);
-  const std::int32_t swapped = Get<std::int32_t>(h, 0, true);
-  const bool swap = size != 348 && size != 540;
-  const std::int32_t sizeofHdr = swap ? swapped : size;
-  out.SwapBytes = swap;
-  std::string problem;
-  if (sizeofHdr == 348 &&
-      (std::memcmp(h + 344, "n+1", 4) == 0 || std::memcmp(h + 344, "ni1", 4) == 0))
+  if (!ReadNiftiFields(h, got, path, out, error))
   {
-    ParseVersion1(h, swap, out, problem);
-  }
-  else if (sizeofHdr == 540 &&
-           (std::memcmp(h + 4, "n+2", 4) == 0 || std::memcmp(h + 4, "ni2", 4) == 0))
-  {
-    if (got < 540)
-    {
-      error = "'" + path + "' is too short for a NIfTI-2 header (" + std::to_string(got) +
-        " of 540 bytes)";
-      return false;
-    }
-    ParseVersion2(h, swap, out, problem);
-  }
-  else
-  {
-    error = "'" + path + "' is not a NIfTI-1 or NIfTI-2 file (no NIfTI magic in its header)";
     return false;
+  }
+  std::string problem = DimensionProblem(out);
+  if (problem.empty())
+  {
+    problem = VoxelProblem(out, maxBytes);
   }
   if (!problem.empty())
   {
     error = "'" + path + "': " + problem;
-    return false;
-  }
-
-  std::ostringstream msg;
-  const std::int64_t rank = out.Dim[0];
-  if (rank < 1 || rank > 7)
-  {
-    error = "'" + path + "': dim[0] must be 1..7, got " + std::to_string(rank) +
-      "; the header is corrupt";
-    return false; // the loops below index dim[] by it
-  }
-  for (int i = 1; msg.str().empty() && i <= rank; ++i)
-  {
-    if (out.Dim[i] < 1)
-    {
-      msg << "dim[" << i << "] must be positive, got " << out.Dim[i];
-    }
-  }
-  for (int i = 1; msg.str().empty() && i <= rank; ++i)
-  {
-    if (out.Dim[i] > std::numeric_limits<int>::max())
-    {
-      msg << "dim[" << i << "] is " << out.Dim[i] << ", more than "
-          << std::numeric_limits<int>::max() << " entries along one axis";
-    }
-  }
-  for (int i = rank + 1; i < 8; ++i)
-  {
-    out.Dim[i] = 1; // unused dimensions count once
-  }
-  for (int i = 5; msg.str().empty() && i <= rank; ++i)
-  {
-    if (out.Dim[i] > 1)
-    {
-      msg << "dimension " << i << " has " << out.Dim[i]
-          << " entries; only 3D volumes and 4D time series are supported";
-    }
-  }
-  const int bytes = NiftiBytesPerVoxel(out.DataType);
-  if (msg.str().empty() && bytes == 0)
-  {
-    msg << "data type " << out.DataType << " is not supported (use integer or real scalars)";
-  }
-  if (msg.str().empty())
-  {
-    // In double, so a header asking for terabytes cannot overflow the test.
-    const double total =
-      static_cast<double>(out.Dim[1]) * out.Dim[2] * out.Dim[3] * out.Dim[4] * bytes;
-    if (total > maxBytes)
-    {
-      msg << "its dimensions " << out.Dim[1] << " x " << out.Dim[2] << " x " << out.Dim[3] << " x "
-          << out.Dim[4] << " would need " << total / (1024.0 * 1024 * 1024)
-          << " GiB; the header is corrupt or the image too large";
-    }
-  }
-  if (msg.str().empty() && out.SingleFile && out.VoxOffset < (out.Version == 1 ? 348 : 540))
-  {
-    msg << "vox_offset " << out.VoxOffset << " points into the header";
-  }
-  if (!msg.str().empty())
-  {
-    error = "'" + path + "': " + msg.str();
     return false;
   }
   header = out;
