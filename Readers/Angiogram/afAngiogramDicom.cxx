@@ -66,30 +66,11 @@ const char* const ProjectionClasses[] = {
   "1.2.840.10008.5.1.4.1.1.7.2",    // Multi-frame Grayscale Byte Secondary Capture
   "1.2.840.10008.5.1.4.1.1.7.3",    // Multi-frame Grayscale Word Secondary Capture
 };
-} // namespace
 
-bool IsProjectionRadiograph(const std::string& sopClassUid, const std::string& modality)
+/// AngioFusion's own scan of the file: a whole DICOM image, of a class this reader hands to GDCM.
+bool ScanAngiogram(const std::string& path, const std::string& name, DicomScanEntry& scan,
+                   std::string& error)
 {
-  if (sopClassUid.empty())
-  {
-    return modality == "XA" || modality == "RF" || modality == "CR" || modality == "DX";
-  }
-  for (const char* uid : ProjectionClasses)
-  {
-    if (sopClassUid == uid)
-    {
-      return true;
-    }
-  }
-  return false;
-}
-
-bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, std::string& error)
-{
-  h = AngiogramDicomHeader();
-  const std::string name = "'" + path + "'";
-  // Our own scan first: GDCM only sees files whose structure holds together.
-  DicomScanEntry scan;
   if (!ScanDicomFile(path, scan, error))
   {
     error = error.find("deflated") != std::string::npos
@@ -114,17 +95,22 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
       "MR with the Medical Volume Reader)";
     return false;
   }
-  GdcmMessages messages;
-  auto io = itk::GDCMImageIO::New();
-  if (!io->CanReadFile(path.c_str()))
+  return true;
+}
+
+/// GDCM's reading of the header, what it said kept for the message when it fails.
+bool ReadGdcmInformation(itk::GDCMImageIO& io, const std::string& path, const std::string& name,
+                         const GdcmMessages& messages, std::string& error)
+{
+  if (!io.CanReadFile(path.c_str()))
   {
     error = name + " is not a DICOM image GDCM can read";
     return false;
   }
-  io->SetFileName(path);
+  io.SetFileName(path);
   try
   {
-    io->ReadImageInformation();
+    io.ReadImageInformation();
   }
   catch (const itk::ExceptionObject& e)
   {
@@ -132,26 +118,40 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
       messages.Text();
     return false;
   }
-  const auto& d = io->GetMetaDataDictionary();
-  if (io->GetNumberOfComponents() != 1)
+  return true;
+}
+
+/// The image's size as GDCM reads it: one component, the rows and columns the scan found.
+bool ReadImageSize(const itk::GDCMImageIO& io, const DicomScanEntry& scan, const std::string& name,
+                   AngiogramDicomHeader& h, std::string& error)
+{
+  if (io.GetNumberOfComponents() != 1)
   {
-    error = name + " holds " + std::to_string(io->GetNumberOfComponents()) +
+    error = name + " holds " + std::to_string(io.GetNumberOfComponents()) +
       "-component (colour) pixels; an angiogram has one (convert it to MONOCHROME2)";
     return false;
   }
-  h.Columns = static_cast<int>(io->GetDimensions(0));
-  h.Rows = io->GetNumberOfDimensions() > 1 ? static_cast<int>(io->GetDimensions(1)) : 1;
-  h.Frames = io->GetNumberOfDimensions() > 2 ? static_cast<int>(io->GetDimensions(2)) : 1;
+  h.Columns = static_cast<int>(io.GetDimensions(0));
+  h.Rows = io.GetNumberOfDimensions() > 1 ? static_cast<int>(io.GetDimensions(1)) : 1;
+  h.Frames = io.GetNumberOfDimensions() > 2 ? static_cast<int>(io.GetDimensions(2)) : 1;
   if (h.Columns != scan.Columns || h.Rows != scan.Rows || h.Frames < 1)
   {
     error = name + " has inconsistent image dimensions (Rows, Columns, NumberOfFrames)";
     return false;
   }
   h.Compressed = scan.PixelDataEncapsulated;
+  return true;
+}
+
+/// The pixel data against the image: no more than this reader decodes, and (uncompressed) all of
+/// it in the file.
+bool CheckPixelData(const itk::GDCMImageIO& io, const DicomScanEntry& scan, const std::string& name,
+                    const AngiogramDicomHeader& h, std::string& error)
+{
   // Refuse what no angiogram needs before GDCM allocates it: over 4 GiB decoded, or more frames
   // than compressed fragments could hold.
   const double available = static_cast<double>(scan.FileSize - scan.PixelDataOffset);
-  if (static_cast<double>(io->GetImageSizeInBytes()) > 4.0 * (1 << 30) ||
+  if (static_cast<double>(io.GetImageSizeInBytes()) > 4.0 * (1 << 30) ||
       (h.Compressed && 8.0 * h.Frames > available))
   {
     std::ostringstream msg;
@@ -164,7 +164,8 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
   if (!h.Compressed)
   {
     const double pixels = double(h.Columns) * h.Rows * h.Frames;
-    const double needed = pixels * DicomTagNumber(d, "0028|0100", 16.0) / 8.0;
+    const double needed =
+      pixels * DicomTagNumber(io.GetMetaDataDictionary(), "0028|0100", 16.0) / 8.0;
     if (available + 1 < needed)
     {
       std::ostringstream msg;
@@ -174,8 +175,15 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
       return false;
     }
   }
+  return true;
+}
+
+/// The attributes the metadata is made of, and warnings for what the reader cannot honour.
+void ReadAngiogramTags(const itk::GDCMImageIO& io, const std::string& name, AngiogramDicomHeader& h)
+{
+  const auto& d = io.GetMetaDataDictionary();
   using Component = itk::IOComponentEnum;
-  const Component type = io->GetComponentType();
+  const Component type = io.GetComponentType();
   h.FitsUnsigned16 = type == Component::UCHAR || type == Component::USHORT;
   h.Modality = DicomTag(d, "0008|0060");
   h.SopClassUid = DicomTag(d, "0008|0016");
@@ -207,6 +215,43 @@ bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, 
                          " is MONOCHROME1: GDCM inverts its values to MONOCHROME2 (the "
                          "largest value minus the stored one), so that high is bright");
   }
+}
+} // namespace
+
+bool IsProjectionRadiograph(const std::string& sopClassUid, const std::string& modality)
+{
+  if (sopClassUid.empty())
+  {
+    return modality == "XA" || modality == "RF" || modality == "CR" || modality == "DX";
+  }
+  for (const char* uid : ProjectionClasses)
+  {
+    if (sopClassUid == uid)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool ReadAngiogramDicomHeader(const std::string& path, AngiogramDicomHeader& h, std::string& error)
+{
+  h = AngiogramDicomHeader();
+  const std::string name = "'" + path + "'";
+  // Our own scan first: GDCM only sees files whose structure holds together.
+  DicomScanEntry scan;
+  if (!ScanAngiogram(path, name, scan, error))
+  {
+    return false;
+  }
+  GdcmMessages messages;
+  auto io = itk::GDCMImageIO::New();
+  if (!ReadGdcmInformation(*io, path, name, messages, error) ||
+      !ReadImageSize(*io, scan, name, h, error) || !CheckPixelData(*io, scan, name, h, error))
+  {
+    return false;
+  }
+  ReadAngiogramTags(*io, name, h);
   return true;
 }
 
