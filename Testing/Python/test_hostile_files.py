@@ -177,6 +177,47 @@ reader, image, messages = angiogram_reader(xa)
 checks.expect(image.GetNumberOfPoints() == 48 and "rror" not in messages, "the valid XA still reads: %r" % messages[:300])
 Delete(reader)
 
+# 7b. Damaged files on which GDCM fails an assertion and ends the process: an RLE angiogram cut
+#     inside its fragments, an angiogram cut inside an element after its pixel data, SamplesPerPixel
+#     0, and an image attribute in another value representation. AngioFusion's scan refuses each,
+#     naming what is wrong; both readers live on, with no image.
+from pydicom.uid import RLELossless  # noqa: E402
+
+ds = pydicom.dcmread(xa)
+ds.compress(RLELossless)
+rle = os.path.join(work, "xa_rle.dcm")
+ds.save_as(rle)
+ds = pydicom.dcmread(xa)
+ds.DataSetTrailingPadding = bytes(16)
+padded = os.path.join(work, "xa_padded.dcm")
+ds.save_as(padded)
+with open(xa, "rb") as f:
+    native = f.read()
+samples = native.index(b"\x28\x00\x02\x00US\x02\x00") + 8
+spacing = native.index(b"\x18\x00\x64\x11DS")
+damaged = {
+    "xa_rle_cut.dcm": (open(rle, "rb").read()[:-10], "compressed PixelData (7FE0,0010) is cut short or malformed"),
+    "xa_padded_cut.dcm": (open(padded, "rb").read()[:-5], "is cut short or malformed after its pixel data"),
+    "xa_samples0.dcm": (native[:samples] + b"\x00\x00" + native[samples + 2:], "SamplesPerPixel (0028,0002) is 0"),
+    "xa_spacing_tm.dcm": (native[:spacing + 4] + b"TM" + native[spacing + 6:],
+                          "(0018,1164) the value representation 'TM' where DICOM has DS"),
+}
+for name, (data, expected) in damaged.items():
+    path = os.path.join(work, "damaged", name)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(data)
+    for read in (angiogram_reader, volume_reader):
+        reader, image, messages = read(path)
+        checks.expect(expected in messages and image.GetNumberOfPoints() == 0,
+                      "%s is refused by %s, named: %r" % (name, read.__name__, messages[:500]))
+        Delete(reader)
+for path in (rle, padded):
+    reader, image, messages = angiogram_reader(path)
+    checks.expect(image.GetNumberOfPoints() == 48 and "rror" not in messages,
+                  "the whole %s still reads: %r" % (os.path.basename(path), messages[:300]))
+    Delete(reader)
+
 # A TIFF whose compression libtiff cannot decode is told so, not that it is a colour image.
 tiff = os.path.join(work, "odd_compression.tif")
 write_tiff(tiff, np.arange(48, dtype=np.uint16).reshape(6, 8))

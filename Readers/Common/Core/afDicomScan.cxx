@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <dirent.h>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -87,6 +89,24 @@ int ToInt(double value, int fallback)
     : fallback;
 }
 
+/// The image attributes that toolkits read by their dictionary VR, with that VR: GDCM asserts
+/// and ends the process when an explicit VR file gives one of them another VR (UN, the VR of an
+/// unknown element, it converts).
+const char* ImageAttributeVR(std::uint32_t tag)
+{
+  static const std::map<std::uint32_t, const char*> vrs = {
+    { 0x00080060u, "CS" }, { 0x00180050u, "DS" }, { 0x00180088u, "DS" }, { 0x00181110u, "DS" },
+    { 0x00181111u, "DS" }, { 0x00181164u, "DS" }, { 0x00181510u, "DS" }, { 0x00181511u, "DS" },
+    { 0x00200013u, "IS" }, { 0x00200032u, "DS" }, { 0x00200037u, "DS" }, { 0x00280002u, "US" },
+    { 0x00280004u, "CS" }, { 0x00280006u, "US" }, { 0x00280008u, "IS" }, { 0x00280010u, "US" },
+    { 0x00280011u, "US" }, { 0x00280030u, "DS" }, { 0x00280034u, "IS" }, { 0x00280100u, "US" },
+    { 0x00280101u, "US" }, { 0x00280102u, "US" }, { 0x00280103u, "US" }, { 0x00281050u, "DS" },
+    { 0x00281051u, "DS" }, { 0x00281052u, "DS" }, { 0x00281053u, "DS" },
+  };
+  const auto it = vrs.find(tag);
+  return it == vrs.end() ? nullptr : it->second;
+}
+
 struct Parser
 {
   const Reader& R;
@@ -143,9 +163,11 @@ struct Parser
   {
     if (depth > MaximumDepth || ++Elements > MaximumElements)
     {
-      Refusal = depth > MaximumDepth
-        ? "nests sequences more than " + std::to_string(MaximumSequenceDepth) + " deep"
-        : "holds more than " + std::to_string(MaximumElements) + " elements before its pixel data";
+      Refusal = (depth > MaximumDepth
+                   ? "nests sequences more than " + std::to_string(MaximumSequenceDepth) + " deep"
+                   : "holds more than " + std::to_string(MaximumElements) +
+                     " elements before its pixel data") +
+        ", which no image needs";
       return false;
     }
     return true;
@@ -220,6 +242,24 @@ struct Parser
     return true;
   }
 
+  /// Whether the explicit VR of the element at pos, of tag `tag`, is the one its image
+  /// attribute has (ImageAttributeVR) or UN; else the data set is refused (Refusal).
+  bool CheckImageAttributeVR(std::size_t pos, std::uint32_t tag)
+  {
+    const char* expected = ImageAttributeVR(tag);
+    const char vr[3] = { static_cast<char>(R.U16(pos + 4, false) & 0xFF),
+                         static_cast<char>(R.U16(pos + 4, false) >> 8), 0 };
+    if (!expected || std::strcmp(vr, expected) == 0 || std::strcmp(vr, "UN") == 0)
+    {
+      return true;
+    }
+    char name[16];
+    std::snprintf(name, sizeof(name), "(%04X,%04X)", tag >> 16, tag & 0xFFFF);
+    Refusal = std::string("gives its image attribute ") + name + " the value representation '" +
+      std::string(vr, std::strlen(vr)) + "' where DICOM has " + expected + " (a corrupt header)";
+    return false;
+  }
+
   /// A data element at pos: the pixel data (at depth 0, which stops the walk), a sequence of
   /// undefined length, whose items are parsed, or a value, recorded at depth 0 and passed over.
   Step ParseElement(std::size_t pos, int depth, bool& stop)
@@ -229,6 +269,10 @@ struct Parser
     std::size_t header = 8;
     std::uint32_t length = 0;
     if (!ReadValueLength(pos, header, length))
+    {
+      return { std::string::npos, true };
+    }
+    if (depth == 0 && Explicit && !CheckImageAttributeVR(pos, tag))
     {
       return { std::string::npos, true };
     }
@@ -313,6 +357,9 @@ struct Parser
       case 0x00280002u:
         Entry.SamplesPerPixel = length >= 2 ? R.U16(pos, Big) : 1;
         break;
+      case 0x00280004u:
+        Entry.PhotometricInterpretation = R.Text(pos, length);
+        break;
       case 0x00280100u:
         Entry.BitsAllocated = length >= 2 ? R.U16(pos, Big) : 0;
         break;
@@ -343,25 +390,6 @@ bool LooksLikeDicom(const std::string& path)
   std::ifstream in(path, std::ios::binary);
   char magic[132] = {};
   return in.read(magic, 132) && std::memcmp(magic + 128, "DICM", 4) == 0;
-}
-
-bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error)
-{
-  entry = DicomScanEntry();
-  entry.File = path;
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in)
-  {
-    error = "cannot open '" + path + "'";
-    return false;
-  }
-  const auto fileSize = static_cast<unsigned long long>(in.tellg());
-  in.seekg(0);
-  // Headers are small; 4 MiB is more than any real one needs before the pixel data.
-  std::vector<unsigned char> bytes(4 << 20);
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  bytes.resize(static_cast<std::size_t>(in.gcount()));
-  return ScanDicomBytes(std::move(bytes), fileSize, path, entry, error);
 }
 
 namespace
@@ -446,10 +474,110 @@ std::string CheckPixelDataLength(DicomScanEntry& entry, const std::string& path)
   return "";
 }
 
-} // namespace
+/// Why the image attributes would make a toolkit fail (GDCM asserts and ends the process on a
+/// SamplesPerPixel other than 1, 3 or 4, and on a PALETTE COLOR image without its tables), the
+/// entry then refused; "" when they do not.
+std::string CheckImageAttributes(DicomScanEntry& entry, const std::string& path)
+{
+  if (entry.SamplesPerPixel != 1 && entry.SamplesPerPixel != 3 && entry.SamplesPerPixel != 4)
+  {
+    entry.Refused = true;
+    return "'" + path + "': its SamplesPerPixel (0028,0002) is " +
+      std::to_string(entry.SamplesPerPixel) +
+      ", which no image has (1 for grey, 3 for colour); the header is corrupt and the file is not "
+      "read";
+  }
+  if (entry.PhotometricInterpretation == "PALETTE COLOR")
+  {
+    entry.Refused = true;
+    return "'" + path +
+      "' is a PALETTE COLOR image (colours from a lookup table), not the grey "
+      "levels of an angiogram, CT or MR slice; it is not read";
+  }
+  return "";
+}
 
-bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
-                    const std::string& path, DicomScanEntry& entry, std::string& error)
+/// Reads `n` bytes of the file from byte `pos` into `out`; false when they are not all there.
+using ReadRange =
+  std::function<bool(unsigned long long pos, std::size_t n, std::vector<unsigned char>& out)>;
+
+/// Where the encapsulated (compressed) pixel data starting at `pos` ends: its items (the basic
+/// offset table, then one or more fragments), each whole in the file of `size` bytes, closed by a
+/// sequence delimiter; npos when they are cut short or malformed.
+unsigned long long EndOfFragments(const ReadRange& read, unsigned long long size,
+                                  unsigned long long pos)
+{
+  constexpr auto none = std::numeric_limits<unsigned long long>::max();
+  std::vector<unsigned char> header;
+  for (int items = 0; read(pos, 8, header); ++items)
+  {
+    const Reader item(header);
+    const std::uint16_t group = item.U16(0, false), element = item.U16(2, false);
+    const std::uint32_t length = item.U32(4, false);
+    if (group != 0xFFFE || (element != 0xE000 && element != 0xE0DD))
+    {
+      return none;
+    }
+    pos += 8;
+    if (element == 0xE0DD)
+    {
+      return items >= 2 ? pos : none; // the offset table and a fragment, at least
+    }
+    if (length == 0xFFFFFFFFu || length > size - std::min(size, pos))
+    {
+      return none;
+    }
+    pos += length;
+  }
+  return none;
+}
+
+/// Why what follows the data set's pixel data cannot be read (compressed fragments cut short or
+/// malformed, an element after the pixel data cut short), the entry then refused; "" when it can.
+std::string CheckAfterPixelData(const ReadRange& read, const Parser& parser, DicomScanEntry& entry,
+                                const std::string& path)
+{
+  const unsigned long long size = entry.FileSize;
+  unsigned long long end = entry.PixelDataOffset + entry.PixelDataLength;
+  if (entry.PixelDataEncapsulated)
+  {
+    end = EndOfFragments(read, size, entry.PixelDataOffset);
+    if (end == std::numeric_limits<unsigned long long>::max())
+    {
+      entry.Refused = true;
+      return "'" + path +
+        "': its compressed PixelData (7FE0,0010) is cut short or malformed (its "
+        "fragments do not end within the file's " +
+        std::to_string(size) + " bytes); the file is truncated or corrupt and is not read";
+    }
+  }
+  // The elements after the pixel data (a trailing padding, a signature), walked as the data set
+  // before it was, without recording them; beyond 4 MiB of them the file is not a plain image
+  // and they are left to the toolkit.
+  std::vector<unsigned char> tail;
+  if (end >= size || size - end > (4u << 20) ||
+      !read(end, static_cast<std::size_t>(size - end), tail))
+  {
+    return "";
+  }
+  const Reader r(std::move(tail));
+  DicomScanEntry trailing;
+  Parser after{ r, parser.Explicit, parser.Big, trailing, 0, "" };
+  bool stop = false;
+  if (after.ParseElements(0, r.Size(), 0, stop) == std::string::npos || stop)
+  {
+    entry.Refused = true;
+    return "'" + path + "' is cut short or malformed after its pixel data (byte " +
+      std::to_string(end) + " of " + std::to_string(size) +
+      "); the file is truncated or corrupt and is not read";
+  }
+  return "";
+}
+
+/// The scan of a file's first bytes (ScanDicomBytes); `read` reads any part of the file.
+bool ScanBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+               const std::string& path, DicomScanEntry& entry, std::string& error,
+               const ReadRange& read)
 {
   entry = DicomScanEntry();
   entry.File = path;
@@ -480,11 +608,67 @@ bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSiz
     entry.Refused = !parser.Refusal.empty() || !entry.HasPixelData;
     error = "'" + path + "' " +
       (parser.Refusal.empty() ? "has a malformed or truncated data set"
-                              : parser.Refusal + ", which no image needs; it is not read");
+                              : parser.Refusal + "; it is not read");
     return false;
   }
   error = CheckPixelDataLength(entry, path);
+  if (error.empty() && entry.HasPixelData)
+  {
+    error = CheckImageAttributes(entry, path);
+  }
+  if (error.empty() && entry.HasPixelData)
+  {
+    error = CheckAfterPixelData(read, parser, entry, path);
+  }
   return error.empty();
+}
+} // namespace
+
+bool ScanDicomBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
+                    const std::string& path, DicomScanEntry& entry, std::string& error)
+{
+  // Only these bytes are at hand: what lies beyond them (a file's tail) counts as absent.
+  const std::vector<unsigned char> copy = bytes;
+  const ReadRange read =
+    [&copy](unsigned long long pos, std::size_t n, std::vector<unsigned char>& out)
+  {
+    if (pos > copy.size() || n > copy.size() - pos)
+    {
+      return false;
+    }
+    out.assign(copy.begin() + static_cast<std::ptrdiff_t>(pos),
+               copy.begin() + static_cast<std::ptrdiff_t>(pos + n));
+    return true;
+  };
+  return ScanBytes(std::move(bytes), fileSize, path, entry, error, read);
+}
+
+bool ScanDicomFile(const std::string& path, DicomScanEntry& entry, std::string& error)
+{
+  entry = DicomScanEntry();
+  entry.File = path;
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in)
+  {
+    error = "cannot open '" + path + "'";
+    return false;
+  }
+  const auto fileSize = static_cast<unsigned long long>(in.tellg());
+  in.seekg(0);
+  // Headers are small; 4 MiB is more than any real one needs before the pixel data.
+  std::vector<unsigned char> bytes(4 << 20);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  const ReadRange read =
+    [&in](unsigned long long pos, std::size_t n, std::vector<unsigned char>& out)
+  {
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(pos));
+    out.resize(n);
+    in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n));
+    return in && static_cast<std::size_t>(in.gcount()) == n;
+  };
+  return ScanBytes(std::move(bytes), fileSize, path, entry, error, read);
 }
 
 std::vector<DicomSeriesSummary> ScanDicomFolder(const std::string& folder,

@@ -45,10 +45,13 @@ struct DicomScanEntry
   bool HasPosition = false;
   std::array<double, 3> Position{ 0, 0, 0 };
   std::array<double, 6> Orientation{ 0, 0, 0, 0, 0, 0 };
+  std::string PhotometricInterpretation; ///< (0028,0004), "" when absent
   /// Refused: no toolkit should be handed the file. Hostile though well-formed so far (sequences
   /// nested more than 16 deep, more than 200,000 elements before the pixel data), a PixelData
-  /// longer than the file or than its image, or cut short (in its meta header, or anywhere before
-  /// its pixel data: GDCM aborts the process on some such files).
+  /// longer than the file or than its image, compressed pixel data whose fragments are cut or
+  /// malformed, an element after the pixel data cut short, a SamplesPerPixel other than 1, 3 or 4,
+  /// a PALETTE COLOR image, or cut short (in its meta header, or anywhere before its pixel data):
+  /// GDCM aborts the process on such files.
   bool Refused = false;
 };
 

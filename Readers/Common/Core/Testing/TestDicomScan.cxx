@@ -376,4 +376,197 @@ TEST(DicomScan, AFolderSaysWhichDicomFilesItLeftOutAndWhy)
   EXPECT_NE(skipped[1].find("d.dcm"), std::string::npos) << skipped[1];
   EXPECT_NE(skipped[1].find("malformed or truncated data set"), std::string::npos) << skipped[1];
 }
+
+namespace
+{
+/// Encapsulated (RLE) pixel data of Rows 2, Columns 3: an empty basic offset table, `fragments`
+/// fragments of 10 bytes and, with `delimiter`, the sequence delimiter that ends them.
+DicomBytes CompressedImage(int fragments, bool delimiter = true)
+{
+  DicomBytes d;
+  d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.5");
+  d.Short(0x0008, 0x0060, "CS", "XA");
+  d.UShort(0x0028, 0x0010, 2);
+  d.UShort(0x0028, 0x0011, 3);
+  d.U16(0x7FE0);
+  d.U16(0x0010);
+  d.Bytes.push_back('O');
+  d.Bytes.push_back('B');
+  d.U16(0);
+  d.U32(0xFFFFFFFFu);
+  d.U16(0xFFFE); // the basic offset table, empty
+  d.U16(0xE000);
+  d.U32(0);
+  for (int f = 0; f < fragments; ++f)
+  {
+    d.U16(0xFFFE);
+    d.U16(0xE000);
+    d.U32(10);
+    d.Bytes.insert(d.Bytes.end(), 10, static_cast<unsigned char>(f + 1));
+  }
+  if (delimiter)
+  {
+    d.U16(0xFFFE);
+    d.U16(0xE0DD);
+    d.U32(0);
+  }
+  return d;
+}
+
+/// Data set trailing padding (FFFC,FFFC), OB of `bytes` bytes, after whatever is there.
+void TrailingPadding(DicomBytes& d, std::uint32_t bytes)
+{
+  d.U16(0xFFFC);
+  d.U16(0xFFFC);
+  d.Bytes.push_back('O');
+  d.Bytes.push_back('B');
+  d.U16(0);
+  d.U32(bytes);
+  d.Bytes.insert(d.Bytes.end(), bytes, 0);
+}
+} // namespace
+
+TEST(DicomScan, CompressedPixelDataCutInItsFragmentsIsRefusedBeforeGdcmSeesIt)
+{
+  // GDCM asserts, and ends the process, on compressed pixel data cut inside its fragments.
+  const DicomBytes whole = CompressedImage(2);
+  DicomScanEntry e;
+  std::string error;
+  ASSERT_TRUE(ScanDicomBytes(whole.Bytes, whole.Bytes.size(), "rle.dcm", e, error)) << error;
+  EXPECT_TRUE(e.PixelDataEncapsulated);
+  const std::size_t start = static_cast<std::size_t>(e.PixelDataOffset);
+  for (std::size_t size = start; size < whole.Bytes.size(); ++size)
+  {
+    const std::vector<unsigned char> cut(whole.Bytes.begin(),
+                                         whole.Bytes.begin() + static_cast<std::ptrdiff_t>(size));
+    EXPECT_FALSE(ScanDicomBytes(cut, cut.size(), "cut.dcm", e, error)) << size;
+    EXPECT_TRUE(e.Refused) << size;
+    EXPECT_NE(error.find("compressed PixelData (7FE0,0010) is cut short or malformed"),
+              std::string::npos)
+      << size << ": " << error;
+  }
+  // The offset table alone (no fragment), an item of the wrong tag, no delimiter at all.
+  const DicomBytes none = CompressedImage(0);
+  EXPECT_FALSE(ScanDicomBytes(none.Bytes, none.Bytes.size(), "none.dcm", e, error));
+  DicomBytes foreign = CompressedImage(2);
+  foreign.Bytes[start + 8 + 2] = 0x01; // the first fragment's element E000 becomes E001
+  EXPECT_FALSE(ScanDicomBytes(foreign.Bytes, foreign.Bytes.size(), "foreign.dcm", e, error));
+  const DicomBytes open = CompressedImage(2, false);
+  EXPECT_FALSE(ScanDicomBytes(open.Bytes, open.Bytes.size(), "open.dcm", e, error));
+  EXPECT_TRUE(e.Refused);
+}
+
+TEST(DicomScan, AnElementCutShortAfterThePixelDataIsRefused)
+{
+  // A whole trailing element after native or compressed pixel data is read.
+  for (int compressed = 0; compressed < 2; ++compressed)
+  {
+    DicomBytes padded = compressed ? CompressedImage(1) : Image();
+    const std::size_t before = padded.Bytes.size();
+    TrailingPadding(padded, 8);
+    DicomScanEntry e;
+    std::string error;
+    ASSERT_TRUE(ScanDicomBytes(padded.Bytes, padded.Bytes.size(), "padded.dcm", e, error)) << error;
+    // Cut anywhere inside it (GDCM asserts on such a file), it is refused, naming where.
+    for (std::size_t size = before + 1; size < padded.Bytes.size(); ++size)
+    {
+      const std::vector<unsigned char> cut(
+        padded.Bytes.begin(), padded.Bytes.begin() + static_cast<std::ptrdiff_t>(size));
+      EXPECT_FALSE(ScanDicomBytes(cut, cut.size(), "cut.dcm", e, error)) << size;
+      EXPECT_TRUE(e.Refused);
+      EXPECT_NE(error.find("is cut short or malformed after its pixel data (byte " +
+                           std::to_string(before) + " of " + std::to_string(size) + ")"),
+                std::string::npos)
+        << error;
+    }
+  }
+}
+
+TEST(DicomScan, AFileLargerThanTheHeaderReadIsCheckedAfterItsPixelDataToo)
+{
+  // 1500 x 1500 16-bit pixels: 4.5 MB, more than the 4 MiB the scan reads of the header; the part
+  // after the pixel data is read from the file.
+  DicomBytes big;
+  big.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  big.Short(0x0008, 0x0060, "CS", "XA");
+  big.UShort(0x0028, 0x0010, 1500);
+  big.UShort(0x0028, 0x0011, 1500);
+  big.UShort(0x0028, 0x0100, 16);
+  big.U16(0x7FE0);
+  big.U16(0x0010);
+  big.Bytes.push_back('O');
+  big.Bytes.push_back('W');
+  big.U16(0);
+  big.U32(1500u * 1500u * 2u);
+  big.Bytes.insert(big.Bytes.end(), 1500u * 1500u * 2u, 7);
+  TrailingPadding(big, 16);
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_TRUE(ScanDicomFile(big.Write("scan_big_padded.dcm"), e, error)) << error;
+  EXPECT_FALSE(ScanDicomFile(big.Write("scan_big_cut.dcm", 5), e, error));
+  EXPECT_TRUE(e.Refused);
+  EXPECT_NE(error.find("after its pixel data"), std::string::npos) << error;
+}
+
+TEST(DicomScan, SamplesPerPixelNoImageHasAndPaletteColourAreRefused)
+{
+  // GDCM asserts on both (SamplesPerPixel 0, PALETTE COLOR), ending the process.
+  for (std::uint16_t samples : { 0, 2, 5 })
+  {
+    DicomBytes d = Image();
+    d.Bytes.resize(d.Bytes.size() - 12 - 12 - 20); // drop the rows, columns and pixel data
+    d.UShort(0x0028, 0x0002, samples);
+    d.SmallPixelData();
+    DicomScanEntry e;
+    std::string error;
+    EXPECT_FALSE(ScanDicomBytes(d.Bytes, d.Bytes.size(), "samples.dcm", e, error)) << samples;
+    EXPECT_TRUE(e.Refused);
+    EXPECT_NE(error.find("SamplesPerPixel (0028,0002) is " + std::to_string(samples)),
+              std::string::npos)
+      << error;
+  }
+  DicomBytes palette;
+  palette.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  palette.Short(0x0028, 0x0004, "CS", "PALETTE COLOR");
+  palette.UShort(0x0028, 0x0100, 16);
+  palette.SmallPixelData();
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_FALSE(ScanDicomBytes(palette.Bytes, palette.Bytes.size(), "palette.dcm", e, error));
+  EXPECT_TRUE(e.Refused);
+  EXPECT_NE(error.find("PALETTE COLOR"), std::string::npos) << error;
+  EXPECT_EQ(e.PhotometricInterpretation, "PALETTE COLOR");
+}
+
+TEST(DicomScan, AnImageAttributeInAnotherValueRepresentationIsRefused)
+{
+  // A mutated tag gave ImagePositionPatient the VR TM of the acquisition time it was; GDCM asserts
+  // on an attribute it reads in a VR its dictionary does not give it.
+  DicomBytes wrong;
+  wrong.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  wrong.Short(0x0020, 0x0032, "TM", "185059");
+  wrong.SmallPixelData();
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_FALSE(ScanDicomBytes(wrong.Bytes, wrong.Bytes.size(), "wrong_vr.dcm", e, error));
+  EXPECT_TRUE(e.Refused);
+  EXPECT_NE(error.find("(0020,0032) the value representation 'TM' where DICOM has DS"),
+            std::string::npos)
+    << error;
+  // UN (an element a converter did not know) is read, as toolkits read it by their dictionary.
+  DicomBytes unknown;
+  unknown.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  unknown.U16(0x0020);
+  unknown.U16(0x0032);
+  unknown.Bytes.push_back('U');
+  unknown.Bytes.push_back('N');
+  unknown.U16(0);
+  unknown.U32(6);
+  for (char c : std::string("1\\2\\3 "))
+  {
+    unknown.Bytes.push_back(static_cast<unsigned char>(c));
+  }
+  unknown.SmallPixelData();
+  EXPECT_TRUE(ScanDicomBytes(unknown.Bytes, unknown.Bytes.size(), "un.dcm", e, error)) << error;
+}
 } // namespace af
