@@ -301,6 +301,14 @@ private:
   vtkNew<vtkDoubleArray> Radius, EndRadius;
 };
 
+/// `format` (one %zu) with the number j: the truth table's row labels.
+std::string Numbered(const char* format, std::size_t j)
+{
+  char name[32];
+  std::snprintf(name, sizeof(name), format, j);
+  return name;
+}
+
 void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::VolumeGeometry& g,
                     const std::vector<af::AngiogramView>& views)
 {
@@ -326,20 +334,16 @@ void FillTruthTable(vtkTable* table, const af::PhantomScene& scene, const af::Vo
   const std::vector<af::Sphere>& joints = scene.GetVesselJoints();
   for (std::size_t j = 0; j < joints.size(); ++j)
   {
-    char name[32];
-    std::snprintf(name, sizeof(name), "Vessel-%02zu", j);
-    truth.AddRow(name, "VesselJoint", "", joints[j].Centre, joints[j].Centre, true,
-                 joints[j].Radius, joints[j].Radius);
+    truth.AddRow(Numbered("Vessel-%02zu", j), "VesselJoint", "", joints[j].Centre, joints[j].Centre,
+                 true, joints[j].Radius, joints[j].Radius);
   }
   // The vessel tree's segments (truncated cones between joints): centrelines and radii, the
   // truth for distances from a planned path.
   const std::vector<af::Frustum>& segments = scene.GetVesselSegments();
   for (std::size_t j = 0; j < segments.size(); ++j)
   {
-    char name[32];
-    std::snprintf(name, sizeof(name), "VesselSegment-%02zu", j);
-    truth.AddRow(name, "VesselSegment", "", segments[j].Start, segments[j].End, false,
-                 segments[j].StartRadius, segments[j].EndRadius);
+    truth.AddRow(Numbered("VesselSegment-%02zu", j), "VesselSegment", "", segments[j].Start,
+                 segments[j].End, false, segments[j].StartRadius, segments[j].EndRadius);
   }
   truth.WriteTo(table);
 }

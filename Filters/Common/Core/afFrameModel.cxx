@@ -330,7 +330,7 @@ bool NominalFrameFromPatient(const FrameModel& model, Mat3& frameFromPatient)
     }
     return found == 1;
   };
-  Vec3 x, y, z;
+  Vec3 x = Vec3::Zero(), y = Vec3::Zero(), z = Vec3::Zero();
   if (!direction(model.AxisX, x) || !direction(model.AxisY, y) || !direction(model.AxisZ, z))
   {
     return false;

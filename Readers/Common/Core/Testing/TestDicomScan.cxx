@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -95,13 +96,18 @@ struct DicomBytes
   {
     UShort(0x0028, 0x0010, 2);
     UShort(0x0028, 0x0011, 3);
+    PixelDataHeader("OW", 12);
+    Bytes.insert(Bytes.end(), 12, 0);
+  }
+  /// The header of the top-level PixelData (7FE0,0010): VR `vr` and a 4-byte `length`.
+  void PixelDataHeader(const char* vr, std::uint32_t length)
+  {
     U16(0x7FE0);
     U16(0x0010);
-    Bytes.push_back('O');
-    Bytes.push_back('W');
+    Bytes.push_back(vr[0]);
+    Bytes.push_back(vr[1]);
     U16(0);
-    U32(12);
-    Bytes.insert(Bytes.end(), 12, 0);
+    U32(length);
   }
   std::string Write(const std::string& name, std::size_t cut = 0) const
   {
@@ -388,12 +394,7 @@ DicomBytes CompressedImage(int fragments, bool delimiter = true)
   d.Short(0x0008, 0x0060, "CS", "XA");
   d.UShort(0x0028, 0x0010, 2);
   d.UShort(0x0028, 0x0011, 3);
-  d.U16(0x7FE0);
-  d.U16(0x0010);
-  d.Bytes.push_back('O');
-  d.Bytes.push_back('B');
-  d.U16(0);
-  d.U32(0xFFFFFFFFu);
+  d.PixelDataHeader("OB", 0xFFFFFFFFu);
   d.U16(0xFFFE); // the basic offset table, empty
   d.U16(0xE000);
   d.U32(0);
@@ -423,6 +424,27 @@ void TrailingPadding(DicomBytes& d, std::uint32_t bytes)
   d.U16(0);
   d.U32(bytes);
   d.Bytes.insert(d.Bytes.end(), bytes, 0);
+}
+
+/// An explicit VR little endian image: the attributes `add` writes, then Rows 2, Columns 3 and
+/// their native pixel data.
+DicomBytes ImageWith(const std::function<void(DicomBytes&)>& add)
+{
+  DicomBytes d;
+  d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  add(d);
+  d.SmallPixelData();
+  return d;
+}
+
+/// The scan of `d`'s bytes refuses it, saying `expected`.
+void ExpectRefused(const DicomBytes& d, const std::string& expected)
+{
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_FALSE(ScanDicomBytes(d.Bytes, d.Bytes.size(), "refused.dcm", e, error));
+  EXPECT_TRUE(e.Refused);
+  EXPECT_NE(error.find(expected), std::string::npos) << error;
 }
 } // namespace
 
@@ -492,12 +514,7 @@ TEST(DicomScan, AFileLargerThanTheHeaderReadIsCheckedAfterItsPixelDataToo)
   big.UShort(0x0028, 0x0010, 1500);
   big.UShort(0x0028, 0x0011, 1500);
   big.UShort(0x0028, 0x0100, 16);
-  big.U16(0x7FE0);
-  big.U16(0x0010);
-  big.Bytes.push_back('O');
-  big.Bytes.push_back('W');
-  big.U16(0);
-  big.U32(1500u * 1500u * 2u);
+  big.PixelDataHeader("OW", 1500u * 1500u * 2u);
   big.Bytes.insert(big.Bytes.end(), 1500u * 1500u * 2u, 7);
   TrailingPadding(big, 16);
   DicomScanEntry e;
@@ -513,28 +530,19 @@ TEST(DicomScan, SamplesPerPixelNoImageHasAndPaletteColourAreRefused)
   // GDCM asserts on both (SamplesPerPixel 0, PALETTE COLOR), ending the process.
   for (std::uint16_t samples : { 0, 2, 5 })
   {
-    DicomBytes d = Image();
-    d.Bytes.resize(d.Bytes.size() - 12 - 12 - 20); // drop the rows, columns and pixel data
-    d.UShort(0x0028, 0x0002, samples);
-    d.SmallPixelData();
-    DicomScanEntry e;
-    std::string error;
-    EXPECT_FALSE(ScanDicomBytes(d.Bytes, d.Bytes.size(), "samples.dcm", e, error)) << samples;
-    EXPECT_TRUE(e.Refused);
-    EXPECT_NE(error.find("SamplesPerPixel (0028,0002) is " + std::to_string(samples)),
-              std::string::npos)
-      << error;
+    ExpectRefused(ImageWith([&](DicomBytes& d) { d.UShort(0x0028, 0x0002, samples); }),
+                  "SamplesPerPixel (0028,0002) is " + std::to_string(samples));
   }
-  DicomBytes palette;
-  palette.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
-  palette.Short(0x0028, 0x0004, "CS", "PALETTE COLOR");
-  palette.UShort(0x0028, 0x0100, 16);
-  palette.SmallPixelData();
+  const DicomBytes palette = ImageWith(
+    [](DicomBytes& d)
+    {
+      d.Short(0x0028, 0x0004, "CS", "PALETTE COLOR");
+      d.UShort(0x0028, 0x0100, 16);
+    });
+  ExpectRefused(palette, "is a PALETTE COLOR image");
   DicomScanEntry e;
   std::string error;
-  EXPECT_FALSE(ScanDicomBytes(palette.Bytes, palette.Bytes.size(), "palette.dcm", e, error));
-  EXPECT_TRUE(e.Refused);
-  EXPECT_NE(error.find("PALETTE COLOR"), std::string::npos) << error;
+  ScanDicomBytes(palette.Bytes, palette.Bytes.size(), "palette.dcm", e, error);
   EXPECT_EQ(e.PhotometricInterpretation, "PALETTE COLOR");
 }
 
@@ -542,31 +550,25 @@ TEST(DicomScan, AnImageAttributeInAnotherValueRepresentationIsRefused)
 {
   // A mutated tag gave ImagePositionPatient the VR TM of the acquisition time it was; GDCM asserts
   // on an attribute it reads in a VR its dictionary does not give it.
-  DicomBytes wrong;
-  wrong.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
-  wrong.Short(0x0020, 0x0032, "TM", "185059");
-  wrong.SmallPixelData();
+  ExpectRefused(ImageWith([](DicomBytes& d) { d.Short(0x0020, 0x0032, "TM", "185059"); }),
+                "(0020,0032) the value representation 'TM' where DICOM has DS");
+  // UN (an element a converter did not know) is read, as toolkits read it by their dictionary.
+  const DicomBytes unknown = ImageWith(
+    [](DicomBytes& d)
+    {
+      d.U16(0x0020);
+      d.U16(0x0032);
+      d.Bytes.push_back('U');
+      d.Bytes.push_back('N');
+      d.U16(0);
+      d.U32(6);
+      for (char c : std::string("1\\2\\3 "))
+      {
+        d.Bytes.push_back(static_cast<unsigned char>(c));
+      }
+    });
   DicomScanEntry e;
   std::string error;
-  EXPECT_FALSE(ScanDicomBytes(wrong.Bytes, wrong.Bytes.size(), "wrong_vr.dcm", e, error));
-  EXPECT_TRUE(e.Refused);
-  EXPECT_NE(error.find("(0020,0032) the value representation 'TM' where DICOM has DS"),
-            std::string::npos)
-    << error;
-  // UN (an element a converter did not know) is read, as toolkits read it by their dictionary.
-  DicomBytes unknown;
-  unknown.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
-  unknown.U16(0x0020);
-  unknown.U16(0x0032);
-  unknown.Bytes.push_back('U');
-  unknown.Bytes.push_back('N');
-  unknown.U16(0);
-  unknown.U32(6);
-  for (char c : std::string("1\\2\\3 "))
-  {
-    unknown.Bytes.push_back(static_cast<unsigned char>(c));
-  }
-  unknown.SmallPixelData();
   EXPECT_TRUE(ScanDicomBytes(unknown.Bytes, unknown.Bytes.size(), "un.dcm", e, error)) << error;
 }
 } // namespace af
