@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <sys/stat.h>
 
@@ -49,6 +50,17 @@ public:
 private:
   std::vector<unsigned char> Bytes;
 };
+
+/// Whether `vr` is one of the value representations DICOM defines.
+bool KnownVR(const char* vr)
+{
+  static const char* const vrs[] = { "AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL",
+                                     "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW",
+                                     "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC",
+                                     "UI", "UL", "UN", "UR", "US", "UT", "UV" };
+  return std::any_of(std::begin(vrs), std::end(vrs),
+                     [&](const char* v) { return vr[0] == v[0] && vr[1] == v[1]; });
+}
 
 bool LongLengthVR(const char* vr)
 {
@@ -101,7 +113,9 @@ const char* ImageAttributeVR(std::uint32_t tag)
     { 0x00280004u, "CS" }, { 0x00280006u, "US" }, { 0x00280008u, "IS" }, { 0x00280010u, "US" },
     { 0x00280011u, "US" }, { 0x00280030u, "DS" }, { 0x00280034u, "IS" }, { 0x00280100u, "US" },
     { 0x00280101u, "US" }, { 0x00280102u, "US" }, { 0x00280103u, "US" }, { 0x00281050u, "DS" },
-    { 0x00281051u, "DS" }, { 0x00281052u, "DS" }, { 0x00281053u, "DS" },
+    { 0x00281051u, "DS" }, { 0x00281052u, "DS" }, { 0x00281053u, "DS" }, { 0x00280009u, "AT" },
+    { 0x00181063u, "DS" }, { 0x00181065u, "DS" }, { 0x00282110u, "CS" }, { 0x00280051u, "CS" },
+    { 0x00283003u, "LO" }, { 0x00181521u, "DS" },
   };
   const auto it = vrs.find(tag);
   return it == vrs.end() ? nullptr : it->second;
@@ -242,6 +256,61 @@ struct Parser
     return true;
   }
 
+  std::set<std::uint32_t> Seen; ///< the top-level elements' tags so far
+
+  /// Whether a top-level element's tag is not one seen before (GDCM reads one of a repeated
+  /// image attribute, the scan the other); else the data set is refused.
+  bool CheckOrder(std::uint32_t tag)
+  {
+    if ((tag >> 16) != 0xFFFE && !Seen.insert(tag).second)
+    {
+      Refusal = "holds element " + TagName(tag) + " twice (a corrupt header)";
+      return false;
+    }
+    return true;
+  }
+
+  /// Whether the element at pos is well formed as GDCM reads it: a VR DICOM defines, UL for a
+  /// group length, an undefined length only on a sequence (or UN, or the pixel data), and an image
+  /// attribute's own VR (CheckImageAttributeVR); else the data set is refused.
+  bool CheckElementForm(std::size_t pos, std::uint32_t tag, std::uint32_t length, int depth)
+  {
+    const char vr[3] = { static_cast<char>(R.U16(pos + 4, false) & 0xFF),
+                         static_cast<char>(R.U16(pos + 4, false) >> 8), 0 };
+    const std::string quoted = "'" + std::string(vr, std::strlen(vr)) + "'";
+    if (!KnownVR(vr))
+    {
+      Refusal = "gives element " + TagName(tag) + " the value representation " + quoted +
+        ", which DICOM does not define (a corrupt header)";
+      return false;
+    }
+    if ((tag & 0xFFFF) == 0 && std::strcmp(vr, "UL") != 0)
+    {
+      Refusal = "gives the group length " + TagName(tag) + " the value representation " + quoted +
+        " where DICOM has UL (a corrupt header)";
+      return false;
+    }
+    const bool pixels = tag == 0x7FE00010u && depth == 0;
+    const bool open = pixels
+      ? (std::strcmp(vr, "OB") == 0 || std::strcmp(vr, "OW") == 0 || std::strcmp(vr, "UN") == 0)
+      : (std::strcmp(vr, "SQ") == 0 || (std::strcmp(vr, "UN") == 0 && !ImageAttributeVR(tag)));
+    if (length == 0xFFFFFFFFu && !open)
+    {
+      Refusal = "gives element " + TagName(tag) + " (" + quoted +
+        ") an undefined length, which only a sequence or encapsulated pixel data can have (a "
+        "corrupt header)";
+      return false;
+    }
+    return depth > 0 || CheckImageAttributeVR(pos, tag);
+  }
+
+  static std::string TagName(std::uint32_t tag)
+  {
+    char name[16];
+    std::snprintf(name, sizeof(name), "(%04X,%04X)", tag >> 16, tag & 0xFFFF);
+    return name;
+  }
+
   /// Whether the explicit VR of the element at pos, of tag `tag`, is the one its image
   /// attribute has (ImageAttributeVR) or UN; else the data set is refused (Refusal).
   bool CheckImageAttributeVR(std::size_t pos, std::uint32_t tag)
@@ -272,7 +341,11 @@ struct Parser
     {
       return { std::string::npos, true };
     }
-    if (depth == 0 && Explicit && !CheckImageAttributeVR(pos, tag))
+    if (Explicit && !CheckElementForm(pos, tag, length, depth))
+    {
+      return { std::string::npos, true };
+    }
+    if (depth == 0 && !CheckOrder(tag))
     {
       return { std::string::npos, true };
     }
@@ -289,7 +362,15 @@ struct Parser
     if (length == 0xFFFFFFFFu)
     {
       // A sequence (or encapsulated data) of undefined length: its items end with a delimiter.
+      // Inside a UN of undefined length they are implicit VR little endian (PS3.5 6.2.2).
+      const bool wasExplicit = Explicit, wasBig = Big;
+      if (Explicit && R.U16(pos - header + 4, false) == ('U' | 'N' << 8))
+      {
+        Explicit = Big = false;
+      }
       pos = ParseElements(pos, std::string::npos, depth + 1, stop);
+      Explicit = wasExplicit;
+      Big = wasBig;
       if (pos == std::string::npos)
       {
         return { pos, true };
@@ -351,6 +432,7 @@ struct Parser
       case 0x00280008u:
       {
         const std::vector<double> v = Numbers(R.Text(pos, length));
+        Entry.HasFrames = true;
         Entry.Frames = v.empty() ? 1 : ToInt(v[0], 1);
         break;
       }
@@ -359,6 +441,21 @@ struct Parser
         break;
       case 0x00280004u:
         Entry.PhotometricInterpretation = R.Text(pos, length);
+        break;
+      case 0x00280006u:
+        Entry.PlanarConfiguration = length >= 2 ? R.U16(pos, Big) : -1;
+        break;
+      case 0x00280009u:
+        Entry.HasFrameIncrementPointer = true;
+        break;
+      case 0x00280101u:
+        Entry.BitsStored = length >= 2 ? R.U16(pos, Big) : -1;
+        break;
+      case 0x00280102u:
+        Entry.HighBit = length >= 2 ? R.U16(pos, Big) : -1;
+        break;
+      case 0x00280103u:
+        Entry.PixelRepresentation = length >= 2 ? R.U16(pos, Big) : -1;
         break;
       case 0x00280100u:
         Entry.BitsAllocated = length >= 2 ? R.U16(pos, Big) : 0;
@@ -474,6 +571,59 @@ std::string CheckPixelDataLength(DicomScanEntry& entry, const std::string& path)
   return "";
 }
 
+/// What in the pixel attributes GDCM fails an assertion on, ending the process: a
+/// PlanarConfiguration or PixelRepresentation other than 0 or 1, a BitsAllocated other than 1, 8,
+/// 16, 32 or 64, BitsStored beyond BitsAllocated (or below it at 32 bits, or under 4 at 8), a
+/// HighBit beyond BitsAllocated, 1-bit colour, a photometric interpretation for another number of
+/// samples, a FrameIncrementPointer without NumberOfFrames; "" for none.
+std::string PixelLayoutProblem(const DicomScanEntry& e)
+{
+  const int allocated = e.BitsAllocated, stored = e.BitsStored;
+  std::ostringstream why;
+  const std::string& pi = e.PhotometricInterpretation;
+  const int samples = pi.rfind("MONOCHROME", 0) == 0        ? 1
+    : pi == "RGB" || pi == "HSV" || pi.rfind("YBR", 0) == 0 ? 3
+    : pi == "ARGB" || pi == "CMYK"                          ? 4
+                                                            : 0;
+  if (e.PlanarConfiguration > 1)
+  {
+    why << "its PlanarConfiguration (0028,0006) is " << e.PlanarConfiguration << " (0 or 1)";
+  }
+  else if (e.PixelRepresentation > 1)
+  {
+    why << "its PixelRepresentation (0028,0103) is " << e.PixelRepresentation << " (0 or 1)";
+  }
+  else if (allocated > 0 && allocated != 1 && allocated != 8 && allocated != 16 &&
+           allocated != 32 && allocated != 64)
+  {
+    why << "its BitsAllocated (0028,0100) is " << allocated << " (1, 8, 16, 32 or 64)";
+  }
+  else if (allocated > 0 && stored >= 0 &&
+           (stored < 1 || stored > allocated || (allocated == 32 && stored != 32) ||
+            (allocated == 8 && stored < 4)))
+  {
+    why << "its BitsStored (0028,0101) is " << stored << " with BitsAllocated " << allocated;
+  }
+  else if (allocated > 0 && e.HighBit >= allocated)
+  {
+    why << "its HighBit (0028,0102) is " << e.HighBit << " with BitsAllocated " << allocated;
+  }
+  else if (allocated == 1 && e.SamplesPerPixel != 1)
+  {
+    why << "it has 1-bit pixels of " << e.SamplesPerPixel << " samples";
+  }
+  else if (samples != 0 && samples != e.SamplesPerPixel)
+  {
+    why << "its PhotometricInterpretation (0028,0004) " << pi << " has " << samples
+        << " sample(s) a pixel, its SamplesPerPixel (0028,0002) " << e.SamplesPerPixel;
+  }
+  else if (e.HasFrameIncrementPointer && !e.HasFrames)
+  {
+    why << "it has a FrameIncrementPointer (0028,0009) but no NumberOfFrames (0028,0008)";
+  }
+  return why.str();
+}
+
 /// Why the image attributes would make a toolkit fail (GDCM asserts and ends the process on a
 /// SamplesPerPixel other than 1, 3 or 4, and on a PALETTE COLOR image without its tables), the
 /// entry then refused; "" when they do not.
@@ -486,6 +636,13 @@ std::string CheckImageAttributes(DicomScanEntry& entry, const std::string& path)
       std::to_string(entry.SamplesPerPixel) +
       ", which no image has (1 for grey, 3 for colour); the header is corrupt and the file is not "
       "read";
+  }
+  const std::string layout = PixelLayoutProblem(entry);
+  if (!layout.empty())
+  {
+    entry.Refused = true;
+    return "'" + path + "': " + layout +
+      "; GDCM cannot decode such pixel data (the header is corrupt) and the file is not read";
   }
   if (entry.PhotometricInterpretation == "PALETTE COLOR")
   {
@@ -503,9 +660,10 @@ using ReadRange =
 
 /// Where the encapsulated (compressed) pixel data starting at `pos` ends: its items (the basic
 /// offset table, then one or more fragments), each whole in the file of `size` bytes, closed by a
-/// sequence delimiter; npos when they are cut short or malformed.
+/// sequence delimiter of no value; npos when they are cut short or malformed. `firstFragment`, when
+/// given, gets where the first fragment's value starts.
 unsigned long long EndOfFragments(const ReadRange& read, unsigned long long size,
-                                  unsigned long long pos)
+                                  unsigned long long pos, unsigned long long* firstFragment)
 {
   constexpr auto none = std::numeric_limits<unsigned long long>::max();
   std::vector<unsigned char> header;
@@ -521,7 +679,12 @@ unsigned long long EndOfFragments(const ReadRange& read, unsigned long long size
     pos += 8;
     if (element == 0xE0DD)
     {
-      return items >= 2 ? pos : none; // the offset table and a fragment, at least
+      // The offset table and a fragment at least; the delimiter has no value.
+      return items >= 2 && length == 0 ? pos : none;
+    }
+    if (items == 1 && firstFragment)
+    {
+      *firstFragment = pos;
     }
     if (length == 0xFFFFFFFFu || length > size - std::min(size, pos))
     {
@@ -530,6 +693,29 @@ unsigned long long EndOfFragments(const ReadRange& read, unsigned long long size
     pos += length;
   }
   return none;
+}
+
+/// RLE: why the first fragment's segment count (its first 4 bytes) cannot be decoded: not
+/// SamplesPerPixel x BitsAllocated / 8 segments, 1 to 15 (GDCM divides by it, and indexes by it);
+/// "" when it can, or for another transfer syntax.
+std::string CheckRleSegments(const ReadRange& read, unsigned long long first, DicomScanEntry& entry,
+                             const std::string& path)
+{
+  std::vector<unsigned char> count;
+  if (entry.TransferSyntaxUid != "1.2.840.10008.1.2.5" || !read(first, 4, count))
+  {
+    return "";
+  }
+  const std::uint32_t segments = Reader(count).U32(0, false);
+  const int expected = std::max(entry.SamplesPerPixel, 1) * std::max(entry.BitsAllocated, 8) / 8;
+  if (segments >= 1 && segments <= 15 && static_cast<int>(segments) == expected)
+  {
+    return "";
+  }
+  entry.Refused = true;
+  return "'" + path + "': its RLE pixel data declares " + std::to_string(segments) +
+    " segments where SamplesPerPixel x BitsAllocated / 8 = " + std::to_string(expected) +
+    " (1 to 15); the file is corrupt and is not read";
 }
 
 /// Why what follows the data set's pixel data cannot be read (compressed fragments cut short or
@@ -541,7 +727,8 @@ std::string CheckAfterPixelData(const ReadRange& read, const Parser& parser, Dic
   unsigned long long end = entry.PixelDataOffset + entry.PixelDataLength;
   if (entry.PixelDataEncapsulated)
   {
-    end = EndOfFragments(read, size, entry.PixelDataOffset);
+    unsigned long long first = 0;
+    end = EndOfFragments(read, size, entry.PixelDataOffset, &first);
     if (end == std::numeric_limits<unsigned long long>::max())
     {
       entry.Refused = true;
@@ -549,6 +736,11 @@ std::string CheckAfterPixelData(const ReadRange& read, const Parser& parser, Dic
         "': its compressed PixelData (7FE0,0010) is cut short or malformed (its "
         "fragments do not end within the file's " +
         std::to_string(size) + " bytes); the file is truncated or corrupt and is not read";
+    }
+    const std::string rle = CheckRleSegments(read, first, entry, path);
+    if (!rle.empty())
+    {
+      return rle;
     }
   }
   // The elements after the pixel data (a trailing padding, a signature), walked as the data set
@@ -562,7 +754,7 @@ std::string CheckAfterPixelData(const ReadRange& read, const Parser& parser, Dic
   }
   const Reader r(std::move(tail));
   DicomScanEntry trailing;
-  Parser after{ r, parser.Explicit, parser.Big, trailing, 0, "" };
+  Parser after{ r, parser.Explicit, parser.Big, trailing, 0, "", {} };
   bool stop = false;
   if (after.ParseElements(0, r.Size(), 0, stop) == std::string::npos || stop)
   {
@@ -599,7 +791,20 @@ bool ScanBytes(std::vector<unsigned char> bytes, unsigned long long fileSize,
     error = "'" + path + "' is deflated, which the folder scan does not read";
     return false;
   }
-  Parser parser{ r, syntax != "1.2.840.10008.1.2", syntax == "1.2.840.10008.1.2.2", entry, 0, "" };
+  entry.TransferSyntaxUid = syntax;
+  // Some writers encode the data set implicit VR under an explicit transfer syntax; toolkits then
+  // read it as implicit, as the first element's VR bytes tell.
+  const bool implicitData = syntax != "1.2.840.10008.1.2" && r.Has(pos, 6) &&
+    !KnownVR(std::string{ static_cast<char>(r.U16(pos + 4, false) & 0xFF),
+                          static_cast<char>(r.U16(pos + 4, false) >> 8) }
+               .c_str());
+  Parser parser{ r,
+                 syntax != "1.2.840.10008.1.2" && !implicitData,
+                 syntax == "1.2.840.10008.1.2.2" && !implicitData,
+                 entry,
+                 0,
+                 "",
+                 {} };
   bool stop = false;
   if (parser.ParseElements(pos, r.Size(), 0, stop) == std::string::npos && !stop)
   {

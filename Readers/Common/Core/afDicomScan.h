@@ -46,12 +46,21 @@ struct DicomScanEntry
   std::array<double, 3> Position{ 0, 0, 0 };
   std::array<double, 6> Orientation{ 0, 0, 0, 0, 0, 0 };
   std::string PhotometricInterpretation; ///< (0028,0004), "" when absent
+  std::string TransferSyntaxUid;         ///< (0002,0010)
+  /// PlanarConfiguration (0028,0006), PixelRepresentation (0028,0103), BitsStored (0028,0101) and
+  /// HighBit (0028,0102); -1 when absent.
+  int PlanarConfiguration = -1, PixelRepresentation = -1, BitsStored = -1, HighBit = -1;
+  bool HasFrames = false;                ///< NumberOfFrames (0028,0008) is present
+  bool HasFrameIncrementPointer = false; ///< (0028,0009) is present
   /// Refused: no toolkit should be handed the file. Hostile though well-formed so far (sequences
   /// nested more than 16 deep, more than 200,000 elements before the pixel data), a PixelData
   /// longer than the file or than its image, compressed pixel data whose fragments are cut or
   /// malformed, an element after the pixel data cut short, a SamplesPerPixel other than 1, 3 or 4,
-  /// a PALETTE COLOR image, or cut short (in its meta header, or anywhere before its pixel data):
-  /// GDCM aborts the process on such files.
+  /// a PALETTE COLOR image, an element in a value representation DICOM does not define (or another
+  /// than an image attribute's), an undefined length on an element that is not a sequence,
+  /// elements out of order, pixel attributes GDCM cannot decode (see CheckImageAttributes in the
+  /// source), or cut short (in its meta header, or anywhere before its pixel data): GDCM aborts
+  /// the process on such files.
   bool Refused = false;
 };
 

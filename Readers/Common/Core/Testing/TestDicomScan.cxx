@@ -386,7 +386,7 @@ TEST(DicomScan, AFolderSaysWhichDicomFilesItLeftOutAndWhy)
 namespace
 {
 /// Encapsulated (RLE) pixel data of Rows 2, Columns 3: an empty basic offset table, `fragments`
-/// fragments of 10 bytes and, with `delimiter`, the sequence delimiter that ends them.
+/// fragments of 70 bytes and, with `delimiter`, the sequence delimiter that ends them.
 DicomBytes CompressedImage(int fragments, bool delimiter = true)
 {
   DicomBytes d;
@@ -400,10 +400,13 @@ DicomBytes CompressedImage(int fragments, bool delimiter = true)
   d.U32(0);
   for (int f = 0; f < fragments; ++f)
   {
+    // An RLE fragment: its 64-byte header (one segment, at byte 64), then 6 bytes of it.
     d.U16(0xFFFE);
     d.U16(0xE000);
-    d.U32(10);
-    d.Bytes.insert(d.Bytes.end(), 10, static_cast<unsigned char>(f + 1));
+    d.U32(70);
+    d.U32(1);
+    d.U32(64);
+    d.Bytes.insert(d.Bytes.end(), 56 + 6, static_cast<unsigned char>(f));
   }
   if (delimiter)
   {
@@ -443,8 +446,8 @@ void ExpectRefused(const DicomBytes& d, const std::string& expected)
   DicomScanEntry e;
   std::string error;
   EXPECT_FALSE(ScanDicomBytes(d.Bytes, d.Bytes.size(), "refused.dcm", e, error));
-  EXPECT_TRUE(e.Refused);
-  EXPECT_NE(error.find(expected), std::string::npos) << error;
+  EXPECT_TRUE(e.Refused) << expected;
+  EXPECT_NE(error.find(expected), std::string::npos) << error << " (expected: " << expected << ")";
 }
 } // namespace
 
@@ -571,4 +574,119 @@ TEST(DicomScan, AnImageAttributeInAnotherValueRepresentationIsRefused)
   std::string error;
   EXPECT_TRUE(ScanDicomBytes(unknown.Bytes, unknown.Bytes.size(), "un.dcm", e, error)) << error;
 }
+TEST(DicomScan, TheFormsGdcmAbortsOnAreRefusedAndTheOddOnesItReadsAreRead)
+{
+  // Each of these made GDCM fail an assertion (or divide by zero) and end the process.
+  ExpectRefused(ImageWith(
+                  [](DicomBytes& d)
+                  {
+                    d.Short(0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.12.1");
+                    d.Short(0x0008, 0x0050, "ZZ", "1");
+                  }),
+                "(0008,0050) the value representation 'ZZ', which DICOM does not define");
+  ExpectRefused(ImageWith([](DicomBytes& d) { d.Short(0x0020, 0x0000, "OD", "12345678"); }),
+                "the group length (0020,0000)");
+  ExpectRefused(ImageWith(
+                  [](DicomBytes& d)
+                  {
+                    d.UShort(0x0028, 0x0002, 1);
+                    d.UShort(0x0028, 0x0002, 3);
+                  }),
+                "holds element (0028,0002) twice");
+  ExpectRefused(ImageWith([](DicomBytes& d) { d.UShort(0x0028, 0x0006, 2); }),
+                "PlanarConfiguration (0028,0006) is 2");
+  ExpectRefused(ImageWith([](DicomBytes& d) { d.UShort(0x0028, 0x0103, 5); }),
+                "PixelRepresentation (0028,0103) is 5");
+  ExpectRefused(ImageWith(
+                  [](DicomBytes& d)
+                  {
+                    d.UShort(0x0028, 0x0100, 16);
+                    d.UShort(0x0028, 0x0101, 17);
+                  }),
+                "BitsStored (0028,0101) is 17 with BitsAllocated 16");
+  ExpectRefused(ImageWith([](DicomBytes& d) { d.Short(0x0028, 0x0004, "CS", "RGB"); }),
+                "PhotometricInterpretation (0028,0004) RGB has 3 sample(s)");
+  ExpectRefused(ImageWith([](DicomBytes& d) { d.Short(0x0028, 0x0009, "AT", "\x54\x30\x0C\x00"); }),
+                "FrameIncrementPointer (0028,0009) but no NumberOfFrames");
+  // An undefined length on an element that is not a sequence.
+  DicomBytes open = ImageWith(
+    [](DicomBytes& d)
+    {
+      d.U16(0x0028);
+      d.U16(0x0030);
+      d.Bytes.push_back('U');
+      d.Bytes.push_back('N');
+      d.U16(0);
+      d.U32(0xFFFFFFFFu);
+      d.U16(0xFFFE);
+      d.U16(0xE0DD);
+      d.U32(0);
+    });
+  ExpectRefused(open, "(0028,0030) ('UN') an undefined length");
+  // RLE whose segment count is 0 (GDCM divides by it) or not the samples' bytes.
+  for (std::uint32_t segments : { 0u, 3u, 0x3B000001u })
+  {
+    DicomBytes rle = CompressedImage(1);
+    const std::size_t at = rle.Bytes.size() - 8 - 70; // the fragment's value, before the delimiter
+    for (int i = 0; i < 4; ++i)
+    {
+      rle.Bytes[at + i] = static_cast<unsigned char>((segments >> (8 * i)) & 0xFF);
+    }
+    ExpectRefused(rle, "its RLE pixel data declares " + std::to_string(segments) + " segments");
+  }
+  // The closing delimiter of the fragments has no value.
+  DicomBytes delimiter = CompressedImage(1);
+  delimiter.Bytes[delimiter.Bytes.size() - 4] = 4;
+  ExpectRefused(delimiter, "compressed PixelData (7FE0,0010) is cut short or malformed");
+
+  // What toolkits read is read: a data set written implicit VR under an explicit transfer syntax,
+  // and a sequence encoded as UN of undefined length (its items implicit VR).
+  DicomBytes implicit;
+  implicit.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  for (std::uint16_t element : { 0x0010, 0x0011 })
+  {
+    implicit.U16(0x0028);
+    implicit.U16(element);
+    implicit.U32(2);
+    implicit.U16(element == 0x0010 ? 2 : 3);
+  }
+  implicit.U16(0x7FE0);
+  implicit.U16(0x0010);
+  implicit.U32(12);
+  implicit.Bytes.insert(implicit.Bytes.end(), 12, 0);
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_TRUE(ScanDicomBytes(implicit.Bytes, implicit.Bytes.size(), "implicit.dcm", e, error))
+    << error;
+  EXPECT_EQ(e.Rows, 2);
+  const DicomBytes unSequence = ImageWith(
+    [](DicomBytes& d)
+    {
+      d.U16(0x0008);
+      d.U16(0x1115);
+      d.Bytes.push_back('U');
+      d.Bytes.push_back('N');
+      d.U16(0);
+      d.U32(0xFFFFFFFFu);
+      d.U16(0xFFFE); // an item of undefined length, its element implicit VR
+      d.U16(0xE000);
+      d.U32(0xFFFFFFFFu);
+      d.U16(0x0008);
+      d.U16(0x1150);
+      d.U32(6);
+      for (char c : std::string("1.2.3 "))
+      {
+        d.Bytes.push_back(static_cast<unsigned char>(c));
+      }
+      d.U16(0xFFFE);
+      d.U16(0xE00D);
+      d.U32(0);
+      d.U16(0xFFFE);
+      d.U16(0xE0DD);
+      d.U32(0);
+    });
+  EXPECT_TRUE(ScanDicomBytes(unSequence.Bytes, unSequence.Bytes.size(), "un_sq.dcm", e, error))
+    << error;
+}
+
 } // namespace af
