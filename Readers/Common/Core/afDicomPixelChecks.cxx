@@ -181,6 +181,75 @@ unsigned long long EndOfFragments(const ReadRange& read, unsigned long long size
 
 /// RLE: why the first fragment's segment count (its first 4 bytes) cannot be decoded: not
 /// SamplesPerPixel x BitsAllocated / 8 segments, 1 to 15 (GDCM divides by it, and indexes by it);
+/// A big-endian number of `n` bytes at `at` of `b`.
+unsigned long BigEndian(const std::vector<unsigned char>& b, std::size_t at, int n)
+{
+  unsigned long v = 0;
+  for (int k = 0; k < n; ++k)
+  {
+    v = v << 8 | b[at + k];
+  }
+  return v;
+}
+
+/// JPEG 2000 and JPEG-LS: why the first fragment's codestream (its SIZ or SOF55 segment) is not
+/// the image the header describes (Columns, Rows, SamplesPerPixel): openjp2 overflows its buffer on
+/// a JPEG 2000 image larger than the header says, after which the process can hang, and GDCM
+/// fails an assertion on a JPEG-LS one; "" when it is, when no such segment is found in the
+/// fragment's first 512 bytes, or for another transfer syntax.
+std::string CheckCodestreamSize(const ReadRange& read, unsigned long long first,
+                                DicomScanEntry& entry, const std::string& path)
+{
+  const std::string& ts = entry.TransferSyntaxUid;
+  const bool j2k = ts == "1.2.840.10008.1.2.4.90" || ts == "1.2.840.10008.1.2.4.91";
+  const bool jls = ts == "1.2.840.10008.1.2.4.80" || ts == "1.2.840.10008.1.2.4.81";
+  // The fragment's own bytes only (its length is the item header's last 4 bytes): a codestream
+  // split over fragments goes on in the next one, after an item header.
+  std::vector<unsigned char> b, length;
+  if ((!j2k && !jls) || first < 4 || !read(first - 4, 4, length))
+  {
+    return "";
+  }
+  const unsigned long long fragment = Reader(length).U32(0, false);
+  if (!read(first, static_cast<std::size_t>(std::min(512ull, fragment)), b))
+  {
+    return "";
+  }
+  // SIZ (FF51) after SOC (FF4F): Lsiz, Rsiz, Xsiz, Ysiz, XOsiz, YOsiz, 4 tile fields, Csiz. SOF55
+  // (FFF7): Lf, P, Y, X, Nf.
+  const unsigned char marker = j2k ? 0x51 : 0xF7;
+  const std::size_t need = j2k ? 2 + 38 : 2 + 8;
+  for (std::size_t at = 0; at + need <= b.size(); ++at)
+  {
+    if (b[at] != 0xFF || b[at + 1] != marker || (j2k && (at < 2 || b[at - 1] != 0x4F)))
+    {
+      continue;
+    }
+    const unsigned long columns =
+      j2k ? BigEndian(b, at + 6, 4) - BigEndian(b, at + 14, 4) : BigEndian(b, at + 7, 2);
+    const unsigned long rows =
+      j2k ? BigEndian(b, at + 10, 4) - BigEndian(b, at + 18, 4) : BigEndian(b, at + 5, 2);
+    const unsigned long samples = j2k ? BigEndian(b, at + 38, 2) : b[at + 9];
+    // Sizes beyond DICOM's 16-bit Rows and Columns are not a codestream's real size (pydicom's
+    // test file with a delimiter's bytes in its SIZ decodes): such a segment says nothing.
+    if (columns > 65535 || rows > 65535 ||
+        (columns == static_cast<unsigned long>(entry.Columns) &&
+         rows == static_cast<unsigned long>(entry.Rows) &&
+         samples == static_cast<unsigned long>(std::max(entry.SamplesPerPixel, 1))))
+    {
+      return "";
+    }
+    entry.Refused = true;
+    return "'" + path + "': its " + (j2k ? "JPEG 2000" : "JPEG-LS") + " codestream holds " +
+      std::to_string(columns) + " x " + std::to_string(rows) + " pixels of " +
+      std::to_string(samples) + " component(s), its header Columns x Rows " +
+      std::to_string(entry.Columns) + " x " + std::to_string(entry.Rows) + " of " +
+      std::to_string(std::max(entry.SamplesPerPixel, 1)) +
+      " sample(s); the header is corrupt and the file is not read";
+  }
+  return "";
+}
+
 /// "" when it can, or for another transfer syntax.
 std::string CheckRleSegments(const ReadRange& read, unsigned long long first, DicomScanEntry& entry,
                              const std::string& path)
@@ -223,10 +292,13 @@ std::string CheckAfterPixelData(const ReadRange& read, const Parser& parser, Dic
         "fragments do not end within the file's " +
         std::to_string(size) + " bytes); the file is truncated or corrupt and is not read";
     }
-    const std::string rle = CheckRleSegments(read, first, entry, path);
-    if (!rle.empty())
+    for (const std::string& problem : { CheckRleSegments(read, first, entry, path),
+                                        CheckCodestreamSize(read, first, entry, path) })
     {
-      return rle;
+      if (!problem.empty())
+      {
+        return problem;
+      }
     }
   }
   // The elements after the pixel data (a trailing padding, a signature), walked as the data set

@@ -689,4 +689,54 @@ TEST(DicomScan, TheFormsGdcmAbortsOnAreRefusedAndTheOddOnesItReadsAreRead)
     << error;
 }
 
+TEST(DicomScan, AJpeg2000CodestreamOfAnotherSizeThanItsHeaderIsRefused)
+{
+  // openjp2 overflows its buffer on a codestream larger than the header's Rows and Columns, after
+  // which the process can hang; the SIZ segment of the first fragment must match them.
+  const auto image = [](std::uint32_t width, std::uint32_t height)
+  {
+    DicomBytes d;
+    d.Short(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.4.90");
+    d.UShort(0x0028, 0x0010, 2);
+    d.UShort(0x0028, 0x0011, 3);
+    d.PixelDataHeader("OB", 0xFFFFFFFFu);
+    d.U16(0xFFFE); // the basic offset table, empty
+    d.U16(0xE000);
+    d.U32(0);
+    d.U16(0xFFFE);
+    d.U16(0xE000);
+    d.U32(44);
+    const auto big = [&](std::uint32_t v, int bytes)
+    {
+      for (int k = bytes - 1; k >= 0; --k)
+      {
+        d.Bytes.push_back(static_cast<unsigned char>((v >> (8 * k)) & 0xFF));
+      }
+    };
+    big(0xFF4F, 2); // SOC
+    big(0xFF51, 2); // SIZ: Lsiz, Rsiz, Xsiz, Ysiz, XOsiz, YOsiz, XTsiz, YTsiz, XTOsiz, YTOsiz, Csiz
+    big(41, 2);
+    big(0, 2);
+    big(width, 4);
+    big(height, 4);
+    for (int k = 0; k < 6; ++k)
+    {
+      big(0, 4);
+    }
+    big(1, 2);
+    d.U16(0); // the rest of the fragment
+    d.U16(0xFFFE);
+    d.U16(0xE0DD);
+    d.U32(0);
+    return d;
+  };
+  const DicomBytes same = image(3, 2);
+  DicomScanEntry e;
+  std::string error;
+  EXPECT_TRUE(ScanDicomBytes(same.Bytes, same.Bytes.size(), "j2k.dcm", e, error)) << error;
+  ExpectRefused(image(256, 2),
+                "its JPEG 2000 codestream holds 256 x 2 pixels of 1 component(s), "
+                "its header Columns x Rows 3 x 2");
+}
+
 } // namespace af
