@@ -99,15 +99,20 @@ struct DicomBytes
     PixelDataHeader("OW", 12);
     Bytes.insert(Bytes.end(), 12, 0);
   }
-  /// The header of the top-level PixelData (7FE0,0010): VR `vr` and a 4-byte `length`.
-  void PixelDataHeader(const char* vr, std::uint32_t length)
+  /// The header of an element of a VR with a 4-byte `length` (OB, OW, SQ, UN ...).
+  void LongHeader(std::uint16_t group, std::uint16_t element, const char* vr, std::uint32_t length)
   {
-    U16(0x7FE0);
-    U16(0x0010);
+    U16(group);
+    U16(element);
     Bytes.push_back(vr[0]);
     Bytes.push_back(vr[1]);
     U16(0);
     U32(length);
+  }
+  /// The header of the top-level PixelData (7FE0,0010): VR `vr` and a 4-byte `length`.
+  void PixelDataHeader(const char* vr, std::uint32_t length)
+  {
+    LongHeader(0x7FE0, 0x0010, vr, length);
   }
   std::string Write(const std::string& name, std::size_t cut = 0) const
   {
@@ -141,12 +146,7 @@ DicomBytes NestedImage(int depth)
   d.Short(0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.2");
   for (int level = 0; level < depth; ++level)
   {
-    d.U16(0x0008);
-    d.U16(0x1140);
-    d.Bytes.push_back('S');
-    d.Bytes.push_back('Q');
-    d.U16(0);
-    d.U32(0xFFFFFFFFu);
+    d.LongHeader(0x0008, 0x1140, "SQ", 0xFFFFFFFFu);
     d.U16(0xFFFE);
     d.U16(0xE000);
     d.U32(0xFFFFFFFFu);
@@ -420,12 +420,7 @@ DicomBytes CompressedImage(int fragments, bool delimiter = true)
 /// Data set trailing padding (FFFC,FFFC), OB of `bytes` bytes, after whatever is there.
 void TrailingPadding(DicomBytes& d, std::uint32_t bytes)
 {
-  d.U16(0xFFFC);
-  d.U16(0xFFFC);
-  d.Bytes.push_back('O');
-  d.Bytes.push_back('B');
-  d.U16(0);
-  d.U32(bytes);
+  d.LongHeader(0xFFFC, 0xFFFC, "OB", bytes);
   d.Bytes.insert(d.Bytes.end(), bytes, 0);
 }
 
@@ -559,12 +554,7 @@ TEST(DicomScan, AnImageAttributeInAnotherValueRepresentationIsRefused)
   const DicomBytes unknown = ImageWith(
     [](DicomBytes& d)
     {
-      d.U16(0x0020);
-      d.U16(0x0032);
-      d.Bytes.push_back('U');
-      d.Bytes.push_back('N');
-      d.U16(0);
-      d.U32(6);
+      d.LongHeader(0x0020, 0x0032, "UN", 6);
       for (char c : std::string("1\\2\\3 "))
       {
         d.Bytes.push_back(static_cast<unsigned char>(c));
@@ -612,12 +602,7 @@ TEST(DicomScan, TheFormsGdcmAbortsOnAreRefusedAndTheOddOnesItReadsAreRead)
   DicomBytes open = ImageWith(
     [](DicomBytes& d)
     {
-      d.U16(0x0028);
-      d.U16(0x0030);
-      d.Bytes.push_back('U');
-      d.Bytes.push_back('N');
-      d.U16(0);
-      d.U32(0xFFFFFFFFu);
+      d.LongHeader(0x0028, 0x0030, "UN", 0xFFFFFFFFu);
       d.U16(0xFFFE);
       d.U16(0xE0DD);
       d.U32(0);
@@ -662,12 +647,7 @@ TEST(DicomScan, TheFormsGdcmAbortsOnAreRefusedAndTheOddOnesItReadsAreRead)
   const DicomBytes unSequence = ImageWith(
     [](DicomBytes& d)
     {
-      d.U16(0x0008);
-      d.U16(0x1115);
-      d.Bytes.push_back('U');
-      d.Bytes.push_back('N');
-      d.U16(0);
-      d.U32(0xFFFFFFFFu);
+      d.LongHeader(0x0008, 0x1115, "UN", 0xFFFFFFFFu);
       d.U16(0xFFFE); // an item of undefined length, its element implicit VR
       d.U16(0xE000);
       d.U32(0xFFFFFFFFu);
