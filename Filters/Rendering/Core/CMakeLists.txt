@@ -20,7 +20,6 @@ angiofusion_add_core(afRendering
     afBrickMap.cxx
     afShading.cxx
     afShadedLanes.cxx
-    afShadedCompositing.cxx
   PUBLIC afResample afCommon
   TESTS
     Testing/TestPerspectivePyramid.cxx

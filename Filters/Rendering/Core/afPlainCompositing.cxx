@@ -26,8 +26,10 @@ inline float TableIndex(float s, const PlainTable& table)
   return t < last ? t : last;
 }
 
+template <bool Lit>
 int ScalarRow(const float* row, int begin, int count, const PlainTable& table, float zeroBelow,
-              float zeroFrom, const float* exponent, float termination, const PlainState& s)
+              float zeroFrom, const float* exponent, float termination, const PlainState& s,
+              const float* light)
 {
   int terminated = 0;
   const float* packed = table.Packed;
@@ -50,9 +52,10 @@ int ScalarRow(const float* row, int begin, int count, const PlainTable& table, f
     const float weight = s.T[i] * (1.0f - through);
     if (table.Colour)
     {
-      s.R[i] += weight * (lo[1] + f * (lo[5] - lo[1]));
-      s.G[i] += weight * (lo[2] + f * (lo[6] - lo[2]));
-      s.B[i] += weight * (lo[3] + f * (lo[7] - lo[3]));
+      const float lit = Lit ? weight * light[i] : weight;
+      s.R[i] += lit * (lo[1] + f * (lo[5] - lo[1]));
+      s.G[i] += lit * (lo[2] + f * (lo[6] - lo[2]));
+      s.B[i] += lit * (lo[3] + f * (lo[7] - lo[3]));
     }
     s.A[i] += weight;
     s.T[i] *= through;
@@ -108,11 +111,11 @@ __attribute__((target("avx2"))) inline void LookupAll8(const float* packed, __m2
 
 // The kernels target AVX2 without FMA, so no multiplication and addition fuse: the lanes compute
 // exactly what ScalarRow computes.
-__attribute__((target("avx2"))) int VectorRow(const float* row, int count,
-                                                  const PlainTable& table, float zeroBelow,
-                                                  float zeroFrom, const float* exponent,
-                                                  float termination, const PlainState& s,
-                                                  int& done)
+template <bool Lit>
+__attribute__((target("avx2"))) int VectorRow(const float* row, int count, const PlainTable& table,
+                                              float zeroBelow, float zeroFrom,
+                                              const float* exponent, float termination,
+                                              const PlainState& s, const float* light, int& done)
 {
   const __m256 lowest = _mm256_set1_ps(table.Lowest), toIndex = _mm256_set1_ps(table.ToIndex);
   const __m256 last = _mm256_set1_ps(static_cast<float>(table.Entries - 1));
@@ -156,10 +159,12 @@ __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
     if (table.Colour)
     {
       float* channel[3] = { s.R, s.G, s.B };
+      const __m256 lit = Lit ? _mm256_mul_ps(weight, _mm256_loadu_ps(light + i)) : weight;
       for (int c = 0; c < 3; ++c)
       {
-        _mm256_storeu_ps(channel[c] + i, _mm256_add_ps(_mm256_loadu_ps(channel[c] + i),
-                                                       _mm256_mul_ps(weight, looked[1 + c])));
+        _mm256_storeu_ps(
+          channel[c] + i,
+          _mm256_add_ps(_mm256_loadu_ps(channel[c] + i), _mm256_mul_ps(lit, looked[1 + c])));
       }
     }
     _mm256_storeu_ps(s.A + i, _mm256_add_ps(_mm256_loadu_ps(s.A + i), weight));
@@ -172,6 +177,21 @@ __attribute__((target("avx2"))) int VectorRow(const float* row, int count,
   return terminated;
 }
 
+/// VisibleLanes of eight lanes.
+__attribute__((target("avx2"))) unsigned VisibleLanes8(const float* row, const PlainTable& table,
+                                                       float zeroBelow, float zeroFrom,
+                                                       const float* T, float termination)
+{
+  __m256 t = _mm256_mul_ps(_mm256_sub_ps(_mm256_loadu_ps(row), _mm256_set1_ps(table.Lowest)),
+                           _mm256_set1_ps(table.ToIndex));
+  t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()),
+                    _mm256_set1_ps(static_cast<float>(table.Entries - 1)));
+  const __m256 on =
+    _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(T), _mm256_set1_ps(termination), _CMP_GE_OQ),
+                  _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(zeroBelow), _CMP_GT_OQ),
+                                _mm256_cmp_ps(t, _mm256_set1_ps(zeroFrom), _CMP_LT_OQ)));
+  return static_cast<unsigned>(_mm256_movemask_ps(on));
+}
 #endif
 } // namespace
 
@@ -209,20 +229,63 @@ bool PlainVectorKernel()
 #endif
 }
 
-int CompositePlainRow(const float* row, int count, const PlainTable& table, float zeroBelow,
-                      float zeroFrom, const float* exponent, float termination,
-                      const PlainState& state, bool vector)
+namespace
+{
+template <bool Lit>
+int CompositeRow(const float* row, int count, const PlainTable& table, float zeroBelow,
+                 float zeroFrom, const float* exponent, float termination, const PlainState& state,
+                 bool vector, const float* light)
 {
   int done = 0, terminated = 0;
 #ifdef AF_PLAIN_AVX2
   if (vector && PlainVectorKernel())
   {
-    terminated = VectorRow(row, count, table, zeroBelow, zeroFrom, exponent, termination, state, done);
+    terminated = VectorRow<Lit>(row, count, table, zeroBelow, zeroFrom, exponent, termination,
+                                state, light, done);
   }
 #else
   (void)vector;
 #endif
   return terminated +
-    ScalarRow(row, done, count, table, zeroBelow, zeroFrom, exponent, termination, state);
+    ScalarRow<Lit>(row, done, count, table, zeroBelow, zeroFrom, exponent, termination, state,
+                   light);
+}
+} // namespace
+
+int CompositePlainRow(const float* row, int count, const PlainTable& table, float zeroBelow,
+                      float zeroFrom, const float* exponent, float termination,
+                      const PlainState& state, bool vector)
+{
+  return CompositeRow<false>(row, count, table, zeroBelow, zeroFrom, exponent, termination, state,
+                             vector, nullptr);
+}
+
+int CompositeLitRow(const float* row, int count, const PlainTable& table, float zeroBelow,
+                    float zeroFrom, const float* exponent, const float* light, float termination,
+                    const PlainState& state, bool vector)
+{
+  return CompositeRow<true>(row, count, table, zeroBelow, zeroFrom, exponent, termination, state,
+                            vector, light);
+}
+
+unsigned VisibleLanes(const float* row, int count, const PlainTable& table, float zeroBelow,
+                      float zeroFrom, const float* T, float termination, bool vector)
+{
+#ifdef AF_PLAIN_AVX2
+  if (vector && count == 8 && PlainVectorKernel())
+  {
+    return VisibleLanes8(row, table, zeroBelow, zeroFrom, T, termination);
+  }
+#else
+  (void)vector;
+#endif
+  unsigned visible = 0;
+  for (int i = 0; i < count; ++i)
+  {
+    const float t = TableIndex(row[i], table);
+    const bool on = T[i] >= termination && t > zeroBelow && t < zeroFrom;
+    visible |= (on ? 1u : 0u) << i;
+  }
+  return visible;
 }
 } // namespace af

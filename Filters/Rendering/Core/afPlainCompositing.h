@@ -5,6 +5,9 @@
  * (8 lanes, AVX2, chosen at run time) beside the scalar one; both compute the same single-precision
  * arithmetic, and a row's lanes never depend on each other.
  *
+ * The Shaded mode of the fused path (afRayMarching.h) uses the same kernel with each sample's
+ * light as a weight on its colour (CompositeLitRow).
+ *
  * Rows whose samples all classify as empty (the table's transparent ends) or whose rays have all
  * terminated are skipped eight pixels at a time without a table look-up.
  */
@@ -45,6 +48,19 @@ void TransparentEnds(const PlainTable& table, float& zeroBelow, float& zeroFrom)
 int CompositePlainRow(const float* row, int count, const PlainTable& table, float zeroBelow,
                       float zeroFrom, const float* exponent, float termination,
                       const PlainState& state, bool vector = true);
+
+/// CompositePlainRow with each sample's colour weighed by its light (light[i], the Shaded mode's
+/// ambient, diffuse and specular sum): C += (w light) colour; the opacity and transmittance as
+/// CompositePlainRow. Only the lanes VisibleLanes names read their light.
+int CompositeLitRow(const float* row, int count, const PlainTable& table, float zeroBelow,
+                    float zeroFrom, const float* exponent, const float* light, float termination,
+                    const PlainState& state, bool vector = true);
+
+/// Which of the first count (at most 32) samples of a row the row kernels composite, as a mask
+/// (bit i for sample i): their ray lives (T[i] >= termination) and their table index lies
+/// between the transparent ends.
+unsigned VisibleLanes(const float* row, int count, const PlainTable& table, float zeroBelow,
+                      float zeroFrom, const float* T, float termination, bool vector = true);
 
 /// Whether this processor runs the vector kernel.
 bool PlainVectorKernel();

@@ -121,12 +121,6 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
       l.Limit[a] = volume.Dimensions[a] - 1;
     }
     this->LanesVector = this->Vector && ShadedLanesVector(bricks);
-    ShadedTable& classes = this->ShadeTable;
-    classes.Extinction = tables.Extinction.data();
-    classes.Colour = table.Colour.data();
-    classes.Entries = table.Entries();
-    classes.Minimum = table.Minimum;
-    classes.Scale = (classes.Entries - 1) / (table.Maximum - table.Minimum);
   }
   this->Packed = tables.Packed.data();
   this->Entries = table.Entries();
@@ -388,11 +382,6 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
         static_cast<float>(pyramid.DepthStep() * direction.norm() / p.Table.UnitDistance);
     }
   }
-  // Shaded: the general compositing's double accumulators, T above holding 1 while a ray lives.
-  double shadedT[TileWidth * TileHeight], shadedR[TileWidth * TileHeight],
-    shadedG[TileWidth * TileHeight], shadedB[TileWidth * TileHeight],
-    shadedA[TileWidth * TileHeight];
-  double* const shadedC[3] = { shadedR, shadedG, shadedB };
   if (Shaded)
   {
     // Each ray's constants: direction, segment, lighting, and the index step to its segments'
@@ -406,7 +395,6 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
         const int at = (jj - j0) * tw + ii - i0;
         const Vec3 direction = this->Minv * Vec3(pyramid.I0 + ii, pyramid.J0 + jj, 1.0);
         scratch.Direction[at] = direction;
-        scratch.Segment[at] = pyramid.DepthStep() * direction.norm() / p.Table.UnitDistance;
         RayLighting& lighting = scratch.Lighting[at];
         PrepareLighting(p, direction, lighting);
         const std::size_t stride = scratch.Direction.size();
@@ -426,12 +414,6 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
         }
       }
     }
-    std::fill(shadedT, shadedT + count, 1.0);
-    for (double* plane : shadedC)
-    {
-      std::fill(plane, plane + count, 0.0);
-    }
-    std::fill(shadedA, shadedA + count, 0.0);
   }
   std::fill(T, T + count, 1.0f);
   std::fill(R, R + count, 0.0f);
@@ -481,8 +463,13 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     }
     if (Shaded)
     {
-      active -=
-        this->ShadeSlice(i0, i1, j0, j1, k, values, scratch, T, shadedT, shadedC, shadedA);
+      PlainState tile;
+      tile.T = T;
+      tile.R = R;
+      tile.G = G;
+      tile.B = B;
+      tile.A = A;
+      active -= this->ShadeSlice(i0, i1, j0, j1, k, values, exponent, scratch, tile, termination);
       continue;
     }
     for (int r = 0; r < th; ++r)
@@ -499,16 +486,6 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   }
   const int w = pyramid.Width();
   const bool grey = !this->Table.Colour;
-  if (Shaded)
-  {
-    for (int at = 0; at < count; ++at)
-    {
-      R[at] = static_cast<float>(shadedR[at]);
-      G[at] = static_cast<float>(shadedG[at]);
-      B[at] = static_cast<float>(shadedB[at]);
-      A[at] = static_cast<float>(shadedA[at]);
-    }
-  }
   for (int jj = j0; jj < j1; ++jj)
   {
     float* out = image + (static_cast<std::size_t>(jj) * w + i0) * 4;
@@ -545,7 +522,6 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
     scratch.Direction.resize(rays);
     scratch.Front.resize(3 * rays);
     scratch.Lighting.resize(rays);
-    scratch.Segment.resize(rays);
     scratch.Lit.resize(6 * this->Composite.Lights.size() * rays);
   }
   // Tiles of neighbouring rays march together: their samples on a slice share cache lines and

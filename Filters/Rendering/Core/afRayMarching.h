@@ -34,7 +34,6 @@
 #include "afBrickMap.h"
 #include "afOverCompositing.h"
 #include "afPlainCompositing.h"
-#include "afShadedCompositing.h"
 #include "afShadedLanes.h"
 
 #include <array>
@@ -104,7 +103,6 @@ private:
     /// a Direction.size() + r).
     std::vector<double> Front;
     std::vector<RayLighting> Lighting;
-    std::vector<double> Segment; ///< in units of the table's unit distance
     /// The rays' light vectors in single precision, as ShadedLanes::Lit reads them (stride: the
     /// tile's rays).
     std::vector<float> Lit;
@@ -117,11 +115,12 @@ private:
   template <bool Shaded>
   void Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* image,
             std::size_t& samples) const;
-  /// Shaded: composite a tile's samples on slice k (`values`) with the general compositing's
-  /// arithmetic (double accumulators T, C, A; `live` is 1 while a ray has not terminated), the
-  /// rays' constants in `rays`. Returns how many rays terminated.
-  int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, const Scratch& rays,
-                 float* live, double* T, double* const C[3], double* A) const;
+  /// Shaded: composite a tile's samples on slice k (`values`) with the plain kernel, each
+  /// sample's colour weighed by its light (CompositeLitRow), into the tile's accumulators
+  /// (`tile`, rows of i1 - i0); `exponent` per ray as the plain kernel reads it, the rays'
+  /// constants in `rays`. Returns how many rays terminated.
+  int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, const float* exponent,
+                 const Scratch& rays, const PlainState& tile, float termination) const;
   static constexpr int TileWidth = 16, TileHeight = 8;
 
   const float* Voxels;
@@ -135,7 +134,6 @@ private:
   Mat3 GradientFromIndex;                       ///< A^T, A the volume's index-from-physical map
   ShadedLighting LanesLighting; ///< Shaded: GradientFromIndex and the lights in single precision
   bool LanesVector = false;     ///< Shaded: eight samples' light at once by the AVX2 kernel
-  ShadedTable ShadeTable;       ///< Shaded: the table as its lanes classify by it
   Vec3 Source; ///< the X-ray source (frame mm)
   /// The gradient (frame mm) at continuous index x, depth z along the ray of `direction`: from the
   /// bricked gradients where x is interior and they are there, else the field's own interpolation

@@ -1,6 +1,7 @@
 // The fused path's Shaded compositing (afRayMarching.h): each sample's light from the volume's own
 // gradients, eight neighbouring rays at a time (afShadedLanes.h), in double where a sample lies at
-// the volume's edge or its two gradients are too close to call.
+// the volume's edge or its two gradients are too close to call; the plain kernel composites the
+// lit samples (CompositeLitRow).
 #include "afRayMarching.h"
 
 #include <algorithm>
@@ -27,14 +28,13 @@ Vec3 RayMarch::GradientAt(const double x[3], double z, const Vec3& direction) co
 }
 
 int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values,
-                         const Scratch& rays, float* live, double* T, double* const C[3],
-                         double* A) const
+                         const float* exponent, const Scratch& rays, const PlainState& tile,
+                         float termination) const
 {
-  // The general compositing's Shaded arithmetic (afCompositeRows.cxx), eight neighbouring rays at
-  // a time: their classification and compositing (afShadedCompositing.h); their light in single
-  // precision from the bricked gradients (ShadeLanes), in double from the gradient field where a
-  // sample lies at the volume's edge or the two gradients of a sample are too close to call in
-  // single precision.
+  // The plain kernel's classification and compositing, each sample's colour weighed by its
+  // light: the light of eight neighbouring rays at a time in single precision from the bricked
+  // gradients (ShadeLanes), in double from the gradient field where a sample lies at the volume's
+  // edge or its two gradients are too close to call in single precision.
   const PyramidGeometry& pyramid = this->Pyramid;
   const CompositeParams& p = this->Composite;
   const double z = pyramid.Depth(k), step = pyramid.DepthStep();
@@ -46,7 +46,7 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
   lanes.Step[1] = m(1, 0);
   lanes.Step[2] = m(2, 0);
   const int tw = i1 - i0;
-  ShadedClasses classes;
+  float light[TileWidth];
   int terminated = 0;
   for (int jj = j0; jj < j1; ++jj)
   {
@@ -54,48 +54,55 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
     {
       lanes.Row[a] = m(a, 3) + jj * m(a, 1);
     }
+    const int row = (jj - j0) * tw;
+    bool any = false;
+    std::fill(light, light + tw, 0.0f); // read (and weighed by zero) where no lane is visible
     for (int g0 = i0; g0 < i1; g0 += Width)
     {
-      const int first = (jj - j0) * tw + g0 - i0;
+      const int first = row + g0 - i0;
       lanes.Lanes = std::min(Width, i1 - g0);
-      lanes.Pixel = g0;
-      lanes.Front = rays.Front.data() + first;
-      lanes.Lit = rays.Lit.data() + first;
-      if (!ClassifyShaded(this->ShadeTable, values + first, live + first, lanes.Lanes, classes,
-                          this->Vector))
+      const unsigned visible =
+        VisibleLanes(values + first, lanes.Lanes, this->Table, this->ZeroBelow, this->ZeroFrom,
+                     tile.T + first, termination, this->Vector);
+      if (visible == 0)
       {
         continue;
       }
-      std::copy(classes.Shade, classes.Shade + Width, lanes.Shade);
+      any = true;
+      lanes.Pixel = g0;
+      lanes.Front = rays.Front.data() + first;
+      lanes.Lit = rays.Lit.data() + first;
+      for (int q = 0; q < Width; ++q)
+      {
+        lanes.Shade[q] = q < lanes.Lanes && (visible >> q & 1u) != 0;
+      }
       // The light of each lane from the bricked gradients at its sample and its segment's front
       // end, half a slice nearer (the index is affine along the ray, so the front's index is
       // half a slice's index step nearer); without bricked gradients only the points.
       ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
-      double light[Width];
-      for (int q = 0; q < lanes.Lanes; ++q)
+      std::copy(lanes.Light, lanes.Light + lanes.Lanes, light + g0 - i0);
+      for (unsigned rest = lanes.Double; rest != 0; rest &= rest - 1)
       {
-        light[q] = lanes.Light[q];
-        if (classes.Shade[q] && (!lanes.Fast[q] || lanes.Tie[q]))
-        {
-          const Vec3& direction = rays.Direction[first + q];
-          Vec3 gradient = this->GradientAt(lanes.Point[q][0], z, direction);
-          const Vec3 atFront = this->GradientAt(lanes.Point[q][1], z - 0.5 * step, direction);
-          gradient = atFront.squaredNorm() > gradient.squaredNorm() ? atFront : gradient;
-          light[q] = Lighting(p, gradient, rays.Lighting[first + q]);
-        }
+        const int q = __builtin_ctz(rest);
+        const Vec3& direction = rays.Direction[first + q];
+        Vec3 gradient = this->GradientAt(lanes.Point[q][0], z, direction);
+        const Vec3 atFront = this->GradientAt(lanes.Point[q][1], z - 0.5 * step, direction);
+        gradient = atFront.squaredNorm() > gradient.squaredNorm() ? atFront : gradient;
+        light[g0 - i0 + q] = static_cast<float>(Lighting(p, gradient, rays.Lighting[first + q]));
       }
-      ShadedPixels pixels;
-      pixels.T = T + first;
-      for (int c = 0; c < 3; ++c)
-      {
-        pixels.C[c] = C[c] + first;
-      }
-      pixels.A = A + first;
-      pixels.Live = live + first;
-      pixels.Segment = rays.Segment.data() + first;
-      terminated += CompositeShaded(this->ShadeTable, classes, light, lanes.Lanes, pixels,
-                                    p.TerminationTransmittance, this->Vector);
     }
+    if (!any)
+    {
+      continue;
+    }
+    PlainState state;
+    state.T = tile.T + row;
+    state.R = tile.R + row;
+    state.G = tile.G + row;
+    state.B = tile.B + row;
+    state.A = tile.A + row;
+    terminated += CompositeLitRow(values + row, tw, this->Table, this->ZeroBelow, this->ZeroFrom,
+                                  exponent + row, light, termination, state, this->Vector);
   }
   return terminated;
 }

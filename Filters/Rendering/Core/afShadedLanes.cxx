@@ -113,6 +113,11 @@ void ScalarLanes(const BrickMap& bricks, const ShadedLighting& l, ShadedLanes& l
     }
     strength[q] = strengths[chosen];
   }
+  lanes.Double = 0;
+  for (int q = 0; q < lanes.Lanes; ++q)
+  {
+    lanes.Double |= (lanes.Shade[q] && (!lanes.Fast[q] || lanes.Tie[q]) ? 1u : 0u) << q;
+  }
   for (int q = 0; q < lanes.Lanes; ++q)
   {
     const float magnitude = std::sqrt(strength[q]);
@@ -264,10 +269,12 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   // goes through the same steps without a branch: which lanes shade is a coin toss to a
   // predictor) and give no surface.
   alignas(32) std::int32_t fastLanes[ShadedLanes::Width];
+  unsigned shade = 0;
   for (int q = 0; q < ShadedLanes::Width; ++q)
   {
     lanes.Fast[q] = lanes.Shade[q] && (inside >> q & 1);
     fastLanes[q] = lanes.Fast[q] ? -1 : 0;
+    shade |= (lanes.Shade[q] ? 1u : 0u) << q;
   }
   const __m256i fastMask = _mm256_load_si256(reinterpret_cast<const __m256i*>(fastLanes));
   const __m256 fast = _mm256_castsi256_ps(fastMask);
@@ -326,10 +333,12 @@ __attribute__((target("avx2"))) void VectorLanes(const BrickMap& bricks, const S
   const int tie = _mm256_movemask_ps(_mm256_and_ps(
     _mm256_cmp_ps(difference, _mm256_mul_ps(_mm256_set1_ps(TieTolerance), larger), _CMP_LE_OQ),
     _mm256_cmp_ps(larger, _mm256_setzero_ps(), _CMP_GT_OQ)));
+  const unsigned fastBits = static_cast<unsigned>(_mm256_movemask_ps(fast));
   for (int q = 0; q < ShadedLanes::Width; ++q)
   {
     lanes.Tie[q] = lanes.Fast[q] && (tie >> q & 1);
   }
+  lanes.Double = shade & (~fastBits | static_cast<unsigned>(tie)) & 0xFFu;
   __m256 gradient[3];
   for (int c = 0; c < 3; ++c)
   {

@@ -59,6 +59,8 @@ struct ShadedLanes
   bool Fast[Width];
   float Light[Width];
   bool Tie[Width];
+  /// Out: the lanes to light in double (bit q: Shade[q] and not Fast[q] or Tie[q]).
+  unsigned Double = 0;
 };
 
 /// Whether the AVX2 kernel may be used on these bricks (the processor has AVX2; the gradients'

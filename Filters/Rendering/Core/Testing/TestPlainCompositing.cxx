@@ -1,11 +1,10 @@
 // The plain compositing kernel (one variable, colour or opacity): its exp, the vector kernel
 // against the scalar one on long rays with transparent ends, NaN samples and terminating rays,
-// both against double precision, and the exactness of the transparent-end skip; the fused
-// path's Shaded lanes against a double-precision oracle.
+// both against double precision, and the exactness of the transparent-end skip; the lit rows of
+// the fused path's Shaded mode against a double-precision oracle.
 #include "PyramidScenes.h"
 #include "afOverCompositing.h"
 #include "afPlainCompositing.h"
-#include "afShadedCompositing.h"
 
 #include <gtest/gtest.h>
 
@@ -18,11 +17,12 @@ using namespace aftest;
 
 namespace
 {
-/// Composites `slices` rows of `width` samples with the plain kernel (vector or scalar) and
-/// returns T, R, G, B, A one after the other.
+/// Composites `slices` rows of `width` samples with the plain kernel (vector or scalar; lit by
+/// `light`, one per sample, when it is given) and returns T, R, G, B, A one after the other.
 std::vector<float> PlainComposite(const std::vector<float>& rows, int width, int slices,
                                   const af::PlainTable& table, const std::vector<float>& exponent,
-                                  float termination, bool vector, int& terminated)
+                                  float termination, bool vector, int& terminated,
+                                  const std::vector<float>* light = nullptr)
 {
   std::vector<float> state(5 * static_cast<std::size_t>(width), 0.0f);
   std::fill(state.begin(), state.begin() + width, 1.0f);
@@ -37,9 +37,12 @@ std::vector<float> PlainComposite(const std::vector<float>& rows, int width, int
   terminated = 0;
   for (int k = 0; k < slices; ++k)
   {
-    terminated +=
-      af::CompositePlainRow(rows.data() + static_cast<std::size_t>(k) * width, width, table, below,
-                            from, exponent.data(), termination, s, vector);
+    const std::size_t at = static_cast<std::size_t>(k) * width;
+    terminated += light
+      ? af::CompositeLitRow(rows.data() + at, width, table, below, from, exponent.data(),
+                            light->data() + at, termination, s, vector)
+      : af::CompositePlainRow(rows.data() + at, width, table, below, from, exponent.data(),
+                              termination, s, vector);
   }
   return state;
 }
@@ -187,114 +190,132 @@ TEST(OverCompositing, PlainKernelSkipsExactlyTheTransparentEnds)
   EXPECT_TRUE(below >= 15.0f && from <= 0.0f);
 }
 
-TEST(OverCompositing, ShadedLanesCompositeAsADoublePrecisionOracleWithBothKernels)
+TEST(OverCompositing, LitRowsCompositeAsADoublePrecisionOracleWithBothKernels)
 {
-  // The fused path's Shaded classification and compositing (afShadedCompositing.h), eight lanes
-  // of long rays with NaN samples, dead lanes, values beyond the table, a transparent gap and
-  // rays that terminate: the AVX2 kernel gives the scalar one's bits, and both follow the
-  // formula written out here in double precision (the exponential in double: within 1e-6).
-  constexpr int W = af::ShadedClasses::Width, N = 300;
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const int entries = 64;
-  std::vector<double> extinction(entries);
-  std::vector<float> colour(3 * entries);
+  // The fused path's Shaded mode: the plain kernel with each sample's colour weighed by its
+  // light (CompositeLitRow). 21 pixels (two vector blocks and a scalar tail), 400 slices, NaN
+  // samples, values beyond the table, a transparent gap and rays that terminate: the AVX2 kernel
+  // gives the scalar one's bits, VisibleLanes names every sample that changes a pixel, and
+  // both follow the formula written out in double precision; light 1 is the plain kernel.
+  const int width = 21, slices = 400, entries = 64;
+  af::TransferTable t = RandomTable(entries, -100.0, 1100.0, 9, 0.08);
   for (int e = 0; e < entries; ++e)
   {
-    extinction[e] = e < 10 || (e > 30 && e < 36) ? 0.0 : 0.02 + 0.3 * unit(rng);
-    for (int c = 0; c < 3; ++c)
-      colour[3 * e + c] = static_cast<float>(unit(rng));
+    if (e < 10 || (e > 30 && e < 36))
+    {
+      t.Opacity[e] = 0.0f;
+    }
   }
-  af::ShadedTable table;
-  table.Extinction = extinction.data();
-  table.Colour = colour.data();
+  af::CompositeParams p;
+  p.Table = t;
+  const af::CompositeTables tables = af::PrepareComposite(p);
+  af::PlainTable table;
+  table.Packed = tables.Packed.data();
   table.Entries = entries;
-  table.Minimum = -100.0;
-  table.Scale = (entries - 1) / 1200.0;
-  const double termination = 1e-3;
-  std::vector<double> segment(W);
-  for (int q = 0; q < W; ++q)
-    segment[q] = q < 2 ? 0.004 : 0.4 + unit(rng); // lanes 0 and 1 stay live
+  table.Lowest = -100.0f;
+  table.ToIndex = static_cast<float>((entries - 1) / 1200.0);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::size_t n = static_cast<std::size_t>(width) * slices;
+  std::vector<float> rows(n), light(n), ones(n, 1.0f);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    rows[i] = i % 37 == 3 ? std::nanf("") : static_cast<float>(-300.0 + 1700.0 * unit(rng));
+    light[i] = static_cast<float>(0.2 + unit(rng));
+  }
+  std::vector<float> exponent(width);
+  for (int i = 0; i < width; ++i)
+  {
+    exponent[i] = i < 2 ? 0.004f : static_cast<float>(0.4 + unit(rng)); // pixels 0, 1 stay live
+  }
+  const float termination = 1e-3f;
+  int tv = 0, ts = 0, tp = 0, to = 0;
+  const std::vector<float> vec =
+    PlainComposite(rows, width, slices, table, exponent, termination, true, tv, &light);
+  const std::vector<float> sca =
+    PlainComposite(rows, width, slices, table, exponent, termination, false, ts, &light);
+  EXPECT_EQ(tv, ts);
+  EXPECT_GT(ts, 2);
+  EXPECT_LT(ts, width - 1); // some rays stay live to the end
+  for (std::size_t i = 0; i < vec.size(); ++i)
+  {
+    ASSERT_EQ(vec[i], sca[i]) << "state " << i;
+  }
+  const std::vector<float> unlit =
+    PlainComposite(rows, width, slices, table, exponent, termination, true, tp, &ones);
+  const std::vector<float> plain =
+    PlainComposite(rows, width, slices, table, exponent, termination, true, to);
+  EXPECT_EQ(unlit, plain);
 
-  struct Run
+  // VisibleLanes, row by row, against the lanes whose transmittance or opacity the kernel moves.
+  std::vector<float> state(5 * static_cast<std::size_t>(width), 0.0f);
+  std::fill(state.begin(), state.begin() + width, 1.0f);
+  af::PlainState s{ state.data(), state.data() + width, state.data() + 2 * width,
+                    state.data() + 3 * width, state.data() + 4 * width };
+  float below = 0.0f, from = 0.0f;
+  af::TransparentEnds(table, below, from);
+  int named = 0, changed = 0;
+  for (int k = 0; k < slices; ++k)
   {
-    double T[W], R[W], G[W], B[W], A[W];
-    float Live[W];
-    int Terminated = 0;
-  } vector{}, scalar{}, oracle{};
-  for (Run* r : { &vector, &scalar, &oracle })
-    for (int q = 0; q < W; ++q)
+    const float* row = rows.data() + static_cast<std::size_t>(k) * width;
+    unsigned visible[2] = { 0, 0 };
+    for (int b = 0; b < 2; ++b)
     {
-      r->T[q] = 1.0;
-      r->R[q] = r->G[q] = r->B[q] = r->A[q] = 0.0;
-      r->Live[q] = q == 6 ? 0.0f : 1.0f; // lane 6 has terminated already
+      const int lanes = std::min(8, width - 8 * b);
+      visible[b] =
+        af::VisibleLanes(row + 8 * b, lanes, table, below, from, s.T + 8 * b, termination, true);
+      EXPECT_EQ(
+        visible[b],
+        af::VisibleLanes(row + 8 * b, lanes, table, below, from, s.T + 8 * b, termination, false));
     }
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int k = 0; k < N; ++k)
-  {
-    float values[W];
-    double light[W];
-    for (int q = 0; q < W; ++q)
+    const std::vector<float> before = state;
+    af::CompositeLitRow(row, width, table, below, from, exponent.data(),
+                        light.data() + static_cast<std::size_t>(k) * width, termination, s);
+    for (int i = 0; i < 16; ++i)
     {
-      const double v = -300.0 + 1700.0 * unit(rng);
-      values[q] = k % 37 == q ? nan : static_cast<float>(v);
-      light[q] = 0.2 + unit(rng);
-    }
-    for (Run* r : { &vector, &scalar })
-    {
-      af::ShadedClasses classes;
-      if (!af::ClassifyShaded(table, values, r->Live, W, classes, r == &vector))
-        continue;
-      af::ShadedPixels pixels;
-      pixels.T = r->T;
-      pixels.C[0] = r->R;
-      pixels.C[1] = r->G;
-      pixels.C[2] = r->B;
-      pixels.A = r->A;
-      pixels.Live = r->Live;
-      pixels.Segment = segment.data();
-      r->Terminated += af::CompositeShaded(table, classes, light, W, pixels, termination, r == &vector);
-    }
-    for (int q = 0; q < W; ++q)
-    {
-      if (!(oracle.Live[q] > 0.0f))
-        continue;
-      double t = std::isnan(values[q]) ? 0.0 : (values[q] - table.Minimum) * table.Scale;
-      t = std::clamp(t, 0.0, entries - 1.0);
-      const int e = std::min(static_cast<int>(t), entries - 2);
-      const double f = t - e, tau = (1 - f) * extinction[e] + f * extinction[e + 1];
-      if (!(tau > 0.0))
-        continue;
-      const double a = 1.0 - std::exp(-tau * segment[q]), w = oracle.T[q] * a;
-      double* C[3] = { oracle.R, oracle.G, oracle.B };
-      for (int c = 0; c < 3; ++c)
-        C[c][q] += w * light[q] * ((1 - f) * colour[3 * e + c] + f * colour[3 * e + 3 + c]);
-      oracle.A[q] += w;
-      oracle.T[q] *= 1.0 - a;
-      if (oracle.T[q] < termination)
-      {
-        oracle.Live[q] = 0.0f;
-        ++oracle.Terminated;
-      }
+      const bool on = (visible[i / 8] >> (i % 8) & 1u) != 0;
+      const bool moved = state[4 * width + i] != before[4 * width + i] || state[i] != before[i];
+      // A visible sample may round to no change (a tiny extinction); an invisible one never moves.
+      EXPECT_TRUE(on || !moved) << "slice " << k << " pixel " << i;
+      named += on ? 1 : 0;
+      changed += on && moved ? 1 : 0;
     }
   }
-  EXPECT_EQ(vector.Terminated, scalar.Terminated);
-  EXPECT_EQ(scalar.Terminated, oracle.Terminated);
-  EXPECT_GT(oracle.Terminated, 2);
-  EXPECT_LT(oracle.Terminated, W - 1); // some rays stay live to the end
+  EXPECT_GT(named, 100);
+  EXPECT_GT(changed, named / 2);
+
+  // Against double precision, with the same termination (no pixel near the threshold decides
+  // differently at this table: the terminations agree).
   double worst = 0.0;
-  for (int q = 0; q < W; ++q)
+  int terminated = 0;
+  for (int i = 0; i < width; ++i)
   {
-    const double v[5] = { vector.T[q], vector.R[q], vector.G[q], vector.B[q], vector.A[q] };
-    const double s[5] = { scalar.T[q], scalar.R[q], scalar.G[q], scalar.B[q], scalar.A[q] };
-    const double o[5] = { oracle.T[q], oracle.R[q], oracle.G[q], oracle.B[q], oracle.A[q] };
-    for (int c = 0; c < 5; ++c)
+    double T = 1.0, C[3] = { 0, 0, 0 }, A = 0.0;
+    for (int k = 0; k < slices && T >= termination; ++k)
     {
-      EXPECT_EQ(v[c], s[c]) << "lane " << q << " channel " << c;
-      worst = std::max(worst, std::abs(s[c] - o[c]));
+      const std::size_t at = static_cast<std::size_t>(k) * width + i;
+      const double v = std::isnan(rows[at]) ? -100.0 : rows[at];
+      const double x = std::clamp((v + 100.0) * (entries - 1) / 1200.0, 0.0, entries - 1.0);
+      const int e = std::min(static_cast<int>(x), entries - 2);
+      const double f = x - e;
+      const double tau = (1 - f) * tables.Extinction[e] + f * tables.Extinction[e + 1];
+      if (!(tau > 0.0))
+      {
+        continue;
+      }
+      const double a = 1.0 - std::exp(-tau * exponent[i]);
+      for (int c = 0; c < 3; ++c)
+      {
+        C[c] += T * a * light[at] * ((1 - f) * t.Colour[3 * e + c] + f * t.Colour[3 * e + 3 + c]);
+      }
+      A += T * a;
+      T *= 1.0 - a;
     }
-    EXPECT_EQ(vector.Live[q], scalar.Live[q]);
+    terminated += T < termination ? 1 : 0;
+    worst = std::max({ worst, std::abs(sca[i] - T), std::abs(sca[width + i] - C[0]),
+                       std::abs(sca[2 * width + i] - C[1]), std::abs(sca[3 * width + i] - C[2]),
+                       std::abs(sca[4 * width + i] - A) });
   }
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_EQ(vector.A[6], 0.0); // the dead lane is untouched
+  EXPECT_EQ(terminated, ts);
+  EXPECT_LT(worst, 1e-5);
 }

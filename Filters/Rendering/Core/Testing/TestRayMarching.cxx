@@ -299,8 +299,10 @@ TEST(RayMarching, EqualsTheMaterialisedPyramidForShadingWithTheVolumesGradients)
     side.Direction = Vec3(1, 1, 0);
     p.Lights.push_back(side);
     const std::vector<float> expected = aftest::Render(scene.Samples, scene.Pyramid, p);
+    // The march composites its lit samples in single precision as the plain kernel does, the
+    // general compositing in double: within 1e-5 (2.1e-6 to 2.7e-6 on these views).
     const std::vector<float> marched = March(head, scene.Pyramid, pp, p, 3);
-    EXPECT_LT(LargestDifference(marched, expected), 1e-6);
+    EXPECT_LT(LargestDifference(marched, expected), 1e-5);
     // With the gradients in the bricks' layout (their taps read from the bricks): within 1e-5.
     const std::vector<float> bricked =
       March(head, scene.Pyramid, pp, p, 3, nullptr, true, &gradients);
@@ -559,6 +561,13 @@ TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
     scalar = lanes;
     af::ShadeLanes(map, lighting, lanes, af::ShadedLanesVector(map));
     af::ShadeLanes(map, lighting, scalar, false);
+    EXPECT_EQ(lanes.Double, scalar.Double);
+    for (int q = 0; q < W; ++q)
+    {
+      // The lanes the caller lights in double.
+      const bool twice = lanes.Shade[q] && (!lanes.Fast[q] || lanes.Tie[q]);
+      EXPECT_EQ((lanes.Double >> q & 1u) != 0, twice) << "lane " << q;
+    }
     for (int q = 0; q < W; ++q)
     {
       if (!lanes.Shade[q])
