@@ -13,8 +13,10 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 
 namespace afvtk
@@ -36,6 +38,8 @@ bool MarchedView::PrepareVolume(vtkImageData* volume, vtkDataArray* scalars)
     this->VolumeGrid = this->Input.Grid();
     this->Bricks = af::BuildBrickMap(this->VolumeSamples, this->VolumeGrid);
     this->Gradients.clear(); // made again when Shaded asks for them
+    this->Kept.Clear();      // samples of the volume before
+    this->KeptKey.clear();
   }
   return true;
 }
@@ -102,7 +106,7 @@ MarchedView::Outcome MarchedView::Render(vtkImageData* volume, vtkDataArray* sca
   const bool coarse = pyramid.PixelStep > 1;
   std::vector<float>& rays = coarse ? this->Coarse : this->Pixels;
   MarchShare* share = s.Share && s.Share->Begin(*this) ? s.Share : nullptr;
-  const std::size_t samples = this->MarchRays(composite, share, rays);
+  const std::size_t samples = this->MarchRays(composite, share, s.KeepSamples, rays);
   if (share && !share->Join(&rays, components, static_cast<double>(samples), this->Message))
   {
     return Outcome::Failed;
@@ -171,8 +175,50 @@ af::CompositeParams MarchedView::MarchCompositing(const Settings& s)
   return composite;
 }
 
+namespace
+{
+/// Whether two SamplesKey()s take the same samples: the same integers, and the camera and depths
+/// the same to a few parts in 10^8 of their size (two renders of one view in ParaView, a
+/// screenshot's among them, may round the camera differently there; the samples then lie within
+/// 1e-4 mm of each other).
+bool SameSampling(const std::vector<double>& a, const std::vector<double>& b)
+{
+  if (a.size() != b.size() || a.empty())
+  {
+    return false;
+  }
+  double scale = 0.0;
+  for (std::size_t i = 0; i < 12; ++i)
+  {
+    scale = std::max(scale, std::abs(a[i]));
+  }
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    const bool real = i < 12 || i == 19 || i == 20; // P, then the far and near depths
+    const double tolerance = real ? 1e-7 * (i < 12 ? scale : std::abs(a[i])) : 0.0;
+    if (!(std::abs(a[i] - b[i]) <= tolerance))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+std::vector<double> MarchedView::SamplesKey() const
+{
+  const af::PyramidGeometry& g = this->Geometry;
+  std::vector<double> key(g.P.data(), g.P.data() + g.P.size());
+  key.insert(key.end(),
+             { double(g.PixelStep), double(g.Supersampling), double(g.I0), double(g.I1),
+               double(g.J0), double(g.J1), double(g.Slices), g.FarDepth, g.NearDepth,
+               this->Params.Fill, this->Params.EndAtOuterSamples ? 1.0 : 0.0,
+               double(this->Version) });
+  return key;
+}
+
 std::size_t MarchedView::MarchRays(const af::CompositeParams& composite, MarchShare* share,
-                                   std::vector<float>& rays)
+                                   bool keep, std::vector<float>& rays)
 {
   const af::PyramidGeometry& pyramid = this->Geometry;
   const int components = af::CompositeComponents(composite.Mode);
@@ -187,6 +233,18 @@ std::size_t MarchedView::MarchRays(const af::CompositeParams& composite, MarchSh
       int first = 0, last = 0;
       share->Slices(pyramid.Slices, first, last);
       march.MarchSlices(first, last);
+    }
+    else
+    {
+      // The same rays as the last still march's: read its samples (a transfer-function edit);
+      // else a still march keeps its own.
+      std::vector<double> key = this->SamplesKey();
+      const bool read = SameSampling(key, this->KeptKey) && march.ReadKeptSamples(this->Kept);
+      if (!read && keep)
+      {
+        march.KeepSamples(this->Kept);
+        this->KeptKey = std::move(key);
+      }
     }
     rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);
     afvtk::ParallelFor(0, pyramid.Height(), 4,

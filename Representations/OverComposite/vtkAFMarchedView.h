@@ -65,6 +65,10 @@ public:
     /// A parallel run: this process's share of the march, and how the shares are joined (null:
     /// the whole march, here).
     MarchShare* Share = nullptr;
+    /// Keep this march's samples, so that the next march of the same rays with other maps (a
+    /// transfer-function edit) reads them instead of interpolating them again (a still frame:
+    /// an interactive one neither keeps nor frees them).
+    bool KeepSamples = false;
   };
   enum class Outcome
   {
@@ -123,8 +127,10 @@ private:
   /// March the planned pyramid's rays into `rays` (this process's depth segment of them when
   /// `share` is given), rows in parallel; the samples marched. An exception still joins the share
   /// (with nothing), then passes on.
-  std::size_t MarchRays(const af::CompositeParams& composite, MarchShare* share,
+  std::size_t MarchRays(const af::CompositeParams& composite, MarchShare* share, bool keep,
                         std::vector<float>& rays);
+  /// What the kept samples were taken of: the planned pyramid, its fill and edges, the volume.
+  std::vector<double> SamplesKey() const;
 
   std::string Message;
   af::PyramidGeometry Geometry;
@@ -143,5 +149,7 @@ private:
   af::GridGeometry VolumeGrid;
   af::BrickMap Bricks;
   std::vector<float> Gradients; ///< the volume's own (Shaded), kept with it
+  af::KeptSamples Kept;         ///< the last still march's samples (Settings::KeepSamples)
+  std::vector<double> KeptKey;  ///< SamplesKey() of the march that kept them
 };
 } // namespace afvtk

@@ -258,6 +258,8 @@ bool vtkAFOverCompositeRepresentation::MarchFreeCamera(vtkImageData* volume, con
   // An interactive frame is a coarse preview: no antialiasing, so that it takes the fused path.
   settings.Antialiasing =
     interactive ? af::Antialias::Off : static_cast<af::Antialias>(this->PyramidAntialiasing());
+  // A still frame keeps its samples for a transfer-function edit at the same camera.
+  settings.KeepSamples = !interactive;
   const std::string problem = this->ViewCompositing(settings.Composite);
   if (!problem.empty())
   {

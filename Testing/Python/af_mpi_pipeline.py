@@ -210,10 +210,13 @@ for representation in ("Over Composite", "Volume"):
     ColorBy(display, ("POINTS", "Intensity"))
     display.LookupTable, display.ScalarOpacityFunction = lut, opacity
     Render(view)
+    if representation == "Over Composite":
+        # Read after the render that marched: the screenshot's render of the same view reads the
+        # samples it kept (one process) and interpolates none.
+        march_of(display, "OverComposite")
     SaveScreenshot(os.path.join(args.output, representation.replace(" ", "") + ".png"), view,
                    ImageResolution=[400, 400])
     if representation == "Over Composite":
-        march_of(display, "OverComposite")
         # Without depth peeling VTK's translucency writes no depth, by which ParaView composites
         # the ranks' images: the first rank's image is then drawn in the opaque pass.
         view.DepthPeeling = 0
@@ -227,8 +230,8 @@ for representation in ("Over Composite", "Volume"):
             display.CompositeMode = mode
             Render(view)
             name = "OverComposite" + mode
-            SaveScreenshot(os.path.join(args.output, name + ".png"), view, ImageResolution=[400, 400])
             march_of(display, name)
+            SaveScreenshot(os.path.join(args.output, name + ".png"), view, ImageResolution=[400, 400])
         display.CompositeMode = "Colour Opacity"
         view.CameraPosition = [420.0, -560.0, 300.0]
     Hide(localized, view)
@@ -244,8 +247,8 @@ wavelet_lut.RescaleTransferFunction(40.0, 280.0)
 GetOpacityTransferFunction("RTData").Points = [40.0, 0.0, 0.5, 0.0, 280.0, 0.6, 0.5, 0.0]
 view.CameraPosition = [90.0, -120.0, 60.0]
 Render(view)
-SaveScreenshot(os.path.join(args.output, "OverCompositeWavelet.png"), view, ImageResolution=[400, 400])
 march_of(display, "Wavelet")
+SaveScreenshot(os.path.join(args.output, "OverCompositeWavelet.png"), view, ImageResolution=[400, 400])
 Hide(pieces, view)
 Delete(view)
 if args.remote_render:

@@ -275,6 +275,54 @@ checks.expect(over.GetLastPixelStep() == 1 and over.GetLastSliceFactor() == 1.0,
               "a budget of 0 keeps interactive frames at full quality")
 plain.InteractiveFrameBudget = 50.0
 
+# A transfer-function edit at a still camera reads the samples the last still render kept: the
+# screen is a fresh march's with the edited map, byte for byte. A more opaque map needs no sample
+# again (its rays end sooner); a lighter one interpolates again only what the kept march, whose
+# rays ended sooner, did not take.
+def march_samples():
+    plain.UpdatePropertyInformation()
+    return plain.GetPropertyValue("LastLocalMarchSamples")
+
+
+original = list(opacity.Points)
+
+
+def scaled(scale):
+    return [min(1.0, v * scale) if i % 4 == 1 else v for i, v in enumerate(original)]
+
+
+here, away = [178.0, 640.0, 150.0], [178.0, 600.0, 190.0]
+# (the kept map, the edited one): more opaque; lighter than a kept map whose rays end early.
+for name, kept_scale, edit_scale in (("more opaque", 1.0, 1.5), ("lighter", 50.0, 1.0)):
+    opacity.Points = scaled(kept_scale)
+    view.CameraPosition = away
+    view.StillRender()
+    view.CameraPosition = here
+    view.StillRender()  # a new view: marched, its samples kept
+    first = march_samples()
+    opacity.Points = scaled(edit_scale)
+    view.StillRender()
+    edited, edited_samples = shown_now(view), march_samples()
+    view.CameraPosition = away
+    view.StillRender()
+    view.CameraPosition = here
+    view.StillRender()  # the same view and map again after another view: a fresh march
+    fresh, fresh_samples = shown_now(view), march_samples()
+    print("%s map at the same camera: %d samples interpolated again of the fresh march's %d (the kept march: %d);"
+          " largest difference from the fresh march %.4f"
+          % (name, edited_samples, fresh_samples, first, np.abs(edited - fresh).max()))
+    checks.expect(np.array_equal(edited, fresh) and edited.max() > 0.2,
+                  "an edit of the map at a still camera draws the fresh march's image (%s)" % name)
+    if edit_scale > kept_scale:
+        checks.expect(edited_samples == 0 and fresh_samples > 0,
+                      "a more opaque map reads every sample it needs from the view's last march (%d)"
+                      % edited_samples)
+    else:
+        checks.expect(0 < edited_samples < 0.8 * fresh_samples and fresh_samples > first,
+                      "a lighter map interpolates only the samples the last march did not take (%d of %d)"
+                      % (edited_samples, fresh_samples))
+opacity.Points = original
+
 # A composite pixel step warps every second view pixel's ray: the screen is then Over Projection of
 # the step-2 pyramid of the same camera, interpolated onto every pixel.
 warp_time = {}

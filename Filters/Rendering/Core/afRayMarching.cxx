@@ -43,7 +43,65 @@ void EightSamples(const BrickMap& bricks, const double row[3], const double step
     samples += live;
   }
 }
+/// Whether the tile's rays live on slice k (transmittance T at least `termination`) were all
+/// live when `kept` sampled it; if so `sampled` points at those samples. `cursor` walks the
+/// tile's kept slices, nearest first, as the march does.
+bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, const float* T,
+              int count, float termination, std::size_t& cursor, const float*& sampled)
+{
+  const KeptSamples::Arena& arena = kept.Arenas[tile.Arena];
+  const int* slices = arena.Slices.data() + tile.First;
+  while (cursor < tile.Count && slices[cursor] > k)
+  {
+    ++cursor;
+  }
+  if (cursor == tile.Count || slices[cursor] != k)
+  {
+    return false;
+  }
+  const std::size_t entry = tile.First + cursor;
+  const std::uint64_t* live = arena.Live.data() + 2 * entry;
+  for (int at = 0; at < count; ++at)
+  {
+    if (T[at] >= termination && !(live[at / 64] >> (at % 64) & 1u))
+    {
+      return false; // a ray the kept march had finished with lives on here
+    }
+  }
+  sampled = arena.Values.data() + tile.Start + cursor * static_cast<std::size_t>(count);
+  return true;
+}
+
+/// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) at the end of
+/// `arena`; false once `keep` holds all it may (the tiles already done and this one's).
+bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
+               const float* T, const float* values, int count, float termination)
+{
+  if (keep.Stored.load(std::memory_order_relaxed) + (tile.Count + 1) * count > keep.Limit)
+  {
+    return false;
+  }
+  std::uint64_t live[2] = { 0, 0 };
+  for (int at = 0; at < count; ++at)
+  {
+    live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
+  }
+  arena.Slices.push_back(k);
+  arena.Live.insert(arena.Live.end(), live, live + 2);
+  arena.Values.insert(arena.Values.end(), values, values + count);
+  ++tile.Count;
+  return true;
+}
 } // namespace
+
+void KeptSamples::Clear()
+{
+  this->Tiles = {};
+  this->Arenas = {};
+  this->Empty = {};
+  this->Width = this->Height = 0;
+  this->Stored = 0;
+}
 
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
                        const CompositeParams& p)
@@ -159,6 +217,58 @@ RayMarch::RayMarch(const float* voxels, const GridGeometry& volume, const BrickM
   const float t = TableIndex(pp.Fill, this->Lowest, this->ToIndex, this->Entries);
   this->FillVisible = !std::isnan(pp.Fill) && t > this->ZeroBelow && t < this->ZeroFrom &&
     anyVisible(pp.Fill, pp.Fill);
+}
+
+std::size_t RayMarch::TileSlot(int i0, int j0) const
+{
+  const int across = (this->Pyramid.Width() + TileWidth - 1) / TileWidth;
+  return static_cast<std::size_t>(j0) * across + i0 / TileWidth;
+}
+
+void RayMarch::KeepSamples(KeptSamples& keep)
+{
+  if (this->Composite.Mode == CompositeMode::Additive)
+  {
+    return; // its rays are not marched by tiles
+  }
+  const int across = (this->Pyramid.Width() + TileWidth - 1) / TileWidth;
+  keep.Tiles.resize(static_cast<std::size_t>(this->Pyramid.Height()) * across);
+  for (KeptSamples::Tile& tile : keep.Tiles)
+  {
+    tile.Box[1] = tile.Box[0] - 1; // no tile until this march keeps it
+  }
+  keep.Arenas.resize(keep.Tiles.size() / across);
+  for (KeptSamples::Arena& arena : keep.Arenas)
+  {
+    arena.Slices.clear(); // their capacity stays
+    arena.Live.clear();
+    arena.Values.clear();
+  }
+  keep.Empty = this->Empty;
+  keep.Width = this->Pyramid.Width();
+  keep.Height = this->Pyramid.Height();
+  keep.Stored = 0;
+  this->Keep = &keep;
+  this->Kept = nullptr;
+}
+
+bool RayMarch::ReadKeptSamples(const KeptSamples& kept)
+{
+  if (this->Composite.Mode == CompositeMode::Additive || kept.Width != this->Pyramid.Width() ||
+      kept.Height != this->Pyramid.Height() || kept.Empty.size() != this->Empty.size())
+  {
+    return false;
+  }
+  for (std::size_t b = 0; b < this->Empty.size(); ++b)
+  {
+    if (kept.Empty[b] && !this->Empty[b])
+    {
+      return false; // its samples hold the brick's minimum, not what this table may show
+    }
+  }
+  this->Kept = &kept;
+  this->Keep = nullptr;
+  return true;
 }
 
 void RayMarch::UseVectorKernel(bool on)
@@ -423,6 +533,25 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   const float termination = static_cast<float>(p.TerminationTransmittance);
   const double lo = -0.5 - Margin;
   int active = count;
+  // The samples kept for a later march, or read from an earlier one (KeptSamples).
+  const int box[4] = { i0, i1, j0, j1 };
+  KeptSamples::Tile* keep = nullptr;
+  const KeptSamples::Tile* kept = nullptr;
+  std::size_t cursor = 0;
+  if (this->Keep)
+  {
+    keep = &this->Keep->Tiles[this->TileSlot(i0, j0)];
+    std::copy(box, box + 4, keep->Box);
+    keep->Arena = scratch.ArenaIndex;
+    keep->First = scratch.Arena->Slices.size();
+    keep->Start = scratch.Arena->Values.size();
+    keep->Count = 0;
+  }
+  else if (this->Kept)
+  {
+    kept = &this->Kept->Tiles[this->TileSlot(i0, j0)];
+    kept = std::equal(box, box + 4, kept->Box) ? kept : nullptr;
+  }
   // Front to back: k = n - 1 is the nearest slice.
   for (int k = this->LastSlice; k >= this->FirstSlice && active > 0; --k)
   {
@@ -453,13 +582,22 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     {
       continue; // every sample lies in a brick the transfer function leaves empty
     }
-    if (interior)
+    const float* sampled = values;
+    if (!kept || !ReadKept(*this->Kept, *kept, k, T, count, termination, cursor, sampled))
     {
-      this->InteriorSamples(i0, i1, j0, j1, k, T, termination, values, samples);
+      if (interior)
+      {
+        this->InteriorSamples(i0, i1, j0, j1, k, T, termination, values, samples);
+      }
+      else
+      {
+        this->BorderSamples(i0, i1, j0, j1, k, T, termination, values, samples);
+      }
+      sampled = values;
     }
-    else
+    if (keep && !KeepSlice(*this->Keep, *keep, *scratch.Arena, k, T, values, count, termination))
     {
-      this->BorderSamples(i0, i1, j0, j1, k, T, termination, values, samples);
+      keep = nullptr;
     }
     if (Shaded)
     {
@@ -469,7 +607,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       tile.G = G;
       tile.B = B;
       tile.A = A;
-      active -= this->ShadeSlice(i0, i1, j0, j1, k, values, exponent, scratch, tile, termination);
+      active -= this->ShadeSlice(i0, i1, j0, j1, k, sampled, exponent, scratch, tile, termination);
       continue;
     }
     for (int r = 0; r < th; ++r)
@@ -480,9 +618,13 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       state.G = G + r * tw;
       state.B = B + r * tw;
       state.A = A + r * tw;
-      active -= CompositePlainRow(values + r * tw, tw, this->Table, this->ZeroBelow, this->ZeroFrom,
-                                  exponent + r * tw, termination, state);
+      active -= CompositePlainRow(sampled + r * tw, tw, this->Table, this->ZeroBelow,
+                                  this->ZeroFrom, exponent + r * tw, termination, state);
     }
+  }
+  if (this->Keep)
+  {
+    this->Keep->Stored.fetch_add(this->Keep->Tiles[this->TileSlot(i0, j0)].Count * count);
   }
   const int w = pyramid.Width();
   const bool grey = !this->Table.Colour;
@@ -504,6 +646,11 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 {
   const int w = this->Pyramid.Width();
   Scratch scratch;
+  if (this->Keep)
+  {
+    scratch.ArenaIndex = static_cast<std::size_t>(rowBegin);
+    scratch.Arena = &this->Keep->Arenas[scratch.ArenaIndex];
+  }
   std::size_t samples = 0;
   if (this->Composite.Mode == CompositeMode::Additive)
   {

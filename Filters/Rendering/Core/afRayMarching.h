@@ -37,6 +37,8 @@
 #include "afShadedLanes.h"
 
 #include <array>
+#include <atomic>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +49,41 @@ namespace af
 /// setting that needs the materialised pyramid.
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pyramidParams,
                        const CompositeParams& composite);
+
+/// The samples a march interpolated, kept for the next march of the same rays whose transfer
+/// function alone changed (an opacity or colour edit at a still camera): per tile of rays, each
+/// slice it sampled, which of its rays were live there, and the samples. The samples depend only
+/// on the volume and the rays; which slices and rays were sampled depends on the transfer
+/// function (skipped bricks, early termination), so a march reading them samples again where the
+/// new one needs what the kept march did not take (RayMarch::ReadKeptSamples).
+struct KeptSamples
+{
+  /// The samples of one Rows() call's tiles, kept where the last march's were (their capacity
+  /// stays, so a march of the next view writes memory it has touched before).
+  struct Arena
+  {
+    std::vector<int> Slices;         ///< per kept slice of a tile, nearest first
+    std::vector<std::uint64_t> Live; ///< two words per kept slice: the tile's rays live there
+    std::vector<float> Values;       ///< the tile's samples per kept slice, rows of i1 - i0
+  };
+  struct Tile
+  {
+    int Box[4] = { 0, -1, 0, -1 }; ///< pixels [i0, i1) x [j0, j1) of the pyramid
+    std::size_t Arena = 0;         ///< in Arenas
+    std::size_t First = 0;         ///< its first kept slice in the arena
+    std::size_t Start = 0;         ///< where its first kept slice's samples lie in the arena
+    std::size_t Count = 0;         ///< its kept slices
+  };
+  std::vector<Tile> Tiles;          ///< by RayMarch's tile slot
+  std::vector<Arena> Arenas;        ///< by the first row of a Rows() call
+  std::vector<unsigned char> Empty; ///< the bricks the kept march took as empty
+  int Width = 0, Height = 0;        ///< the pyramid's
+  /// At most this many samples are kept (a march beyond it keeps its first tiles' only).
+  std::size_t Limit = std::size_t(64) << 20;
+  std::atomic<std::size_t> Stored{ 0 };
+  /// Frees every tile's samples.
+  void Clear();
+};
 
 /// One rendering by ray marching: what every row shares (the slices' index maps, the rays' table,
 /// which bricks are empty), made once; Rows() may then run on many threads.
@@ -75,6 +112,15 @@ public:
 
   /// The share of bricks the transfer function leaves empty (0..1).
   double EmptyBrickShare() const;
+
+  /// Keep every sample this march interpolates in `keep` (cleared first), for a later march of
+  /// the same pyramid, volume and fill with another transfer function. Not for Additive.
+  void KeepSamples(KeptSamples& keep);
+  /// Read the samples `kept` holds instead of interpolating them again, where they serve: the
+  /// pyramid, volume, fill and volume edges must be the kept march's (the caller's test). False
+  /// (and nothing read) when this transfer function needs bricks the kept march passed over as
+  /// empty; slices or rays the kept march did not sample are then interpolated as usual.
+  bool ReadKeptSamples(const KeptSamples& kept);
 
 private:
   /// The value of pixel (i, j)'s sample on slice k (continuous index x), as ResamplePyramidSlices
@@ -106,6 +152,9 @@ private:
     /// The rays' light vectors in single precision, as ShadedLanes::Lit reads them (stride: the
     /// tile's rays).
     std::vector<float> Lit;
+    /// Where this Rows() call keeps its tiles' samples (KeepSamples), and its index.
+    KeptSamples::Arena* Arena = nullptr;
+    std::size_t ArenaIndex = 0;
   };
   /// One ray of the Additive mode (every slice counts).
   void Ray(int i, int j, float* out, std::size_t& samples) const;
@@ -122,6 +171,10 @@ private:
   int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, const float* exponent,
                  const Scratch& rays, const PlainState& tile, float termination) const;
   static constexpr int TileWidth = 16, TileHeight = 8;
+  /// The slot of the tile whose first pixel is (i0, j0) in KeptSamples::Tiles.
+  std::size_t TileSlot(int i0, int j0) const;
+  KeptSamples* Keep = nullptr;       ///< where this march keeps its samples
+  const KeptSamples* Kept = nullptr; ///< the samples this march reads
 
   const float* Voxels;
   GridGeometry Volume;

@@ -390,6 +390,127 @@ TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
   }
 }
 
+namespace
+{
+/// A march of the head (rows in 3 parts) that keeps its samples in `keep`, or reads them from
+/// `kept` (`read` says whether it could); its image, and the samples it interpolated.
+std::vector<float> MarchKeeping(const Head& head, const af::BrickMap& bricks,
+                                const af::PyramidGeometry& pyramid, const af::PyramidParams& pp,
+                                const af::CompositeParams& p, af::KeptSamples* keep,
+                                const af::KeptSamples* kept, bool* read, std::size_t& samples)
+{
+  const af::CompositeTables tables = af::PrepareComposite(p);
+  af::RayMarch march(head.Voxels.data(), head.Grid, bricks, pyramid, pp, p, tables);
+  if (keep)
+  {
+    march.KeepSamples(*keep);
+  }
+  if (kept)
+  {
+    *read = march.ReadKeptSamples(*kept);
+  }
+  std::vector<float> image(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() *
+                           af::CompositeComponents(p.Mode));
+  samples = 0;
+  const int h = pyramid.Height();
+  for (int s = 0; s < 3; ++s)
+  {
+    samples += march.Rows(s * h / 3, (s + 1) * h / 3, image.data());
+  }
+  return image;
+}
+
+/// p's opacities times `factor` (at most 1), and `air` for the air's.
+af::CompositeParams Edited(af::CompositeParams p, float factor, float air = 0.0f)
+{
+  for (std::size_t e = 0; e < p.Table.Opacity.size(); ++e)
+  {
+    const double s =
+      p.Table.Minimum + (p.Table.Maximum - p.Table.Minimum) * e / (p.Table.Opacity.size() - 1);
+    p.Table.Opacity[e] = s < -200 ? air : std::min(1.0f, factor * p.Table.Opacity[e]);
+  }
+  return p;
+}
+} // namespace
+
+TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
+{
+  // A march keeps its samples; marches of the same rays with other maps read them: more opaque
+  // (rays end sooner), less opaque (rays live past where the kept march stopped them: those
+  // slices are sampled again), recoloured, and with the air made visible (bricks the kept march
+  // passed over as empty: nothing is read). Each image is the fresh march's to the bit, Colour
+  // Opacity and Shaded.
+  const Head head = MakeHead(21);
+  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
+  af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  af::AddBrickedGradients(bricks, gradients.data(), head.Grid);
+  const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
+  const af::Mat34 P = aftest::Camera(target, Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 400.0);
+  const af::PyramidParams pp = Unfiltered(-1000.0f);
+  const af::PyramidGeometry pyramid = aftest::Pyramid(head.Voxels, head.Grid, P, pp).Pyramid;
+  for (af::CompositeMode mode : { af::CompositeMode::ColourOpacity, af::CompositeMode::Shaded })
+  {
+    af::CompositeParams p = CtParams(mode);
+    p.SourceGradient = gradients.data();
+    p.SourceGrid = head.Grid;
+    af::KeptSamples keep;
+    std::size_t first = 0, samples = 0, fresh = 0;
+    bool read = false;
+    const std::vector<float> kept =
+      MarchKeeping(head, bricks, pyramid, pp, p, &keep, nullptr, nullptr, first);
+    EXPECT_EQ(kept, MarchKeeping(head, bricks, pyramid, pp, p, nullptr, nullptr, nullptr, fresh));
+    EXPECT_GT(keep.Stored.load(), first / 2); // every sampled slice of every tile
+
+    af::CompositeParams recoloured = p;
+    for (float& c : recoloured.Table.Colour)
+    {
+      c = 1.0f - c;
+    }
+    const struct
+    {
+      const char* Name;
+      af::CompositeParams Params;
+      bool Reads;
+    } edits[] = { { "more opaque", Edited(p, 1.25f), true },
+                  { "less opaque", Edited(p, 0.2f), true },
+                  { "recoloured", recoloured, true },
+                  { "air visible", Edited(p, 1.0f, 0.01f), false } };
+    for (const auto& edit : edits)
+    {
+      const std::vector<float> image =
+        MarchKeeping(head, bricks, pyramid, pp, edit.Params, nullptr, &keep, &read, samples);
+      const std::vector<float> expected =
+        MarchKeeping(head, bricks, pyramid, pp, edit.Params, nullptr, nullptr, nullptr, fresh);
+      const std::string what = std::string(af::CompositeModeName(mode)) + ", " + edit.Name;
+      EXPECT_EQ(read, edit.Reads) << what;
+      EXPECT_EQ(LargestDifference(image, expected), 0.0) << what;
+      EXPECT_GT(*std::max_element(expected.begin(), expected.end()), 0.2f) << what;
+      if (edit.Reads && edit.Params.Table.Opacity[40] >= p.Table.Opacity[40])
+      {
+        EXPECT_EQ(samples, 0u) << what; // every sample it needed was kept
+      }
+      else if (edit.Reads)
+      {
+        EXPECT_GT(samples, 0u) << what;    // the rays that live on are sampled again
+        EXPECT_LT(samples, fresh) << what; // and only those
+      }
+      else
+      {
+        EXPECT_EQ(samples, fresh) << what;
+      }
+    }
+    // Another pyramid of another size is not read.
+    af::PyramidGeometry other = pyramid;
+    other.I1 -= 3;
+    af::KeptSamples none;
+    const af::CompositeTables tables = af::PrepareComposite(p);
+    af::RayMarch march(head.Voxels.data(), head.Grid, bricks, other, pp, p, tables);
+    EXPECT_FALSE(march.ReadKeptSamples(keep));
+    EXPECT_FALSE(march.ReadKeptSamples(none));
+  }
+}
+
 TEST(RayMarching, RefusesWhatOnlyTheMaterialisedPyramidComputes)
 {
   const Head head = MakeHead(8);
