@@ -7,7 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+
+#if defined(__SSE2__)
+#define AF_MARCH_SSE 1
+#include <immintrin.h>
+#endif
 
 namespace af
 {
@@ -68,12 +74,14 @@ bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, con
       return false; // a ray the kept march had finished with lives on here
     }
   }
-  sampled = arena.Values.data() + tile.Start + cursor * static_cast<std::size_t>(count);
+  sampled = arena.Values.get() + tile.Start + cursor * static_cast<std::size_t>(count);
   return true;
 }
 
 /// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) at the end of
-/// `arena`; false once `keep` holds all it may (the tiles already done and this one's).
+/// `arena`; false once `keep` holds all it may (the tiles already done and this one's). The
+/// samples are written past the cache: the march reads them from its own buffer, and a later
+/// march from memory.
 bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
                const float* T, const float* values, int count, float termination)
 {
@@ -82,23 +90,55 @@ bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Ar
     return false;
   }
   std::uint64_t live[2] = { 0, 0 };
-  for (int at = 0; at < count; ++at)
+  float* into = arena.Append(count);
+  int at = 0;
+#ifdef AF_MARCH_SSE
+  const __m128 term = _mm_set1_ps(termination);
+  for (; at + 4 <= count && (reinterpret_cast<std::uintptr_t>(into + at) & 15) != 0; ++at)
   {
+    into[at] = values[at];
+    live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
+  }
+  for (; at + 4 <= count; at += 4)
+  {
+    _mm_stream_ps(into + at, _mm_loadu_ps(values + at));
+    const auto bits =
+      static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(T + at), term)));
+    live[at / 64] |= bits << (at % 64); // four bits never straddle a word: at % 4 == 0 here
+  }
+#endif
+  for (; at < count; ++at)
+  {
+    into[at] = values[at];
     live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
   }
   arena.Slices.push_back(k);
   arena.Live.insert(arena.Live.end(), live, live + 2);
-  arena.Values.insert(arena.Values.end(), values, values + count);
   ++tile.Count;
   return true;
 }
 } // namespace
 
+float* KeptSamples::Arena::Append(std::size_t count)
+{
+  if (this->Size + count > this->Capacity)
+  {
+    const std::size_t capacity = std::max(this->Size + count, this->Capacity + this->Capacity / 2);
+    std::unique_ptr<float[]> grown(new float[capacity]);
+    std::copy(this->Values.get(), this->Values.get() + this->Size, grown.get());
+    this->Values = std::move(grown);
+    this->Capacity = capacity;
+  }
+  float* room = this->Values.get() + this->Size;
+  this->Size += count;
+  return room;
+}
+
 void KeptSamples::Clear()
 {
-  this->Tiles = {};
-  this->Arenas = {};
-  this->Empty = {};
+  std::vector<Tile>().swap(this->Tiles);
+  std::vector<Arena>().swap(this->Arenas);
+  std::vector<unsigned char>().swap(this->Empty);
   this->Width = this->Height = 0;
   this->Stored = 0;
 }
@@ -242,7 +282,7 @@ void RayMarch::KeepSamples(KeptSamples& keep)
   {
     arena.Slices.clear(); // their capacity stays
     arena.Live.clear();
-    arena.Values.clear();
+    arena.Size = 0;
   }
   keep.Empty = this->Empty;
   keep.Width = this->Pyramid.Width();
@@ -544,7 +584,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     std::copy(box, box + 4, keep->Box);
     keep->Arena = scratch.ArenaIndex;
     keep->First = scratch.Arena->Slices.size();
-    keep->Start = scratch.Arena->Values.size();
+    keep->Start = scratch.Arena->Size;
     keep->Count = 0;
   }
   else if (this->Kept)
@@ -582,6 +622,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     {
       continue; // every sample lies in a brick the transfer function leaves empty
     }
+    // The samples, or those a march that kept them read.
     const float* sampled = values;
     if (!kept || !ReadKept(*this->Kept, *kept, k, T, count, termination, cursor, sampled))
     {
@@ -625,6 +666,9 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   if (this->Keep)
   {
     this->Keep->Stored.fetch_add(this->Keep->Tiles[this->TileSlot(i0, j0)].Count * count);
+#ifdef AF_MARCH_SSE
+    _mm_sfence(); // the kept samples written past the cache are in memory before the tile ends
+#endif
   }
   const int w = pyramid.Width();
   const bool grey = !this->Table.Colour;

@@ -39,6 +39,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,7 +65,12 @@ struct KeptSamples
   {
     std::vector<int> Slices;         ///< per kept slice of a tile, nearest first
     std::vector<std::uint64_t> Live; ///< two words per kept slice: the tile's rays live there
-    std::vector<float> Values;       ///< the tile's samples per kept slice, rows of i1 - i0
+    /// The tiles' samples per kept slice (rows of i1 - i0): Size of Capacity in use.
+    std::unique_ptr<float[]> Values;
+    std::size_t Size = 0, Capacity = 0;
+    /// Room for `count` more samples at the end, uninitialised (the march writes them there);
+    /// grows by half again, keeping what it holds.
+    float* Append(std::size_t count);
   };
   struct Tile
   {
