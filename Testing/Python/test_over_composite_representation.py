@@ -293,7 +293,10 @@ def scaled(scale):
 
 here, away = [178.0, 640.0, 150.0], [178.0, 600.0, 190.0]
 # (the kept map, the edited one): more opaque; lighter than a kept map whose rays end early.
-for name, kept_scale, edit_scale in (("more opaque", 1.0, 1.5), ("lighter", 50.0, 1.0)):
+for mode, name, kept_scale, edit_scale in (("Colour Opacity", "more opaque", 1.0, 1.5),
+                                            ("Colour Opacity", "lighter", 50.0, 1.0),
+                                            ("Shaded", "Shaded, more opaque", 1.0, 1.5)):
+    plain.CompositeMode = mode  # Shaded keeps the light of the samples it lit too
     opacity.Points = scaled(kept_scale)
     view.CameraPosition = away
     view.StillRender()
@@ -321,6 +324,7 @@ for name, kept_scale, edit_scale in (("more opaque", 1.0, 1.5), ("lighter", 50.0
         checks.expect(0 < edited_samples < 0.8 * fresh_samples and fresh_samples > first,
                       "a lighter map interpolates only the samples the last march did not take (%d of %d)"
                       % (edited_samples, fresh_samples))
+plain.CompositeMode = "Colour Opacity"
 opacity.Points = original
 
 # A composite pixel step warps every second view pixel's ray: the screen is then Over Projection of

@@ -49,11 +49,18 @@ void EightSamples(const BrickMap& bricks, const double row[3], const double step
     samples += live;
   }
 }
+/// The samples a kept slice holds per ray: the values, and (Shaded) their light.
+std::size_t KeptStride(const KeptSamples& kept, int count)
+{
+  return static_cast<std::size_t>(count) * (kept.Light ? 2 : 1);
+}
+
 /// Whether the tile's rays live on slice k (transmittance T at least `termination`) were all
-/// live when `kept` sampled it; if so `sampled` points at those samples. `cursor` walks the
-/// tile's kept slices, nearest first, as the march does.
+/// live when `kept` sampled it; if so `sampled` points at those samples and `entry` is the kept
+/// slice. `cursor` walks the tile's kept slices, nearest first, as the march does.
 bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, const float* T,
-              int count, float termination, std::size_t& cursor, const float*& sampled)
+              int count, float termination, std::size_t& cursor, const float*& sampled,
+              std::size_t& entry)
 {
   const KeptSamples::Arena& arena = kept.Arenas[tile.Arena];
   const int* slices = arena.Slices.data() + tile.First;
@@ -65,8 +72,8 @@ bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, con
   {
     return false;
   }
-  const std::size_t entry = tile.First + cursor;
-  const std::uint64_t* live = arena.Live.data() + 2 * entry;
+  entry = tile.First + cursor;
+  const std::uint64_t* live = arena.Live.data() + 4 * entry;
   for (int at = 0; at < count; ++at)
   {
     if (T[at] >= termination && !(live[at / 64] >> (at % 64) & 1u))
@@ -74,46 +81,61 @@ bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, con
       return false; // a ray the kept march had finished with lives on here
     }
   }
-  sampled = arena.Values.get() + tile.Start + cursor * static_cast<std::size_t>(count);
+  sampled = arena.Values.get() + tile.Start + cursor * KeptStride(kept, count);
   return true;
 }
 
-/// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) at the end of
-/// `arena`; false once `keep` holds all it may (the tiles already done and this one's). The
-/// samples are written past the cache: the march reads them from its own buffer, and a later
-/// march from memory.
-bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
-               const float* T, const float* values, int count, float termination)
+/// `values` (count floats) at the end of `arena`, written past the cache: the march reads them
+/// from its own buffer, a later march from memory.
+void Store(KeptSamples::Arena& arena, const float* values, int count)
 {
-  if (keep.Stored.load(std::memory_order_relaxed) + (tile.Count + 1) * count > keep.Limit)
-  {
-    return false;
-  }
-  std::uint64_t live[2] = { 0, 0 };
   float* into = arena.Append(count);
   int at = 0;
 #ifdef AF_MARCH_SSE
-  const __m128 term = _mm_set1_ps(termination);
-  for (; at + 4 <= count && (reinterpret_cast<std::uintptr_t>(into + at) & 15) != 0; ++at)
+  for (; at < count && (reinterpret_cast<std::uintptr_t>(into + at) & 15) != 0; ++at)
   {
     into[at] = values[at];
-    live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
   }
   for (; at + 4 <= count; at += 4)
   {
     _mm_stream_ps(into + at, _mm_loadu_ps(values + at));
-    const auto bits =
-      static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(T + at), term)));
-    live[at / 64] |= bits << (at % 64); // four bits never straddle a word: at % 4 == 0 here
   }
 #endif
   for (; at < count; ++at)
   {
     into[at] = values[at];
+  }
+}
+
+/// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) at the end of
+/// `arena`, and which rays live there; false once `keep` holds all it may (the tiles already
+/// done and this one's).
+bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
+               const float* T, const float* values, int count, float termination)
+{
+  const std::size_t stride = KeptStride(keep, count);
+  if (keep.Stored.load(std::memory_order_relaxed) + (tile.Count + 1) * stride > keep.Limit)
+  {
+    return false;
+  }
+  std::uint64_t live[4] = { 0, 0, 0, 0 };
+  int at = 0;
+#ifdef AF_MARCH_SSE
+  const __m128 term = _mm_set1_ps(termination);
+  for (; at + 4 <= count; at += 4) // four bits of one word: at is a multiple of 4
+  {
+    const auto bits =
+      static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(T + at), term)));
+    live[at / 64] |= bits << (at % 64);
+  }
+#endif
+  for (; at < count; ++at)
+  {
     live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
   }
+  Store(arena, values, count);
   arena.Slices.push_back(k);
-  arena.Live.insert(arena.Live.end(), live, live + 2);
+  arena.Live.insert(arena.Live.end(), live, live + 4);
   ++tile.Count;
   return true;
 }
@@ -285,6 +307,8 @@ void RayMarch::KeepSamples(KeptSamples& keep)
     arena.Size = 0;
   }
   keep.Empty = this->Empty;
+  keep.Light = this->Composite.Mode == CompositeMode::Shaded;
+  keep.Lighting = this->LightingKey();
   keep.Width = this->Pyramid.Width();
   keep.Height = this->Pyramid.Height();
   keep.Stored = 0;
@@ -308,7 +332,22 @@ bool RayMarch::ReadKeptSamples(const KeptSamples& kept)
   }
   this->Kept = &kept;
   this->Keep = nullptr;
+  this->KeptLight = kept.Light && this->Composite.Mode == CompositeMode::Shaded &&
+    kept.Lighting == this->LightingKey();
   return true;
+}
+
+std::vector<double> RayMarch::LightingKey() const
+{
+  const CompositeParams& p = this->Composite;
+  std::vector<double> key = { p.Ambient, p.Diffuse, p.Specular, p.SpecularPower };
+  for (const CompositeLight& light : p.Lights)
+  {
+    key.insert(key.end(),
+               { light.AtViewer ? 1.0 : 0.0, light.Direction.x(), light.Direction.y(),
+                 light.Direction.z(), light.Intensity });
+  }
+  return key;
 }
 
 void RayMarch::UseVectorKernel(bool on)
@@ -521,6 +560,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   const int n = pyramid.Slices, tw = i1 - i0, th = j1 - j0, count = tw * th;
   // Per pixel of the tile: its segment's exponent, the accumulators, the slice's samples.
   float exponent[TileWidth * TileHeight], values[TileWidth * TileHeight];
+  float lights[TileWidth * TileHeight]; // Shaded: the light of a slice's samples, to keep
   float T[TileWidth * TileHeight], R[TileWidth * TileHeight], G[TileWidth * TileHeight],
     B[TileWidth * TileHeight], A[TileWidth * TileHeight];
   for (int jj = j0; jj < j1; ++jj)
@@ -624,7 +664,10 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     }
     // The samples, or those a march that kept them read.
     const float* sampled = values;
-    if (!kept || !ReadKept(*this->Kept, *kept, k, T, count, termination, cursor, sampled))
+    std::size_t entry = 0;
+    const bool read =
+      kept && ReadKept(*this->Kept, *kept, k, T, count, termination, cursor, sampled, entry);
+    if (!read)
     {
       if (interior)
       {
@@ -648,7 +691,22 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       tile.G = G;
       tile.B = B;
       tile.A = A;
-      active -= this->ShadeSlice(i0, i1, j0, j1, k, sampled, exponent, scratch, tile, termination);
+      SliceLight light;
+      light.Out = keep ? lights : nullptr;
+      if (read && this->KeptLight)
+      {
+        const KeptSamples::Arena& arena = this->Kept->Arenas[kept->Arena];
+        light.Kept = sampled + count;
+        light.KeptLit = arena.Live.data() + 4 * entry + 2;
+      }
+      active -=
+        this->ShadeSlice(i0, i1, j0, j1, k, sampled, exponent, scratch, tile, termination, light);
+      if (keep)
+      {
+        // The light of the samples it lit, after them; which those are, after the live rays.
+        Store(*scratch.Arena, lights, count);
+        std::copy(light.Lit, light.Lit + 2, scratch.Arena->Live.end() - 2);
+      }
       continue;
     }
     for (int r = 0; r < th; ++r)
@@ -665,7 +723,8 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   }
   if (this->Keep)
   {
-    this->Keep->Stored.fetch_add(this->Keep->Tiles[this->TileSlot(i0, j0)].Count * count);
+    this->Keep->Stored.fetch_add(this->Keep->Tiles[this->TileSlot(i0, j0)].Count *
+                                 KeptStride(*this->Keep, count));
 #ifdef AF_MARCH_SSE
     _mm_sfence(); // the kept samples written past the cache are in memory before the tile ends
 #endif

@@ -63,9 +63,12 @@ struct KeptSamples
   /// stays, so a march of the next view writes memory it has touched before).
   struct Arena
   {
-    std::vector<int> Slices;         ///< per kept slice of a tile, nearest first
-    std::vector<std::uint64_t> Live; ///< two words per kept slice: the tile's rays live there
-    /// The tiles' samples per kept slice (rows of i1 - i0): Size of Capacity in use.
+    std::vector<int> Slices; ///< per kept slice of a tile, nearest first
+    /// Four words per kept slice: the tile's rays live there (two), and (Shaded) the rays whose
+    /// samples it lit (two).
+    std::vector<std::uint64_t> Live;
+    /// The tiles' samples per kept slice (rows of i1 - i0), then (Shaded) their light: Size of
+    /// Capacity in use.
     std::unique_ptr<float[]> Values;
     std::size_t Size = 0, Capacity = 0;
     /// Room for `count` more samples at the end, uninitialised (the march writes them there);
@@ -84,6 +87,10 @@ struct KeptSamples
   std::vector<Arena> Arenas;        ///< by the first row of a Rows() call
   std::vector<unsigned char> Empty; ///< the bricks the kept march took as empty
   int Width = 0, Height = 0;        ///< the pyramid's
+  /// Shaded: the light of each sample it lit is kept too (it depends on the volume's gradients
+  /// and the lighting, not on the maps), for a march with the same lighting.
+  bool Light = false;
+  std::vector<double> Lighting; ///< the lighting it was lit by
   /// At most this many samples are kept (a march beyond it keeps its first tiles' only).
   std::size_t Limit = std::size_t(64) << 20;
   std::atomic<std::size_t> Stored{ 0 };
@@ -174,13 +181,26 @@ private:
   /// sample's colour weighed by its light (CompositeLitRow), into the tile's accumulators
   /// (`tile`, rows of i1 - i0); `exponent` per ray as the plain kernel reads it, the rays'
   /// constants in `rays`. Returns how many rays terminated.
+  /// The light of a slice's samples: `Out` (one a ray of the tile) gets it where a sample is lit,
+  /// `Lit` says which; `Kept` and `KeptLit` (or null) what a kept march lit there already.
+  struct SliceLight
+  {
+    float* Out = nullptr;
+    std::uint64_t Lit[2] = { 0, 0 };
+    const float* Kept = nullptr;
+    const std::uint64_t* KeptLit = nullptr;
+  };
   int ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values, const float* exponent,
-                 const Scratch& rays, const PlainState& tile, float termination) const;
+                 const Scratch& rays, const PlainState& tile, float termination,
+                 SliceLight& light) const;
   static constexpr int TileWidth = 16, TileHeight = 8;
   /// The slot of the tile whose first pixel is (i0, j0) in KeptSamples::Tiles.
   std::size_t TileSlot(int i0, int j0) const;
   KeptSamples* Keep = nullptr;       ///< where this march keeps its samples
   const KeptSamples* Kept = nullptr; ///< the samples this march reads
+  bool KeptLight = false;            ///< and their light (Shaded, the same lighting)
+  /// Shaded: what the light of a sample depends on besides its gradients and its ray.
+  std::vector<double> LightingKey() const;
 
   const float* Voxels;
   GridGeometry Volume;

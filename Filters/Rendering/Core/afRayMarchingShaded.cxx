@@ -6,9 +6,36 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace af
 {
+namespace
+{
+/// Bits at .. at + 7 of a tile's two-word ray mask (a group of eight rays may straddle the words
+/// where the tile is narrower than its width).
+unsigned LaneBits(const std::uint64_t mask[2], int at)
+{
+  const int word = at / 64, bit = at % 64;
+  std::uint64_t bits = mask[word] >> bit;
+  if (bit > 56 && word == 0)
+  {
+    bits |= mask[1] << (64 - bit);
+  }
+  return static_cast<unsigned>(bits & 0xFFu);
+}
+
+void AddLaneBits(std::uint64_t mask[2], int at, unsigned lanes)
+{
+  const int word = at / 64, bit = at % 64;
+  mask[word] |= static_cast<std::uint64_t>(lanes) << bit;
+  if (bit > 56 && word == 0)
+  {
+    mask[1] |= static_cast<std::uint64_t>(lanes) >> (64 - bit);
+  }
+}
+} // namespace
+
 Vec3 RayMarch::GradientAt(const double x[3], double z, const Vec3& direction) const
 {
   const GridGeometry& g = this->Volume;
@@ -29,7 +56,7 @@ Vec3 RayMarch::GradientAt(const double x[3], double z, const Vec3& direction) co
 
 int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* values,
                          const float* exponent, const Scratch& rays, const PlainState& tile,
-                         float termination) const
+                         float termination, SliceLight& lit) const
 {
   // The plain kernel's classification and compositing, each sample's colour weighed by its
   // light: the light of eight neighbouring rays at a time in single precision from the bricked
@@ -69,18 +96,39 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
         continue;
       }
       any = true;
+      // The lanes a kept march lit already take its light (the same gradients and lighting).
+      unsigned need = visible;
+      if (lit.Kept)
+      {
+        const unsigned have = LaneBits(lit.KeptLit, first) & visible;
+        for (unsigned rest = have; rest != 0; rest &= rest - 1)
+        {
+          const int q = __builtin_ctz(rest);
+          light[g0 - i0 + q] = lit.Kept[first + q];
+        }
+        need = visible & ~have;
+      }
+      AddLaneBits(lit.Lit, first, visible);
+      if (need == 0)
+      {
+        continue;
+      }
       lanes.Pixel = g0;
       lanes.Front = rays.Front.data() + first;
       lanes.Lit = rays.Lit.data() + first;
       for (int q = 0; q < Width; ++q)
       {
-        lanes.Shade[q] = q < lanes.Lanes && (visible >> q & 1u) != 0;
+        lanes.Shade[q] = q < lanes.Lanes && (need >> q & 1u) != 0;
       }
       // The light of each lane from the bricked gradients at its sample and its segment's front
       // end, half a slice nearer (the index is affine along the ray, so the front's index is
       // half a slice's index step nearer); without bricked gradients only the points.
       ShadeLanes(this->Bricks, this->LanesLighting, lanes, this->LanesVector);
-      std::copy(lanes.Light, lanes.Light + lanes.Lanes, light + g0 - i0);
+      for (unsigned rest = need; rest != 0; rest &= rest - 1)
+      {
+        const int q = __builtin_ctz(rest);
+        light[g0 - i0 + q] = lanes.Light[q];
+      }
       for (unsigned rest = lanes.Double; rest != 0; rest &= rest - 1)
       {
         const int q = __builtin_ctz(rest);
@@ -94,6 +142,10 @@ int RayMarch::ShadeSlice(int i0, int i1, int j0, int j1, int k, const float* val
     if (!any)
     {
       continue;
+    }
+    if (lit.Out)
+    {
+      std::copy(light, light + tw, lit.Out + row);
     }
     PlainState state;
     state.T = tile.T + row;

@@ -437,7 +437,8 @@ TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
 {
   // A march keeps its samples; marches of the same rays with other maps read them: more opaque
   // (rays end sooner), less opaque (rays live past where the kept march stopped them: those
-  // slices are sampled again), recoloured, and with the air made visible (bricks the kept march
+  // slices are sampled again), recoloured, relit (Shaded keeps the light of the samples it lit,
+  // for a march with the same lighting), and with the air made visible (bricks the kept march
   // passed over as empty: nothing is read). Each image is the fresh march's to the bit, Colour
   // Opacity and Shaded.
   const Head head = MakeHead(21);
@@ -467,6 +468,10 @@ TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
     {
       c = 1.0f - c;
     }
+    // Shaded keeps each lit sample's light too: another lighting must not read it.
+    af::CompositeParams relit = Edited(p, 1.25f);
+    relit.Ambient = 0.1;
+    relit.Specular = 0.4;
     const struct
     {
       const char* Name;
@@ -475,6 +480,7 @@ TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
     } edits[] = { { "more opaque", Edited(p, 1.25f), true },
                   { "less opaque", Edited(p, 0.2f), true },
                   { "recoloured", recoloured, true },
+                  { "relit and more opaque", relit, true },
                   { "air visible", Edited(p, 1.0f, 0.01f), false } };
     for (const auto& edit : edits)
     {
@@ -500,6 +506,36 @@ TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
         EXPECT_EQ(samples, fresh) << what;
       }
     }
+    // A head with a bright voxel in every brick (none is ever empty), kept with the soft tissue
+    // transparent at the table's low end, read with the usual map: the soft tissue's samples,
+    // which the kept march neither composited nor lit, are lit now.
+    Head dotted = head;
+    const auto& n = dotted.Grid.Dimensions;
+    for (int k = 1; k < n[2]; k += 4)
+      for (int j = 1; j < n[1]; j += 4)
+        for (int i = 1; i < n[0]; i += 4)
+          dotted.Voxels[(static_cast<std::size_t>(k) * n[1] + j) * n[0] + i] = 1000.0f;
+    std::vector<float> dottedGradients(gradients.size());
+    af::VolumeGradients(dotted.Voxels.data(), dotted.Grid, 0, n[2], dottedGradients.data());
+    af::BrickMap dottedBricks = af::BuildBrickMap(dotted.Voxels.data(), dotted.Grid);
+    af::AddBrickedGradients(dottedBricks, dottedGradients.data(), dotted.Grid);
+    af::CompositeParams low = p, hiddenLow = p;
+    low.SourceGradient = hiddenLow.SourceGradient = dottedGradients.data();
+    for (std::size_t e = 0; e < p.Table.Opacity.size(); ++e)
+    {
+      const double value = -1000 + 2200.0 * e / (p.Table.Opacity.size() - 1);
+      hiddenLow.Table.Opacity[e] = value < 100 ? 0.0f : p.Table.Opacity[e];
+    }
+    af::KeptSamples lowEnd;
+    MarchKeeping(dotted, dottedBricks, pyramid, pp, hiddenLow, &lowEnd, nullptr, nullptr, first);
+    const std::vector<float> shown =
+      MarchKeeping(dotted, dottedBricks, pyramid, pp, low, nullptr, &lowEnd, &read, samples);
+    const std::vector<float> expected =
+      MarchKeeping(dotted, dottedBricks, pyramid, pp, low, nullptr, nullptr, nullptr, fresh);
+    EXPECT_TRUE(read) << af::CompositeModeName(mode);
+    EXPECT_EQ(LargestDifference(shown, expected), 0.0)
+      << af::CompositeModeName(mode) << ", the low end shown";
+
     // Another pyramid of another size is not read.
     af::PyramidGeometry other = pyramid;
     other.I1 -= 3;
