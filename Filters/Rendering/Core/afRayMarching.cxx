@@ -81,15 +81,14 @@ bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, con
       return false; // a ray the kept march had finished with lives on here
     }
   }
-  sampled = arena.Values.get() + tile.Start + cursor * KeptStride(kept, count);
+  sampled = arena.At[entry];
   return true;
 }
 
-/// `values` (count floats) at the end of `arena`, written past the cache: the march reads them
-/// from its own buffer, a later march from memory.
-void Store(KeptSamples::Arena& arena, const float* values, int count)
+/// `values` (count floats) into `into`, written past the cache: the march reads them from its
+/// own buffer, a later march from memory.
+void Store(float* into, const float* values, int count)
 {
-  float* into = arena.Append(count);
   int at = 0;
 #ifdef AF_MARCH_SSE
   for (; at < count && (reinterpret_cast<std::uintptr_t>(into + at) & 15) != 0; ++at)
@@ -107,16 +106,16 @@ void Store(KeptSamples::Arena& arena, const float* values, int count)
   }
 }
 
-/// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) at the end of
-/// `arena`, and which rays live there; false once `keep` holds all it may (the tiles already
-/// done and this one's).
-bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
-               const float* T, const float* values, int count, float termination)
+/// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) in `arena`, and
+/// which rays live there; the kept slice's room (its light, Shaded, to follow the samples), or
+/// null once `keep` holds all it may (the tiles already done and this one's).
+float* KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
+                 const float* T, const float* values, int count, float termination)
 {
   const std::size_t stride = KeptStride(keep, count);
   if (keep.Stored.load(std::memory_order_relaxed) + (tile.Count + 1) * stride > keep.Limit)
   {
-    return false;
+    return nullptr;
   }
   std::uint64_t live[4] = { 0, 0, 0, 0 };
   int at = 0;
@@ -133,33 +132,68 @@ bool KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Ar
   {
     live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
   }
-  Store(arena, values, count);
+  float* room = arena.Append(stride);
+  Store(room, values, count);
   arena.Slices.push_back(k);
   arena.Live.insert(arena.Live.end(), live, live + 4);
+  arena.At.push_back(room);
   ++tile.Count;
-  return true;
+  return room;
 }
 } // namespace
 
 float* KeptSamples::Arena::Append(std::size_t count)
 {
-  if (this->Size + count > this->Capacity)
+  if (this->Block < this->Blocks.size() && this->Used + count <= BlockFloats)
   {
-    const std::size_t capacity = std::max(this->Size + count, this->Capacity + this->Capacity / 2);
-    std::unique_ptr<float[]> grown(new float[capacity]);
-    std::copy(this->Values.get(), this->Values.get() + this->Size, grown.get());
-    this->Values = std::move(grown);
-    this->Capacity = capacity;
+    float* room = this->Blocks[this->Block].get() + this->Used;
+    this->Used += count;
+    return room;
   }
-  float* room = this->Values.get() + this->Size;
-  this->Size += count;
-  return room;
+  if (this->Block < this->Blocks.size() && this->Used > 0)
+  {
+    ++this->Block; // this one is full
+  }
+  if (this->Block == this->Blocks.size())
+  {
+    this->Blocks.emplace_back(new float[std::max(count, BlockFloats)]);
+  }
+  this->Used = count;
+  return this->Blocks[this->Block].get();
+}
+
+void KeptSamples::Arena::Reset()
+{
+  this->Slices.clear();
+  this->Live.clear();
+  this->At.clear();
+  this->Block = 0;
+  this->Used = 0;
+}
+
+std::size_t KeptSamples::TakeArena()
+{
+  std::lock_guard<std::mutex> hold(this->Lock);
+  if (this->Free.empty())
+  {
+    return MostArenas;
+  }
+  const std::size_t arena = this->Free.back();
+  this->Free.pop_back();
+  return arena;
+}
+
+void KeptSamples::ReturnArena(std::size_t arena)
+{
+  std::lock_guard<std::mutex> hold(this->Lock);
+  this->Free.push_back(arena);
 }
 
 void KeptSamples::Clear()
 {
   std::vector<Tile>().swap(this->Tiles);
   std::vector<Arena>().swap(this->Arenas);
+  this->Free.clear();
   std::vector<unsigned char>().swap(this->Empty);
   this->Width = this->Height = 0;
   this->Stored = 0;
@@ -299,12 +333,15 @@ void RayMarch::KeepSamples(KeptSamples& keep)
   {
     tile.Box[1] = tile.Box[0] - 1; // no tile until this march keeps it
   }
-  keep.Arenas.resize(keep.Tiles.size() / across);
+  keep.Arenas.resize(KeptSamples::MostArenas);
+  keep.Free.clear();
+  for (std::size_t a = KeptSamples::MostArenas; a-- > 0;)
+  {
+    keep.Free.push_back(a); // arena 0 is taken first
+  }
   for (KeptSamples::Arena& arena : keep.Arenas)
   {
-    arena.Slices.clear(); // their capacity stays
-    arena.Live.clear();
-    arena.Size = 0;
+    arena.Reset(); // its blocks stay
   }
   keep.Empty = this->Empty;
   keep.Light = this->Composite.Mode == CompositeMode::Shaded;
@@ -618,13 +655,12 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   KeptSamples::Tile* keep = nullptr;
   const KeptSamples::Tile* kept = nullptr;
   std::size_t cursor = 0;
-  if (this->Keep)
+  if (this->Keep && scratch.Arena)
   {
     keep = &this->Keep->Tiles[this->TileSlot(i0, j0)];
     std::copy(box, box + 4, keep->Box);
     keep->Arena = scratch.ArenaIndex;
     keep->First = scratch.Arena->Slices.size();
-    keep->Start = scratch.Arena->Size;
     keep->Count = 0;
   }
   else if (this->Kept)
@@ -679,10 +715,10 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       }
       sampled = values;
     }
-    if (keep && !KeepSlice(*this->Keep, *keep, *scratch.Arena, k, T, values, count, termination))
-    {
-      keep = nullptr;
-    }
+    float* room = keep
+      ? KeepSlice(*this->Keep, *keep, *scratch.Arena, k, T, values, count, termination)
+      : nullptr;
+    keep = room ? keep : nullptr;
     if (Shaded)
     {
       PlainState tile;
@@ -704,7 +740,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       if (keep)
       {
         // The light of the samples it lit, after them; which those are, after the live rays.
-        Store(*scratch.Arena, lights, count);
+        Store(room + count, lights, count);
         std::copy(light.Lit, light.Lit + 2, scratch.Arena->Live.end() - 2);
       }
       continue;
@@ -721,7 +757,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
                                   this->ZeroFrom, exponent + r * tw, termination, state);
     }
   }
-  if (this->Keep)
+  if (this->Keep && scratch.Arena)
   {
     this->Keep->Stored.fetch_add(this->Keep->Tiles[this->TileSlot(i0, j0)].Count *
                                  KeptStride(*this->Keep, count));
@@ -749,10 +785,23 @@ std::size_t RayMarch::Rows(int rowBegin, int rowEnd, float* image) const
 {
   const int w = this->Pyramid.Width();
   Scratch scratch;
-  if (this->Keep)
+  // An arena to keep this call's samples in, given back however the call ends.
+  struct Taken
   {
-    scratch.ArenaIndex = static_cast<std::size_t>(rowBegin);
-    scratch.Arena = &this->Keep->Arenas[scratch.ArenaIndex];
+    KeptSamples* Keep;
+    std::size_t Arena;
+    ~Taken()
+    {
+      if (this->Keep && this->Arena < KeptSamples::MostArenas)
+      {
+        this->Keep->ReturnArena(this->Arena);
+      }
+    }
+  } taken{ this->Keep, this->Keep ? this->Keep->TakeArena() : KeptSamples::MostArenas };
+  if (taken.Arena < KeptSamples::MostArenas)
+  {
+    scratch.ArenaIndex = taken.Arena;
+    scratch.Arena = &this->Keep->Arenas[taken.Arena];
   }
   std::size_t samples = 0;
   if (this->Composite.Mode == CompositeMode::Additive)

@@ -40,6 +40,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,24 +68,35 @@ struct KeptSamples
     /// Four words per kept slice: the tile's rays live there (two), and (Shaded) the rays whose
     /// samples it lit (two).
     std::vector<std::uint64_t> Live;
-    /// The tiles' samples per kept slice (rows of i1 - i0), then (Shaded) their light: Size of
-    /// Capacity in use.
-    std::unique_ptr<float[]> Values;
-    std::size_t Size = 0, Capacity = 0;
-    /// Room for `count` more samples at the end, uninitialised (the march writes them there);
-    /// grows by half again, keeping what it holds.
+    /// Per kept slice: its samples (rows of i1 - i0), then (Shaded) their light.
+    std::vector<const float*> At;
+    /// Room for `count` more floats, uninitialised (the march writes them there), in blocks that
+    /// stay from march to march (none is moved or freed until Clear).
     float* Append(std::size_t count);
+    /// Forgets what it holds, keeping its blocks.
+    void Reset();
+
+  private:
+    static constexpr std::size_t BlockFloats = std::size_t(1) << 20;
+    std::vector<std::unique_ptr<float[]>> Blocks;
+    std::size_t Block = 0, Used = 0; ///< the block being filled, and how far
   };
+
   struct Tile
   {
     int Box[4] = { 0, -1, 0, -1 }; ///< pixels [i0, i1) x [j0, j1) of the pyramid
     std::size_t Arena = 0;         ///< in Arenas
     std::size_t First = 0;         ///< its first kept slice in the arena
-    std::size_t Start = 0;         ///< where its first kept slice's samples lie in the arena
     std::size_t Count = 0;         ///< its kept slices
   };
   std::vector<Tile> Tiles;          ///< by RayMarch's tile slot
-  std::vector<Arena> Arenas;        ///< by the first row of a Rows() call
+  /// The arenas, each taken by one Rows() call at a time and holding the tiles of every call
+  /// that took it (so that their memory, kept for the next view, is about this view's).
+  std::vector<Arena> Arenas;
+  static constexpr std::size_t MostArenas = 64; ///< Rows() calls that keep samples at once
+  /// An arena no running Rows() call holds (MostArenas when none is left), and back.
+  std::size_t TakeArena();
+  void ReturnArena(std::size_t arena);
   std::vector<unsigned char> Empty; ///< the bricks the kept march took as empty
   int Width = 0, Height = 0;        ///< the pyramid's
   /// Shaded: the light of each sample it lit is kept too (it depends on the volume's gradients
@@ -96,6 +108,11 @@ struct KeptSamples
   std::atomic<std::size_t> Stored{ 0 };
   /// Frees every tile's samples.
   void Clear();
+
+private:
+  std::mutex Lock;
+  std::vector<std::size_t> Free; ///< the arenas no Rows() call holds, the last taken first
+  friend class RayMarch;
 };
 
 /// One rendering by ray marching: what every row shares (the slices' index maps, the rays' table,
@@ -165,7 +182,8 @@ private:
     /// The rays' light vectors in single precision, as ShadedLanes::Lit reads them (stride: the
     /// tile's rays).
     std::vector<float> Lit;
-    /// Where this Rows() call keeps its tiles' samples (KeepSamples), and its index.
+    /// Where this Rows() call keeps its tiles' samples (KeepSamples; null when it keeps none), and
+    /// its index.
     KeptSamples::Arena* Arena = nullptr;
     std::size_t ArenaIndex = 0;
   };
