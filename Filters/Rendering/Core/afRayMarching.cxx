@@ -55,6 +55,27 @@ std::size_t KeptStride(const KeptSamples& kept, int count)
   return static_cast<std::size_t>(count) * (kept.Light ? 2 : 1);
 }
 
+/// Which of a tile's `count` rays live (transmittance T at least `termination`): bit r of the two
+/// words for ray r.
+void LiveRays(const float* T, int count, float termination, std::uint64_t live[2])
+{
+  live[0] = live[1] = 0;
+  int at = 0;
+#ifdef AF_MARCH_SSE
+  const __m128 term = _mm_set1_ps(termination);
+  for (; at + 4 <= count; at += 4) // four bits of one word: at is a multiple of 4
+  {
+    const auto bits =
+      static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(T + at), term)));
+    live[at / 64] |= bits << (at % 64);
+  }
+#endif
+  for (; at < count; ++at)
+  {
+    live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
+  }
+}
+
 /// Whether the tile's rays live on slice k (transmittance T at least `termination`) were all
 /// live when `kept` sampled it; if so `sampled` points at those samples and `entry` is the kept
 /// slice. `cursor` walks the tile's kept slices, nearest first, as the march does.
@@ -74,12 +95,11 @@ bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, con
   }
   entry = tile.First + cursor;
   const std::uint64_t* live = arena.Live.data() + 4 * entry;
-  for (int at = 0; at < count; ++at)
+  std::uint64_t now[2];
+  LiveRays(T, count, termination, now);
+  if ((now[0] & ~live[0]) != 0 || (now[1] & ~live[1]) != 0)
   {
-    if (T[at] >= termination && !(live[at / 64] >> (at % 64) & 1u))
-    {
-      return false; // a ray the kept march had finished with lives on here
-    }
+    return false; // a ray the kept march had finished with lives on here
   }
   sampled = arena.At[entry];
   return true;
@@ -117,21 +137,8 @@ float* KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::
   {
     return nullptr;
   }
-  std::uint64_t live[4] = { 0, 0, 0, 0 };
-  int at = 0;
-#ifdef AF_MARCH_SSE
-  const __m128 term = _mm_set1_ps(termination);
-  for (; at + 4 <= count; at += 4) // four bits of one word: at is a multiple of 4
-  {
-    const auto bits =
-      static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(T + at), term)));
-    live[at / 64] |= bits << (at % 64);
-  }
-#endif
-  for (; at < count; ++at)
-  {
-    live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
-  }
+  std::uint64_t live[4] = { 0, 0, 0, 0 }; // the lit rays' words follow (Shaded sets them)
+  LiveRays(T, count, termination, live);
   float* room = arena.Append(stride);
   Store(room, values, count);
   arena.Slices.push_back(k);
