@@ -40,6 +40,7 @@ bool MarchedView::PrepareVolume(vtkImageData* volume, vtkDataArray* scalars)
     this->Gradients.clear(); // made again when Shaded asks for them
     this->Kept.Clear();      // samples of the volume before
     this->KeptKey.clear();
+    this->LastStillKey.clear();
   }
   return true;
 }
@@ -236,14 +237,19 @@ std::size_t MarchedView::MarchRays(const af::CompositeParams& composite, MarchSh
     }
     else
     {
-      // The same rays as the last still march's: read its samples (a transfer-function edit);
-      // else a still march keeps its own.
+      // The same rays as the kept march's: read its samples (a transfer-function edit). Else a
+      // still march of the same rays as the last still one keeps its own: the view is being
+      // looked at, not orbited (keeping costs a new view about a seventh more).
       std::vector<double> key = this->SamplesKey();
       const bool read = SameSampling(key, this->KeptKey) && march.ReadKeptSamples(this->Kept);
-      if (!read && keep)
+      if (!read && keep && SameSampling(key, this->LastStillKey))
       {
         march.KeepSamples(this->Kept);
-        this->KeptKey = std::move(key);
+        this->KeptKey = key;
+      }
+      if (keep)
+      {
+        this->LastStillKey = std::move(key);
       }
     }
     rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);

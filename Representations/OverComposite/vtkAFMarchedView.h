@@ -65,9 +65,9 @@ public:
     /// A parallel run: this process's share of the march, and how the shares are joined (null:
     /// the whole march, here).
     MarchShare* Share = nullptr;
-    /// Keep this march's samples, so that the next march of the same rays with other maps (a
-    /// transfer-function edit) reads them instead of interpolating them again (a still frame:
-    /// an interactive one neither keeps nor frees them).
+    /// A still frame: one of the same rays as the last still frame keeps its samples, so that
+    /// the next march of those rays with other maps (a transfer-function edit) reads them
+    /// instead of interpolating them again (an interactive frame neither keeps nor frees them).
     bool KeepSamples = false;
   };
   enum class Outcome
@@ -151,5 +151,6 @@ private:
   std::vector<float> Gradients; ///< the volume's own (Shaded), kept with it
   af::KeptSamples Kept;         ///< the last still march's samples (Settings::KeepSamples)
   std::vector<double> KeptKey;  ///< SamplesKey() of the march that kept them
+  std::vector<double> LastStillKey; ///< SamplesKey() of the last still march
 };
 } // namespace afvtk

@@ -275,10 +275,11 @@ checks.expect(over.GetLastPixelStep() == 1 and over.GetLastSliceFactor() == 1.0,
               "a budget of 0 keeps interactive frames at full quality")
 plain.InteractiveFrameBudget = 50.0
 
-# A transfer-function edit at a still camera reads the samples the last still render kept: the
-# screen is a fresh march's with the edited map, byte for byte. A more opaque map needs no sample
-# again (its rays end sooner); a lighter one interpolates again only what the kept march, whose
-# rays ended sooner, did not take.
+# A transfer-function edit at a still camera reads the samples the view's first edit kept (a
+# still march of the same rays as the last still one keeps its samples, so an orbit keeps none):
+# the screen is a fresh march's with the edited map, byte for byte. A more opaque map needs no
+# sample again (its rays end sooner); a lighter one interpolates again only what the kept march,
+# whose rays ended sooner, did not take.
 def march_samples():
     plain.UpdatePropertyInformation()
     return plain.GetPropertyValue("LastLocalMarchSamples")
@@ -291,37 +292,36 @@ def scaled(scale):
     return [min(1.0, v * scale) if i % 4 == 1 else v for i, v in enumerate(original)]
 
 
-here, away = [178.0, 640.0, 150.0], [178.0, 600.0, 190.0]
-# (the kept map, the edited one): more opaque; lighter than a kept map whose rays end early.
-for mode, name, kept_scale, edit_scale in (("Colour Opacity", "more opaque", 1.0, 1.5),
-                                            ("Colour Opacity", "lighter", 50.0, 1.0),
-                                            ("Shaded", "Shaded, more opaque", 1.0, 1.5)):
+# (the kept map, the edited one): more opaque; lighter than a kept map whose rays end early. A
+# camera of its own each time: no samples are kept there yet.
+cases = (("Colour Opacity", "more opaque", 1.0, 1.5), ("Colour Opacity", "lighter", 50.0, 1.0),
+         ("Shaded", "Shaded, more opaque", 1.0, 1.5))
+for n, (mode, name, kept_scale, edit_scale) in enumerate(cases):
     plain.CompositeMode = mode  # Shaded keeps the light of the samples it lit too
-    opacity.Points = scaled(kept_scale)
-    view.CameraPosition = away
-    view.StillRender()
-    view.CameraPosition = here
-    view.StillRender()  # a new view: marched, its samples kept
-    first = march_samples()
+    here = [176.0 - 2.0 * n, 640.0, 150.0]
     opacity.Points = scaled(edit_scale)
-    view.StillRender()
-    edited, edited_samples = shown_now(view), march_samples()
-    view.CameraPosition = away
-    view.StillRender()
     view.CameraPosition = here
-    view.StillRender()  # the same view and map again after another view: a fresh march
+    view.StillRender()  # a new view: a fresh march of the edited map, nothing kept
     fresh, fresh_samples = shown_now(view), march_samples()
+    opacity.Points = scaled(kept_scale)
+    view.StillRender()  # an edit at the same view: marched again, its samples kept
+    kept_samples = march_samples()
+    opacity.Points = scaled(edit_scale)
+    view.StillRender()  # the next edit reads them
+    edited, edited_samples = shown_now(view), march_samples()
     print("%s map at the same camera: %d samples interpolated again of the fresh march's %d (the kept march: %d);"
           " largest difference from the fresh march %.4f"
-          % (name, edited_samples, fresh_samples, first, np.abs(edited - fresh).max()))
+          % (name, edited_samples, fresh_samples, kept_samples, np.abs(edited - fresh).max()))
     checks.expect(np.array_equal(edited, fresh) and edited.max() > 0.2,
                   "an edit of the map at a still camera draws the fresh march's image (%s)" % name)
+    checks.expect(fresh_samples > 0 and kept_samples > 0,
+                  "a new view and its first edit are marched (%d and %d samples)" % (fresh_samples, kept_samples))
     if edit_scale > kept_scale:
-        checks.expect(edited_samples == 0 and fresh_samples > 0,
+        checks.expect(edited_samples == 0,
                       "a more opaque map reads every sample it needs from the view's last march (%d)"
                       % edited_samples)
     else:
-        checks.expect(0 < edited_samples < 0.8 * fresh_samples and fresh_samples > first,
+        checks.expect(0 < edited_samples < 0.8 * fresh_samples and fresh_samples > kept_samples,
                       "a lighter map interpolates only the samples the last march did not take (%d of %d)"
                       % (edited_samples, fresh_samples))
 plain.CompositeMode = "Colour Opacity"
