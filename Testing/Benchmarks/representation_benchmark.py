@@ -2,7 +2,9 @@
 render view, orbited, at the representation's defaults, beside ParaView's own "Volume"
 representation ("Ray Cast Only" and "GPU Based", llvmpipe here) with the same colour and opacity
 maps, in the same run. Prints per setting: a camera change (still render of a new view), a
-transfer-function change (still render after an opacity edit), an interactive render (what
+transfer-function change (still render after an opacity edit, after the screenshot of the view:
+a render of the same view), the first opacity edit of a new view with nothing between, an
+interactive render (what
 ParaView does while the camera is dragged: the first frame of a drag, after a still one), a drag
 frame (the median of frames 5 to 8 of a drag of back-to-back interactive renders, once a frame
 budget has adapted), the memory the setting's rendering holds (the most resident memory while it is
@@ -126,7 +128,7 @@ def run(representation, mode=None, settings=None):
     one display setting."""
     memory = Memory()
     view, display, otf = show(representation, mode, settings)
-    changes, edits, interactive, drags, images, views = [], [], [], [], [], []
+    changes, edits, firsts, interactive, drags, images, views = [], [], [], [], [], [], []
     for position in cameras():
         seconds, shot = still_at(view, position)
         memory.sample()
@@ -157,13 +159,22 @@ def run(representation, mode=None, settings=None):
             frames.append(time.perf_counter() - t)
         drags.extend(frames[-4:])
         memory.sample()
+        # The first edit of a new view with nothing between (no screenshot, which renders the
+        # same view once more).
+        view.CameraPosition = [position[0], position[1], position[2] + 10.0]
+        view.StillRender()
+        otf.Points = EDITED
+        t = time.perf_counter()
+        view.StillRender()
+        firsts.append(time.perf_counter() - t)
+        otf.Points = POINTS
         view.CameraPosition = position
     Delete(display)
     Delete(view)
     print("  %s%s: camera changes %s ms" % (representation, " " + mode if mode else "",
                                            " ".join("%.0f" % (1e3 * c) for c in changes)))
     return (1e3 * np.median(changes), 1e3 * np.median(edits), 1e3 * np.median(interactive),
-            1e3 * np.median(drags), images, views, memory.added())
+            1e3 * np.median(drags), images, views, memory.added(), 1e3 * np.median(firsts))
 
 
 def still_only(representation, mode=None):
@@ -229,7 +240,8 @@ gpu = run("Volume", "GPU Based")
 full = still_only("Volume", "Ray Cast Only")
 rows = [
     ("ParaView Volume, Ray Cast Only", run("Volume", "Ray Cast Only")),
-    ("ParaView Ray Cast Only, still renders only", (full[0], np.nan, np.nan, np.nan, full[1], None, full[2])),
+    ("ParaView Ray Cast Only, still renders only",
+     (full[0], np.nan, np.nan, np.nan, full[1], None, full[2], np.nan)),
     ("ParaView Volume, GPU Based (llvmpipe)", gpu),
     ("Over Composite, defaults", run("Over Composite")),
     ("Over Composite, Composite Pixel Step 2", run("Over Composite", settings={"CompositePixelStep": 2})),
@@ -240,19 +252,19 @@ rows = [
 reference, own = references(gpu[5])
 print("\nThe reference's own error (RMS change from %.2f to %.2f mm steps, first view): %.4f"
       % (2 * args.reference_step, args.reference_step, own))
-print("%-42s %14s %14s %14s %14s %10s %10s %10s %9s" % ("setting", "camera change", "TF change", "interactive",
-                                                         "drag frame", "RMS vs ref", "p99 vs ref", "RMS vs GPU",
-                                                         "memory"))
+print("%-42s %14s %14s %14s %14s %14s %10s %10s %10s %9s"
+      % ("setting", "camera change", "TF change", "first TF edit", "interactive", "drag frame", "RMS vs ref",
+         "p99 vs ref", "RMS vs GPU", "memory"))
 raycast = rows[0][1]
-for name, (change, edit, interactive, drag, images, _, added) in rows:
+for name, (change, edit, interactive, drag, images, _, added, first) in rows:
     rms, p99 = difference(images, reference)
     gpu_rms, _ = difference(images, gpu[4])
     if args.images:
         os.makedirs(args.images, exist_ok=True)
         file = "".join(c if c.isalnum() else "_" for c in name.lower()).strip("_") + ".png"
         write_png(os.path.join(args.images, file), (np.clip(images[0], 0, 1) * 255).astype(np.uint8)[::-1])
-    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f %10.4f %6.0f MB"
-          % (name, change, edit, interactive, drag, rms, p99, gpu_rms, added))
+    print("%-42s %11.0f ms %11.0f ms %11.0f ms %11.0f ms %11.0f ms %10.4f %10.4f %10.4f %6.0f MB"
+          % (name, change, edit, first, interactive, drag, rms, p99, gpu_rms, added))
 ours = rows[3][1]
 print("\nOver Composite defaults against Ray Cast Only: camera change %.1fx, transfer-function change %.1fx, "
       "interactive %.1fx, drag frame %.1fx faster"
