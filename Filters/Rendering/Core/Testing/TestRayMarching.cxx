@@ -55,6 +55,24 @@ Head MakeHead(unsigned seed, const Vec3& origin = Vec3(-60, -70, -50))
   return h;
 }
 
+/// A head's own gradients, and its brick map holding them too (what a Shaded march reads).
+struct LitBricks
+{
+  std::vector<float> Gradients;
+  af::BrickMap Bricks;
+};
+
+LitBricks Lit(const Head& head)
+{
+  LitBricks lit;
+  lit.Gradients.resize(3 * af::VoxelCount(head.Grid));
+  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2],
+                      lit.Gradients.data());
+  lit.Bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
+  af::AddBrickedGradients(lit.Bricks, lit.Gradients.data(), head.Grid);
+  return lit;
+}
+
 /// CT-like classification: air transparent, soft tissue faint, vessels and bone bright.
 af::CompositeParams CtParams(af::CompositeMode mode)
 {
@@ -316,10 +334,7 @@ TEST(RayMarching, DepthSegmentsJoinedByOverAreTheWholeRaysImage)
   // What N ranks of a parallel run each march (a depth segment of every ray), joined in depth
   // order: the one-process image within 1e-5, opaque rays (which stop early) included.
   const Head head = MakeHead(13, Vec3(300.0, -500.0, 200.0));
-  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
-  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
-  af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
-  af::AddBrickedGradients(bricks, gradients.data(), head.Grid);
+  const auto [gradients, bricks] = Lit(head);
   const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
   const af::Mat34 P = aftest::Camera(target, Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 400.0);
   const af::PyramidParams pp = Unfiltered(-1000.0f);
@@ -442,10 +457,7 @@ TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
   // passed over as empty: nothing is read). Each image is the fresh march's to the bit, Colour
   // Opacity and Shaded.
   const Head head = MakeHead(21);
-  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
-  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
-  af::BrickMap bricks = af::BuildBrickMap(head.Voxels.data(), head.Grid);
-  af::AddBrickedGradients(bricks, gradients.data(), head.Grid);
+  const auto [gradients, bricks] = Lit(head);
   const Vec3 target = aftest::PointOf(head.Grid, Vec3(28, 31, 20));
   const af::Mat34 P = aftest::Camera(target, Vec3(1, 0.3, 0.2), Vec3(0, 0, 1), 400.0);
   const af::PyramidParams pp = Unfiltered(-1000.0f);
@@ -515,10 +527,7 @@ TEST(RayMarching, SamplesKeptForATransferFunctionEditGiveTheImageOfAFreshMarch)
       for (int j = 1; j < n[1]; j += 4)
         for (int i = 1; i < n[0]; i += 4)
           dotted.Voxels[(static_cast<std::size_t>(k) * n[1] + j) * n[0] + i] = 1000.0f;
-    std::vector<float> dottedGradients(gradients.size());
-    af::VolumeGradients(dotted.Voxels.data(), dotted.Grid, 0, n[2], dottedGradients.data());
-    af::BrickMap dottedBricks = af::BuildBrickMap(dotted.Voxels.data(), dotted.Grid);
-    af::AddBrickedGradients(dottedBricks, dottedGradients.data(), dotted.Grid);
+    const auto [dottedGradients, dottedBricks] = Lit(dotted);
     af::CompositeParams low = p, hiddenLow = p;
     low.SourceGradient = hiddenLow.SourceGradient = dottedGradients.data();
     for (std::size_t e = 0; e < p.Table.Opacity.size(); ++e)
@@ -602,10 +611,7 @@ TEST(BrickMap, GradientsFromTheBricksAreTheFieldsTrilinearGradients)
   // At random interior points, up to the last cell of every axis: the bricked gradient is the
   // trilinear interpolation of the stored gradients, computed here from the volume's own layout.
   const Head head = MakeHead(13);
-  af::BrickMap map = af::BuildBrickMap(head.Voxels.data(), head.Grid);
-  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
-  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
-  af::AddBrickedGradients(map, gradients.data(), head.Grid);
+  const auto [gradients, map] = Lit(head);
   const auto& n = head.Grid.Dimensions;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -652,10 +658,7 @@ TEST(ShadedLanes, EightSamplesGetTheirDoublePrecisionLightAndBothKernelsAgree)
   // stronger of the two gradients, then Lighting) within a few parts in 10^6, except where the
   // lanes say the choice was too close to call; the AVX2 kernel gives the scalar one's bits.
   const Head head = MakeHead(14, Vec3(800.0, -300.0, 1200.0));
-  af::BrickMap map = af::BuildBrickMap(head.Voxels.data(), head.Grid);
-  std::vector<float> gradients(3 * af::VoxelCount(head.Grid));
-  af::VolumeGradients(head.Voxels.data(), head.Grid, 0, head.Grid.Dimensions[2], gradients.data());
-  af::AddBrickedGradients(map, gradients.data(), head.Grid);
+  const auto [gradients, map] = Lit(head);
   af::CompositeParams p = CtParams(af::CompositeMode::Shaded);
   p.Specular = 0.3;
   af::CompositeLight side;
