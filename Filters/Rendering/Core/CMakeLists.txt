@@ -14,6 +14,7 @@ angiofusion_add_core(afRendering
     afMaterialClassification.cxx
     afFusion.cxx
     afVolumeGradients.cxx
+    afKeptSamples.cxx
     afRayMarching.cxx
     afDepthSegments.cxx
     afRayMarchingShaded.cxx

@@ -10,11 +10,6 @@
 #include <cstdint>
 #include <limits>
 
-#if defined(__SSE2__)
-#define AF_MARCH_SSE 1
-#include <immintrin.h>
-#endif
-
 namespace af
 {
 namespace
@@ -49,162 +44,7 @@ void EightSamples(const BrickMap& bricks, const double row[3], const double step
     samples += live;
   }
 }
-/// The samples a kept slice holds per ray: the values, and (Shaded) their light.
-std::size_t KeptStride(const KeptSamples& kept, int count)
-{
-  return static_cast<std::size_t>(count) * (kept.Light ? 2 : 1);
-}
-
-/// Which of a tile's `count` rays live (transmittance T at least `termination`): bit r of the two
-/// words for ray r.
-void LiveRays(const float* T, int count, float termination, std::uint64_t live[2])
-{
-  live[0] = live[1] = 0;
-  int at = 0;
-#ifdef AF_MARCH_SSE
-  const __m128 term = _mm_set1_ps(termination);
-  for (; at + 4 <= count; at += 4) // four bits of one word: at is a multiple of 4
-  {
-    const auto bits =
-      static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(T + at), term)));
-    live[at / 64] |= bits << (at % 64);
-  }
-#endif
-  for (; at < count; ++at)
-  {
-    live[at / 64] |= (T[at] >= termination ? std::uint64_t(1) : 0) << (at % 64);
-  }
-}
-
-/// Whether the tile's rays live on slice k (transmittance T at least `termination`) were all
-/// live when `kept` sampled it; if so `sampled` points at those samples and `entry` is the kept
-/// slice. `cursor` walks the tile's kept slices, nearest first, as the march does.
-bool ReadKept(const KeptSamples& kept, const KeptSamples::Tile& tile, int k, const float* T,
-              int count, float termination, std::size_t& cursor, const float*& sampled,
-              std::size_t& entry)
-{
-  const KeptSamples::Arena& arena = kept.Arenas[tile.Arena];
-  const int* slices = arena.Slices.data() + tile.First;
-  while (cursor < tile.Count && slices[cursor] > k)
-  {
-    ++cursor;
-  }
-  if (cursor == tile.Count || slices[cursor] != k)
-  {
-    return false;
-  }
-  entry = tile.First + cursor;
-  const std::uint64_t* live = arena.Live.data() + 4 * entry;
-  std::uint64_t now[2];
-  LiveRays(T, count, termination, now);
-  if ((now[0] & ~live[0]) != 0 || (now[1] & ~live[1]) != 0)
-  {
-    return false; // a ray the kept march had finished with lives on here
-  }
-  sampled = arena.At[entry];
-  return true;
-}
-
-/// `values` (count floats) into `into`, written past the cache: the march reads them from its
-/// own buffer, a later march from memory.
-void Store(float* into, const float* values, int count)
-{
-  int at = 0;
-#ifdef AF_MARCH_SSE
-  for (; at < count && (reinterpret_cast<std::uintptr_t>(into + at) & 15) != 0; ++at)
-  {
-    into[at] = values[at];
-  }
-  for (; at + 4 <= count; at += 4)
-  {
-    _mm_stream_ps(into + at, _mm_loadu_ps(values + at));
-  }
-#endif
-  for (; at < count; ++at)
-  {
-    into[at] = values[at];
-  }
-}
-
-/// Keeps slice k's samples of a tile (its live rays' are the ones interpolated) in `arena`, and
-/// which rays live there; the kept slice's room (its light, Shaded, to follow the samples), or
-/// null once `keep` holds all it may (the tiles already done and this one's).
-float* KeepSlice(const KeptSamples& keep, KeptSamples::Tile& tile, KeptSamples::Arena& arena, int k,
-                 const float* T, const float* values, int count, float termination)
-{
-  const std::size_t stride = KeptStride(keep, count);
-  if (keep.Stored.load(std::memory_order_relaxed) + (tile.Count + 1) * stride > keep.Limit)
-  {
-    return nullptr;
-  }
-  std::uint64_t live[4] = { 0, 0, 0, 0 }; // the lit rays' words follow (Shaded sets them)
-  LiveRays(T, count, termination, live);
-  float* room = arena.Append(stride);
-  Store(room, values, count);
-  arena.Slices.push_back(k);
-  arena.Live.insert(arena.Live.end(), live, live + 4);
-  arena.At.push_back(room);
-  ++tile.Count;
-  return room;
-}
 } // namespace
-
-float* KeptSamples::Arena::Append(std::size_t count)
-{
-  if (this->Block < this->Blocks.size() && this->Used + count <= BlockFloats)
-  {
-    float* room = this->Blocks[this->Block].get() + this->Used;
-    this->Used += count;
-    return room;
-  }
-  if (this->Block < this->Blocks.size() && this->Used > 0)
-  {
-    ++this->Block; // this one is full
-  }
-  if (this->Block == this->Blocks.size())
-  {
-    this->Blocks.emplace_back(new float[std::max(count, BlockFloats)]);
-  }
-  this->Used = count;
-  return this->Blocks[this->Block].get();
-}
-
-void KeptSamples::Arena::Reset()
-{
-  this->Slices.clear();
-  this->Live.clear();
-  this->At.clear();
-  this->Block = 0;
-  this->Used = 0;
-}
-
-std::size_t KeptSamples::TakeArena()
-{
-  std::lock_guard<std::mutex> hold(this->Lock);
-  if (this->Free.empty())
-  {
-    return MostArenas;
-  }
-  const std::size_t arena = this->Free.back();
-  this->Free.pop_back();
-  return arena;
-}
-
-void KeptSamples::ReturnArena(std::size_t arena)
-{
-  std::lock_guard<std::mutex> hold(this->Lock);
-  this->Free.push_back(arena);
-}
-
-void KeptSamples::Clear()
-{
-  std::vector<Tile>().swap(this->Tiles);
-  std::vector<Arena>().swap(this->Arenas);
-  this->Free.clear();
-  std::vector<unsigned char>().swap(this->Empty);
-  this->Width = this->Height = 0;
-  this->Stored = 0;
-}
 
 std::string CheckMarch(const PyramidGeometry& pyramid, const PyramidParams& pp,
                        const CompositeParams& p)
@@ -709,7 +549,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
     const float* sampled = values;
     std::size_t entry = 0;
     const bool read =
-      kept && ReadKept(*this->Kept, *kept, k, T, count, termination, cursor, sampled, entry);
+      kept && this->Kept->Read(*kept, k, T, count, termination, cursor, sampled, entry);
     if (!read)
     {
       if (interior)
@@ -722,9 +562,8 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       }
       sampled = values;
     }
-    float* room = keep
-      ? KeepSlice(*this->Keep, *keep, *scratch.Arena, k, T, values, count, termination)
-      : nullptr;
+    float* room =
+      keep ? this->Keep->Keep(*keep, *scratch.Arena, k, T, values, count, termination) : nullptr;
     keep = room ? keep : nullptr;
     if (Shaded)
     {
@@ -747,7 +586,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
       if (keep)
       {
         // The light of the samples it lit, after them; which those are, after the live rays.
-        Store(room + count, lights, count);
+        StoreSamples(room + count, lights, count);
         std::copy(light.Lit, light.Lit + 2, scratch.Arena->Live.end() - 2);
       }
       continue;
@@ -766,11 +605,7 @@ void RayMarch::Tile(int i0, int i1, int j0, int j1, Scratch& scratch, float* ima
   }
   if (this->Keep && scratch.Arena)
   {
-    this->Keep->Stored.fetch_add(this->Keep->Tiles[this->TileSlot(i0, j0)].Count *
-                                 KeptStride(*this->Keep, count));
-#ifdef AF_MARCH_SSE
-    _mm_sfence(); // the kept samples written past the cache are in memory before the tile ends
-#endif
+    this->Keep->Done(this->Keep->Tiles[this->TileSlot(i0, j0)], count);
   }
   const int w = pyramid.Width();
   const bool grey = !this->Table.Colour;
