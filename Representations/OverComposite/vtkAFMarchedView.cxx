@@ -39,8 +39,8 @@ bool MarchedView::PrepareVolume(vtkImageData* volume, vtkDataArray* scalars)
     this->Bricks = af::BuildBrickMap(this->VolumeSamples, this->VolumeGrid);
     this->Gradients.clear(); // made again when Shaded asks for them
     this->Kept.Clear();      // samples of the volume before
-    this->KeptKey.clear();
-    this->LastStillKey.clear();
+    this->KeptKey = {};
+    this->LastStillKey = {};
   }
   return true;
 }
@@ -176,45 +176,46 @@ af::CompositeParams MarchedView::MarchCompositing(const Settings& s)
   return composite;
 }
 
-namespace
+bool MarchedView::SamplingKey::Same(const SamplingKey& o) const
 {
-/// Whether two SamplesKey()s take the same samples: the same integers, and the camera and depths
-/// the same to a few parts in 10^8 of their size (two renders of one view in ParaView, a
-/// screenshot's among them, may round the camera differently there; the samples then lie within
-/// 1e-4 mm of each other).
-bool SameSampling(const std::vector<double>& a, const std::vector<double>& b)
-{
-  if (a.size() != b.size() || a.empty())
+  if (!this->Set || !o.Set || this->PixelStep != o.PixelStep ||
+      this->Supersampling != o.Supersampling || this->I0 != o.I0 || this->I1 != o.I1 ||
+      this->J0 != o.J0 || this->J1 != o.J1 || this->Slices != o.Slices || this->Fill != o.Fill ||
+      this->EndAtOuterSamples != o.EndAtOuterSamples || this->Version != o.Version)
   {
     return false;
   }
-  double scale = 0.0;
-  for (std::size_t i = 0; i < 12; ++i)
+  const auto near = [](double a, double b, double size) { return std::abs(a - b) <= 1e-7 * size; };
+  const double size = this->P.cwiseAbs().maxCoeff();
+  for (int i = 0; i < 12; ++i)
   {
-    scale = std::max(scale, std::abs(a[i]));
-  }
-  for (std::size_t i = 0; i < a.size(); ++i)
-  {
-    const bool real = i < 12 || i == 19 || i == 20; // P, then the far and near depths
-    const double tolerance = real ? 1e-7 * (i < 12 ? scale : std::abs(a[i])) : 0.0;
-    if (!(std::abs(a[i] - b[i]) <= tolerance))
+    if (!near(this->P(i / 4, i % 4), o.P(i / 4, i % 4), size))
     {
       return false;
     }
   }
-  return true;
+  return near(this->FarDepth, o.FarDepth, std::abs(this->FarDepth)) &&
+    near(this->NearDepth, o.NearDepth, std::abs(this->NearDepth));
 }
-} // namespace
 
-std::vector<double> MarchedView::SamplesKey() const
+MarchedView::SamplingKey MarchedView::SamplesKey() const
 {
   const af::PyramidGeometry& g = this->Geometry;
-  std::vector<double> key(g.P.data(), g.P.data() + g.P.size());
-  key.insert(key.end(),
-             { double(g.PixelStep), double(g.Supersampling), double(g.I0), double(g.I1),
-               double(g.J0), double(g.J1), double(g.Slices), g.FarDepth, g.NearDepth,
-               this->Params.Fill, this->Params.EndAtOuterSamples ? 1.0 : 0.0,
-               double(this->Version) });
+  SamplingKey key;
+  key.Set = true;
+  key.P = g.P;
+  key.PixelStep = g.PixelStep;
+  key.Supersampling = g.Supersampling;
+  key.I0 = g.I0;
+  key.I1 = g.I1;
+  key.J0 = g.J0;
+  key.J1 = g.J1;
+  key.Slices = g.Slices;
+  key.FarDepth = g.FarDepth;
+  key.NearDepth = g.NearDepth;
+  key.Fill = this->Params.Fill;
+  key.EndAtOuterSamples = this->Params.EndAtOuterSamples;
+  key.Version = this->Version;
   return key;
 }
 
@@ -240,16 +241,16 @@ std::size_t MarchedView::MarchRays(const af::CompositeParams& composite, MarchSh
       // The same rays as the kept march's: read its samples (a transfer-function edit). Else a
       // still march of the same rays as the last still one keeps its own: the view is being
       // looked at, not orbited (keeping costs a new view about a seventh more).
-      std::vector<double> key = this->SamplesKey();
-      const bool read = SameSampling(key, this->KeptKey) && march.ReadKeptSamples(this->Kept);
-      if (!read && keep && SameSampling(key, this->LastStillKey))
+      const SamplingKey key = this->SamplesKey();
+      const bool read = key.Same(this->KeptKey) && march.ReadKeptSamples(this->Kept);
+      if (!read && keep && key.Same(this->LastStillKey))
       {
         march.KeepSamples(this->Kept);
         this->KeptKey = key;
       }
       if (keep)
       {
-        this->LastStillKey = std::move(key);
+        this->LastStillKey = key;
       }
     }
     rays.resize(static_cast<std::size_t>(pyramid.Width()) * pyramid.Height() * components);

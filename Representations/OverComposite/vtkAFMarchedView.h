@@ -129,8 +129,23 @@ private:
   /// (with nothing), then passes on.
   std::size_t MarchRays(const af::CompositeParams& composite, MarchShare* share, bool keep,
                         std::vector<float>& rays);
-  /// What the kept samples were taken of: the planned pyramid, its fill and edges, the volume.
-  std::vector<double> SamplesKey() const;
+  /// What a march's samples are taken of: the planned pyramid, its fill and edges, the volume.
+  struct SamplingKey
+  {
+    bool Set = false;
+    af::Mat34 P = af::Mat34::Zero();
+    int PixelStep = 0, Supersampling = 0, I0 = 0, I1 = -1, J0 = 0, J1 = -1, Slices = 0;
+    double FarDepth = 0.0, NearDepth = 0.0;
+    float Fill = 0.0f;
+    bool EndAtOuterSamples = false;
+    long long Version = 0;
+    /// The same samples: the same integers, and the camera and depths the same to a few parts
+    /// in 10^8 of their size (two renders of one view in ParaView, a screenshot's among them,
+    /// may round the camera differently there; the samples then lie within 1e-4 mm of each
+    /// other).
+    bool Same(const SamplingKey& other) const;
+  };
+  SamplingKey SamplesKey() const;
 
   std::string Message;
   af::PyramidGeometry Geometry;
@@ -150,7 +165,7 @@ private:
   af::BrickMap Bricks;
   std::vector<float> Gradients; ///< the volume's own (Shaded), kept with it
   af::KeptSamples Kept;         ///< the last still march's samples (Settings::KeepSamples)
-  std::vector<double> KeptKey;  ///< SamplesKey() of the march that kept them
-  std::vector<double> LastStillKey; ///< SamplesKey() of the last still march
+  SamplingKey KeptKey;          ///< of the march that kept them
+  SamplingKey LastStillKey;     ///< of the last still march
 };
 } // namespace afvtk
